@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.22)
+# VTK's config package needs the C language enabled.
+project(bsolid VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "B-spline solids for anatomical muscle models")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BSOLID_BUILD_IO "Build bsolid::io (VTK, CGAL, OpenMesh, Ceres adapters) and the tools" ON)
+option(BSOLID_BUILD_TESTS "Build the ctest suite" ON)
+option(BSOLID_BUILD_BENCH "Build the Google Benchmark suite" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(glm REQUIRED)
+find_package(TBB QUIET)
+
+# ---- bsolid::core: header-only math (Eigen, GLM; TBB when present) ----
+add_library(bsolid_core INTERFACE)
+add_library(bsolid::core ALIAS bsolid_core)
+set_target_properties(bsolid_core PROPERTIES EXPORT_NAME core)
+target_include_directories(bsolid_core INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(bsolid_core INTERFACE cxx_std_20)
+target_link_libraries(bsolid_core INTERFACE Eigen3::Eigen glm::glm)
+# GLM_FORCE_XYZW_ONLY keeps glm::dvec3 a plain struct of three doubles that Eigen can map.
+target_compile_definitions(bsolid_core INTERFACE GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
+if(TBB_FOUND)
+  target_link_libraries(bsolid_core INTERFACE TBB::tbb)
+  target_compile_definitions(bsolid_core INTERFACE BSOLID_USE_TBB)
+else()
+  find_package(Threads REQUIRED)
+  target_link_libraries(bsolid_core INTERFACE Threads::Threads)
+endif()
+
+set(BSOLID_WARNINGS -Wall -Wextra -Wpedantic)
+
+install(TARGETS bsolid_core EXPORT bsolidTargets)
+install(DIRECTORY include/bsolid DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(BSOLID_BUILD_IO)
+  add_subdirectory(src)
+  add_subdirectory(tools)
+endif()
+
+if(BSOLID_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BSOLID_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- the CMake package: find_package(bsolid CONFIG) ----
+set(BSOLID_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/bsolid)
+install(EXPORT bsolidTargets NAMESPACE bsolid:: DESTINATION ${BSOLID_CMAKE_DIR})
+configure_package_config_file(cmake/bsolidConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/bsolidConfig.cmake INSTALL_DESTINATION ${BSOLID_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bsolidConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bsolidConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/bsolidConfigVersion.cmake
+        DESTINATION ${BSOLID_CMAKE_DIR})

@@ -1,0 +1,196 @@
+#pragma once
+// B-spline basis functions (The NURBS Book, A2.1-A2.3) and the parameters where they peak (u_max,
+// the paper's material coordinates of Eq. 2). Templated on the scalar type.
+#include <bsolid/knots.hpp>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <span>
+#include <vector>
+
+namespace bsolid {
+
+/// Highest degree the fixed-size evaluation buffers hold.
+inline constexpr int kMaxDegree = 15;
+
+/// Knot span index s with t_s <= u < t_{s+1}, in [p, n-1] (A2.1); u is clamped to the domain and
+/// u = t_n belongs to the last non-empty span.
+template <class S>
+int find_span(std::span<const S> t, int p, S u) {
+  const int n = static_cast<int>(t.size()) - p - 1;
+  assert(p >= 1 && n > p - 1);
+  if (u >= t[n]) {
+    int s = n - 1;
+    while (s > p && t[s] == t[n]) --s;  // skip empty spans at a clamped end
+    return s;
+  }
+  if (u <= t[p]) {
+    int s = p;
+    while (s < n - 1 && t[s + 1] == t[p]) ++s;
+    return s;
+  }
+  // first knot greater than u, minus one
+  const auto it = std::upper_bound(t.begin() + p, t.begin() + n + 1, u);
+  return static_cast<int>(it - t.begin()) - 1;
+}
+
+/// The p + 1 non-zero basis functions N_{s-p..s, p}(u) on span s (A2.2), written to N[0..p].
+template <class S>
+void basis_functions(int s, S u, int p, std::span<const S> t, S* N) {
+  assert(p <= kMaxDegree);
+  S left[kMaxDegree + 1], right[kMaxDegree + 1];
+  N[0] = S(1);
+  for (int j = 1; j <= p; ++j) {
+    left[j] = u - t[s + 1 - j];
+    right[j] = t[s + j] - u;
+    S saved = S(0);
+    for (int r = 0; r < j; ++r) {
+      const S temp = N[r] / (right[r + 1] + left[j - r]);
+      N[r] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
+    }
+    N[j] = saved;
+  }
+}
+
+/// Basis functions and their derivatives up to order nd on span s (A2.3):
+/// ders[k * (p + 1) + r] = d^k/du^k N_{s-p+r, p}(u), k = 0..nd. ders must hold (nd + 1)(p + 1).
+template <class S>
+void basis_derivatives(int s, S u, int p, int nd, std::span<const S> t, S* ders) {
+  assert(p <= kMaxDegree);
+  constexpr int M = kMaxDegree + 1;
+  S ndu[M][M], left[M], right[M];
+  S a[2][M] = {};  // zeroed: GCC cannot see that only written entries are read
+  ndu[0][0] = S(1);
+  for (int j = 1; j <= p; ++j) {
+    left[j] = u - t[s + 1 - j];
+    right[j] = t[s + j] - u;
+    S saved = S(0);
+    for (int r = 0; r < j; ++r) {
+      ndu[j][r] = right[r + 1] + left[j - r];  // lower triangle: knot differences
+      const S temp = ndu[r][j - 1] / ndu[j][r];
+      ndu[r][j] = saved + right[r + 1] * temp;  // upper triangle: basis functions
+      saved = left[j - r] * temp;
+    }
+    ndu[j][j] = saved;
+  }
+  const int w = p + 1;
+  for (int j = 0; j <= p; ++j) ders[j] = ndu[j][p];
+  for (int k = 1; k <= nd; ++k)
+    for (int j = 0; j <= p; ++j) ders[k * w + j] = S(0);
+  for (int r = 0; r <= p; ++r) {
+    int s1 = 0, s2 = 1;
+    a[0][0] = S(1);
+    for (int k = 1; k <= std::min(nd, p); ++k) {
+      S d = S(0);
+      const int rk = r - k, pk = p - k;
+      if (r >= k) {
+        a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
+        d = a[s2][0] * ndu[rk][pk];
+      }
+      const int j1 = rk >= -1 ? 1 : -rk;
+      const int j2 = (r - 1 <= pk) ? k - 1 : p - r;
+      for (int j = j1; j <= j2; ++j) {
+        a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][rk + j];
+        d += a[s2][j] * ndu[rk + j][pk];
+      }
+      if (r <= pk) {
+        a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
+        d += a[s2][k] * ndu[r][pk];
+      }
+      ders[k * w + r] = d;
+      std::swap(s1, s2);
+    }
+  }
+  S f = static_cast<S>(p);
+  for (int k = 1; k <= std::min(nd, p); ++k) {
+    for (int j = 0; j <= p; ++j) ders[k * w + j] *= f;
+    f *= static_cast<S>(p - k);
+  }
+}
+
+/// Value of the single basis function N_{i,p} at u (evaluated on the span containing u).
+template <class S>
+S basis_function(std::span<const S> t, int p, int i, S u) {
+  const int s = find_span(t, p, u);
+  if (i < s - p || i > s) return S(0);
+  S N[kMaxDegree + 1];
+  basis_functions(s, u, p, t, N);
+  return N[i - (s - p)];
+}
+
+namespace detail {
+// Value, first and second derivative of the polynomial piece of N_{i,p} on span s, at any u.
+inline void piece(std::span<const double> t, int p, int i, int s, double u, double out[3]) {
+  double d[3 * (kMaxDegree + 1)];
+  basis_derivatives(s, u, p, 2, t, d);
+  const int r = i - (s - p);
+  out[0] = d[r];
+  out[1] = d[(p + 1) + r];
+  out[2] = d[2 * (p + 1) + r];
+}
+}  // namespace detail
+
+/// Parameter where basis function N_{i,p} reaches its maximum (exact to rounding): the root of N'
+/// on the span where N' changes sign (Newton safeguarded by bisection), or a knot where it jumps.
+/// B-spline basis functions are unimodal, so the largest candidate is the maximum.
+inline double basis_maximum(const KnotVector& kv, int i) {
+  const std::span<const double> t(kv.knots);
+  const int p = kv.degree;
+  double best_u = t[i], best = -1.0;
+  for (int s = i; s <= i + p; ++s) {
+    const double a = t[s], b = t[s + 1];
+    if (!(b > a)) continue;
+    double fa[3], fb[3];
+    detail::piece(t, p, i, s, a, fa);
+    detail::piece(t, p, i, s, b, fb);
+    if (fa[0] > best) best = fa[0], best_u = a;
+    if (fb[0] > best) best = fb[0], best_u = b;
+    if (fa[1] > 0 && fb[1] < 0) {
+      double lo = a, hi = b, u = 0.5 * (a + b);
+      for (int it = 0; it < 100; ++it) {
+        double f[3];
+        detail::piece(t, p, i, s, u, f);
+        if (f[1] > 0) lo = u; else hi = u;
+        double next = (f[2] < 0) ? u - f[1] / f[2] : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        if (std::abs(next - u) <= 1e-16 * (std::abs(u) + (b - a)) || hi - lo <= 0) {
+          u = next;
+          break;
+        }
+        u = next;
+      }
+      double f[3];
+      detail::piece(t, p, i, s, u, f);
+      if (f[0] >= best) best = f[0], best_u = u;
+    }
+  }
+  return best_u;
+}
+
+/// u_max of every basis function, in index order (non-decreasing).
+inline std::vector<double> basis_maxima(const KnotVector& kv) {
+  std::vector<double> u(kv.size());
+  for (int i = 0; i < kv.size(); ++i) u[i] = basis_maximum(kv, i);
+  return u;
+}
+
+}  // namespace bsolid
+
+namespace bsolid {
+
+/// For a periodic knot vector with m distinct control points: the shift c0 such that the sample
+/// at `u` (u in the domain) peaks on basis function c0 (mod m). Numbering the collocation
+/// matrix's columns from c0 puts each row's largest entry on the diagonal, which the unpivoted
+/// envelope LU needs; the solution then rotates back by c0.
+inline int periodic_column_shift(const KnotVector& kv, double u) {
+  const std::span<const double> t(kv.knots);
+  const int p = kv.degree, m = kv.distinct(), s = find_span(t, p, u);
+  double N[kMaxDegree + 1];
+  basis_functions(s, u, p, t, N);
+  const int r = static_cast<int>(std::max_element(N, N + p + 1) - N);
+  return (s - p + r) % m;
+}
+
+}  // namespace bsolid

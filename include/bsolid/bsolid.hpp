@@ -1,0 +1,16 @@
+#pragma once
+// bsolid: B-spline solids for anatomical muscle models (Ng-Thow-Hing & Fiume 2002).
+// The umbrella header of bsolid::core, in the order of the paper's mathematics.
+#include <bsolid/types.hpp>
+#include <bsolid/errors.hpp>
+#include <bsolid/knots.hpp>
+#include <bsolid/basis.hpp>
+#include <bsolid/envelope_lu.hpp>
+#include <bsolid/curve.hpp>
+#include <bsolid/interpolate.hpp>
+#include <bsolid/quadrature.hpp>
+#include <bsolid/arclength.hpp>
+#include <bsolid/solid.hpp>
+#include <bsolid/cvsf.hpp>
+#include <bsolid/fit.hpp>
+#include <bsolid/measures.hpp>

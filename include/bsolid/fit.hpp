@@ -1,0 +1,267 @@
+#pragma once
+// Fitting a solid to spatial points (Eq. 2): x = B(u_max) q.
+//
+// Material coordinates u_max are where each basis function peaks. On a tensor grid of samples
+// B = Bu (x) Bv (x) Bw, so the solve is three sets of 1-D solves with one factored collocation matrix
+// per direction (banded; cyclic banded for a closed direction): O(N p) for N control points.
+// Arbitrary material coordinates go through a sparse B instead (SparseLU or least squares).
+#include <bsolid/cvsf.hpp>
+#include <bsolid/detail/parallel.hpp>
+#include <bsolid/envelope_lu.hpp>
+#include <bsolid/solid.hpp>
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <Eigen/SparseQR>
+
+#include <algorithm>
+#include <array>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace bsolid {
+
+/// Shape of a solid to fit: distinct control points, degree and closed flag per direction.
+struct FitSpec {
+  std::array<int, 3> counts{4, 8, 4};
+  std::array<int, 3> degrees{1, 2, 2};
+  Axes3 closed{false, true, false};
+};
+
+inline const char* direction_name(int d) { return d == 0 ? "u" : d == 1 ? "v" : "w"; }
+
+/// Knots for direction d: clamped uniform, or periodic uniform t_i = (i - p) / count when closed.
+inline KnotVector fit_knots(const FitSpec& spec, int d) {
+  const int n = spec.counts[d], p = spec.degrees[d];
+  const int need = p + 1;
+  if (p < 1 || p > kMaxDegree || n < need)
+    throw Error(std::string("direction ") + direction_name(d) + ": " + std::to_string(n) +
+                " control points cannot carry degree " + std::to_string(p) + " (need at least " +
+                std::to_string(need) + (spec.closed[d] ? " around a closed direction)" : ")"));
+  return spec.closed[d] ? periodic_uniform_knots(n, p) : clamped_uniform_knots(n, p);
+}
+
+/// Material coordinates of the samples in one direction: the u_max of every basis function
+/// (clamped), or the `distinct()` maxima in [lower, upper), in increasing order (closed).
+inline std::vector<double> collocation_parameters(const KnotVector& kv) {
+  std::vector<double> u = basis_maxima(kv);
+  if (!kv.periodic) return u;
+  std::vector<double> in;
+  for (double x : u)
+    if (x >= kv.lower() && x < kv.upper()) in.push_back(x);
+  std::sort(in.begin(), in.end());
+  // Rounding can put a maximum that sits on the seam just outside; keep exactly one per period.
+  if (static_cast<int>(in.size()) != kv.distinct())
+    throw SingularSystem("closed direction: found " + std::to_string(in.size()) +
+                         " basis maxima in one period for " + std::to_string(kv.distinct()) +
+                         " control points");
+  return in;
+}
+
+/// The collocation matrix B_d(u_max) of one direction as entries: rows are samples, columns distinct
+/// control points (wrapped basis functions add to the control point they repeat), numbered from
+/// `shift` (column c holds control point (c + shift) mod m; see periodic_column_shift).
+inline std::vector<EnvelopeLU::Entry> collocation_entries(const KnotVector& kv,
+                                                          std::span<const double> params,
+                                                          int shift = 0) {
+  std::vector<EnvelopeLU::Entry> e;
+  const std::span<const double> t(kv.knots);
+  const int p = kv.degree, m = kv.distinct();
+  for (std::size_t r = 0; r < params.size(); ++r) {
+    const int s = find_span(t, p, params[r]);
+    double N[kMaxDegree + 1];
+    basis_functions(s, params[r], p, t, N);
+    for (int q = 0; q <= p; ++q)
+      if (N[q] != 0.0) e.push_back({static_cast<int>(r), (s - p + q - shift + m) % m, N[q]});
+  }
+  return e;
+}
+
+namespace detail {
+// Writes the distinct control lattice out with the wrapped copies of closed directions; stored index
+// i of direction d takes solved index (i - shift[d]) mod m[d].
+inline std::vector<Point> expand_wrapped(const std::vector<Point>& q, const std::array<int, 3>& m,
+                                         const std::array<int, 3>& n,
+                                         const std::array<int, 3>& shift = {0, 0, 0}) {
+  if (m == n && shift == std::array<int, 3>{0, 0, 0}) return q;
+  const auto at = [&](int d, int i) { return ((i - shift[d]) % m[d] + m[d]) % m[d]; };
+  std::vector<Point> out(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        out[(static_cast<std::size_t>(k) * n[1] + j) * n[0] + i] =
+            q[(static_cast<std::size_t>(at(2, k)) * m[1] + at(1, j)) * m[0] + at(0, i)];
+  return out;
+}
+}  // namespace detail
+
+/// Eq. 2 on a tensor grid: factors each direction's collocation matrix once; solve() then maps a
+/// grid of spatial points (one per distinct control point, u fastest) to the solid that
+/// interpolates them at u_max. Reusable for many fits of the same shape.
+class TensorFit {
+ public:
+  explicit TensorFit(const FitSpec& spec) : spec_(spec) {
+    for (int d = 0; d < 3; ++d) {
+      knots_[d] = fit_knots(spec, d);
+      params_[d] = collocation_parameters(knots_[d]);
+      const int m = knots_[d].distinct();
+      shift_[d] = knots_[d].periodic ? periodic_column_shift(knots_[d], params_[d][0]) : 0;
+      lu_[d] = EnvelopeLU(m, collocation_entries(knots_[d], params_[d], shift_[d]),
+                          std::string("direction ") + direction_name(d) + " collocation matrix (" +
+                              std::to_string(m) + " control points, degree " +
+                              std::to_string(spec.degrees[d]) +
+                              (spec.closed[d] ? ", closed" : "") + ")");
+    }
+  }
+
+  const FitSpec& spec() const { return spec_; }
+  const KnotVector& knots(int d) const { return knots_[d]; }
+  /// u_max in direction d: the material coordinate that sample index i is assigned to.
+  const std::vector<double>& parameters(int d) const { return params_[d]; }
+  std::size_t sample_count() const {
+    return static_cast<std::size_t>(spec_.counts[0]) * spec_.counts[1] * spec_.counts[2];
+  }
+
+  /// Control points (distinct lattice) from samples, in place: u, then v, then w solves.
+  void solve_in_place(std::vector<Point>& x) const {
+    if (x.size() != sample_count())
+      throw Error("tensor fit: " + std::to_string(x.size()) + " samples for " +
+                  std::to_string(spec_.counts[0]) + " x " + std::to_string(spec_.counts[1]) + " x " +
+                  std::to_string(spec_.counts[2]) + " control points");
+    const std::ptrdiff_t mu = spec_.counts[0], mv = spec_.counts[1], mw = spec_.counts[2];
+    double* data = &x[0].x;
+    const std::ptrdiff_t line = 3 * mu, slab = 3 * mu * mv;
+    detail::parallel_for(mv * mw, 64, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+      for (std::ptrdiff_t l = b; l < e; ++l) lu_[0].solve_in_place(data + l * line, 3, 3);
+    });
+    detail::parallel_for(mw, 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+      for (std::ptrdiff_t k = b; k < e; ++k) lu_[1].solve_in_place(data + k * slab, line, line);
+    });
+    const std::ptrdiff_t chunk = 3 * 256;
+    detail::parallel_for((slab + chunk - 1) / chunk, 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+      for (std::ptrdiff_t c = b; c < e; ++c) {
+        const std::ptrdiff_t lo = c * chunk, hi = std::min(slab, lo + chunk);
+        lu_[2].solve_in_place(data + lo, slab, hi - lo);
+      }
+    });
+  }
+
+  /// The solid interpolating `samples` at u_max.
+  BSplineSolid solve(std::vector<Point> samples) const {
+    solve_in_place(samples);
+    const std::array<int, 3> n{knots_[0].size(), knots_[1].size(), knots_[2].size()};
+    return BSplineSolid(knots_, detail::expand_wrapped(samples, spec_.counts, n, shift_));
+  }
+
+ private:
+  FitSpec spec_;
+  std::array<KnotVector, 3> knots_;
+  std::array<std::vector<double>, 3> params_;
+  std::array<EnvelopeLU, 3> lu_;
+  std::array<int, 3> shift_{0, 0, 0};
+};
+
+/// Eq. 2 for arbitrary material coordinates: assembles the sparse B (rows: samples; columns:
+/// distinct control points) and solves it by SparseLU when square, by sparse QR in the least-squares
+/// sense when there are more samples than control points.
+inline BSplineSolid fit_scattered(const FitSpec& spec, std::span<const Point> params,
+                                  std::span<const Point> points) {
+  std::array<KnotVector, 3> kv{fit_knots(spec, 0), fit_knots(spec, 1), fit_knots(spec, 2)};
+  const int mu = kv[0].distinct(), mv = kv[1].distinct(), mw = kv[2].distinct();
+  const Eigen::Index cols = static_cast<Eigen::Index>(mu) * mv * mw;
+  const Eigen::Index rows = static_cast<Eigen::Index>(params.size());
+  if (points.size() != params.size())
+    throw Error("scattered fit: " + std::to_string(params.size()) + " parameters but " +
+                std::to_string(points.size()) + " points");
+  if (rows < cols)
+    throw Error("scattered fit: " + std::to_string(rows) + " samples cannot determine " +
+                std::to_string(cols) + " control points");
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(static_cast<std::size_t>(rows) * (spec.degrees[0] + 1) * (spec.degrees[1] + 1) *
+               (spec.degrees[2] + 1));
+  Eigen::MatrixXd rhs(rows, 3);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    double N[3][kMaxDegree + 1];
+    int first[3];
+    const double uvw[3] = {params[r].x, params[r].y, params[r].z};
+    for (int d = 0; d < 3; ++d) {
+      const std::span<const double> t(kv[d].knots);
+      const double u = std::clamp(uvw[d], kv[d].lower(), kv[d].upper());
+      const int s = find_span(t, kv[d].degree, u);
+      basis_functions(s, u, kv[d].degree, t, N[d]);
+      first[d] = s - kv[d].degree;
+    }
+    for (int c = 0; c <= spec.degrees[2]; ++c)
+      for (int b = 0; b <= spec.degrees[1]; ++b)
+        for (int a = 0; a <= spec.degrees[0]; ++a) {
+          const double val = N[0][a] * N[1][b] * N[2][c];
+          if (val == 0.0) continue;
+          const Eigen::Index col = (static_cast<Eigen::Index>((first[2] + c) % mw) * mv +
+                                    (first[1] + b) % mv) * mu + (first[0] + a) % mu;
+          trip.emplace_back(r, col, val);
+        }
+    rhs(r, 0) = points[r].x, rhs(r, 1) = points[r].y, rhs(r, 2) = points[r].z;
+  }
+  Eigen::SparseMatrix<double> B(rows, cols);
+  B.setFromTriplets(trip.begin(), trip.end());
+  B.makeCompressed();
+  Eigen::MatrixXd q;
+  const std::string shape = std::to_string(rows) + " samples, " + std::to_string(mu) + " x " +
+                            std::to_string(mv) + " x " + std::to_string(mw) + " control points";
+  if (rows == cols) {
+    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+    lu.compute(B);
+    if (lu.info() != Eigen::Success)
+      throw SingularSystem("scattered fit (" + shape + "): B is singular: " + lu.lastErrorMessage());
+    q = lu.solve(rhs);
+  } else {
+    Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr;
+    qr.compute(B);
+    if (qr.info() != Eigen::Success || qr.rank() < cols)
+      throw SingularSystem("scattered fit (" + shape + "): B has rank " + std::to_string(qr.rank()) +
+                           " below the control point count");
+    q = qr.solve(rhs);
+  }
+  std::vector<Point> distinct(static_cast<std::size_t>(cols));
+  for (Eigen::Index c = 0; c < cols; ++c) distinct[c] = Point(q(c, 0), q(c, 1), q(c, 2));
+  const std::array<int, 3> n{kv[0].size(), kv[1].size(), kv[2].size()};
+  return BSplineSolid(kv, detail::expand_wrapped(distinct, {mu, mv, mw}, n));
+}
+
+/// Which CVSF parameters the fit pairs with the u_max material coordinates (Stage 3 of Sect. 3.1).
+enum class CvsfSampling {
+  Uniform,   ///< the paper: a uniform grid on [0,1]^3 (closed directions: j / count)
+  AtMaxima,  ///< the CVSF sampled at u_max itself
+};
+
+/// Counts and degrees of the solid to fit to a CVSF (its closed directions come from the CVSF).
+struct SolidShape {
+  std::array<int, 3> counts{4, 8, 4};
+  std::array<int, 3> degrees{1, 2, 2};
+};
+
+/// CVSF parameters for `count` samples in one direction.
+inline std::vector<double> cvsf_parameters(const TensorFit& fit, int d, CvsfSampling sampling) {
+  const int m = fit.spec().counts[d];
+  if (sampling == CvsfSampling::AtMaxima) return fit.parameters(d);
+  std::vector<double> s(m);
+  const bool closed = fit.spec().closed[d];
+  for (int i = 0; i < m; ++i) s[i] = closed ? double(i) / m : (m > 1 ? double(i) / (m - 1) : 0.0);
+  return s;
+}
+
+/// Stages 3 and 4 of the pipeline: sample the CVSF on a grid, assign the samples to u_max, solve.
+template <Cvsf F>
+BSplineSolid fit_solid(const F& cvsf, const SolidShape& shape,
+                       CvsfSampling sampling = CvsfSampling::Uniform) {
+  const Axes3 closed = cvsf.closed();
+  const TensorFit fit(FitSpec{shape.counts, shape.degrees, closed});
+  std::vector<Point> x = sample_cvsf(cvsf, cvsf_parameters(fit, 0, sampling),
+                                     cvsf_parameters(fit, 1, sampling),
+                                     cvsf_parameters(fit, 2, sampling));
+  return fit.solve(std::move(x));
+}
+
+}  // namespace bsolid

@@ -1,0 +1,52 @@
+#pragma once
+// Input files for bsfit: a JSON object whose "type" picks the plug-in that turns it into a solid
+// (docs/formats/): "grid" (spatial points for Eq. 2 directly), "contours" (Sect. 4), and the
+// plug-ins that follow.
+#include <bsolid/fit.hpp>
+#include <bsolid/solid.hpp>
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bsolid::io {
+
+/// What the command line may override; a plug-in falls back to the file's "fit" block, then to its
+/// own defaults.
+struct FitOptions {
+  std::optional<std::array<int, 3>> control;  ///< distinct control points per direction
+  std::optional<std::array<int, 3>> degree;
+  CvsfSampling sampling = CvsfSampling::Uniform;
+  /// Plug-in settings by name (e.g. "smoothing" for contours); documented with each format.
+  std::map<std::string, double> settings;
+};
+
+/// What the fit did and how faithful it is, for the summary.
+struct FitReport {
+  std::string input;  ///< the file
+  std::string type;   ///< its "type"
+  std::string name;   ///< its "name", if any
+  std::string units = "mm";
+  /// Plain sentences about what was done to the data (never repaired silently).
+  std::vector<std::string> notes;
+  /// Distance from the input's own points to the fitted solid (e.g. contour points to the
+  /// boundary), in `units`; absent where the plug-in has no such measure.
+  std::optional<double> data_distance_max, data_distance_rms;
+  std::string data_distance_what;  ///< what was measured, for the summary line
+};
+
+struct FitResult {
+  BSplineSolid solid;
+  FitReport report;
+};
+
+/// Reads `path`, picks the plug-in from "type", fits. Throws DataError (file, JSON path, reason).
+FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options = {});
+
+/// The input types this build understands, for --help.
+std::vector<std::string> input_types();
+
+}  // namespace bsolid::io

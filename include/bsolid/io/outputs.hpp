@@ -1,0 +1,45 @@
+#pragma once
+// Outputs of a fitted solid, chosen by file extension (docs/formats/outputs.md):
+//   .vtu   hexahedral volume mesh sampled at a resolution, with point data MaterialCoordinates,
+//          FibreDirection (unit dx/dw) and JacobianDeterminant; binary, compressed
+//   .vtp   boundary surface with normals (faces that are neither closed nor collapsed)
+//   .obj   the same surface through OpenMesh
+//   .vts   the control lattice as a structured grid
+//   .json  the solid file
+#include <bsolid/solid.hpp>
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bsolid::io {
+
+enum class OutputKind { VolumeMesh, Surface, SurfaceObj, Lattice, SolidFile };
+
+struct OutputOptions {
+  /// Samples per direction for meshes; by default 4 per knot span (+1 on open directions).
+  std::optional<std::array<int, 3>> resolution;
+  std::string units = "mm";
+  std::string name;
+  std::string source;
+};
+
+/// The kind written for this path's extension; throws Error naming the path for an unknown one.
+OutputKind output_kind(const std::filesystem::path& path);
+
+/// Checks before any work that every output has a known extension and a writable folder.
+void check_output_paths(const std::vector<std::filesystem::path>& paths);
+
+/// The mesh resolution used for `solid` under `options`.
+std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOptions& options);
+
+/// Writes one output atomically (temporary file, then rename).
+void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
+                  const OutputOptions& options = {});
+
+/// The extensions write_output understands, for --help.
+std::vector<std::string> output_extensions();
+
+}  // namespace bsolid::io

@@ -1,0 +1,122 @@
+#pragma once
+// Volume, mass, centroid and inertia of a solid, and the range of its Jacobian determinant.
+//
+// On each knot-span box det J is a polynomial of degree 3p - 1 per direction (x_u has degree p - 1
+// in u, x_v and x_w degree p), so ceil(3p / 2) Gauss-Legendre points per direction integrate the
+// volume exactly; the moments take one point more (x det J has degree 4p - 1).
+#include <bsolid/quadrature.hpp>
+#include <bsolid/solid.hpp>
+
+#include <glm/mat3x3.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace bsolid {
+
+struct MassProperties {
+  double volume = 0;     ///< model units^3 (signed: negative for a left-handed parameterisation)
+  double mass = 0;       ///< density * |volume|, in the density's mass unit
+  Point centroid{0.0};   ///< model units
+  glm::dmat3 inertia{0.0};  ///< about the centroid, density * integral, mass unit * units^2
+};
+
+namespace detail {
+// Quadrature nodes and weights over direction d: `q` Gauss points on every non-empty knot span.
+inline void span_rule(const KnotVector& kv, int q, std::vector<double>& x, std::vector<double>& w) {
+  const GaussRule g = gauss_legendre(q);
+  const int p = kv.degree, n = kv.size();
+  for (int s = p; s < n; ++s) {
+    const double a = kv.knots[s], b = kv.knots[s + 1];
+    if (!(b > a)) continue;
+    for (int i = 0; i < q; ++i) {
+      x.push_back(0.5 * (a + b) + 0.5 * (b - a) * g.nodes[i]);
+      w.push_back(0.5 * (b - a) * g.weights[i]);
+    }
+  }
+}
+}  // namespace detail
+
+/// Exact volume and mass properties (to rounding) by Gauss-Legendre on every knot-span box.
+/// `density` is mass per model unit^3 (e.g. 1.056e-3 g/mm^3 for muscle).
+inline MassProperties mass_properties(const BSplineSolid& solid, double density = 1.0) {
+  std::array<std::vector<double>, 3> x, w;
+  for (int d = 0; d < 3; ++d)
+    detail::span_rule(solid.knots(d), (4 * solid.degree(d) + 1) / 2 + 1, x[d], w[d]);
+  const GridSamples g = evaluate_grid(solid, x[0], x[1], x[2], true);
+  double V = 0;
+  Point first(0.0);
+  glm::dmat3 second(0.0);  // integral of x x^T det J
+  for (std::size_t k = 0; k < x[2].size(); ++k)
+    for (std::size_t j = 0; j < x[1].size(); ++j)
+      for (std::size_t i = 0; i < x[0].size(); ++i) {
+        const std::size_t n = g.index(i, j, k);
+        const double dv = w[0][i] * w[1][j] * w[2][k] * g.jacobian(n);
+        const Point& p = g.x[n];
+        V += dv;
+        first += dv * p;
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) second[a][b] += dv * p[a] * p[b];
+      }
+  MassProperties m;
+  m.volume = V;
+  m.mass = density * std::abs(V);
+  if (V == 0) return m;
+  m.centroid = first / V;
+  // Covariance about the centroid, then the inertia tensor I = tr(C) 1 - C.
+  glm::dmat3 C(0.0);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) C[a][b] = density * (second[a][b] - V * m.centroid[a] * m.centroid[b]);
+  if (V < 0) C = -C;
+  const double tr = C[0][0] + C[1][1] + C[2][2];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) m.inertia[a][b] = (a == b ? tr : 0.0) - C[a][b];
+  return m;
+}
+
+/// Volume alone (signed), exact to rounding.
+inline double volume(const BSplineSolid& solid) {
+  std::array<std::vector<double>, 3> x, w;
+  for (int d = 0; d < 3; ++d) detail::span_rule(solid.knots(d), (3 * solid.degree(d) + 1) / 2, x[d], w[d]);
+  const GridSamples g = evaluate_grid(solid, x[0], x[1], x[2], true);
+  double V = 0;
+  for (std::size_t k = 0; k < x[2].size(); ++k)
+    for (std::size_t j = 0; j < x[1].size(); ++j)
+      for (std::size_t i = 0; i < x[0].size(); ++i)
+        V += w[0][i] * w[1][j] * w[2][k] * g.jacobian(g.index(i, j, k));
+  return V;
+}
+
+struct JacobianRange {
+  double min = 0, max = 0;
+  Point argmin{0.0};  ///< material coordinates (u, v, w) of the smallest value
+};
+
+/// Smallest and largest det J at the centres of a grid of `per_span` cells per knot span in every
+/// direction: a fold shows as min <= 0. Cell centres leave out the faces, where a collapsed face
+/// (the axis u = 0 of a contour solid) has det J = 0 by construction. A sampled bound, not a
+/// certificate.
+inline JacobianRange jacobian_range(const BSplineSolid& solid, int per_span = 4) {
+  std::array<std::vector<double>, 3> t;
+  for (int d = 0; d < 3; ++d) {
+    const auto& kv = solid.knots(d);
+    for (int s = kv.degree; s < kv.size(); ++s) {
+      const double a = kv.knots[s], b = kv.knots[s + 1];
+      if (!(b > a)) continue;
+      for (int i = 0; i < per_span; ++i) t[d].push_back(a + (b - a) * (i + 0.5) / per_span);
+    }
+  }
+  const GridSamples g = evaluate_grid(solid, t[0], t[1], t[2], true);
+  JacobianRange r{INFINITY, -INFINITY, Point(0.0)};
+  for (std::size_t k = 0; k < t[2].size(); ++k)
+    for (std::size_t j = 0; j < t[1].size(); ++j)
+      for (std::size_t i = 0; i < t[0].size(); ++i) {
+        const double J = g.jacobian(g.index(i, j, k));
+        if (J < r.min) r.min = J, r.argmin = Point(t[0][i], t[1][j], t[2][k]);
+        r.max = std::max(r.max, J);
+      }
+  return r;
+}
+
+}  // namespace bsolid

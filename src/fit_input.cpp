@@ -1,0 +1,52 @@
+#include <bsolid/io/fit_input.hpp>
+
+#include "plugins.hpp"
+
+#include <functional>
+#include <utility>
+
+namespace bsolid::io {
+
+namespace {
+using Plugin = std::function<FitResult(const detail::Node&, const FitOptions&)>;
+const std::vector<std::pair<std::string, Plugin>>& plugins() {
+  static const std::vector<std::pair<std::string, Plugin>> table = {
+      {"grid", detail::fit_grid_input},
+      {"contours", detail::fit_contours_input},
+  };
+  return table;
+}
+}  // namespace
+
+std::vector<std::string> input_types() {
+  std::vector<std::string> names;
+  for (const auto& [name, plugin] : plugins()) names.push_back(name);
+  return names;
+}
+
+FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
+  const std::string file = path.string();
+  const auto doc = detail::parse_json_file(path);
+  const detail::Node root{doc, file, ""};
+  if (!doc.is_object()) root.fail("expected a JSON object with a \"type\"");
+  if (!root.has("type")) {
+    std::string known;
+    for (const auto& n : input_types()) known += (known.empty() ? "" : ", ") + n;
+    root.fail("missing key \"type\" (one of: " + known + ")");
+  }
+  const std::string type = root["type"].string();
+  for (const auto& [name, plugin] : plugins()) {
+    if (name != type) continue;
+    FitResult r = plugin(root, options);
+    r.report.input = file;
+    r.report.type = type;
+    if (root.has("name") && doc["name"].is_string()) r.report.name = doc["name"].get<std::string>();
+    if (root.has("units")) r.report.units = root["units"].string();
+    return r;
+  }
+  std::string known;
+  for (const auto& n : input_types()) known += (known.empty() ? "" : ", ") + n;
+  root["type"].fail("unknown input type \"" + type + "\" (this build knows: " + known + ")");
+}
+
+}  // namespace bsolid::io

@@ -1,0 +1,83 @@
+#include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/outputs.hpp>
+#include <bsolid/io/solid_file.hpp>
+
+#include "plugins.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+namespace bsolid::io {
+
+namespace {
+std::string lower_extension(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+}  // namespace
+
+std::vector<std::string> output_extensions() { return {".vtu", ".vtp", ".obj", ".vts", ".json"}; }
+
+OutputKind output_kind(const std::filesystem::path& path) {
+  const std::string e = lower_extension(path);
+  if (e == ".vtu") return OutputKind::VolumeMesh;
+  if (e == ".vtp") return OutputKind::Surface;
+  if (e == ".obj") return OutputKind::SurfaceObj;
+  if (e == ".vts") return OutputKind::Lattice;
+  if (e == ".json") return OutputKind::SolidFile;
+  throw Error(path.string() + ": unknown output extension \"" + path.extension().string() +
+              "\" (use .vtu, .vtp, .obj, .vts or .json)");
+}
+
+void check_output_paths(const std::vector<std::filesystem::path>& paths) {
+  namespace fs = std::filesystem;
+  for (const auto& p : paths) {
+    output_kind(p);
+    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      throw Error(p.string() + ": cannot write: folder " + dir.string() + " does not exist");
+    if (fs::is_directory(p, ec)) throw Error(p.string() + ": cannot write: it is a folder");
+    const auto perms = fs::status(dir, ec).permissions();
+    if (!ec && (perms & (fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write)) ==
+                   fs::perms::none)
+      throw Error(p.string() + ": cannot write: folder " + dir.string() + " is read-only");
+  }
+}
+
+std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOptions& options) {
+  if (options.resolution) return *options.resolution;
+  std::array<int, 3> r{};
+  for (int d = 0; d < 3; ++d) {
+    const int spans = solid.count(d) - solid.degree(d);
+    r[d] = std::max(2, 4 * spans + (solid.closed(d) ? 0 : 1));
+  }
+  return r;
+}
+
+void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
+                  const OutputOptions& options) {
+  const OutputKind kind = output_kind(path);
+  const auto res = output_resolution(solid, options);
+  for (int d = 0; d < 3; ++d)
+    if (res[d] < 2) throw Error(path.string() + ": resolution must be at least 2 in every direction");
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    switch (kind) {
+      case OutputKind::VolumeMesh: detail::write_vtu(tmp, solid, res, options); break;
+      case OutputKind::Surface: detail::write_vtp(tmp, solid, res, options); break;
+      case OutputKind::SurfaceObj: detail::write_obj(tmp, solid, res, options); break;
+      case OutputKind::Lattice: detail::write_vts(tmp, solid, options); break;
+      case OutputKind::SolidFile: {
+        SolidFile f{solid, options.units, options.name, options.source};
+        const std::string text = solid_file_text(f);
+        std::FILE* fp = std::fopen(tmp.c_str(), "wb");
+        if (!fp || std::fwrite(text.data(), 1, text.size(), fp) != text.size() || std::fclose(fp) != 0)
+          throw Error(path.string() + ": cannot write the file");
+        break;
+      }
+    }
+  });
+}
+
+}  // namespace bsolid::io

@@ -1,0 +1,48 @@
+# One test file per header or tool. test_<header>.cpp files test bsolid::core alone;
+# io_<name>.cpp files test the adapters in bsolid::io; cli_*.cmake files drive the tools.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(BSOLID_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+get_filename_component(BSOLID_SHARED_DATA "${BSOLID_SHARED_DATA}" ABSOLUTE)
+
+function(bsolid_add_gtest name)
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${BSOLID_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    BSOLID_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    BSOLID_SHARED_DATA="${BSOLID_SHARED_DATA}"
+    BSOLID_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${core_tests})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE bsolid::core)
+  bsolid_add_gtest(${name})
+endforeach()
+
+if(BSOLID_BUILD_IO)
+  file(GLOB io_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io_*.cpp)
+  find_package(VTK 9 REQUIRED COMPONENTS ${BSOLID_VTK_COMPONENTS})
+  foreach(src ${io_tests})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    # Tests may read outputs back with VTK and OpenMesh readers directly.
+    target_link_libraries(${name} PRIVATE bsolid::bsolid ${VTK_LIBRARIES} OpenMeshCore)
+    bsolid_add_gtest(${name})
+  endforeach()
+  # CLI end-to-end tests: each cli_<tool>.py runs the installed-layout tools as a user would.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.py)
+  foreach(script ${cli_tests})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${script}
+      --bin $<TARGET_FILE_DIR:bsfit> --data ${PROJECT_SOURCE_DIR}/data
+      --test-data ${CMAKE_CURRENT_SOURCE_DIR}/data --shared-data ${BSOLID_SHARED_DATA}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/cli/${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  endforeach()
+endif()

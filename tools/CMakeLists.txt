@@ -1,0 +1,9 @@
+# Command-line tools: thin front ends that parse, call the library, report.
+find_package(CLI11 REQUIRED)
+foreach(tool bsfit bsinfo)
+  add_executable(${tool} ${tool}.cpp common.cpp)
+  target_link_libraries(${tool} PRIVATE bsolid::bsolid CLI11::CLI11)
+  target_compile_options(${tool} PRIVATE ${BSOLID_WARNINGS})
+  target_compile_definitions(${tool} PRIVATE BSOLID_VERSION="${PROJECT_VERSION}")
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()

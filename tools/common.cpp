@@ -1,0 +1,59 @@
+#include "common.hpp"
+
+#include <bsolid/errors.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace bsolid::tools {
+
+std::array<int, 3> parse_triple(const std::string& text, const std::string& what) {
+  std::array<int, 3> out{};
+  std::stringstream ss(text);
+  std::string part;
+  int n = 0;
+  while (std::getline(ss, part, ',')) {
+    if (n == 3) throw std::invalid_argument(what + " takes three numbers a,b,c, got \"" + text + "\"");
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || part.empty() || v < 1)
+      throw std::invalid_argument(what + ": \"" + part + "\" is not a positive whole number");
+    out[n++] = v;
+  }
+  if (n != 3) throw std::invalid_argument(what + " takes three numbers a,b,c, got \"" + text + "\"");
+  return out;
+}
+
+int run_tool(const char* tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    progress_done();
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+    return 1;
+  }
+}
+
+bool stderr_is_terminal() { return isatty(fileno(stderr)) != 0; }
+
+void progress(const std::string& message) {
+  if (!stderr_is_terminal()) return;
+  std::fprintf(stderr, "\r\033[K%s", message.c_str());
+  std::fflush(stderr);
+}
+
+void progress_done() {
+  if (!stderr_is_terminal()) return;
+  std::fprintf(stderr, "\r\033[K");
+  std::fflush(stderr);
+}
+
+}  // namespace bsolid::tools

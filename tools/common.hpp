@@ -1,0 +1,23 @@
+#pragma once
+// Shared by the tools: parsing of "a,b,c" triples, error reporting, progress on a terminal.
+#include <array>
+#include <functional>
+#include <string>
+
+namespace bsolid::tools {
+
+/// Parses "a,b,c" into three positive integers; throws std::invalid_argument naming `what`.
+std::array<int, 3> parse_triple(const std::string& text, const std::string& what);
+
+/// Runs body(); prints a bsolid::Error (or any exception) as "TOOL: error: ..." and returns 1,
+/// 0 on success.
+int run_tool(const char* tool, const std::function<int()>& body);
+
+/// True when stderr is a terminal (progress lines go there only then).
+bool stderr_is_terminal();
+
+/// A one-line progress message on stderr, overwritten by the next; only on a terminal.
+void progress(const std::string& message);
+void progress_done();
+
+}  // namespace bsolid::tools
