@@ -42,7 +42,7 @@ endif()
 
 set(BSOLID_WARNINGS -Wall -Wextra -Wpedantic)
 
-install(TARGETS bsolid_core EXPORT bsolidTargets)
+install(TARGETS bsolid_core EXPORT bsolidCoreTargets)
 install(DIRECTORY include/bsolid DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(BSOLID_BUILD_IO)
@@ -60,7 +60,10 @@ endif()
 
 # ---- the CMake package: find_package(bsolid CONFIG) ----
 set(BSOLID_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/bsolid)
-install(EXPORT bsolidTargets NAMESPACE bsolid:: DESTINATION ${BSOLID_CMAKE_DIR})
+install(EXPORT bsolidCoreTargets NAMESPACE bsolid:: DESTINATION ${BSOLID_CMAKE_DIR})
+if(BSOLID_BUILD_IO)
+  install(EXPORT bsolidIoTargets NAMESPACE bsolid:: DESTINATION ${BSOLID_CMAKE_DIR})
+endif()
 configure_package_config_file(cmake/bsolidConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/bsolidConfig.cmake INSTALL_DESTINATION ${BSOLID_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bsolidConfigVersion.cmake

@@ -16,11 +16,11 @@ target_link_libraries(bsolid_io PUBLIC bsolid_core
   PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL OpenMeshCore ${VTK_LIBRARIES})
 target_compile_definitions(bsolid_io PRIVATE _USE_MATH_DEFINES)
 # OpenMesh and VTK are shared libraries the static bsolid_io needs at link time of its users.
-install(TARGETS bsolid_io EXPORT bsolidTargets
+install(TARGETS bsolid_io EXPORT bsolidIoTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 add_library(bsolid_all INTERFACE)
 add_library(bsolid::bsolid ALIAS bsolid_all)
 set_target_properties(bsolid_all PROPERTIES EXPORT_NAME bsolid)
 target_link_libraries(bsolid_all INTERFACE bsolid_core bsolid_io)
-install(TARGETS bsolid_all EXPORT bsolidTargets)
+install(TARGETS bsolid_all EXPORT bsolidIoTargets)

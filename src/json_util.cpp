@@ -15,6 +15,9 @@ json parse_json_file(const std::filesystem::path& path) {
   } catch (const json::parse_error& e) {
     throw DataError(path.string(), "", std::string("not valid JSON (byte ") + std::to_string(e.byte) +
                                            "): " + e.what());
+  } catch (const json::exception& e) {
+    // e.g. a number too large for a double (1e999): JSON has no infinity.
+    throw DataError(path.string(), "", std::string("not readable JSON: ") + e.what());
   }
 }
 

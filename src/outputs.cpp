@@ -56,13 +56,15 @@ std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOpti
   return r;
 }
 
-void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
-                  const OutputOptions& options) {
+namespace {
+// Writes `path`'s kind of output to `tmp`.
+void write_kind(const std::filesystem::path& path, const std::filesystem::path& tmp,
+                const BSplineSolid& solid, const OutputOptions& options) {
   const OutputKind kind = output_kind(path);
   const auto res = output_resolution(solid, options);
   for (int d = 0; d < 3; ++d)
     if (res[d] < 2) throw Error(path.string() + ": resolution must be at least 2 in every direction");
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
+  {
     switch (kind) {
       case OutputKind::VolumeMesh: detail::write_vtu(tmp, solid, res, options); break;
       case OutputKind::Surface: detail::write_vtp(tmp, solid, res, options); break;
@@ -77,7 +79,30 @@ void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
         break;
       }
     }
-  });
+  }
+}
+}  // namespace
+
+void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
+                  const OutputOptions& options) {
+  write_outputs({path}, solid, options);
+}
+
+void write_outputs(const std::vector<std::filesystem::path>& paths, const BSplineSolid& solid,
+                   const OutputOptions& options) {
+  check_output_paths(paths);
+  std::vector<std::filesystem::path> tmps;
+  std::error_code ec;
+  try {
+    for (const auto& p : paths) {
+      tmps.push_back(temporary_beside(p));
+      write_kind(p, tmps.back(), solid, options);
+    }
+  } catch (...) {
+    for (const auto& t : tmps) std::filesystem::remove(t, ec);
+    throw;
+  }
+  for (std::size_t i = 0; i < paths.size(); ++i) std::filesystem::rename(tmps[i], paths[i]);
 }
 
 }  // namespace bsolid::io

@@ -46,3 +46,20 @@ if(BSOLID_BUILD_IO)
     set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   endforeach()
 endif()
+
+# find_package(bsolid) from an installed tree: one consumer of bsolid::core alone, one of the whole.
+foreach(kind core_only with_io)
+  if(kind STREQUAL "core_only")
+    set(core_only ON)
+  else()
+    set(core_only OFF)
+    if(NOT BSOLID_BUILD_IO)
+      continue()
+    endif()
+  endif()
+  add_test(NAME consumer_${kind} COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/${kind}/prefix
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer/${kind}/work -DCORE_ONLY=${core_only}
+    -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(consumer_${kind} PROPERTIES TIMEOUT 600 RESOURCE_LOCK install_tree)
+endforeach()

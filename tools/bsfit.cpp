@@ -67,10 +67,8 @@ int main(int argc, char** argv) {
     tools::progress("bsfit: measuring");
     const double V = volume(s);
     const JacobianRange J = jacobian_range(s);
-    for (const auto& p : paths) {
-      tools::progress("bsfit: writing " + p.string());
-      io::write_output(p, s, out_options);
-    }
+    tools::progress("bsfit: writing " + std::to_string(paths.size()) + " output(s)");
+    io::write_outputs(paths, s, out_options);
     tools::progress_done();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

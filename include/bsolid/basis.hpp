@@ -147,19 +147,21 @@ inline double basis_maximum(const KnotVector& kv, int i) {
     detail::piece(t, p, i, s, b, fb);
     if (fa[0] > best) best = fa[0], best_u = a;
     if (fb[0] > best) best = fb[0], best_u = b;
-    if (fa[1] > 0 && fb[1] < 0) {
+    // Non-strict: at a clamped end or a multiple knot N' can vanish at the end of the span
+    // that holds the maximum (e.g. the cubic Bernstein B_1 at u = 1).
+    if (fa[1] >= 0 && fb[1] <= 0) {
       double lo = a, hi = b, u = 0.5 * (a + b);
-      for (int it = 0; it < 100; ++it) {
+      for (int it = 0; it < 200; ++it) {
         double f[3];
         detail::piece(t, p, i, s, u, f);
         if (f[1] > 0) lo = u; else hi = u;
         double next = (f[2] < 0) ? u - f[1] / f[2] : 0.5 * (lo + hi);
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (std::abs(next - u) <= 1e-16 * (std::abs(u) + (b - a)) || hi - lo <= 0) {
-          u = next;
-          break;
-        }
+        if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);  // Newton left the bracket
+        // Newton converges quadratically; stop once a step is at the rounding level of u.
+        const double tol = 4e-16 * (std::abs(u) + (b - a));
+        const bool done = std::abs(next - u) <= tol || hi - lo <= tol;
         u = next;
+        if (done) break;
       }
       double f[3];
       detail::piece(t, p, i, s, u, f);
@@ -180,10 +182,10 @@ inline std::vector<double> basis_maxima(const KnotVector& kv) {
 
 namespace bsolid {
 
-/// For a periodic knot vector with m distinct control points: the shift c0 such that the sample
-/// at `u` (u in the domain) peaks on basis function c0 (mod m). Numbering the collocation
-/// matrix's columns from c0 puts each row's largest entry on the diagonal, which the unpivoted
-/// envelope LU needs; the solution then rotates back by c0.
+/// For a periodic knot vector with m distinct control points: the index c0 (mod m) of the basis
+/// function that peaks at `u` (u in the domain). Placing the sample at u in row c0 of a cyclic
+/// collocation system (and the following samples in the rows after it) puts each row's largest
+/// entry on the diagonal, which the unpivoted envelope LU needs.
 inline int periodic_column_shift(const KnotVector& kv, double u) {
   const std::span<const double> t(kv.knots);
   const int p = kv.degree, m = kv.distinct(), s = find_span(t, p, u);

@@ -60,12 +60,13 @@ inline std::vector<double> collocation_parameters(const KnotVector& kv) {
   return in;
 }
 
-/// The collocation matrix B_d(u_max) of one direction as entries: rows are samples, columns distinct
-/// control points (wrapped basis functions add to the control point they repeat), numbered from
-/// `shift` (column c holds control point (c + shift) mod m; see periodic_column_shift).
+/// The collocation matrix B_d(u_max) of one direction as entries: columns are distinct control
+/// points (wrapped basis functions add to the control point they repeat), sample r goes to row
+/// (r + row_shift) mod m. With row_shift = periodic_column_shift(kv, params[0]) every row's largest
+/// entry sits on the diagonal, which the unpivoted envelope LU needs in a closed direction.
 inline std::vector<EnvelopeLU::Entry> collocation_entries(const KnotVector& kv,
                                                           std::span<const double> params,
-                                                          int shift = 0) {
+                                                          int row_shift = 0) {
   std::vector<EnvelopeLU::Entry> e;
   const std::span<const double> t(kv.knots);
   const int p = kv.degree, m = kv.distinct();
@@ -73,26 +74,24 @@ inline std::vector<EnvelopeLU::Entry> collocation_entries(const KnotVector& kv,
     const int s = find_span(t, p, params[r]);
     double N[kMaxDegree + 1];
     basis_functions(s, params[r], p, t, N);
+    const int row = (static_cast<int>(r) + row_shift) % m;
     for (int q = 0; q <= p; ++q)
-      if (N[q] != 0.0) e.push_back({static_cast<int>(r), (s - p + q - shift + m) % m, N[q]});
+      if (N[q] != 0.0) e.push_back({row, (s - p + q) % m, N[q]});
   }
   return e;
 }
 
 namespace detail {
-// Writes the distinct control lattice out with the wrapped copies of closed directions; stored index
-// i of direction d takes solved index (i - shift[d]) mod m[d].
+// Writes the distinct control lattice out with the wrapped copies of closed directions.
 inline std::vector<Point> expand_wrapped(const std::vector<Point>& q, const std::array<int, 3>& m,
-                                         const std::array<int, 3>& n,
-                                         const std::array<int, 3>& shift = {0, 0, 0}) {
-  if (m == n && shift == std::array<int, 3>{0, 0, 0}) return q;
-  const auto at = [&](int d, int i) { return ((i - shift[d]) % m[d] + m[d]) % m[d]; };
+                                         const std::array<int, 3>& n) {
+  if (m == n) return q;
   std::vector<Point> out(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i)
         out[(static_cast<std::size_t>(k) * n[1] + j) * n[0] + i] =
-            q[(static_cast<std::size_t>(at(2, k)) * m[1] + at(1, j)) * m[0] + at(0, i)];
+            q[(static_cast<std::size_t>(k % m[2]) * m[1] + j % m[1]) * m[0] + i % m[0]];
   return out;
 }
 }  // namespace detail
@@ -100,6 +99,9 @@ inline std::vector<Point> expand_wrapped(const std::vector<Point>& q, const std:
 /// Eq. 2 on a tensor grid: factors each direction's collocation matrix once; solve() then maps a
 /// grid of spatial points (one per distinct control point, u fastest) to the solid that
 /// interpolates them at u_max. Reusable for many fits of the same shape.
+///
+/// The solve works in place in the solid's own lattice (wrapped copies are filled last), so its
+/// peak memory is the samples plus the control points.
 class TensorFit {
  public:
   explicit TensorFit(const FitSpec& spec) : spec_(spec) {
@@ -124,38 +126,66 @@ class TensorFit {
     return static_cast<std::size_t>(spec_.counts[0]) * spec_.counts[1] * spec_.counts[2];
   }
 
-  /// Control points (distinct lattice) from samples, in place: u, then v, then w solves.
-  void solve_in_place(std::vector<Point>& x) const {
-    if (x.size() != sample_count())
-      throw Error("tensor fit: " + std::to_string(x.size()) + " samples for " +
+  /// The solid interpolating `samples` (counts[0] x counts[1] x counts[2], u fastest) at u_max.
+  BSplineSolid solve(std::span<const Point> samples) const {
+    if (samples.size() != sample_count())
+      throw Error("tensor fit: " + std::to_string(samples.size()) + " samples for " +
                   std::to_string(spec_.counts[0]) + " x " + std::to_string(spec_.counts[1]) + " x " +
                   std::to_string(spec_.counts[2]) + " control points");
-    const std::ptrdiff_t mu = spec_.counts[0], mv = spec_.counts[1], mw = spec_.counts[2];
-    double* data = &x[0].x;
-    const std::ptrdiff_t line = 3 * mu, slab = 3 * mu * mv;
-    detail::parallel_for(mv * mw, 64, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-      for (std::ptrdiff_t l = b; l < e; ++l) lu_[0].solve_in_place(data + l * line, 3, 3);
+    const std::array<int, 3> m = spec_.counts;
+    const std::array<int, 3> n{knots_[0].size(), knots_[1].size(), knots_[2].size()};
+    std::vector<Point> q(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+    const auto at = [&](int k, int j) { return (static_cast<std::size_t>(k) * n[1] + j) * n[0]; };
+    // Scatter the samples to their rows (see collocation_entries), line by line.
+    detail::parallel_for(m[2], 1, [&](std::ptrdiff_t kb, std::ptrdiff_t ke) {
+      for (std::ptrdiff_t k = kb; k < ke; ++k)
+        for (int j = 0; j < m[1]; ++j) {
+          const Point* src = &samples[(static_cast<std::size_t>(k) * m[1] + j) * m[0]];
+          Point* dst = &q[at((k + shift_[2]) % m[2], (j + shift_[1]) % m[1])];
+          if (shift_[0] == 0) std::copy(src, src + m[0], dst);
+          else
+            for (int i = 0; i < m[0]; ++i) dst[(i + shift_[0]) % m[0]] = src[i];
+        }
     });
-    detail::parallel_for(mw, 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-      for (std::ptrdiff_t k = b; k < e; ++k) lu_[1].solve_in_place(data + k * slab, line, line);
+    solve_lattice(&q[0].x, m, n);
+    // Wrapped copies: u within lines, then whole lines in v, then whole planes in w.
+    if (spec_.closed[0])
+      for (int k = 0; k < m[2]; ++k)
+        for (int j = 0; j < m[1]; ++j) std::copy_n(&q[at(k, j)], n[0] - m[0], &q[at(k, j) + m[0]]);
+    if (spec_.closed[1])
+      for (int k = 0; k < m[2]; ++k) std::copy_n(&q[at(k, 0)], (n[1] - m[1]) * std::size_t(n[0]), &q[at(k, m[1])]);
+    if (spec_.closed[2]) std::copy_n(&q[0], (n[2] - m[2]) * at(1, 0), &q[at(m[2], 0)]);
+    return BSplineSolid(knots_, std::move(q));
+  }
+
+ private:
+  // Three sets of 1-D solves on the distinct part (m) of a lattice stored with n points per
+  // direction: u lines (stride one point), then v (rows of u lines), then w (rows of planes).
+  void solve_lattice(double* data, const std::array<int, 3>& m, const std::array<int, 3>& n) const {
+    const std::ptrdiff_t L = 3 * std::ptrdiff_t(n[0]), P = L * n[1];
+    // Grains keep each task at >= ~16k points: below that, thread hand-off costs more than it saves.
+    constexpr std::ptrdiff_t kTaskPoints = 16384;
+    detail::parallel_for(std::ptrdiff_t(m[1]) * m[2], std::max<std::ptrdiff_t>(1, kTaskPoints / m[0]),
+                         [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+      for (std::ptrdiff_t l = b; l < e; ++l)
+        lu_[0].solve_in_place(data + (l / m[1]) * P + (l % m[1]) * L, 3, 3);
     });
-    const std::ptrdiff_t chunk = 3 * 256;
-    detail::parallel_for((slab + chunk - 1) / chunk, 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+    detail::parallel_for(m[2], std::max<std::ptrdiff_t>(1, kTaskPoints / (std::ptrdiff_t(m[0]) * m[1])),
+                         [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+      for (std::ptrdiff_t k = b; k < e; ++k) lu_[1].solve_in_place(data + k * P, L, 3 * m[0]);
+    });
+    // w: columns of the plane in chunks that stay in cache across the m[2] rows.
+    const std::ptrdiff_t width = 3 * std::ptrdiff_t(m[0]), chunk = std::min<std::ptrdiff_t>(width, 768);
+    const std::ptrdiff_t per_line = (width + chunk - 1) / chunk;
+    detail::parallel_for(per_line * m[1], std::max<std::ptrdiff_t>(1, 3 * kTaskPoints / (chunk * m[2])),
+                         [&](std::ptrdiff_t b, std::ptrdiff_t e) {
       for (std::ptrdiff_t c = b; c < e; ++c) {
-        const std::ptrdiff_t lo = c * chunk, hi = std::min(slab, lo + chunk);
-        lu_[2].solve_in_place(data + lo, slab, hi - lo);
+        const std::ptrdiff_t j = c / per_line, lo = (c % per_line) * chunk;
+        lu_[2].solve_in_place(data + j * L + lo, P, std::min(chunk, width - lo));
       }
     });
   }
 
-  /// The solid interpolating `samples` at u_max.
-  BSplineSolid solve(std::vector<Point> samples) const {
-    solve_in_place(samples);
-    const std::array<int, 3> n{knots_[0].size(), knots_[1].size(), knots_[2].size()};
-    return BSplineSolid(knots_, detail::expand_wrapped(samples, spec_.counts, n, shift_));
-  }
-
- private:
   FitSpec spec_;
   std::array<KnotVector, 3> knots_;
   std::array<std::vector<double>, 3> params_;

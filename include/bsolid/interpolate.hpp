@@ -60,7 +60,7 @@ inline BSplineCurve interpolate_curve(const std::vector<Point>& points, int degr
   const std::vector<double> s = detail::curve_parameters(points, closed, kind);
   std::vector<EnvelopeLU::Entry> entries;
   entries.reserve(static_cast<std::size_t>(m) * (p + 1));
-  std::vector<Point> ctrl = points;
+  std::vector<Point> ctrl(points.size());
   KnotVector kv;
   if (!closed) {
     kv.degree = p;
@@ -81,22 +81,19 @@ inline BSplineCurve interpolate_curve(const std::vector<Point>& points, int degr
   const std::span<const double> t(kv.knots);
   const auto wrap = [&](double u) { return closed ? kv.lower() + (u - kv.lower() - std::floor(u - kv.lower())) : u; };
   const int shift = closed ? periodic_column_shift(kv, wrap(s[0])) : 0;
+  for (int r = 0; r < m; ++r) ctrl[(r + shift) % m] = points[r];
   for (int r = 0; r < m; ++r) {
     const double u = wrap(s[r]);
     const int sp = find_span(t, p, u);
     double N[kMaxDegree + 1];
     basis_functions(sp, u, p, t, N);
     for (int q = 0; q <= p; ++q) {
-      const int col = (sp - p + q - shift + m) % m;  // wrapped basis functions share a control point
-      entries.push_back({r, col, N[q]});
+      // Wrapped basis functions share a control point; rows shifted to put peaks on the diagonal.
+      entries.push_back({(r + shift) % m, (sp - p + q) % m, N[q]});
     }
   }
   detail::solve_points(m, entries, ctrl, closed ? "closed curve interpolation" : "curve interpolation");
-  if (closed) {
-    std::vector<Point> rotated(m);
-    for (int c = 0; c < m; ++c) rotated[c] = ctrl[((c - shift) % m + m) % m];
-    return BSplineCurve::from_distinct(std::move(kv), std::move(rotated));
-  }
+  if (closed) return BSplineCurve::from_distinct(std::move(kv), std::move(ctrl));
   return BSplineCurve(std::move(kv), std::move(ctrl));
 }
 

@@ -11,4 +11,7 @@ namespace bsolid::io {
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path& tmp)>& write);
 
+/// A temporary path beside `target` with the same extension (unique per call).
+std::filesystem::path temporary_beside(const std::filesystem::path& target);
+
 }  // namespace bsolid::io

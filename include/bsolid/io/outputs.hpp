@@ -39,6 +39,11 @@ std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOpti
 void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
                   const OutputOptions& options = {});
 
+/// Writes several outputs as one: all to temporaries first, then all renamed, so a failure in any
+/// leaves none of them (and no temporary) behind.
+void write_outputs(const std::vector<std::filesystem::path>& paths, const BSplineSolid& solid,
+                   const OutputOptions& options = {});
+
 /// The extensions write_output understands, for --help.
 std::vector<std::string> output_extensions();
 

@@ -1,0 +1,70 @@
+// Evaluation: 1e6 random material points (span search + basis per point), and a 100^3 grid by sum
+// factorisation against the same grid evaluated point by point (the baseline run alongside).
+#include "bench_common.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+using namespace bsolid;
+
+namespace {
+const BSplineSolid& solid64() {
+  static const BSplineSolid s = TensorFit(bench::tube_spec(64)).solve(bench::tube_samples(64));
+  return s;
+}
+}  // namespace
+
+static void BM_EvaluatePoints(benchmark::State& state) {
+  const BSplineSolid& s = solid64();
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<Point> params(1000000);
+  for (auto& p : params) p = Point(U(rng), U(rng), U(rng));
+  for (auto _ : state) {
+    std::vector<Point> x = evaluate_points(s, params);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["points"] = double(params.size());
+}
+BENCHMARK(BM_EvaluatePoints)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_EvaluatePointsSerial(benchmark::State& state) {
+  const BSplineSolid& s = solid64();
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<Point> params(1000000);
+  for (auto& p : params) p = Point(U(rng), U(rng), U(rng));
+  std::vector<Point> x(params.size());
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < params.size(); ++i) x[i] = s.evaluate(params[i].x, params[i].y, params[i].z);
+    benchmark::DoNotOptimize(x.data());
+  }
+}
+BENCHMARK(BM_EvaluatePointsSerial)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_EvaluateGrid(benchmark::State& state) {
+  const BSplineSolid& s = solid64();
+  for (auto _ : state) {
+    GridSamples g = evaluate_grid(s, uniform_parameters(s.knots(0), 100), uniform_parameters(s.knots(1), 100),
+                                  uniform_parameters(s.knots(2), 100));
+    benchmark::DoNotOptimize(g.x.data());
+  }
+  state.counters["points"] = 1e6;
+}
+BENCHMARK(BM_EvaluateGrid)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same 100^3 grid through evaluate_points: what sum factorisation saves.
+static void BM_EvaluateGridPointwise(benchmark::State& state) {
+  const BSplineSolid& s = solid64();
+  const auto u = uniform_parameters(s.knots(0), 100);
+  std::vector<Point> params;
+  for (double w : u)
+    for (double v : u)
+      for (double x : u) params.emplace_back(x, v, w);
+  for (auto _ : state) {
+    std::vector<Point> x = evaluate_points(s, params);
+    benchmark::DoNotOptimize(x.data());
+  }
+}
+BENCHMARK(BM_EvaluateGridPointwise)->Unit(benchmark::kMillisecond)->UseRealTime();

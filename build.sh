@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine: installs what is missing, builds, and then
+#   ./build.sh demo   fits the bundled soleus contours to soleus.vtu (and soleus.json)
+#   ./build.sh test   runs the whole ctest suite
+#   ./build.sh build  only builds (into ./build)
+# Environment: BUILD_DIR (default ./build), JOBS (default: the number of cores).
+set -euo pipefail
+cd "$(dirname "$0")"
+mode="${1:-demo}"
+case "$mode" in demo|test|build) ;; *) echo "usage: $0 [demo|test|build]" >&2; exit 2 ;; esac
+
+scripts/install-deps.sh
+
+build_dir="${BUILD_DIR:-build}"
+jobs="${JOBS:-$(nproc)}"
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build_dir" -j "$jobs"
+
+case "$mode" in
+  demo)
+    "$build_dir/tools/bsfit" data/soleus-contours.json -o soleus.vtu -o soleus.json
+    "$build_dir/tools/bsinfo" soleus.json
+    echo "Open soleus.vtu in ParaView; tools are in $build_dir/tools."
+    ;;
+  test)
+    ctest --test-dir "$build_dir" -j "$jobs" --output-on-failure
+    ;;
+esac

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages bsolid needs, only those missing (apt-get as root, sudo otherwise).
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config python3
+  libeigen3-dev libglm-dev libtbb-dev           # bsolid::core
+  libvtk9-dev libcgal-dev libopenmesh-dev libceres-dev nlohmann-json3-dev libboost-dev  # bsolid::io
+  libcli11-dev                                  # tools
+  libgtest-dev libbenchmark-dev                 # tests and benchmarks
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "install-deps: installing ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,76 @@
+"""bsfit end to end: help, a grid fit, every output kind, bad inputs with no output left behind."""
+import json
+import math
+import os
+
+from clitest import args, check, finish, run, write_json
+
+a = args()
+w = a.work
+
+code, out, _ = run(a, "bsfit", "--help")
+check("grid" in out and "contours" in out and ".vtu" in out, f"--help names types and outputs:\n{out}")
+code, out, _ = run(a, "bsfit", "--version")
+check(out.startswith("bsfit "), "--version")
+
+# An elliptic tube as a grid: u radial (3), v around (8, closed), w along (5).
+nu, nv, nw = 3, 8, 5
+pts = [[3 * (1 + i) * math.cos(2 * math.pi * j / nv), 2 * (1 + i) * math.sin(2 * math.pi * j / nv), 4.0 * k]
+       for k in range(nw) for j in range(nv) for i in range(nu)]
+good = {"type": "grid", "units": "mm", "degree": [1, 2, 2], "periodic": [False, True, False],
+        "counts": [nu, nv, nw], "points": pts}
+grid = write_json(os.path.join(w, "tube.json"), good)
+outs = [os.path.join(w, "tube" + e) for e in (".solid.json", ".vtu", ".vtp", ".obj", ".vts")]
+code, out, err = run(a, "bsfit", grid, *sum((["-o", o] for o in outs), []))
+for o in outs:
+    check(os.path.exists(o) and os.path.getsize(o) > 0, f"{o} written")
+for line in ("control     3 x 8 x 5", "degree      1, 2, 2", "volume", "det J", "fidelity", "time"):
+    check(line in out, f"summary has '{line}':\n{out}")
+solid = json.load(open(outs[0]))
+check(solid["format"] == "bsolid" and len(solid["control_points"]) == 3 * 10 * 5, "solid file layout")
+leftovers = [f for f in os.listdir(w) if ".tmp" in f]
+check(not leftovers, f"no temporaries left: {leftovers}")
+code, out, _ = run(a, "bsfit", grid, "-o", os.path.join(w, "q.json"), "--quiet")
+check(out == "", "--quiet prints nothing")
+
+
+def refused(name, doc_or_path, words, *extra):
+    """The input is refused: non-zero exit, the message has `words`, no output file exists."""
+    path = doc_or_path if isinstance(doc_or_path, str) else write_json(os.path.join(w, name + ".json"), doc_or_path)
+    target = os.path.join(w, name + ".out.json")
+    code, out, err = run(a, "bsfit", path, "-o", target, *extra, expect_ok=False)
+    check(code != 0, f"{name}: exit code {code}")
+    for word in words:
+        check(word in err, f"{name}: message lacks '{word}': {err}")
+    check(not os.path.exists(target), f"{name}: no output left")
+
+
+bad = dict(good); bad["counts"] = [3, 8, 6]
+refused("wrong_count", bad, ["wrong_count.json", "/points", "144"])
+bad = dict(good); bad["points"] = [p[:] for p in pts]; bad["points"][7][1] = None
+refused("null_coordinate", bad, ["/points/7/1", "number"])
+bad = dict(good); bad["degree"] = [1, 2, 5]
+refused("degree_too_high", bad, ["/counts/2", "degree 5"])
+bad = dict(good); bad["periodic"] = "no"
+refused("wrong_type", bad, ["/periodic"])
+bad = dict(good); del bad["type"]
+refused("no_type", bad, ["type"])
+with open(os.path.join(w, "nan.json"), "w") as f:
+    f.write(json.dumps(good).replace("[3.0, 0.0, 0.0]", "[NaN, 0.0, 0.0]", 1))
+refused("nan", os.path.join(w, "nan.json"), ["nan.json", "JSON"])
+
+# Outputs: an unknown extension and a missing folder are refused before any work.
+code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "x.stl"), expect_ok=False)
+check(code != 0 and ".stl" in err and not os.path.exists(os.path.join(w, "x.stl")), f"unknown extension: {err}")
+code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "ok.json"), "-o", os.path.join(w, "no", "x.vtu"),
+                   expect_ok=False)
+check(code != 0 and not os.path.exists(os.path.join(w, "ok.json")), f"no output at all when one is bad: {err}")
+code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "c.json"), "--control", "3,x,2", expect_ok=False)
+check(code != 0 and "--control" in err, f"bad --control: {err}")
+
+# The bundled example of the README.
+soleus = os.path.join(a.data, "soleus-contours.json")
+if check(os.path.exists(soleus), "data/soleus-contours.json is bundled"):
+    code, out, err = run(a, "bsfit", soleus, "-o", os.path.join(w, "soleus.vtu"), "-o", os.path.join(w, "soleus.json"))
+    check("(no fold)" in out, f"bundled soleus fits without folds:\n{out}")
+finish("cli_bsfit")
