@@ -1,0 +1,109 @@
+// The .obj output: tessellate.hpp's boundary surface with vertex normals, written by OpenMesh.
+#include <bsolid/tessellate.hpp>
+
+#include "plugins.hpp"
+
+// MeshIO.hh must come before the mesh type so that the readers and writers are registered.
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace bsolid::io::detail {
+
+namespace {
+struct ObjTraits : OpenMesh::DefaultTraits {
+  // Double in memory like the rest of bsolid; the OBJ writer rounds to float (see write_obj).
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+};
+using ObjMesh = OpenMesh::TriMesh_ArrayKernelT<ObjTraits>;
+
+OpenMesh::Vec3d vec(const glm::dvec3& p) {
+  return {p.x, p.y, p.z};
+}
+
+// OpenMesh logs "[OBJWriter] : write file" on every write, which reads as a problem in a
+// command-line tool, and prints its errors to stderr, where they would only repeat our exception.
+// While one lives, the log is off and errors go to `text` instead (OpenMesh's streams are
+// process-wide, so writes from several threads at once would share this).
+class CapturedErrors {
+ public:
+  CapturedErrors()
+      : log_was_on_(omlog().is_enabled()), err_to_cerr_(omerr().disconnect(std::cerr)) {
+    omlog().disable();
+    omerr().connect(buffer_);
+  }
+  ~CapturedErrors() {
+    omerr().disconnect(buffer_);
+    if (err_to_cerr_) omerr().connect(std::cerr);
+    if (log_was_on_) omlog().enable();
+  }
+  CapturedErrors(const CapturedErrors&) = delete;
+  CapturedErrors& operator=(const CapturedErrors&) = delete;
+
+  std::string text() {
+    omerr().flush();
+    std::string t = buffer_.str();
+    while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
+    return t;
+  }
+
+ private:
+  bool log_was_on_, err_to_cerr_;
+  std::ostringstream buffer_;
+};
+}  // namespace
+
+void write_obj(const std::filesystem::path& path, const BSplineSolid& solid,
+               const std::array<int, 3>& resolution, const OutputOptions& /*options: OBJ has no
+                                                                    place for units or names*/) {
+  SurfaceTessellation s;
+  try {
+    s = tessellate_surface(solid, resolution);
+  } catch (const Error& e) {
+    throw Error(path.string() + ": " + e.what());
+  }
+  ObjMesh mesh;
+  mesh.request_vertex_normals();
+  std::optional<CapturedErrors> refusals(std::in_place);  // handled below, not worth a message
+  std::vector<ObjMesh::VertexHandle> vh;
+  vh.reserve(s.points.size());
+  for (std::size_t n = 0; n < s.points.size(); ++n) {
+    vh.push_back(mesh.add_vertex(vec(s.points[n])));
+    mesh.set_normal(vh.back(), vec(s.normals[n]));
+  }
+  for (const auto& t : s.triangles) {
+    if (mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid()) continue;
+    // The half-edge structure refuses a triangle that would make a vertex or edge non-manifold
+    // (possible where slivers were dropped around a collapsed edge); OBJ itself has no such limit,
+    // so the triangle gets corners of its own rather than a hole.
+    ObjMesh::VertexHandle own[3];
+    for (int r = 0; r < 3; ++r) {
+      own[r] = mesh.add_vertex(vec(s.points[t[r]]));
+      mesh.set_normal(own[r], vec(s.normals[t[r]]));
+    }
+    if (!mesh.add_face(own[0], own[1], own[2]).is_valid())
+      throw Error(path.string() + ": OpenMesh refused a surface triangle (" + refusals->text() +
+                  ")");
+  }
+  refusals.reset();
+  const OpenMesh::IO::Options opt(OpenMesh::IO::Options::VertexNormal);
+  // OpenMesh's OBJ writer goes through single precision whatever the mesh holds, in fixed-point
+  // notation: 9 decimals are below float rounding for coordinates from 0.01 model units up.
+  CapturedErrors errors;
+  if (!OpenMesh::IO::write_mesh(mesh, path.string(), opt,
+                                std::numeric_limits<float>::max_digits10)) {
+    const std::string why = errors.text();
+    throw Error(path.string() + ": cannot write the surface" +
+                (why.empty() ? std::string() : " (OpenMesh: " + why + ")"));
+  }
+}
+
+}  // namespace bsolid::io::detail

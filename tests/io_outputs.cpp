@@ -1,0 +1,342 @@
+// outputs.hpp: every mesh output written through write_output and read back with VTK's and
+// OpenMesh's own readers, compared with the library's tessellation.
+#include <bsolid/io/outputs.hpp>
+#include <bsolid/io/solid_file.hpp>
+#include <bsolid/knots.hpp>
+#include <bsolid/solid.hpp>
+#include <bsolid/tessellate.hpp>
+
+#include <gtest/gtest.h>
+#include <vtkCellType.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdList.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkStructuredGrid.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLStructuredGridReader.h>
+#include <vtkXMLUnstructuredGridReader.h>
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using bsolid::BSplineSolid;
+using bsolid::Point;
+
+// A contour-like solid: u from the axis (u = 0) to the rim, v around (closed), w along. With
+// `pinch`, w is linear and the middle layer sits on the axis, so the rim touches the axis at
+// w = 1/2: a collapsed row inside the u = 1 face.
+BSplineSolid spindle(bool pinch = false) {
+  const int nu = 3, nv = 9, nw = 5;
+  std::array<bsolid::KnotVector, 3> kv{bsolid::clamped_uniform_knots(nu, 2),
+                                       bsolid::periodic_uniform_knots(nv, 3),
+                                       bsolid::clamped_uniform_knots(nw, pinch ? 1 : 2)};
+  std::vector<Point> q;
+  for (int k = 0; k < kv[2].size(); ++k)
+    for (int j = 0; j < kv[1].size(); ++j)
+      for (int i = 0; i < kv[0].size(); ++i) {
+        double r = 8 * (0.6 + 0.4 * std::sin(std::numbers::pi * k / (nw - 1))) * i / (nu - 1);
+        if (pinch && k == nw / 2) r = 0;
+        const double a = 2 * std::numbers::pi * (j % nv) / nv;
+        q.push_back(Point(r * std::cos(a), r * std::sin(a), 60.0 * k / (nw - 1)));
+      }
+  return BSplineSolid(kv, q);
+}
+
+// A fresh, empty folder per test under BSOLID_TEST_TMP.
+fs::path folder() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(BSOLID_TEST_TMP) / "io_outputs" / info->name();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  return names;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string field_string(vtkDataObject* data, const char* name) {
+  auto* a = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name));
+  return a && a->GetNumberOfValues() == 1 ? a->GetValue(0) : std::string("<missing>");
+}
+
+// Binary XML (inline base64 of the raw bytes), compressed with zlib: checked in the header text.
+void expect_binary_compressed(const fs::path& p) {
+  const std::string text = read_text(p);
+  EXPECT_NE(text.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
+  EXPECT_NE(text.find("format=\"binary\""), std::string::npos);
+  EXPECT_EQ(text.find("format=\"ascii\""), std::string::npos);
+  EXPECT_EQ(text.find("format=\"appended\""), std::string::npos);
+}
+
+// Float64 arrays in binary XML round-trip bit for bit: values are compared exactly.
+void expect_array(vtkDataArray* a, int components, const std::vector<Point>& expected) {
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->GetDataType(), VTK_DOUBLE);
+  ASSERT_EQ(a->GetNumberOfComponents(), components);
+  ASSERT_EQ(a->GetNumberOfTuples(), static_cast<vtkIdType>(expected.size()));
+  for (std::size_t n = 0; n < expected.size(); ++n)
+    for (int c = 0; c < components; ++c)
+      ASSERT_EQ(a->GetComponent(static_cast<vtkIdType>(n), c), expected[n][c]) << "tuple " << n;
+}
+
+void expect_points(vtkPoints* p, const std::vector<Point>& expected) {
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->GetDataType(), VTK_DOUBLE);
+  expect_array(p->GetData(), 3, expected);
+}
+
+bsolid::io::OutputOptions options() {
+  bsolid::io::OutputOptions o;
+  o.resolution = std::array<int, 3>{4, 12, 7};
+  o.units = "mm";
+  o.name = "spindle";
+  o.source = "io_outputs test";
+  return o;
+}
+
+TEST(Outputs, VolumeMeshReadsBackWithVtk) {
+  const fs::path dir = folder(), path = dir / "mesh.vtu";
+  const BSplineSolid s = spindle();
+  const auto o = options();
+  bsolid::io::write_output(path, s, o);
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"mesh.vtu"});  // no temporary left
+  expect_binary_compressed(path);
+
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkUnstructuredGrid* g = reader->GetOutput();
+  const auto m = bsolid::tessellate_volume(s, *o.resolution);
+  ASSERT_EQ(g->GetNumberOfPoints(), static_cast<vtkIdType>(m.points.size()));
+  ASSERT_EQ(g->GetNumberOfCells(), static_cast<vtkIdType>(m.cells.size()));
+  expect_points(g->GetPoints(), m.points);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c) {
+    ASSERT_EQ(g->GetCellType(c), VTK_HEXAHEDRON);
+    g->GetCellPoints(c, ids);
+    ASSERT_EQ(ids->GetNumberOfIds(), 8);
+    for (int r = 0; r < 8; ++r) ASSERT_EQ(ids->GetId(r), static_cast<vtkIdType>(m.cells[c][r]));
+  }
+  vtkPointData* pd = g->GetPointData();
+  expect_array(pd->GetArray("MaterialCoordinates"), 3, m.material);
+  expect_array(pd->GetArray("FibreDirection"), 3, m.fibre);
+  ASSERT_NE(pd->GetVectors(), nullptr);
+  EXPECT_STREQ(pd->GetVectors()->GetName(), "FibreDirection");
+  std::vector<Point> jac;
+  for (double J : m.jacobian) jac.push_back(Point(J, 0, 0));
+  expect_array(pd->GetArray("JacobianDeterminant"), 1, jac);
+  EXPECT_EQ(field_string(g, "Units"), "mm");
+  EXPECT_EQ(field_string(g, "Name"), "spindle");
+  EXPECT_EQ(field_string(g, "Source"), "io_outputs test");
+}
+
+TEST(Outputs, SurfaceReadsBackWithVtk) {
+  const fs::path dir = folder(), path = dir / "surface.vtp";
+  const BSplineSolid s = spindle();
+  const auto o = options();
+  bsolid::io::write_output(path, s, o);
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"surface.vtp"});
+  expect_binary_compressed(path);
+
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* p = reader->GetOutput();
+  const auto sf = bsolid::tessellate_surface(s, *o.resolution);
+  ASSERT_EQ(p->GetNumberOfPoints(), static_cast<vtkIdType>(sf.points.size()));
+  ASSERT_EQ(p->GetNumberOfPolys(), static_cast<vtkIdType>(sf.triangles.size()));
+  EXPECT_EQ(p->GetNumberOfCells(), p->GetNumberOfPolys());  // no vertices, lines or strips
+  expect_points(p->GetPoints(), sf.points);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < p->GetNumberOfCells(); ++c) {
+    ASSERT_EQ(p->GetCellType(c), VTK_TRIANGLE);
+    p->GetCellPoints(c, ids);
+    for (int r = 0; r < 3; ++r)
+      ASSERT_EQ(ids->GetId(r), static_cast<vtkIdType>(sf.triangles[c][r]));
+  }
+  vtkPointData* pd = p->GetPointData();
+  ASSERT_NE(pd->GetNormals(), nullptr);
+  EXPECT_STREQ(pd->GetNormals()->GetName(), "Normals");
+  expect_array(pd->GetNormals(), 3, sf.normals);
+  expect_array(pd->GetArray("MaterialCoordinates"), 3, sf.material);
+  EXPECT_EQ(field_string(p, "Units"), "mm");
+  EXPECT_EQ(field_string(p, "Name"), "spindle");
+}
+
+struct ObjTraits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+};
+using ObjMesh = OpenMesh::TriMesh_ArrayKernelT<ObjTraits>;
+
+TEST(Outputs, ObjReadsBackWithOpenMesh) {
+  const fs::path dir = folder(), path = dir / "surface.obj";
+  const BSplineSolid s = spindle();
+  const auto o = options();
+  bsolid::io::write_output(path, s, o);
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"surface.obj"});
+
+  ObjMesh mesh;
+  mesh.request_vertex_normals();
+  OpenMesh::IO::Options opt(OpenMesh::IO::Options::VertexNormal);
+  ASSERT_TRUE(OpenMesh::IO::read_mesh(mesh, path.string(), opt));
+  EXPECT_TRUE(opt.check(OpenMesh::IO::Options::VertexNormal));
+  const auto sf = bsolid::tessellate_surface(s, *o.resolution);
+  ASSERT_EQ(mesh.n_vertices(), sf.points.size());
+  ASSERT_EQ(mesh.n_faces(), sf.triangles.size());
+  // OpenMesh's OBJ writer goes through single precision (and 9 decimals): positions agree to
+  // float rounding, 2^-23 relative, plus the last printed decimal; unit normals to 1e-7.
+  for (const auto vh : mesh.vertices()) {
+    const Point& x = sf.points[vh.idx()];
+    const auto& y = mesh.point(vh);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(y[c], x[c], 1.2e-7 * std::abs(x[c]) + 1e-9);
+    const auto& n = mesh.normal(vh);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(n[c], sf.normals[vh.idx()][c], 1e-7);
+  }
+  // Same triangles, same winding (a face may start at any of its corners).
+  for (const auto fh : mesh.faces()) {
+    std::vector<std::size_t> got;
+    for (const auto v : fh.vertices()) got.push_back(static_cast<std::size_t>(v.idx()));
+    ASSERT_EQ(got.size(), 3u);
+    const auto& t = sf.triangles[fh.idx()];
+    std::vector<std::size_t> want(t.begin(), t.end());
+    std::rotate(got.begin(), std::min_element(got.begin(), got.end()), got.end());
+    std::rotate(want.begin(), std::min_element(want.begin(), want.end()), want.end());
+    EXPECT_EQ(got, want) << "face " << fh.idx();
+  }
+}
+
+TEST(Outputs, ObjKeepsEveryTriangleOfAPinchedSurface) {
+  // Around the pinch the dropped slivers leave vertices whose triangles meet only at that vertex;
+  // the half-edge mesh must still take every triangle.
+  const fs::path dir = folder(), path = dir / "pinched.obj";
+  const BSplineSolid s = spindle(true);
+  auto o = options();
+  o.resolution = std::array<int, 3>{3, 12, 9};  // w = 4/8 is sampled: the pinch itself
+  bsolid::io::write_output(path, s, o);
+  const auto sf = bsolid::tessellate_surface(s, *o.resolution);
+  // The rim: 12 x 8 quads, less one sliver on each side of the pinch per sample around.
+  ASSERT_EQ(sf.faces[1].triangle_count, 2u * 12 * 8 - 2 * 12);
+  ObjMesh mesh;
+  ASSERT_TRUE(OpenMesh::IO::read_mesh(mesh, path.string()));
+  EXPECT_EQ(mesh.n_faces(), sf.triangles.size());
+  EXPECT_GE(mesh.n_vertices(), sf.points.size());  // more only if corners had to be split
+}
+
+TEST(Outputs, LatticeReadsBackWithVtk) {
+  const fs::path dir = folder(), path = dir / "lattice.vts";
+  const BSplineSolid s = spindle();
+  bsolid::io::write_output(path, s, options());
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"lattice.vts"});
+  expect_binary_compressed(path);
+
+  vtkNew<vtkXMLStructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkStructuredGrid* g = reader->GetOutput();
+  int dims[3];
+  g->GetDimensions(dims);
+  // Distinct control points: the closed v direction's wrapped copies are not repeated.
+  EXPECT_EQ(dims[0], s.distinct(0));
+  EXPECT_EQ(dims[1], s.distinct(1));
+  EXPECT_EQ(dims[2], s.distinct(2));
+  std::vector<Point> q, ijk;
+  for (int k = 0; k < s.distinct(2); ++k)
+    for (int j = 0; j < s.distinct(1); ++j)
+      for (int i = 0; i < s.distinct(0); ++i) {
+        q.push_back(s.control_point(i, j, k));
+        ijk.push_back(Point(i, j, k));
+      }
+  expect_points(g->GetPoints(), q);
+  vtkDataArray* index = g->GetPointData()->GetArray("ControlIndex");
+  ASSERT_NE(index, nullptr);
+  ASSERT_EQ(index->GetNumberOfComponents(), 3);
+  ASSERT_EQ(index->GetNumberOfTuples(), static_cast<vtkIdType>(ijk.size()));
+  for (std::size_t n = 0; n < ijk.size(); ++n)
+    for (int c = 0; c < 3; ++c)
+      ASSERT_EQ(index->GetComponent(static_cast<vtkIdType>(n), c), ijk[n][c]);
+  EXPECT_EQ(field_string(g, "Units"), "mm");
+  EXPECT_EQ(field_string(g, "Name"), "spindle");
+}
+
+TEST(Outputs, SolidFileReadsBack) {
+  const fs::path dir = folder(), path = dir / "solid.json";
+  const BSplineSolid s = spindle();
+  bsolid::io::write_output(path, s, options());
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"solid.json"});
+  const auto f = bsolid::io::read_solid_file(path);
+  EXPECT_EQ(f.units, "mm");
+  EXPECT_EQ(f.name, "spindle");
+  ASSERT_EQ(f.solid.control_points().size(), s.control_points().size());
+  // JSON text: the file's own round trip, allowed 1e-12 model sizes (17 digits are exact).
+  for (std::size_t n = 0; n < s.control_points().size(); ++n)
+    EXPECT_LE(glm::length(f.solid.control_points()[n] - s.control_points()[n]),
+              1e-12 * s.model_size());
+}
+
+TEST(Outputs, UnknownExtensionThrowsAndCreatesNothing) {
+  const fs::path dir = folder();
+  EXPECT_THROW(bsolid::io::write_output(dir / "mesh.stl", spindle(), options()), bsolid::Error);
+  EXPECT_THROW(bsolid::io::write_output(dir / "mesh", spindle(), options()), bsolid::Error);
+  EXPECT_TRUE(listing(dir).empty());
+}
+
+TEST(Outputs, FailedWriteLeavesNoFileAndNoTemporary) {
+  const fs::path dir = folder();
+  // The target's name fits (254 characters) but its temporary's cannot (at least 259 > 255), so
+  // each writer's own open fails, whoever runs the test (root ignores read-only folders).
+  const std::string stem(250, 'm');
+  for (const char* ext : {".vtu", ".vtp", ".obj", ".vts"}) {
+    const fs::path target = dir / (stem + ext);
+    try {
+      bsolid::io::write_output(target, spindle(), options());
+      ADD_FAILURE() << ext << ": the write did not fail";
+    } catch (const bsolid::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(stem), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(listing(dir).empty()) << ext;
+  }
+}
+
+TEST(Outputs, FailedWriteKeepsAnExistingTarget) {
+  const fs::path dir = folder(), target = dir / "mesh.vtu";
+  std::ofstream(target) << "old";
+  auto o = options();
+  o.resolution = std::array<int, 3>{4, 2, 7};  // two samples around a closed direction: refused
+  try {
+    bsolid::io::write_output(target, spindle(), o);
+    ADD_FAILURE() << "the write did not fail";
+  } catch (const bsolid::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("closed"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_text(target), "old");
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"mesh.vtu"});
+}
+
+}  // namespace
