@@ -4,3 +4,7 @@ find_package(benchmark REQUIRED)
 add_executable(bsolid_bench bench_fit.cpp bench_evaluate.cpp alloc_counter.cpp)
 target_link_libraries(bsolid_bench PRIVATE bsolid::core benchmark::benchmark benchmark::benchmark_main)
 target_compile_options(bsolid_bench PRIVATE ${BSOLID_WARNINGS})
+
+# Accuracy of the two Stage-3 samplings (prints a table; see README).
+add_executable(bsolid_sampling_accuracy sampling_accuracy.cpp)
+target_link_libraries(bsolid_sampling_accuracy PRIVATE bsolid::core)

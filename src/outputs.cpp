@@ -98,9 +98,14 @@ void write_outputs(const std::vector<std::filesystem::path>& paths, const BSplin
       tmps.push_back(temporary_beside(p));
       write_kind(p, tmps.back(), solid, options);
     }
-  } catch (...) {
+  } catch (const std::exception& e) {
     for (const auto& t : tmps) std::filesystem::remove(t, ec);
-    throw;
+    // Writers name the file they were given: say the target, not our temporary.
+    std::string what = e.what();
+    for (std::size_t i = 0; i < tmps.size(); ++i)
+      for (std::size_t at; (at = what.find(tmps[i].string())) != std::string::npos;)
+        what.replace(at, tmps[i].string().size(), paths[i].string());
+    throw Error(what);
   }
   for (std::size_t i = 0; i < paths.size(); ++i) std::filesystem::rename(tmps[i], paths[i]);
 }

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <span>
 #include <string>
 #include <vector>
@@ -46,17 +47,20 @@ inline KnotVector fit_knots(const FitSpec& spec, int d) {
 /// Material coordinates of the samples in one direction: the u_max of every basis function
 /// (clamped), or the `distinct()` maxima in [lower, upper), in increasing order (closed).
 inline std::vector<double> collocation_parameters(const KnotVector& kv) {
-  std::vector<double> u = basis_maxima(kv);
-  if (!kv.periodic) return u;
-  std::vector<double> in;
-  for (double x : u)
-    if (x >= kv.lower() && x < kv.upper()) in.push_back(x);
+  if (!kv.periodic) return basis_maxima(kv);
+  // One maximum per distinct control point: basis functions c and c + m repeat each other a
+  // period apart, so take function c's maximum wrapped into [lower, upper). Snapping to the seam
+  // keeps a maximum that rounding puts a hair below `upper` (or below `lower`) from counting twice.
+  const int m = kv.distinct();
+  const double a = kv.lower(), T = kv.period(), snap = 1e-12 * T;
+  std::vector<double> in(m);
+  for (int c = 0; c < m; ++c) {
+    double x = basis_maximum(kv, c);
+    x -= std::floor((x - a) / T) * T;
+    if (x >= a + T - snap || x < a + snap) x = a;
+    in[c] = x;
+  }
   std::sort(in.begin(), in.end());
-  // Rounding can put a maximum that sits on the seam just outside; keep exactly one per period.
-  if (static_cast<int>(in.size()) != kv.distinct())
-    throw SingularSystem("closed direction: found " + std::to_string(in.size()) +
-                         " basis maxima in one period for " + std::to_string(kv.distinct()) +
-                         " control points");
   return in;
 }
 
@@ -218,7 +222,15 @@ inline BSplineSolid fit_scattered(const FitSpec& spec, std::span<const Point> pa
     const double uvw[3] = {params[r].x, params[r].y, params[r].z};
     for (int d = 0; d < 3; ++d) {
       const std::span<const double> t(kv[d].knots);
-      const double u = std::clamp(uvw[d], kv[d].lower(), kv[d].upper());
+      // Into the domain as BSplineSolid::to_domain does: a closed direction wraps (clamping
+      // would fit a point given at v = 1.2 to v = 1 while the solid puts it at v = 0.2).
+      double u = std::clamp(uvw[d], kv[d].lower(), kv[d].upper());
+      if (kv[d].periodic) {
+        const double T = kv[d].period();
+        double x = uvw[d] - kv[d].lower();
+        x -= std::floor(x / T) * T;
+        u = kv[d].lower() + (x >= T ? 0.0 : x);
+      }
       const int s = find_span(t, kv[d].degree, u);
       basis_functions(s, u, kv[d].degree, t, N[d]);
       first[d] = s - kv[d].degree;
