@@ -135,9 +135,18 @@ inline void piece(std::span<const double> t, int p, int i, int s, double u, doub
 /// Parameter where basis function N_{i,p} reaches its maximum (exact to rounding): the root of N'
 /// on the span where N' changes sign (Newton safeguarded by bisection), or a knot where it jumps.
 /// B-spline basis functions are unimodal, so the largest candidate is the maximum.
-inline double basis_maximum(const KnotVector& kv, int i) {
-  const std::span<const double> t(kv.knots);
+inline double basis_maximum(const KnotVector& kv, int index) {
   const int p = kv.degree;
+  // N_{index,p} depends only on its knots t_index .. t_{index+p+1}. A2.3 on a span s reads
+  // t_{s-p+1} .. t_{s+p}, which for the wrapped functions of a periodic vector (spans below p or
+  // above n - 1) lies before the start or past the end of the stored knots. So the pieces are
+  // evaluated on a local copy of the support's knots, padded by p repeats of the end knots; the
+  // values of N_{index,p} are the same, since its recurrence never uses the padding.
+  double local[3 * kMaxDegree + 2];
+  for (int k = 0; k < 3 * p + 2; ++k)
+    local[k] = kv.knots[std::clamp(index + k - p, index, index + p + 1)];
+  const std::span<const double> t(local, 3 * p + 2);
+  const int i = p;  // N_{index,p} is local basis function p
   double best_u = t[i], best = -1.0;
   for (int s = i; s <= i + p; ++s) {
     const double a = t[s], b = t[s + 1];
@@ -155,13 +164,16 @@ inline double basis_maximum(const KnotVector& kv, int i) {
         double f[3];
         detail::piece(t, p, i, s, u, f);
         if (f[1] > 0) lo = u; else hi = u;
-        double next = (f[2] < 0) ? u - f[1] / f[2] : 0.5 * (lo + hi);
-        if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);  // Newton left the bracket
-        // Newton converges quadratically; stop once a step is at the rounding level of u.
+        // Newton converges quadratically: a step at the rounding level of u means u is the root.
+        // Test it before the bracket, which the converged u itself has just become an end of.
         const double tol = 4e-16 * (std::abs(u) + (b - a));
-        const bool done = std::abs(next - u) <= tol || hi - lo <= tol;
-        u = next;
-        if (done) break;
+        const double step = (f[2] < 0) ? -f[1] / f[2] : INFINITY;
+        if (std::abs(step) <= tol || hi - lo <= tol) break;
+        // Otherwise Newton must stay strictly inside the bracket: an end where N' = 0 can be a
+        // minimum (N = 0, e.g. the degree-6 Bernstein B_2 at u = 0, which Newton from u = 1/2
+        // hits exactly), and there f' > 0 fails, so it would close the bracket on the wrong root.
+        const double next = u + step;
+        u = (next > lo && next < hi) ? next : 0.5 * (lo + hi);
       }
       double f[3];
       detail::piece(t, p, i, s, u, f);

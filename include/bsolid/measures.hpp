@@ -3,7 +3,8 @@
 //
 // On each knot-span box det J is a polynomial of degree 3p - 1 per direction (x_u has degree p - 1
 // in u, x_v and x_w degree p), so ceil(3p / 2) Gauss-Legendre points per direction integrate the
-// volume exactly; the moments take one point more (x det J has degree 4p - 1).
+// volume exactly. The centroid needs x det J (degree 4p - 1) and the inertia x x^T det J (degree
+// 5p - 1), so mass_properties takes ceil(5p / 2) points.
 #include <bsolid/quadrature.hpp>
 #include <bsolid/solid.hpp>
 
@@ -43,7 +44,8 @@ inline void span_rule(const KnotVector& kv, int q, std::vector<double>& x, std::
 inline MassProperties mass_properties(const BSplineSolid& solid, double density = 1.0) {
   std::array<std::vector<double>, 3> x, w;
   for (int d = 0; d < 3; ++d)
-    detail::span_rule(solid.knots(d), (4 * solid.degree(d) + 1) / 2 + 1, x[d], w[d]);
+    // ceil(5p / 2): exact for x x^T det J (degree 5p - 1). (4p + 1) / 2 + 1 fell short for p >= 3.
+    detail::span_rule(solid.knots(d), (5 * solid.degree(d) + 1) / 2, x[d], w[d]);
   const GridSamples g = evaluate_grid(solid, x[0], x[1], x[2], true);
   double V = 0;
   Point first(0.0);
