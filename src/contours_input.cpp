@@ -1,5 +1,362 @@
-// TEMPORARY during development: replaced by the contour plug-in.
+// The "contours" input (Sect. 4): a stack of closed cross-section contours, bottom to top, fitted
+// through the contour CVSF (include/bsolid/contour_cvsf.hpp).
+//
+//   { "type": "contours", "units": "mm", "name": "soleus",
+//     "contours": [ { "points": [[x, y, z], ...] }, ... ],
+//     "fit": { "control_points": [nu, nv, nw], "degree": [1, 2, 2], "smoothing": 1 } }  // optional
+//
+// Everything done to the data is said in the report's notes; data that cannot be made into a solid
+// is a DataError naming the JSON path, and nothing is fitted.
 #include "plugins.hpp"
+
+#include <bsolid/contour_cvsf.hpp>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+#include <CGAL/intersections.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
 namespace bsolid::io::detail {
-FitResult fit_contours_input(const Node& root, const FitOptions&) { root.fail("contours: not built yet"); }
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+std::string fixed(double x, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << x;
+  return s.str();
 }
+
+// "3, 7 and 12" (at most `most` of them, then "...").
+std::string list(const std::vector<int>& idx, std::size_t most = 10) {
+  std::string s;
+  for (std::size_t k = 0; k < idx.size() && k < most; ++k) {
+    if (k > 0) s += (k + 1 == idx.size() ? " and " : ", ");
+    s += std::to_string(idx[k]);
+  }
+  if (idx.size() > most) s += ", ...";
+  return s;
+}
+
+// One contour read from the file, with the repairs it needed.
+struct ReadContour {
+  std::vector<Point> points;     // distinct consecutive points, no closing repeat
+  std::vector<int> input_index;  // index in the file of each kept point
+  bool closing_dropped = false;
+  int duplicates_dropped = 0;
+};
+
+ReadContour read_contour(const Node& c) {
+  const Node pts = c["points"];
+  const std::vector<Point> raw = pts.points();
+  ReadContour r;
+  Point lo(INFINITY), hi(-INFINITY);
+  for (const Point& p : raw) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  // Equal to rounding of the coordinates: writers that round to a few decimals repeat points
+  // exactly.
+  const double tol = raw.empty() ? 0.0 : 1e-12 * (glm::length(hi - lo) + glm::length(hi) + 1e-300);
+  for (std::size_t j = 0; j < raw.size(); ++j) {
+    if (!r.points.empty() && glm::length(raw[j] - r.points.back()) <= tol) {
+      ++r.duplicates_dropped;
+      continue;
+    }
+    r.points.push_back(raw[j]);
+    r.input_index.push_back(static_cast<int>(j));
+  }
+  if (r.points.size() >= 2 && glm::length(r.points.back() - r.points.front()) <= tol) {
+    r.points.pop_back();
+    r.input_index.pop_back();
+    r.closing_dropped = true;
+  }
+  if (r.points.size() < 3)
+    pts.fail("a contour needs at least 3 distinct points, this one has " +
+             std::to_string(r.points.size()));
+  return r;
+}
+
+// Throws unless the contour, seen in its best-fit plane, is a simple polygon enclosing some area.
+void check_polygon(const Node& c, const ReadContour& r, const PlanarContour& plane) {
+  const std::size_t n = r.points.size();
+  std::vector<Kernel::Point_2> q(n);
+  double absolute =
+      0;  // area of the fan from the mean, unsigned: 0 only if every point is collinear
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto a = plane.project(r.points[j]);
+    q[j] = Kernel::Point_2(a[0], a[1]);
+    const auto b = plane.project(r.points[(j + 1) % n]);
+    absolute += 0.5 * std::abs(a[0] * b[1] - b[0] * a[1]);
+  }
+  if (!(absolute > 1e-9 * plane.perimeter * plane.perimeter))
+    c["points"].fail("the contour encloses no area (its points are collinear)");
+  const CGAL::Polygon_2<Kernel> poly(q.begin(), q.end());
+  // GCC 12 flags CGAL passing the polygon's traits, an empty class, by reference as maybe
+  // uninitialised; there is nothing in it to initialise.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+  const bool simple = poly.is_simple();
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+  if (!simple) {
+    // Name the first crossing for the message; is_simple only says whether there is one.
+    std::string where;
+    for (std::size_t a = 0; a < n && where.empty(); ++a)
+      for (std::size_t b = a + 1; b < n && where.empty(); ++b) {
+        const Kernel::Segment_2 sa(q[a], q[(a + 1) % n]), sb(q[b], q[(b + 1) % n]);
+        if (b == a + 1 || (a == 0 && b == n - 1)) {
+          // Adjacent edges share a point; they meet elsewhere only when they fold back on each
+          // other along one line.
+          const std::size_t first = b == a + 1 ? a : b, mid = (first + 1) % n,
+                            last = (first + 2) % n;
+          if (!CGAL::collinear(q[first], q[mid], q[last]) ||
+              (q[mid] - q[first]) * (q[last] - q[mid]) > 0)
+            continue;
+        } else if (!CGAL::do_intersect(sa, sb)) {
+          continue;
+        }
+        where = ": the edge from point " + std::to_string(r.input_index[a]) + " to " +
+                std::to_string(r.input_index[(a + 1) % n]) + " meets the edge from point " +
+                std::to_string(r.input_index[b]) + " to " +
+                std::to_string(r.input_index[(b + 1) % n]);
+      }
+    c["points"].fail("the contour intersects itself in its best-fit plane" + where);
+  }
+  if (!(plane.area > 1e-9 * plane.perimeter * plane.perimeter))
+    c["points"].fail("the contour encloses no area");
+}
+
+std::array<int, 3> read_triple(const Node& n) {
+  return n.fixed<3>([](Node x) { return x.integer(); });
+}
+
+// Where a value came from, for error messages: the file's JSON path, or the command line.
+struct Origin {
+  std::string path;    // JSON path, or "" for the command line
+  std::string option;  // "--control" or "--degree" when from the command line
+  [[noreturn]] void fail(const std::string& file, int d, const std::string& why) const {
+    if (path.empty()) throw DataError(file, "", option + ": " + why);
+    throw DataError(file, path + "/" + std::to_string(d), why);
+  }
+};
+
+}  // namespace
+
+FitResult fit_contours_input(const Node& root, const FitOptions& options) {
+  const std::string& file = root.file;
+  FitReport report;
+  if (root.has("units")) report.units = root["units"].string();
+  for (const auto& [key, value] : options.settings)
+    if (key != "smoothing")
+      throw DataError(file, "",
+                      "unknown setting \"" + key + "\" for a contours input (known: smoothing)");
+
+  // ---- the fit block and the command line: degrees, counts, smoothing ----
+  const bool has_fit = root.has("fit");
+  const Node fit = has_fit ? root["fit"] : root;
+  if (has_fit && !fit.value.is_object()) fit.fail("expected an object");
+  std::array<int, 3> degrees{1, 2, 2};
+  Origin degree_origin{"", ""};
+  if (options.degree) {
+    degrees = *options.degree;
+    degree_origin = {"", "--degree"};
+  } else if (has_fit && fit.has("degree")) {
+    degrees = read_triple(fit["degree"]);
+    degree_origin = {fit["degree"].path, ""};
+  }
+  for (int d = 0; d < 3; ++d)
+    if (degrees[d] < 1 || degrees[d] > kMaxDegree)
+      degree_origin.fail(file, d,
+                         std::string("degree ") + std::to_string(degrees[d]) + " in " +
+                             direction_name(d) + " is out of range (1 to " +
+                             std::to_string(kMaxDegree) + ")");
+  std::optional<std::array<int, 3>> counts;
+  Origin count_origin{"", ""};
+  if (options.control) {
+    counts = *options.control;
+    count_origin = {"", "--control"};
+  } else if (has_fit && fit.has("control_points")) {
+    counts = read_triple(fit["control_points"]);
+    count_origin = {fit["control_points"].path, ""};
+  }
+  ContourCvsfOptions cvsf_options;
+  cvsf_options.profile_degree = degrees[2];
+  if (auto it = options.settings.find("smoothing"); it != options.settings.end()) {
+    if (!(it->second >= 0) || !std::isfinite(it->second))
+      throw DataError(file, "", "--smoothing must be a finite number >= 0");
+    cvsf_options.smoothing = it->second;
+  } else if (has_fit && fit.has("smoothing")) {
+    cvsf_options.smoothing = fit["smoothing"].number();
+    if (cvsf_options.smoothing < 0) fit["smoothing"].fail("smoothing must be >= 0");
+  }
+
+  // ---- the contours ----
+  const Node list_node = root["contours"];
+  list_node.array();
+  const int n = static_cast<int>(list_node.size());
+  if (n < degrees[2] + 1)
+    list_node.fail(std::to_string(n) + " contours cannot carry degree " +
+                   std::to_string(degrees[2]) + " along w (need at least " +
+                   std::to_string(degrees[2] + 1) + ")");
+  std::vector<std::vector<Point>> contours(n);
+  std::vector<int> closed_idx, dup_idx, nonplanar_idx;
+  int dup_total = 0;
+  double worst_off_plane = 0;
+  for (int i = 0; i < n; ++i) {
+    const Node c = list_node[static_cast<std::size_t>(i)];
+    if (!c.value.is_object())
+      c.fail(std::string("expected a contour object, got ") + c.value.type_name());
+    ReadContour r = read_contour(c);
+    const PlanarContour plane = analyse_contour(r.points);
+    check_polygon(c, r, plane);
+    if (r.closing_dropped) closed_idx.push_back(i);
+    if (r.duplicates_dropped) dup_idx.push_back(i), dup_total += r.duplicates_dropped;
+    if (plane.off_plane > 0.01 * std::sqrt(plane.area)) {
+      nonplanar_idx.push_back(i);
+      worst_off_plane = std::max(worst_off_plane, plane.off_plane);
+    }
+    contours[i] = std::move(r.points);
+  }
+
+  // ---- the CVSF and the counts the data supports ----
+  std::optional<ContourCvsf> cvsf;
+  try {
+    cvsf.emplace(contours, cvsf_options);
+  } catch (const DataError&) {
+    throw;
+  } catch (const Error& e) {
+    list_node.fail(e.what());
+  }
+  const std::array<int, 3> limits = cvsf->count_limits();
+  const bool chosen = !counts;
+  if (!counts) counts = cvsf->default_counts(degrees);
+  for (int d = 0; d < 3; ++d) {
+    const int c = (*counts)[d], p = degrees[d];
+    if (c < p + 1)
+      count_origin.fail(file, d,
+                        std::to_string(c) + " control points in " + direction_name(d) +
+                            " cannot carry degree " + std::to_string(p) + " (need at least " +
+                            std::to_string(p + 1) + ")");
+    if (c > limits[d])
+      count_origin.fail(file, d,
+                        std::to_string(c) + " control points in " + direction_name(d) +
+                            " are more than the data supports: at most " +
+                            std::to_string(limits[d]) +
+                            (d == 1 ? " (the most points on any contour)" : " (one per contour)"));
+  }
+
+  FitResult result;
+  try {
+    result.solid = fit_solid(*cvsf, SolidShape{*counts, degrees}, options.sampling);
+  } catch (const DataError&) {
+    throw;
+  } catch (const Error& e) {
+    list_node.fail(std::string("fitting the solid: ") + e.what());
+  }
+
+  // ---- notes: every repair and choice ----
+  auto& notes = report.notes;
+  if (!closed_idx.empty())
+    notes.push_back("dropped the closing point that repeats the first in " +
+                    std::to_string(closed_idx.size()) + " contour" +
+                    (closed_idx.size() > 1 ? "s" : "") + " (" + list(closed_idx) + ")");
+  if (!dup_idx.empty())
+    notes.push_back("dropped " + std::to_string(dup_total) + " repeated consecutive point" +
+                    (dup_total > 1 ? "s" : "") + " in contour" + (dup_idx.size() > 1 ? "s " : " ") +
+                    list(dup_idx));
+  if (!nonplanar_idx.empty())
+    notes.push_back(std::to_string(nonplanar_idx.size()) + " contour" +
+                    (nonplanar_idx.size() > 1 ? "s are" : " is") + " not planar (up to " +
+                    fixed(worst_off_plane, 3) + " " + report.units + " off the best-fit plane: " +
+                    list(nonplanar_idx) + "); areas and centroids are taken in that plane");
+  std::vector<int> reversed;
+  for (int i = 0; i < n; ++i)
+    if (cvsf->contour(i).reversed) reversed.push_back(i);
+  if (!reversed.empty())
+    notes.push_back("reversed " + std::to_string(reversed.size()) + " contour" +
+                    (reversed.size() > 1 ? "s" : "") + " (" + list(reversed) +
+                    ") to run counter-clockwise seen from the top like the others");
+  {
+    // A shift below half the contour's mean point spacing moves v = 0 less than the input's own
+    // sampling resolves: not counted as re-indexed, though the continuous shift is applied.
+    std::vector<int> moved;
+    double largest = 0, largest_mm = 0;
+    int largest_at = 0;
+    std::vector<double> fractions;
+    for (int i = 1; i < n; ++i) {
+      const auto& c = cvsf->contour(i);
+      const double f = std::abs(c.shift);
+      if (f > 0.5 / static_cast<double>(c.points.size())) {
+        moved.push_back(i);
+        fractions.push_back(f);
+        if (f > largest) largest = f, largest_at = i, largest_mm = f * c.curve.length();
+      }
+    }
+    if (moved.empty()) {
+      notes.push_back(
+          "re-indexing: no contour needed a shift of v = 0 (all within half a point "
+          "spacing of the first point)");
+    } else {
+      std::sort(fractions.begin(), fractions.end());
+      notes.push_back(
+          "re-indexed " + std::to_string(moved.size()) + " of " + std::to_string(n - 1) +
+          " contours to remove rotational twist (v = 0 moved by the cyclic shift that "
+          "minimises the distance to the contour below): median " +
+          fixed(100 * fractions[fractions.size() / 2], 1) + "%, largest " +
+          fixed(100 * largest, 1) + "% of the perimeter (contour " + std::to_string(largest_at) +
+          ", " + fixed(largest_mm, 2) + " " + report.units + ")");
+    }
+  }
+  if (cvsf_options.smoothing > 0)
+    notes.push_back("profile and axis curves are smoothing splines along w (smoothing " +
+                    fixed(cvsf_options.smoothing, 3) +
+                    "): they pass near, not through, the contours; 0 interpolates them");
+  else
+    notes.push_back("profile and axis curves interpolate the contours (smoothing 0)");
+  if (chosen)
+    notes.push_back("control points " + std::to_string((*counts)[0]) + " x " +
+                    std::to_string((*counts)[1]) + " x " + std::to_string((*counts)[2]) +
+                    " chosen from the data: v from the contours' shape, w from the contour count "
+                    "(" +
+                    std::to_string(n) + "); override with --control or fit.control_points");
+
+  // ---- fidelity: every kept contour point to the boundary u = 1 ----
+  // Start each projection at the point's own v and where that v's profile meets its slice; the
+  // slice positions vary slowly with v, so a table of them is interpolated.
+  constexpr int T = 64;
+  std::vector<std::vector<double>> table(T);
+  for (int t = 0; t < T; ++t) table[t] = cvsf->slice_positions(double(t) / T);
+  double worst = 0, sum2 = 0;
+  std::size_t count = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::vector<double> vs = cvsf->point_parameters(i);
+    const auto& pts = cvsf->contour(i).points;
+    for (std::size_t j = 0; j < vs.size(); ++j) {
+      const double x = vs[j] * T;
+      const int a = static_cast<int>(std::floor(x)) % T;
+      const double f = x - std::floor(x);
+      const double w0 = (1 - f) * table[a][i] + f * table[(a + 1) % T][i];
+      const BoundaryPoint bp = closest_boundary_point(result.solid, pts[j], vs[j], w0);
+      worst = std::max(worst, bp.distance);
+      sum2 += bp.distance * bp.distance;
+      ++count;
+    }
+  }
+  report.data_distance_what = "contour points to the boundary";
+  report.data_distance_max = worst;
+  report.data_distance_rms = std::sqrt(sum2 / static_cast<double>(count));
+  result.report = std::move(report);
+  return result;
+}
+
+}  // namespace bsolid::io::detail

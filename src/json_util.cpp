@@ -2,8 +2,81 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace bsolid::io::detail {
+
+namespace {
+
+// A SAX pass that keeps the JSON pointer of the value being read, to say where a value the DOM
+// parser refused (a number that overflows a double) sits.
+class Locator : public nlohmann::json_sax<json> {
+ public:
+  std::string failed;
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool key(string_t& k) override {
+    stack_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    failed = here();
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t next = 0;
+    std::string key;
+  };
+  std::vector<Frame> stack_;
+
+  std::string here() const {
+    std::string p;
+    for (const Frame& f : stack_) {
+      p += '/';
+      if (f.array) {
+        p += std::to_string(f.next);
+        continue;
+      }
+      for (char c : f.key)
+        p += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+    }
+    return p;
+  }
+  bool value() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().next;
+    return true;
+  }
+  bool open(bool array) {
+    stack_.push_back({array, 0, {}});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return value();
+  }
+};
+
+std::string locate_parse_failure(const std::string& text) {
+  Locator loc;
+  json::sax_parse(text, &loc);
+  return loc.failed;
+}
+
+}  // namespace
 
 json parse_json_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -13,11 +86,15 @@ json parse_json_file(const std::filesystem::path& path) {
   try {
     return json::parse(ss.str());
   } catch (const json::parse_error& e) {
-    throw DataError(path.string(), "", std::string("not valid JSON (byte ") + std::to_string(e.byte) +
-                                           "): " + e.what());
+    throw DataError(
+        path.string(), "",
+        std::string("not valid JSON (byte ") + std::to_string(e.byte) + "): " + e.what());
   } catch (const json::exception& e) {
-    // e.g. a number too large for a double (1e999): JSON has no infinity.
-    throw DataError(path.string(), "", std::string("not readable JSON: ") + e.what());
+    // e.g. a number too large for a double (1e999): JSON has no infinity. Say where it is.
+    const std::string where = locate_parse_failure(ss.str());
+    throw DataError(path.string(), where,
+                    where.empty() ? std::string("not readable JSON: ") + e.what()
+                                  : std::string("not a finite number: ") + e.what());
   }
 }
 

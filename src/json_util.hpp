@@ -30,7 +30,9 @@ struct Node {
     if (!value.contains(key)) fail("missing key \"" + key + "\"");
     return {value.at(key), file, path + "/" + key};
   }
-  Node operator[](std::size_t i) const { return {value.at(i), file, path + "/" + std::to_string(i)}; }
+  Node operator[](std::size_t i) const {
+    return {value.at(i), file, path + "/" + std::to_string(i)};
+  }
   std::size_t size() const { return value.size(); }
 
   const json& array(std::size_t min_size = 0) const {
@@ -51,7 +53,8 @@ struct Node {
     return x;
   }
   int integer() const {
-    if (!value.is_number_integer()) fail(std::string("expected an integer, got ") + value.type_name());
+    if (!value.is_number_integer())
+      fail(std::string("expected an integer, got ") + value.type_name());
     return value.get<int>();
   }
   bool boolean() const {

@@ -1,0 +1,529 @@
+#pragma once
+// The contour-curve CVSF (Sect. 4.1): a stack of closed cross-section contours C_0 .. C_{n-1},
+// ordered along the muscle, becomes a map from [0,1]^3 into the muscle:
+//
+//     CVSF(u, v, w) = axis(w) + u (profile_v(w) - axis(w)),     closed() = {false, true, false}
+//
+// - each contour is a closed interpolating B-spline curve (degree 2, chord length), traversed by
+//   arclength: C_i(v), v in [0, 1);
+// - every contour runs counter-clockwise seen from the top (about the local direction of the
+// stack),
+//   so u (out), v (around), w (up) is right-handed and det J > 0; reversed ones are recorded;
+// - v = 0 sits on the first contour's first point; on each contour above, v is shifted by the
+//   continuous cyclic shift that minimises the sum of distances between corresponding samples on it
+//   and the contour below (the paper's re-indexing, which removes rotational twist);
+// - axis(w) runs through the contours' area centroids, profile_v(w) through C_i(v), i = 0 .. n-1,
+//   both traversed by arclength (w in [0, 1]), both smoothing splines (approximate.hpp) of the
+//   w degree with weight `smoothing` (0 = interpolate).
+//
+// Why smoothing is on by default: real contours are jagged at the pixel scale and the slices are
+// re-indexed only up to that jaggedness, so C_i(v) zig-zags from slice to slice by a pixel or so.
+// Interpolating profile curves overshoot between slices, their arclength runs unevenly, and a solid
+// with a w control count near the contour count follows them and folds (det J < 0).
+#include <bsolid/approximate.hpp>
+#include <bsolid/arclength.hpp>
+#include <bsolid/cvsf.hpp>
+#include <bsolid/detail/parallel.hpp>
+#include <bsolid/fit.hpp>
+#include <bsolid/interpolate.hpp>
+#include <bsolid/solid.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace bsolid {
+
+/// A closed polygon seen in its least-squares plane.
+struct PlanarContour {
+  Point mean{0.0};     ///< vertex mean, a point of the plane
+  Vector normal{0.0};  ///< unit normal; the polygon runs counter-clockwise about it (Newell's sign)
+  Vector e1{0.0}, e2{0.0};  ///< in-plane frame, e1 x e2 = normal
+  double area = 0;          ///< enclosed area in the plane (>= 0; 0 for a degenerate polygon)
+  Point centroid{
+      0.0};  ///< area centroid in the plane (the vertex mean is biased by uneven spacing)
+  double perimeter = 0;
+  double off_plane = 0;  ///< largest distance of a vertex from the plane
+  /// In-plane coordinates of a point.
+  std::array<double, 2> project(const Point& x) const {
+    return {glm::dot(x - mean, e1), glm::dot(x - mean, e2)};
+  }
+};
+
+/// Plane (least squares: the covariance's smallest eigenvector), area and area centroid of a
+/// closed polygon given by its vertices in order (not repeating the first).
+inline PlanarContour analyse_contour(std::span<const Point> pts) {
+  PlanarContour c;
+  const std::size_t n = pts.size();
+  if (n == 0) return c;
+  for (const Point& p : pts) c.mean += p;
+  c.mean /= static_cast<double>(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  Vector newell(0.0);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vector d = pts[j] - c.mean, e = pts[(j + 1) % n] - c.mean;
+    const Eigen::Vector3d x(d.x, d.y, d.z);
+    cov += x * x.transpose();
+    newell += glm::cross(d, e);
+    c.perimeter += glm::length(e - d);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Vector3d ev = es.eigenvectors().col(0);
+  c.normal = glm::normalize(Vector(ev.x(), ev.y(), ev.z()));
+  if (glm::dot(c.normal, newell) < 0) c.normal = -c.normal;
+  const Eigen::Vector3d e1 = es.eigenvectors().col(2);
+  c.e1 = glm::normalize(Vector(e1.x(), e1.y(), e1.z()));
+  c.e2 = glm::cross(c.normal, c.e1);
+  double A2 = 0, cx = 0, cy = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto a = c.project(pts[j]), b = c.project(pts[(j + 1) % n]);
+    const double cr = a[0] * b[1] - b[0] * a[1];
+    A2 += cr;
+    cx += (a[0] + b[0]) * cr;
+    cy += (a[1] + b[1]) * cr;
+    c.off_plane = std::max(c.off_plane, std::abs(glm::dot(pts[j] - c.mean, c.normal)));
+  }
+  c.area = 0.5 * A2;
+  c.centroid = A2 != 0 ? c.mean + (cx / (3 * A2)) * c.e1 + (cy / (3 * A2)) * c.e2 : c.mean;
+  return c;
+}
+
+/// The smoothing weight ContourCvsf uses unless told otherwise; see ContourCvsfOptions::smoothing.
+inline constexpr double kDefaultContourSmoothing = 2.0;
+
+struct ContourCvsfOptions {
+  /// Degree of each contour's closed interpolating curve (the paper: 2; a contour of 3 points
+  /// allows at most 2).
+  int contour_degree = 2;
+  /// Degree of the profile and axis curves along w (the plug-in uses the solid's w degree).
+  int profile_degree = 2;
+  /// lambda of smooth_curve for the profile and axis curves: the weight of the squared third
+  /// differences of their control points, per contour spacing. A slice-to-slice zig-zag is damped
+  /// roughly as 1 / (1 + 64 lambda); straight profiles are kept exactly and tapers and bends
+  /// (locally quadratic) nearly so. 0 interpolates the contours (the paper). The default, 2, is
+  /// chosen on real MRI contours (tibialis anterior, 1 mm pixels, 7 mm slices): there
+  /// interpolating profiles fold the solid from 13 w control points up, while 0.5 to 16 keep it
+  /// fold-free at every w count the data supports (10 to 37), volume within 0.3% and RMS distance
+  /// to the contour points 0.36 to 0.50 mm; 2 leaves room on both sides.
+  double smoothing = kDefaultContourSmoothing;
+  /// Arclength samples per contour for the re-indexing search; 0 = the largest point count,
+  /// clamped to [64, 128]. The shift is then refined continuously, so the result does not depend
+  /// on where the input's samples start.
+  int resolution = 0;
+};
+
+/// Closest point on the face u = 1 of a solid (v closed, w clamped to [0, 1]) to p: damped
+/// Gauss-Newton (Levenberg-Marquardt) on (v, w) from (v0, w0), so the local minimum near that
+/// start.
+struct BoundaryPoint {
+  double v = 0, w = 0;
+  Point x{0.0};
+  double distance = 0;
+};
+
+inline BoundaryPoint closest_boundary_point(const BSplineSolid& s, const Point& p, double v0,
+                                            double w0) {
+  double v = v0, w = std::clamp(w0, 0.0, 1.0);
+  SolidDerivatives d = s.derivatives(1.0, v, w);
+  double f = glm::dot(d.x - p, d.x - p), mu = 1e-3;
+  for (int it = 0; it < 100; ++it) {
+    const Vector r = d.x - p;
+    const double a = glm::dot(d.xv, d.xv), b = glm::dot(d.xv, d.xw), c = glm::dot(d.xw, d.xw);
+    const double gv = glm::dot(d.xv, r), gw = glm::dot(d.xw, r);
+    bool moved = false;
+    for (int tries = 0; tries < 30; ++tries) {
+      const double A = a * (1 + mu), C = c * (1 + mu), det = A * C - b * b;
+      if (!(det > 0)) {
+        mu *= 4;
+        continue;
+      }
+      double dv = -(C * gv - b * gw) / det, dw = -(A * gw - b * gv) / det;
+      // At a bound of w, a step that pushes out moves along v alone.
+      if ((w <= 0 && dw < 0) || (w >= 1 && dw > 0)) dw = 0, dv = -gv / A;
+      const double nv = v + dv, nw = std::clamp(w + dw, 0.0, 1.0);
+      const SolidDerivatives e = s.derivatives(1.0, nv, nw);
+      const double g = glm::dot(e.x - p, e.x - p);
+      if (g <= f) {
+        const double step = std::abs(nv - v) + std::abs(nw - w);
+        v = nv, w = nw, d = e, mu = std::max(mu / 3, 1e-12);
+        moved = step > 1e-13;
+        f = g;
+        break;
+      }
+      mu *= 4;
+    }
+    if (!moved) break;
+  }
+  BoundaryPoint out;
+  out.v = v - std::floor(v);
+  out.w = w;
+  out.x = d.x;
+  out.distance = std::sqrt(f);
+  return out;
+}
+
+namespace detail {
+// Brent's minimiser (golden section with parabolic steps) of f on [a, b], to absolute tolerance
+// tol.
+template <class F>
+double brent_minimize(const F& f, double a, double b, double tol) {
+  constexpr double cg = 0.3819660112501051;
+  double x = a + cg * (b - a), w = x, v = x;
+  double fx = f(x), fw = fx, fv = fx, d = 0, e = 0;
+  for (int it = 0; it < 200; ++it) {
+    const double m = 0.5 * (a + b), tol1 = tol + 1e-12 * std::abs(x), tol2 = 2 * tol1;
+    if (std::abs(x - m) <= tol2 - 0.5 * (b - a)) break;
+    bool golden = true;
+    if (std::abs(e) > tol1) {
+      const double r = (x - w) * (fx - fv);
+      double q = (x - v) * (fx - fw), pp = (x - v) * q - (x - w) * r;
+      q = 2 * (q - r);
+      if (q > 0) pp = -pp;
+      q = std::abs(q);
+      const double etemp = e;
+      e = d;
+      if (std::abs(pp) < std::abs(0.5 * q * etemp) && pp > q * (a - x) && pp < q * (b - x)) {
+        d = pp / q;
+        const double u = x + d;
+        if (u - a < tol2 || b - u < tol2) d = m - x >= 0 ? tol1 : -tol1;
+        golden = false;
+      }
+    }
+    if (golden) {
+      e = x >= m ? a - x : b - x;
+      d = cg * e;
+    }
+    const double u = std::abs(d) >= tol1 ? x + d : x + (d >= 0 ? tol1 : -tol1);
+    const double fu = f(u);
+    if (fu <= fx) {
+      (u >= x ? a : b) = x;
+      v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
+    } else {
+      (u < x ? a : b) = u;
+      if (fu <= fw || w == x) {
+        v = w, fv = fw, w = u, fw = fu;
+      } else if (fu <= fv || v == x || v == w) {
+        v = u, fv = fu;
+      }
+    }
+  }
+  return x;
+}
+
+inline double wrap01(double x) {
+  x -= std::floor(x);
+  return x >= 1 ? 0.0 : x;
+}
+}  // namespace detail
+
+/// The contour CVSF. Construction orients, re-indexes and interpolates the contours and builds the
+/// axis; each profile curve is built on demand (once per v sample by sample_grid).
+class ContourCvsf {
+ public:
+  /// What became of one input contour.
+  struct Contour {
+    std::vector<Point> points;  ///< in the common orientation (first point kept first)
+    PlanarContour plane;        ///< its normal points up the stack
+    bool reversed = false;      ///< the input ran clockwise seen from the top
+    /// Where v = 0 sits, as a fraction of the perimeter from the first point along `points`, in
+    /// [-0.5, 0.5): the re-indexing shift (0 on the first contour).
+    double shift = 0;
+    ArclengthCurve curve;
+    double offset = 0;                    ///< arclength fraction of v = 0 on `curve`
+    std::vector<double> point_fractions;  ///< arclength fraction of each point on `curve`
+  };
+
+  /// `contours` in order along the muscle, bottom to top; each a closed loop of distinct
+  /// consecutive points without a repeated closing point (the io plug-in repairs and validates
+  /// files; here a bad loop throws Error).
+  explicit ContourCvsf(const std::vector<std::vector<Point>>& contours,
+                       const ContourCvsfOptions& options = {})
+      : options_(options) {
+    const int n = static_cast<int>(contours.size());
+    if (n < options.profile_degree + 1)
+      throw Error("contour CVSF: " + std::to_string(n) +
+                  " contours cannot carry profile curves of " + "degree " +
+                  std::to_string(options.profile_degree) + " (need at least " +
+                  std::to_string(options.profile_degree + 1) + ")");
+    if (!(options.smoothing >= 0) || !std::isfinite(options.smoothing))
+      throw Error("contour CVSF: smoothing must be finite and >= 0");
+    contours_.resize(n);
+    std::size_t most = 0;
+    for (int i = 0; i < n; ++i) {
+      if (contours[i].size() < 3)
+        throw Error("contour CVSF: contour " + std::to_string(i) + " has fewer than 3 points");
+      contours_[i].points = contours[i];
+      contours_[i].plane = analyse_contour(contours[i]);
+      const PlanarContour& pl = contours_[i].plane;
+      if (!(pl.area > 1e-12 * pl.perimeter * pl.perimeter))
+        throw Error("contour CVSF: contour " + std::to_string(i) + " encloses no area");
+      most = std::max(most, contours[i].size());
+    }
+    resolution_ =
+        options.resolution > 0 ? options.resolution : std::clamp(static_cast<int>(most), 64, 128);
+    orient();
+    for (int i = 0; i < n; ++i) build_curve(contours_[i]);
+    reindex();
+    std::vector<Point> centroids(n);
+    for (int i = 0; i < n; ++i) centroids[i] = contours_[i].plane.centroid;
+    axis_ = ArclengthCurve(smooth_curve(centroids, options.profile_degree, options.smoothing));
+  }
+
+  Axes3 closed() const { return {false, true, false}; }
+
+  Point operator()(double u, double v, double w) const {
+    const Point a = axis(w);
+    return a + u * (profile_curve(v).at_fraction(std::clamp(w, 0.0, 1.0)) - a);
+  }
+
+  /// The grid us x vs x ws, u fastest, building each profile curve once.
+  std::vector<Point> sample_grid(const std::vector<double>& us, const std::vector<double>& vs,
+                                 const std::vector<double>& ws) const {
+    const std::size_t nu = us.size(), nv = vs.size(), nw = ws.size();
+    std::vector<Point> out(nu * nv * nw), a(nw);
+    for (std::size_t k = 0; k < nw; ++k) a[k] = axis(ws[k]);
+    parallel_for(static_cast<std::ptrdiff_t>(nv), 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+      for (std::ptrdiff_t j = b; j < e; ++j) {
+        const ArclengthCurve prof = profile_curve(vs[j]);
+        for (std::size_t k = 0; k < nw; ++k) {
+          const Point q = prof.at_fraction(std::clamp(ws[k], 0.0, 1.0));
+          for (std::size_t i = 0; i < nu; ++i)
+            out[(k * nv + j) * nu + i] = a[k] + us[i] * (q - a[k]);
+        }
+      }
+    });
+    return out;
+  }
+
+  std::size_t size() const { return contours_.size(); }
+  const Contour& contour(std::size_t i) const { return contours_[i]; }
+  const std::vector<Contour>& contours() const { return contours_; }
+  const ContourCvsfOptions& options() const { return options_; }
+  int resolution() const { return resolution_; }
+
+  /// C_i(v): contour i at v (arclength fraction from its v = 0).
+  Point contour_point(std::size_t i, double v) const {
+    const Contour& c = contours_[i];
+    return c.curve.at_fraction(detail::wrap01(c.offset + v));
+  }
+  /// v of each of contour i's points.
+  std::vector<double> point_parameters(std::size_t i) const {
+    const Contour& c = contours_[i];
+    std::vector<double> v(c.point_fractions.size());
+    for (std::size_t j = 0; j < v.size(); ++j)
+      v[j] = detail::wrap01(c.point_fractions[j] - c.offset);
+    return v;
+  }
+
+  Point axis(double w) const { return axis_.at_fraction(std::clamp(w, 0.0, 1.0)); }
+  const ArclengthCurve& axis_curve() const { return axis_; }
+
+  /// profile_v as an arclength curve (parameter 0 .. length; at_fraction(w) is profile_v(w)).
+  ArclengthCurve profile_curve(double v, std::vector<double>* params = nullptr) const {
+    std::vector<Point> p(contours_.size());
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = contour_point(i, v);
+    return ArclengthCurve(smooth_curve(p, options_.profile_degree, options_.smoothing, params));
+  }
+
+  /// w_i(v): where profile_v meets contour i (its data parameter as an arclength fraction); with no
+  /// smoothing CVSF(1, v, w_i(v)) = C_i(v) exactly.
+  std::vector<double> slice_positions(double v) const {
+    std::vector<double> t;
+    const ArclengthCurve prof = profile_curve(v, &t);
+    for (double& x : t) x = prof.arclength_at(x) / prof.length();
+    return t;
+  }
+
+  /// The most control points the data supports in v (the largest contour's point count: more
+  /// would invent detail no contour has) and in w (the contour count: one layer per slice).
+  std::array<int, 3> count_limits() const {
+    int most = 0;
+    for (const auto& c : contours_) most = std::max(most, static_cast<int>(c.points.size()));
+    return {std::numeric_limits<int>::max(), most, static_cast<int>(contours_.size())};
+  }
+
+  /// Control counts from the data, for degrees (pu, pv, pw):
+  /// - u: 3. The CVSF is linear in u, so any count >= 2 reproduces it exactly; 3 gives one layer
+  ///   of interior control points to deform.
+  /// - v: the contours' complexity: the smallest even count from 8 at which every contour, replaced
+  ///   by the closed degree-pv interpolant of that many arclength samples, keeps its points within
+  ///   1% of the contours' mean equivalent diameter (RMS over all points; 2 sqrt(area / pi)) and
+  ///   the stack its area within 0.1% (the volume). Elongated, lobed or cornered sections need
+  ///   more; capped by count_limits().
+  /// - w: about one control layer per two contour spacings, ceil((n + 1) / 2), at least pw + 1:
+  ///   the slices are the finest feature along w, and the smoothing removes what is shorter.
+  std::array<int, 3> default_counts(const std::array<int, 3>& degrees = {1, 2, 2}) const {
+    const auto lim = count_limits();
+    const int n = static_cast<int>(contours_.size());
+    const int nu = std::max(3, degrees[0] + 1);
+    int nv = std::max(8, degrees[1] + 1);
+    nv += nv % 2;
+    // The reference is the area inside the contour curves (a polygon's vertices lie on its curve,
+    // whose area is larger by O(1/m^2): for a 40-gon of a circle, by 0.4%).
+    double total = 0;
+    for (const auto& c : contours_)
+      total += curve_area(c.curve.curve(), c.plane, 16 * static_cast<int>(c.points.size()));
+    const double diameter = 2 * std::sqrt(total / n / std::numbers::pi);
+    for (; nv < lim[1]; nv += 2) {
+      const auto [rms, area] = resampled_error(nv, degrees[1]);
+      if (rms <= 0.01 * diameter && std::abs(area - total) <= 1e-3 * total) break;
+    }
+    nv = std::max(std::min(nv, lim[1]), degrees[1] + 1);
+    const int nw = std::clamp((n + 2) / 2, std::min(degrees[2] + 1, n), n);
+    return {nu, nv, nw};
+  }
+
+  /// How much of the contours' shape m samples around keep: the RMS distance of all contour points
+  /// from their contour's closed degree-p interpolant of m arclength samples, and the total area
+  /// of those interpolants (in the contours' planes).
+  std::array<double, 2> resampled_error(int m, int p) const {
+    double sum2 = 0, area = 0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < contours_.size(); ++i) {
+      std::vector<Point> s(m);
+      for (int k = 0; k < m; ++k) s[k] = contour_point(i, double(k) / m);
+      const std::vector<double> t =
+          detail::curve_parameters(s, true, Parameterization::ChordLength);
+      const BSplineCurve c = interpolate_curve(s, p, true);
+      area += curve_area(c, contours_[i].plane, 16 * m);
+      const std::vector<double> vs = point_parameters(i);
+      for (std::size_t j = 0; j < vs.size(); ++j) {
+        // The point lies between samples k and k + 1; search that stretch, then polish by Newton.
+        const double x = vs[j] * m;
+        const int k = std::min(static_cast<int>(x), m - 1);
+        const double t1 = k + 1 < m ? t[k + 1] : 1.0;
+        const double u0 = t[k] + (x - k) * (t1 - t[k]), h = 1.5 * (t1 - t[k]);
+        const Point& q = contours_[i].points[j];
+        double best = u0, best_d = INFINITY;
+        for (int a = -16; a <= 16; ++a) {
+          const double u = u0 + h * a / 16;
+          const double d = glm::length(c.evaluate(u) - q);
+          if (d < best_d) best_d = d, best = u;
+        }
+        for (int it = 0; it < 4; ++it) {
+          Point d[3];
+          c.derivatives(best, 2, d);
+          const double g = glm::dot(d[0] - q, d[1]),
+                       H = glm::dot(d[1], d[1]) + glm::dot(d[0] - q, d[2]);
+          if (!(H > 0)) break;
+          const double u = best - g / H;
+          const double dist = glm::length(c.evaluate(u) - q);
+          if (!(dist < best_d)) break;
+          best = u, best_d = dist;
+        }
+        sum2 += best_d * best_d;
+        ++count;
+      }
+    }
+    return {std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(count, 1))), area};
+  }
+
+  /// Area inside a closed curve, seen in a contour's plane: a polygon of `dense` points evenly
+  /// spaced in the parameter (16 per span leaves ~1e-5 of the area, far below what is asked of it).
+  static double curve_area(const BSplineCurve& c, const PlanarContour& pl, int dense) {
+    auto prev = pl.project(c.evaluate(c.lower()));
+    double A2 = 0;
+    for (int k = 1; k <= dense; ++k) {
+      const auto cur = pl.project(c.evaluate(c.lower() + (c.upper() - c.lower()) * k / dense));
+      A2 += prev[0] * cur[1] - cur[0] * prev[1];
+      prev = cur;
+    }
+    return 0.5 * A2;
+  }
+
+ private:
+  template <class Body>
+  static void parallel_for(std::ptrdiff_t n, std::ptrdiff_t grain, const Body& body) {
+    detail::parallel_for(n, grain, body);
+  }
+
+  // Every contour counter-clockwise about the local direction of the stack (from the centroid below
+  // to the one above), which follows a bent stack where one global axis would not.
+  void orient() {
+    const int n = static_cast<int>(contours_.size());
+    const Vector global = contours_[n - 1].plane.centroid - contours_[0].plane.centroid;
+    double size = 0;
+    for (const auto& c : contours_) size = std::max(size, std::sqrt(c.plane.area));
+    for (int i = 0; i < n; ++i) {
+      const int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
+      Vector up = contours_[hi].plane.centroid - contours_[lo].plane.centroid;
+      if (!(glm::length(up) > 1e-9 * size)) up = global;
+      // Contours stacked in one plane: the first one's normal decides.
+      if (!(glm::length(up) > 1e-9 * size)) up = contours_[0].plane.normal;
+      Contour& c = contours_[i];
+      if (glm::dot(c.plane.normal, up) < 0) {
+        c.reversed = true;
+        std::reverse(c.points.begin() + 1, c.points.end());
+        c.plane = analyse_contour(c.points);
+      }
+    }
+  }
+
+  void build_curve(Contour& c) const {
+    std::vector<double> s = detail::curve_parameters(c.points, true, Parameterization::ChordLength);
+    c.curve = ArclengthCurve(interpolate_curve(c.points, options_.contour_degree, true));
+    const BSplineCurve& bc = c.curve.curve();
+    c.point_fractions.resize(s.size());
+    for (std::size_t j = 0; j < s.size(); ++j)
+      c.point_fractions[j] = c.curve.arclength_at(bc.to_domain(s[j])) / c.curve.length();
+    c.offset = c.point_fractions[0];
+  }
+
+  // The paper's re-indexing, from the first contour up: contour i's v = 0 moves by the cyclic shift
+  // that minimises the sum of distances between its samples and the (already shifted) samples of
+  // contour i - 1 at the same v. A search over whole samples finds the basin; Brent's method then
+  // finds the continuous minimum, so rotating an input's sample order changes nothing but rounding.
+  void reindex() {
+    const int N = resolution_;
+    std::vector<Point> ref(N), cur(N);
+    for (int k = 0; k < N; ++k) ref[k] = contour_point(0, double(k) / N);
+    for (std::size_t i = 1; i < contours_.size(); ++i) {
+      Contour& c = contours_[i];
+      for (int k = 0; k < N; ++k)
+        cur[k] = c.curve.at_fraction(detail::wrap01(c.offset + double(k) / N));
+      std::vector<double> cost(N, 0.0);
+      for (int j = 0; j < N; ++j)
+        for (int k = 0; k < N; ++k) cost[j] += glm::length(cur[(k + j) % N] - ref[k]);
+      // Refine the deepest whole-sample basin, and the second one on a near-tie: there a grid
+      // offset (a rotated input) could otherwise pick the other basin.
+      std::vector<int> minima;
+      for (int j = 0; j < N; ++j)
+        if (cost[j] <= cost[(j + N - 1) % N] && cost[j] <= cost[(j + 1) % N]) minima.push_back(j);
+      std::sort(minima.begin(), minima.end(), [&](int a, int b) { return cost[a] < cost[b]; });
+      if (minima.size() > 2) minima.resize(2);
+      if (minima.size() == 2 && cost[minima[1]] > 1.05 * cost[minima[0]]) minima.resize(1);
+      const auto f = [&](double s) {
+        double sum = 0;
+        for (int k = 0; k < N; ++k)
+          sum += glm::length(c.curve.at_fraction(detail::wrap01(c.offset + s + double(k) / N)) -
+                             ref[k]);
+        return sum;
+      };
+      double best = 0, best_f = INFINITY;
+      for (int j : minima) {
+        const double s = detail::brent_minimize(f, double(j - 1) / N, double(j + 1) / N, 1e-10);
+        const double fs = f(s);
+        if (fs < best_f) best_f = fs, best = s;
+      }
+      best = detail::wrap01(best);
+      c.offset = detail::wrap01(c.offset + best);
+      c.shift = best >= 0.5 ? best - 1 : best;
+      for (int k = 0; k < N; ++k) ref[k] = contour_point(i, double(k) / N);
+    }
+  }
+
+  ContourCvsfOptions options_;
+  std::vector<Contour> contours_;
+  ArclengthCurve axis_;
+  int resolution_ = 64;
+};
+
+}  // namespace bsolid
