@@ -1,8 +1,8 @@
 // Counts heap bytes in use and their peak, so benchmarks can report the memory a fit needs.
 // Replaces the global operator new/delete of the benchmark binary only.
+#include <malloc.h>
 #include <atomic>
 #include <cstdlib>
-#include <malloc.h>
 #include <new>
 
 namespace bsolid::bench {
@@ -25,12 +25,20 @@ void* operator new(std::size_t n) {
   note(static_cast<long long>(malloc_usable_size(p)));
   return p;
 }
-void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
 void operator delete(void* p) noexcept {
   if (!p) return;
   note(-static_cast<long long>(malloc_usable_size(p)));
   std::free(p);
 }
-void operator delete[](void* p) noexcept { operator delete(p); }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
+void operator delete[](void* p) noexcept {
+  operator delete(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  operator delete(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  operator delete(p);
+}

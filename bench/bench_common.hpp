@@ -11,7 +11,9 @@
 namespace bsolid::bench {
 
 // Degree 2 in every direction, v closed: the shape of a muscle fit.
-inline FitSpec tube_spec(int n) { return FitSpec{{n, n, n}, {2, 2, 2}, {false, true, false}}; }
+inline FitSpec tube_spec(int n) {
+  return FitSpec{{n, n, n}, {2, 2, 2}, {false, true, false}};
+}
 
 // Samples of a wavy elliptic tube on the n^3 grid (u fastest): a 3-vector field to fit.
 inline std::vector<Point> tube_samples(int n) {
@@ -29,8 +31,14 @@ inline std::vector<Point> tube_samples(int n) {
 
 // Heap bytes in use and their peak since the last reset (alloc_counter.cpp).
 extern std::atomic<long long> g_in_use, g_peak;
-inline void reset_peak() { g_peak.store(g_in_use.load()); }
-inline double heap_in_use() { return static_cast<double>(g_in_use.load()); }
-inline double heap_peak() { return static_cast<double>(g_peak.load()); }
+inline void reset_peak() {
+  g_peak.store(g_in_use.load());
+}
+inline double heap_in_use() {
+  return static_cast<double>(g_in_use.load());
+}
+inline double heap_peak() {
+  return static_cast<double>(g_peak.load());
+}
 
 }  // namespace bsolid::bench

@@ -37,7 +37,8 @@ static void BM_EvaluatePointsSerial(benchmark::State& state) {
   for (auto& p : params) p = Point(U(rng), U(rng), U(rng));
   std::vector<Point> x(params.size());
   for (auto _ : state) {
-    for (std::size_t i = 0; i < params.size(); ++i) x[i] = s.evaluate(params[i].x, params[i].y, params[i].z);
+    for (std::size_t i = 0; i < params.size(); ++i)
+      x[i] = s.evaluate(params[i].x, params[i].y, params[i].z);
     benchmark::DoNotOptimize(x.data());
   }
 }
@@ -46,8 +47,9 @@ BENCHMARK(BM_EvaluatePointsSerial)->Unit(benchmark::kMillisecond)->UseRealTime()
 static void BM_EvaluateGrid(benchmark::State& state) {
   const BSplineSolid& s = solid64();
   for (auto _ : state) {
-    GridSamples g = evaluate_grid(s, uniform_parameters(s.knots(0), 100), uniform_parameters(s.knots(1), 100),
-                                  uniform_parameters(s.knots(2), 100));
+    GridSamples g =
+        evaluate_grid(s, uniform_parameters(s.knots(0), 100), uniform_parameters(s.knots(1), 100),
+                      uniform_parameters(s.knots(2), 100));
     benchmark::DoNotOptimize(g.x.data());
   }
   state.counters["points"] = 1e6;

@@ -28,14 +28,20 @@ static void BM_FitTensor(benchmark::State& state) {
   }
   const double N = double(n) * n * n;
   state.counters["ctrl_pts"] = N;
-  state.counters["per_ctrl_pt"] =
-      benchmark::Counter(N, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_ctrl_pt"] = benchmark::Counter(
+      N, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["max_err"] = err;
   // Peak heap the fit adds to its input samples, over the bytes of the solid's control points
   // (wrapped ones included): 1 means it needs nothing but its output.
   state.counters["peak_mem_over_ctrl"] = extra / (N * (n + 2.0) / n * sizeof(Point));
 }
-BENCHMARK(BM_FitTensor)->Arg(16)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_FitTensor)
+    ->Arg(16)
+    ->Arg(32)
+    ->Arg(64)
+    ->Arg(128)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 static void BM_FitSparseLU(benchmark::State& state) {

@@ -8,7 +8,8 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options) {
   FitSpec spec;
   spec.degrees = root["degree"].fixed<3>([](Node n) {
     const int p = n.integer();
-    if (p < 1 || p > kMaxDegree) n.fail("degree must be between 1 and " + std::to_string(kMaxDegree));
+    if (p < 1 || p > kMaxDegree)
+      n.fail("degree must be between 1 and " + std::to_string(kMaxDegree));
     return p;
   });
   spec.closed = root.has("periodic") ? root["periodic"].fixed<3>([](Node n) { return n.boolean(); })
@@ -24,11 +25,11 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options) {
   for (int d = 0; d < 3; ++d)
     if (spec.counts[d] < spec.degrees[d] + 1)
       root["counts"][d].fail(std::string("direction ") + direction_name(d) + ": " +
-                             std::to_string(spec.counts[d]) +
-                             " points cannot carry degree " + std::to_string(spec.degrees[d]) +
-                             " (need at least degree + 1)");
+                             std::to_string(spec.counts[d]) + " points cannot carry degree " +
+                             std::to_string(spec.degrees[d]) + " (need at least degree + 1)");
   const Node pts = root["points"];
-  const std::size_t expected = static_cast<std::size_t>(spec.counts[0]) * spec.counts[1] * spec.counts[2];
+  const std::size_t expected =
+      static_cast<std::size_t>(spec.counts[0]) * spec.counts[1] * spec.counts[2];
   pts.array();
   if (pts.size() != expected)
     pts.fail("expected " + std::to_string(spec.counts[0]) + " x " + std::to_string(spec.counts[1]) +
@@ -44,8 +45,9 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options) {
   for (int k = 0; k < spec.counts[2]; ++k)
     for (int j = 0; j < spec.counts[1]; ++j)
       for (int i = 0; i < spec.counts[0]; ++i, ++n) {
-        const double e = glm::length(r.solid.evaluate(fit.parameters(0)[i], fit.parameters(1)[j],
-                                                      fit.parameters(2)[k]) - x[n]);
+        const double e = glm::length(
+            r.solid.evaluate(fit.parameters(0)[i], fit.parameters(1)[j], fit.parameters(2)[k]) -
+            x[n]);
         worst = std::max(worst, e);
         sum2 += e * e;
       }

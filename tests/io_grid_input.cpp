@@ -30,7 +30,8 @@ nlohmann::json grid(int nu = 3, int nv = 8, int nw = 5) {
         const double r = 1.0 + i, t = 2 * std::numbers::pi * j / nv;
         pts.push_back({3 * r * std::cos(t), 2 * r * std::sin(t), 4.0 * k});
       }
-  return {{"type", "grid"}, {"units", "mm"},    {"degree", {1, 2, 2}}, {"periodic", {false, true, false}},
+  return {{"type", "grid"},         {"units", "mm"},
+          {"degree", {1, 2, 2}},    {"periodic", {false, true, false}},
           {"counts", {nu, nv, nw}}, {"points", pts}};
 }
 

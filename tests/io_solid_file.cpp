@@ -1,5 +1,5 @@
-// The solid file (docs/formats/solid.md): round trip, and a DataError naming the JSON path for every
-// kind of bad file.
+// The solid file (docs/formats/solid.md): round trip, and a DataError naming the JSON path for
+// every kind of bad file.
 #include <bsolid/fit.hpp>
 #include <bsolid/io/solid_file.hpp>
 
@@ -30,7 +30,9 @@ struct Tube {
   }
 };
 
-BSplineSolid tube() { return fit_solid(Tube{}, SolidShape{{3, 10, 5}, {1, 2, 3}}); }
+BSplineSolid tube() {
+  return fit_solid(Tube{}, SolidShape{{3, 10, 5}, {1, 2, 3}});
+}
 
 nlohmann::json as_json(const BSplineSolid& s) {
   return nlohmann::json::parse(io::solid_file_text({s, "mm", "tube", "test"}));
@@ -96,8 +98,8 @@ TEST(SolidFile, LayoutIsTheDocumentedOne) {
   for (int k = 0; k < 5; ++k)
     for (int jj = 0; jj < 12; ++jj)
       for (int i = 0; i < 3; ++i) {
-        const double B = basis_function<double>(tu, 1, i, u) * basis_function<double>(tv, 2, jj, v) *
-                         basis_function<double>(tw, 3, k, w);
+        const double B = basis_function<double>(tu, 1, i, u) *
+                         basis_function<double>(tv, 2, jj, v) * basis_function<double>(tw, 3, k, w);
         const auto& c = q[(k * 12 + jj) * 3 + i];
         x += B * Point(c[0], c[1], c[2]);
       }

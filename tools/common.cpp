@@ -2,11 +2,11 @@
 
 #include <bsolid/errors.hpp>
 
+#include <unistd.h>
 #include <cstdio>
 #include <exception>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace bsolid::tools {
 
@@ -16,7 +16,8 @@ std::array<int, 3> parse_triple(const std::string& text, const std::string& what
   std::string part;
   int n = 0;
   while (std::getline(ss, part, ',')) {
-    if (n == 3) throw std::invalid_argument(what + " takes three numbers a,b,c, got \"" + text + "\"");
+    if (n == 3)
+      throw std::invalid_argument(what + " takes three numbers a,b,c, got \"" + text + "\"");
     std::size_t used = 0;
     int v = 0;
     try {
@@ -28,7 +29,8 @@ std::array<int, 3> parse_triple(const std::string& text, const std::string& what
       throw std::invalid_argument(what + ": \"" + part + "\" is not a positive whole number");
     out[n++] = v;
   }
-  if (n != 3) throw std::invalid_argument(what + " takes three numbers a,b,c, got \"" + text + "\"");
+  if (n != 3)
+    throw std::invalid_argument(what + " takes three numbers a,b,c, got \"" + text + "\"");
   return out;
 }
 
@@ -42,7 +44,9 @@ int run_tool(const char* tool, const std::function<int()>& body) {
   }
 }
 
-bool stderr_is_terminal() { return isatty(fileno(stderr)) != 0; }
+bool stderr_is_terminal() {
+  return isatty(fileno(stderr)) != 0;
+}
 
 void progress(const std::string& message) {
   if (!stderr_is_terminal()) return;

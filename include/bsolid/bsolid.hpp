@@ -1,6 +1,8 @@
 #pragma once
 // bsolid: B-spline solids for anatomical muscle models (Ng-Thow-Hing & Fiume 2002).
 // The umbrella header of bsolid::core, in the order of the paper's mathematics.
+// Kept in the order of the paper, not sorted:
+// clang-format off
 #include <bsolid/types.hpp>
 #include <bsolid/errors.hpp>
 #include <bsolid/knots.hpp>
@@ -14,3 +16,5 @@
 #include <bsolid/cvsf.hpp>
 #include <bsolid/fit.hpp>
 #include <bsolid/measures.hpp>
+#include <bsolid/tessellate.hpp>
+// clang-format on
