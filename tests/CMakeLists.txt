@@ -11,6 +11,7 @@ function(bsolid_add_gtest name)
   target_compile_options(${name} PRIVATE ${BSOLID_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     BSOLID_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    BSOLID_DATA="${PROJECT_SOURCE_DIR}/data"
     BSOLID_SHARED_DATA="${BSOLID_SHARED_DATA}"
     BSOLID_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -23,7 +23,9 @@ namespace {
 constexpr double pi = std::numbers::pi;
 
 fs::path tmp_dir() {
-  const fs::path d = fs::path(BSOLID_TEST_TMP) / "contours_input";
+  // One folder per test: ctest runs the cases of this file as parallel processes.
+  const fs::path d = fs::path(BSOLID_TEST_TMP) / "contours_input" /
+                    ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(d);
   return d;
 }
@@ -246,7 +248,7 @@ TEST(ContoursInput, FitBlockAndOverrides) {
 // data/generate_soleus_contours.py): fold-free, the generator's repairs all noted, and the volume
 // within 1% of the ideal 251,387 mm^3 that the generator prints (trapezoid rule on exact areas).
 TEST(ContoursInput, BundledSoleus) {
-  const fs::path file = fs::path(BSOLID_TEST_DATA) / ".." / ".." / "data" / "soleus-contours.json";
+  const fs::path file = fs::path(BSOLID_DATA) / "soleus-contours.json";
   ASSERT_TRUE(fs::exists(file)) << file;
   const io::FitResult r = io::fit_input_file(file);
   EXPECT_GT(jacobian_range(r.solid, 6).min, 0);

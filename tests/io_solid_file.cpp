@@ -17,7 +17,9 @@ using namespace bsolid;
 namespace {
 
 fs::path tmp_dir() {
-  const fs::path d = fs::path(BSOLID_TEST_TMP) / "solid_file";
+  // One folder per test: ctest runs the cases of this file as parallel processes.
+  const fs::path d = fs::path(BSOLID_TEST_TMP) / "solid_file" /
+                    ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(d);
   return d;
 }

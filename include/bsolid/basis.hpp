@@ -208,3 +208,80 @@ inline int periodic_column_shift(const KnotVector& kv, double u) {
 }
 
 }  // namespace bsolid
+
+namespace bsolid {
+
+/// The non-zero basis functions of every knot span as polynomials in the span's local variable
+/// tau = (u - t_s) / (t_{s+1} - t_s), built once by running the Cox-de Boor recurrence on
+/// polynomials. Evaluation is then p + 1 Horner sums without a division: the fast path of point
+/// evaluation. The power basis on [0, 1] is well conditioned for the low degrees it is used for
+/// (max_degree()); higher degrees keep to basis_functions.
+class SpanPolynomials {
+ public:
+  static constexpr int max_degree() { return 5; }
+
+  SpanPolynomials() = default;
+  explicit SpanPolynomials(const KnotVector& kv) : p_(kv.degree), t_(kv.knots) {
+    const int n = kv.size(), w = p_ + 1;
+    coef_.assign(static_cast<std::size_t>(n - p_) * w * w, 0.0);
+    inv_h_.assign(n - p_, 0.0);
+    for (int s = p_; s < n; ++s) {
+      const double h = t_[s + 1] - t_[s];
+      if (!(h > 0)) continue;
+      inv_h_[s - p_] = 1.0 / h;
+      // level[r][k]: coefficient k of N_{s-j+r, j}, for the current level j.
+      double level[kMaxDegree + 1][kMaxDegree + 1] = {};
+      level[0][0] = 1.0;
+      for (int j = 1; j <= p_; ++j) {
+        double next[kMaxDegree + 1][kMaxDegree + 1] = {};
+        for (int r = 0; r <= j; ++r) {
+          const int i = s - j + r;
+          if (r >= 1) {  // (x - t_i) / (t_{i+j} - t_i) N_{i, j-1}
+            const double den = t_[i + j] - t_[i];
+            if (den > 0) {
+              const double a = (t_[s] - t_[i]) / den, b = h / den;
+              for (int k = 0; k < j; ++k) next[r][k] += a * level[r - 1][k], next[r][k + 1] += b * level[r - 1][k];
+            }
+          }
+          if (r <= j - 1) {  // (t_{i+j+1} - x) / (t_{i+j+1} - t_{i+1}) N_{i+1, j-1}
+            const double den = t_[i + j + 1] - t_[i + 1];
+            if (den > 0) {
+              const double a = (t_[i + j + 1] - t_[s]) / den, b = -h / den;
+              for (int k = 0; k < j; ++k) next[r][k] += a * level[r][k], next[r][k + 1] += b * level[r][k];
+            }
+          }
+        }
+        std::copy(&next[0][0], &next[0][0] + sizeof(next) / sizeof(double), &level[0][0]);
+      }
+      double* c = &coef_[static_cast<std::size_t>(s - p_) * w * w];
+      for (int r = 0; r <= p_; ++r)
+        for (int k = 0; k <= p_; ++k) c[r * w + k] = level[r][k];
+    }
+  }
+
+  bool usable() const { return p_ >= 1 && p_ <= max_degree(); }
+
+  /// The p + 1 values on span s at u (and first derivatives when dN is not null).
+  void evaluate(int s, double u, double* N, double* dN = nullptr) const {
+    const int w = p_ + 1;
+    const double inv_h = inv_h_[s - p_], tau = (u - t_[s]) * inv_h;
+    const double* c = &coef_[static_cast<std::size_t>(s - p_) * w * w];
+    for (int r = 0; r <= p_; ++r) {
+      const double* cr = c + r * w;
+      double v = cr[p_];
+      for (int k = p_ - 1; k >= 0; --k) v = v * tau + cr[k];
+      N[r] = v;
+      if (dN) {
+        double d = p_ * cr[p_];
+        for (int k = p_ - 1; k >= 1; --k) d = d * tau + k * cr[k];
+        dN[r] = d * inv_h;
+      }
+    }
+  }
+
+ private:
+  int p_ = 0;
+  std::vector<double> t_, coef_, inv_h_;
+};
+
+}  // namespace bsolid

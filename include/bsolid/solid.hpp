@@ -73,6 +73,7 @@ class BSplineSolid {
     for (int d = 0; d < 3; ++d) {
       validate_knots(knots_[d]);
       finder_[d].init(knots_[d]);
+      poly_[d] = SpanPolynomials(knots_[d]);
     }
     const std::size_t expected = static_cast<std::size_t>(count(0)) * count(1) * count(2);
     if (control_.size() != expected)
@@ -112,6 +113,7 @@ class BSplineSolid {
   double to_domain(int d, double u) const {
     const double a = knots_[d].lower(), b = knots_[d].upper();
     if (!closed(d)) return std::clamp(u, a, b);
+    if (u >= a && u < b) return u;  // the usual case: no division
     const double T = b - a;
     double x = u - a;
     x -= std::floor(x / T) * T;
@@ -124,6 +126,10 @@ class BSplineSolid {
     const std::span<const double> t(knots_[d].knots);
     const int p = degree(d), s = finder_[d].find(t, u);
     out.first = s - p;
+    if (poly_[d].usable()) {
+      poly_[d].evaluate(s, u, out.N, derivs ? out.dN : nullptr);
+      return;
+    }
     if (!derivs) {
       basis_functions(s, u, p, t, out.N);
       return;
@@ -194,17 +200,48 @@ class BSplineSolid {
  private:
   std::array<KnotVector, 3> knots_;
   std::array<detail::SpanFinder, 3> finder_;
+  std::array<SpanPolynomials, 3> poly_;
   std::vector<Point> control_;
 };
 
 /// x at many material points (params[i] = (u, v, w)), in parallel.
 inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<const Point> params) {
   std::vector<Point> out(params.size());
-  detail::parallel_for(static_cast<std::ptrdiff_t>(params.size()), 4096,
-                       [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-                         for (std::ptrdiff_t i = b; i < e; ++i)
-                           out[i] = solid.evaluate(params[i].x, params[i].y, params[i].z);
-                       });
+  const std::ptrdiff_t N = static_cast<std::ptrdiff_t>(params.size());
+  // In blocks: first every point's three 1-D bases, then the sums. Evaluating point by point reads
+  // each basis value right after it was stored, and those loads stall on store forwarding; a block
+  // lets the stores retire, and its independent control-point loads overlap.
+  constexpr std::ptrdiff_t kBlock = 128;
+  const int pu = solid.degree(0), pv = solid.degree(1), pw = solid.degree(2);
+  const auto& q = solid.control_points();
+  const std::size_t nu = solid.count(0), plane = nu * solid.count(1);
+  detail::parallel_for(N, 4096, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+    std::vector<detail::BasisAt> B(3 * kBlock);
+    for (std::ptrdiff_t lo = b; lo < e; lo += kBlock) {
+      const std::ptrdiff_t n = std::min(kBlock, e - lo);
+      for (std::ptrdiff_t i = 0; i < n; ++i) {
+        const Point& t = params[lo + i];
+        solid.basis(0, t.x, false, B[3 * i]);
+        solid.basis(1, t.y, false, B[3 * i + 1]);
+        solid.basis(2, t.z, false, B[3 * i + 2]);
+      }
+      for (std::ptrdiff_t i = 0; i < n; ++i) {
+        const detail::BasisAt &bu = B[3 * i], &bv = B[3 * i + 1], &bw = B[3 * i + 2];
+        Point x(0.0);
+        for (int c = 0; c <= pw; ++c) {
+          Point xv(0.0);
+          for (int bb = 0; bb <= pv; ++bb) {
+            const Point* row = &q[(bw.first + c) * plane + (bv.first + bb) * nu + bu.first];
+            Point xu(0.0);
+            for (int a = 0; a <= pu; ++a) xu += bu.N[a] * row[a];
+            xv += bv.N[bb] * xu;
+          }
+          x += bw.N[c] * xv;
+        }
+        out[lo + i] = x;
+      }
+    }
+  });
   return out;
 }
 
