@@ -169,14 +169,13 @@ class TensorFit {
     const std::ptrdiff_t L = 3 * std::ptrdiff_t(n[0]), P = L * n[1];
     // Grains keep each task at >= ~16k points: below that, thread hand-off costs more than it saves.
     constexpr std::ptrdiff_t kTaskPoints = 16384;
-    detail::parallel_for(std::ptrdiff_t(m[1]) * m[2], std::max<std::ptrdiff_t>(1, kTaskPoints / m[0]),
-                         [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-      for (std::ptrdiff_t l = b; l < e; ++l)
-        lu_[0].solve_in_place(data + (l / m[1]) * P + (l % m[1]) * L, 3, 3);
-    });
+    // u and v per w-slab, while the slab is in cache: one pass over memory instead of two.
     detail::parallel_for(m[2], std::max<std::ptrdiff_t>(1, kTaskPoints / (std::ptrdiff_t(m[0]) * m[1])),
                          [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-      for (std::ptrdiff_t k = b; k < e; ++k) lu_[1].solve_in_place(data + k * P, L, 3 * m[0]);
+      for (std::ptrdiff_t k = b; k < e; ++k) {
+        for (int j = 0; j < m[1]; ++j) lu_[0].solve_in_place(data + k * P + j * L, 3, 3);
+        lu_[1].solve_in_place(data + k * P, L, 3 * m[0]);
+      }
     });
     // w: columns of the plane in chunks that stay in cache across the m[2] rows.
     const std::ptrdiff_t width = 3 * std::ptrdiff_t(m[0]), chunk = std::min<std::ptrdiff_t>(width, 768);
