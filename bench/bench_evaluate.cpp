@@ -29,6 +29,16 @@ static void BM_EvaluatePoints(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluatePoints)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The part of BM_EvaluatePoints no kernel can speed up: the result vector of 1e6 points (24 MB),
+// allocated and zeroed by std::vector.
+static void BM_EvaluatePointsOutputOnly(benchmark::State& state) {
+  for (auto _ : state) {
+    std::vector<Point> x(1000000);
+    benchmark::DoNotOptimize(x.data());
+  }
+}
+BENCHMARK(BM_EvaluatePointsOutputOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 static void BM_EvaluatePointsSerial(benchmark::State& state) {
   const BSplineSolid& s = solid64();
   std::mt19937_64 rng(42);

@@ -335,6 +335,99 @@ TEST(Solid, EvaluatePoints) {
   EXPECT_TRUE(bsolid::evaluate_points(s, {}).empty());
 }
 
+TEST(Solid, EvaluatePointsKernelsMatchNaiveSum) {
+  // evaluate_points runs kernels compiled for each degree combination 1..3 per direction. Every
+  // combination, each direction both open and closed, uniform and not: the values must be those of
+  // evaluate() exactly (the kernels do the same operations in the same order), and those of the
+  // naive sum of Eq. 1 to rounding. Tolerance: at most 4^3 non-zero terms of size <= |q| <= sqrt 3
+  // with basis products accurate to ~1e-15 give 1e-13; a parameter wrapped into a closed domain
+  // (floor there, fmod in the reference) may differ by an ulp (<= 4.5e-16 for |u| < 4), which moves
+  // x by at most sqrt 3 * 4.5e-16 * S_d, S_d = 2 p / (smallest knot gap) bounding |dB/du|.
+  std::mt19937_64 rng(58);
+  std::uniform_real_distribution<double> U(0, 1);
+  const double outside[] = {-2.25, -1.0, -0.5, -1e-300, 1.0 + 1e-15, 1.5, 2.0, 3.75};
+  int combo = 0;
+  for (int pu = 1; pu <= 3; ++pu)
+    for (int pv = 1; pv <= 3; ++pv)
+      for (int pw = 1; pw <= 3; ++pw, ++combo)
+        for (int flip = 0; flip < 2; ++flip) {
+          const int p[3] = {pu, pv, pw};
+          std::array<Dir, 3> dirs;
+          for (int d = 0; d < 3; ++d) {
+            const bool closed = (((combo >> d) & 1) != 0) != (flip != 0);
+            const bool uniform = ((combo + d + flip) % 3) != 0;
+            dirs[d] = Dir{p[d], p[d] + 2 + (combo + d) % 3, closed, uniform};
+          }
+          const BSplineSolid s = make_solid(dirs, rng);
+          SCOPED_TRACE(describe(s));
+          std::vector<Point> params;
+          for (int i = 0; i < 40; ++i) params.emplace_back(U(rng), U(rng), U(rng));
+          for (int d = 0; d < 3; ++d) {
+            // Every knot of the domain (and 0 and 1, its ends), the other coordinates random.
+            const KnotVector& kv = s.knots(d);
+            for (int i = kv.degree; i <= kv.size(); ++i) {
+              Point q(U(rng), U(rng), U(rng));
+              q[d] = kv.knots[i];
+              params.push_back(q);
+            }
+            // Outside the domain: wrapped when closed, clamped when open.
+            for (double u : outside) {
+              Point q(U(rng), U(rng), U(rng));
+              q[d] = u;
+              params.push_back(q);
+            }
+          }
+          for (int c = 0; c < 8; ++c) params.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+          double S = 0;
+          for (int d = 0; d < 3; ++d) S += 2 * s.degree(d) / min_gap(s.knots(d));
+          const double tol = 1e-13 + std::sqrt(3.0) * 4.5e-16 * S;
+          const std::vector<Point> x = bsolid::evaluate_points(s, params);
+          ASSERT_EQ(x.size(), params.size());
+          for (std::size_t i = 0; i < params.size(); ++i) {
+            const Point& q = params[i];
+            const std::string at = "at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
+                                   ", " + std::to_string(q.z) + ")";
+            ASSERT_EQ(x[i], s.evaluate(q.x, q.y, q.z)) << at;
+            expect_near(x[i], naive_eval(s, q.x, q.y, q.z), tol, at);
+          }
+        }
+}
+
+TEST(Solid, EvaluatePointsLargeLatticeMatchesEvaluate) {
+  // A lattice larger than evaluate_points' cache slab (512 KB), so that points are visited out of
+  // order (grouped by (w, v) cell) and their results scattered back, and an odd number of points.
+  // Kernel (2, 2, 2) with v closed, as fitted muscles, and (3, 1, 2) non-uniform; identical values
+  // to evaluate(), in input order. Points on every knot (also shifted by whole periods in closed
+  // directions): with 44 and 43 uniform spans, (u - a) / h rounds below the span index at some
+  // knots, which the span lookup must correct.
+  std::mt19937_64 rng(59);
+  const std::array<Dir, 3> shapes[] = {
+      {Dir{2, 46, false, true}, Dir{2, 43, true, true}, Dir{2, 40, false, true}},
+      {Dir{3, 36, false, false}, Dir{1, 44, true, false}, Dir{2, 38, false, true}}};
+  for (const auto& dirs : shapes) {
+    const BSplineSolid s = make_solid(dirs, rng);
+    SCOPED_TRACE(describe(s));
+    std::uniform_real_distribution<double> U(-0.25, 1.25);
+    std::vector<Point> params(30001);
+    for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
+    for (int d = 0; d < 3; ++d) {
+      const KnotVector& kv = s.knots(d);
+      for (int i = kv.degree; i <= kv.size(); ++i)
+        for (double shift : {0.0, -1.0, 2.0}) {
+          if (shift != 0 && !kv.periodic) continue;
+          Point q(U(rng), U(rng), U(rng));
+          q[d] = kv.knots[i] + shift;
+          params.push_back(q);
+        }
+    }
+    if (params.size() % 2 == 0) params.emplace_back(U(rng), U(rng), U(rng));
+    const std::vector<Point> x = bsolid::evaluate_points(s, params);
+    ASSERT_EQ(x.size(), params.size());
+    for (std::size_t i = 0; i < params.size(); ++i)
+      ASSERT_EQ(x[i], s.evaluate(params[i].x, params[i].y, params[i].z)) << i;
+  }
+}
+
 TEST(Solid, ClosedDirectionContinuousAcrossSeam) {
   // In a closed direction the left limit at the end of the domain (Eq. 2.5 / 2.7 with left-closed
   // spans, on the stored wrapped lattice) must equal the value and first derivatives at the start.

@@ -279,6 +279,28 @@ class SpanPolynomials {
     }
   }
 
+  /// The tables evaluate() reads, for kernels that evaluate many points at a fixed degree.
+  struct View {
+    const double *t, *coef, *inv_h;
+  };
+  View view() const { return {t_.data(), coef_.data(), inv_h_.data()}; }
+
+  /// evaluate() without derivatives for a degree known at compile time (P must be the degree of
+  /// `v`): the same operations in the same order, so the same values, unrolled.
+  template <int P>
+  [[gnu::always_inline]] static inline void evaluate_values(const View& v, int s, double u,
+                                                            double* N) {
+    constexpr int w = P + 1;
+    const double tau = (u - v.t[s]) * v.inv_h[s - P];
+    const double* c = v.coef + static_cast<std::size_t>(s - P) * w * w;
+    for (int r = 0; r <= P; ++r) {
+      const double* cr = c + r * w;
+      double x = cr[P];
+      for (int k = P - 1; k >= 0; --k) x = x * tau + cr[k];
+      N[r] = x;
+    }
+  }
+
  private:
   int p_ = 0;
   std::vector<double> t_, coef_, inv_h_;

@@ -16,9 +16,28 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
+
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define BSOLID_POINTS_SSE2 1
+#endif
+#if defined(__GNUC__) && !defined(__clang__)
+#define BSOLID_UNROLL _Pragma("GCC unroll 4")
+#elif defined(__clang__)
+#define BSOLID_UNROLL _Pragma("unroll")
+#else
+#define BSOLID_UNROLL
+#endif
+// Keeps GCC from hoisting all of a point's loads to the top and spilling them.
+#if defined(__GNUC__)
+#define BSOLID_SCHEDULE_BARRIER __asm__ volatile("" ::: "memory")
+#else
+#define BSOLID_SCHEDULE_BARRIER
+#endif
 
 namespace bsolid {
 
@@ -53,7 +72,7 @@ struct SpanFinder {
     for (int i = 0; i <= spans; ++i)
       if (std::abs(kv.knots[p + i] - (a + i * h)) > 1e-13 * (std::abs(a) + spans * h)) uniform = false;
   }
-  int find(std::span<const double> t, double u) const {
+  [[gnu::always_inline]] int find(std::span<const double> t, double u) const {
     if (!uniform) return find_span(t, p, u);
     int s = p + std::clamp(static_cast<int>((u - a) * inv_h), 0, spans - 1);
     while (s > p && u < t[s]) --s;  // rounding at knots
@@ -61,6 +80,8 @@ struct SpanFinder {
     return s;
   }
 };
+
+struct SolidInternals;  // evaluate_points' access to the span finders and polynomials
 }  // namespace detail
 
 class BSplineSolid {
@@ -198,47 +219,316 @@ class BSplineSolid {
   }
 
  private:
+  friend struct detail::SolidInternals;
   std::array<KnotVector, 3> knots_;
   std::array<detail::SpanFinder, 3> finder_;
   std::array<SpanPolynomials, 3> poly_;
   std::vector<Point> control_;
 };
 
-/// x at many material points (params[i] = (u, v, w)), in parallel.
-inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<const Point> params) {
+namespace detail {
+
+struct SolidInternals {
+  static const SpanFinder& finder(const BSplineSolid& s, int d) { return s.finder_[d]; }
+  static const SpanPolynomials& poly(const BSplineSolid& s, int d) { return s.poly_[d]; }
+};
+
+// One direction as the point kernels read it: BSplineSolid::to_domain and the span lookup and
+// polynomials of BSplineSolid::basis, with the domain ends cached.
+struct PointsDirection {
+  double a, b;
+  bool closed;
+  SpanFinder finder;
+  std::span<const double> t;
+  SpanPolynomials::View poly;
+
+  // Exactly BSplineSolid::to_domain.
+  double to_domain(double u) const {
+    if (!closed) return std::clamp(u, a, b);
+    if (u >= a && u < b) return u;
+    const double T = b - a;
+    double x = u - a;
+    x -= std::floor(x / T) * T;
+    return x >= T ? a : a + x;
+  }
+};
+
+struct PointsSetup {
+  const BSplineSolid* solid;
+  PointsDirection dir[3];
+  const Point* q;
+  std::ptrdiff_t nu, plane;
+  // Locality buckets: points are visited grouped by a coarse (w, v) cell of the parameter domain,
+  // kw x kv cells, so that the control points of one cell's slab stay in cache while its points are
+  // summed. buckets() == 1: no grouping.
+  int kw = 1, kv = 1;
+  double sw = 0, sv = 0;  // cells per parameter unit
+  int buckets() const { return kw * kv; }
+  int bucket(const Point& t) const {
+    const int gw = std::clamp(static_cast<int>((dir[2].to_domain(t.z) - dir[2].a) * sw), 0, kw - 1);
+    if (kv == 1) return gw;
+    const int gv = std::clamp(static_cast<int>((dir[1].to_domain(t.y) - dir[1].a) * sv), 0, kv - 1);
+    return gw * kv + gv;
+  }
+};
+
+// Points per block: all bases of a block first, then its sums (see evaluate_points).
+inline constexpr int kPointsBlock = 64;  // even
+
+// Direction d's basis of degree P for the block params[idx[0..n)], N[r][i] = value r of point i,
+// and the first control index times `stride` added to off[i].
+template <int P>
+void points_basis(const PointsDirection& d, int comp, const Point* params, const std::uint32_t* idx,
+                  int n, std::ptrdiff_t stride, double (*N)[kPointsBlock], std::ptrdiff_t* off) {
+  // Locals, so that the stores below need not reload them.
+  const PointsDirection dir = d;
+  const SpanFinder& f = dir.finder;
+  const double* t = dir.t.data();
+  static_assert(sizeof(Point) == 3 * sizeof(double), "Point is three contiguous doubles");
+  const double* param = &params[0][comp];  // coordinate comp of point j: param[3 * j]
+  if (!f.uniform) {
+    for (int i = 0; i < n; ++i) {
+      const double u = dir.to_domain(param[3 * static_cast<std::size_t>(idx[i])]);
+      const int s = find_span(dir.t, P, u);
+      double v[P + 1];
+      SpanPolynomials::evaluate_values<P>(dir.poly, s, u, v);
+      for (int r = 0; r <= P; ++r) N[r][i] = v[r];
+      off[i] += (s - P) * stride;
+    }
+    return;
+  }
+  const double a = f.a, inv_h = f.inv_h;
+  const int last = P + f.spans - 1;
+  for (int i = 0; i < n; ++i) {
+    const double u = dir.to_domain(param[3 * static_cast<std::size_t>(idx[i])]);
+    // SpanFinder::find, uniform case.
+    int s = P + std::clamp(static_cast<int>((u - a) * inv_h), 0, f.spans - 1);
+    while (s > P && u < t[s]) --s;
+    while (s < last && u >= t[s + 1]) ++s;
+    double v[P + 1];
+    SpanPolynomials::evaluate_values<P>(dir.poly, s, u, v);
+    for (int r = 0; r <= P; ++r) N[r][i] = v[r];
+    off[i] += (s - P) * stride;
+  }
+}
+
+// evaluate() for degrees known at compile time, over the block of points params[idx[0..n)],
+// results to out[idx[i]]. The same operations in the same order as BSplineSolid::evaluate (except
+// that each sum starts from its first term instead of 0 + it, which can only change the sign of a
+// zero), hence the same values. With SSE2 two points run side by side in the two lanes.
+template <int PU, int PV, int PW>
+void points_block_fixed(const PointsSetup& S, const Point* params, const std::uint32_t* idx, int n,
+                        int next_n, Point* out) {
+  alignas(16) double Nu[PU + 1][kPointsBlock], Nv[PV + 1][kPointsBlock], Nw[PW + 1][kPointsBlock];
+  std::ptrdiff_t off[kPointsBlock] = {};
+  const std::ptrdiff_t nu = S.nu, plane = S.plane;
+  points_basis<PU>(S.dir[0], 0, params, idx, n, 1, Nu, off);
+  points_basis<PV>(S.dir[1], 1, params, idx, n, nu, Nv, off);
+  points_basis<PW>(S.dir[2], 2, params, idx, n, plane, Nw, off);
+#ifdef BSOLID_POINTS_SSE2
+  if (n % 2) {  // pad to a pair: the last point twice
+    for (int r = 0; r <= PU; ++r) Nu[r][n] = Nu[r][n - 1];
+    for (int r = 0; r <= PV; ++r) Nv[r][n] = Nv[r][n - 1];
+    for (int r = 0; r <= PW; ++r) Nw[r][n] = Nw[r][n - 1];
+    off[n] = off[n - 1];
+  }
+  const double* q = reinterpret_cast<const double*>(S.q);
+  const std::ptrdiff_t nu3 = 3 * nu, plane3 = 3 * plane;  // row and plane strides in doubles
+  const auto prefetch_rows = [&](const double* p) {
+    for (int c = 0; c <= PW; ++c)
+      for (int b = 0; b <= PV; ++b) {
+        const char* r = reinterpret_cast<const char*>(p + c * plane3 + b * nu3);
+        _mm_prefetch(r, _MM_HINT_T0);
+        _mm_prefetch(r + (3 * (PU + 1) - 1) * sizeof(double), _MM_HINT_T0);
+      }
+  };
+  // Prefetch distance, in points, for the control points of this block.
+  constexpr int kAhead = 4;
+  for (int i = 0; i < kAhead && i < n; ++i) prefetch_rows(q + 3 * off[i]);
+  for (int i = 0; i < n; i += 2) {
+    const double *p0 = q + 3 * off[i], *p1 = q + 3 * off[i + 1];
+    for (int j = i + kAhead; j < i + kAhead + 2 && j < n; ++j) prefetch_rows(q + 3 * off[j]);
+    // The parameters and results of the next block (params and out are read and written in the
+    // order of the buckets, not in memory order).
+    for (int j = i; j < i + 2 && j < next_n; ++j) {
+      const char* t = reinterpret_cast<const char*>(params + idx[n + j]);
+      _mm_prefetch(t, _MM_HINT_T0);
+      _mm_prefetch(t + 2 * sizeof(double), _MM_HINT_T0);
+      const char* o = reinterpret_cast<const char*>(out + idx[n + j]);
+      _mm_prefetch(o, _MM_HINT_T0);
+      _mm_prefetch(o + 2 * sizeof(double), _MM_HINT_T0);
+    }
+    __m128d bu[PU + 1], x[3];
+    for (int a = 0; a <= PU; ++a) bu[a] = _mm_load_pd(&Nu[a][i]);
+    // One coordinate at a time keeps the live registers within the 16 of SSE2; the v and w values
+    // are read from memory by the multiplies.
+    BSOLID_UNROLL for (int k = 0; k < 3; ++k) {
+      __m128d xk = _mm_setzero_pd();
+      BSOLID_UNROLL for (int c = 0; c <= PW; ++c) {
+        const double *c0 = p0 + c * plane3 + k, *c1 = p1 + c * plane3 + k;
+        __m128d xv = _mm_setzero_pd();
+        BSOLID_UNROLL for (int b = 0; b <= PV; ++b) {
+          const double *r0 = c0 + b * nu3, *r1 = c1 + b * nu3;
+          __m128d xu = _mm_mul_pd(_mm_loadh_pd(_mm_load_sd(r0), r1), bu[0]);
+          BSOLID_UNROLL for (int a = 1; a <= PU; ++a) xu =
+              _mm_add_pd(xu, _mm_mul_pd(_mm_loadh_pd(_mm_load_sd(r0 + 3 * a), r1 + 3 * a), bu[a]));
+          const __m128d t = _mm_mul_pd(_mm_load_pd(&Nv[b][i]), xu);
+          xv = b == 0 ? t : _mm_add_pd(xv, t);
+        }
+        const __m128d t = _mm_mul_pd(_mm_load_pd(&Nw[c][i]), xv);
+        xk = c == 0 ? t : _mm_add_pd(xk, t);
+        BSOLID_SCHEDULE_BARRIER;
+      }
+      x[k] = xk;
+    }
+    double* o = reinterpret_cast<double*>(out + idx[i]);
+    _mm_storeu_pd(o, _mm_unpacklo_pd(x[0], x[1]));
+    _mm_store_sd(o + 2, x[2]);
+    if (i + 1 < n) {
+      o = reinterpret_cast<double*>(out + idx[i + 1]);
+      _mm_storeu_pd(o, _mm_unpackhi_pd(x[0], x[1]));
+      _mm_storeh_pd(o + 2, x[2]);
+    }
+  }
+#else
+  (void)next_n;
+  for (int i = 0; i < n; ++i) {
+    const Point* base = S.q + off[i];
+    Point x(0.0);
+    for (int c = 0; c <= PW; ++c) {
+      Point xv(0.0);
+      for (int b = 0; b <= PV; ++b) {
+        const Point* row = base + c * plane + b * nu;
+        Point xu = Nu[0][i] * row[0];
+        for (int a = 1; a <= PU; ++a) xu += Nu[a][i] * row[a];
+        xv = b == 0 ? Nv[0][i] * xu : xv + Nv[b][i] * xu;
+      }
+      x = c == 0 ? Nw[0][i] * xv : x + Nw[c][i] * xv;
+    }
+    out[idx[i]] = x;
+  }
+#endif
+}
+
+// Any degree and knots: BSplineSolid::basis and the sums of evaluate().
+inline void points_block_general(const PointsSetup& S, const Point* params,
+                                 const std::uint32_t* idx, int n, int, Point* out) {
+  BasisAt B[3 * kPointsBlock];
+  const BSplineSolid& s = *S.solid;
+  for (int i = 0; i < n; ++i) {
+    const Point& t = params[idx[i]];
+    s.basis(0, t.x, false, B[3 * i]);
+    s.basis(1, t.y, false, B[3 * i + 1]);
+    s.basis(2, t.z, false, B[3 * i + 2]);
+  }
+  const int pu = s.degree(0), pv = s.degree(1), pw = s.degree(2);
+  for (int i = 0; i < n; ++i) {
+    const BasisAt &bu = B[3 * i], &bv = B[3 * i + 1], &bw = B[3 * i + 2];
+    Point x(0.0);
+    for (int c = 0; c <= pw; ++c) {
+      Point xv(0.0);
+      for (int b = 0; b <= pv; ++b) {
+        const Point* row = S.q + ((bw.first + c) * S.plane + (bv.first + b) * S.nu + bu.first);
+        Point xu(0.0);
+        for (int a = 0; a <= pu; ++a) xu += bu.N[a] * row[a];
+        xv += bv.N[b] * xu;
+      }
+      x += bw.N[c] * xv;
+    }
+    out[idx[i]] = x;
+  }
+}
+
+using PointsBlockFn = void (*)(const PointsSetup&, const Point*, const std::uint32_t*, int, int,
+                               Point*);
+
+// The kernel for degrees (pu, pv, pw), or null when they are not specialised (1..3 each).
+template <int PU = 1, int PV = 1, int PW = 1>
+PointsBlockFn points_kernel(int pu, int pv, int pw) {
+  if (PU == pu && PV == pv && PW == pw) return &points_block_fixed<PU, PV, PW>;
+  if constexpr (PW < 3) return points_kernel<PU, PV, PW + 1>(pu, pv, pw);
+  if constexpr (PW == 3 && PV < 3) return points_kernel<PU, PV + 1, 1>(pu, pv, pw);
+  if constexpr (PW == 3 && PV == 3 && PU < 3) return points_kernel<PU + 1, 1, 1>(pu, pv, pw);
+  return nullptr;
+}
+
+}  // namespace detail
+
+/// x at many material points (params[i] = (u, v, w)), in parallel; the same values as evaluate().
+inline std::vector<Point> evaluate_points(const BSplineSolid& solid,
+                                          std::span<const Point> params) {
   std::vector<Point> out(params.size());
   const std::ptrdiff_t N = static_cast<std::ptrdiff_t>(params.size());
-  // In blocks: first every point's three 1-D bases, then the sums. Evaluating point by point reads
-  // each basis value right after it was stored, and those loads stall on store forwarding; a block
-  // lets the stores retire, and its independent control-point loads overlap.
-  constexpr std::ptrdiff_t kBlock = 128;
+  if (N == 0) return out;
+  detail::PointsSetup S;
+  S.solid = &solid;
+  for (int d = 0; d < 3; ++d) {
+    const KnotVector& kv = solid.knots(d);
+    S.dir[d] = {kv.lower(),
+                kv.upper(),
+                kv.periodic,
+                detail::SolidInternals::finder(solid, d),
+                std::span<const double>(kv.knots),
+                detail::SolidInternals::poly(solid, d).view()};
+  }
+  S.q = solid.control_points().data();
+  S.nu = solid.count(0);
+  S.plane = S.nu * solid.count(1);
   const int pu = solid.degree(0), pv = solid.degree(1), pw = solid.degree(2);
-  const auto& q = solid.control_points();
-  const std::size_t nu = solid.count(0), plane = nu * solid.count(1);
-  detail::parallel_for(N, 4096, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-    std::vector<detail::BasisAt> B(3 * kBlock);
-    for (std::ptrdiff_t lo = b; lo < e; lo += kBlock) {
-      const std::ptrdiff_t n = std::min(kBlock, e - lo);
-      for (std::ptrdiff_t i = 0; i < n; ++i) {
-        const Point& t = params[lo + i];
-        solid.basis(0, t.x, false, B[3 * i]);
-        solid.basis(1, t.y, false, B[3 * i + 1]);
-        solid.basis(2, t.z, false, B[3 * i + 2]);
+  detail::PointsBlockFn kernel = nullptr;
+  bool usable = true;
+  for (int d = 0; d < 3; ++d) usable = usable && detail::SolidInternals::poly(solid, d).usable();
+  if (usable) kernel = detail::points_kernel(pu, pv, pw);
+  if (!kernel) kernel = &detail::points_block_general;
+
+  // Locality: random points read p + 1 rows of p + 1 control points in each of p + 1 planes, a
+  // dozen or more cache lines per point, which a lattice larger than the cache serves from far
+  // away. So each chunk of points is visited bucket by bucket, a bucket being a coarse (w, v) cell
+  // whose slab of control points is at most kSlab bytes; indices within a bucket stay increasing,
+  // so params and out are still read and written forwards.
+  constexpr double kSlab = 512.0 * 1024;
+  const double row_bytes = static_cast<double>(S.nu) * sizeof(Point);
+  const int spans_v = solid.count(1) - pv, spans_w = solid.count(2) - pw;
+  const auto slab = [&](int kw, int kv) {
+    return (std::ceil(double(spans_w) / kw) + pw) * (std::ceil(double(spans_v) / kv) + pv) *
+           row_bytes;
+  };
+  while (slab(S.kw, S.kv) > kSlab && S.buckets() < 4096) {
+    // w first (down to two spans a cell): a bucket key from w alone is cheaper.
+    if (S.kw < spans_w && (S.kv >= spans_v || double(spans_w) / S.kw > 2 ||
+                           double(spans_w) / S.kw >= double(spans_v) / S.kv))
+      S.kw = std::min(spans_w, 2 * S.kw);
+    else if (S.kv < spans_v)
+      S.kv = std::min(spans_v, 2 * S.kv);
+    else
+      break;
+  }
+  S.sw = S.kw / (S.dir[2].b - S.dir[2].a);
+  S.sv = S.kv / (S.dir[1].b - S.dir[1].a);
+
+  constexpr std::ptrdiff_t kChunk = 65536;
+  const std::ptrdiff_t chunk = std::clamp<std::ptrdiff_t>(N / 8, 4096, kChunk);
+  const std::ptrdiff_t chunks = (N + chunk - 1) / chunk;
+  const Point* P = params.data();
+  Point* X = out.data();
+  detail::parallel_for(chunks, 1, [&](std::ptrdiff_t cb, std::ptrdiff_t ce) {
+    std::vector<std::uint32_t> idx(static_cast<std::size_t>(std::min(chunk, N)));
+    std::vector<std::uint32_t> key(S.buckets() > 1 ? idx.size() : 0), start(S.buckets() + 1);
+    for (std::ptrdiff_t ch = cb; ch < ce; ++ch) {
+      const std::ptrdiff_t lo = ch * chunk, n = std::min(chunk, N - lo);
+      if (S.buckets() > 1) {
+        std::fill(start.begin(), start.end(), 0u);
+        for (std::ptrdiff_t i = 0; i < n; ++i) ++start[(key[i] = S.bucket(P[lo + i])) + 1];
+        for (int k = 0; k < S.buckets(); ++k) start[k + 1] += start[k];
+        for (std::ptrdiff_t i = 0; i < n; ++i) idx[start[key[i]]++] = static_cast<std::uint32_t>(i);
+      } else {
+        for (std::ptrdiff_t i = 0; i < n; ++i) idx[i] = static_cast<std::uint32_t>(i);
       }
-      for (std::ptrdiff_t i = 0; i < n; ++i) {
-        const detail::BasisAt &bu = B[3 * i], &bv = B[3 * i + 1], &bw = B[3 * i + 2];
-        Point x(0.0);
-        for (int c = 0; c <= pw; ++c) {
-          Point xv(0.0);
-          for (int bb = 0; bb <= pv; ++bb) {
-            const Point* row = &q[(bw.first + c) * plane + (bv.first + bb) * nu + bu.first];
-            Point xu(0.0);
-            for (int a = 0; a <= pu; ++a) xu += bu.N[a] * row[a];
-            xv += bv.N[bb] * xu;
-          }
-          x += bw.N[c] * xv;
-        }
-        out[lo + i] = x;
+      for (std::ptrdiff_t i = 0; i < n; i += detail::kPointsBlock) {
+        const auto size = [&](std::ptrdiff_t at) {
+          return static_cast<int>(std::clamp<std::ptrdiff_t>(n - at, 0, detail::kPointsBlock));
+        };
+        kernel(S, P + lo, idx.data() + i, size(i), size(i + detail::kPointsBlock), X + lo);
       }
     }
   });
