@@ -6,6 +6,7 @@ Ng-Thow-Hing & Fiume 2002) and the architecture measures of `bsinfo --architectu
 Python 3 standard library only; deterministic (random.Random(SEED)); run from anywhere:
 
     python3 data/generate_fibre_sets.py          # rewrites the three files beside this script
+    python3 data/generate_fibre_sets.py --noise 0 --out /tmp   # the same muscles, noise-free
 
 Writes
   fibres-unipennate.json  one region: a unipennate muscle, parallel straight fibres between two
@@ -38,19 +39,36 @@ therefore a property of the region, not of the seeds, and it is exact:
 
 Each file carries this under "truth" (the reader ignores keys it does not know).
 
-Digitiser noise: every coordinate gets Gaussian noise of NOISE_MM (0.2 mm, a MicroScribe-class arm),
-then rounding to 0.01 mm. Each fibre is digitised at 4 to 8 points, stratified along its length
-(ends included, inner points jittered within their share), layers hold different numbers of fibres,
-and a few fibres are written insertion to origin (listed in truth.reversed_fibres as
-[region, layer, fibre]), as happens at the bench.
+Digitiser noise: every coordinate gets Gaussian noise of NOISE_MM (0.15 mm, the accuracy of a
+digitising arm at the bench), then rounding to 0.01 mm. Each fibre is digitised at 4 to 8 points,
+stratified along its length (ends included, inner points jittered within their share), layers hold
+different numbers of fibres (7 to 12, as serial dissections sample a region densely), and a few
+fibres are written insertion to origin (listed in truth.reversed_fibres as [region, layer, fibre]),
+as happens at the bench.
+
+What the noise does to the measures (the fibre CVSF interpolates the noisy points, as the paper
+does): an interpolating quadratic's end tangent takes about 2.5 times the noise over the last point
+spacing, so a single fibre's end angle is off by several degrees, and a region's mean by that over
+the square root of its fibre count. Over generator seeds 1 to 12 (this file's geometry and noise)
+the worst errors of bsinfo --architecture against the truth were 0.35% in mean fibre length, 0.8
+degrees in mean pennation angle (both ends averaged) and 1.7 degrees at a single end (the marginal
+region, whose 30 mm fibres have the closest points). The files as written (SEED) measure, with
+2000 fibres and the tendon as the line of action (tests/io_fibres_input.cpp prints them): lengths
+within 0.2%, mean pennation within 0.9 degrees (the soleus' anterior region; 0.1 to 0.4 elsewhere),
+single ends within 1.1 degrees. The noise biases angles upward: an error out of a fibre's plane
+always adds to its angle. With NOISE_MM = 0 the fibres are exact up to the quadratic interpolation of
+the soleus' arcs (0.3 degrees at their ends).
+
+Overrides for tests: --noise MM, --seed N and --out FOLDER (default: beside this script).
 """
+import argparse
 import json
 import math
 import os
 import random
 
 SEED = 20020527
-NOISE_MM = 0.2
+NOISE_MM = 0.15
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -133,10 +151,10 @@ def principal_xz(cov_xx, cov_xz, cov_zz):
 
 
 def unipennate(rng):
-    theta, length, layers, dz, width = 20.0, 60.0, 8, 10.0, 40.0
+    theta, length, layers, dz, width = 20.0, 60.0, 10, 70.0 / 9, 40.0
     fib = arc(theta, theta, length)
     A, B = (0.0, 0.0, (layers - 1) * dz), (0.0, width, 0.0)
-    reg, flipped = region(rng, "unipennate", (0.0, 0.0, 0.0), A, B, fib, length, layers, (5, 7),
+    reg, flipped = region(rng, "unipennate", (0.0, 0.0, 0.0), A, B, fib, length, layers, (7, 9),
                           reversed_at={(1, 2), (4, 0), (6, 3)})
     # The ideal parallelepiped's longest axis (see the module comment): edges A, B, E.
     E = scale(length, fib[1](0.0))
@@ -157,13 +175,13 @@ def unipennate(rng):
 
 
 def bipennate(rng):
-    theta, length, layers, dz, width = 25.0, 50.0, 7, 12.0, 35.0
+    theta, length, layers, dz, width = 25.0, 50.0, 9, 9.0, 35.0
     T = length * math.sin(math.radians(theta))
     A, B = (0.0, 0.0, (layers - 1) * dz), (0.0, width, 0.0)
     lat, f1 = region(rng, "lateral", (-T, 0.0, 0.0), A, B, arc(theta, theta, length, +1.0), length, layers,
-                     (5, 7), reversed_at={(2, 1)})
+                     (7, 9), reversed_at={(2, 1)})
     med, f2 = region(rng, "medial", (T, 0.0, 0.0), A, B, arc(theta, theta, length, -1.0), length, layers,
-                     (5, 7), reversed_at={(5, 4)})
+                     (7, 9), reversed_at={(5, 4)})
     truth = region_truth(theta, theta, length, 0.0)
     # Mirror symmetry in x and the uniform extent in y make x, y, z the principal axes; z is the
     # longest (variance (A_z^2 + E_z^2) / 12 against E_x^2 / 12 + (T/2)^2 and width^2 / 12).
@@ -183,9 +201,9 @@ def soleus(rng):
     # name, origin, layers, A's length and tilt gamma (deg from z in x-z), width B, fibre turning
     # phi_start -> phi_end (deg from z), its length, x sense, fibres per layer, reversed fibres
     spec = [
-        ("posterior", (0.0, 0.0, 0.0), 6, 80.0, 4.0, 50.0, 30.0, 16.0, 40.0, +1.0, (6, 9), {(3, 2)}),
-        ("marginal", (10.0, 53.0, 20.0), 4, 60.0, 0.0, 12.0, 12.0, 12.0, 30.0, +1.0, (3, 4), set()),
-        ("anterior", (-4.0, 5.0, 10.0), 5, 70.0, -3.0, 40.0, 22.0, 30.0, 28.0, -1.0, (5, 7), {(0, 0), (4, 1)}),
+        ("posterior", (0.0, 0.0, 0.0), 8, 80.0, 4.0, 50.0, 30.0, 16.0, 40.0, +1.0, (9, 12), {(3, 2)}),
+        ("marginal", (10.0, 53.0, 20.0), 6, 60.0, 0.0, 14.0, 12.0, 12.0, 30.0, +1.0, (6, 8), set()),
+        ("anterior", (-4.0, 5.0, 10.0), 7, 70.0, -3.0, 40.0, 22.0, 30.0, 28.0, -1.0, (8, 10), {(0, 0), (4, 1)}),
     ]
     for name, origin, layers, alen, gamma, width, p0, p1, length, sx, per_layer, rev in spec:
         g = math.radians(gamma)
@@ -201,8 +219,8 @@ def soleus(rng):
             "fit": {"degree": [2, 2, 2]}, "truth": truth}
 
 
-def write(name, doc):
-    path = os.path.join(HERE, name)
+def write(folder, name, doc):
+    path = os.path.join(folder, name)
     with open(path, "w") as f:
         # One fibre per line keeps the files small and diffable.
         f.write("{\n")
@@ -223,10 +241,17 @@ def write(name, doc):
 
 
 def main():
+    global NOISE_MM, SEED
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--noise", type=float, default=NOISE_MM, help="digitiser noise, mm (sd)")
+    p.add_argument("--seed", type=int, default=SEED)
+    p.add_argument("--out", default=HERE, help="folder to write to")
+    a = p.parse_args()
+    NOISE_MM, SEED = a.noise, a.seed
     rng = random.Random(SEED)
-    write("fibres-unipennate.json", unipennate(rng))
-    write("fibres-bipennate.json", bipennate(rng))
-    write("soleus-fibres.json", soleus(rng))
+    write(a.out, "fibres-unipennate.json", unipennate(rng))
+    write(a.out, "fibres-bipennate.json", bipennate(rng))
+    write(a.out, "soleus-fibres.json", soleus(rng))
 
 
 if __name__ == "__main__":

@@ -13,6 +13,8 @@ const std::vector<std::pair<std::string, Plugin>>& plugins() {
   static const std::vector<std::pair<std::string, Plugin>> table = {
       {"grid", detail::fit_grid_input},
       {"contours", detail::fit_contours_input},
+      {"fibres", detail::fit_fibres_input},
+      {"profiles", detail::fit_profiles_input},
   };
   return table;
 }
@@ -38,6 +40,7 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
   for (const auto& [name, plugin] : plugins()) {
     if (name != type) continue;
     FitResult r = plugin(root, options);
+    if (r.regions.empty()) r.regions.push_back({"", r.solid});
     r.report.input = file;
     r.report.type = type;
     if (root.has("name") && doc["name"].is_string()) r.report.name = doc["name"].get<std::string>();

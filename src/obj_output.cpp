@@ -8,6 +8,8 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include <cctype>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -61,49 +63,79 @@ class CapturedErrors {
 };
 }  // namespace
 
-void write_obj(const std::filesystem::path& path, const BSplineSolid& solid,
-               const std::array<int, 3>& resolution, const OutputOptions& /*options: OBJ has no
-                                                                    place for units or names*/) {
-  SurfaceTessellation s;
-  try {
-    s = tessellate_surface(solid, resolution);
-  } catch (const Error& e) {
-    throw Error(path.string() + ": " + e.what());
-  }
+void write_obj(const std::filesystem::path& path, const Regions& regions,
+               const OutputOptions& options) {
   ObjMesh mesh;
   mesh.request_vertex_normals();
+  std::vector<std::size_t> first_face;  // of each region, in the mesh's (and the file's) face order
   std::optional<CapturedErrors> refusals(std::in_place);  // handled below, not worth a message
-  std::vector<ObjMesh::VertexHandle> vh;
-  vh.reserve(s.points.size());
-  for (std::size_t n = 0; n < s.points.size(); ++n) {
-    vh.push_back(mesh.add_vertex(vec(s.points[n])));
-    mesh.set_normal(vh.back(), vec(s.normals[n]));
-  }
-  for (const auto& t : s.triangles) {
-    if (mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid()) continue;
-    // The half-edge structure refuses a triangle that would make a vertex or edge non-manifold
-    // (possible where slivers were dropped around a collapsed edge); OBJ itself has no such limit,
-    // so the triangle gets corners of its own rather than a hole.
-    ObjMesh::VertexHandle own[3];
-    for (int r = 0; r < 3; ++r) {
-      own[r] = mesh.add_vertex(vec(s.points[t[r]]));
-      mesh.set_normal(own[r], vec(s.normals[t[r]]));
+  for (const auto& region : regions) {
+    SurfaceTessellation s;
+    try {
+      s = tessellate_surface(region.solid, output_resolution(region.solid, options));
+    } catch (const Error& e) {
+      throw Error(path.string() + ": " + e.what());
     }
-    if (!mesh.add_face(own[0], own[1], own[2]).is_valid())
-      throw Error(path.string() + ": OpenMesh refused a surface triangle (" + refusals->text() +
-                  ")");
+    first_face.push_back(mesh.n_faces());
+    std::vector<ObjMesh::VertexHandle> vh;
+    vh.reserve(s.points.size());
+    for (std::size_t n = 0; n < s.points.size(); ++n) {
+      vh.push_back(mesh.add_vertex(vec(s.points[n])));
+      mesh.set_normal(vh.back(), vec(s.normals[n]));
+    }
+    for (const auto& t : s.triangles) {
+      if (mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid()) continue;
+      // The half-edge structure refuses a triangle that would make a vertex or edge non-manifold
+      // (possible where slivers were dropped around a collapsed edge); OBJ itself has no such
+      // limit, so the triangle gets corners of its own rather than a hole.
+      ObjMesh::VertexHandle own[3];
+      for (int r = 0; r < 3; ++r) {
+        own[r] = mesh.add_vertex(vec(s.points[t[r]]));
+        mesh.set_normal(own[r], vec(s.normals[t[r]]));
+      }
+      if (!mesh.add_face(own[0], own[1], own[2]).is_valid())
+        throw Error(path.string() + ": OpenMesh refused a surface triangle (" + refusals->text() +
+                    ")");
+    }
   }
   refusals.reset();
   const OpenMesh::IO::Options opt(OpenMesh::IO::Options::VertexNormal);
   // OpenMesh's OBJ writer goes through single precision whatever the mesh holds, in fixed-point
   // notation: 9 decimals are below float rounding for coordinates from 0.01 model units up.
-  CapturedErrors errors;
-  if (!OpenMesh::IO::write_mesh(mesh, path.string(), opt,
-                                std::numeric_limits<float>::max_digits10)) {
-    const std::string why = errors.text();
-    throw Error(path.string() + ": cannot write the surface" +
-                (why.empty() ? std::string() : " (OpenMesh: " + why + ")"));
+  {
+    CapturedErrors errors;
+    if (!OpenMesh::IO::write_mesh(mesh, path.string(), opt,
+                                  std::numeric_limits<float>::max_digits10)) {
+      const std::string why = errors.text();
+      throw Error(path.string() + ": cannot write the surface" +
+                  (why.empty() ? std::string() : " (OpenMesh: " + why + ")"));
+    }
   }
+  if (regions.size() == 1 && regions[0].name.empty()) return;
+  // OpenMesh has no groups: a "g" line goes before each region's first face, in the order the
+  // faces were added (which the writer keeps).
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  in.close();
+  std::string out, line;
+  std::size_t face = 0, next = 0;
+  while (std::getline(text, line)) {
+    if (line.rfind("f ", 0) == 0) {
+      while (next < regions.size() && first_face[next] == face) {
+        std::string g = regions[next++].name;
+        for (char& c : g)
+          if (std::isspace(static_cast<unsigned char>(c))) c = '_';  // one group name, not several
+        out += "g " + g + "\n";
+      }
+      ++face;
+    }
+    out += line + "\n";
+  }
+  std::ofstream o(path, std::ios::binary | std::ios::trunc);
+  o << out;
+  o.close();
+  if (!o) throw Error(path.string() + ": cannot write the surface's region groups");
 }
 
 }  // namespace bsolid::io::detail

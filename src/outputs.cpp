@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 
 namespace bsolid::io {
 
@@ -17,7 +18,9 @@ std::string lower_extension(const std::filesystem::path& p) {
 }
 }  // namespace
 
-std::vector<std::string> output_extensions() { return {".vtu", ".vtp", ".obj", ".vts", ".json"}; }
+std::vector<std::string> output_extensions() {
+  return {".vtu", ".vtp", ".obj", ".vts", ".json"};
+}
 
 OutputKind output_kind(const std::filesystem::path& path) {
   const std::string e = lower_extension(path);
@@ -40,10 +43,20 @@ void check_output_paths(const std::vector<std::filesystem::path>& paths) {
       throw Error(p.string() + ": cannot write: folder " + dir.string() + " does not exist");
     if (fs::is_directory(p, ec)) throw Error(p.string() + ": cannot write: it is a folder");
     const auto perms = fs::status(dir, ec).permissions();
-    if (!ec && (perms & (fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write)) ==
-                   fs::perms::none)
+    if (!ec && (perms & (fs::perms::owner_write | fs::perms::group_write |
+                         fs::perms::others_write)) == fs::perms::none)
       throw Error(p.string() + ": cannot write: folder " + dir.string() + " is read-only");
   }
+}
+
+void check_output_paths(const std::vector<std::filesystem::path>& paths, std::size_t regions) {
+  check_output_paths(paths);
+  if (regions == 0) throw Error("no solid to write");
+  for (const auto& p : paths)
+    if (regions > 1 && output_kind(p) == OutputKind::Lattice)
+      throw Error(p.string() + ": a .vts holds one control lattice, and this muscle has " +
+                  std::to_string(regions) +
+                  " regions (their lattices are in the .json; the meshes take them all)");
 }
 
 std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOptions& options) {
@@ -59,25 +72,35 @@ std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOpti
 namespace {
 // Writes `path`'s kind of output to `tmp`.
 void write_kind(const std::filesystem::path& path, const std::filesystem::path& tmp,
-                const BSplineSolid& solid, const OutputOptions& options) {
+                const Regions& regions, const OutputOptions& options) {
   const OutputKind kind = output_kind(path);
-  const auto res = output_resolution(solid, options);
-  for (int d = 0; d < 3; ++d)
-    if (res[d] < 2) throw Error(path.string() + ": resolution must be at least 2 in every direction");
-  {
-    switch (kind) {
-      case OutputKind::VolumeMesh: detail::write_vtu(tmp, solid, res, options); break;
-      case OutputKind::Surface: detail::write_vtp(tmp, solid, res, options); break;
-      case OutputKind::SurfaceObj: detail::write_obj(tmp, solid, res, options); break;
-      case OutputKind::Lattice: detail::write_vts(tmp, solid, options); break;
-      case OutputKind::SolidFile: {
-        SolidFile f{solid, options.units, options.name, options.source};
-        const std::string text = solid_file_text(f);
-        std::FILE* fp = std::fopen(tmp.c_str(), "wb");
-        if (!fp || std::fwrite(text.data(), 1, text.size(), fp) != text.size() || std::fclose(fp) != 0)
-          throw Error(path.string() + ": cannot write the file");
-        break;
-      }
+  for (const auto& r : regions) {
+    const auto res = output_resolution(r.solid, options);
+    for (int d = 0; d < 3; ++d)
+      if (res[d] < 2)
+        throw Error(path.string() + ": resolution must be at least 2 in every direction");
+  }
+  switch (kind) {
+    case OutputKind::VolumeMesh:
+      detail::write_vtu(tmp, regions, options);
+      break;
+    case OutputKind::Surface:
+      detail::write_vtp(tmp, regions, options);
+      break;
+    case OutputKind::SurfaceObj:
+      detail::write_obj(tmp, regions, options);
+      break;
+    case OutputKind::Lattice:
+      detail::write_vts(tmp, regions.front().solid, options);
+      break;
+    case OutputKind::SolidFile: {
+      const std::string text =
+          solids_file_text(SolidsFile{options.units, options.name, options.source, regions});
+      std::FILE* fp = std::fopen(tmp.c_str(), "wb");
+      bool ok = fp && std::fwrite(text.data(), 1, text.size(), fp) == text.size();
+      if (fp && std::fclose(fp) != 0) ok = false;
+      if (!ok) throw Error(path.string() + ": cannot write the file");
+      break;
     }
   }
 }
@@ -90,13 +113,18 @@ void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
 
 void write_outputs(const std::vector<std::filesystem::path>& paths, const BSplineSolid& solid,
                    const OutputOptions& options) {
-  check_output_paths(paths);
+  write_outputs(paths, Regions{{"", solid}}, options);
+}
+
+void write_outputs(const std::vector<std::filesystem::path>& paths, const Regions& regions,
+                   const OutputOptions& options) {
+  check_output_paths(paths, regions.size());
   std::vector<std::filesystem::path> tmps;
   std::error_code ec;
   try {
     for (const auto& p : paths) {
       tmps.push_back(temporary_beside(p));
-      write_kind(p, tmps.back(), solid, options);
+      write_kind(p, tmps.back(), regions, options);
     }
   } catch (const std::exception& e) {
     for (const auto& t : tmps) std::filesystem::remove(t, ec);

@@ -5,25 +5,19 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 namespace bsolid::io {
 
 using detail::Node;
 
-SolidFile read_solid_file(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const auto doc = detail::parse_json_file(path);
-  const Node root{doc, file, ""};
-  if (!root.value.is_object()) root.fail("expected a JSON object");
-  if (root["format"].string() != "bsolid")
-    root["format"].fail("expected \"bsolid\" (this is not a solid file)");
-  const int version = root["version"].integer();
-  if (version != 1) root["version"].fail("unsupported version " + std::to_string(version) + " (this build reads 1)");
-  SolidFile out;
-  if (root.has("units")) out.units = root["units"].string();
-  if (root.has("name")) out.name = root["name"].string();
-  if (root.has("source") && root["source"].value.is_string()) out.source = root["source"].string();
+namespace {
+
+// The solid keys (degree, periodic, knots, control_points) of `root`, the file's top level or one
+// entry of "regions".
+BSplineSolid read_solid_keys(const Node& root) {
   const auto degree = root["degree"].fixed<3>([](Node n) { return n.integer(); });
   const auto periodic = root["periodic"].fixed<3>([](Node n) { return n.boolean(); });
   std::array<KnotVector, 3> kv;
@@ -64,39 +58,80 @@ SolidFile read_solid_file(const std::filesystem::path& path) {
           if (idx[d] < m) continue;
           const std::size_t at = (static_cast<std::size_t>(k) * n[1] + j) * n[0] + i;
           idx[d] -= m;
-          const std::size_t src = (static_cast<std::size_t>(idx[2]) * n[1] + idx[1]) * n[0] + idx[0];
+          const std::size_t src =
+              (static_cast<std::size_t>(idx[2]) * n[1] + idx[1]) * n[0] + idx[0];
           if (glm::length(q[at] - q[src]) > 1e-9 * (1.0 + glm::length(q[src])))
             cp[at].fail(std::string("direction ") + "uvw"[d] +
                         " is periodic, but this wrapped control point differs from control point " +
                         std::to_string(src) + " it must repeat");
         }
   }
-  out.solid = BSplineSolid(std::move(kv), std::move(q));
+  return BSplineSolid(std::move(kv), std::move(q));
+}
+
+SolidsFile read_any(const std::filesystem::path& path, std::string* regions_path) {
+  const std::string file = path.string();
+  const auto doc = detail::parse_json_file(path);
+  const Node root{doc, file, ""};
+  if (!root.value.is_object()) root.fail("expected a JSON object");
+  if (root["format"].string() != "bsolid")
+    root["format"].fail("expected \"bsolid\" (this is not a solid file)");
+  const int version = root["version"].integer();
+  if (version != 1)
+    root["version"].fail("unsupported version " + std::to_string(version) +
+                         " (this build reads 1)");
+  SolidsFile out;
+  if (root.has("units")) out.units = root["units"].string();
+  if (root.has("name")) out.name = root["name"].string();
+  if (root.has("source") && root["source"].value.is_string()) out.source = root["source"].string();
+  if (!root.has("regions")) {
+    out.regions.push_back({"", read_solid_keys(root)});
+    return out;
+  }
+  // Both forms at once would leave a reader to guess which solid is meant.
+  for (const char* key : {"degree", "periodic", "knots", "control_points"})
+    if (root.has(key))
+      root[key].fail("a multi-region file keeps its solids under \"regions\"; \"" +
+                     std::string(key) + "\" does not belong at the top level");
+  const Node regions = root["regions"];
+  regions.array(1);
+  if (regions_path) *regions_path = regions.path;
+  std::map<std::string, std::string> seen;  // name -> JSON path
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const Node reg = regions[r];
+    if (!reg.value.is_object())
+      reg.fail(std::string("expected a region object, got ") + reg.value.type_name());
+    const Node name = reg["name"];
+    const std::string n = name.string();
+    if (n.empty()) name.fail("a region needs a name");
+    if (auto it = seen.find(n); it != seen.end())
+      name.fail("duplicate region name \"" + n + "\" (also at " + it->second + ")");
+    seen[n] = name.path;
+    out.regions.push_back({n, read_solid_keys(reg)});
+  }
   return out;
 }
 
-namespace {
 void put_number(std::ostringstream& os, double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", x);
   os << buf;
 }
-std::string quoted(const std::string& s) { return nlohmann::json(s).dump(); }
-}  // namespace
+std::string quoted(const std::string& s) {
+  return nlohmann::json(s).dump();
+}
 
-std::string solid_file_text(const SolidFile& f) {
-  const BSplineSolid& s = f.solid;
-  std::ostringstream os;
-  os << "{\n  \"format\": \"bsolid\",\n  \"version\": 1,\n  \"units\": " << quoted(f.units) << ",\n";
-  if (!f.name.empty()) os << "  \"name\": " << quoted(f.name) << ",\n";
-  if (!f.source.empty()) os << "  \"source\": " << quoted(f.source) << ",\n";
-  os << "  \"degree\": [" << s.degree(0) << ", " << s.degree(1) << ", " << s.degree(2) << "],\n";
-  os << "  \"periodic\": [";
+// The solid keys, each line indented by `in`; the last line has no trailing comma.
+void put_solid_keys(std::ostringstream& os, const BSplineSolid& s, const std::string& in) {
+  os << in << "\"degree\": [" << s.degree(0) << ", " << s.degree(1) << ", " << s.degree(2)
+     << "],\n";
+  os << in << "\"periodic\": [";
   for (int d = 0; d < 3; ++d) os << (d ? ", " : "") << (s.closed(d) ? "true" : "false");
-  os << "],\n  \"counts\": [" << s.count(0) << ", " << s.count(1) << ", " << s.count(2) << "],\n";
-  os << "  \"knots\": [\n";
+  os << "],\n"
+     << in << "\"counts\": [" << s.count(0) << ", " << s.count(1) << ", " << s.count(2) << "],\n";
+  os << in << "\"knots\": [\n";
   for (int d = 0; d < 3; ++d) {
-    os << "    [";
+    os << in << "  [";
     const auto& t = s.knots(d).knots;
     for (std::size_t i = 0; i < t.size(); ++i) {
       if (i) os << ", ";
@@ -104,10 +139,10 @@ std::string solid_file_text(const SolidFile& f) {
     }
     os << (d < 2 ? "],\n" : "]\n");
   }
-  os << "  ],\n  \"control_points\": [\n";
+  os << in << "],\n" << in << "\"control_points\": [\n";
   const auto& q = s.control_points();
   for (std::size_t i = 0; i < q.size(); ++i) {
-    os << "    [";
+    os << in << "  [";
     put_number(os, q[i].x);
     os << ", ";
     put_number(os, q[i].y);
@@ -115,18 +150,79 @@ std::string solid_file_text(const SolidFile& f) {
     put_number(os, q[i].z);
     os << (i + 1 < q.size() ? "],\n" : "]\n");
   }
-  os << "  ]\n}\n";
-  return os.str();
+  os << in << "]\n";
 }
 
-void write_solid_file(const std::filesystem::path& path, const SolidFile& file) {
-  const std::string text = solid_file_text(file);
+void put_header(std::ostringstream& os, const std::string& units, const std::string& name,
+                const std::string& source) {
+  os << "{\n  \"format\": \"bsolid\",\n  \"version\": 1,\n  \"units\": " << quoted(units) << ",\n";
+  if (!name.empty()) os << "  \"name\": " << quoted(name) << ",\n";
+  if (!source.empty()) os << "  \"source\": " << quoted(source) << ",\n";
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
     out.close();
     if (!out) throw Error(path.string() + ": cannot write the file");
   });
+}
+
+}  // namespace
+
+SolidFile read_solid_file(const std::filesystem::path& path) {
+  std::string regions_path;
+  SolidsFile all = read_any(path, &regions_path);
+  if (all.regions.size() > 1)
+    throw DataError(path.string(), regions_path,
+                    "the file holds " + std::to_string(all.regions.size()) +
+                        " regions, and this reader takes one solid (read_solids reads them all)");
+  SolidFile out{std::move(all.regions[0].solid), all.units, all.name, all.source};
+  if (out.name.empty()) out.name = all.regions[0].name;
+  return out;
+}
+
+SolidsFile read_solids(const std::filesystem::path& path) {
+  return read_any(path, nullptr);
+}
+
+std::string solid_file_text(const SolidFile& f) {
+  std::ostringstream os;
+  put_header(os, f.units, f.name, f.source);
+  put_solid_keys(os, f.solid, "  ");
+  os << "}\n";
+  return os.str();
+}
+
+std::string solids_file_text(const SolidsFile& f) {
+  if (f.regions.empty()) throw Error("solid file: no solid to write");
+  if (f.regions.size() == 1 && f.regions[0].name.empty())
+    return solid_file_text({f.regions[0].solid, f.units, f.name, f.source});
+  std::set<std::string> names;
+  for (const auto& r : f.regions) {
+    if (r.name.empty()) throw Error("solid file: every region of a multi-region file needs a name");
+    if (!names.insert(r.name).second)
+      throw Error("solid file: duplicate region name \"" + r.name + "\"");
+  }
+  std::ostringstream os;
+  put_header(os, f.units, f.name, f.source);
+  os << "  \"regions\": [\n";
+  for (std::size_t r = 0; r < f.regions.size(); ++r) {
+    os << "    {\n      \"name\": " << quoted(f.regions[r].name) << ",\n";
+    put_solid_keys(os, f.regions[r].solid, "      ");
+    os << (r + 1 < f.regions.size() ? "    },\n" : "    }\n");
+  }
+  os << "  ]\n}\n";
+  return os.str();
+}
+
+void write_solid_file(const std::filesystem::path& path, const SolidFile& file) {
+  write_text(path, solid_file_text(file));
+}
+
+void write_solids(const std::filesystem::path& path, const SolidsFile& file) {
+  write_text(path, solids_file_text(file));
 }
 
 }  // namespace bsolid::io

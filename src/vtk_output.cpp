@@ -7,6 +7,7 @@
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkCommand.h>
 #include <vtkDoubleArray.h>
@@ -25,6 +26,7 @@
 #include <vtkXMLStructuredGridWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -75,6 +77,24 @@ vtkSmartPointer<vtkCellArray> make_cells(const std::vector<std::array<std::size_
     c->InsertNextCell(static_cast<vtkIdType>(K), ids);
   }
   return c;
+}
+
+vtkSmartPointer<vtkIntArray> make_ints(const char* name, const std::vector<int>& v) {
+  auto a = vtkSmartPointer<vtkIntArray>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(1);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
+  for (std::size_t n = 0; n < v.size(); ++n) a->SetValue(static_cast<vtkIdType>(n), v[n]);
+  return a;
+}
+
+// RegionNames[i] names Region i; left out for the one unnamed solid of a single-region input.
+void add_region_names(vtkDataObject* data, const Regions& regions) {
+  if (regions.size() == 1 && regions[0].name.empty()) return;
+  vtkNew<vtkStringArray> a;
+  a->SetName("RegionNames");
+  for (const auto& r : regions) a->InsertNextValue(r.name);
+  data->GetFieldData()->AddArray(a);
 }
 
 // Units, name and source travel with the data set so a viewer can label it.
@@ -130,9 +150,32 @@ void write_xml(const std::filesystem::path& path, vtkDataObject* data, const cha
 
 }  // namespace
 
-void write_vtu(const std::filesystem::path& path, const BSplineSolid& solid,
-               const std::array<int, 3>& resolution, const OutputOptions& options) {
-  const VolumeTessellation m = sampled(path, [&] { return tessellate_volume(solid, resolution); });
+void write_vtu(const std::filesystem::path& path, const Regions& regions,
+               const OutputOptions& options) {
+  // Every region's hexahedra in one grid, region after region, so that a viewer shows the muscle
+  // whole and can threshold on Region.
+  VolumeTessellation all;
+  std::vector<int> region_of_cell;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const BSplineSolid& solid = regions[r].solid;
+    VolumeTessellation m =
+        sampled(path, [&] { return tessellate_volume(solid, output_resolution(solid, options)); });
+    region_of_cell.insert(region_of_cell.end(), m.cells.size(), static_cast<int>(r));
+    if (r == 0) {  // the common single-region case: no copy
+      all = std::move(m);
+      continue;
+    }
+    const std::size_t offset = all.points.size();
+    for (auto& c : m.cells) {
+      for (auto& id : c) id += offset;
+      all.cells.push_back(c);
+    }
+    all.points.insert(all.points.end(), m.points.begin(), m.points.end());
+    all.material.insert(all.material.end(), m.material.begin(), m.material.end());
+    all.fibre.insert(all.fibre.end(), m.fibre.begin(), m.fibre.end());
+    all.jacobian.insert(all.jacobian.end(), m.jacobian.begin(), m.jacobian.end());
+  }
+  const VolumeTessellation& m = all;
   vtkNew<vtkUnstructuredGrid> grid;
   grid->SetPoints(make_points(m.points));
   grid->SetCells(VTK_HEXAHEDRON, make_cells(m.cells));
@@ -146,21 +189,44 @@ void write_vtu(const std::filesystem::path& path, const BSplineSolid& solid,
   for (std::size_t n = 0; n < m.jacobian.size(); ++n)
     jac->SetValue(static_cast<vtkIdType>(n), m.jacobian[n]);
   pd->AddArray(jac);
+  grid->GetCellData()->AddArray(make_ints("Region", region_of_cell));
   add_field_data(grid, options);
+  add_region_names(grid, regions);
   write_xml<vtkXMLUnstructuredGridWriter>(path, grid, "volume mesh");
 }
 
-void write_vtp(const std::filesystem::path& path, const BSplineSolid& solid,
-               const std::array<int, 3>& resolution, const OutputOptions& options) {
-  const SurfaceTessellation s =
-      sampled(path, [&] { return tessellate_surface(solid, resolution); });
+void write_vtp(const std::filesystem::path& path, const Regions& regions,
+               const OutputOptions& options) {
+  SurfaceTessellation all;
+  std::vector<int> region_of_cell;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const BSplineSolid& solid = regions[r].solid;
+    SurfaceTessellation s =
+        sampled(path, [&] { return tessellate_surface(solid, output_resolution(solid, options)); });
+    region_of_cell.insert(region_of_cell.end(), s.triangles.size(), static_cast<int>(r));
+    if (r == 0) {
+      all = std::move(s);
+      continue;
+    }
+    const std::size_t offset = all.points.size();
+    for (auto& t : s.triangles) {
+      for (auto& id : t) id += offset;
+      all.triangles.push_back(t);
+    }
+    all.points.insert(all.points.end(), s.points.begin(), s.points.end());
+    all.normals.insert(all.normals.end(), s.normals.begin(), s.normals.end());
+    all.material.insert(all.material.end(), s.material.begin(), s.material.end());
+  }
+  const SurfaceTessellation& s = all;
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(make_points(s.points));
   poly->SetPolys(make_cells(s.triangles));
   vtkPointData* pd = poly->GetPointData();
   pd->SetNormals(make_vectors("Normals", s.normals));
   pd->AddArray(make_vectors("MaterialCoordinates", s.material));
+  poly->GetCellData()->AddArray(make_ints("Region", region_of_cell));
   add_field_data(poly, options);
+  add_region_names(poly, regions);
   write_xml<vtkXMLPolyDataWriter>(path, poly, "surface");
 }
 
@@ -187,6 +253,75 @@ void write_vts(const std::filesystem::path& path, const BSplineSolid& solid,
   grid->GetPointData()->AddArray(index);
   add_field_data(grid, options);
   write_xml<vtkXMLStructuredGridWriter>(path, grid, "control lattice");
+}
+
+void write_fibres_vtp(const std::filesystem::path& path, const MuscleFibres& fibres,
+                      const FibreOutputOptions& options) {
+  std::vector<Point> x, material;
+  std::vector<int> region;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkDoubleArray> length, pennation, attachment, seed;
+  length->SetName("Length");
+  pennation->SetName("PennationAngle");
+  pennation->SetNumberOfComponents(2);
+  pennation->SetComponentName(0, "origin");
+  pennation->SetComponentName(1, "insertion");
+  attachment->SetName("AttachmentAngle");
+  attachment->SetNumberOfComponents(2);
+  attachment->SetComponentName(0, "origin");
+  attachment->SetComponentName(1, "insertion");
+  seed->SetName("Seed");
+  seed->SetNumberOfComponents(2);
+  seed->SetComponentName(0, "u");
+  seed->SetComponentName(1, "v");
+  const double deg = 180 / std::numbers::pi;
+  for (std::size_t r = 0; r < fibres.regions.size(); ++r) {
+    const RegionFibres& rf = fibres.regions[r];
+    for (std::size_t i = 0; i < rf.fibres.size(); ++i) {
+      const TracedFibre& f = rf.fibres[i];
+      const FibreMeasures& m = rf.measures[i];
+      std::vector<vtkIdType> ids;
+      for (std::size_t k = 0; k < f.points.size(); ++k) {
+        ids.push_back(static_cast<vtkIdType>(x.size()));
+        x.push_back(f.points[k]);
+        material.push_back(Point(f.u, f.v, f.w[k]));
+      }
+      lines->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+      length->InsertNextValue(f.length);
+      pennation->InsertNextTuple2(m.pennation_start * deg, m.pennation_end * deg);
+      attachment->InsertNextTuple2(m.attachment_start * deg, m.attachment_end * deg);
+      seed->InsertNextTuple2(f.u, f.v);
+      region.push_back(static_cast<int>(r));
+    }
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(make_points(x));
+  poly->SetLines(lines);
+  poly->GetPointData()->AddArray(make_vectors("MaterialCoordinates", material));
+  vtkCellData* cd = poly->GetCellData();
+  cd->AddArray(length);
+  cd->AddArray(pennation);
+  cd->AddArray(attachment);
+  cd->AddArray(make_ints("Region", region));
+  cd->AddArray(seed);
+  add_field_data(poly, OutputOptions{std::nullopt, options.units, options.name, options.source});
+  vtkDataObject* data = poly;
+  const auto add_string = [&](const char* name, const std::vector<std::string>& values) {
+    if (values.empty()) return;
+    vtkNew<vtkStringArray> a;
+    a->SetName(name);
+    for (const auto& v : values) a->InsertNextValue(v);
+    data->GetFieldData()->AddArray(a);
+  };
+  add_string("RegionNames", options.region_names);
+  add_string("Seeds", options.seeds.empty() ? std::vector<std::string>{}
+                                            : std::vector<std::string>{options.seeds});
+  vtkNew<vtkDoubleArray> axis;
+  axis->SetName("LineOfAction");
+  axis->SetNumberOfComponents(3);
+  axis->InsertNextTuple3(fibres.line_of_action.x, fibres.line_of_action.y, fibres.line_of_action.z);
+  data->GetFieldData()->AddArray(axis);
+  write_xml<vtkXMLPolyDataWriter>(path, poly, "fibres");
 }
 
 }  // namespace bsolid::io::detail

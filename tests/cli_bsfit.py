@@ -73,4 +73,39 @@ soleus = os.path.join(a.data, "soleus-contours.json")
 if check(os.path.exists(soleus), "data/soleus-contours.json is bundled"):
     code, out, err = run(a, "bsfit", soleus, "-o", os.path.join(w, "soleus.vtu"), "-o", os.path.join(w, "soleus.json"))
     check("(no fold)" in out, f"bundled soleus fits without folds:\n{out}")
+
+# ---- the fibres input: several regions in every output, bad fibre sets refused ----
+fib = os.path.join(a.data, "soleus-fibres.json")
+outs = [os.path.join(w, "soleus-fibres" + e) for e in (".json", ".vtu", ".vtp", ".obj")]
+code, out, err = run(a, "bsfit", fib, *sum((["-o", o] for o in outs), []))
+for line in ("(fibres, soleus (synthetic))", "reversed 3 fibres digitised insertion to origin",
+             "regions     3: posterior, marginal, anterior", "region      marginal: control", "(no fold)",
+             "fidelity    fibre points to the solid"):
+    check(line in out, f"fibres summary has '{line}':\n{out}")
+check(all(os.path.getsize(o) > 0 for o in outs), "every output of a fibre fit is written")
+check([r["name"] for r in json.load(open(outs[0]))["regions"]] == ["posterior", "marginal", "anterior"],
+      "the solid file holds the three regions")
+code, _, err = run(a, "bsfit", fib, "-o", os.path.join(w, "lat.json"), "-o", os.path.join(w, "lat.vts"),
+                   expect_ok=False)
+check(code != 0 and ".vts" in err and "3 regions" in err, f"a .vts of three regions is refused: {err}")
+check(not os.path.exists(os.path.join(w, "lat.json")), "and nothing else is written")
+
+good = json.load(open(os.path.join(a.data, "fibres-bipennate.json")))
+bad = json.loads(json.dumps(good)); bad["regions"][1]["name"] = "lateral"
+refused("fibres_duplicate", bad, ["/regions/1/name", "duplicate region name"])
+bad = json.loads(json.dumps(good)); bad["regions"][0]["layers"][3] = []
+refused("fibres_empty_layer", bad, ["/regions/0/layers/3", "a layer without fibres"])
+bad = json.loads(json.dumps(good)); bad["regions"][1]["layers"] = []
+refused("fibres_no_layers", bad, ["/regions/1/layers", "a region without layers"])
+bad = json.loads(json.dumps(good)); bad["regions"][0]["layers"][2][1] = [[1, 2, 3]]
+refused("fibres_one_point", bad, ["/regions/0/layers/2/1", "two distinct points"])
+bad = json.loads(json.dumps(good)); bad["regions"][0]["layers"][2][1][0][2] = "1e999"
+refused("fibres_string", bad, ["/regions/0/layers/2/1/0/2", "number"])
+# Layer 4 of the medial half moved 15 mm down the tendon, 6.3 mm along the layers' normal where
+# they are 3.8 mm apart: it crosses layer 3.
+bad = json.loads(json.dumps(good))
+for f in bad["regions"][1]["layers"][4]:
+    for p in f:
+        p[2] -= 15.0
+refused("fibres_crossing", bad, ["/regions/1/layers/4", "crosses layer 3"])
 finish("cli_bsfit")

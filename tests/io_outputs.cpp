@@ -7,6 +7,7 @@
 #include <bsolid/tessellate.hpp>
 
 #include <gtest/gtest.h>
+#include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -337,6 +338,145 @@ TEST(Outputs, FailedWriteKeepsAnExistingTarget) {
   }
   EXPECT_EQ(read_text(target), "old");
   EXPECT_EQ(listing(dir), std::vector<std::string>{"mesh.vtu"});
+}
+
+// ---- several regions (a fibre-set muscle): every output carries them all ----
+
+bsolid::io::Regions two_regions() {
+  // The spindle and a shifted, pinched copy: different shapes, different mesh sizes.
+  BSplineSolid b = spindle(true);
+  std::vector<Point> q = b.control_points();
+  for (auto& p : q) p += Point(30, 0, 0);
+  return {{"posterior", spindle()}, {"marginal", BSplineSolid(b.knot_vectors(), q)}};
+}
+
+std::string field_value(vtkDataObject* data, const char* name, vtkIdType i) {
+  auto* a = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name));
+  return a && a->GetNumberOfValues() > i ? a->GetValue(i) : std::string("<missing>");
+}
+
+TEST(Outputs, SeveralRegionsInOneVolumeMesh) {
+  const fs::path dir = folder(), path = dir / "muscle.vtu";
+  const auto regions = two_regions();
+  const auto o = options();
+  bsolid::io::write_outputs({path}, regions, o);
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"muscle.vtu"});
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkUnstructuredGrid* g = reader->GetOutput();
+  // Region after region: each one's tessellation, its cells offset by the points before it.
+  std::vector<Point> points, material;
+  std::vector<std::array<std::size_t, 8>> cells;
+  std::vector<int> region;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const auto m = bsolid::tessellate_volume(regions[r].solid, *o.resolution);
+    const std::size_t offset = points.size();
+    points.insert(points.end(), m.points.begin(), m.points.end());
+    material.insert(material.end(), m.material.begin(), m.material.end());
+    for (auto c : m.cells) {
+      for (auto& id : c) id += offset;
+      cells.push_back(c);
+      region.push_back(static_cast<int>(r));
+    }
+  }
+  expect_points(g->GetPoints(), points);
+  expect_array(g->GetPointData()->GetArray("MaterialCoordinates"), 3, material);
+  ASSERT_EQ(g->GetNumberOfCells(), static_cast<vtkIdType>(cells.size()));
+  vtkNew<vtkIdList> ids;
+  vtkDataArray* reg = g->GetCellData()->GetArray("Region");
+  ASSERT_NE(reg, nullptr);
+  for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c) {
+    g->GetCellPoints(c, ids);
+    for (int k = 0; k < 8; ++k) ASSERT_EQ(ids->GetId(k), static_cast<vtkIdType>(cells[c][k]));
+    ASSERT_EQ(reg->GetTuple1(c), region[c]) << c;
+  }
+  EXPECT_EQ(field_value(g, "RegionNames", 0), "posterior");
+  EXPECT_EQ(field_value(g, "RegionNames", 1), "marginal");
+  EXPECT_EQ(field_string(g, "Name"), "spindle");
+}
+
+TEST(Outputs, SeveralRegionsInOneSurfaceAndObj) {
+  const fs::path dir = folder(), vtp = dir / "muscle.vtp", obj = dir / "muscle.obj";
+  const auto regions = two_regions();
+  const auto o = options();
+  bsolid::io::write_outputs({vtp, obj}, regions, o);
+  std::size_t triangles = 0, points = 0;
+  std::vector<std::size_t> per_region;
+  for (const auto& r : regions) {
+    const auto sf = bsolid::tessellate_surface(r.solid, *o.resolution);
+    per_region.push_back(sf.triangles.size());
+    triangles += sf.triangles.size();
+    points += sf.points.size();
+  }
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(vtp.c_str());
+  reader->Update();
+  vtkPolyData* p = reader->GetOutput();
+  ASSERT_EQ(p->GetNumberOfPolys(), static_cast<vtkIdType>(triangles));
+  ASSERT_EQ(p->GetNumberOfPoints(), static_cast<vtkIdType>(points));
+  vtkDataArray* reg = p->GetCellData()->GetArray("Region");
+  ASSERT_NE(reg, nullptr);
+  for (vtkIdType c = 0; c < p->GetNumberOfCells(); ++c)
+    ASSERT_EQ(reg->GetTuple1(c), c < static_cast<vtkIdType>(per_region[0]) ? 0 : 1) << c;
+  EXPECT_EQ(field_value(p, "RegionNames", 1), "marginal");
+  // The .obj: every region's triangles, read back by OpenMesh, and one group line per region
+  // before its first face.
+  ObjMesh mesh;
+  ASSERT_TRUE(OpenMesh::IO::read_mesh(mesh, obj.string()));
+  EXPECT_EQ(mesh.n_faces(), triangles);
+  std::istringstream text(read_text(obj));
+  std::string line;
+  std::vector<std::string> groups;
+  std::vector<std::size_t> faces_before;
+  std::size_t faces = 0;
+  while (std::getline(text, line)) {
+    if (line.rfind("g ", 0) == 0) groups.push_back(line.substr(2)), faces_before.push_back(faces);
+    if (line.rfind("f ", 0) == 0) ++faces;
+  }
+  EXPECT_EQ(groups, (std::vector<std::string>{"posterior", "marginal"}));
+  EXPECT_EQ(faces_before, (std::vector<std::size_t>{0, per_region[0]}));
+}
+
+TEST(Outputs, SingleRegionMeshesCarryAZeroRegion) {
+  const fs::path dir = folder(), path = dir / "one.vtu";
+  bsolid::io::write_output(path, spindle(), options());
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkDataArray* reg = reader->GetOutput()->GetCellData()->GetArray("Region");
+  ASSERT_NE(reg, nullptr);
+  double range[2];
+  reg->GetRange(range);
+  EXPECT_EQ(range[0], 0.0);
+  EXPECT_EQ(range[1], 0.0);
+  // No region names for the one unnamed solid.
+  EXPECT_EQ(reader->GetOutput()->GetFieldData()->GetAbstractArray("RegionNames"), nullptr);
+}
+
+TEST(Outputs, SeveralRegionsInTheSolidFile) {
+  const fs::path dir = folder(), path = dir / "muscle.json";
+  const auto regions = two_regions();
+  bsolid::io::write_outputs({path}, regions, options());
+  const auto f = bsolid::io::read_solids(path);
+  ASSERT_EQ(f.regions.size(), 2u);
+  EXPECT_EQ(f.name, "spindle");
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(f.regions[r].name, regions[r].name);
+    EXPECT_EQ(f.regions[r].solid.control_points(), regions[r].solid.control_points());  // %.17g
+  }
+}
+
+TEST(Outputs, ALatticeFileTakesOneRegion) {
+  const fs::path dir = folder();
+  try {
+    bsolid::io::write_outputs({dir / "a.json", dir / "a.vts"}, two_regions(), options());
+    ADD_FAILURE() << "a .vts of two regions was written";
+  } catch (const bsolid::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("a.vts"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("2 regions"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(listing(dir).empty());  // the .json was not written either
 }
 
 }  // namespace

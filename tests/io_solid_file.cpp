@@ -19,7 +19,7 @@ namespace {
 fs::path tmp_dir() {
   // One folder per test: ctest runs the cases of this file as parallel processes.
   const fs::path d = fs::path(BSOLID_TEST_TMP) / "solid_file" /
-                    ::testing::UnitTest::GetInstance()->current_test_info()->name();
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(d);
   return d;
 }
@@ -155,4 +155,101 @@ TEST(SolidFile, WriteIntoMissingFolderLeavesNothing) {
   const fs::path p = tmp_dir() / "no" / "such" / "folder" / "s.json";
   EXPECT_THROW(io::write_solid_file(p, {tube(), "mm", "", ""}), Error);
   EXPECT_FALSE(fs::exists(p));
+}
+
+// ---- the multi-region form ----
+
+namespace {
+io::SolidsFile muscle() {
+  BSplineSolid b = fit_solid(Tube{}, SolidShape{{2, 8, 4}, {1, 2, 2}});
+  return {"mm", "soleus", "test", {{"posterior", tube()}, {"marginal", b}}};
+}
+}  // namespace
+
+TEST(SolidFile, RegionsRoundTripBitExact) {
+  const auto m = muscle();
+  const fs::path p = tmp_dir() / "muscle.json";
+  io::write_solids(p, m);
+  const auto back = io::read_solids(p);
+  EXPECT_EQ(back.units, "mm");
+  EXPECT_EQ(back.name, "soleus");
+  EXPECT_EQ(back.source, "test");
+  ASSERT_EQ(back.regions.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(back.regions[r].name, m.regions[r].name);
+    EXPECT_EQ(back.regions[r].solid.control_points(), m.regions[r].solid.control_points());
+    for (int d = 0; d < 3; ++d)
+      EXPECT_EQ(back.regions[r].solid.knots(d).knots, m.regions[r].solid.knots(d).knots);
+  }
+  // Each region holds the single form's solid keys.
+  const auto j = nlohmann::json::parse(io::solids_file_text(m));
+  EXPECT_FALSE(j.contains("control_points"));
+  for (const char* key : {"name", "degree", "periodic", "counts", "knots", "control_points"})
+    EXPECT_TRUE(j["regions"][1].contains(key)) << key;
+}
+
+TEST(SolidFile, OneUnnamedRegionIsTheSingleForm) {
+  const BSplineSolid s = tube();
+  const io::SolidsFile one{"mm", "tube", "test", {{"", s}}};
+  EXPECT_EQ(io::solids_file_text(one), io::solid_file_text({s, "mm", "tube", "test"}));
+  // Read back either way.
+  const fs::path p = tmp_dir() / "one.json";
+  io::write_solids(p, one);
+  const auto all = io::read_solids(p);
+  ASSERT_EQ(all.regions.size(), 1u);
+  EXPECT_EQ(all.regions[0].name, "");
+  EXPECT_EQ(io::read_solid_file(p).solid.control_points(), s.control_points());
+}
+
+TEST(SolidFile, TheSingleReaderTakesOneRegionAndRefusesSeveral) {
+  auto m = muscle();
+  const fs::path p = tmp_dir() / "regions.json";
+  io::write_solids(p, m);
+  try {
+    io::read_solid_file(p);
+    FAIL() << "two regions read as one solid";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.json_path(), "/regions");
+    EXPECT_NE(e.reason().find("2 regions"), std::string::npos) << e.what();
+  }
+  m.regions.resize(1);
+  io::write_solids(p, m);
+  const auto f = io::read_solid_file(p);
+  EXPECT_EQ(f.solid.control_points(), m.regions[0].solid.control_points());
+  EXPECT_EQ(f.name, "soleus");
+}
+
+TEST(SolidFile, BadRegionsNameTheJsonPath) {
+  const auto good = nlohmann::json::parse(io::solids_file_text(muscle()));
+  const auto expect = [](const nlohmann::json& j, const std::string& path,
+                         const std::string& words) {
+    const fs::path p = write("bad_regions.json", j);
+    try {
+      io::read_solids(p);
+      ADD_FAILURE() << "no error for " << path;
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.json_path(), path) << e.what();
+      EXPECT_NE(e.reason().find(words), std::string::npos) << e.what();
+    }
+  };
+  auto j = good;
+  j["regions"][1]["name"] = "posterior";
+  expect(j, "/regions/1/name", "duplicate region name \"posterior\" (also at /regions/0/name)");
+  j = good, j["regions"][0]["name"] = "";
+  expect(j, "/regions/0/name", "needs a name");
+  j = good, j["regions"][0].erase("name");
+  expect(j, "/regions/0", "missing key \"name\"");
+  j = good, j["regions"] = nlohmann::json::array();
+  expect(j, "/regions", "at least 1");
+  j = good, j["regions"][1]["control_points"][5] = {1, "x", 2};
+  expect(j, "/regions/1/control_points/5/1", "expected a number");
+  j = good, j["regions"][0]["knots"][2][4] = 0.9, j["regions"][0]["knots"][2][5] = 0.1;
+  expect(j, "/regions/0/knots/2", "decrease");
+  j = good, j["degree"] = {1, 2, 2};
+  expect(j, "/degree", "does not belong at the top level");
+  j = good, j["regions"][1] = 3;
+  expect(j, "/regions/1", "expected a region object");
+  EXPECT_THROW(io::solids_file_text({"mm", "", "", {{"a", tube()}, {"a", tube()}}}), Error);
+  EXPECT_THROW(io::solids_file_text({"mm", "", "", {{"a", tube()}, {"", tube()}}}), Error);
+  EXPECT_THROW(io::solids_file_text({"mm", "", "", {}}), Error);
 }

@@ -7,9 +7,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 
 namespace {
 
@@ -23,23 +26,40 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 
 int main(int argc, char** argv) {
   using namespace bsolid;
-  CLI::App app{"bsfit: fit a B-spline solid (Ng-Thow-Hing & Fiume 2002) to muscle data.\n"
-               "The input's \"type\" picks the plug-in (" + join(io::input_types(), ", ") +
-               "); each output's extension picks its format (" + join(io::output_extensions(), " ") +
-               ").\nExample: bsfit data/soleus-contours.json -o soleus.vtu -o soleus.json"};
+  CLI::App app{
+      "bsfit: fit a B-spline solid (Ng-Thow-Hing & Fiume 2002) to muscle data.\n"
+      "The input's \"type\" picks the plug-in (" +
+      join(io::input_types(), ", ") + "); each output's extension picks its format (" +
+      join(io::output_extensions(), " ") +
+      ").\nExample: bsfit data/soleus-contours.json -o soleus.vtu -o soleus.json"};
   std::string input;
   std::vector<std::string> outputs;
   std::string control, degree, resolution;
   bool at_maxima = false, quiet = false;
   double smoothing = -1;
-  app.add_option("input", input, "input file (JSON with a \"type\")")->required()->check(CLI::ExistingFile);
-  app.add_option("-o,--output", outputs, "output file; repeat for several")->required();
+  std::vector<std::string> bones;
+  double end_tolerance = -1;
+  app.add_option("input", input, "input file (JSON with a \"type\")")
+      ->required()
+      ->check(CLI::ExistingFile);
+  // -o takes one file, so `-o a.vtu input.json` still finds the input.
+  app.add_option("-o,--output", outputs, "output file; repeat -o for several")
+      ->required()
+      ->allow_extra_args(false);
   app.add_option("--control", control, "distinct control points per direction nu,nv,nw");
   app.add_option("--degree", degree, "degree per direction pu,pv,pw");
   app.add_option("--resolution", resolution,
                  "mesh samples per direction for .vtu/.vtp/.obj (default: 4 per knot span)");
   app.add_option("--smoothing", smoothing,
                  "contours: smoothing of the profile curves along w, 0 = interpolate (see docs)");
+  app.add_option("--bone", bones,
+                 "profiles: a bone mesh (.obj .off .ply .stl .vtp) to snap origin and insertion "
+                 "points to; repeat --bone for several")
+      ->check(CLI::ExistingFile)
+      ->allow_extra_args(false);
+  app.add_option("--end-tolerance", end_tolerance,
+                 "profiles: how far the axial curve may start/end from the loops' centroids, in "
+                 "loop radii (default 0.5)");
   app.add_flag("--sample-at-maxima", at_maxima,
                "sample the CVSF at the basis maxima u_max instead of a uniform grid");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
@@ -54,9 +74,12 @@ int main(int argc, char** argv) {
     if (!control.empty()) options.control = tools::parse_triple(control, "--control");
     if (!degree.empty()) options.degree = tools::parse_triple(degree, "--degree");
     if (smoothing >= 0) options.settings["smoothing"] = smoothing;
+    if (end_tolerance >= 0) options.settings["end_tolerance"] = end_tolerance;
+    options.bones = bones;
     options.sampling = at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
     io::OutputOptions out_options;
-    if (!resolution.empty()) out_options.resolution = tools::parse_triple(resolution, "--resolution");
+    if (!resolution.empty())
+      out_options.resolution = tools::parse_triple(resolution, "--resolution");
 
     tools::progress("bsfit: fitting " + input);
     const io::FitResult fit = io::fit_input_file(input, options);
@@ -65,25 +88,49 @@ int main(int argc, char** argv) {
     out_options.name = fit.report.name;
     out_options.source = std::filesystem::path(input).filename().string();
     tools::progress("bsfit: measuring");
-    const double V = volume(s);
-    const JacobianRange J = jacobian_range(s);
+    std::vector<double> V;
+    std::vector<JacobianRange> J;
+    for (const auto& r : fit.regions)
+      V.push_back(std::abs(volume(r.solid))), J.push_back(jacobian_range(r.solid));
     tools::progress("bsfit: writing " + std::to_string(paths.size()) + " output(s)");
-    io::write_outputs(paths, s, out_options);
+    io::write_outputs(paths, fit.regions, out_options);
     tools::progress_done();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (quiet) return 0;
     const auto& r = fit.report;
     const char* u = r.units.c_str();
+    const auto fold = [](const JacobianRange& j) {
+      return j.min > 0 ? " (no fold)" : "  WARNING: folded (det J <= 0 inside)";
+    };
     std::printf("input       %s (%s%s%s)\n", r.input.c_str(), r.type.c_str(),
                 r.name.empty() ? "" : ", ", r.name.c_str());
     for (const auto& note : r.notes) std::printf("note        %s\n", note.c_str());
-    std::printf("control     %d x %d x %d distinct (u, v, w)%s\n", s.distinct(0), s.distinct(1),
-                s.distinct(2), s.closed(1) ? ", v closed" : "");
-    std::printf("degree      %d, %d, %d\n", s.degree(0), s.degree(1), s.degree(2));
-    std::printf("volume      %.6g %s^3\n", std::abs(V), u);
-    std::printf("det J       %.4g .. %.4g %s^3%s\n", J.min, J.max, u,
-                J.min > 0 ? " (no fold)" : "  WARNING: folded (det J <= 0 inside)");
+    if (fit.regions.size() == 1) {
+      std::printf("control     %d x %d x %d distinct (u, v, w)%s\n", s.distinct(0), s.distinct(1),
+                  s.distinct(2), s.closed(1) ? ", v closed" : "");
+      std::printf("degree      %d, %d, %d\n", s.degree(0), s.degree(1), s.degree(2));
+      std::printf("volume      %.6g %s^3\n", V[0], u);
+      std::printf("det J       %.4g .. %.4g %s^3%s\n", J[0].min, J[0].max, u, fold(J[0]));
+    } else {
+      std::string names;
+      for (const auto& reg : fit.regions) names += (names.empty() ? "" : ", ") + reg.name;
+      std::printf("regions     %zu: %s\n", fit.regions.size(), names.c_str());
+      double total = 0;
+      JacobianRange all{INFINITY, -INFINITY, Point(0.0)};
+      for (std::size_t k = 0; k < fit.regions.size(); ++k) {
+        const BSplineSolid& rs = fit.regions[k].solid;
+        std::printf(
+            "region      %s: control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3, "
+            "det J %.4g .. %.4g%s\n",
+            fit.regions[k].name.c_str(), rs.distinct(0), rs.distinct(1), rs.distinct(2),
+            rs.degree(0), rs.degree(1), rs.degree(2), V[k], u, J[k].min, J[k].max, fold(J[k]));
+        total += V[k];
+        all.min = std::min(all.min, J[k].min), all.max = std::max(all.max, J[k].max);
+      }
+      std::printf("volume      %.6g %s^3 (all regions)\n", total, u);
+      std::printf("det J       %.4g .. %.4g %s^3%s\n", all.min, all.max, u, fold(all));
+    }
     if (r.data_distance_max)
       std::printf("fidelity    %s: max %.4g %s, RMS %.4g %s\n", r.data_distance_what.c_str(),
                   *r.data_distance_max, u, *r.data_distance_rms, u);

@@ -1,78 +1,296 @@
-// bsinfo: volume, mass, centroid, bounding box and det J range of a solid file.
+// bsinfo: volume, mass, centroid, bounding box and det J range of a solid file; with
+// --architecture, the muscle architecture of its fibres (length, pennation, PCSA, force).
 #include "common.hpp"
 
+#include <bsolid/architecture.hpp>
 #include <bsolid/io/solid_file.hpp>
 #include <bsolid/measures.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace {
 
-// cm^3 per model unit^3, for densities given in g/cm^3.
-double cubic_cm_per_unit3(const std::string& units) {
-  if (units == "mm") return 1e-3;
+using namespace bsolid;
+
+// Length unit in cm and in m, for densities in g/cm^3, tensions in N/cm^2 and OpenSim's metres.
+double cm_per_unit(const std::string& units) {
+  if (units == "mm") return 0.1;
   if (units == "cm") return 1.0;
-  if (units == "m") return 1e6;
-  throw bsolid::Error("unknown units \"" + units + "\" (bsinfo knows mm, cm, m)");
+  if (units == "m") return 100.0;
+  throw Error("unknown units \"" + units + "\" (bsinfo knows mm, cm, m)");
+}
+
+struct Measures {
+  MassProperties mass;  // grams
+  JacobianRange J;
+  Point lo{INFINITY}, hi{-INFINITY};
+};
+
+Measures measure(const BSplineSolid& s, double density_per_unit3) {
+  Measures m;
+  m.mass = mass_properties(s, density_per_unit3);
+  m.J = jacobian_range(s);
+  const auto g =
+      evaluate_grid(s, uniform_parameters(s.knots(0), 33), uniform_parameters(s.knots(1), 33),
+                    uniform_parameters(s.knots(2), 33));
+  for (const auto& x : g.x) m.lo = glm::min(m.lo, x), m.hi = glm::max(m.hi, x);
+  return m;
+}
+
+nlohmann::json measures_json(const Measures& m) {
+  nlohmann::json j;
+  j["volume"] = std::abs(m.mass.volume);
+  j["mass"] = m.mass.mass;
+  j["centroid"] = {m.mass.centroid.x, m.mass.centroid.y, m.mass.centroid.z};
+  j["bbox"] = {{m.lo.x, m.lo.y, m.lo.z}, {m.hi.x, m.hi.y, m.hi.z}};
+  j["detJ_min"] = m.J.min;
+  j["detJ_max"] = m.J.max;
+  return j;
+}
+
+constexpr double kDeg = 180 / std::numbers::pi;
+
+struct ArchitectureUnits {
+  std::string units;
+  double metres_per_unit;
+  double tension_n_per_cm2;
+};
+
+nlohmann::json architecture_json(const Architecture& a, const ArchitectureUnits& u) {
+  nlohmann::json j;
+  j["fibres"] = a.fibres;
+  j["volume"] = a.volume;
+  j["fibre_length_mean"] = a.length.mean;
+  j["fibre_length_sd"] = a.length.sd;
+  j["fibre_length_min"] = a.length.min;
+  j["fibre_length_max"] = a.length.max;
+  j["pennation_angle_mean_deg"] = a.pennation.mean * kDeg;
+  j["pennation_angle_sd_deg"] = a.pennation.sd * kDeg;
+  j["pennation_angle_origin_mean_deg"] = a.pennation_start.mean * kDeg;
+  j["pennation_angle_insertion_mean_deg"] = a.pennation_end.mean * kDeg;
+  j["attachment_angle_origin_mean_deg"] = a.attachment_start.mean * kDeg;
+  j["attachment_angle_insertion_mean_deg"] = a.attachment_end.mean * kDeg;
+  if (a.optimal_fibre_length) j["optimal_fibre_length"] = *a.optimal_fibre_length;
+  j["pcsa"] = a.pcsa;
+  j["max_isometric_force"] = a.max_isometric_force;
+  const double L = a.optimal_fibre_length.value_or(a.length.mean);
+  j["opensim"] = {{"max_isometric_force", a.max_isometric_force},
+                  {"optimal_fiber_length", L * u.metres_per_unit},
+                  {"pennation_angle_at_optimal", a.pennation_at_optimal}};
+  return j;
+}
+
+void print_architecture(const Architecture& a, const ArchitectureUnits& u, const char* indent) {
+  const char* un = u.units.c_str();
+  std::printf("%sfibre length %.5g %s (sd %.3g, %.5g .. %.5g)\n", indent, a.length.mean, un,
+              a.length.sd, a.length.min, a.length.max);
+  std::printf(
+      "%spennation    %.4g deg (sd %.3g; origin %.4g, insertion %.4g) to the line of action\n",
+      indent, a.pennation.mean * kDeg, a.pennation.sd * kDeg, a.pennation_start.mean * kDeg,
+      a.pennation_end.mean * kDeg);
+  std::printf("%sattachment   %.4g deg to the face w = 0 (origin), %.4g deg to w = 1 (insertion)\n",
+              indent, a.attachment_start.mean * kDeg, a.attachment_end.mean * kDeg);
+  if (a.optimal_fibre_length)
+    std::printf("%soptimal L_f  %.5g %s\n", indent, *a.optimal_fibre_length, un);
+  std::printf("%sPCSA         %.5g %s^2 (V cos(theta) / L_f%s)\n", indent, a.pcsa, un,
+              a.optimal_fibre_length ? ", optimal L_f" : "");
+  std::printf("%smax force    %.5g N at %.4g N/cm^2\n", indent, a.max_isometric_force,
+              u.tension_n_per_cm2);
+  const double L = a.optimal_fibre_length.value_or(a.length.mean);
+  std::printf(
+      "%sOpenSim      <max_isometric_force>%.6g</max_isometric_force>"
+      "<optimal_fiber_length>%.6g</optimal_fiber_length>"
+      "<pennation_angle_at_optimal>%.6g</pennation_angle_at_optimal>\n",
+      indent, a.max_isometric_force, L * u.metres_per_unit, a.pennation_at_optimal);
+}
+
+Vector parse_direction(const std::string& text) {
+  double x[3];
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x[0], &x[1], &x[2], &tail) != 3)
+    throw std::invalid_argument("--line-of-action takes a direction X,Y,Z, got \"" + text + "\"");
+  const Vector d(x[0], x[1], x[2]);
+  if (!(glm::length(d) > 0) || !std::isfinite(glm::length(d)))
+    throw std::invalid_argument("--line-of-action: \"" + text + "\" is not a non-zero direction");
+  return d;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace bsolid;
-  CLI::App app{"bsinfo: measures of a B-spline solid file: volume, mass, centroid, bounding box,\n"
-               "det J range (fold detection). Example: bsinfo soleus.json --json"};
-  std::string input;
-  double density = 1.056;
-  bool as_json = false;
-  app.add_option("solid", input, "solid file (.json, format \"bsolid\")")->required()->check(CLI::ExistingFile);
+  CLI::App app{
+      "bsinfo: measures of a B-spline solid file: volume, mass, centroid, bounding box,\n"
+      "det J range (fold detection); with --architecture, fibre length, pennation angle,\n"
+      "PCSA and maximum isometric force. Example: bsinfo soleus.json --architecture --json"};
+  std::string input, seeds = "sobol", line;
+  double density = 1.056, tension = 60;
+  std::optional<double> sarcomere;
+  std::size_t fibres = 200;
+  std::uint64_t seed = 0;
+  bool as_json = false, arch = false;
+  app.add_option("solid", input, "solid file (.json, format \"bsolid\")")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--density", density, "density in g/cm^3 (default 1.056, skeletal muscle)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--json", as_json, "print one JSON object instead of text");
+  app.add_flag("--architecture", arch,
+               "measure fibre length, pennation, PCSA and force on fibres traced in the solid");
+  app.add_option("--fibres", fibres,
+                 "architecture: fibres to trace in the whole muscle (default 200)")
+      ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
+  app.add_option("--seeds", seeds, "architecture: seed points sobol (default), random or grid")
+      ->check(CLI::IsMember({"sobol", "random", "grid"}));
+  app.add_option("--seed", seed, "architecture: random generator seed; for sobol a digital shift");
+  app.add_option("--line-of-action", line,
+                 "architecture: direction X,Y,Z of the line of action (default: the principal "
+                 "long axis of inertia)");
+  app.add_option("--specific-tension", tension,
+                 "architecture: specific tension in N/cm^2 (default 60)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--sarcomere-length", sarcomere,
+                 "architecture: measured sarcomere length in um; normalises fibre length to "
+                 "2.7 um (optimal fibre length)")
+      ->check(CLI::PositiveNumber);
   app.set_version_flag("--version", std::string("bsinfo ") + BSOLID_VERSION);
   CLI11_PARSE(app, argc, argv);
 
   return tools::run_tool("bsinfo", [&] {
-    const io::SolidFile f = io::read_solid_file(input);
-    const BSplineSolid& s = f.solid;
-    const double unit3 = cubic_cm_per_unit3(f.units);
-    const MassProperties m = mass_properties(s, density * unit3);  // grams
-    const JacobianRange J = jacobian_range(s);
-    Point lo(INFINITY), hi(-INFINITY);
-    const auto g = evaluate_grid(s, uniform_parameters(s.knots(0), 33), uniform_parameters(s.knots(1), 33),
-                                 uniform_parameters(s.knots(2), 33));
-    for (const auto& x : g.x) lo = glm::min(lo, x), hi = glm::max(hi, x);
-    const double V = std::abs(m.volume);
+    const io::SolidsFile f = io::read_solids(input);
+    const double cm = cm_per_unit(f.units);
+    const double unit3 = cm * cm * cm;
+    std::vector<Measures> parts;
+    for (const auto& r : f.regions) parts.push_back(measure(r.solid, density * unit3));
+    const bool single = f.regions.size() == 1 && f.regions[0].name.empty();
+    Measures whole = parts[0];
+    if (parts.size() > 1) {
+      std::vector<MassProperties> mp;
+      for (const auto& p : parts) {
+        mp.push_back(p.mass);
+        whole.J.min = std::min(whole.J.min, p.J.min);
+        whole.J.max = std::max(whole.J.max, p.J.max);
+        whole.lo = glm::min(whole.lo, p.lo), whole.hi = glm::max(whole.hi, p.hi);
+      }
+      whole.mass = combine_mass_properties(mp);
+    }
+
+    std::optional<MuscleFibres> sampled;
+    std::vector<Architecture> archs;
+    const ArchitectureUnits au{f.units, cm / 100, tension};
+    if (arch) {
+      FibreSampling fs;
+      fs.count = fibres;
+      fs.seeds = seeds == "sobol"    ? SeedKind::Sobol
+                 : seeds == "random" ? SeedKind::Random
+                                     : SeedKind::Grid;
+      fs.seed = seed;
+      fs.samples = 16;  // the measures use the exact curves; the samples are only for display
+      if (!line.empty()) fs.line_of_action = parse_direction(line);
+      std::vector<const BSplineSolid*> solids;
+      for (const auto& r : f.regions) solids.push_back(&r.solid);
+      sampled = sample_muscle_fibres(solids, fs);
+      ArchitectureParameters ap;
+      ap.specific_tension = tension * cm * cm;  // N per unit^2
+      ap.sarcomere_length = sarcomere;
+      archs = architectures(*sampled, ap);
+    }
+
     if (as_json) {
-      nlohmann::json j;
+      nlohmann::json j = measures_json(whole);
       j["units"] = f.units;
-      j["volume"] = V;
-      j["mass"] = m.mass;
       j["mass_units"] = "g";
       j["density"] = density;
-      j["centroid"] = {m.centroid.x, m.centroid.y, m.centroid.z};
-      j["bbox"] = {{lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z}};
-      j["detJ_min"] = J.min;
-      j["detJ_max"] = J.max;
-      j["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
-      j["degree"] = {s.degree(0), s.degree(1), s.degree(2)};
+      if (!f.name.empty()) j["name"] = f.name;
+      if (f.regions.size() == 1) {
+        const BSplineSolid& s = f.regions[0].solid;
+        j["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
+        j["degree"] = {s.degree(0), s.degree(1), s.degree(2)};
+      }
+      if (!single) {
+        j["regions"] = nlohmann::json::array();
+        for (std::size_t r = 0; r < f.regions.size(); ++r) {
+          nlohmann::json rj = measures_json(parts[r]);
+          const BSplineSolid& s = f.regions[r].solid;
+          rj["name"] = f.regions[r].name;
+          rj["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
+          rj["degree"] = {s.degree(0), s.degree(1), s.degree(2)};
+          j["regions"].push_back(rj);
+        }
+      }
+      if (arch) {
+        nlohmann::json a = architecture_json(archs.back(), au);
+        const Vector& l = sampled->line_of_action;
+        a["line_of_action"] = {l.x, l.y, l.z};
+        a["line_of_action_from"] = sampled->principal_axis ? "principal long axis" : "given";
+        a["seeds"] = seeds;
+        a["specific_tension"] = tension;
+        a["units"] = {
+            {"length", f.units}, {"area", f.units + "^2"},       {"volume", f.units + "^3"},
+            {"force", "N"},      {"specific_tension", "N/cm^2"}, {"opensim", "N, m, rad"}};
+        if (!single) {
+          a["regions"] = nlohmann::json::array();
+          for (std::size_t r = 0; r < f.regions.size(); ++r) {
+            nlohmann::json rj = architecture_json(archs[r], au);
+            rj["name"] = f.regions[r].name;
+            a["regions"].push_back(rj);
+          }
+        }
+        j["architecture"] = a;
+      }
       std::printf("%s\n", j.dump(2).c_str());
       return 0;
     }
+
     const char* u = f.units.c_str();
+    const auto fold = [](const JacobianRange& J) {
+      return J.min > 0 ? " (no fold)" : "  WARNING: folded (det J <= 0 inside)";
+    };
+    const double V = std::abs(whole.mass.volume);
     std::printf("solid       %s%s%s\n", input.c_str(), f.name.empty() ? "" : " ", f.name.c_str());
-    std::printf("control     %d x %d x %d distinct, degree %d, %d, %d\n", s.distinct(0), s.distinct(1),
-                s.distinct(2), s.degree(0), s.degree(1), s.degree(2));
+    if (f.regions.size() == 1) {
+      const BSplineSolid& s = f.regions[0].solid;
+      std::printf("control     %d x %d x %d distinct, degree %d, %d, %d\n", s.distinct(0),
+                  s.distinct(1), s.distinct(2), s.degree(0), s.degree(1), s.degree(2));
+    } else {
+      std::printf("regions     %zu (whole muscle below, then each region)\n", f.regions.size());
+    }
     std::printf("volume      %.6g %s^3 (%.6g cm^3)\n", V, u, V * unit3);
-    std::printf("mass        %.6g g at %.4g g/cm^3\n", m.mass, density);
-    std::printf("centroid    %.6g %.6g %.6g %s\n", m.centroid.x, m.centroid.y, m.centroid.z, u);
-    std::printf("bbox        %.6g %.6g %.6g .. %.6g %.6g %.6g %s\n", lo.x, lo.y, lo.z, hi.x, hi.y,
-                hi.z, u);
-    std::printf("det J       %.4g .. %.4g%s\n", J.min, J.max,
-                J.min > 0 ? " (no fold)" : "  WARNING: folded (det J <= 0 inside)");
+    std::printf("mass        %.6g g at %.4g g/cm^3\n", whole.mass.mass, density);
+    std::printf("centroid    %.6g %.6g %.6g %s\n", whole.mass.centroid.x, whole.mass.centroid.y,
+                whole.mass.centroid.z, u);
+    std::printf("bbox        %.6g %.6g %.6g .. %.6g %.6g %.6g %s\n", whole.lo.x, whole.lo.y,
+                whole.lo.z, whole.hi.x, whole.hi.y, whole.hi.z, u);
+    std::printf("det J       %.4g .. %.4g%s\n", whole.J.min, whole.J.max, fold(whole.J));
+    if (!single)
+      for (std::size_t r = 0; r < f.regions.size(); ++r) {
+        const BSplineSolid& s = f.regions[r].solid;
+        std::printf(
+            "region      %s: control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3, "
+            "mass %.6g g, det J %.4g .. %.4g%s\n",
+            f.regions[r].name.c_str(), s.distinct(0), s.distinct(1), s.distinct(2), s.degree(0),
+            s.degree(1), s.degree(2), std::abs(parts[r].mass.volume), u, parts[r].mass.mass,
+            parts[r].J.min, parts[r].J.max, fold(parts[r].J));
+      }
+    if (arch) {
+      const Vector& l = sampled->line_of_action;
+      std::printf("architecture %zu fibres (%s seeds); line of action %.4g %.4g %.4g (%s)\n",
+                  archs.back().fibres, seeds.c_str(), l.x, l.y, l.z,
+                  sampled->principal_axis ? "principal long axis" : "given");
+      print_architecture(archs.back(), au, "");
+      if (!single)
+        for (std::size_t r = 0; r < f.regions.size(); ++r) {
+          std::printf("region      %s: %zu fibres\n", f.regions[r].name.c_str(), archs[r].fibres);
+          print_architecture(archs[r], au, "  ");
+        }
+    }
     return 0;
   });
 }

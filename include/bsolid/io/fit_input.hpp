@@ -1,8 +1,9 @@
 #pragma once
 // Input files for bsfit: a JSON object whose "type" picks the plug-in that turns it into a solid
-// (docs/formats/): "grid" (spatial points for Eq. 2 directly), "contours" (Sect. 4), and the
-// plug-ins that follow.
+// (docs/formats/): "grid" (spatial points for Eq. 2 directly), "contours" (Sect. 4), "fibres"
+// (Sect. 5, one solid per region), and the plug-ins that follow.
 #include <bsolid/fit.hpp>
+#include <bsolid/io/named_solid.hpp>
 #include <bsolid/solid.hpp>
 
 #include <array>
@@ -22,6 +23,8 @@ struct FitOptions {
   CvsfSampling sampling = CvsfSampling::Uniform;
   /// Plug-in settings by name (e.g. "smoothing" for contours); documented with each format.
   std::map<std::string, double> settings;
+  /// Bone meshes to snap to, besides those the input names (profiles: --bone).
+  std::vector<std::string> bones;
 };
 
 /// What the fit did and how faithful it is, for the summary.
@@ -39,8 +42,12 @@ struct FitReport {
 };
 
 struct FitResult {
-  BSplineSolid solid;
+  BSplineSolid solid;  ///< the first (for most inputs the only) region's solid
   FitReport report;
+  /// Every region in input order, solids included; fit_input_file fills it with one unnamed entry
+  /// (`solid`) for the inputs that make one solid. ({} keeps FitResult{solid, report} free of
+  /// -Wmissing-field-initializers.)
+  Regions regions{};
 };
 
 /// Reads `path`, picks the plug-in from "type", fits. Throws DataError (file, JSON path, reason).

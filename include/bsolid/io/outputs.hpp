@@ -6,6 +6,10 @@
 //   .obj   the same surface through OpenMesh
 //   .vts   the control lattice as a structured grid
 //   .json  the solid file
+// A muscle of several regions (several solids) goes into each output whole: the meshes hold every
+// region's cells with a cell array Region (the region's index) and field data RegionNames; the
+// solid file takes its multi-region form. A .vts holds one structured grid, so it takes one region.
+#include <bsolid/io/named_solid.hpp>
 #include <bsolid/solid.hpp>
 
 #include <array>
@@ -29,8 +33,10 @@ struct OutputOptions {
 /// The kind written for this path's extension; throws Error naming the path for an unknown one.
 OutputKind output_kind(const std::filesystem::path& path);
 
-/// Checks before any work that every output has a known extension and a writable folder.
+/// Checks before any work that every output has a known extension and a writable folder, and,
+/// when the region count is known, that it fits every output (a .vts takes one region).
 void check_output_paths(const std::vector<std::filesystem::path>& paths);
+void check_output_paths(const std::vector<std::filesystem::path>& paths, std::size_t regions);
 
 /// The mesh resolution used for `solid` under `options`.
 std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOptions& options);
@@ -42,6 +48,12 @@ void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
 /// Writes several outputs as one: all to temporaries first, then all renamed, so a failure in any
 /// leaves none of them (and no temporary) behind.
 void write_outputs(const std::vector<std::filesystem::path>& paths, const BSplineSolid& solid,
+                   const OutputOptions& options = {});
+
+/// The same for a muscle of several regions (at least one), all of them in every output (see the
+/// file comment); a single unnamed region writes exactly what the single-solid overload writes,
+/// plus a Region cell array of zeros in the meshes.
+void write_outputs(const std::vector<std::filesystem::path>& paths, const Regions& regions,
                    const OutputOptions& options = {});
 
 /// The extensions write_output understands, for --help.

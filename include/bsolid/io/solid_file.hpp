@@ -4,6 +4,12 @@
 //   { "format": "bsolid", "version": 1, "units": "mm", "degree": [pu, pv, pw],
 //     "periodic": [false, true, false], "knots": [[...], [...], [...]],
 //     "control_points": [[x, y, z], ...] }     // u index fastest, then v, then w
+// A muscle of several regions (e.g. a fibre-set soleus) is the multi-region form, one object with
+// the single form's solid keys per region:
+//   { "format": "bsolid", "version": 1, "units": "mm", "name": "soleus",
+//     "regions": [ { "name": "posterior", "degree": ..., "periodic": ..., "knots": ...,
+//                    "control_points": ... }, ... ] }
+#include <bsolid/io/named_solid.hpp>
 #include <bsolid/solid.hpp>
 
 #include <filesystem>
@@ -18,13 +24,32 @@ struct SolidFile {
   std::string source;  ///< optional: what the solid was fitted from
 };
 
-/// Reads and validates a solid file; throws DataError naming the file and JSON path.
+/// A solid file of either form: a single-solid file reads as one region with an empty name.
+struct SolidsFile {
+  std::string units = "mm";
+  std::string name;    ///< the muscle's, optional
+  std::string source;  ///< optional
+  Regions regions;     ///< at least one; in the multi-region form named, names unique
+};
+
+/// Reads and validates a solid file; throws DataError naming the file and JSON path. A
+/// multi-region file of one region reads as that solid; of several, it is refused at "/regions"
+/// (read_solids reads them all: this reader would have to drop some).
 SolidFile read_solid_file(const std::filesystem::path& path);
+
+/// Reads and validates a solid file of either form.
+SolidsFile read_solids(const std::filesystem::path& path);
 
 /// The solid file's text (pretty-printed JSON, control points one per line).
 std::string solid_file_text(const SolidFile& file);
 
+/// The text of `file`: the single-solid form when it holds one region without a name (exactly what
+/// solid_file_text writes), the multi-region form otherwise. Throws Error for no regions, an empty
+/// or repeated region name in the multi-region form.
+std::string solids_file_text(const SolidsFile& file);
+
 /// Writes the solid file atomically.
 void write_solid_file(const std::filesystem::path& path, const SolidFile& file);
+void write_solids(const std::filesystem::path& path, const SolidsFile& file);
 
 }  // namespace bsolid::io

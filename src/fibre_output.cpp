@@ -1,0 +1,119 @@
+// Fibre polylines (include/bsolid/io/fibre_output.hpp): .vtp through VTK (vtk_output.cpp), .obj
+// written here as text, since OpenMesh keeps surfaces and has no polylines.
+#include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/fibre_output.hpp>
+
+#include "plugins.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+namespace bsolid::io {
+
+namespace {
+
+std::string lower_extension(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+void check_extension(const std::filesystem::path& p) {
+  const std::string e = lower_extension(p);
+  if (e != ".vtp" && e != ".obj")
+    throw Error(p.string() + ": unknown fibre output extension \"" + p.extension().string() +
+                "\" (use .vtp or .obj)");
+}
+
+// One group per region; "v" lines then the fibre's "l" line, with its data in a comment before it.
+void write_obj_lines(const std::filesystem::path& path, const MuscleFibres& fibres,
+                     const FibreOutputOptions& options) {
+  std::FILE* fp = std::fopen(path.c_str(), "wb");
+  if (!fp) throw Error(path.string() + ": cannot write the fibres");
+  std::size_t total = 0;
+  for (const auto& r : fibres.regions) total += r.fibres.size();
+  const double deg = 180 / std::numbers::pi;
+  bool ok = std::fprintf(fp,
+                         "# bsfibres: %zu fibres traced as w-streamlines of %s%s%s, units %s%s%s\n"
+                         "# per fibre: region, seed (u, v), length (%s), pennation and attachment "
+                         "angles at origin and insertion (degrees)\n",
+                         total, options.name.empty() ? "a solid" : options.name.c_str(),
+                         options.source.empty() ? "" : " from ", options.source.c_str(),
+                         options.units.c_str(), options.seeds.empty() ? "" : ", seeds ",
+                         options.seeds.c_str(), options.units.c_str()) > 0;
+  std::size_t next_vertex = 1;  // OBJ counts from 1
+  for (std::size_t r = 0; r < fibres.regions.size() && ok; ++r) {
+    std::string g = r < options.region_names.size() && !options.region_names[r].empty()
+                        ? options.region_names[r]
+                        : "region_" + std::to_string(r);
+    for (char& c : g)
+      if (std::isspace(static_cast<unsigned char>(c))) c = '_';  // one group name, not several
+    ok = std::fprintf(fp, "g %s\n", g.c_str()) > 0;
+    const RegionFibres& rf = fibres.regions[r];
+    for (std::size_t i = 0; i < rf.fibres.size() && ok; ++i) {
+      const TracedFibre& f = rf.fibres[i];
+      const FibreMeasures& m = rf.measures[i];
+      ok = std::fprintf(fp,
+                        "# fibre %zu: region %zu seed %.9g %.9g length %.9g pennation %.6g %.6g "
+                        "attachment %.6g %.6g\n",
+                        i, r, f.u, f.v, f.length, m.pennation_start * deg, m.pennation_end * deg,
+                        m.attachment_start * deg, m.attachment_end * deg) > 0;
+      for (const Point& p : f.points)
+        ok = ok && std::fprintf(fp, "v %.10g %.10g %.10g\n", p.x, p.y, p.z) > 0;
+      ok = ok && std::fputc('l', fp) != EOF;
+      for (std::size_t k = 0; k < f.points.size() && ok; ++k)
+        ok = std::fprintf(fp, " %zu", next_vertex + k) > 0;
+      ok = ok && std::fputc('\n', fp) != EOF;
+      next_vertex += f.points.size();
+    }
+  }
+  if (std::fclose(fp) != 0) ok = false;
+  if (!ok) throw Error(path.string() + ": cannot write the fibres");
+}
+
+}  // namespace
+
+std::vector<std::string> fibre_output_extensions() {
+  return {".vtp", ".obj"};
+}
+
+void check_fibre_output_paths(const std::vector<std::filesystem::path>& paths) {
+  namespace fs = std::filesystem;
+  for (const auto& p : paths) {
+    check_extension(p);
+    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      throw Error(p.string() + ": cannot write: folder " + dir.string() + " does not exist");
+    if (fs::is_directory(p, ec)) throw Error(p.string() + ": cannot write: it is a folder");
+  }
+}
+
+void write_fibre_outputs(const std::vector<std::filesystem::path>& paths,
+                         const MuscleFibres& fibres, const FibreOutputOptions& options) {
+  check_fibre_output_paths(paths);
+  std::vector<std::filesystem::path> tmps;
+  std::error_code ec;
+  try {
+    for (const auto& p : paths) {
+      tmps.push_back(temporary_beside(p));
+      if (lower_extension(p) == ".vtp")
+        detail::write_fibres_vtp(tmps.back(), fibres, options);
+      else
+        write_obj_lines(tmps.back(), fibres, options);
+    }
+  } catch (const std::exception& e) {
+    for (const auto& t : tmps) std::filesystem::remove(t, ec);
+    std::string what = e.what();
+    for (std::size_t i = 0; i < tmps.size(); ++i)
+      for (std::size_t at; (at = what.find(tmps[i].string())) != std::string::npos;)
+        what.replace(at, tmps[i].string().size(), paths[i].string());
+    throw Error(what);
+  }
+  for (std::size_t i = 0; i < paths.size(); ++i) std::filesystem::rename(tmps[i], paths[i]);
+}
+
+}  // namespace bsolid::io

@@ -1,0 +1,291 @@
+// The "fibres" input (Sect. 5): fibres digitised layer by layer in serial dissection, one solid per
+// architecturally distinct region, fitted through the fibre-set CVSF
+// (include/bsolid/fibre_cvsf.hpp).
+//
+//   { "type": "fibres", "units": "mm", "name": "soleus",
+//     "regions": [ { "name": "posterior",
+//                    "layers": [ [ [[x, y, z], ...], ... ], ... ],   // superficial to deep
+//                    "fit": { "control_points": [nu, nv, nw], "degree": [2, 2, 2] } } ],
+//     "fit": { ... } }                                             // optional, for every region
+//
+// Everything done to the data is said in the report's notes; data that cannot be made into a solid
+// is a DataError naming the JSON path, and nothing is fitted.
+#include "plugins.hpp"
+
+#include <bsolid/fibre_cvsf.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace bsolid::io::detail {
+
+namespace {
+
+std::string fixed(double x, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+std::string plural(std::size_t n, const std::string& one, const std::string& many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// "a, b and c" of at most `most` entries, then "...".
+std::string listing(const std::vector<std::string>& items, std::size_t most = 8) {
+  std::string s;
+  for (std::size_t k = 0; k < items.size() && k < most; ++k) {
+    if (k > 0) s += (k + 1 == items.size() ? " and " : ", ");
+    s += items[k];
+  }
+  if (items.size() > most) s += ", ...";
+  return s;
+}
+
+// Where a value came from, for error messages: the file's JSON path, or the command line.
+struct Origin {
+  std::string path;    // JSON path, or "" for the command line
+  std::string option;  // "--control" or "--degree" when from the command line
+  [[noreturn]] void fail(const std::string& file, int d, const std::string& why) const {
+    if (path.empty()) throw DataError(file, "", option + ": " + why);
+    throw DataError(file, path + "/" + std::to_string(d), why);
+  }
+};
+
+std::array<int, 3> read_triple(const Node& n) {
+  return n.fixed<3>([](Node x) { return x.integer(); });
+}
+
+// The fit block that applies to a region: the region's own key, else the file's.
+struct FitBlock {
+  std::optional<std::array<int, 3>> counts, degrees;
+  Origin count_origin, degree_origin;
+};
+
+void read_fit_block(const Node& owner, FitBlock& b) {
+  if (!owner.has("fit")) return;
+  const Node fit = owner["fit"];
+  if (!fit.value.is_object()) fit.fail("expected an object");
+  if (fit.has("control_points")) {
+    b.counts = read_triple(fit["control_points"]);
+    b.count_origin = {fit["control_points"].path, ""};
+  }
+  if (fit.has("degree")) {
+    b.degrees = read_triple(fit["degree"]);
+    b.degree_origin = {fit["degree"].path, ""};
+  }
+}
+
+// One fibre read from the file: consecutive repeats dropped.
+std::vector<Point> read_fibre(const Node& f, int& dropped) {
+  if (!f.value.is_array())
+    f.fail(std::string("expected a fibre (an array of points), got ") + f.value.type_name());
+  const std::vector<Point> raw = f.points();
+  Point lo(INFINITY), hi(-INFINITY);
+  for (const Point& p : raw) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  // Equal to rounding of the coordinates: a digitiser that rounds repeats points exactly.
+  const double tol = raw.empty() ? 0.0 : 1e-12 * (glm::length(hi - lo) + glm::length(hi) + 1e-300);
+  std::vector<Point> pts;
+  for (const Point& p : raw) {
+    if (!pts.empty() && glm::length(p - pts.back()) <= tol) {
+      ++dropped;
+      continue;
+    }
+    pts.push_back(p);
+  }
+  if (pts.size() < 2)
+    f.fail("a fibre needs at least two distinct points, this one has " +
+           std::to_string(pts.size()));
+  return pts;
+}
+
+// Material coordinate of CVSF parameter s in direction d: the fit pairs CVSF sample k with u_max_k,
+// so between samples the solid's parameter follows the CVSF's piecewise linearly.
+double material_coordinate(const std::vector<double>& cvsf, const std::vector<double>& umax,
+                           double s) {
+  if (cvsf.size() < 2) return umax.empty() ? s : umax[0];
+  const auto it = std::upper_bound(cvsf.begin(), cvsf.end(), s);
+  const std::size_t k =
+      std::clamp<std::size_t>(static_cast<std::size_t>(it - cvsf.begin()), 1, cvsf.size() - 1);
+  const double t = (s - cvsf[k - 1]) / (cvsf[k] - cvsf[k - 1]);
+  return umax[k - 1] + t * (umax[k] - umax[k - 1]);
+}
+
+}  // namespace
+
+FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
+  const std::string& file = root.file;
+  FitReport report;
+  if (root.has("units")) report.units = root["units"].string();
+  if (!options.bones.empty())
+    throw DataError(file, "", "--bone does not apply to a fibres input (it snaps profile curves)");
+  if (!options.settings.empty())
+    throw DataError(file, "",
+                    "unknown setting \"" + options.settings.begin()->first +
+                        "\" for a fibres input (it has none)");
+
+  FitBlock file_fit;
+  read_fit_block(root, file_fit);
+
+  const Node regions = root["regions"];
+  regions.array(1);
+  std::map<std::string, std::string> seen;  // region name -> JSON path
+  FitResult result;
+  std::vector<std::string> reversed, reordered;
+  int duplicates = 0;
+  double worst = 0, sum2 = 0;
+  std::size_t count = 0;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const Node reg = regions[r];
+    if (!reg.value.is_object())
+      reg.fail(std::string("expected a region object, got ") + reg.value.type_name());
+    const Node name_node = reg["name"];
+    const std::string name = name_node.string();
+    if (name.empty()) name_node.fail("a region needs a name");
+    if (auto it = seen.find(name); it != seen.end())
+      name_node.fail("duplicate region name \"" + name + "\" (also at " + it->second + ")");
+    seen[name] = name_node.path;
+
+    // ---- the layers ----
+    const Node layers_node = reg["layers"];
+    layers_node.array();
+    if (layers_node.size() == 0) layers_node.fail("a region without layers");
+    if (layers_node.size() == 1)
+      layers_node.fail("a region needs at least two layers (one layer is a sheet with no volume)");
+    std::vector<FibreCvsf::LayerPoints> layers(layers_node.size());
+    bool wide = false;
+    for (std::size_t i = 0; i < layers_node.size(); ++i) {
+      const Node layer = layers_node[i];
+      if (!layer.value.is_array())
+        layer.fail(std::string("expected a layer (an array of fibres), got ") +
+                   layer.value.type_name());
+      if (layer.size() == 0) layer.fail("a layer without fibres");
+      wide = wide || layer.size() >= 2;
+      for (std::size_t j = 0; j < layer.size(); ++j)
+        layers[i].push_back(read_fibre(layer[j], duplicates));
+    }
+    if (!wide)
+      layers_node.fail(
+          "every layer holds a single fibre, so the region has no width (some layer "
+          "needs two fibres or more)");
+
+    std::optional<FibreCvsf> cvsf;
+    try {
+      cvsf.emplace(layers);
+    } catch (const DataError&) {
+      throw;
+    } catch (const Error& e) {
+      layers_node.fail(e.what());
+    }
+    if (const auto& c = cvsf->crossing()) {
+      const int i = c->layer;
+      layers_node[static_cast<std::size_t>(i)].fail(
+          "layer " + std::to_string(i) + " crosses layer " + std::to_string(i - 1) +
+          ": near its fibre " + std::to_string(c->fibre) + " (v " + fixed(c->v, 2) + ", w " +
+          fixed(c->w, 2) + ") it lies " + fixed(-c->offset, 3) + " " + report.units +
+          " on the superficial side of layer " + std::to_string(i - 1) + ", more than " +
+          fixed(100 * cvsf->options().crossing_tolerance, 0) + "% of the mean layer spacing (" +
+          fixed(c->spacing, 3) + " " + report.units + "); layers run superficial to deep");
+    }
+    for (int i = 0; i < cvsf->layer_count(); ++i) {
+      const auto& l = cvsf->layer(i);
+      if (l.order_reversed) reordered.push_back(name + " layer " + std::to_string(i));
+      for (const auto& f : l.fibres)
+        if (f.reversed)
+          reversed.push_back(name + " " + std::to_string(i) + "/" + std::to_string(f.input_index));
+    }
+
+    // ---- degrees and counts: the command line, the region's fit block, the file's, defaults ----
+    FitBlock fit = file_fit;
+    read_fit_block(reg, fit);
+    std::array<int, 3> degrees{2, 2, 2};
+    Origin degree_origin{"", ""};
+    if (options.degree) {
+      degrees = *options.degree;
+      degree_origin = {"", "--degree"};
+    } else if (fit.degrees) {
+      degrees = *fit.degrees;
+      degree_origin = fit.degree_origin;
+    }
+    for (int d = 0; d < 3; ++d)
+      if (degrees[d] < 1 || degrees[d] > kMaxDegree)
+        degree_origin.fail(file, d,
+                           std::string("degree ") + std::to_string(degrees[d]) + " in " +
+                               direction_name(d) + " is out of range (1 to " +
+                               std::to_string(kMaxDegree) + ")");
+    std::array<int, 3> counts = cvsf->default_counts(degrees);
+    Origin count_origin{"", ""};
+    if (options.control) {
+      counts = *options.control;
+      count_origin = {"", "--control"};
+    } else if (fit.counts) {
+      counts = *fit.counts;
+      count_origin = fit.count_origin;
+    }
+    for (int d = 0; d < 3; ++d)
+      if (counts[d] < degrees[d] + 1)
+        count_origin.fail(file, d,
+                          std::to_string(counts[d]) + " control points in " + direction_name(d) +
+                              " cannot carry degree " + std::to_string(degrees[d]) +
+                              " (need at least " + std::to_string(degrees[d] + 1) + ")");
+
+    BSplineSolid solid;
+    try {
+      solid = fit_solid(*cvsf, SolidShape{counts, degrees}, options.sampling);
+    } catch (const Error& e) {
+      layers_node.fail(std::string("the fit failed: ") + e.what());
+    }
+
+    // ---- fidelity: each digitised point against the solid at its material coordinates ----
+    const TensorFit shape(FitSpec{counts, degrees, cvsf->closed()});
+    std::array<std::vector<double>, 3> cv, um;
+    for (int d = 0; d < 3; ++d) {
+      cv[d] = cvsf_parameters(shape, d, options.sampling);
+      um[d] = shape.parameters(d);
+    }
+    for (int i = 0; i < cvsf->layer_count(); ++i) {
+      const double u = material_coordinate(cv[0], um[0], cvsf->layer_parameter(i));
+      for (int j = 0; j < cvsf->fibre_count(i); ++j) {
+        const double v = material_coordinate(cv[1], um[1], cvsf->fibre_parameter(i, j));
+        const auto& f = cvsf->fibre(i, j);
+        for (std::size_t k = 0; k < f.points.size(); ++k) {
+          const double w = material_coordinate(cv[2], um[2], f.point_fractions[k]);
+          const double e = glm::length(solid.evaluate(u, v, w) - f.points[k]);
+          worst = std::max(worst, e);
+          sum2 += e * e;
+          ++count;
+        }
+      }
+    }
+    if (r == 0) result.solid = solid;
+    result.regions.push_back({name, std::move(solid)});
+  }
+
+  auto& notes = report.notes;
+  if (!reversed.empty())
+    notes.push_back("reversed " + plural(reversed.size(), "fibre", "fibres") +
+                    " digitised insertion to origin, to run like the rest of their layer "
+                    "(region layer/fibre: " +
+                    listing(reversed) + ")");
+  if (!reordered.empty())
+    notes.push_back(
+        "reversed the side-to-side order of " + plural(reordered.size(), "layer", "layers") +
+        " whose fibres ran the other way from the layer above (" + listing(reordered) + ")");
+  if (duplicates > 0)
+    notes.push_back("dropped " + plural(static_cast<std::size_t>(duplicates), "point", "points") +
+                    " that repeated the point before them on a fibre");
+  report.data_distance_what = "fibre points to the solid at their material coordinates";
+  report.data_distance_max = worst;
+  report.data_distance_rms = std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(count, 1)));
+  result.report = std::move(report);
+  return result;
+}
+
+}  // namespace bsolid::io::detail

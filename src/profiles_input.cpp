@@ -1,0 +1,320 @@
+// The "profiles" input (Sect. 6, docs/formats/profiles.md): origin, insertion and axial curves
+// (and optionally a middle loop) sketched on the bones, fitted through the profile CVSF
+// (include/bsolid/profile_cvsf.hpp). With bone meshes, the origin and insertion points are first
+// snapped onto the nearest bone surface.
+//
+//   { "type": "profiles", "units": "mm", "name": "soleus",
+//     "origin": [[x, y, z], ...], "insertion": [...], "axial": [...], "middle": [...],
+//     "bones": ["tibia.obj", {"file": "foot.vtp", "scale": 1000}],
+//     "fit": { "control_points": [nu, nv, nw], "degree": [1, 2, 2], "end_tolerance": 0.5,
+//              "middle_at": 0.5, "align": true, "snap": true } }
+#include "plugins.hpp"
+
+#include <bsolid/contour_cvsf.hpp>
+#include <bsolid/io/bone_mesh.hpp>
+#include <bsolid/profile_cvsf.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace bsolid::io::detail {
+
+namespace {
+
+std::string fixed(double x, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+std::string pct(double f) {
+  return fixed(100 * f, 1) + "%";
+}
+
+// One loop or curve from the file.
+struct ReadCurve {
+  std::vector<Point> points;
+  bool closing_dropped = false;
+};
+
+ReadCurve read_loop(const Node& n, const char* what) {
+  ReadCurve r;
+  r.points = n.points();
+  // A file may close its loop by repeating the first point; the loop is closed anyway.
+  if (r.points.size() >= 2) {
+    Point lo(INFINITY), hi(-INFINITY);
+    for (const Point& p : r.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    if (glm::length(r.points.back() - r.points.front()) <= 1e-12 * glm::length(hi - lo)) {
+      r.points.pop_back();
+      r.closing_dropped = true;
+    }
+  }
+  if (r.points.size() < 3)
+    n.fail(std::string("the ") + what +
+           " loop is closed and needs at least 3 distinct points, got " +
+           std::to_string(r.points.size()));
+  return r;
+}
+
+std::array<int, 3> read_triple(const Node& n) {
+  return n.fixed<3>([](Node x) { return x.integer(); });
+}
+
+// Where a value came from, for error messages: the file's JSON path, or the command line.
+struct Origin {
+  std::string path;    // JSON path, or "" for the command line
+  std::string option;  // "--control" or "--degree" when from the command line
+  [[noreturn]] void fail(const std::string& file, int d, const std::string& why) const {
+    if (path.empty()) throw DataError(file, "", option + ": " + why);
+    throw DataError(file, path + "/" + std::to_string(d), why);
+  }
+};
+
+// A bone named in the file or on the command line.
+struct BoneSource {
+  std::filesystem::path path;
+  double scale = 1;
+  std::string json_path;  // "" for --bone
+};
+
+}  // namespace
+
+FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
+  const std::string& file = root.file;
+  FitReport report;
+  if (root.has("units")) report.units = root["units"].string();
+  const char* u = report.units.c_str();
+  for (const auto& [key, value] : options.settings)
+    if (key != "end_tolerance")
+      throw DataError(
+          file, "", "unknown setting \"" + key + "\" for a profiles input (known: end_tolerance)");
+
+  // ---- the fit block and the command line ----
+  const bool has_fit = root.has("fit");
+  const Node fit = has_fit ? root["fit"] : root;
+  if (has_fit && !fit.value.is_object()) fit.fail("expected an object");
+  std::array<int, 3> degrees{1, 2, 2};
+  Origin degree_origin{"", ""};
+  if (options.degree) {
+    degrees = *options.degree;
+    degree_origin = {"", "--degree"};
+  } else if (has_fit && fit.has("degree")) {
+    degrees = read_triple(fit["degree"]);
+    degree_origin = {fit["degree"].path, ""};
+  }
+  for (int d = 0; d < 3; ++d)
+    if (degrees[d] < 1 || degrees[d] > kMaxDegree)
+      degree_origin.fail(file, d,
+                         std::string("degree ") + std::to_string(degrees[d]) + " in " +
+                             direction_name(d) + " is out of range (1 to " +
+                             std::to_string(kMaxDegree) + ")");
+  std::optional<std::array<int, 3>> counts;
+  Origin count_origin{"", ""};
+  if (options.control) {
+    counts = *options.control;
+    count_origin = {"", "--control"};
+  } else if (has_fit && fit.has("control_points")) {
+    counts = read_triple(fit["control_points"]);
+    count_origin = {fit["control_points"].path, ""};
+  }
+  ProfileCvsfOptions cvsf_options;
+  if (auto it = options.settings.find("end_tolerance"); it != options.settings.end()) {
+    if (!(it->second > 0) || !std::isfinite(it->second))
+      throw DataError(file, "", "--end-tolerance must be a finite number > 0");
+    cvsf_options.end_tolerance = it->second;
+  } else if (has_fit && fit.has("end_tolerance")) {
+    cvsf_options.end_tolerance = fit["end_tolerance"].number();
+    if (!(cvsf_options.end_tolerance > 0))
+      fit["end_tolerance"].fail("the end tolerance must be > 0");
+  }
+  if (has_fit && fit.has("middle_at")) {
+    cvsf_options.middle_at = fit["middle_at"].number();
+    if (!(cvsf_options.middle_at > 0 && cvsf_options.middle_at < 1))
+      fit["middle_at"].fail("the middle position must lie strictly between 0 and 1");
+  }
+  if (has_fit && fit.has("align")) cvsf_options.align = fit["align"].boolean();
+  const bool snap = !(has_fit && fit.has("snap")) || fit["snap"].boolean();
+
+  // ---- the curves ----
+  ReadCurve origin = read_loop(root["origin"], "origin");
+  ReadCurve insertion = read_loop(root["insertion"], "insertion");
+  std::optional<ReadCurve> middle;
+  if (root.has("middle")) middle = read_loop(root["middle"], "middle");
+  const Node axial_node = root["axial"];
+  const std::vector<Point> axial = axial_node.points();
+  if (axial.size() < 2)
+    axial_node.fail("the axial curve is open and needs at least 2 points, got " +
+                    std::to_string(axial.size()));
+
+  // ---- the bones ----
+  std::vector<BoneSource> sources;
+  const std::filesystem::path base = std::filesystem::path(file).parent_path();
+  if (root.has("bones")) {
+    const Node list = root["bones"];
+    list.array();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Node b = list[i];
+      BoneSource s;
+      s.json_path = b.path;
+      if (b.value.is_string()) {
+        s.path = base / b.string();
+      } else if (b.value.is_object()) {
+        s.path = base / b["file"].string();
+        if (b.has("scale")) {
+          s.scale = b["scale"].number();
+          if (!(s.scale > 0)) b["scale"].fail("the scale must be > 0");
+        }
+      } else {
+        b.fail("expected a file name or {\"file\": ..., \"scale\": ...}");
+      }
+      sources.push_back(std::move(s));
+    }
+  }
+  for (const std::string& b : options.bones) sources.push_back({b, 1.0, ""});
+  std::vector<BoneMesh> meshes;
+  for (const BoneSource& s : sources) {
+    try {
+      meshes.push_back(read_bone_mesh(s.path, s.scale));
+    } catch (const DataError& e) {
+      // Name both the bone file and where the profile file (or the command line) named it.
+      if (s.json_path.empty()) throw DataError(e.file(), "", "--bone: " + e.reason());
+      throw DataError(file, s.json_path, e.file() + ": " + e.reason());
+    }
+  }
+  const BoneSet bones(std::move(meshes));
+
+  auto& notes = report.notes;
+  if (origin.closing_dropped || insertion.closing_dropped || (middle && middle->closing_dropped))
+    notes.push_back(
+        "dropped the closing point that repeats the first (the loops are closed anyway)");
+
+  // ---- snapping: origin and insertion points onto the nearest bone surface ----
+  const bool snapped = snap && !bones.empty();
+  const auto snap_loop = [&](ReadCurve& c, const char* what) {
+    std::vector<std::string> moved;
+    double largest = 0;
+    int largest_at = 0;
+    std::string onto;
+    for (std::size_t j = 0; j < c.points.size(); ++j) {
+      const SurfacePoint s = bones.closest(c.points[j]);
+      moved.push_back(fixed(s.distance, 2));
+      if (s.distance >= largest)
+        largest = s.distance, largest_at = static_cast<int>(j), onto = bones.meshes()[s.mesh].name;
+      c.points[j] = s.point;
+    }
+    std::string list;
+    for (std::size_t j = 0; j < moved.size(); ++j) list += (j ? ", " : "") + moved[j];
+    notes.push_back(std::string("snapped the ") + what + " points to the bones: moved " + list +
+                    " " + u + " (largest " + fixed(largest, 2) + " " + u + ", point " +
+                    std::to_string(largest_at) + ", onto " + onto + ")");
+  };
+  if (snapped) {
+    snap_loop(origin, "origin");
+    snap_loop(insertion, "insertion");
+  } else if (!bones.empty()) {
+    notes.push_back("bones read but not snapped to (fit.snap is false)");
+  }
+
+  // ---- the CVSF ----
+  std::optional<ProfileCvsf> cvsf;
+  try {
+    cvsf.emplace(origin.points, insertion.points, axial,
+                 middle ? std::optional<std::vector<Point>>(middle->points) : std::nullopt,
+                 cvsf_options);
+  } catch (const ProfileError& e) {
+    std::string path = std::string("/") + profile_part_name(e.part());
+    if (e.point() >= 0) path += "/" + std::to_string(e.point());
+    const bool moved =
+        snapped && (e.part() == ProfilePart::Origin || e.part() == ProfilePart::Insertion ||
+                    e.part() == ProfilePart::Axial);
+    throw DataError(file, path, e.reason() + (moved ? " (after snapping to the bones)" : ""));
+  } catch (const DataError&) {
+    throw;
+  } catch (const Error& e) {
+    root.fail(e.what());
+  }
+
+  const bool chosen = !counts;
+  if (!counts) counts = cvsf->default_counts(degrees);
+  for (int d = 0; d < 3; ++d) {
+    const int c = (*counts)[d], p = degrees[d];
+    if (c < p + 1)
+      count_origin.fail(file, d,
+                        std::to_string(c) + " control points in " + direction_name(d) +
+                            " cannot carry degree " + std::to_string(p) + " (need at least " +
+                            std::to_string(p + 1) + ")");
+  }
+  FitResult result;
+  try {
+    result.solid = fit_solid(*cvsf, SolidShape{*counts, degrees}, options.sampling);
+  } catch (const DataError&) {
+    throw;
+  } catch (const Error& e) {
+    root.fail(std::string("fitting the solid: ") + e.what());
+  }
+
+  // ---- notes ----
+  const auto loop_notes = [&](const ProfileCvsf::Loop& l, const char* what, bool aligned) {
+    if (l.reversed)
+      notes.push_back(
+          std::string("reversed the ") + what +
+          " loop to run counter-clockwise about the axial curve (a right-handed solid)");
+    if (aligned && std::abs(l.shift) > 0.5 / static_cast<double>(l.points.size()))
+      notes.push_back(std::string("moved v = 0 of the ") + what + " loop by " +
+                      pct(std::abs(l.shift)) + " of its perimeter (" +
+                      fixed(std::abs(l.shift) * l.curve.length(), 2) + " " + u +
+                      ") to line up with the origin loop in the local frames (removes twist)");
+    // A loop seen nearly edge-on from the axial curve gives a flat end section.
+    if (l.cos_tangent < 0.26)
+      notes.push_back(
+          std::string("the ") + what + " loop is at " +
+          fixed(std::acos(std::clamp(l.cos_tangent, -1.0, 1.0)) * 180 / 3.14159265358979, 0) +
+          " degrees to the axial curve's normal plane: its section is nearly flat");
+  };
+  loop_notes(cvsf->origin_loop(), "origin", false);
+  loop_notes(cvsf->insertion_loop(), "insertion", cvsf_options.align);
+  if (cvsf->middle_given())
+    loop_notes(cvsf->middle_loop(), "middle", cvsf_options.align);
+  else
+    notes.push_back("middle loop generated at w = " + fixed(cvsf_options.middle_at, 2) +
+                    " from the average of the origin's and insertion's local coordinates");
+  notes.push_back("the axial curve starts " + fixed(cvsf->origin_loop().end_distance, 2) +
+                  " and ends " + fixed(cvsf->insertion_loop().end_distance, 2) +
+                  " equivalent radii from the loops' centroids (allowed: " +
+                  fixed(cvsf_options.end_tolerance, 2) + ")");
+  if (chosen)
+    notes.push_back("control points " + std::to_string((*counts)[0]) + " x " +
+                    std::to_string((*counts)[1]) + " x " + std::to_string((*counts)[2]) +
+                    " chosen from the data (v from the loops' point counts, w from the axial "
+                    "curve's); override with --control or fit.control_points");
+
+  // ---- fidelity: the loop points (as snapped) to the solid's boundary at their sections ----
+  double worst = 0, sum2 = 0;
+  std::size_t count = 0;
+  const auto measure = [&](int which, const ProfileCvsf::Loop& l, double w) {
+    const std::vector<double> vs = cvsf->point_parameters(which);
+    for (std::size_t j = 0; j < vs.size(); ++j) {
+      const BoundaryPoint bp = closest_boundary_point(result.solid, l.points[j], vs[j], w);
+      worst = std::max(worst, bp.distance);
+      sum2 += bp.distance * bp.distance;
+      ++count;
+    }
+  };
+  measure(0, cvsf->origin_loop(), 0.0);
+  measure(1, cvsf->insertion_loop(), 1.0);
+  if (cvsf->middle_given()) measure(2, cvsf->middle_loop(), cvsf_options.middle_at);
+  report.data_distance_what =
+      std::string("loop points to the boundary") + (snapped ? " (as snapped)" : "");
+  report.data_distance_max = worst;
+  report.data_distance_rms = std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(count, 1)));
+  result.report = std::move(report);
+  return result;
+}
+
+}  // namespace bsolid::io::detail
