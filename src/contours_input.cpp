@@ -7,6 +7,7 @@
 //
 // Everything done to the data is said in the report's notes; data that cannot be made into a solid
 // is a DataError naming the JSON path, and nothing is fitted.
+#include "fit_block.hpp"
 #include "plugins.hpp"
 
 #include <bsolid/contour_cvsf.hpp>
@@ -27,14 +28,6 @@ namespace bsolid::io::detail {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
 
 // "3, 7 and 12" (at most `most` of them, then "...").
 std::string list(const std::vector<int>& idx, std::size_t most = 10) {
@@ -136,20 +129,6 @@ void check_polygon(const Node& c, const ReadContour& r, const PlanarContour& pla
     c["points"].fail("the contour encloses no area");
 }
 
-std::array<int, 3> read_triple(const Node& n) {
-  return n.fixed<3>([](Node x) { return x.integer(); });
-}
-
-// Where a value came from, for error messages: the file's JSON path, or the command line.
-struct Origin {
-  std::string path;    // JSON path, or "" for the command line
-  std::string option;  // "--control" or "--degree" when from the command line
-  [[noreturn]] void fail(const std::string& file, int d, const std::string& why) const {
-    if (path.empty()) throw DataError(file, "", option + ": " + why);
-    throw DataError(file, path + "/" + std::to_string(d), why);
-  }
-};
-
 }  // namespace
 
 FitResult fit_contours_input(const Node& root, const FitOptions& options) {
@@ -165,30 +144,12 @@ FitResult fit_contours_input(const Node& root, const FitOptions& options) {
   const bool has_fit = root.has("fit");
   const Node fit = has_fit ? root["fit"] : root;
   if (has_fit && !fit.value.is_object()) fit.fail("expected an object");
-  std::array<int, 3> degrees{1, 2, 2};
-  Origin degree_origin{"", ""};
-  if (options.degree) {
-    degrees = *options.degree;
-    degree_origin = {"", "--degree"};
-  } else if (has_fit && fit.has("degree")) {
-    degrees = read_triple(fit["degree"]);
-    degree_origin = {fit["degree"].path, ""};
-  }
-  for (int d = 0; d < 3; ++d)
-    if (degrees[d] < 1 || degrees[d] > kMaxDegree)
-      degree_origin.fail(file, d,
-                         std::string("degree ") + std::to_string(degrees[d]) + " in " +
-                             direction_name(d) + " is out of range (1 to " +
-                             std::to_string(kMaxDegree) + ")");
-  std::optional<std::array<int, 3>> counts;
-  Origin count_origin{"", ""};
-  if (options.control) {
-    counts = *options.control;
-    count_origin = {"", "--control"};
-  } else if (has_fit && fit.has("control_points")) {
-    counts = read_triple(fit["control_points"]);
-    count_origin = {fit["control_points"].path, ""};
-  }
+  FitBlock block;
+  read_fit_block(root, block);
+  const ShapeChoice shape = choose_shape(block, options, {1, 2, 2}, file);
+  const std::array<int, 3> degrees = shape.degrees;
+  std::optional<std::array<int, 3>> counts = shape.counts;
+  const ValueOrigin& count_origin = shape.count_origin;
   ContourCvsfOptions cvsf_options;
   cvsf_options.profile_degree = degrees[2];
   if (auto it = options.settings.find("smoothing"); it != options.settings.end()) {

@@ -10,6 +10,7 @@
 //
 // Everything done to the data is said in the report's notes; data that cannot be made into a solid
 // is a DataError naming the JSON path, and nothing is fitted.
+#include "fit_block.hpp"
 #include "plugins.hpp"
 
 #include <bsolid/fibre_cvsf.hpp>
@@ -26,14 +27,6 @@ namespace bsolid::io::detail {
 
 namespace {
 
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
-
 std::string plural(std::size_t n, const std::string& one, const std::string& many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
@@ -47,40 +40,6 @@ std::string listing(const std::vector<std::string>& items, std::size_t most = 8)
   }
   if (items.size() > most) s += ", ...";
   return s;
-}
-
-// Where a value came from, for error messages: the file's JSON path, or the command line.
-struct Origin {
-  std::string path;    // JSON path, or "" for the command line
-  std::string option;  // "--control" or "--degree" when from the command line
-  [[noreturn]] void fail(const std::string& file, int d, const std::string& why) const {
-    if (path.empty()) throw DataError(file, "", option + ": " + why);
-    throw DataError(file, path + "/" + std::to_string(d), why);
-  }
-};
-
-std::array<int, 3> read_triple(const Node& n) {
-  return n.fixed<3>([](Node x) { return x.integer(); });
-}
-
-// The fit block that applies to a region: the region's own key, else the file's.
-struct FitBlock {
-  std::optional<std::array<int, 3>> counts, degrees;
-  Origin count_origin, degree_origin;
-};
-
-void read_fit_block(const Node& owner, FitBlock& b) {
-  if (!owner.has("fit")) return;
-  const Node fit = owner["fit"];
-  if (!fit.value.is_object()) fit.fail("expected an object");
-  if (fit.has("control_points")) {
-    b.counts = read_triple(fit["control_points"]);
-    b.count_origin = {fit["control_points"].path, ""};
-  }
-  if (fit.has("degree")) {
-    b.degrees = read_triple(fit["degree"]);
-    b.degree_origin = {fit["degree"].path, ""};
-  }
 }
 
 // One fibre read from the file: consecutive repeats dropped.
@@ -205,30 +164,10 @@ FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
     // ---- degrees and counts: the command line, the region's fit block, the file's, defaults ----
     FitBlock fit = file_fit;
     read_fit_block(reg, fit);
-    std::array<int, 3> degrees{2, 2, 2};
-    Origin degree_origin{"", ""};
-    if (options.degree) {
-      degrees = *options.degree;
-      degree_origin = {"", "--degree"};
-    } else if (fit.degrees) {
-      degrees = *fit.degrees;
-      degree_origin = fit.degree_origin;
-    }
-    for (int d = 0; d < 3; ++d)
-      if (degrees[d] < 1 || degrees[d] > kMaxDegree)
-        degree_origin.fail(file, d,
-                           std::string("degree ") + std::to_string(degrees[d]) + " in " +
-                               direction_name(d) + " is out of range (1 to " +
-                               std::to_string(kMaxDegree) + ")");
-    std::array<int, 3> counts = cvsf->default_counts(degrees);
-    Origin count_origin{"", ""};
-    if (options.control) {
-      counts = *options.control;
-      count_origin = {"", "--control"};
-    } else if (fit.counts) {
-      counts = *fit.counts;
-      count_origin = fit.count_origin;
-    }
+    const ShapeChoice choice = choose_shape(fit, options, {2, 2, 2}, file);
+    const std::array<int, 3> degrees = choice.degrees;
+    const std::array<int, 3> counts = choice.counts.value_or(cvsf->default_counts(degrees));
+    const ValueOrigin& count_origin = choice.count_origin;
     for (int d = 0; d < 3; ++d)
       if (counts[d] < degrees[d] + 1)
         count_origin.fail(file, d,

@@ -8,6 +8,7 @@
 //     "bones": ["tibia.obj", {"file": "foot.vtp", "scale": 1000}],
 //     "fit": { "control_points": [nu, nv, nw], "degree": [1, 2, 2], "end_tolerance": 0.5,
 //              "middle_at": 0.5, "align": true, "snap": true } }
+#include "fit_block.hpp"
 #include "plugins.hpp"
 
 #include <bsolid/contour_cvsf.hpp>
@@ -24,14 +25,6 @@
 namespace bsolid::io::detail {
 
 namespace {
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
 
 std::string pct(double f) {
   return fixed(100 * f, 1) + "%";
@@ -62,20 +55,6 @@ ReadCurve read_loop(const Node& n, const char* what) {
   return r;
 }
 
-std::array<int, 3> read_triple(const Node& n) {
-  return n.fixed<3>([](Node x) { return x.integer(); });
-}
-
-// Where a value came from, for error messages: the file's JSON path, or the command line.
-struct Origin {
-  std::string path;    // JSON path, or "" for the command line
-  std::string option;  // "--control" or "--degree" when from the command line
-  [[noreturn]] void fail(const std::string& file, int d, const std::string& why) const {
-    if (path.empty()) throw DataError(file, "", option + ": " + why);
-    throw DataError(file, path + "/" + std::to_string(d), why);
-  }
-};
-
 // A bone named in the file or on the command line.
 struct BoneSource {
   std::filesystem::path path;
@@ -99,30 +78,12 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
   const bool has_fit = root.has("fit");
   const Node fit = has_fit ? root["fit"] : root;
   if (has_fit && !fit.value.is_object()) fit.fail("expected an object");
-  std::array<int, 3> degrees{1, 2, 2};
-  Origin degree_origin{"", ""};
-  if (options.degree) {
-    degrees = *options.degree;
-    degree_origin = {"", "--degree"};
-  } else if (has_fit && fit.has("degree")) {
-    degrees = read_triple(fit["degree"]);
-    degree_origin = {fit["degree"].path, ""};
-  }
-  for (int d = 0; d < 3; ++d)
-    if (degrees[d] < 1 || degrees[d] > kMaxDegree)
-      degree_origin.fail(file, d,
-                         std::string("degree ") + std::to_string(degrees[d]) + " in " +
-                             direction_name(d) + " is out of range (1 to " +
-                             std::to_string(kMaxDegree) + ")");
-  std::optional<std::array<int, 3>> counts;
-  Origin count_origin{"", ""};
-  if (options.control) {
-    counts = *options.control;
-    count_origin = {"", "--control"};
-  } else if (has_fit && fit.has("control_points")) {
-    counts = read_triple(fit["control_points"]);
-    count_origin = {fit["control_points"].path, ""};
-  }
+  FitBlock block;
+  read_fit_block(root, block);
+  const ShapeChoice shape = choose_shape(block, options, {1, 2, 2}, file);
+  const std::array<int, 3> degrees = shape.degrees;
+  std::optional<std::array<int, 3>> counts = shape.counts;
+  const ValueOrigin& count_origin = shape.count_origin;
   ProfileCvsfOptions cvsf_options;
   if (auto it = options.settings.find("end_tolerance"); it != options.settings.end()) {
     if (!(it->second > 0) || !std::isfinite(it->second))

@@ -1,0 +1,91 @@
+#pragma once
+// Private, shared by the input plug-ins: the "fit" block of an input file ({"control_points":
+// [nu, nv, nw], "degree": [pu, pv, pw]}) and the command line's --control / --degree over it, with
+// errors that point at whichever of the two a bad value came from.
+#include "plugins.hpp"
+
+#include <array>
+#include <optional>
+#include <sstream>
+#include <string>
+
+namespace bsolid::io::detail {
+
+/// Where a value came from: a JSON path in the file, or a command-line option.
+struct ValueOrigin {
+  std::string path;    ///< JSON path, or "" for the command line
+  std::string option;  ///< "--control" or "--degree" when from the command line
+  [[noreturn]] void fail(const std::string& file, int d, const std::string& why) const {
+    if (path.empty()) throw DataError(file, "", option + ": " + why);
+    throw DataError(file, path + "/" + std::to_string(d), why);
+  }
+};
+
+inline std::array<int, 3> read_triple(const Node& n) {
+  return n.fixed<3>([](Node x) { return x.integer(); });
+}
+
+/// Counts and degrees a file asks for, and where each was written.
+struct FitBlock {
+  std::optional<std::array<int, 3>> counts, degrees;
+  ValueOrigin count_origin, degree_origin;
+};
+
+/// Reads owner's "fit" object, if any, over `b` (so a region's block can override the file's).
+inline void read_fit_block(const Node& owner, FitBlock& b) {
+  if (!owner.has("fit")) return;
+  const Node fit = owner["fit"];
+  if (!fit.value.is_object()) fit.fail("expected an object");
+  if (fit.has("control_points")) {
+    b.counts = read_triple(fit["control_points"]);
+    b.count_origin = {fit["control_points"].path, ""};
+  }
+  if (fit.has("degree")) {
+    b.degrees = read_triple(fit["degree"]);
+    b.degree_origin = {fit["degree"].path, ""};
+  }
+}
+
+/// The shape to fit: the command line over the file's block over the defaults. Degrees are
+/// checked here; counts (absent: the plug-in chooses) are the plug-in's to check against its data.
+struct ShapeChoice {
+  std::array<int, 3> degrees;
+  ValueOrigin degree_origin;
+  std::optional<std::array<int, 3>> counts;
+  ValueOrigin count_origin;
+};
+
+inline ShapeChoice choose_shape(const FitBlock& block, const FitOptions& options,
+                                const std::array<int, 3>& default_degrees,
+                                const std::string& file) {
+  ShapeChoice s{default_degrees, {}, block.counts, block.count_origin};
+  if (options.degree) {
+    s.degrees = *options.degree;
+    s.degree_origin = {"", "--degree"};
+  } else if (block.degrees) {
+    s.degrees = *block.degrees;
+    s.degree_origin = block.degree_origin;
+  }
+  for (int d = 0; d < 3; ++d)
+    if (s.degrees[d] < 1 || s.degrees[d] > kMaxDegree)
+      s.degree_origin.fail(file, d,
+                           std::string("degree ") + std::to_string(s.degrees[d]) + " in " +
+                               direction_name(d) + " is out of range (1 to " +
+                               std::to_string(kMaxDegree) + ")");
+  if (options.control) {
+    s.counts = *options.control;
+    s.count_origin = {"", "--control"};
+  }
+  return s;
+}
+
+/// x with `digits` decimals, for notes.
+inline std::string fixed(double x, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+}  // namespace bsolid::io::detail
