@@ -17,4 +17,13 @@
 #include <bsolid/fit.hpp>
 #include <bsolid/measures.hpp>
 #include <bsolid/tessellate.hpp>
+#include <bsolid/approximate.hpp>
+#include <bsolid/contour_cvsf.hpp>
+#include <bsolid/fibre_cvsf.hpp>
+#include <bsolid/seeds.hpp>
+#include <bsolid/streamlines.hpp>
+#include <bsolid/architecture.hpp>
+#include <bsolid/frames.hpp>
+#include <bsolid/profile_cvsf.hpp>
+#include <bsolid/picking.hpp>
 // clang-format on
