@@ -62,7 +62,7 @@ def main():
     ap.add_argument("--skip-scipy-above", type=int, default=64)
     a = ap.parse_args()
     sizes = [int(s) for s in a.sizes.split(",")]
-    ours = bench_json(a.bench, "BM_FitTensor/(" + "|".join(map(str, sizes)) + ")/|BM_EvaluatePoints$")
+    ours = bench_json(a.bench, "BM_FitTensor/(" + "|".join(map(str, sizes)) + ")/|BM_EvaluatePoints/")
     print("| N^3 | bsolid TensorFit | splipy interpolate | ratio | scipy make_ndbspl | ratio |")
     print("|---|---|---|---|---|---|")
     for n in sizes:
