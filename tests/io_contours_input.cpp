@@ -25,7 +25,7 @@ constexpr double pi = std::numbers::pi;
 fs::path tmp_dir() {
   // One folder per test: ctest runs the cases of this file as parallel processes.
   const fs::path d = fs::path(BSOLID_TEST_TMP) / "contours_input" /
-                    ::testing::UnitTest::GetInstance()->current_test_info()->name();
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(d);
   return d;
 }

@@ -18,7 +18,7 @@ namespace {
 fs::path tmp_dir() {
   // One folder per test: ctest runs the cases of this file as parallel processes.
   const fs::path d = fs::path(BSOLID_TEST_TMP) / "grid_input" /
-                    ::testing::UnitTest::GetInstance()->current_test_info()->name();
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(d);
   return d;
 }

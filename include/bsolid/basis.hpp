@@ -163,7 +163,10 @@ inline double basis_maximum(const KnotVector& kv, int index) {
       for (int it = 0; it < 200; ++it) {
         double f[3];
         detail::piece(t, p, i, s, u, f);
-        if (f[1] > 0) lo = u; else hi = u;
+        if (f[1] > 0)
+          lo = u;
+        else
+          hi = u;
         // Newton converges quadratically: a step at the rounding level of u means u is the root.
         // Test it before the bracket, which the converged u itself has just become an end of.
         const double tol = 4e-16 * (std::abs(u) + (b - a));
@@ -240,14 +243,16 @@ class SpanPolynomials {
             const double den = t_[i + j] - t_[i];
             if (den > 0) {
               const double a = (t_[s] - t_[i]) / den, b = h / den;
-              for (int k = 0; k < j; ++k) next[r][k] += a * level[r - 1][k], next[r][k + 1] += b * level[r - 1][k];
+              for (int k = 0; k < j; ++k)
+                next[r][k] += a * level[r - 1][k], next[r][k + 1] += b * level[r - 1][k];
             }
           }
           if (r <= j - 1) {  // (t_{i+j+1} - x) / (t_{i+j+1} - t_{i+1}) N_{i+1, j-1}
             const double den = t_[i + j + 1] - t_[i + 1];
             if (den > 0) {
               const double a = (t_[i + j + 1] - t_[s]) / den, b = -h / den;
-              for (int k = 0; k < j; ++k) next[r][k] += a * level[r][k], next[r][k + 1] += b * level[r][k];
+              for (int k = 0; k < j; ++k)
+                next[r][k] += a * level[r][k], next[r][k + 1] += b * level[r][k];
             }
           }
         }

@@ -2,8 +2,8 @@
 // Fitting a solid to spatial points (Eq. 2): x = B(u_max) q.
 //
 // Material coordinates u_max are where each basis function peaks. On a tensor grid of samples
-// B = Bu (x) Bv (x) Bw, so the solve is three sets of 1-D solves with one factored collocation matrix
-// per direction (banded; cyclic banded for a closed direction): O(N p) for N control points.
+// B = Bu (x) Bv (x) Bw, so the solve is three sets of 1-D solves with one factored collocation
+// matrix per direction (banded; cyclic banded for a closed direction): O(N p) for N control points.
 // Arbitrary material coordinates go through a sparse B instead (SparseLU or least squares).
 #include <bsolid/cvsf.hpp>
 #include <bsolid/detail/parallel.hpp>
@@ -31,7 +31,9 @@ struct FitSpec {
   Axes3 closed{false, true, false};
 };
 
-inline const char* direction_name(int d) { return d == 0 ? "u" : d == 1 ? "v" : "w"; }
+inline const char* direction_name(int d) {
+  return d == 0 ? "u" : d == 1 ? "v" : "w";
+}
 
 /// Knots for direction d: clamped uniform, or periodic uniform t_i = (i - p) / count when closed.
 inline KnotVector fit_knots(const FitSpec& spec, int d) {
@@ -117,8 +119,8 @@ class TensorFit {
       lu_[d] = EnvelopeLU(m, collocation_entries(knots_[d], params_[d], shift_[d]),
                           std::string("direction ") + direction_name(d) + " collocation matrix (" +
                               std::to_string(m) + " control points, degree " +
-                              std::to_string(spec.degrees[d]) +
-                              (spec.closed[d] ? ", closed" : "") + ")");
+                              std::to_string(spec.degrees[d]) + (spec.closed[d] ? ", closed" : "") +
+                              ")");
     }
   }
 
@@ -134,8 +136,8 @@ class TensorFit {
   BSplineSolid solve(std::span<const Point> samples) const {
     if (samples.size() != sample_count())
       throw Error("tensor fit: " + std::to_string(samples.size()) + " samples for " +
-                  std::to_string(spec_.counts[0]) + " x " + std::to_string(spec_.counts[1]) + " x " +
-                  std::to_string(spec_.counts[2]) + " control points");
+                  std::to_string(spec_.counts[0]) + " x " + std::to_string(spec_.counts[1]) +
+                  " x " + std::to_string(spec_.counts[2]) + " control points");
     const std::array<int, 3> m = spec_.counts;
     const std::array<int, 3> n{knots_[0].size(), knots_[1].size(), knots_[2].size()};
     std::vector<Point> q(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
@@ -146,7 +148,8 @@ class TensorFit {
         for (int j = 0; j < m[1]; ++j) {
           const Point* src = &samples[(static_cast<std::size_t>(k) * m[1] + j) * m[0]];
           Point* dst = &q[at((k + shift_[2]) % m[2], (j + shift_[1]) % m[1])];
-          if (shift_[0] == 0) std::copy(src, src + m[0], dst);
+          if (shift_[0] == 0)
+            std::copy(src, src + m[0], dst);
           else
             for (int i = 0; i < m[0]; ++i) dst[(i + shift_[0]) % m[0]] = src[i];
         }
@@ -157,7 +160,8 @@ class TensorFit {
       for (int k = 0; k < m[2]; ++k)
         for (int j = 0; j < m[1]; ++j) std::copy_n(&q[at(k, j)], n[0] - m[0], &q[at(k, j) + m[0]]);
     if (spec_.closed[1])
-      for (int k = 0; k < m[2]; ++k) std::copy_n(&q[at(k, 0)], (n[1] - m[1]) * std::size_t(n[0]), &q[at(k, m[1])]);
+      for (int k = 0; k < m[2]; ++k)
+        std::copy_n(&q[at(k, 0)], (n[1] - m[1]) * std::size_t(n[0]), &q[at(k, m[1])]);
     if (spec_.closed[2]) std::copy_n(&q[0], (n[2] - m[2]) * at(1, 0), &q[at(m[2], 0)]);
     return BSplineSolid(knots_, std::move(q));
   }
@@ -167,26 +171,31 @@ class TensorFit {
   // direction: u lines (stride one point), then v (rows of u lines), then w (rows of planes).
   void solve_lattice(double* data, const std::array<int, 3>& m, const std::array<int, 3>& n) const {
     const std::ptrdiff_t L = 3 * std::ptrdiff_t(n[0]), P = L * n[1];
-    // Grains keep each task at >= ~16k points: below that, thread hand-off costs more than it saves.
+    // Grains keep each task at >= ~16k points: below that, thread hand-off costs more than it
+    // saves.
     constexpr std::ptrdiff_t kTaskPoints = 16384;
     // u and v per w-slab, while the slab is in cache: one pass over memory instead of two.
-    detail::parallel_for(m[2], std::max<std::ptrdiff_t>(1, kTaskPoints / (std::ptrdiff_t(m[0]) * m[1])),
+    detail::parallel_for(m[2],
+                         std::max<std::ptrdiff_t>(1, kTaskPoints / (std::ptrdiff_t(m[0]) * m[1])),
                          [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-      for (std::ptrdiff_t k = b; k < e; ++k) {
-        for (int j = 0; j < m[1]; ++j) lu_[0].solve_in_place(data + k * P + j * L, 3, 3);
-        lu_[1].solve_in_place(data + k * P, L, 3 * m[0]);
-      }
-    });
+                           for (std::ptrdiff_t k = b; k < e; ++k) {
+                             for (int j = 0; j < m[1]; ++j)
+                               lu_[0].solve_in_place(data + k * P + j * L, 3, 3);
+                             lu_[1].solve_in_place(data + k * P, L, 3 * m[0]);
+                           }
+                         });
     // w: columns of the plane in chunks that stay in cache across the m[2] rows.
-    const std::ptrdiff_t width = 3 * std::ptrdiff_t(m[0]), chunk = std::min<std::ptrdiff_t>(width, 768);
+    const std::ptrdiff_t width = 3 * std::ptrdiff_t(m[0]),
+                         chunk = std::min<std::ptrdiff_t>(width, 768);
     const std::ptrdiff_t per_line = (width + chunk - 1) / chunk;
-    detail::parallel_for(per_line * m[1], std::max<std::ptrdiff_t>(1, 3 * kTaskPoints / (chunk * m[2])),
-                         [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-      for (std::ptrdiff_t c = b; c < e; ++c) {
-        const std::ptrdiff_t j = c / per_line, lo = (c % per_line) * chunk;
-        lu_[2].solve_in_place(data + j * L + lo, P, std::min(chunk, width - lo));
-      }
-    });
+    detail::parallel_for(
+        per_line * m[1], std::max<std::ptrdiff_t>(1, 3 * kTaskPoints / (chunk * m[2])),
+        [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+          for (std::ptrdiff_t c = b; c < e; ++c) {
+            const std::ptrdiff_t j = c / per_line, lo = (c % per_line) * chunk;
+            lu_[2].solve_in_place(data + j * L + lo, P, std::min(chunk, width - lo));
+          }
+        });
   }
 
   FitSpec spec_;
@@ -197,8 +206,8 @@ class TensorFit {
 };
 
 /// Eq. 2 for arbitrary material coordinates: assembles the sparse B (rows: samples; columns:
-/// distinct control points) and solves it by SparseLU when square, by sparse QR in the least-squares
-/// sense when there are more samples than control points.
+/// distinct control points) and solves it by SparseLU when square, by sparse QR in the
+/// least-squares sense when there are more samples than control points.
 inline BSplineSolid fit_scattered(const FitSpec& spec, std::span<const Point> params,
                                   std::span<const Point> points) {
   std::array<KnotVector, 3> kv{fit_knots(spec, 0), fit_knots(spec, 1), fit_knots(spec, 2)};
@@ -239,8 +248,9 @@ inline BSplineSolid fit_scattered(const FitSpec& spec, std::span<const Point> pa
         for (int a = 0; a <= spec.degrees[0]; ++a) {
           const double val = N[0][a] * N[1][b] * N[2][c];
           if (val == 0.0) continue;
-          const Eigen::Index col = (static_cast<Eigen::Index>((first[2] + c) % mw) * mv +
-                                    (first[1] + b) % mv) * mu + (first[0] + a) % mu;
+          const Eigen::Index col =
+              (static_cast<Eigen::Index>((first[2] + c) % mw) * mv + (first[1] + b) % mv) * mu +
+              (first[0] + a) % mu;
           trip.emplace_back(r, col, val);
         }
     rhs(r, 0) = points[r].x, rhs(r, 1) = points[r].y, rhs(r, 2) = points[r].z;
@@ -255,14 +265,15 @@ inline BSplineSolid fit_scattered(const FitSpec& spec, std::span<const Point> pa
     Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
     lu.compute(B);
     if (lu.info() != Eigen::Success)
-      throw SingularSystem("scattered fit (" + shape + "): B is singular: " + lu.lastErrorMessage());
+      throw SingularSystem("scattered fit (" + shape +
+                           "): B is singular: " + lu.lastErrorMessage());
     q = lu.solve(rhs);
   } else {
     Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr;
     qr.compute(B);
     if (qr.info() != Eigen::Success || qr.rank() < cols)
-      throw SingularSystem("scattered fit (" + shape + "): B has rank " + std::to_string(qr.rank()) +
-                           " below the control point count");
+      throw SingularSystem("scattered fit (" + shape + "): B has rank " +
+                           std::to_string(qr.rank()) + " below the control point count");
     q = qr.solve(rhs);
   }
   std::vector<Point> distinct(static_cast<std::size_t>(cols));
@@ -299,9 +310,9 @@ BSplineSolid fit_solid(const F& cvsf, const SolidShape& shape,
                        CvsfSampling sampling = CvsfSampling::Uniform) {
   const Axes3 closed = cvsf.closed();
   const TensorFit fit(FitSpec{shape.counts, shape.degrees, closed});
-  std::vector<Point> x = sample_cvsf(cvsf, cvsf_parameters(fit, 0, sampling),
-                                     cvsf_parameters(fit, 1, sampling),
-                                     cvsf_parameters(fit, 2, sampling));
+  std::vector<Point> x =
+      sample_cvsf(cvsf, cvsf_parameters(fit, 0, sampling), cvsf_parameters(fit, 1, sampling),
+                  cvsf_parameters(fit, 2, sampling));
   return fit.solve(std::move(x));
 }
 

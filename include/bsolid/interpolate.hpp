@@ -24,7 +24,7 @@ inline std::vector<double> curve_parameters(const std::vector<Point>& P, bool cl
   double total = 0;
   for (int j = 0; j < segs; ++j) {
     const double len = glm::length(P[(j + 1) % m] - P[j]);
-    d[j] = kind == Parameterization::ChordLength ? len
+    d[j] = kind == Parameterization::ChordLength   ? len
            : kind == Parameterization::Centripetal ? std::sqrt(len)
                                                    : 1.0;
     if (!(d[j] > 0))
@@ -79,7 +79,9 @@ inline BSplineCurve interpolate_curve(const std::vector<Point>& points, int degr
     kv = periodic_knots(breaks, 1.0, p);
   }
   const std::span<const double> t(kv.knots);
-  const auto wrap = [&](double u) { return closed ? kv.lower() + (u - kv.lower() - std::floor(u - kv.lower())) : u; };
+  const auto wrap = [&](double u) {
+    return closed ? kv.lower() + (u - kv.lower() - std::floor(u - kv.lower())) : u;
+  };
   const int shift = closed ? periodic_column_shift(kv, wrap(s[0])) : 0;
   for (int r = 0; r < m; ++r) ctrl[(r + shift) % m] = points[r];
   for (int r = 0; r < m; ++r) {
@@ -92,7 +94,8 @@ inline BSplineCurve interpolate_curve(const std::vector<Point>& points, int degr
       entries.push_back({(r + shift) % m, (sp - p + q) % m, N[q]});
     }
   }
-  detail::solve_points(m, entries, ctrl, closed ? "closed curve interpolation" : "curve interpolation");
+  detail::solve_points(m, entries, ctrl,
+                       closed ? "closed curve interpolation" : "curve interpolation");
   if (closed) return BSplineCurve::from_distinct(std::move(kv), std::move(ctrl));
   return BSplineCurve(std::move(kv), std::move(ctrl));
 }

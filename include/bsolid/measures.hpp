@@ -17,9 +17,9 @@
 namespace bsolid {
 
 struct MassProperties {
-  double volume = 0;     ///< model units^3 (signed: negative for a left-handed parameterisation)
-  double mass = 0;       ///< density * |volume|, in the density's mass unit
-  Point centroid{0.0};   ///< model units
+  double volume = 0;        ///< model units^3 (signed: negative for a left-handed parameterisation)
+  double mass = 0;          ///< density * |volume|, in the density's mass unit
+  Point centroid{0.0};      ///< model units
   glm::dmat3 inertia{0.0};  ///< about the centroid, density * integral, mass unit * units^2
 };
 
@@ -69,7 +69,8 @@ inline MassProperties mass_properties(const BSplineSolid& solid, double density 
   // Covariance about the centroid, then the inertia tensor I = tr(C) 1 - C.
   glm::dmat3 C(0.0);
   for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) C[a][b] = density * (second[a][b] - V * m.centroid[a] * m.centroid[b]);
+    for (int b = 0; b < 3; ++b)
+      C[a][b] = density * (second[a][b] - V * m.centroid[a] * m.centroid[b]);
   if (V < 0) C = -C;
   const double tr = C[0][0] + C[1][1] + C[2][2];
   for (int a = 0; a < 3; ++a)
@@ -80,7 +81,8 @@ inline MassProperties mass_properties(const BSplineSolid& solid, double density 
 /// Volume alone (signed), exact to rounding.
 inline double volume(const BSplineSolid& solid) {
   std::array<std::vector<double>, 3> x, w;
-  for (int d = 0; d < 3; ++d) detail::span_rule(solid.knots(d), (3 * solid.degree(d) + 1) / 2, x[d], w[d]);
+  for (int d = 0; d < 3; ++d)
+    detail::span_rule(solid.knots(d), (3 * solid.degree(d) + 1) / 2, x[d], w[d]);
   const GridSamples g = evaluate_grid(solid, x[0], x[1], x[2], true);
   double V = 0;
   for (std::size_t k = 0; k < x[2].size(); ++k)

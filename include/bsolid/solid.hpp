@@ -2,9 +2,9 @@
 // The B-spline solid of Eq. 1:  x(u, v, w) = sum_ijk B_i(u) B_j(v) B_k(w) q_ijk.
 //
 // A lattice of n_u x n_v x n_w control points, u index fastest, then v, then w; per direction a
-// degree, a knot vector and a closed (periodic) flag. A closed direction stores its p wrapped control
-// points written out (the last p equal the first p), as the solid file does. The domain is the
-// product of the knot vectors' domains ([0, 1]^3 for every solid bsolid makes).
+// degree, a knot vector and a closed (periodic) flag. A closed direction stores its p wrapped
+// control points written out (the last p equal the first p), as the solid file does. The domain is
+// the product of the knot vectors' domains ([0, 1]^3 for every solid bsolid makes).
 #include <bsolid/basis.hpp>
 #include <bsolid/detail/parallel.hpp>
 #include <bsolid/knots.hpp>
@@ -70,7 +70,8 @@ struct SpanFinder {
     inv_h = 1.0 / h;
     uniform = true;
     for (int i = 0; i <= spans; ++i)
-      if (std::abs(kv.knots[p + i] - (a + i * h)) > 1e-13 * (std::abs(a) + spans * h)) uniform = false;
+      if (std::abs(kv.knots[p + i] - (a + i * h)) > 1e-13 * (std::abs(a) + spans * h))
+        uniform = false;
   }
   [[gnu::always_inline]] int find(std::span<const double> t, double u) const {
     if (!uniform) return find_span(t, p, u);
@@ -550,7 +551,8 @@ struct GridSamples {
 /// Evaluates on the grid us x vs x ws by sum factorisation: one 1-D basis table per direction, then
 /// contraction along w, v and u in turn, O(n_w n_v n_u p) instead of O(N p^3). Parallel over w.
 inline GridSamples evaluate_grid(const BSplineSolid& solid, std::vector<double> us,
-                                 std::vector<double> vs, std::vector<double> ws, bool derivs = false) {
+                                 std::vector<double> vs, std::vector<double> ws,
+                                 bool derivs = false) {
   GridSamples g;
   g.params = {std::move(us), std::move(vs), std::move(ws)};
   std::array<std::vector<detail::BasisAt>, 3> table;
@@ -567,56 +569,62 @@ inline GridSamples evaluate_grid(const BSplineSolid& solid, std::vector<double> 
   const int nu = solid.count(0), nv = solid.count(1);
   const auto& q = solid.control_points();
   const std::size_t plane = static_cast<std::size_t>(nu) * nv;
-  detail::parallel_for(static_cast<std::ptrdiff_t>(Nw), 1, [&](std::ptrdiff_t kb, std::ptrdiff_t ke) {
-    // A[s] (s = 0: value, 1: d/dw) holds sum_c N_c(w) q_{i j c} for the whole (i, j) plane.
-    std::vector<Point> A0(plane), A1(derivs ? plane : 0);
-    std::vector<Point> R0(nu), R1(derivs ? nu : 0), R2(derivs ? nu : 0);
-    for (std::ptrdiff_t k = kb; k < ke; ++k) {
-      const auto& bw = table[2][k];
-      std::fill(A0.begin(), A0.end(), Point(0.0));
-      if (derivs) std::fill(A1.begin(), A1.end(), Point(0.0));
-      for (int c = 0; c <= pw; ++c) {
-        const Point* layer = &q[(bw.first + c) * plane];
-        for (std::size_t n = 0; n < plane; ++n) A0[n] += bw.N[c] * layer[n];
-        if (derivs)
-          for (std::size_t n = 0; n < plane; ++n) A1[n] += bw.dN[c] * layer[n];
-      }
-      for (std::size_t j = 0; j < Nv; ++j) {
-        const auto& bv = table[1][j];
-        // R0: value in v and w; R1: d/dv; R2: d/dw, for each i.
-        std::fill(R0.begin(), R0.end(), Point(0.0));
-        if (derivs) std::fill(R1.begin(), R1.end(), Point(0.0)), std::fill(R2.begin(), R2.end(), Point(0.0));
-        for (int b = 0; b <= pv; ++b) {
-          const std::size_t row = static_cast<std::size_t>(bv.first + b) * nu;
-          for (int i = 0; i < nu; ++i) R0[i] += bv.N[b] * A0[row + i];
-          if (derivs)
-            for (int i = 0; i < nu; ++i) R1[i] += bv.dN[b] * A0[row + i], R2[i] += bv.N[b] * A1[row + i];
-        }
-        for (std::size_t i = 0; i < Nu; ++i) {
-          const auto& bu = table[0][i];
-          const std::size_t out = g.index(i, j, k);
-          Point x(0.0);
-          for (int a = 0; a <= pu; ++a) x += bu.N[a] * R0[bu.first + a];
-          g.x[out] = x;
-          if (derivs) {
-            Vector xu(0.0), xv(0.0), xw(0.0);
-            for (int a = 0; a <= pu; ++a) {
-              xu += bu.dN[a] * R0[bu.first + a];
-              xv += bu.N[a] * R1[bu.first + a];
-              xw += bu.N[a] * R2[bu.first + a];
-            }
-            g.xu[out] = xu, g.xv[out] = xv, g.xw[out] = xw;
-          }
-        }
-      }
-    }
-  });
+  detail::parallel_for(static_cast<std::ptrdiff_t>(Nw), 1,
+                       [&](std::ptrdiff_t kb, std::ptrdiff_t ke) {
+                         // A[s] (s = 0: value, 1: d/dw) holds sum_c N_c(w) q_{i j c} for the whole
+                         // (i, j) plane.
+                         std::vector<Point> A0(plane), A1(derivs ? plane : 0);
+                         std::vector<Point> R0(nu), R1(derivs ? nu : 0), R2(derivs ? nu : 0);
+                         for (std::ptrdiff_t k = kb; k < ke; ++k) {
+                           const auto& bw = table[2][k];
+                           std::fill(A0.begin(), A0.end(), Point(0.0));
+                           if (derivs) std::fill(A1.begin(), A1.end(), Point(0.0));
+                           for (int c = 0; c <= pw; ++c) {
+                             const Point* layer = &q[(bw.first + c) * plane];
+                             for (std::size_t n = 0; n < plane; ++n) A0[n] += bw.N[c] * layer[n];
+                             if (derivs)
+                               for (std::size_t n = 0; n < plane; ++n) A1[n] += bw.dN[c] * layer[n];
+                           }
+                           for (std::size_t j = 0; j < Nv; ++j) {
+                             const auto& bv = table[1][j];
+                             // R0: value in v and w; R1: d/dv; R2: d/dw, for each i.
+                             std::fill(R0.begin(), R0.end(), Point(0.0));
+                             if (derivs)
+                               std::fill(R1.begin(), R1.end(), Point(0.0)),
+                                   std::fill(R2.begin(), R2.end(), Point(0.0));
+                             for (int b = 0; b <= pv; ++b) {
+                               const std::size_t row = static_cast<std::size_t>(bv.first + b) * nu;
+                               for (int i = 0; i < nu; ++i) R0[i] += bv.N[b] * A0[row + i];
+                               if (derivs)
+                                 for (int i = 0; i < nu; ++i)
+                                   R1[i] += bv.dN[b] * A0[row + i], R2[i] += bv.N[b] * A1[row + i];
+                             }
+                             for (std::size_t i = 0; i < Nu; ++i) {
+                               const auto& bu = table[0][i];
+                               const std::size_t out = g.index(i, j, k);
+                               Point x(0.0);
+                               for (int a = 0; a <= pu; ++a) x += bu.N[a] * R0[bu.first + a];
+                               g.x[out] = x;
+                               if (derivs) {
+                                 Vector xu(0.0), xv(0.0), xw(0.0);
+                                 for (int a = 0; a <= pu; ++a) {
+                                   xu += bu.dN[a] * R0[bu.first + a];
+                                   xv += bu.N[a] * R1[bu.first + a];
+                                   xw += bu.N[a] * R2[bu.first + a];
+                                 }
+                                 g.xu[out] = xu, g.xv[out] = xv, g.xw[out] = xw;
+                               }
+                             }
+                           }
+                         }
+                       });
   return g;
 }
 
 /// n evenly spaced parameters over direction d's domain (a closed direction leaves out the end,
 /// which repeats the start, unless `include_end`).
-inline std::vector<double> uniform_parameters(const KnotVector& kv, int n, bool include_end = true) {
+inline std::vector<double> uniform_parameters(const KnotVector& kv, int n,
+                                              bool include_end = true) {
   std::vector<double> t(n);
   const double a = kv.lower(), b = kv.upper();
   const int div = (kv.periodic && !include_end) ? n : std::max(n - 1, 1);
