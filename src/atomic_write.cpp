@@ -32,4 +32,25 @@ void write_atomically(const std::filesystem::path& target,
   }
 }
 
+void write_all_atomically(
+    const std::vector<std::filesystem::path>& targets,
+    const std::function<void(std::size_t i, const std::filesystem::path& tmp)>& write) {
+  std::vector<std::filesystem::path> tmps;
+  std::error_code ec;
+  try {
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      tmps.push_back(temporary_beside(targets[i]));
+      write(i, tmps.back());
+    }
+  } catch (const std::exception& e) {
+    for (const auto& t : tmps) std::filesystem::remove(t, ec);
+    std::string what = e.what();
+    for (std::size_t i = 0; i < tmps.size(); ++i)
+      for (std::size_t at; (at = what.find(tmps[i].string())) != std::string::npos;)
+        what.replace(at, tmps[i].string().size(), targets[i].string());
+    throw Error(what);
+  }
+  for (std::size_t i = 0; i < targets.size(); ++i) std::filesystem::rename(tmps[i], targets[i]);
+}
+
 }  // namespace bsolid::io

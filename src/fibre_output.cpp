@@ -95,25 +95,12 @@ void check_fibre_output_paths(const std::vector<std::filesystem::path>& paths) {
 void write_fibre_outputs(const std::vector<std::filesystem::path>& paths,
                          const MuscleFibres& fibres, const FibreOutputOptions& options) {
   check_fibre_output_paths(paths);
-  std::vector<std::filesystem::path> tmps;
-  std::error_code ec;
-  try {
-    for (const auto& p : paths) {
-      tmps.push_back(temporary_beside(p));
-      if (lower_extension(p) == ".vtp")
-        detail::write_fibres_vtp(tmps.back(), fibres, options);
-      else
-        write_obj_lines(tmps.back(), fibres, options);
-    }
-  } catch (const std::exception& e) {
-    for (const auto& t : tmps) std::filesystem::remove(t, ec);
-    std::string what = e.what();
-    for (std::size_t i = 0; i < tmps.size(); ++i)
-      for (std::size_t at; (at = what.find(tmps[i].string())) != std::string::npos;)
-        what.replace(at, tmps[i].string().size(), paths[i].string());
-    throw Error(what);
-  }
-  for (std::size_t i = 0; i < paths.size(); ++i) std::filesystem::rename(tmps[i], paths[i]);
+  write_all_atomically(paths, [&](std::size_t i, const std::filesystem::path& tmp) {
+    if (lower_extension(paths[i]) == ".vtp")
+      detail::write_fibres_vtp(tmp, fibres, options);
+    else
+      write_obj_lines(tmp, fibres, options);
+  });
 }
 
 }  // namespace bsolid::io

@@ -119,23 +119,9 @@ void write_outputs(const std::vector<std::filesystem::path>& paths, const BSplin
 void write_outputs(const std::vector<std::filesystem::path>& paths, const Regions& regions,
                    const OutputOptions& options) {
   check_output_paths(paths, regions.size());
-  std::vector<std::filesystem::path> tmps;
-  std::error_code ec;
-  try {
-    for (const auto& p : paths) {
-      tmps.push_back(temporary_beside(p));
-      write_kind(p, tmps.back(), regions, options);
-    }
-  } catch (const std::exception& e) {
-    for (const auto& t : tmps) std::filesystem::remove(t, ec);
-    // Writers name the file they were given: say the target, not our temporary.
-    std::string what = e.what();
-    for (std::size_t i = 0; i < tmps.size(); ++i)
-      for (std::size_t at; (at = what.find(tmps[i].string())) != std::string::npos;)
-        what.replace(at, tmps[i].string().size(), paths[i].string());
-    throw Error(what);
-  }
-  for (std::size_t i = 0; i < paths.size(); ++i) std::filesystem::rename(tmps[i], paths[i]);
+  write_all_atomically(paths, [&](std::size_t i, const std::filesystem::path& tmp) {
+    write_kind(paths[i], tmp, regions, options);
+  });
 }
 
 }  // namespace bsolid::io

@@ -20,17 +20,6 @@ namespace {
 
 using namespace bsolid;
 
-Vector parse_direction(const std::string& text) {
-  double x[3];
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x[0], &x[1], &x[2], &tail) != 3)
-    throw std::invalid_argument("--line-of-action takes a direction X,Y,Z, got \"" + text + "\"");
-  const Vector d(x[0], x[1], x[2]);
-  if (!(glm::length(d) > 0) || !std::isfinite(glm::length(d)))
-    throw std::invalid_argument("--line-of-action: \"" + text + "\" is not a non-zero direction");
-  return d;
-}
-
 // The mean evenness of `sets` seed sets of uniform random points, the reference the chosen seeds
 // are compared with (seeds 1..sets, so the reference is the same on every run).
 SeedEvenness random_reference(std::size_t n, int sets) {
@@ -93,7 +82,7 @@ int main(int argc, char** argv) {
                                    : SeedKind::Grid;
     fs.seed = seed;
     fs.samples = samples;
-    if (!line.empty()) fs.line_of_action = parse_direction(line);
+    if (!line.empty()) fs.line_of_action = tools::parse_direction(line);
     std::vector<const BSplineSolid*> solids;
     for (const auto& r : f.regions) solids.push_back(&r.solid);
     tools::progress("bsfibres: tracing");

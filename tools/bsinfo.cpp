@@ -112,17 +112,6 @@ void print_architecture(const Architecture& a, const ArchitectureUnits& u, const
       indent, a.max_isometric_force, L * u.metres_per_unit, a.pennation_at_optimal);
 }
 
-Vector parse_direction(const std::string& text) {
-  double x[3];
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x[0], &x[1], &x[2], &tail) != 3)
-    throw std::invalid_argument("--line-of-action takes a direction X,Y,Z, got \"" + text + "\"");
-  const Vector d(x[0], x[1], x[2]);
-  if (!(glm::length(d) > 0) || !std::isfinite(glm::length(d)))
-    throw std::invalid_argument("--line-of-action: \"" + text + "\" is not a non-zero direction");
-  return d;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -193,7 +182,7 @@ int main(int argc, char** argv) {
                                      : SeedKind::Grid;
       fs.seed = seed;
       fs.samples = 16;  // the measures use the exact curves; the samples are only for display
-      if (!line.empty()) fs.line_of_action = parse_direction(line);
+      if (!line.empty()) fs.line_of_action = tools::parse_direction(line);
       std::vector<const BSplineSolid*> solids;
       for (const auto& r : f.regions) solids.push_back(&r.solid);
       sampled = sample_muscle_fibres(solids, fs);

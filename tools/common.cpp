@@ -3,6 +3,7 @@
 #include <bsolid/errors.hpp>
 
 #include <unistd.h>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <sstream>
@@ -32,6 +33,17 @@ std::array<int, 3> parse_triple(const std::string& text, const std::string& what
   if (n != 3)
     throw std::invalid_argument(what + " takes three numbers a,b,c, got \"" + text + "\"");
   return out;
+}
+
+bsolid::Vector parse_direction(const std::string& text) {
+  double x[3];
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x[0], &x[1], &x[2], &tail) != 3)
+    throw std::invalid_argument("--line-of-action takes a direction X,Y,Z, got \"" + text + "\"");
+  const bsolid::Vector d(x[0], x[1], x[2]);
+  if (!(glm::length(d) > 0) || !std::isfinite(glm::length(d)))
+    throw std::invalid_argument("--line-of-action: \"" + text + "\" is not a non-zero direction");
+  return d;
 }
 
 int run_tool(const char* tool, const std::function<int()>& body) {

@@ -1,5 +1,7 @@
 #pragma once
 // Shared by the tools: parsing of "a,b,c" triples, error reporting, progress on a terminal.
+#include <bsolid/types.hpp>
+
 #include <array>
 #include <functional>
 #include <string>
@@ -8,6 +10,9 @@ namespace bsolid::tools {
 
 /// Parses "a,b,c" into three positive integers; throws std::invalid_argument naming `what`.
 std::array<int, 3> parse_triple(const std::string& text, const std::string& what);
+
+/// Parses "X,Y,Z" into a non-zero direction for --line-of-action; throws std::invalid_argument.
+bsolid::Vector parse_direction(const std::string& text);
 
 /// Runs body(); prints a bsolid::Error (or any exception) as "TOOL: error: ..." and returns 1,
 /// 0 on success.

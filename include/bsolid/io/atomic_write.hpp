@@ -2,6 +2,7 @@
 // Never leave a partial output: write to a temporary beside the target, then rename over it.
 #include <filesystem>
 #include <functional>
+#include <vector>
 
 namespace bsolid::io {
 
@@ -10,6 +11,13 @@ namespace bsolid::io {
 /// the target is left as it was.
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path& tmp)>& write);
+
+/// Writes several files as one: write(i, tmp_i) for every target first, then all renamed. On any
+/// exception every temporary is removed, no target is touched, and the message names the targets
+/// (a writer's message names the temporary it was given).
+void write_all_atomically(
+    const std::vector<std::filesystem::path>& targets,
+    const std::function<void(std::size_t i, const std::filesystem::path& tmp)>& write);
 
 /// A temporary path beside `target` with the same extension (unique per call).
 std::filesystem::path temporary_beside(const std::filesystem::path& target);
