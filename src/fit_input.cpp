@@ -39,6 +39,9 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
   const std::string type = root["type"].string();
   for (const auto& [name, plugin] : plugins()) {
     if (name != type) continue;
+    // Say so rather than ignore it: only profiles snap to bones.
+    if (!options.bones.empty() && type != "profiles")
+      root["type"].fail("--bone applies to a profiles input, not to \"" + type + "\"");
     FitResult r = plugin(root, options);
     if (r.regions.empty()) r.regions.push_back({"", r.solid});
     r.report.input = file;

@@ -59,6 +59,10 @@ with open(os.path.join(w, "nan.json"), "w") as f:
     f.write(json.dumps(good).replace("[3.0, 0.0, 0.0]", "[NaN, 0.0, 0.0]", 1))
 refused("nan", os.path.join(w, "nan.json"), ["nan.json", "JSON"])
 
+# --bone belongs to profiles inputs; elsewhere it is an error, not silently ignored.
+code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "b.json"), "--bone", grid, expect_ok=False)
+check(code != 0 and "--bone" in err and not os.path.exists(os.path.join(w, "b.json")), f"--bone on a grid: {err}")
+
 # Outputs: an unknown extension and a missing folder are refused before any work.
 code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "x.stl"), expect_ok=False)
 check(code != 0 and ".stl" in err and not os.path.exists(os.path.join(w, "x.stl")), f"unknown extension: {err}")
