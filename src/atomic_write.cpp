@@ -7,6 +7,19 @@
 
 namespace bsolid::io {
 
+void check_writable(const std::filesystem::path& target) {
+  namespace fs = std::filesystem;
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw Error(target.string() + ": cannot write: folder " + dir.string() + " does not exist");
+  if (fs::is_directory(target, ec)) throw Error(target.string() + ": cannot write: it is a folder");
+  const auto perms = fs::status(dir, ec).permissions();
+  if (!ec && (perms & (fs::perms::owner_write | fs::perms::group_write |
+                       fs::perms::others_write)) == fs::perms::none)
+    throw Error(target.string() + ": cannot write: folder " + dir.string() + " is read-only");
+}
+
 std::filesystem::path temporary_beside(const std::filesystem::path& target) {
   namespace fs = std::filesystem;
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");

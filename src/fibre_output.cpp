@@ -81,14 +81,9 @@ std::vector<std::string> fibre_output_extensions() {
 }
 
 void check_fibre_output_paths(const std::vector<std::filesystem::path>& paths) {
-  namespace fs = std::filesystem;
   for (const auto& p : paths) {
     check_extension(p);
-    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-      throw Error(p.string() + ": cannot write: folder " + dir.string() + " does not exist");
-    if (fs::is_directory(p, ec)) throw Error(p.string() + ": cannot write: it is a folder");
+    check_writable(p);
   }
 }
 

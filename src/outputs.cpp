@@ -34,18 +34,9 @@ OutputKind output_kind(const std::filesystem::path& path) {
 }
 
 void check_output_paths(const std::vector<std::filesystem::path>& paths) {
-  namespace fs = std::filesystem;
   for (const auto& p : paths) {
     output_kind(p);
-    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-      throw Error(p.string() + ": cannot write: folder " + dir.string() + " does not exist");
-    if (fs::is_directory(p, ec)) throw Error(p.string() + ": cannot write: it is a folder");
-    const auto perms = fs::status(dir, ec).permissions();
-    if (!ec && (perms & (fs::perms::owner_write | fs::perms::group_write |
-                         fs::perms::others_write)) == fs::perms::none)
-      throw Error(p.string() + ": cannot write: folder " + dir.string() + " is read-only");
+    check_writable(p);
   }
 }
 

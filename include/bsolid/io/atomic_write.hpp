@@ -19,6 +19,9 @@ void write_all_atomically(
     const std::vector<std::filesystem::path>& targets,
     const std::function<void(std::size_t i, const std::filesystem::path& tmp)>& write);
 
+/// Throws Error naming `target` unless its folder exists and is writable and it is not a folder.
+void check_writable(const std::filesystem::path& target);
+
 /// A temporary path beside `target` with the same extension (unique per call).
 std::filesystem::path temporary_beside(const std::filesystem::path& target);
 
