@@ -3,6 +3,7 @@
 // and CGAL's AABB tree for closest points and ray hits.
 #include <bsolid/errors.hpp>
 #include <bsolid/io/bone_mesh.hpp>
+#include "path_util.hpp"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -36,6 +37,8 @@
 
 namespace bsolid::io {
 
+using detail::lower_extension;
+
 namespace {
 
 struct DoubleTraits : OpenMesh::DefaultTraits {
@@ -58,12 +61,6 @@ class RecordingImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
     return ImporterT::add_face(idx);
   }
 };
-
-std::string lower_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
 
 // Fans polygons into triangles; drops triangles with a repeated or invalid vertex or no area.
 void add_polygons(BoneMesh& m, const std::vector<std::vector<int>>& faces,

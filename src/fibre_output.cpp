@@ -2,6 +2,7 @@
 // written here as text, since OpenMesh keeps surfaces and has no polylines.
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fibre_output.hpp>
+#include "path_util.hpp"
 
 #include "plugins.hpp"
 
@@ -13,13 +14,9 @@
 
 namespace bsolid::io {
 
-namespace {
+using detail::lower_extension;
 
-std::string lower_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
+namespace {
 
 void check_extension(const std::filesystem::path& p) {
   const std::string e = lower_extension(p);

@@ -1,6 +1,7 @@
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/io/solid_file.hpp>
+#include "path_util.hpp"
 
 #include "plugins.hpp"
 
@@ -10,13 +11,7 @@
 
 namespace bsolid::io {
 
-namespace {
-std::string lower_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
-}  // namespace
+using detail::lower_extension;
 
 std::vector<std::string> output_extensions() {
   return {".vtu", ".vtp", ".obj", ".vts", ".json"};
