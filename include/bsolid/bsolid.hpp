@@ -17,6 +17,7 @@
 #include <bsolid/fit.hpp>
 #include <bsolid/measures.hpp>
 #include <bsolid/tessellate.hpp>
+#include <bsolid/bezier.hpp>
 #include <bsolid/approximate.hpp>
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/fibre_cvsf.hpp>
