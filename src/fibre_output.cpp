@@ -14,15 +14,15 @@
 
 namespace bsolid::io {
 
-using detail::lower_extension;
+using detail::lower_format_extension;
 
 namespace {
 
 void check_extension(const std::filesystem::path& p) {
-  const std::string e = lower_extension(p);
-  if (e != ".vtp" && e != ".obj")
+  const std::string e = lower_format_extension(p);
+  if (e != ".vtp" && e != ".obj" && e != ".bezier.vtu")
     throw Error(p.string() + ": unknown fibre output extension \"" + p.extension().string() +
-                "\" (use .vtp or .obj)");
+                "\" (use .vtp, .obj or .bezier.vtu)");
 }
 
 // One group per region; "v" lines then the fibre's "l" line, with its data in a comment before it.
@@ -74,7 +74,7 @@ void write_obj_lines(const std::filesystem::path& path, const MuscleFibres& fibr
 }  // namespace
 
 std::vector<std::string> fibre_output_extensions() {
-  return {".vtp", ".obj"};
+  return {".vtp", ".obj", ".bezier.vtu"};
 }
 
 void check_fibre_output_paths(const std::vector<std::filesystem::path>& paths) {
@@ -88,8 +88,11 @@ void write_fibre_outputs(const std::vector<std::filesystem::path>& paths,
                          const MuscleFibres& fibres, const FibreOutputOptions& options) {
   check_fibre_output_paths(paths);
   write_all_atomically(paths, [&](std::size_t i, const std::filesystem::path& tmp) {
-    if (lower_extension(paths[i]) == ".vtp")
+    const std::string e = lower_format_extension(paths[i]);
+    if (e == ".vtp")
       detail::write_fibres_vtp(tmp, fibres, options);
+    else if (e == ".bezier.vtu")
+      detail::write_fibres_bezier_vtu(tmp, fibres, options);
     else
       write_obj_lines(tmp, fibres, options);
   });

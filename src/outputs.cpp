@@ -11,21 +11,22 @@
 
 namespace bsolid::io {
 
-using detail::lower_extension;
+using detail::lower_format_extension;
 
 std::vector<std::string> output_extensions() {
-  return {".vtu", ".vtp", ".obj", ".vts", ".json"};
+  return {".vtu", ".bezier.vtu", ".vtp", ".obj", ".vts", ".json"};
 }
 
 OutputKind output_kind(const std::filesystem::path& path) {
-  const std::string e = lower_extension(path);
+  const std::string e = lower_format_extension(path);
   if (e == ".vtu") return OutputKind::VolumeMesh;
+  if (e == ".bezier.vtu") return OutputKind::BezierVolume;
   if (e == ".vtp") return OutputKind::Surface;
   if (e == ".obj") return OutputKind::SurfaceObj;
   if (e == ".vts") return OutputKind::Lattice;
   if (e == ".json") return OutputKind::SolidFile;
   throw Error(path.string() + ": unknown output extension \"" + path.extension().string() +
-              "\" (use .vtu, .vtp, .obj, .vts or .json)");
+              "\" (use .vtu, .bezier.vtu, .vtp, .obj, .vts or .json)");
 }
 
 void check_output_paths(const std::vector<std::filesystem::path>& paths) {
@@ -69,6 +70,9 @@ void write_kind(const std::filesystem::path& path, const std::filesystem::path& 
   switch (kind) {
     case OutputKind::VolumeMesh:
       detail::write_vtu(tmp, regions, options);
+      break;
+    case OutputKind::BezierVolume:
+      detail::write_bezier_vtu(tmp, regions, options);
       break;
     case OutputKind::Surface:
       detail::write_vtp(tmp, regions, options);

@@ -18,6 +18,9 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options);
 // region, each sampled at output_resolution(its solid, options).
 void write_vtu(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options);
+// Exact: VTK_BEZIER_HEXAHEDRON cells, one per knot-span box of each region (bezier.hpp).
+void write_bezier_vtu(const std::filesystem::path& path, const Regions& regions,
+                      const OutputOptions& options);
 void write_vtp(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options);
 void write_obj(const std::filesystem::path& path, const Regions& regions,
@@ -26,5 +29,8 @@ void write_vts(const std::filesystem::path& path, const BSplineSolid& solid,
                const OutputOptions& options);
 void write_fibres_vtp(const std::filesystem::path& path, const MuscleFibres& fibres,
                       const FibreOutputOptions& options);
+// Exact: VTK_BEZIER_CURVE cells, one per knot span of each fibre.
+void write_fibres_bezier_vtu(const std::filesystem::path& path, const MuscleFibres& fibres,
+                             const FibreOutputOptions& options);
 
 }  // namespace bsolid::io::detail

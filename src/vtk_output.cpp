@@ -1,6 +1,8 @@
 // The VTK outputs (docs in include/bsolid/io/outputs.hpp): .vtu volume mesh, .vtp boundary surface,
 // .vts control lattice. The sampling is tessellate.hpp's; this file only converts it to VTK data
-// sets and writes them as binary, compressed XML.
+// sets and writes them as binary, compressed XML. The .bezier.vtu outputs convert bezier.hpp's
+// exact Bezier form instead of a sampling.
+#include <bsolid/bezier.hpp>
 #include <bsolid/tessellate.hpp>
 
 #include "plugins.hpp"
@@ -13,6 +15,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkExecutive.h>
 #include <vtkFieldData.h>
+#include <vtkHigherOrderHexahedron.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -195,6 +198,65 @@ void write_vtu(const std::filesystem::path& path, const Regions& regions,
   write_xml<vtkXMLUnstructuredGridWriter>(path, grid, "volume mesh");
 }
 
+namespace {
+// The material coordinate of Bezier point `i` of a direction (spans of degree p between `breaks`):
+// the break plus i/p of its span. The Bernstein form of these values is the linear map from the
+// cell's parameter to the material one, so a viewer interpolating them gets (u, v, w) exactly.
+double bezier_material(const std::vector<double>& breaks, int p, int i) {
+  const int spans = static_cast<int>(breaks.size()) - 1, e = std::min(i / p, spans - 1);
+  return breaks[e] + (breaks[e + 1] - breaks[e]) * (i - e * p) / p;
+}
+}  // namespace
+
+void write_bezier_vtu(const std::filesystem::path& path, const Regions& regions,
+                      const OutputOptions& options) {
+  // One lattice of Bezier points per region, each point stored once (neighbouring boxes share their
+  // face; a closed direction's seam is stored on both sides, as MaterialCoordinates differ there).
+  std::vector<Point> x, material;
+  std::vector<int> region;
+  vtkNew<vtkCellArray> cells;
+  vtkNew<vtkIntArray> degrees;
+  degrees->SetName("HigherOrderDegrees");
+  degrees->SetNumberOfComponents(3);
+  std::vector<vtkIdType> ids;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const BezierSolid b = bezier_solid(regions[r].solid);
+    const std::size_t offset = x.size();
+    for (int k = 0; k < b.dim(2); ++k)
+      for (int j = 0; j < b.dim(1); ++j)
+        for (int i = 0; i < b.dim(0); ++i) {
+          x.push_back(b.points[b.index(i, j, k)]);
+          material.push_back(Point(bezier_material(b.breaks[0], b.degree[0], i),
+                                   bezier_material(b.breaks[1], b.degree[1], j),
+                                   bezier_material(b.breaks[2], b.degree[2], k)));
+        }
+    const int* order = b.degree.data();
+    ids.resize(static_cast<std::size_t>(order[0] + 1) * (order[1] + 1) * (order[2] + 1));
+    // Boxes u fastest, then v, then w; the cell's parametric (r, s, t) is the box's (u, v, w).
+    for (int ew = 0; ew < b.spans(2); ++ew)
+      for (int ev = 0; ev < b.spans(1); ++ev)
+        for (int eu = 0; eu < b.spans(0); ++eu) {
+          for (int c = 0; c <= order[2]; ++c)
+            for (int bb = 0; bb <= order[1]; ++bb)
+              for (int a = 0; a <= order[0]; ++a)
+                ids[vtkHigherOrderHexahedron::PointIndexFromIJK(a, bb, c, order)] =
+                    static_cast<vtkIdType>(offset + b.index({eu, ev, ew}, a, bb, c));
+          cells->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+          degrees->InsertNextTypedTuple(order);
+          region.push_back(static_cast<int>(r));
+        }
+  }
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(make_points(x));
+  grid->SetCells(VTK_BEZIER_HEXAHEDRON, cells);
+  grid->GetPointData()->AddArray(make_vectors("MaterialCoordinates", material));
+  grid->GetCellData()->SetHigherOrderDegrees(degrees);
+  grid->GetCellData()->AddArray(make_ints("Region", region));
+  add_field_data(grid, options);
+  add_region_names(grid, regions);
+  write_xml<vtkXMLUnstructuredGridWriter>(path, grid, "Bezier volume");
+}
+
 void write_vtp(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options) {
   SurfaceTessellation all;
@@ -322,6 +384,63 @@ void write_fibres_vtp(const std::filesystem::path& path, const MuscleFibres& fib
   axis->InsertNextTuple3(fibres.line_of_action.x, fibres.line_of_action.y, fibres.line_of_action.z);
   data->GetFieldData()->AddArray(axis);
   write_xml<vtkXMLPolyDataWriter>(path, poly, "fibres");
+}
+
+void write_fibres_bezier_vtu(const std::filesystem::path& path, const MuscleFibres& fibres,
+                             const FibreOutputOptions& options) {
+  std::vector<Point> x, material;
+  std::vector<int> region, fibre;
+  vtkNew<vtkCellArray> cells;
+  vtkNew<vtkDoubleArray> length, seed;
+  length->SetName("Length");
+  seed->SetName("Seed");
+  seed->SetNumberOfComponents(2);
+  seed->SetComponentName(0, "u");
+  seed->SetComponentName(1, "v");
+  int count = 0;
+  std::vector<vtkIdType> ids;
+  for (std::size_t r = 0; r < fibres.regions.size(); ++r)
+    for (const TracedFibre& f : fibres.regions[r].fibres) {
+      // The fibre is the B-spline curve w -> x(u, v, w) (streamlines.hpp); its Bezier pieces.
+      const BezierCurve b = bezier_curve(f.curve.curve());
+      const std::size_t offset = x.size();
+      const int p = b.degree;
+      for (std::size_t i = 0; i < b.points.size(); ++i) {
+        x.push_back(b.points[i]);
+        material.push_back(Point(f.u, f.v, bezier_material(b.breaks, p, static_cast<int>(i))));
+      }
+      ids.resize(p + 1);
+      for (int e = 0; e < b.spans(); ++e) {
+        // VTK's curve order: the two ends, then the interior points.
+        const std::size_t first = offset + static_cast<std::size_t>(e) * p;
+        ids[0] = static_cast<vtkIdType>(first);
+        ids[1] = static_cast<vtkIdType>(first + p);
+        for (int j = 1; j < p; ++j) ids[j + 1] = static_cast<vtkIdType>(first + j);
+        cells->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+        length->InsertNextValue(f.length);
+        seed->InsertNextTuple2(f.u, f.v);
+        region.push_back(static_cast<int>(r));
+        fibre.push_back(count);
+      }
+      ++count;
+    }
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(make_points(x));
+  grid->SetCells(VTK_BEZIER_CURVE, cells);
+  grid->GetPointData()->AddArray(make_vectors("MaterialCoordinates", material));
+  vtkCellData* cd = grid->GetCellData();
+  cd->AddArray(make_ints("Fibre", fibre));
+  cd->AddArray(make_ints("Region", region));
+  cd->AddArray(seed);
+  cd->AddArray(length);
+  add_field_data(grid, OutputOptions{std::nullopt, options.units, options.name, options.source});
+  if (!options.region_names.empty()) {
+    vtkNew<vtkStringArray> a;
+    a->SetName("RegionNames");
+    for (const auto& v : options.region_names) a->InsertNextValue(v);
+    grid->GetFieldData()->AddArray(a);
+  }
+  write_xml<vtkXMLUnstructuredGridWriter>(path, grid, "Bezier fibres");
 }
 
 }  // namespace bsolid::io::detail

@@ -3,6 +3,8 @@
 // extension (docs/formats/outputs.md, "Fibres"):
 //   .vtp  VTK polylines with cell data Length, PennationAngle and AttachmentAngle (origin and
 //         insertion ends, degrees), Region and Seed (u, v), point data MaterialCoordinates
+//   .bezier.vtu  the fibres exactly, as VTK_BEZIER_CURVE cells (one per knot span of each fibre)
+//         with cell data Fibre, Region, Seed and Length, point data MaterialCoordinates
 //   .obj  OBJ polylines ("l"), one group ("g") per region, each fibre's data in a comment line
 #include <bsolid/architecture.hpp>
 

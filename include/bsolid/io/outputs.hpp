@@ -2,6 +2,8 @@
 // Outputs of a fitted solid, chosen by file extension (docs/formats/outputs.md):
 //   .vtu   hexahedral volume mesh sampled at a resolution, with point data MaterialCoordinates,
 //          FibreDirection (unit dx/dw) and JacobianDeterminant; binary, compressed
+//   .bezier.vtu  the solid exactly, as VTK_BEZIER_HEXAHEDRON cells (one per knot-span box) with
+//          cell data HigherOrderDegrees and Region, point data MaterialCoordinates
 //   .vtp   boundary surface with normals (faces that are neither closed nor collapsed)
 //   .obj   the same surface through OpenMesh
 //   .vts   the control lattice as a structured grid
@@ -20,7 +22,7 @@
 
 namespace bsolid::io {
 
-enum class OutputKind { VolumeMesh, Surface, SurfaceObj, Lattice, SolidFile };
+enum class OutputKind { VolumeMesh, BezierVolume, Surface, SurfaceObj, Lattice, SolidFile };
 
 struct OutputOptions {
   /// Samples per direction for meshes; by default 4 per knot span (+1 on open directions).
