@@ -21,12 +21,13 @@ for name in ("fibres-unipennate", "soleus-fibres"):
     run(a, "bsfit", os.path.join(a.data, name + ".json"), "-o", solids[name], "--quiet")
 
 # The soleus: 500 fibres shared out between its three regions, both outputs.
-vtp, obj = os.path.join(w, "soleus.vtp"), os.path.join(w, "soleus.obj")
-code, out, err = run(a, "bsfibres", solids["soleus-fibres"], "-n", "500", "-o", vtp, "-o", obj)
+vtp, obj, bez = (os.path.join(w, "soleus" + e) for e in (".vtp", ".obj", ".bezier.vtu"))
+code, out, err = run(a, "bsfibres", solids["soleus-fibres"], "-n", "500", "-o", vtp, "-o", obj, "-o", bez)
 for line in ("fibres      500, sobol seeds, 64 points each", "evenness    posterior:", "evenness    anterior:",
              "axis        line of action", "length      all:", "pennation   marginal:", "wrote", "time"):
     check(line in out, f"summary has '{line}':\n{out}")
 check(os.path.getsize(vtp) > 0 and "<PolyData" in open(vtp, errors="replace").read(2000), "a .vtp is written")
+check("<UnstructuredGrid" in open(bez, errors="replace").read(2000), "a .bezier.vtu is written")
 t = re.search(r"time        ([0-9.]+) s", out)
 check(t and float(t.group(1)) < 30, f"500 fibres in reasonable time: {t and t.group(1)} s")
 print("bsfibres, 500 soleus fibres:", t.group(1) if t else "?", "s")

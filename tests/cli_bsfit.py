@@ -9,7 +9,8 @@ a = args()
 w = a.work
 
 code, out, _ = run(a, "bsfit", "--help")
-check("grid" in out and "contours" in out and ".vtu" in out, f"--help names types and outputs:\n{out}")
+check("grid" in out and "contours" in out and ".vtu" in out and ".bezier.vtu" in out,
+      f"--help names types and outputs:\n{out}")
 code, out, _ = run(a, "bsfit", "--version")
 check(out.startswith("bsfit "), "--version")
 
@@ -20,12 +21,13 @@ pts = [[3 * (1 + i) * math.cos(2 * math.pi * j / nv), 2 * (1 + i) * math.sin(2 *
 good = {"type": "grid", "units": "mm", "degree": [1, 2, 2], "periodic": [False, True, False],
         "counts": [nu, nv, nw], "points": pts}
 grid = write_json(os.path.join(w, "tube.json"), good)
-outs = [os.path.join(w, "tube" + e) for e in (".solid.json", ".vtu", ".vtp", ".obj", ".vts")]
+outs = [os.path.join(w, "tube" + e) for e in (".solid.json", ".vtu", ".bezier.vtu", ".vtp", ".obj", ".vts")]
 code, out, err = run(a, "bsfit", grid, *sum((["-o", o] for o in outs), []))
 for o in outs:
     check(os.path.exists(o) and os.path.getsize(o) > 0, f"{o} written")
 for line in ("control     3 x 8 x 5", "degree      1, 2, 2", "volume", "det J", "fidelity", "time"):
     check(line in out, f"summary has '{line}':\n{out}")
+check('version="2.2"' in open(outs[2], errors="replace").read(400), "the .bezier.vtu is VTK XML 2.2")
 solid = json.load(open(outs[0]))
 check(solid["format"] == "bsolid" and len(solid["control_points"]) == 3 * 10 * 5, "solid file layout")
 leftovers = [f for f in os.listdir(w) if ".tmp" in f]

@@ -52,7 +52,9 @@ int main(int argc, char** argv) {
   app.add_option("solid", input, "solid file (.json, format \"bsolid\", one region or several)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("-o,--output", outputs, "output .vtp or .obj; repeat -o for several")
+  app.add_option("-o,--output", outputs,
+                 "output .vtp, .obj (polylines) or .bezier.vtu (exact Bezier curves); repeat -o "
+                 "for several")
       ->required()
       ->allow_extra_args(false);
   app.add_option("-n,--fibres", n, "fibres in the whole muscle, shared out by volume (default 500)")
