@@ -48,21 +48,33 @@ if(BSOLID_BUILD_IO)
   endforeach()
 endif()
 
-# find_package(bsolid) from an installed tree: one consumer of bsolid::core alone, one of the whole.
-foreach(kind core_only with_io)
-  if(kind STREQUAL "core_only")
-    set(core_only ON)
-  else()
-    set(core_only OFF)
-    if(NOT BSOLID_BUILD_IO)
-      continue()
-    endif()
+# The examples/ are the package tests: consumer_install installs the build tree once into a fresh
+# prefix (a fixture), then each consumer_<example> configures and builds an example against it with
+# find_package(bsolid) and runs it. core_fit uses bsolid::core alone; io_convert converts a solid
+# that the installed bsfit fits from the bundled contours.
+set(consumer_prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix)
+set(consumer_driver ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+add_test(NAME consumer_install COMMAND ${CMAKE_COMMAND} -DMODE=install
+  -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${consumer_prefix} -P ${consumer_driver})
+set_tests_properties(consumer_install PROPERTIES TIMEOUT 600 RESOURCE_LOCK install_tree
+  FIXTURES_SETUP bsolid_installed)
+set(consumer_examples core_fit)
+if(BSOLID_BUILD_IO)
+  list(APPEND consumer_examples io_convert)
+endif()
+foreach(example ${consumer_examples})
+  set(extra)
+  if(example STREQUAL "io_convert")
+    set(extra -DFIT_INPUT=${PROJECT_SOURCE_DIR}/data/soleus-contours.json
+              -DOUTPUTS=out.vtu,out.bezier.vtu)
   endif()
-  add_test(NAME consumer_${kind} COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/${kind}/prefix
-    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer/${kind}/work -DCORE_ONLY=${core_only}
-    -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-  set_tests_properties(consumer_${kind} PROPERTIES TIMEOUT 600 RESOURCE_LOCK install_tree)
+  add_test(NAME consumer_${example} COMMAND ${CMAKE_COMMAND} -DMODE=example
+    -DPREFIX=${consumer_prefix} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer/${example}
+    -DSOURCE=${PROJECT_SOURCE_DIR}/examples/${example} -DPROGRAM=${example} ${extra}
+    "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+    -P ${consumer_driver})
+  set_tests_properties(consumer_${example} PROPERTIES TIMEOUT 600 RESOURCE_LOCK install_tree
+    FIXTURES_REQUIRED bsolid_installed)
 endforeach()
 
 # Every public core header compiles on its own: one generated translation unit per header.
