@@ -232,14 +232,18 @@ void write_bezier_vtu(const std::filesystem::path& path, const Regions& regions,
         }
     const int* order = b.degree.data();
     ids.resize(static_cast<std::size_t>(order[0] + 1) * (order[1] + 1) * (order[2] + 1));
-    // Boxes u fastest, then v, then w; the cell's parametric (r, s, t) is the box's (u, v, w).
+    // Boxes u fastest, then v, then w; the cell's parametric (r, s, t) is the box's (u, v, w), with
+    // r running against u in a left-handed solid so that every cell has positive volume (as the
+    // .vtu's hexahedra do).
+    const bool mirror = orientation_sign(regions[r].solid) < 0;
     for (int ew = 0; ew < b.spans(2); ++ew)
       for (int ev = 0; ev < b.spans(1); ++ev)
         for (int eu = 0; eu < b.spans(0); ++eu) {
           for (int c = 0; c <= order[2]; ++c)
             for (int bb = 0; bb <= order[1]; ++bb)
               for (int a = 0; a <= order[0]; ++a)
-                ids[vtkHigherOrderHexahedron::PointIndexFromIJK(a, bb, c, order)] =
+                ids[vtkHigherOrderHexahedron::PointIndexFromIJK(mirror ? order[0] - a : a, bb, c,
+                                                                order)] =
                     static_cast<vtkIdType>(offset + b.index({eu, ev, ew}, a, bb, c));
           cells->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
           degrees->InsertNextTypedTuple(order);

@@ -11,6 +11,7 @@
 #include <bsolid/fit.hpp>
 #include <bsolid/io/fibre_output.hpp>
 #include <bsolid/io/outputs.hpp>
+#include <bsolid/measures.hpp>
 
 #include <gtest/gtest.h>
 #include <vtkBezierCurve.h>
@@ -57,7 +58,8 @@ struct BentTube {
   }
 };
 
-// Degrees (3, 1, 2), u closed, uneven knots with a double knot in w, a wobbly lattice.
+// Degrees (3, 1, 2), u closed, uneven knots with a double knot in w: a thick ring that widens and
+// slants as it rises (fold-free).
 BSplineSolid wobbly() {
   std::vector<double> b{0, 0.15, 0.4, 0.55, 0.8};
   std::array<KnotVector, 3> kv{periodic_knots(b, 1.0, 3), clamped_uniform_knots(3, 1),
@@ -67,7 +69,8 @@ BSplineSolid wobbly() {
     for (int j = 0; j < kv[1].size(); ++j)
       for (int i = 0; i < kv[0].size(); ++i) {
         const double t = 2 * std::numbers::pi * (i % 5) / 5;
-        q.push_back(Point(30 + 4 * std::cos(t) + j, 4 * std::sin(t) + 0.3 * k * j, 6.0 * k));
+        const double rho = 4 + 2 * j + 0.2 * k;  // u around, v outwards, w along
+        q.push_back(Point(30 + rho * std::cos(t), rho * std::sin(t) + 0.3 * k * j, 6.0 * k));
       }
   return BSplineSolid(kv, q);
 }
@@ -111,7 +114,11 @@ TEST(BezierOutput, VtkEvaluatesEveryCellAsTheSolid) {
   const fs::path dir = folder();
   const BSplineSolid tube = fit_solid(BentTube{}, SolidShape{{2, 8, 6}, {1, 2, 3}});
   const BSplineSolid other = wobbly();
-  const io::Regions regions{{"tube", tube}, {"wobbly", other}};
+  // The tube's mirror image: left-handed, which the writer orients by running r against u.
+  std::vector<Point> q = tube.control_points();
+  for (auto& x : q) x.y = -x.y;
+  const BSplineSolid mirrored(tube.knot_vectors(), q);
+  const io::Regions regions{{"tube", tube}, {"wobbly", other}, {"mirrored", mirrored}};
   const fs::path out = dir / "muscle.bezier.vtu";
   io::write_outputs({out}, regions);
   // Declared XML version 2.2 (the higher-order hexahedron numbering of VTK 9), Float64 points.
@@ -147,10 +154,12 @@ TEST(BezierOutput, VtkEvaluatesEveryCellAsTheSolid) {
   vtkNew<vtkGenericCell> generic;
   vtkIdType c = 0;
   double worst = 0, worst_generic = 0, worst_material = 0;
+  int negative = 0;
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const BSplineSolid& s = regions[r].solid;
     const double size = s.model_size();
     const std::vector<double> bu = breaks(s, 0), bv = breaks(s, 1), bw = breaks(s, 2);
+    const bool left = volume(s) < 0;
     for (std::size_t ew = 0; ew + 1 < bw.size(); ++ew)
       for (std::size_t ev = 0; ev + 1 < bv.size(); ++ev)
         for (std::size_t eu = 0; eu + 1 < bu.size(); ++eu, ++c) {
@@ -173,7 +182,7 @@ TEST(BezierOutput, VtkEvaluatesEveryCellAsTheSolid) {
           std::vector<double> weights(n), gweights(n);
           for (int trial = 0; trial < 6; ++trial) {
             const double pc[3] = {unit(rng), unit(rng), unit(rng)};
-            const double u = bu[eu] + pc[0] * (bu[eu + 1] - bu[eu]);
+            const double u = bu[eu] + (left ? 1 - pc[0] : pc[0]) * (bu[eu + 1] - bu[eu]);
             const double v = bv[ev] + pc[1] * (bv[ev + 1] - bv[ev]);
             const double w = bw[ew] + pc[2] * (bw[ew + 1] - bw[ew]);
             const Point ref = s.evaluate(u, v, w);
@@ -191,12 +200,23 @@ TEST(BezierOutput, VtkEvaluatesEveryCellAsTheSolid) {
               m += weights[i] * Point(t[0], t[1], t[2]);
             }
             worst_material = std::max(worst_material, glm::length(m - Point(u, v, w)));
+            // Every cell positive: det of VTK's dx/d(r, s, t) by central differences.
+            Point dx[3];
+            for (int d = 0; d < 3; ++d) {
+              double lo[3] = {pc[0], pc[1], pc[2]}, hi[3] = {pc[0], pc[1], pc[2]}, xl[3], xh[3];
+              lo[d] -= 1e-6, hi[d] += 1e-6;
+              hex->EvaluateLocation(sub, lo, xl, weights.data());
+              hex->EvaluateLocation(sub, hi, xh, weights.data());
+              dx[d] = Point(xh[0] - xl[0], xh[1] - xl[1], xh[2] - xl[2]);
+            }
+            if (glm::dot(dx[0], glm::cross(dx[1], dx[2])) <= 0) ++negative;
           }
         }
   }
   EXPECT_LT(worst, 1e-10);
   EXPECT_LT(worst_generic, 1e-10);
   EXPECT_LT(worst_material, 1e-12);  // parameters of size 1
+  EXPECT_EQ(negative, 0);
   std::printf("max |VTK - solid| / size: %.3g by hand, %.3g through GetCell; material %.3g\n",
               worst, worst_generic, worst_material);
 }
@@ -212,8 +232,8 @@ TEST(BezierOutput, VtkEvaluatesEveryFibreAsTheSolid) {
   io::FibreOutputOptions o;
   o.region_names = {"tube", "wobbly"};
   io::write_fibre_outputs({out}, m, o);
-  // (VTK declares version 2.2 only for files with higher-order hexahedra, whose numbering changed in
-  // 2.2; a curve's never did.)
+  // (VTK declares version 2.2 only for files with higher-order hexahedra, whose numbering changed
+  // in 2.2; a curve's never did.)
   const auto grid = read(out);
   ASSERT_TRUE(grid);
   vtkDataArray* fibre = grid->GetCellData()->GetArray("Fibre");

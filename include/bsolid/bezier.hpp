@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <cmath>
 #include <span>
 #include <utility>
 #include <vector>
@@ -137,9 +138,8 @@ struct BezierCurve {
 };
 
 namespace detail {
-// Applies a direction's extraction to `lines` sequences of `count` items spaced `stride` apart
-// (item i of line l at base(l) + i * stride) and returns the spans * p + 1 Bezier items per line,
-// laid out the same way in `out` (item j of line l at obase(l) + j * ostride).
+// Applies a direction's extraction to `lines` sequences of control points: in(l, i) is control
+// point i of line l, out(l, j) receives Bezier point j (of spans * p + 1) of line l.
 template <class In, class Out>
 void extract_lines(const BezierExtraction& x, int lines, In in, Out out) {
   const int p = x.degree, spans = x.spans();
