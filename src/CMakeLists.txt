@@ -1,6 +1,7 @@
 # bsolid::io: compiled adapters to VTK, CGAL, OpenMesh and JSON. Their headers stay in these .cpp
 # files; the public headers in include/bsolid/io/ include none of them.
 set(BSOLID_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOLegacy FiltersCore FiltersGeometry
+    IOImage FiltersGeneral
     CACHE INTERNAL "VTK modules bsolid::io links")
 find_package(VTK 9 REQUIRED COMPONENTS ${BSOLID_VTK_COMPONENTS})
 find_package(CGAL REQUIRED)

@@ -11,6 +11,7 @@
 #include "plugins.hpp"
 
 #include <bsolid/contour_cvsf.hpp>
+#include <bsolid/io/atomic_write.hpp>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -48,9 +50,7 @@ struct ReadContour {
   int duplicates_dropped = 0;
 };
 
-ReadContour read_contour(const Node& c) {
-  const Node pts = c["points"];
-  const std::vector<Point> raw = pts.points();
+ReadContour read_contour(const std::vector<Point>& raw, const ContourFail& fail) {
   ReadContour r;
   Point lo(INFINITY), hi(-INFINITY);
   for (const Point& p : raw) lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -71,13 +71,13 @@ ReadContour read_contour(const Node& c) {
     r.closing_dropped = true;
   }
   if (r.points.size() < 3)
-    pts.fail("a contour needs at least 3 distinct points, this one has " +
-             std::to_string(r.points.size()));
+    fail("a contour needs at least 3 distinct points, this one has " +
+         std::to_string(r.points.size()));
   return r;
 }
 
 // Throws unless the contour, seen in its best-fit plane, is a simple polygon enclosing some area.
-void check_polygon(const Node& c, const ReadContour& r, const PlanarContour& plane) {
+void check_polygon(const ContourFail& fail, const ReadContour& r, const PlanarContour& plane) {
   const std::size_t n = r.points.size();
   std::vector<Kernel::Point_2> q(n);
   double absolute =
@@ -89,7 +89,7 @@ void check_polygon(const Node& c, const ReadContour& r, const PlanarContour& pla
     absolute += 0.5 * std::abs(a[0] * b[1] - b[0] * a[1]);
   }
   if (!(absolute > 1e-9 * plane.perimeter * plane.perimeter))
-    c["points"].fail("the contour encloses no area (its points are collinear)");
+    fail("the contour encloses no area (its points are collinear)");
   const CGAL::Polygon_2<Kernel> poly(q.begin(), q.end());
   // GCC 12 flags CGAL passing the polygon's traits, an empty class, by reference as maybe
   // uninitialised; there is nothing in it to initialise.
@@ -123,18 +123,16 @@ void check_polygon(const Node& c, const ReadContour& r, const PlanarContour& pla
                 std::to_string(r.input_index[b]) + " to " +
                 std::to_string(r.input_index[(b + 1) % n]);
       }
-    c["points"].fail("the contour intersects itself in its best-fit plane" + where);
+    fail("the contour intersects itself in its best-fit plane" + where);
   }
   if (!(plane.area > 1e-9 * plane.perimeter * plane.perimeter))
-    c["points"].fail("the contour encloses no area");
+    fail("the contour encloses no area");
 }
 
 }  // namespace
 
 FitResult fit_contours_input(const Node& root, const FitOptions& options) {
   const std::string& file = root.file;
-  FitReport report;
-  if (root.has("units")) report.units = root["units"].string();
   for (const auto& [key, value] : options.settings)
     if (key != "smoothing")
       throw DataError(file, "",
@@ -146,40 +144,74 @@ FitResult fit_contours_input(const Node& root, const FitOptions& options) {
   if (has_fit && !fit.value.is_object()) fit.fail("expected an object");
   FitBlock block;
   read_fit_block(root, block);
-  const ShapeChoice shape = choose_shape(block, options, {1, 2, 2}, file);
-  const std::array<int, 3> degrees = shape.degrees;
-  std::optional<std::array<int, 3>> counts = shape.counts;
-  const ValueOrigin& count_origin = shape.count_origin;
-  ContourCvsfOptions cvsf_options;
-  cvsf_options.profile_degree = degrees[2];
-  if (auto it = options.settings.find("smoothing"); it != options.settings.end()) {
-    if (!(it->second >= 0) || !std::isfinite(it->second))
-      throw DataError(file, "", "--smoothing must be a finite number >= 0");
-    cvsf_options.smoothing = it->second;
-  } else if (has_fit && fit.has("smoothing")) {
-    cvsf_options.smoothing = fit["smoothing"].number();
-    if (cvsf_options.smoothing < 0) fit["smoothing"].fail("smoothing must be >= 0");
+  ContourStack stack;
+  stack.file = file;
+  if (root.has("units")) stack.units = root["units"].string();
+  stack.shape = choose_shape(block, options, {1, 2, 2}, file);
+  stack.smoothing = contour_smoothing(options, file);
+  if (!options.settings.count("smoothing") && has_fit && fit.has("smoothing")) {
+    stack.smoothing = fit["smoothing"].number();
+    if (stack.smoothing < 0) fit["smoothing"].fail("smoothing must be >= 0");
   }
 
   // ---- the contours ----
   const Node list_node = root["contours"];
   list_node.array();
   const int n = static_cast<int>(list_node.size());
+  stack.contours.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Node c = list_node[static_cast<std::size_t>(i)];
+    if (!c.value.is_object())
+      c.fail(std::string("expected a contour object, got ") + c.value.type_name());
+    stack.contours[i] = c["points"].points();
+  }
+  stack.fail_contour = [&list_node](int i, const std::string& why) {
+    list_node[static_cast<std::size_t>(i)]["points"].fail(why);
+  };
+  stack.fail_stack = [&list_node](const std::string& why) { list_node.fail(why); };
+  return fit_contour_stack(stack, options);
+}
+
+double contour_smoothing(const FitOptions& options, const std::string& file) {
+  if (auto it = options.settings.find("smoothing"); it != options.settings.end()) {
+    if (!(it->second >= 0) || !std::isfinite(it->second))
+      throw DataError(file, "", "--smoothing must be a finite number >= 0");
+    return it->second;
+  }
+  return kDefaultContourSmoothing;
+}
+
+FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options) {
+  const std::string& file = stack.file;
+  FitReport report;
+  report.units = stack.units;
+  const std::array<int, 3> degrees = stack.shape.degrees;
+  std::optional<std::array<int, 3>> counts = stack.shape.counts;
+  const ValueOrigin& count_origin = stack.shape.count_origin;
+  ContourCvsfOptions cvsf_options;
+  cvsf_options.profile_degree = degrees[2];
+  cvsf_options.smoothing = stack.smoothing;
+  const auto fail_stack = [&](const std::string& why) {
+    stack.fail_stack(why);
+    throw DataError(file, "", why);  // fail_stack throws; this keeps the compiler sure of it
+  };
+
+  const int n = static_cast<int>(stack.contours.size());
   if (n < degrees[2] + 1)
-    list_node.fail(std::to_string(n) + " contours cannot carry degree " +
-                   std::to_string(degrees[2]) + " along w (need at least " +
-                   std::to_string(degrees[2] + 1) + ")");
+    fail_stack(std::to_string(n) + " contours cannot carry degree " + std::to_string(degrees[2]) +
+               " along w (need at least " + std::to_string(degrees[2] + 1) + ")");
   std::vector<std::vector<Point>> contours(n);
   std::vector<int> closed_idx, dup_idx, nonplanar_idx;
   int dup_total = 0;
   double worst_off_plane = 0;
   for (int i = 0; i < n; ++i) {
-    const Node c = list_node[static_cast<std::size_t>(i)];
-    if (!c.value.is_object())
-      c.fail(std::string("expected a contour object, got ") + c.value.type_name());
-    ReadContour r = read_contour(c);
+    const ContourFail fail = [&stack, i, &file](const std::string& why) {
+      stack.fail_contour(i, why);
+      throw DataError(file, "", why);
+    };
+    ReadContour r = read_contour(stack.contours[i], fail);
     const PlanarContour plane = analyse_contour(r.points);
-    check_polygon(c, r, plane);
+    check_polygon(fail, r, plane);
     if (r.closing_dropped) closed_idx.push_back(i);
     if (r.duplicates_dropped) dup_idx.push_back(i), dup_total += r.duplicates_dropped;
     if (plane.off_plane > 0.01 * std::sqrt(plane.area)) {
@@ -196,7 +228,7 @@ FitResult fit_contours_input(const Node& root, const FitOptions& options) {
   } catch (const DataError&) {
     throw;
   } catch (const Error& e) {
-    list_node.fail(e.what());
+    fail_stack(e.what());
   }
   const std::array<int, 3> limits = cvsf->count_limits();
   const bool chosen = !counts;
@@ -222,7 +254,7 @@ FitResult fit_contours_input(const Node& root, const FitOptions& options) {
   } catch (const DataError&) {
     throw;
   } catch (const Error& e) {
-    list_node.fail(std::string("fitting the solid: ") + e.what());
+    fail_stack(std::string("fitting the solid: ") + e.what());
   }
 
   // ---- notes: every repair and choice ----
@@ -317,7 +349,33 @@ FitResult fit_contours_input(const Node& root, const FitOptions& options) {
   report.data_distance_max = worst;
   report.data_distance_rms = std::sqrt(sum2 / static_cast<double>(count));
   result.report = std::move(report);
+  result.contours = std::move(contours);
   return result;
 }
 
 }  // namespace bsolid::io::detail
+
+namespace bsolid::io {
+
+void write_contours_file(const std::filesystem::path& path,
+                         const std::vector<std::vector<Point>>& contours, const std::string& units,
+                         const std::string& name, const std::string& source) {
+  nlohmann::json j = {{"type", "contours"}, {"units", units}};
+  if (!name.empty()) j["name"] = name;
+  if (!source.empty()) j["source"] = source;
+  j["contours"] = nlohmann::json::array();
+  for (const auto& c : contours) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const Point& p : c) pts.push_back({p.x, p.y, p.z});
+    j["contours"].push_back({{"points", std::move(pts)}});
+  }
+  const std::string text = j.dump() + "\n";
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    f.close();
+    if (!f) throw Error("cannot write " + tmp.string());
+  });
+}
+
+}  // namespace bsolid::io

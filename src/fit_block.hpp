@@ -5,9 +5,11 @@
 #include "plugins.hpp"
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace bsolid::io::detail {
 
@@ -78,6 +80,29 @@ inline ShapeChoice choose_shape(const FitBlock& block, const FitOptions& options
   }
   return s;
 }
+
+/// Throws a DataError about one contour (or the whole stack), located as its source can: a JSON
+/// path for a contours file, a slice or plane for a volume or mesh. Must not return.
+using ContourFail = std::function<void(const std::string& why)>;
+
+/// A stack of closed contours, bottom to top, from any source, with what the fit needs to know.
+struct ContourStack {
+  std::string file;  ///< for messages
+  std::string units = "mm";
+  std::vector<std::vector<Point>> contours;
+  ShapeChoice shape;       ///< degrees checked; counts (if any) checked against the data here
+  double smoothing = 2.0;  ///< ContourCvsfOptions::smoothing
+  std::function<void(int i, const std::string& why)> fail_contour;  ///< must throw
+  std::function<void(const std::string& why)> fail_stack;           ///< must throw
+};
+
+/// The contour pipeline (Sect. 4) on in-memory contours: repairs (said in notes), validation,
+/// the contour CVSF, Stages 3-4, and the fidelity of the contour points; FitResult::contours
+/// holds the contours as fitted (repeated points dropped).
+FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options);
+
+/// --smoothing if given (checked), else the contour CVSF's default.
+double contour_smoothing(const FitOptions& options, const std::string& file);
 
 /// x with `digits` decimals, for notes.
 inline std::string fixed(double x, int digits) {

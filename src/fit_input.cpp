@@ -1,7 +1,9 @@
 #include <bsolid/io/fit_input.hpp>
 
+#include "path_util.hpp"
 #include "plugins.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <utility>
 
@@ -26,8 +28,70 @@ std::vector<std::string> input_types() {
   return names;
 }
 
+std::vector<std::string> volume_extensions() {
+  return {".nrrd", ".nii", ".nii.gz", ".mha", ".mhd", ".vti"};
+}
+std::vector<std::string> mesh_extensions() {
+  return {".stl", ".obj", ".ply", ".off", ".vtp"};
+}
+
+namespace {
+
+// The input's kind from its name: "json", "volume" or "mesh"; "" when unknown.
+std::string input_kind(const std::filesystem::path& path) {
+  std::string name = path.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  const auto ends = [&](const std::string& e) {
+    return name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends(".json")) return "json";
+  for (const auto& e : volume_extensions())
+    if (ends(e)) return "volume";
+  for (const auto& e : mesh_extensions())
+    if (ends(e)) return "mesh";
+  return "";
+}
+
+// Options that only some inputs take are errors on the others, not silently ignored.
+void check_applicable(const std::string& file, const std::string& what, const FitOptions& o,
+                      const std::string& kind) {
+  const auto refuse = [&](const char* option, const char* applies) {
+    throw DataError(file, kind == "json" ? "/type" : "",
+                    std::string(option) + " applies to " + applies + ", not to " + what);
+  };
+  if (!o.bones.empty() && what != "\"profiles\"") refuse("--bone", "a profiles input");
+  if (kind != "volume") {
+    if (o.label) refuse("--label", "a label volume");
+    if (o.slice_axis) refuse("--slice-axis", "a label volume");
+  }
+  if (kind != "mesh") {
+    if (o.axis) refuse("--axis", "a surface mesh");
+    if (o.slices) refuse("--slices", "a surface mesh");
+  }
+}
+
+}  // namespace
+
 FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
   const std::string file = path.string();
+  const std::string kind = input_kind(path);
+  if (kind == "volume" || kind == "mesh") {
+    check_applicable(file, kind == "volume" ? "a label volume" : "a surface mesh", options, kind);
+    FitResult r = kind == "volume" ? detail::fit_volume_input(path, options)
+                                   : detail::fit_mesh_input(path, options);
+    if (r.regions.empty()) r.regions.push_back({"", r.solid});
+    r.report.input = file;
+    return r;
+  }
+  if (kind.empty()) {
+    std::string known = ".json";
+    for (const auto& e : volume_extensions()) known += " " + e;
+    for (const auto& e : mesh_extensions()) known += " " + e;
+    throw DataError(
+        file, "",
+        "unknown input format \"" + detail::lower_extension(path) + "\" (known: " + known + ")");
+  }
   const auto doc = detail::parse_json_file(path);
   const detail::Node root{doc, file, ""};
   if (!doc.is_object()) root.fail("expected a JSON object with a \"type\"");
@@ -39,9 +103,8 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
   const std::string type = root["type"].string();
   for (const auto& [name, plugin] : plugins()) {
     if (name != type) continue;
-    // Say so rather than ignore it: only profiles snap to bones.
-    if (!options.bones.empty() && type != "profiles")
-      root["type"].fail("--bone applies to a profiles input, not to \"" + type + "\"");
+    // Say so rather than ignore it: only profiles snap to bones, and so on.
+    check_applicable(file, "\"" + type + "\"", options, "json");
     FitResult r = plugin(root, options);
     if (r.regions.empty()) r.regions.push_back({"", r.solid});
     r.report.input = file;

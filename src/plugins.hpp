@@ -13,6 +13,14 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options);
 FitResult fit_contours_input(const Node& root, const FitOptions& options);
 FitResult fit_fibres_input(const Node& root, const FitOptions& options);
 FitResult fit_profiles_input(const Node& root, const FitOptions& options);
+// Inputs that are not JSON: label volumes (volume_input.cpp) and surface meshes (mesh_input.cpp).
+FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& options);
+FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& options);
+
+/// Fills report.surface_* with the two-sided distance between the solid's boundary surface and
+/// the triangle mesh (vertices, triangles) `source` (mesh_input.cpp, CGAL AABB tree).
+void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& vertices,
+                      const std::vector<std::array<int, 3>>& triangles, FitReport& report);
 
 // Output writers: each writes `path` directly (the caller makes it atomic). The meshes take every
 // region, each sampled at output_resolution(its solid, options).

@@ -1,17 +1,20 @@
 // bsfit: fit a B-spline solid to an input file and write it in one or more formats.
 #include "common.hpp"
 
+#include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/measures.hpp>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 namespace {
@@ -28,10 +31,13 @@ int main(int argc, char** argv) {
   using namespace bsolid;
   CLI::App app{
       "bsfit: fit a B-spline solid (Ng-Thow-Hing & Fiume 2002) to muscle data.\n"
-      "The input's \"type\" picks the plug-in (" +
-      join(io::input_types(), ", ") + "); each output's extension picks its format (" +
+      "A JSON input's \"type\" picks the plug-in (" +
+      join(io::input_types(), ", ") + "); label volumes (" + join(io::volume_extensions(), " ") +
+      ") and surface meshes (" + join(io::mesh_extensions(), " ") +
+      ") are sliced into contours. Each output's extension picks its format (" +
       join(io::output_extensions(), " ") +
-      ").\nExample: bsfit data/soleus-contours.json -o soleus.vtu -o soleus.json"};
+      ").\nExamples: bsfit data/soleus-contours.json -o soleus.vtu -o soleus.json\n"
+      "          bsfit leg.nrrd --label 1 -o ta.vtu --save-contours ta-contours.json"};
   std::string input;
   std::vector<std::string> outputs;
   std::string control, degree, resolution;
@@ -39,7 +45,11 @@ int main(int argc, char** argv) {
   double smoothing = -1;
   std::vector<std::string> bones;
   double end_tolerance = -1;
-  app.add_option("input", input, "input file (JSON with a \"type\")")
+  std::optional<long long> label;
+  std::string slice_axis, axis, save_contours;
+  std::optional<int> slices;
+  bool as_json = false;
+  app.add_option("input", input, "input file: JSON with a \"type\", a label volume or a mesh")
       ->required()
       ->check(CLI::ExistingFile);
   // -o takes one file, so `-o a.vtu input.json` still finds the input.
@@ -60,6 +70,20 @@ int main(int argc, char** argv) {
   app.add_option("--end-tolerance", end_tolerance,
                  "profiles: how far the axial curve may start/end from the loops' centroids, in "
                  "loop radii (default 0.5)");
+  app.add_option("--label", label,
+                 "label volumes: the label to fit (default: the only nonzero one)");
+  app.add_option("--slice-axis", slice_axis,
+                 "label volumes: image axis i, j or k to slice along (default: the one the label "
+                 "spans longest in mm)")
+      ->check(CLI::IsMember({"i", "j", "k"}));
+  app.add_option("--axis", axis,
+                 "surface meshes: long axis X,Y,Z to slice across (default: principal axis)");
+  app.add_option("--slices", slices, "surface meshes: number of slicing planes (default 40)")
+      ->check(CLI::Range(3, 100000));
+  app.add_option("--save-contours", save_contours,
+                 "write the contours fitted (e.g. those extracted from a volume or mesh) as a "
+                 "contours JSON file");
+  app.add_flag("--json", as_json, "print the summary as one JSON object instead of text");
   app.add_flag("--sample-at-maxima", at_maxima,
                "sample the CVSF at the basis maxima u_max instead of a uniform grid");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
@@ -70,12 +94,17 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     std::vector<std::filesystem::path> paths(outputs.begin(), outputs.end());
     io::check_output_paths(paths);  // before any work: a bad output path costs nothing
+    if (!save_contours.empty()) io::check_writable(save_contours);
     io::FitOptions options;
     if (!control.empty()) options.control = tools::parse_triple(control, "--control");
     if (!degree.empty()) options.degree = tools::parse_triple(degree, "--degree");
     if (smoothing >= 0) options.settings["smoothing"] = smoothing;
     if (end_tolerance >= 0) options.settings["end_tolerance"] = end_tolerance;
     options.bones = bones;
+    options.label = label;
+    if (!slice_axis.empty()) options.slice_axis = slice_axis[0] - 'i';
+    if (!axis.empty()) options.axis = tools::parse_direction(axis);
+    options.slices = slices;
     options.sampling = at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
     io::OutputOptions out_options;
     if (!resolution.empty())
@@ -92,13 +121,69 @@ int main(int argc, char** argv) {
     std::vector<JacobianRange> J;
     for (const auto& r : fit.regions)
       V.push_back(std::abs(volume(r.solid))), J.push_back(jacobian_range(r.solid));
+    if (!save_contours.empty() && fit.contours.empty())
+      throw Error("--save-contours: a \"" + fit.report.type +
+                  "\" input has no contours (contours, label volumes and meshes do)");
     tools::progress("bsfit: writing " + std::to_string(paths.size()) + " output(s)");
     io::write_outputs(paths, fit.regions, out_options);
+    if (!save_contours.empty()) {
+      io::write_contours_file(save_contours, fit.contours, fit.report.units, fit.report.name,
+                              "bsfit " + std::filesystem::path(input).filename().string());
+      paths.push_back(save_contours);
+    }
     tools::progress_done();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (quiet) return 0;
     const auto& r = fit.report;
+    if (as_json) {
+      nlohmann::json j;
+      j["input"] = r.input;
+      j["type"] = r.type;
+      j["name"] = r.name;
+      j["units"] = r.units;
+      j["notes"] = r.notes;
+      double total = 0;
+      JacobianRange all{INFINITY, -INFINITY, Point(0.0)};
+      j["regions"] = nlohmann::json::array();
+      for (std::size_t k = 0; k < fit.regions.size(); ++k) {
+        const BSplineSolid& rs = fit.regions[k].solid;
+        j["regions"].push_back(
+            {{"name", fit.regions[k].name},
+             {"control_points", {rs.distinct(0), rs.distinct(1), rs.distinct(2)}},
+             {"degree", {rs.degree(0), rs.degree(1), rs.degree(2)}},
+             {"volume", V[k]},
+             {"detJ_min", J[k].min},
+             {"detJ_max", J[k].max}});
+        total += V[k];
+        all.min = std::min(all.min, J[k].min), all.max = std::max(all.max, J[k].max);
+      }
+      j["volume"] = total;
+      j["detJ_min"] = all.min;
+      j["detJ_max"] = all.max;
+      j["folded"] = !(all.min > 0);
+      if (r.data_distance_max) {
+        j["data_distance_what"] = r.data_distance_what;
+        j["data_distance_max"] = *r.data_distance_max;
+        j["data_distance_rms"] = *r.data_distance_rms;
+      }
+      if (r.surface_hausdorff) {
+        j["surface_what"] = r.surface_what;
+        j["surface_hausdorff"] = *r.surface_hausdorff;
+        j["surface_rms"] = *r.surface_rms;
+      }
+      if (r.source_volume) {
+        j["source_volume"] = *r.source_volume;
+        j["source_volume_what"] = r.source_volume_what;
+        j["volume_error"] = (total - *r.source_volume) / *r.source_volume;
+      }
+      if (!fit.contours.empty()) j["contours"] = fit.contours.size();
+      j["outputs"] = nlohmann::json::array();
+      for (const auto& p : paths) j["outputs"].push_back(p.string());
+      j["time"] = seconds;
+      std::printf("%s\n", j.dump(2).c_str());
+      return 0;
+    }
+    if (quiet) return 0;
     const char* u = r.units.c_str();
     const auto fold = [](const JacobianRange& j) {
       return j.min > 0 ? " (no fold)" : "  WARNING: folded (det J <= 0 inside)";
@@ -134,6 +219,16 @@ int main(int argc, char** argv) {
     if (r.data_distance_max)
       std::printf("fidelity    %s: max %.4g %s, RMS %.4g %s\n", r.data_distance_what.c_str(),
                   *r.data_distance_max, u, *r.data_distance_rms, u);
+    if (r.surface_hausdorff)
+      std::printf("fidelity    boundary to %s: Hausdorff %.4g %s, RMS %.4g %s\n",
+                  r.surface_what.c_str(), *r.surface_hausdorff, u, *r.surface_rms, u);
+    if (r.source_volume) {
+      double total = 0;
+      for (double v : V) total += v;
+      std::printf("source      volume %.6g %s^3 (%s); the solid's %+.2f%%\n", *r.source_volume, u,
+                  r.source_volume_what.c_str(),
+                  100 * (total - *r.source_volume) / *r.source_volume);
+    }
     for (const auto& p : paths) std::printf("wrote       %s\n", p.string().c_str());
     std::printf("time        %.3f s\n", seconds);
     return 0;

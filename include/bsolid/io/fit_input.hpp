@@ -25,6 +25,15 @@ struct FitOptions {
   std::map<std::string, double> settings;
   /// Bone meshes to snap to, besides those the input names (profiles: --bone).
   std::vector<std::string> bones;
+  /// Label volumes: the label to fit (--label; default the only nonzero one) and the image axis
+  /// 0, 1, 2 (i, j, k) to slice along (--slice-axis; default the one the label spans longest in
+  /// millimetres).
+  std::optional<long long> label;
+  std::optional<int> slice_axis;
+  /// Surface meshes: the long axis to slice along (--axis; default the principal axis of the
+  /// enclosed volume) and the number of slicing planes (--slices).
+  std::optional<Vector> axis;
+  std::optional<int> slices;
 };
 
 /// What the fit did and how faithful it is, for the summary.
@@ -39,6 +48,14 @@ struct FitReport {
   /// boundary), in `units`; absent where the plug-in has no such measure.
   std::optional<double> data_distance_max, data_distance_rms;
   std::string data_distance_what;  ///< what was measured, for the summary line
+  /// Label volumes and surface meshes: the two-sided distance between the solid's boundary surface
+  /// (u = 1 and the end caps, tessellated) and the source surface (`surface_what`): Hausdorff
+  /// (largest) and RMS over points sampled evenly by area on both surfaces, in `units`.
+  std::optional<double> surface_hausdorff, surface_rms;
+  std::string surface_what;
+  /// The volume the source encloses (mesh volume; voxel count x voxel volume), in units^3.
+  std::optional<double> source_volume;
+  std::string source_volume_what;
 };
 
 struct FitResult {
@@ -48,12 +65,27 @@ struct FitResult {
   /// (`solid`) for the inputs that make one solid. ({} keeps FitResult{solid, report} free of
   /// -Wmissing-field-initializers.)
   Regions regions{};
+  /// The contours fitted, bottom to top, for the inputs that are contour stacks or are sliced into
+  /// one (contours, label volumes, surface meshes); empty otherwise.
+  std::vector<std::vector<Point>> contours{};
 };
 
-/// Reads `path`, picks the plug-in from "type", fits. Throws DataError (file, JSON path, reason).
+/// Reads `path` and fits. The extension picks the input kind: .json files go to the plug-in their
+/// "type" names; label volumes (.nrrd .nii .nii.gz .mha .mhd .vti, docs/formats/volumes.md) and
+/// surface meshes (.stl .obj .ply .off .vtp, docs/formats/meshes.md) are sliced into contours for
+/// the contour pipeline. Throws DataError (file, JSON path or "", reason).
 FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options = {});
 
 /// The input types this build understands, for --help.
 std::vector<std::string> input_types();
+/// The file extensions of label volumes and of surface meshes fit_input_file reads.
+std::vector<std::string> volume_extensions();
+std::vector<std::string> mesh_extensions();
+
+/// Writes `contours` (e.g. FitResult::contours) as a "contours" input file (docs/formats/
+/// contours.md), atomically; `name` and `source` are recorded when not empty.
+void write_contours_file(const std::filesystem::path& path,
+                         const std::vector<std::vector<Point>>& contours, const std::string& units,
+                         const std::string& name, const std::string& source);
 
 }  // namespace bsolid::io

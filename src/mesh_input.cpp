@@ -1,0 +1,262 @@
+// Surface meshes of a muscle (.stl .obj .ply .off .vtp, read as bone meshes are): the long axis
+// by principal components of the enclosed volume (or --axis), the mesh sliced by planes across it
+// (CGAL Polygon_mesh_slicer), the largest closed curve per plane, then the contour pipeline. And
+// the fidelity measure shared with label volumes: the two-sided distance between the solid's
+// boundary and a source surface, through CGAL AABB trees.
+#include "fit_block.hpp"
+#include "plugins.hpp"
+
+#include <bsolid/io/bone_mesh.hpp>
+#include <bsolid/tessellate.hpp>
+
+// GCC 12 flags boost's edge descriptors, copied inside CGAL's slicer, as maybe uninitialised; they
+// are set before use. The warning surfaces in inlined library code, so it is silenced file-wide.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_slicer.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace bsolid::io::detail {
+
+namespace {
+
+using Kd = CGAL::Simple_cartesian<double>;
+using Triangles = std::vector<Kd::Triangle_3>;
+using Primitive = CGAL::AABB_triangle_primitive<Kd, Triangles::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kd, Primitive>>;
+
+Kd::Point_3 cgal(const Point& p) {
+  return Kd::Point_3(p.x, p.y, p.z);
+}
+
+// One side of the two-sided distance: from points spread over `from` (each triangle's centroid,
+// weighted by its area, and every vertex for the largest distance) to the surface in `to`.
+struct OneSide {
+  double largest = 0, weighted_sq = 0, area = 0;
+};
+OneSide one_side(const std::vector<Point>& v, const std::vector<std::array<int, 3>>& t,
+                 const Tree& to) {
+  OneSide s;
+  for (const Point& p : v) s.largest = std::max(s.largest, std::sqrt(to.squared_distance(cgal(p))));
+  for (const auto& tri : t) {
+    const Point c = (v[tri[0]] + v[tri[1]] + v[tri[2]]) / 3.0;
+    const double a = 0.5 * glm::length(glm::cross(v[tri[1]] - v[tri[0]], v[tri[2]] - v[tri[0]]));
+    const double d2 = to.squared_distance(cgal(c));
+    s.largest = std::max(s.largest, std::sqrt(d2));
+    s.weighted_sq += a * d2;
+    s.area += a;
+  }
+  return s;
+}
+
+Triangles cgal_triangles(const std::vector<Point>& v, const std::vector<std::array<int, 3>>& t) {
+  Triangles out;
+  out.reserve(t.size());
+  for (const auto& tri : t) out.emplace_back(cgal(v[tri[0]]), cgal(v[tri[1]]), cgal(v[tri[2]]));
+  return out;
+}
+
+std::string join_numbers(const std::vector<int>& v, std::size_t most = 12) {
+  std::string s;
+  for (std::size_t k = 0; k < v.size() && k < most; ++k)
+    s += (k ? ", " : "") + std::to_string(v[k]);
+  if (v.size() > most) s += ", ...";
+  return s;
+}
+
+}  // namespace
+
+void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& vertices,
+                      const std::vector<std::array<int, 3>>& triangles, FitReport& report) {
+  // The boundary sampled at 4 samples per knot span along v and w (at least 32), 8 across the end
+  // caps: the chords then stay within ~1e-3 of a span's length of the surface.
+  std::array<int, 3> res{};
+  for (int d = 0; d < 3; ++d) {
+    const KnotVector& kv = solid.knots(d);
+    int spans = 0;
+    for (int i = kv.degree; i < kv.size(); ++i) spans += kv.knots[i + 1] > kv.knots[i];
+    res[d] = std::max(d == 0 ? 8 : 32, 4 * std::max(spans, 1) + (solid.closed(d) ? 0 : 1));
+  }
+  const SurfaceTessellation b = tessellate_surface(solid, res);
+  std::vector<std::array<int, 3>> bt;
+  bt.reserve(b.triangles.size());
+  for (const auto& t : b.triangles)
+    bt.push_back({static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
+  const Triangles st = cgal_triangles(vertices, triangles), sb = cgal_triangles(b.points, bt);
+  Tree source(st.cbegin(), st.cend()), boundary(sb.cbegin(), sb.cend());
+  source.accelerate_distance_queries();
+  boundary.accelerate_distance_queries();
+  const OneSide a = one_side(b.points, bt, source), c = one_side(vertices, triangles, boundary);
+  report.surface_hausdorff = std::max(a.largest, c.largest);
+  // Each surface's own area-weighted mean square, then the mean of the two.
+  report.surface_rms = std::sqrt(0.5 * (a.weighted_sq / a.area + c.weighted_sq / c.area));
+}
+
+FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& options) {
+  const std::string file = path.string();
+  for (const auto& [key, value] : options.settings)
+    if (key != "smoothing")
+      throw DataError(file, "",
+                      "unknown setting \"" + key + "\" for a surface mesh (known: smoothing)");
+  BoneMesh m = read_bone_mesh(path);  // throws unless readable and manifold
+  if (m.boundary_edges > 0)
+    throw DataError(file, "",
+                    "the mesh is not closed: " + std::to_string(m.boundary_edges) +
+                        " edges lie on one triangle only (holes); a muscle surface must be closed");
+  // Closed and manifold: every edge has two triangles, which must run along it in opposite
+  // directions for the mesh to have an inside.
+  {
+    std::map<std::pair<int, int>, int> directed;
+    for (const auto& t : m.triangles)
+      for (int k = 0; k < 3; ++k)
+        if (++directed[{t[k], t[(k + 1) % 3]}] > 1)
+          throw DataError(file, "",
+                          "the mesh's triangles are not consistently oriented (edge from vertex " +
+                              std::to_string(t[k]) + " to " + std::to_string(t[(k + 1) % 3]) +
+                              " is used twice in the same direction)");
+  }
+
+  // ---- volume and principal axes of the enclosed solid (signed tetrahedra from the centroid) ----
+  Point ref(0.0);
+  for (const Point& p : m.vertices) ref += p;
+  ref /= static_cast<double>(m.vertices.size());
+  double V = 0;
+  Vector first(0.0);
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const auto& t : m.triangles) {
+    const Vector a = m.vertices[t[0]] - ref, b = m.vertices[t[1]] - ref, c = m.vertices[t[2]] - ref;
+    const double v = glm::dot(a, glm::cross(b, c)) / 6;
+    V += v;
+    first += v * (a + b + c) / 4.0;
+    // The second moment of a tetrahedron with one vertex at 0: v/20 (sum p p^T + s s^T).
+    const Eigen::Vector3d ea(a.x, a.y, a.z), eb(b.x, b.y, b.z), ec(c.x, c.y, c.z), s = ea + eb + ec;
+    second += v / 20 *
+              (ea * ea.transpose() + eb * eb.transpose() + ec * ec.transpose() + s * s.transpose());
+  }
+  if (!(std::abs(V) > 0)) throw DataError(file, "", "the mesh encloses no volume");
+  const Vector centre = first / V;
+  const Eigen::Vector3d ec(centre.x, centre.y, centre.z);
+  const Eigen::Matrix3d cov = second / V - ec * ec.transpose();
+  Vector axis;
+  std::string axis_from;
+  if (options.axis) {
+    if (!(glm::length(*options.axis) > 0)) throw DataError(file, "", "--axis must not be zero");
+    axis = glm::normalize(*options.axis), axis_from = "--axis";
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    const Eigen::Vector3d e = es.eigenvectors().col(2);  // the largest spread
+    axis = glm::normalize(Vector(e.x(), e.y(), e.z()));
+    // The sign of an eigenvector is arbitrary: point it along its largest component.
+    const int big = static_cast<int>(
+        std::max_element(&axis.x, &axis.x + 3,
+                         [](double p, double q) { return std::abs(p) < std::abs(q); }) -
+        &axis.x);
+    if (axis[big] < 0) axis = -axis;
+    axis_from = "the principal axis of the enclosed volume";
+  }
+  double t0 = INFINITY, t1 = -INFINITY;
+  for (const Point& p : m.vertices) {
+    const double t = glm::dot(p - ref, axis);
+    t0 = std::min(t0, t), t1 = std::max(t1, t);
+  }
+  const int N = options.slices.value_or(40);
+  if (N < 3) throw DataError(file, "", "--slices must be at least 3");
+
+  // ---- slicing: planes half a spacing in from the ends, as voxel centres sit in their slabs ----
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Mesh = CGAL::Surface_mesh<K::Point_3>;
+  Mesh sm;
+  std::vector<Mesh::Vertex_index> vi;
+  vi.reserve(m.vertices.size());
+  for (const Point& p : m.vertices) vi.push_back(sm.add_vertex(K::Point_3(p.x, p.y, p.z)));
+  for (const auto& t : m.triangles)
+    if (sm.add_face(vi[t[0]], vi[t[1]], vi[t[2]]) == Mesh::null_face())
+      throw DataError(file, "", "the mesh cannot be stored as a surface (CGAL refused a triangle)");
+  CGAL::Polygon_mesh_slicer<Mesh, K> slicer(sm);
+  const double h = (t1 - t0) / N;
+  ContourStack stack;
+  stack.file = file;
+  std::vector<int> extra;
+  std::vector<double> at(N);
+  for (int i = 0; i < N; ++i) {
+    at[i] = t0 + (i + 0.5) * h;
+    const Point o = ref + at[i] * axis;
+    std::vector<std::vector<K::Point_3>> polylines;
+    slicer(K::Plane_3(K::Point_3(o.x, o.y, o.z), K::Vector_3(axis.x, axis.y, axis.z)),
+           std::back_inserter(polylines));
+    // In the plane's own frame: the largest closed curve by enclosed area.
+    const Vector e1 = glm::normalize(
+        glm::cross(axis, std::abs(axis.x) < 0.9 ? Vector(1, 0, 0) : Vector(0, 1, 0)));
+    const Vector e2 = glm::cross(axis, e1);
+    double best = -1;
+    std::vector<Point> kept;
+    int closed = 0;
+    for (const auto& pl : polylines) {
+      if (pl.size() < 4 || pl.front() != pl.back()) continue;
+      ++closed;
+      std::vector<Point> pts;
+      for (std::size_t j = 0; j + 1 < pl.size(); ++j)
+        pts.push_back(Point(CGAL::to_double(pl[j].x()), CGAL::to_double(pl[j].y()),
+                            CGAL::to_double(pl[j].z())));
+      double area = 0;
+      for (std::size_t j = 0; j < pts.size(); ++j) {
+        const Vector p = pts[j] - o, q = pts[(j + 1) % pts.size()] - o;
+        area += 0.5 * (glm::dot(p, e1) * glm::dot(q, e2) - glm::dot(q, e1) * glm::dot(p, e2));
+      }
+      if (std::abs(area) > best) best = std::abs(area), kept = std::move(pts);
+    }
+    if (kept.empty())
+      throw DataError(file, "",
+                      "plane " + std::to_string(i) + " (" + fixed(at[i] - t0, 2) +
+                          " mm along the axis) meets the mesh in no closed curve");
+    if (closed > 1) extra.push_back(i);
+    stack.contours.push_back(std::move(kept));
+  }
+  stack.fail_contour = [&](int i, const std::string& why) {
+    throw DataError(file, "", "plane " + std::to_string(i) + ": " + why);
+  };
+  stack.fail_stack = [&](const std::string& why) { throw DataError(file, "", why); };
+  FitBlock block;
+  stack.shape = choose_shape(block, options, {1, 2, 2}, file);
+  stack.smoothing = contour_smoothing(options, file);
+  FitResult r = fit_contour_stack(stack, options);
+
+  std::vector<std::string> ours;
+  ours.push_back("mesh: " + std::to_string(m.vertices.size()) + " vertices, " +
+                 std::to_string(m.triangles.size()) + " triangles, closed; long axis (" +
+                 fixed(axis.x, 4) + ", " + fixed(axis.y, 4) + ", " + fixed(axis.z, 4) + ") from " +
+                 axis_from + ", " + fixed(t1 - t0, 2) + " mm long");
+  ours.push_back("sliced by " + std::to_string(N) + " planes " + fixed(h, 3) +
+                 " mm apart, the outer ones half a spacing in from the ends (--slices)");
+  if (m.dropped_degenerate)
+    ours.push_back("left out " + std::to_string(m.dropped_degenerate) + " triangles without area");
+  if (V < 0) ours.push_back("the mesh's triangles face inwards; its volume is taken unsigned");
+  if (!extra.empty())
+    ours.push_back(
+        "WARNING: kept the largest closed curve of each plane; left out others on planes " +
+        join_numbers(extra));
+  r.report.notes.insert(r.report.notes.begin(), ours.begin(), ours.end());
+  r.report.type = "surface mesh";
+  r.report.name = path.filename().string();
+  r.report.source_volume = std::abs(V);
+  r.report.source_volume_what = "the mesh's volume";
+  surface_fidelity(r.solid, m.vertices, m.triangles, r.report);
+  r.report.surface_what = "the mesh";
+  return r;
+}
+
+}  // namespace bsolid::io::detail

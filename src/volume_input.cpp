@@ -1,0 +1,510 @@
+// Label volumes (segmentations from 3D Slicer, ITK-SNAP, ...): .nrrd .nii .nii.gz .mha .mhd .vti
+// through VTK's readers, the label's contour on every slice by marching squares at 0.5 of its
+// binary mask (our own, so that its vertices are exactly the edge midpoints), the largest piece
+// per slice, then the contour pipeline (contours_input.cpp). Coordinates are physical: index
+// (i, j, k) sits at origin + A (i, j, k), A's columns the axes' directions times their spacing.
+#include "fit_block.hpp"
+#include "path_util.hpp"
+#include "plugins.hpp"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkDiscreteMarchingCubes.h>
+#include <vtkIdList.h>
+#include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
+#include <vtkMatrix4x4.h>
+#include <vtkMetaImageReader.h>
+#include <vtkNIFTIImageHeader.h>
+#include <vtkNIFTIImageReader.h>
+#include <vtkNew.h>
+#include <vtkNrrdReader.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkXMLImageDataReader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+namespace bsolid::io::detail {
+
+namespace {
+
+const char* const kAxisName[3] = {"i", "j", "k"};
+
+// The voxels and where they are.
+struct LabelImage {
+  std::array<int, 3> dims{};
+  Point origin{0.0};
+  glm::dmat3 A{1.0};  // column a: the step of index a, in physical units
+  vtkSmartPointer<vtkDataArray> scalars;
+  bool flip_j = false;  // the reader stored rows bottom-up (vtkNrrdReader for LAS spaces)
+  std::size_t index(int i, int j, int k) const {
+    if (flip_j) j = dims[1] - 1 - j;
+    return (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
+  }
+  Point physical(double i, double j, double k) const { return origin + A * Vector(i, j, k); }
+};
+
+// Runs a VTK reader, turning the errors it reports into a DataError.
+void run_reader(vtkAlgorithm* reader, const std::string& file) {
+  struct Flag {
+    bool failed = false;
+  } flag;
+  vtkNew<vtkCallbackCommand> cb;
+  cb->SetClientData(&flag);
+  cb->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
+    static_cast<Flag*>(data)->failed = true;
+  });
+  reader->AddObserver(vtkCommand::ErrorEvent, cb);
+  const int display = vtkObject::GetGlobalWarningDisplay();
+  vtkObject::GlobalWarningDisplayOff();
+  reader->Update();
+  vtkObject::SetGlobalWarningDisplay(display);
+  if (flag.failed) throw DataError(file, "", "VTK cannot read this file as an image");
+}
+
+// "key: value" (NRRD) or "key = value" (MetaImage) header lines up to the data.
+std::map<std::string, std::string> header_fields(const std::string& file, const std::string& sep,
+                                                 const std::string& last_key) {
+  std::ifstream in(file, std::ios::binary);
+  std::map<std::string, std::string> f;
+  std::string line;
+  for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() && sep == ": ") break;  // NRRD: a blank line ends the header
+    const auto at = line.find(sep);
+    if (at == std::string::npos) continue;
+    std::string key = line.substr(0, at), value = line.substr(at + sep.size());
+    while (!key.empty() && key.back() == ' ') key.pop_back();
+    f[key] = value;
+    if (key == last_key) break;
+  }
+  return f;
+}
+
+std::vector<double> numbers_in(const std::string& text) {
+  std::string t = text;
+  for (char& c : t)
+    if (c == '(' || c == ')' || c == ',') c = ' ';
+  std::istringstream s(t);
+  std::vector<double> v;
+  for (double x; s >> x;) v.push_back(x);
+  return v;
+}
+
+LabelImage read_image(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::string name = path.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_extension(path);
+  if (!std::filesystem::is_regular_file(path)) throw DataError(file, "", "no such file");
+  LabelImage im;
+  vtkImageData* data = nullptr;
+  vtkSmartPointer<vtkAlgorithm> keep;
+  glm::dmat4 world(1.0);  // applied after origin + direction * spacing (NIfTI's qform / sform)
+  std::optional<glm::dmat3> directions;  // unit axis directions, when VTK's reader drops them
+  if (ext == ".nrrd" || ext == ".nhdr") {
+    auto r = vtkSmartPointer<vtkNrrdReader>::New();
+    if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a NRRD file");
+    r->SetFileName(file.c_str());
+    run_reader(r, file);
+    data = r->GetOutput(), keep = r;
+    // vtkNrrdReader keeps the lengths of "space directions" only; the directions are read here.
+    const auto h = header_fields(file, ": ", "");
+    if (auto it = h.find("space directions"); it != h.end()) {
+      const std::vector<double> v = numbers_in(it->second);
+      if (v.size() == 9) {
+        glm::dmat3 D;
+        for (int a = 0; a < 3; ++a) {
+          const Vector d(v[3 * a], v[3 * a + 1], v[3 * a + 2]);
+          if (!(glm::length(d) > 0))
+            throw DataError(file, "", "\"space directions\" has a zero vector");
+          D[a] = glm::normalize(d);
+        }
+        directions = D;
+      }
+    }
+    if (auto it = h.find("space"); it != h.end())
+      im.flip_j = it->second == "left-anterior-superior" || it->second == "LAS" ||
+                  it->second == "3D-left-handed";
+  } else if (ext == ".nii" || name.ends_with(".nii.gz")) {
+    auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
+    if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a NIfTI file");
+    r->SetFileName(file.c_str());
+    run_reader(r, file);
+    data = r->GetOutput(), keep = r;
+    vtkNIFTIImageHeader* h = r->GetNIFTIHeader();
+    vtkMatrix4x4* m = h && h->GetSFormCode() > 0   ? r->GetSFormMatrix()
+                      : h && h->GetQFormCode() > 0 ? r->GetQFormMatrix()
+                                                   : nullptr;
+    if (m)
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) world[b][a] = m->GetElement(a, b);
+  } else if (ext == ".mha" || ext == ".mhd") {
+    auto r = vtkSmartPointer<vtkMetaImageReader>::New();
+    if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a MetaImage file");
+    r->SetFileName(file.c_str());
+    run_reader(r, file);
+    data = r->GetOutput(), keep = r;
+    // vtkMetaImageReader ignores the orientation; its rows are the axes' directions.
+    const auto h = header_fields(file, " = ", "ElementDataFile");
+    for (const char* key : {"TransformMatrix", "Rotation", "Orientation"})
+      if (auto it = h.find(key); it != h.end()) {
+        const std::vector<double> v = numbers_in(it->second);
+        if (v.size() != 9) continue;
+        glm::dmat3 D;
+        for (int a = 0; a < 3; ++a) D[a] = Vector(v[3 * a], v[3 * a + 1], v[3 * a + 2]);
+        directions = D;
+        break;
+      }
+  } else if (ext == ".vti") {
+    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a VTK XML ImageData file");
+    r->SetFileName(file.c_str());
+    run_reader(r, file);
+    data = r->GetOutput(), keep = r;
+  } else {
+    throw DataError(file, "", "unknown label volume format \"" + ext + "\"");
+  }
+  if (!data || !data->GetPointData() || !data->GetPointData()->GetScalars())
+    throw DataError(file, "", "the image has no voxel values");
+  vtkDataArray* s = data->GetPointData()->GetScalars();
+  if (s->GetNumberOfComponents() != 1)
+    throw DataError(file, "",
+                    "a label volume has one value per voxel, this one has " +
+                        std::to_string(s->GetNumberOfComponents()));
+  int ext6[6];
+  data->GetExtent(ext6);
+  for (int a = 0; a < 3; ++a) im.dims[a] = ext6[2 * a + 1] - ext6[2 * a] + 1;
+  if (static_cast<std::size_t>(s->GetNumberOfTuples()) !=
+      static_cast<std::size_t>(im.dims[0]) * im.dims[1] * im.dims[2])
+    throw DataError(file, "", "the image's voxel count does not match its size");
+  im.scalars = s;
+  double sp[3], o[3];
+  data->GetSpacing(sp);
+  data->GetOrigin(o);
+  glm::dmat3 D(1.0);
+  if (directions) {
+    D = *directions;
+  } else {
+    const vtkMatrix3x3* m = data->GetDirectionMatrix();
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) D[b][a] = m->GetElement(a, b);
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (!(std::abs(sp[a]) > 0) || !std::isfinite(sp[a]))
+      throw DataError(file, "", std::string("the spacing along ") + kAxisName[a] + " is zero");
+    im.A[a] = D[a] * sp[a];
+  }
+  // An extent that does not start at 0 shifts the first voxel.
+  Point first = Point(o[0], o[1], o[2]) + im.A * Vector(ext6[0], ext6[2], ext6[4]);
+  const glm::dmat3 R(world);
+  im.A = R * im.A;
+  im.origin = R * first + Vector(world[3]);
+  if (std::abs(glm::determinant(im.A)) == 0)
+    throw DataError(file, "", "the image's axes are not independent (zero voxel volume)");
+  return im;
+}
+
+// One closed loop of a slice's mask, in the slice's index coordinates (b, c).
+struct Loop {
+  std::vector<std::array<double, 2>> points;
+  double area = 0;  // > 0 counter-clockwise: an outer boundary; < 0 a hole
+};
+
+// Marching squares at 0.5 on a binary mask of nb x nc pixels (b fastest): every loop, each
+// running with the mask on its left. Saddle cells keep their two set corners apart (the mask is
+// 4-connected), as scikit-image's find_contours does by default.
+std::vector<Loop> marching_squares(const std::vector<unsigned char>& mask, int nb, int nc) {
+  const int W = nb + 2, H = nc + 2;  // padded by one unset pixel on every side
+  const auto at = [&](int b, int c) -> bool {
+    b -= 1, c -= 1;
+    return b >= 0 && c >= 0 && b < nb && c < nc && mask[static_cast<std::size_t>(c) * nb + b];
+  };
+  // Edge ids: 2 (c W + b) for the edge from (b, c) to (b + 1, c), + 1 for (b, c) to (b, c + 1).
+  const auto hid = [&](int b, int c) { return 2 * (static_cast<long>(c) * W + b); };
+  const auto vid = [&](int b, int c) { return 2 * (static_cast<long>(c) * W + b) + 1; };
+  const auto mid = [&](long id) -> std::array<double, 2> {
+    const long cell = id / 2;
+    const double b = static_cast<double>(cell % W) - 1, c = static_cast<double>(cell / W) - 1;
+    return id % 2 == 0 ? std::array<double, 2>{b + 0.5, c} : std::array<double, 2>{b, c + 0.5};
+  };
+  std::unordered_map<long, long> next;  // segment start edge -> end edge
+  for (int c = 0; c + 1 < H; ++c)
+    for (int b = 0; b + 1 < W; ++b) {
+      // Corners counter-clockwise and the edge after each: (b,c) -e0- (b+1,c) -e1- (b+1,c+1)
+      // -e2- (b,c+1) -e3- back.
+      const bool s[4] = {at(b, c), at(b + 1, c), at(b + 1, c + 1), at(b, c + 1)};
+      const long e[4] = {hid(b, c), vid(b + 1, c), hid(b, c + 1), vid(b, c)};
+      const int n = s[0] + s[1] + s[2] + s[3];
+      if (n == 0 || n == 4) continue;
+      if (n == 2 && s[0] == s[2]) {
+        // Saddle: a segment around each set corner q, from the edge after q to the edge before.
+        for (int q = 0; q < 4; ++q)
+          if (s[q]) next[e[q]] = e[(q + 3) % 4];
+        continue;
+      }
+      // One crossing: it leaves the set run going counter-clockwise. Enter on the edge where
+      // the corners go unset -> set, leave where they go set -> unset.
+      long in = -1, out = -1;
+      for (int q = 0; q < 4; ++q) {
+        const bool a = s[q], z = s[(q + 1) % 4];
+        if (!a && z) in = e[q];
+        if (a && !z) out = e[q];
+      }
+      next[out] = in;
+    }
+  std::vector<Loop> loops;
+  while (!next.empty()) {
+    const long start = next.begin()->first;
+    Loop L;
+    long id = start;
+    do {
+      L.points.push_back(mid(id));
+      const auto it = next.find(id);
+      id = it->second;
+      next.erase(it);
+    } while (id != start && next.count(id));
+    // A start that does not depend on the traversal: the highest point (largest c), the
+    // rightmost of those (largest b). The contour pipeline puts v = 0 on the first contour's first
+    // point, so this also fixes the solid's parameterisation.
+    const auto first = std::max_element(
+        L.points.begin(), L.points.end(),
+        [](const auto& p, const auto& q) { return p[1] < q[1] || (p[1] == q[1] && p[0] < q[0]); });
+    std::rotate(L.points.begin(), first, L.points.end());
+    const std::size_t m = L.points.size();
+    for (std::size_t j = 0; j < m; ++j) {
+      const auto& p = L.points[j];
+      const auto& q = L.points[(j + 1) % m];
+      L.area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+    }
+    loops.push_back(std::move(L));
+  }
+  return loops;
+}
+
+std::string join_numbers(const std::vector<int>& v, std::size_t most = 12) {
+  std::string s;
+  for (std::size_t k = 0; k < v.size() && k < most; ++k)
+    s += (k ? ", " : "") + std::to_string(v[k]);
+  if (v.size() > most) s += ", ...";
+  return s;
+}
+
+}  // namespace
+
+FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& options) {
+  const std::string file = path.string();
+  for (const auto& [key, value] : options.settings)
+    if (key != "smoothing")
+      throw DataError(file, "",
+                      "unknown setting \"" + key + "\" for a label volume (known: smoothing)");
+  const LabelImage im = read_image(path);
+  const auto& dims = im.dims;
+  const std::string size =
+      std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]);
+  for (int a = 0; a < 3; ++a)
+    if (dims[a] < 2)
+      throw DataError(file, "",
+                      "the volume has one slice along " + std::string(kAxisName[a]) + " (" + size +
+                          " voxels): a solid needs a 3-D label");
+
+  // ---- the labels present, and the one to fit ----
+  std::map<long long, std::size_t> counts;
+  const vtkIdType nvox = im.scalars->GetNumberOfTuples();
+  for (vtkIdType n = 0; n < nvox; ++n) {
+    const double x = im.scalars->GetTuple1(n);
+    if (!(std::abs(x) < 9e15) || x != std::floor(x))
+      throw DataError(file, "",
+                      "voxel " + std::to_string(n) + " holds " + std::to_string(x) +
+                          ": a label volume holds whole numbers");
+    ++counts[static_cast<long long>(x)];
+  }
+  counts.erase(0);
+  std::string present;
+  for (const auto& [l, c] : counts)
+    present +=
+        (present.empty() ? "" : ", ") + std::to_string(l) + " (" + std::to_string(c) + " voxels)";
+  if (counts.empty()) throw DataError(file, "", "the volume has no labelled voxel (all are 0)");
+  long long label = 0;
+  if (options.label) {
+    label = *options.label;
+    if (label == 0) throw DataError(file, "", "--label 0 is the background");
+    if (!counts.count(label))
+      throw DataError(file, "",
+                      "label " + std::to_string(label) +
+                          " is not in the volume (labels present: " + present + ")");
+  } else if (counts.size() == 1) {
+    label = counts.begin()->first;
+  } else {
+    throw DataError(file, "",
+                    "the volume holds several labels; choose one with --label: " + present);
+  }
+  const std::size_t voxels = counts[label];
+
+  // ---- the mask, its extent, the slicing axis ----
+  std::vector<unsigned char> mask(static_cast<std::size_t>(nvox));
+  std::array<int, 3> lo{dims}, hi{-1, -1, -1};
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i) {
+        const std::size_t m = (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
+        if (static_cast<long long>(
+                im.scalars->GetTuple1(static_cast<vtkIdType>(im.index(i, j, k)))) != label)
+          continue;
+        mask[m] = 1;
+        const int ijk[3] = {i, j, k};
+        for (int a = 0; a < 3; ++a)
+          lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
+      }
+  std::array<double, 3> span{};
+  for (int a = 0; a < 3; ++a) span[a] = (hi[a] - lo[a] + 1) * glm::length(im.A[a]);
+  int axis = static_cast<int>(std::max_element(span.begin(), span.end()) - span.begin());
+  if (options.slice_axis) {
+    if (*options.slice_axis < 0 || *options.slice_axis > 2)
+      throw DataError(file, "", "--slice-axis must be i, j or k (0, 1 or 2)");
+    axis = *options.slice_axis;
+  }
+  for (int a = 0; a < 3; ++a)
+    if (hi[a] == lo[a])
+      throw DataError(file, "",
+                      "label " + std::to_string(label) + " lies in a single slice along " +
+                          kAxisName[a] + ": no solid to fit");
+  const int b = axis == 0 ? 1 : 0, c = axis == 2 ? 1 : 2;  // the slice's own axes, in order
+  const int nb = dims[b], nc = dims[c];
+
+  // ---- a contour per slice ----
+  ContourStack stack;
+  stack.file = file;
+  std::vector<int> slice_of, gaps, pieces_dropped, holes_dropped;
+  double dropped_area = 0;
+  const double pixel_area = glm::length(glm::cross(im.A[b], im.A[c]));
+  std::vector<unsigned char> sl(static_cast<std::size_t>(nb) * nc);
+  for (int s = lo[axis]; s <= hi[axis]; ++s) {
+    bool any = false;
+    for (int y = 0; y < nc; ++y)
+      for (int x = 0; x < nb; ++x) {
+        int ijk[3];
+        ijk[axis] = s, ijk[b] = x, ijk[c] = y;
+        const unsigned char v =
+            mask[(static_cast<std::size_t>(ijk[2]) * dims[1] + ijk[1]) * dims[0] + ijk[0]];
+        sl[static_cast<std::size_t>(y) * nb + x] = v;
+        any = any || v;
+      }
+    if (!any) {
+      gaps.push_back(s);
+      continue;
+    }
+    std::vector<Loop> loops = marching_squares(sl, nb, nc);
+    const auto best = std::max_element(
+        loops.begin(), loops.end(), [](const Loop& p, const Loop& q) { return p.area < q.area; });
+    int pieces = 0, holes = 0;
+    for (const Loop& L : loops) {
+      if (&L == &*best) continue;
+      (L.area > 0 ? pieces : holes) += 1;
+      dropped_area += std::abs(L.area) * pixel_area;
+    }
+    if (pieces) pieces_dropped.push_back(s);
+    if (holes) holes_dropped.push_back(s);
+    std::vector<Point> pts;
+    pts.reserve(best->points.size());
+    for (const auto& p : best->points) {
+      double ijk[3];
+      ijk[axis] = s, ijk[b] = p[0], ijk[c] = p[1];
+      pts.push_back(im.physical(ijk[0], ijk[1], ijk[2]));
+    }
+    stack.contours.push_back(std::move(pts));
+    slice_of.push_back(s);
+  }
+  const std::string ax = kAxisName[axis];
+  stack.fail_contour = [&](int i, const std::string& why) {
+    throw DataError(file, "", "slice " + ax + " = " + std::to_string(slice_of[i]) + ": " + why);
+  };
+  stack.fail_stack = [&](const std::string& why) {
+    throw DataError(file, "", "label " + std::to_string(label) + ": " + why);
+  };
+  FitBlock block;
+  stack.shape = choose_shape(block, options, {1, 2, 2}, file);
+  stack.smoothing = contour_smoothing(options, file);
+  FitResult r = fit_contour_stack(stack, options);
+
+  // ---- notes: what was read and every piece left out ----
+  const double voxel_volume = std::abs(glm::determinant(im.A));
+  auto& notes = r.report.notes;
+  std::vector<std::string> ours;
+  ours.push_back(
+      "label " + std::to_string(label) + ": " + std::to_string(voxels) + " of " + size +
+      " voxels of " + fixed(glm::length(im.A[0]), 3) + " x " + fixed(glm::length(im.A[1]), 3) +
+      " x " + fixed(glm::length(im.A[2]), 3) + " mm; sliced along " + ax + " (" +
+      (options.slice_axis ? "--slice-axis"
+                          : "the axis it spans longest, " + fixed(span[axis], 1) + " mm") +
+      "): " + std::to_string(slice_of.size()) + " contours, slices " +
+      std::to_string(slice_of.front()) + " to " + std::to_string(slice_of.back()) +
+      " (marching squares at 0.5)");
+  if (!pieces_dropped.empty() || !holes_dropped.empty())
+    ours.push_back("WARNING: kept the largest piece of each slice; left out " +
+                   std::string(pieces_dropped.empty()
+                                   ? ""
+                                   : "other pieces on slices " + join_numbers(pieces_dropped)) +
+                   (!pieces_dropped.empty() && !holes_dropped.empty() ? " and " : "") +
+                   (holes_dropped.empty() ? "" : "holes on slices " + join_numbers(holes_dropped)) +
+                   " (" + fixed(dropped_area, 1) + " mm^2 in all)");
+  if (!gaps.empty())
+    ours.push_back("WARNING: slices " + join_numbers(gaps) + " have no voxel of label " +
+                   std::to_string(label) + " between slices that have; the solid bridges them");
+  notes.insert(notes.begin(), ours.begin(), ours.end());
+  r.report.type = "label volume";
+  r.report.name = path.filename().string() + " label " + std::to_string(label);
+  r.report.source_volume = static_cast<double>(voxels) * voxel_volume;
+  r.report.source_volume_what =
+      std::to_string(voxels) + " voxels x " + fixed(voxel_volume, 4) + " mm^3";
+
+  // ---- fidelity against the label's surface (marching cubes on the padded mask) ----
+  vtkNew<vtkImageData> padded;
+  padded->SetDimensions(dims[0] + 2, dims[1] + 2, dims[2] + 2);
+  padded->SetOrigin(-1, -1, -1);
+  padded->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* pv = static_cast<unsigned char*>(padded->GetScalarPointer());
+  std::fill(pv, pv + static_cast<std::size_t>(dims[0] + 2) * (dims[1] + 2) * (dims[2] + 2), 0);
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i)
+        pv[(static_cast<std::size_t>(k + 1) * (dims[1] + 2) + j + 1) * (dims[0] + 2) + i + 1] =
+            mask[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i];
+  vtkNew<vtkDiscreteMarchingCubes> mc;
+  mc->SetInputData(padded);
+  mc->SetValue(0, 1);
+  mc->ComputeNormalsOff();
+  mc->ComputeGradientsOff();
+  mc->ComputeScalarsOff();
+  mc->Update();
+  vtkPolyData* surf = mc->GetOutput();
+  std::vector<Point> verts(static_cast<std::size_t>(surf->GetNumberOfPoints()));
+  for (vtkIdType n = 0; n < surf->GetNumberOfPoints(); ++n) {
+    double p[3];
+    surf->GetPoint(n, p);
+    verts[n] = im.physical(p[0], p[1], p[2]);
+  }
+  std::vector<std::array<int, 3>> tris;
+  vtkNew<vtkIdList> ids;
+  vtkCellArray* polys = surf->GetPolys();
+  for (polys->InitTraversal(); polys->GetNextCell(ids);)
+    if (ids->GetNumberOfIds() == 3)
+      tris.push_back({static_cast<int>(ids->GetId(0)), static_cast<int>(ids->GetId(1)),
+                      static_cast<int>(ids->GetId(2))});
+  surface_fidelity(r.solid, verts, tris, r.report);
+  r.report.surface_what = "the label's surface (discrete marching cubes)";
+  return r;
+}
+
+}  // namespace bsolid::io::detail

@@ -1,0 +1,216 @@
+// Surface meshes as bsfit inputs (src/mesh_input.cpp): analytic ellipsoids and capsules written
+// by the test as OBJ, PLY and STL, at several resolutions and tilted away from the coordinate
+// axes (found by the principal axes), converge to the shape; meshes that are not closed, or not
+// consistently oriented, are refused with a clear error.
+#include <bsolid/io/fit_input.hpp>
+#include <bsolid/measures.hpp>
+#include <bsolid/tessellate.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace bsolid;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+fs::path tmp_dir() {
+  const fs::path d = fs::path(BSOLID_TEST_TMP) / "mesh_input" /
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  fs::create_directories(d);
+  return d;
+}
+
+struct Mesh {
+  std::vector<Point> v;
+  std::vector<std::array<int, 3>> t;
+};
+
+// A closed surface of revolution-like grid: `rings` latitude rings between two poles, `around`
+// points per ring; point(s, phi) gives the surface at latitude parameter s in (0, 1).
+Mesh sphere_like(int rings, int around, const std::function<Point(double, double)>& point) {
+  Mesh m;
+  m.v.push_back(point(0, 0));
+  for (int r = 1; r < rings; ++r)
+    for (int a = 0; a < around; ++a) m.v.push_back(point(double(r) / rings, 2 * pi * a / around));
+  m.v.push_back(point(1, 0));
+  const auto id = [&](int r, int a) { return 1 + (r - 1) * around + (a % around); };
+  const int top = static_cast<int>(m.v.size()) - 1;
+  for (int a = 0; a < around; ++a) {
+    m.t.push_back({0, id(1, a + 1), id(1, a)});
+    for (int r = 1; r + 1 < rings; ++r) {
+      m.t.push_back({id(r, a), id(r, a + 1), id(r + 1, a + 1)});
+      m.t.push_back({id(r, a), id(r + 1, a + 1), id(r + 1, a)});
+    }
+    m.t.push_back({id(rings - 1, a), id(rings - 1, a + 1), top});
+  }
+  return m;
+}
+
+fs::path write_mesh(const Mesh& m, const std::string& name) {
+  const fs::path p = tmp_dir() / name;
+  std::ofstream f(p);
+  f.precision(17);
+  const std::string ext = p.extension().string();
+  if (ext == ".obj") {
+    for (const Point& x : m.v) f << "v " << x.x << " " << x.y << " " << x.z << "\n";
+    for (const auto& t : m.t) f << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+  } else if (ext == ".ply") {
+    f << "ply\nformat ascii 1.0\nelement vertex " << m.v.size()
+      << "\nproperty double x\nproperty double y\nproperty double z\nelement face " << m.t.size()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const Point& x : m.v) f << x.x << " " << x.y << " " << x.z << "\n";
+    for (const auto& t : m.t) f << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+  } else if (ext == ".stl") {  // a triangle soup: the reader joins equal vertices
+    f << "solid test\n";
+    for (const auto& t : m.t) {
+      f << "facet normal 0 0 0\nouter loop\n";
+      for (int k = 0; k < 3; ++k)
+        f << "vertex " << m.v[t[k]].x << " " << m.v[t[k]].y << " " << m.v[t[k]].z << "\n";
+      f << "endloop\nendfacet\n";
+    }
+    f << "endsolid test\n";
+  }
+  return p;
+}
+
+// Ellipsoid semi-axes 6, 4, 15, its long axis along `up`, centred at `c`.
+const Vector kUp = glm::normalize(Vector(1, 2, 3));
+const Point kCentre(10, -5, 30);
+glm::dmat3 frame() {
+  const Vector e1 = glm::normalize(glm::cross(kUp, Vector(0, 0, 1)));
+  return glm::dmat3(e1, glm::cross(kUp, e1), kUp);
+}
+
+void expect_data_error(const fs::path& file, const std::string& words,
+                       const io::FitOptions& options = {}) {
+  try {
+    io::fit_input_file(file, options);
+    ADD_FAILURE() << "no error; expected one with: " << words;
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), file.string());
+    EXPECT_NE(e.reason().find(words), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+// The ellipsoid at three mesh resolutions (slices growing with them), in three formats: the
+// volume converges to 4/3 pi a b c and the Hausdorff distance to the mesh falls. Measured (16, 32,
+// 64 points around, as many slices): volume error -5.7%, -1.5%, -0.43% (order 1.9 then 1.75: the
+// mesh's own chords, -6.3% .. -0.40%, and the caps beyond the end slices); Hausdorff 0.94, 0.47,
+// 0.23 mm (first order: the tips lie half a slice beyond the end contours); RMS 0.070, 0.030,
+// 0.011 mm.
+TEST(MeshInput, EllipsoidConverges) {
+  const double a = 6, b = 4, c = 15, exact = 4.0 / 3.0 * pi * a * b * c;
+  const glm::dmat3 F = frame();
+  double last_v = INFINITY, last_h = INFINITY;
+  for (int n : {16, 32, 64}) {
+    const Mesh m = sphere_like(n / 2, n, [&](double s, double phi) {
+      const double th = pi * s;
+      return kCentre + F * Vector(a * std::sin(th) * std::cos(phi),
+                                  b * std::sin(th) * std::sin(phi), -c * std::cos(th));
+    });
+    double this_v = 0, this_h = 0;
+    // Every format at the middle resolution (the same triangles: the same numbers), OBJ at all.
+    const std::vector<std::string> names = n == 32
+                                               ? std::vector<std::string>{"e.obj", "e.ply", "e.stl"}
+                                               : std::vector<std::string>{"e.obj"};
+    for (const std::string& name : names) {
+      io::FitOptions o;
+      o.slices = n;
+      const io::FitResult r = io::fit_input_file(write_mesh(m, name), o);
+      ASSERT_TRUE(r.report.surface_hausdorff && r.report.source_volume) << name;
+      EXPECT_GT(jacobian_range(r.solid).min, 0) << name;
+      const double V = volume(r.solid), err = std::abs(V - exact) / exact;
+      if (name == "e.obj")
+        std::printf(
+            "n %d: volume %.6g (exact %.6g, %.3g%%; mesh %.6g), Hausdorff %.3g RMS %.4g mm\n", n, V,
+            exact, 100 * err, *r.report.source_volume, *r.report.surface_hausdorff,
+            *r.report.surface_rms);
+      EXPECT_LT(err, 0.5 * last_v) << name;
+      EXPECT_LT(*r.report.surface_hausdorff, 0.7 * last_h) << name;
+      // The principal axis is the ellipsoid's long axis (to the mesh's symmetry, 1e-6).
+      bool axis_noted = false;
+      for (const auto& note : r.report.notes)
+        axis_noted |= note.find("principal axis") != std::string::npos;
+      EXPECT_TRUE(axis_noted);
+      this_v = err, this_h = *r.report.surface_hausdorff;  // the same in every format
+    }
+    last_v = this_v, last_h = this_h;
+  }
+}
+
+// A capsule (radius 5, cylinder 30, hemispherical ends) sliced along a given --axis equals the
+// principal-axis fit, and comes within 0.5% of its volume.
+TEST(MeshInput, CapsuleWithAxis) {
+  const double R = 5, H = 30, exact = pi * R * R * H + 4.0 / 3.0 * pi * R * R * R;
+  const glm::dmat3 F = frame();
+  const Mesh m = sphere_like(48, 48, [&](double s, double phi) {
+    // s in [0, 1]: the lower cap, the cylinder, the upper cap, by arclength-like spacing.
+    const double L = pi * R + H, d = s * L;
+    double z, rad;
+    if (d < pi * R / 2) {
+      const double t = d / R;
+      z = -H / 2 - R * std::cos(t), rad = R * std::sin(t);
+    } else if (d < pi * R / 2 + H) {
+      z = -H / 2 + (d - pi * R / 2), rad = R;
+    } else {
+      const double t = (d - pi * R / 2 - H) / R;
+      z = H / 2 + R * std::sin(t), rad = R * std::cos(t);
+    }
+    return kCentre + F * Vector(rad * std::cos(phi), rad * std::sin(phi), z);
+  });
+  const fs::path file = write_mesh(m, "capsule.ply");
+  const io::FitResult pca = io::fit_input_file(file);
+  io::FitOptions o;
+  o.axis = -kUp;  // the other way along the same line
+  const io::FitResult given = io::fit_input_file(file, o);
+  for (const auto* r : {&pca, &given}) {
+    EXPECT_GT(jacobian_range(r->solid).min, 0);
+    EXPECT_NEAR(volume(r->solid), exact, 0.01 * exact);
+    EXPECT_LT(*r->report.surface_rms, 0.1);
+  }
+  std::printf("capsule: volume %.6g (exact %.6g, mesh %.6g), Hausdorff %.3g mm, RMS %.3g mm\n",
+              volume(pca.solid), exact, *pca.report.source_volume, *pca.report.surface_hausdorff,
+              *pca.report.surface_rms);
+  EXPECT_NEAR(volume(given.solid), volume(pca.solid), 1e-3 * exact);
+  EXPECT_EQ(pca.contours.size(), 40u);  // the default --slices
+}
+
+// Holes, inconsistent orientation, unreadable files and options of other inputs: errors.
+TEST(MeshInput, BadMeshes) {
+  Mesh m = sphere_like(8, 12, [](double s, double phi) {
+    const double th = pi * s;
+    return Point(3 * std::sin(th) * std::cos(phi), 3 * std::sin(th) * std::sin(phi),
+                 -9 * std::cos(th));
+  });
+  const fs::path ok = write_mesh(m, "ok.obj");
+  Mesh holed = m;
+  holed.t.erase(holed.t.begin() + 30);
+  expect_data_error(write_mesh(holed, "holed.obj"), "the mesh is not closed: 3 edges");
+  Mesh flipped = m;
+  std::swap(flipped.t[30][1], flipped.t[30][2]);
+  expect_data_error(write_mesh(flipped, "flipped.ply"), "not consistently oriented");
+  const fs::path junk = tmp_dir() / "junk.stl";
+  std::ofstream(junk) << "nothing here";
+  EXPECT_THROW(io::fit_input_file(junk), DataError);
+  io::FitOptions o;
+  o.label = 1;
+  expect_data_error(ok, "--label applies to a label volume", o);
+  o = {};
+  o.slices = 3;
+  o.degree = std::array<int, 3>{1, 2, 3};
+  expect_data_error(ok, "3 contours cannot carry degree 3", o);
+  expect_data_error(tmp_dir() / "absent.stl", "no such file");
+}

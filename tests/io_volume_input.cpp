@@ -1,0 +1,376 @@
+// Label volumes as bsfit inputs (src/volume_input.cpp): voxelised analytic shapes written by the
+// test in every format, at several resolutions and anisotropic, rotated spacings, converge to the
+// shape; the real tibialis anterior mask fits fold-free to its voxel volume and reproduces the
+// shared contours; bad volumes are DataErrors that say what is wrong.
+#include <bsolid/io/fit_input.hpp>
+#include <bsolid/measures.hpp>
+#include <bsolid/tessellate.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <vtkImageData.h>
+#include <vtkMetaImageWriter.h>
+#include <vtkNIFTIImageWriter.h>
+#include <vtkNew.h>
+#include <vtkXMLImageDataWriter.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace bsolid;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+fs::path tmp_dir() {
+  const fs::path d = fs::path(BSOLID_TEST_TMP) / "volume_input" /
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  fs::create_directories(d);
+  return d;
+}
+
+// A label volume: voxel (i, j, k) at origin + R diag(spacing) (i, j, k), value label(x).
+struct Volume {
+  std::array<int, 3> dims{};
+  std::array<double, 3> spacing{1, 1, 1};
+  Point origin{0.0};
+  glm::dmat3 R{1.0};  // columns: the axes' unit directions
+  std::vector<unsigned char> v;
+  Point at(int i, int j, int k) const {
+    return origin + R * Vector(i * spacing[0], j * spacing[1], k * spacing[2]);
+  }
+  std::size_t count(unsigned char l) const { return std::count(v.begin(), v.end(), l); }
+};
+
+Volume voxelise(std::array<int, 3> dims, std::array<double, 3> spacing, Point origin, glm::dmat3 R,
+                const std::function<unsigned char(const Point&)>& label) {
+  Volume vol{dims, spacing, origin, R, {}};
+  vol.v.resize(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]);
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i)
+        vol.v[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i] = label(vol.at(i, j, k));
+  return vol;
+}
+
+vtkNew<vtkImageData> image(const Volume& vol, bool with_direction) {
+  vtkNew<vtkImageData> im;
+  im->SetDimensions(vol.dims[0], vol.dims[1], vol.dims[2]);
+  im->SetSpacing(vol.spacing[0], vol.spacing[1], vol.spacing[2]);
+  im->SetOrigin(vol.origin.x, vol.origin.y, vol.origin.z);
+  if (with_direction)
+    im->SetDirectionMatrix(vol.R[0][0], vol.R[1][0], vol.R[2][0], vol.R[0][1], vol.R[1][1],
+                           vol.R[2][1], vol.R[0][2], vol.R[1][2], vol.R[2][2]);
+  im->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  std::copy(vol.v.begin(), vol.v.end(), static_cast<unsigned char*>(im->GetScalarPointer()));
+  return im;
+}
+
+// Raw NRRD with "space directions" (the test's own writer: VTK has none).
+fs::path write_nrrd(const Volume& vol, const fs::path& p) {
+  std::ofstream f(p, std::ios::binary);
+  f << "NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\nsizes: " << vol.dims[0]
+    << " " << vol.dims[1] << " " << vol.dims[2] << "\nspace directions:";
+  char buf[200];
+  for (int a = 0; a < 3; ++a) {
+    const Vector d = vol.R[a] * vol.spacing[a];
+    std::snprintf(buf, sizeof buf, " (%.17g,%.17g,%.17g)", d.x, d.y, d.z);
+    f << buf;
+  }
+  std::snprintf(buf, sizeof buf, "\nspace origin: (%.17g,%.17g,%.17g)\n", vol.origin.x,
+                vol.origin.y, vol.origin.z);
+  f << "\nkinds: domain domain domain\nendian: little\nencoding: raw" << buf << "\n";
+  f.write(reinterpret_cast<const char*>(vol.v.data()), static_cast<std::streamsize>(vol.v.size()));
+  return p;
+}
+
+fs::path write_volume(const Volume& vol, const std::string& name) {
+  const fs::path p = tmp_dir() / name;
+  const std::string ext = p.extension().string();
+  if (ext == ".nrrd") return write_nrrd(vol, p);
+  if (ext == ".vti") {
+    vtkNew<vtkXMLImageDataWriter> w;
+    w->SetInputData(image(vol, true));
+    w->SetFileName(p.string().c_str());
+    w->Write();
+  } else if (ext == ".mha") {
+    vtkNew<vtkMetaImageWriter> w;  // writes no orientation: axis-aligned volumes only
+    w->SetInputData(image(vol, false));
+    w->SetFileName(p.string().c_str());
+    w->SetCompression(false);
+    w->Write();
+  } else if (ext == ".nii") {
+    vtkNew<vtkNIFTIImageWriter> w;  // axis-aligned; the origin goes into the qform
+    w->SetInputData(image(vol, false));
+    w->SetFileName(p.string().c_str());
+    w->Write();
+  }
+  return p;
+}
+
+glm::dmat3 rotation(double angle_deg) {  // about (1, 1, 0) / sqrt 2: tilts every image axis
+  const double t = angle_deg * pi / 180, c = std::cos(t), s = std::sin(t);
+  const Vector n = glm::normalize(Vector(1, 1, 0));
+  glm::dmat3 R;
+  for (int a = 0; a < 3; ++a) {
+    Vector e(0.0);
+    e[a] = 1;
+    R[a] = e * c + glm::cross(n, e) * s + n * glm::dot(n, e) * (1 - c);
+  }
+  return R;
+}
+
+// The ellipsoid x^2/a^2 + y^2/b^2 + z^2/c^2 <= 1 about `centre`, its long axis along `up`.
+struct Ellipsoid {
+  double a = 7, b = 5, c = 18;
+  double volume() const { return 4.0 / 3.0 * pi * a * b * c; }
+  // Distance of p from the surface, to first order (|F| / |grad F|); exact enough at the
+  // sub-voxel distances measured here.
+  double distance(const Point& p) const {
+    const double F = p.x * p.x / (a * a) + p.y * p.y / (b * b) + p.z * p.z / (c * c) - 1;
+    const Vector g(2 * p.x / (a * a), 2 * p.y / (b * b), 2 * p.z / (c * c));
+    return std::abs(F) / glm::length(g);
+  }
+};
+
+// Largest distance of the solid's sampled boundary from an analytic surface, in the frame where
+// that surface is defined (world = R local + centre).
+double boundary_error(const BSplineSolid& s, const std::function<double(const Point&)>& dist) {
+  const SurfaceTessellation t = tessellate_surface(s, {6, 64, 64});
+  double worst = 0;
+  for (const Point& p : t.points) worst = std::max(worst, dist(p));
+  return worst;
+}
+
+void expect_data_error(const fs::path& file, const std::string& words,
+                       const io::FitOptions& options = {}) {
+  try {
+    io::fit_input_file(file, options);
+    ADD_FAILURE() << "no error; expected one with: " << words;
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), file.string());
+    EXPECT_NE(e.reason().find(words), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+// A voxelised ellipsoid at three resolutions, 2.5 x anisotropic and tilted 30 degrees out of the
+// image axes, as NRRD with space directions: volume and boundary error fall as the voxels shrink.
+// Measured (h = in-plane spacing 1, 0.5, 0.25 mm, slices 2.5 h): volume error -3.5%, -0.58%,
+// -0.09% (order 2.6); largest distance of the solid's boundary from the ellipsoid 2.7, 1.2, 0.52 mm
+// (first order: the tips lie up to a slice beyond the end contours); RMS distance to the
+// marching-cubes surface 0.29, 0.12, 0.06 mm (first order).
+TEST(VolumeInput, EllipsoidConverges) {
+  const Ellipsoid E;
+  const glm::dmat3 R = rotation(30);
+  const Point centre(3, -2, 40);
+  double last_vol = INFINITY, last_bnd = INFINITY, last_rms = INFINITY;
+  for (double h : {1.0, 0.5, 0.25}) {
+    const std::array<double, 3> sp{h, h, 2.5 * h};
+    // Cover the ellipsoid in the tilted frame: half-widths 24 mm in every direction.
+    std::array<int, 3> dims{};
+    for (int a = 0; a < 3; ++a) dims[a] = static_cast<int>(std::ceil(48 / sp[a])) + 1;
+    const Point origin = centre - R * Vector(24, 24, 24);
+    const Volume vol = voxelise(dims, sp, origin, R, [&](const Point& x) {
+      // The ellipsoid's long axis along world z, whatever the image axes.
+      const Vector d = x - centre;
+      return d.x * d.x / (E.a * E.a) + d.y * d.y / (E.b * E.b) + d.z * d.z / (E.c * E.c) <= 1 ? 1
+                                                                                              : 0;
+    });
+    const fs::path file = write_volume(vol, "ellipsoid.nrrd");
+    io::FitOptions o;
+    const io::FitResult r = io::fit_input_file(file, o);
+    const double V = volume(r.solid);
+    const double verr = std::abs(V - E.volume()) / E.volume();
+    const double berr =
+        boundary_error(r.solid, [&](const Point& p) { return E.distance(p - centre); });
+    ASSERT_TRUE(r.report.surface_rms && r.report.source_volume);
+    std::printf(
+        "h %.3g: volume %.6g (analytic %.6g, error %.3g%%), voxels %.6g, boundary %.3g mm, "
+        "Hausdorff %.3g RMS %.3g mm to the voxel surface, %zu contours\n",
+        h, V, E.volume(), 100 * verr, *r.report.source_volume, berr, *r.report.surface_hausdorff,
+        *r.report.surface_rms, r.contours.size());
+    EXPECT_GT(jacobian_range(r.solid).min, 0);
+    // The voxel count is the shape's volume to within its surface voxels: 4% at the coarsest.
+    EXPECT_NEAR(*r.report.source_volume, E.volume(), 0.04 * E.volume());
+    // Convergence: each halving of the voxels cuts the errors by at least a third (measured:
+    // by 2 to 4).
+    EXPECT_LT(verr, 0.67 * last_vol + 1e-4);
+    EXPECT_LT(berr, 0.67 * last_bnd);
+    EXPECT_LT(*r.report.surface_rms, 0.67 * last_rms);
+    // Within about a slice spacing of the analytic surface everywhere (measured 1.09, 0.98,
+    // 0.83 spacings).
+    EXPECT_LT(berr, 1.2 * sp[2]);
+    last_vol = verr, last_bnd = berr, last_rms = *r.report.surface_rms;
+  }
+}
+
+// A bent tube (centre line x = 6 sin(pi z / 40), circular cross-sections r = 4 across z, volume
+// pi r^2 L by Cavalieri) in .vti (with a direction matrix), .mha and .nii, slice spacing 2x the
+// pixel: the same shape from every reader, and its volume converges. Measured: 1 mm pixels
+// -5.3%, 0.5 mm -1.75% (first order: marching squares on a binary mask cuts the pixel corners,
+// an area loss proportional to perimeter x pixel, large on this thin tube of radius 4 pixels).
+TEST(VolumeInput, BentTubeInEveryFormat) {
+  const double r0 = 4, L = 40;
+  const auto tube = [&](const Point& x) -> unsigned char {
+    const double cx = 6 * std::sin(pi * x.z / L);
+    return x.z >= 0 && x.z <= L && (x.x - cx) * (x.x - cx) + x.y * x.y <= r0 * r0 ? 1 : 0;
+  };
+  const double exact = pi * r0 * r0 * L;
+  double last = INFINITY;
+  for (double h : {1.0, 0.5}) {
+    const std::array<double, 3> sp{h, h, 2 * h};
+    const std::array<int, 3> dims{static_cast<int>(24 / h) + 1, static_cast<int>(12 / h) + 1,
+                                  static_cast<int>(44 / sp[2]) + 1};
+    const Point origin(-9, -6, -2);
+    std::vector<double> volumes;
+    for (const std::string name : {"tube.vti", "tube.mha", "tube.nii"}) {
+      // The .vti carries a rotation about z by 90 degrees (the image's i runs along world y).
+      const bool rotated = name == "tube.vti";
+      glm::dmat3 R(1.0);
+      Point o = origin;
+      std::array<int, 3> d = dims;
+      std::array<double, 3> s = sp;
+      if (rotated) {
+        R[0] = Vector(0, 1, 0), R[1] = Vector(-1, 0, 0);
+        std::swap(d[0], d[1]), std::swap(s[0], s[1]);
+        o = Point(15, -6, -2);
+      }
+      const Volume vol = voxelise(d, s, o, R, tube);
+      ASSERT_GT(vol.count(1), 0u);
+      const io::FitResult r = io::fit_input_file(write_volume(vol, name));
+      EXPECT_GT(jacobian_range(r.solid).min, 0) << name;
+      volumes.push_back(volume(r.solid));
+      // Physical coordinates: the solid sits where the tube is, in every format.
+      const double worst = boundary_error(r.solid, [&](const Point& p) {
+        const double cx = 6 * std::sin(pi * p.z / L);
+        const double rad = std::hypot(p.x - cx, p.y);
+        return p.z < 0.5 * sp[2] || p.z > L - 0.5 * sp[2] ? 0.0 : std::abs(rad - r0);
+      });
+      EXPECT_LT(worst, 1.5 * h) << name;  // a pixel and a half (marching squares + smoothing)
+    }
+    // One voxel set, three readers: .mha and .nii the same solid (up to NIfTI's float origin);
+    // the rotated .vti's contours start elsewhere (its image axes differ), which moves the solid's
+    // v = 0 and changes the volume by the fit's own discretisation (measured 0.04%).
+    EXPECT_NEAR(volumes[2], volumes[1], 1e-6 * volumes[1]);
+    EXPECT_NEAR(volumes[0], volumes[1], 2e-3 * volumes[1]);
+    const double err = std::abs(volumes[0] - exact) / exact;
+    std::printf("h %.3g: tube volume %.6g (exact %.6g, error %.3g%%)\n", h, volumes[0], exact,
+                100 * err);
+    EXPECT_LT(err, 0.6 * last);
+    last = err;
+  }
+}
+
+// The real tibialis anterior (1 x 1 x 7 mm MRI segmentation): fold-free, volume within 3% of the
+// voxels (measured -0.44%: the solid stops at the first and last slice centres), boundary within
+// about a voxel of the segmentation's surface (Hausdorff dominated by the 3.5 mm half slices at
+// the ends; RMS below a pixel), and the contours are those of the shared contours.json, which was
+// made by the same marching squares: the same point sets, slice by slice.
+TEST(VolumeInput, RealTibialisAnterior) {
+  const fs::path dir = fs::path(BSOLID_SHARED_DATA) / "tibialis-anterior";
+  if (!fs::exists(dir / "mask.nrrd")) GTEST_SKIP() << "no shared data at " << dir;
+  const io::FitResult r = io::fit_input_file(dir / "mask.nrrd");
+  ASSERT_TRUE(r.report.source_volume && r.report.surface_hausdorff);
+  EXPECT_NEAR(*r.report.source_volume, 94374, 0.5);  // 13,482 voxels x 7 mm^3 (its README)
+  const double V = volume(r.solid);
+  std::printf("TA: volume %.6g (voxels %.6g, %+.3g%%), Hausdorff %.3g mm, RMS %.3g mm\n", V,
+              *r.report.source_volume, 100 * (V / *r.report.source_volume - 1),
+              *r.report.surface_hausdorff, *r.report.surface_rms);
+  EXPECT_GT(jacobian_range(r.solid, 8).min, 0);
+  EXPECT_NEAR(V, *r.report.source_volume, 0.03 * *r.report.source_volume);
+  EXPECT_LT(*r.report.surface_rms, 1.0);        // a pixel
+  EXPECT_LT(*r.report.surface_hausdorff, 7.1);  // a voxel's diagonal, sqrt(1 + 1 + 49) mm
+
+  std::ifstream in(dir / "contours.json");
+  const nlohmann::json ref = nlohmann::json::parse(in);
+  ASSERT_EQ(r.contours.size(), ref["contours"].size());
+  for (std::size_t i = 0; i < r.contours.size(); ++i) {
+    std::vector<std::array<double, 3>> a, b;
+    for (const Point& p : r.contours[i]) a.push_back({p.x, p.y, p.z});
+    for (const auto& p : ref["contours"][i]["points"])
+      b.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+    // Exact: both are the edge midpoints of the same pixels, in the same order from the same
+    // start (the top, rightmost point), so the fit is the one README measures on contours.json.
+    EXPECT_EQ(a, b) << "contour " << i;
+  }
+}
+
+// A slice with two pieces and a hole keeps the largest piece's outline and says so; labels are
+// chosen or refused with the labels present; an image axis can be chosen.
+TEST(VolumeInput, PiecesHolesAndLabels) {
+  Volume vol = voxelise({30, 30, 12}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) {
+    const double r = std::hypot(x.x - 12, x.y - 12);
+    if (x.z < 2 || x.z > 20) return 0;
+    if (x.z > 9 && x.z < 13 && r < 2.5) return 0;                // a hole on slices 5 and 6
+    if (x.z > 13 && x.z < 17 && x.x > 24 && x.y > 24) return 1;  // a second piece on 7 and 8
+    return r < 8 ? 1 : x.x < 2 && x.y < 2 ? 2 : 0;               // label 2: a small block
+  });
+  const fs::path file = write_volume(vol, "pieces.nrrd");
+  expect_data_error(file, "several labels; choose one with --label: 1 (");
+  io::FitOptions o;
+  o.label = 7;
+  expect_data_error(file, "label 7 is not in the volume (labels present: 1 (", o);
+  o.label = 1;
+  const auto notes_of = [](const io::FitResult& r) {
+    std::string notes;
+    for (const auto& n : r.report.notes) notes += n + "\n";
+    return notes;
+  };
+  // By default along i: the second piece makes the label 25 mm long in i, 20 mm in k.
+  const std::string across = notes_of(io::fit_input_file(file, o));
+  EXPECT_NE(across.find("sliced along i (the axis it spans longest, 25.0 mm)"), std::string::npos)
+      << across;
+  o.slice_axis = 2;
+  const io::FitResult r = io::fit_input_file(file, o);
+  const std::string notes = notes_of(r);
+  EXPECT_NE(notes.find("other pieces on slices 7, 8 and holes on slices 5, 6"), std::string::npos)
+      << notes;
+  EXPECT_NE(notes.find("sliced along k (--slice-axis)"), std::string::npos) << notes;
+  EXPECT_EQ(r.contours.size(), 10u);
+  EXPECT_GT(jacobian_range(r.solid).min, 0);
+}
+
+// Bad volumes: errors that name the file and say what is wrong.
+TEST(VolumeInput, BadVolumes) {
+  const auto blob = [](const Point& x) -> unsigned char {
+    return std::hypot(x.x - 8, x.y - 8, (x.z - 8) / 2) < 5 ? 1 : 0;
+  };
+  expect_data_error(write_volume(voxelise({16, 16, 8}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0),
+                                          [](const Point&) { return 0; }),
+                                 "empty.nrrd"),
+                    "no labelled voxel");
+  expect_data_error(
+      write_volume(voxelise({16, 16, 1}, {1, 1, 2}, Point(0, 0, 8), glm::dmat3(1.0), blob),
+                   "one-slice.nrrd"),
+      "one slice along k");
+  expect_data_error(write_volume(voxelise({16, 16, 8}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0),
+                                          [](const Point& x) -> unsigned char {
+                                            return x.z == 8 && x.x > 3 && x.x < 9 && x.y > 3 &&
+                                                   x.y < 9;
+                                          }),
+                                 "flat.nrrd"),
+                    "lies in a single slice along k");
+  const fs::path junk = tmp_dir() / "junk.nrrd";
+  std::ofstream(junk) << "this is not an image\n";
+  expect_data_error(junk, "NRRD");
+  const fs::path truncated = tmp_dir() / "short.vti";
+  std::ofstream(truncated) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\"";
+  EXPECT_THROW(io::fit_input_file(truncated), DataError);
+  expect_data_error(tmp_dir() / "absent.nii", "no such file");
+  // Options of other inputs are refused, not ignored.
+  const fs::path ok =
+      write_volume(voxelise({16, 16, 8}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), blob), "ok.nrrd");
+  io::FitOptions o;
+  o.slices = 12;
+  expect_data_error(ok, "--slices applies to a surface mesh", o);
+}
