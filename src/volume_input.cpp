@@ -46,12 +46,17 @@ struct LabelImage {
   Point origin{0.0};
   glm::dmat3 A{1.0};  // column a: the step of index a, in physical units
   vtkSmartPointer<vtkDataArray> scalars;
+  int components = 1;   // > 1 only where a reader split a short first axis into components
   bool flip_j = false;  // the reader stored rows bottom-up (vtkNrrdReader for LAS spaces)
   std::size_t index(int i, int j, int k) const {
     if (flip_j) j = dims[1] - 1 - j;
     return (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
   }
   Point physical(double i, double j, double k) const { return origin + A * Vector(i, j, k); }
+  double value(std::size_t n) const {
+    return scalars->GetComponent(static_cast<vtkIdType>(n / components),
+                                 static_cast<int>(n % components));
+  }
 };
 
 // Runs a VTK reader, turning the errors it reports into a DataError.
@@ -113,26 +118,41 @@ LabelImage read_image(const std::filesystem::path& path) {
   vtkSmartPointer<vtkAlgorithm> keep;
   glm::dmat4 world(1.0);  // applied after origin + direction * spacing (NIfTI's qform / sform)
   std::optional<glm::dmat3> directions;  // unit axis directions, when VTK's reader drops them
+  struct Geometry {
+    std::array<int, 3> dims{};
+    glm::dmat3 A{1.0};
+    Point origin{0.0};
+  };
+  std::optional<Geometry> nrrd;  // all of it from a NRRD header
   if (ext == ".nrrd" || ext == ".nhdr") {
     auto r = vtkSmartPointer<vtkNrrdReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a NRRD file");
     r->SetFileName(file.c_str());
     run_reader(r, file);
     data = r->GetOutput(), keep = r;
-    // vtkNrrdReader keeps the lengths of "space directions" only; the directions are read here.
+    // vtkNrrdReader keeps only the lengths of "space directions", and takes a first axis of 9 or
+    // fewer samples for vector components; the geometry is read from the header here.
     const auto h = header_fields(file, ": ", "");
+    const auto dim = h.find("dimension"), sizes = h.find("sizes");
+    if (dim == h.end() || sizes == h.end() || numbers_in(dim->second) != std::vector<double>{3} ||
+        numbers_in(sizes->second).size() != 3)
+      throw DataError(file, "", "a label volume is a 3-D NRRD (dimension: 3, three sizes)");
+    const std::vector<double> n = numbers_in(sizes->second);
+    nrrd.emplace();
+    for (int a = 0; a < 3; ++a) nrrd->dims[a] = static_cast<int>(n[a]);
     if (auto it = h.find("space directions"); it != h.end()) {
       const std::vector<double> v = numbers_in(it->second);
-      if (v.size() == 9) {
-        glm::dmat3 D;
-        for (int a = 0; a < 3; ++a) {
-          const Vector d(v[3 * a], v[3 * a + 1], v[3 * a + 2]);
-          if (!(glm::length(d) > 0))
-            throw DataError(file, "", "\"space directions\" has a zero vector");
-          D[a] = glm::normalize(d);
-        }
-        directions = D;
-      }
+      if (v.size() != 9)
+        throw DataError(file, "", "\"space directions\" must give three vectors of three numbers");
+      for (int a = 0; a < 3; ++a) nrrd->A[a] = Vector(v[3 * a], v[3 * a + 1], v[3 * a + 2]);
+    } else if (auto sp = h.find("spacings"); sp != h.end() && numbers_in(sp->second).size() == 3) {
+      const std::vector<double> v = numbers_in(sp->second);
+      for (int a = 0; a < 3; ++a) nrrd->A[a][a] = v[a];
+    }
+    if (auto it = h.find("space origin"); it != h.end()) {
+      const std::vector<double> v = numbers_in(it->second);
+      if (v.size() != 3) throw DataError(file, "", "\"space origin\" must give three numbers");
+      nrrd->origin = Point(v[0], v[1], v[2]);
     }
     if (auto it = h.find("space"); it != h.end())
       im.flip_j = it->second == "left-anterior-superior" || it->second == "LAS" ||
@@ -179,38 +199,49 @@ LabelImage read_image(const std::filesystem::path& path) {
   if (!data || !data->GetPointData() || !data->GetPointData()->GetScalars())
     throw DataError(file, "", "the image has no voxel values");
   vtkDataArray* s = data->GetPointData()->GetScalars();
-  if (s->GetNumberOfComponents() != 1)
-    throw DataError(file, "",
-                    "a label volume has one value per voxel, this one has " +
-                        std::to_string(s->GetNumberOfComponents()));
-  int ext6[6];
-  data->GetExtent(ext6);
-  for (int a = 0; a < 3; ++a) im.dims[a] = ext6[2 * a + 1] - ext6[2 * a] + 1;
-  if (static_cast<std::size_t>(s->GetNumberOfTuples()) !=
-      static_cast<std::size_t>(im.dims[0]) * im.dims[1] * im.dims[2])
-    throw DataError(file, "", "the image's voxel count does not match its size");
   im.scalars = s;
-  double sp[3], o[3];
-  data->GetSpacing(sp);
-  data->GetOrigin(o);
-  glm::dmat3 D(1.0);
-  if (directions) {
-    D = *directions;
+  im.components = s->GetNumberOfComponents();
+  if (nrrd) {
+    im.dims = nrrd->dims, im.A = nrrd->A, im.origin = nrrd->origin;
+    if (static_cast<std::size_t>(s->GetNumberOfTuples()) * im.components !=
+        static_cast<std::size_t>(im.dims[0]) * im.dims[1] * im.dims[2])
+      throw DataError(file, "", "the image's voxel count does not match its sizes");
   } else {
-    const vtkMatrix3x3* m = data->GetDirectionMatrix();
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) D[b][a] = m->GetElement(a, b);
+    if (im.components != 1)
+      throw DataError(
+          file, "",
+          "a label volume has one value per voxel, this one has " + std::to_string(im.components));
+    int ext6[6];
+    data->GetExtent(ext6);
+    for (int a = 0; a < 3; ++a) im.dims[a] = ext6[2 * a + 1] - ext6[2 * a] + 1;
+    if (static_cast<std::size_t>(s->GetNumberOfTuples()) !=
+        static_cast<std::size_t>(im.dims[0]) * im.dims[1] * im.dims[2])
+      throw DataError(file, "", "the image's voxel count does not match its size");
+    double sp[3], o[3];
+    data->GetSpacing(sp);
+    data->GetOrigin(o);
+    glm::dmat3 D(1.0);
+    if (directions) {
+      D = *directions;
+    } else {
+      const vtkMatrix3x3* m = data->GetDirectionMatrix();
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) D[b][a] = m->GetElement(a, b);
+    }
+    for (int a = 0; a < 3; ++a) {
+      if (!(std::abs(sp[a]) > 0) || !std::isfinite(sp[a]))
+        throw DataError(file, "", std::string("the spacing along ") + kAxisName[a] + " is zero");
+      im.A[a] = D[a] * sp[a];
+    }
+    // An extent that does not start at 0 shifts the first voxel.
+    const Point first = Point(o[0], o[1], o[2]) + im.A * Vector(ext6[0], ext6[2], ext6[4]);
+    const glm::dmat3 R(world);
+    im.A = R * im.A;
+    im.origin = R * first + Vector(world[3]);
   }
-  for (int a = 0; a < 3; ++a) {
-    if (!(std::abs(sp[a]) > 0) || !std::isfinite(sp[a]))
-      throw DataError(file, "", std::string("the spacing along ") + kAxisName[a] + " is zero");
-    im.A[a] = D[a] * sp[a];
-  }
-  // An extent that does not start at 0 shifts the first voxel.
-  Point first = Point(o[0], o[1], o[2]) + im.A * Vector(ext6[0], ext6[2], ext6[4]);
-  const glm::dmat3 R(world);
-  im.A = R * im.A;
-  im.origin = R * first + Vector(world[3]);
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(glm::length(im.A[a])) || !std::isfinite(glm::length(im.origin)))
+      throw DataError(file, "", "the image's geometry is not finite");
   if (std::abs(glm::determinant(im.A)) == 0)
     throw DataError(file, "", "the image's axes are not independent (zero voxel volume)");
   return im;
@@ -321,9 +352,9 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
 
   // ---- the labels present, and the one to fit ----
   std::map<long long, std::size_t> counts;
-  const vtkIdType nvox = im.scalars->GetNumberOfTuples();
-  for (vtkIdType n = 0; n < nvox; ++n) {
-    const double x = im.scalars->GetTuple1(n);
+  const std::size_t nvox = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  for (std::size_t n = 0; n < nvox; ++n) {
+    const double x = im.value(n);
     if (!(std::abs(x) < 9e15) || x != std::floor(x))
       throw DataError(file, "",
                       "voxel " + std::to_string(n) + " holds " + std::to_string(x) +
@@ -353,15 +384,13 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   const std::size_t voxels = counts[label];
 
   // ---- the mask, its extent, the slicing axis ----
-  std::vector<unsigned char> mask(static_cast<std::size_t>(nvox));
+  std::vector<unsigned char> mask(nvox);
   std::array<int, 3> lo{dims}, hi{-1, -1, -1};
   for (int k = 0; k < dims[2]; ++k)
     for (int j = 0; j < dims[1]; ++j)
       for (int i = 0; i < dims[0]; ++i) {
         const std::size_t m = (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
-        if (static_cast<long long>(
-                im.scalars->GetTuple1(static_cast<vtkIdType>(im.index(i, j, k)))) != label)
-          continue;
+        if (static_cast<long long>(im.value(im.index(i, j, k))) != label) continue;
         mask[m] = 1;
         const int ijk[3] = {i, j, k};
         for (int a = 0; a < 3; ++a)

@@ -75,10 +75,11 @@ vtkNew<vtkImageData> image(const Volume& vol, bool with_direction) {
 }
 
 // Raw NRRD with "space directions" (the test's own writer: VTK has none).
-fs::path write_nrrd(const Volume& vol, const fs::path& p) {
+fs::path write_nrrd(const Volume& vol, const fs::path& p,
+                    const std::string& space = "left-posterior-superior") {
   std::ofstream f(p, std::ios::binary);
-  f << "NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\nsizes: " << vol.dims[0]
-    << " " << vol.dims[1] << " " << vol.dims[2] << "\nspace directions:";
+  f << "NRRD0004\ntype: uint8\ndimension: 3\nspace: " << space << "\nsizes: " << vol.dims[0] << " "
+    << vol.dims[1] << " " << vol.dims[2] << "\nspace directions:";
   char buf[200];
   for (int a = 0; a < 3; ++a) {
     const Vector d = vol.R[a] * vol.spacing[a];
@@ -340,6 +341,22 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
   EXPECT_GT(jacobian_range(r.solid).min, 0);
 }
 
+// The NRRD "space" names the axes' meaning only: an LAS file (whose rows vtkNrrdReader flips)
+// gives the same contours as the LPS file with the same numbers.
+TEST(VolumeInput, NrrdSpaceDoesNotMoveVoxels) {
+  const Volume vol = voxelise({20, 16, 10}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0),
+                              [](const Point& x) -> unsigned char {
+                                return std::hypot(x.x - 8, x.y - 6) < 4 + x.z / 8 && x.z > 1 &&
+                                       x.z < 17;  // a cone frustum off the centre: flips show
+                              });
+  const io::FitResult lps = io::fit_input_file(write_nrrd(vol, tmp_dir() / "lps.nrrd"));
+  const io::FitResult las =
+      io::fit_input_file(write_nrrd(vol, tmp_dir() / "las.nrrd", "left-anterior-superior"));
+  ASSERT_EQ(las.contours.size(), lps.contours.size());
+  for (std::size_t i = 0; i < lps.contours.size(); ++i)
+    EXPECT_EQ(las.contours[i], lps.contours[i]) << "contour " << i;
+}
+
 // Bad volumes: errors that name the file and say what is wrong.
 TEST(VolumeInput, BadVolumes) {
   const auto blob = [](const Point& x) -> unsigned char {
@@ -360,6 +377,13 @@ TEST(VolumeInput, BadVolumes) {
                                           }),
                                  "flat.nrrd"),
                     "lies in a single slice along k");
+  // A first axis of 9 or fewer voxels, which vtkNrrdReader alone takes for vector components.
+  const Volume narrow = voxelise(
+      {8, 20, 10}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) -> unsigned char {
+        return std::hypot(x.x - 3.5, x.y - 10) < 3 && x.z > 2 && x.z < 16;
+      });
+  const io::FitResult nr = io::fit_input_file(write_volume(narrow, "narrow.nrrd"));
+  EXPECT_NEAR(*nr.report.source_volume, 2.0 * narrow.count(1), 1e-9);
   const fs::path junk = tmp_dir() / "junk.nrrd";
   std::ofstream(junk) << "this is not an image\n";
   expect_data_error(junk, "NRRD");

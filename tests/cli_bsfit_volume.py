@@ -1,0 +1,155 @@
+"""bsfit on label volumes and surface meshes end to end: --label, --save-contours, --json, the
+fidelity lines, options that belong to other inputs, and bad files with no output left behind."""
+import json
+import math
+import os
+
+from clitest import args, check, finish, run, write_json
+
+a = args()
+w = a.work
+
+
+def nrrd(path, dims, spacing, label_at):
+    """A raw uint8 NRRD; label_at(x, y, z) in mm gives each voxel's label."""
+    nx, ny, nz = dims
+    data = bytearray()
+    for k in range(nz):
+        for j in range(ny):
+            for i in range(nx):
+                data.append(label_at(i * spacing[0], j * spacing[1], k * spacing[2]))
+    header = (f"NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\n"
+              f"sizes: {nx} {ny} {nz}\nspace directions: ({spacing[0]},0,0) (0,{spacing[1]},0) "
+              f"(0,0,{spacing[2]})\nkinds: domain domain domain\nendian: little\nencoding: raw\n"
+              f"space origin: (0,0,0)\n\n")
+    with open(path, "wb") as f:
+        f.write(header.encode() + bytes(data))
+    return path
+
+
+def two_labels(x, y, z):
+    # Label 1: an ellipsoid (semi-axes 6, 5, 14 mm about (10, 10, 18)); label 2: a small block.
+    if ((x - 10) / 6) ** 2 + ((y - 10) / 5) ** 2 + ((z - 18) / 14) ** 2 <= 1:
+        return 1
+    return 2 if x < 2 and y < 2 else 0
+
+
+vol = nrrd(os.path.join(w, "leg.nrrd"), (21, 21, 19), (1.0, 1.0, 2.0), two_labels)
+
+
+def refused(name, argv, words):
+    """bsfit fails, its message has `words`, and no output is left."""
+    target = os.path.join(w, name + ".vtu")
+    code, out, err = run(a, "bsfit", *argv, "-o", target, expect_ok=False)
+    check(code != 0, f"{name}: exit code {code}")
+    for word in words:
+        check(word in err, f"{name}: message lacks '{word}': {err}")
+    check(not os.path.exists(target), f"{name}: no output left")
+    return err
+
+
+code, out, _ = run(a, "bsfit", "--help")
+for word in (".nrrd", ".stl", "--label", "--slice-axis", "--axis", "--slices", "--save-contours", "--json"):
+    check(word in out, f"--help mentions {word}")
+
+refused("no_label", [vol], ["several labels", "--label", "1 (", "2 ("])
+refused("absent_label", [vol, "--label", "5"], ["label 5 is not in the volume", "1 ("])
+refused("bone_on_volume", [vol, "--label", "1", "--bone", vol], ["--bone applies to a profiles input"])
+refused("axis_on_volume", [vol, "--label", "1", "--axis", "0,0,1"], ["--axis applies to a surface mesh"])
+
+# The fit, its summary for scripts, and the extracted contours.
+contours = os.path.join(w, "leg-contours.json")
+outs = [os.path.join(w, "leg.vtu"), os.path.join(w, "leg.json")]
+code, out, err = run(a, "bsfit", vol, "--label", "1", "-o", outs[0], "-o", outs[1], "--save-contours", contours,
+                     "--json")
+s = json.loads(out) if code == 0 else {}
+exact = 4 / 3 * math.pi * 6 * 5 * 14
+check(s.get("type") == "label volume" and not s.get("folded", True), f"--json summary: {out}")
+check(abs(s.get("volume", 0) - exact) < 0.06 * exact, f"volume near the ellipsoid's {exact:.1f}: {s.get('volume')}")
+check(abs(s.get("volume_error", 1)) < 0.06, f"volume against the voxels: {s.get('volume_error')}")
+check(0 < s.get("surface_hausdorff", 0) < 2 * 2.0, f"Hausdorff within two slices: {s.get('surface_hausdorff')}")
+check(0 < s.get("surface_rms", 0) < 1.0, f"RMS within a pixel: {s.get('surface_rms')}")
+check(s.get("source_volume", 0) > 0 and "voxels" in s.get("source_volume_what", ""), "source volume")
+check(any("sliced along k" in n for n in s.get("notes", [])), f"notes say how it was sliced: {s.get('notes')}")
+for o in outs + [contours]:
+    check(os.path.exists(o) and os.path.getsize(o) > 0, f"{o} written")
+check(contours in s.get("outputs", []), "the contours file is listed among the outputs")
+saved = json.load(open(contours))
+check(saved["type"] == "contours" and len(saved["contours"]) == s.get("contours"), "contours file layout")
+# The saved contours are the ones fitted: fitting them again gives the same solid.
+code, out2, _ = run(a, "bsfit", contours, "-o", os.path.join(w, "again.json"), "--json")
+again = json.loads(out2) if code == 0 else {}
+check(abs(again.get("volume", 0) - s.get("volume", 1)) < 1e-9 * s.get("volume", 1),
+      f"refit of the saved contours: {again.get('volume')} vs {s.get('volume')}")
+leftovers = [f for f in os.listdir(w) if ".tmp" in f]
+check(not leftovers, f"no temporaries left: {leftovers}")
+
+# The text summary has the fidelity and source lines.
+code, out, _ = run(a, "bsfit", vol, "--label", "1", "-o", os.path.join(w, "t.json"), "--slice-axis", "k")
+for line in ("fidelity    boundary to the label's surface", "source      volume", "(--slice-axis)"):
+    check(line in out, f"summary has '{line}':\n{out}")
+
+# Options of volumes and meshes on a JSON input, and --save-contours where there are none.
+grid = write_json(os.path.join(w, "grid.json"), {
+    "type": "grid", "degree": [1, 1, 1], "counts": [2, 2, 2],
+    "points": [[i, j, k] for k in range(2) for j in range(2) for i in range(2)]})
+refused("slice_axis_on_json", [contours, "--slice-axis", "i"], ["--slice-axis applies to a label volume"])
+refused("slices_on_json", [contours, "--slices", "9"], ["--slices applies to a surface mesh"])
+refused("save_contours_on_grid", [grid, "--save-contours", os.path.join(w, "none.json")], ["--save-contours"])
+check(not os.path.exists(os.path.join(w, "none.json")), "no contours file from a grid")
+
+# Bad volumes.
+refused("empty", [nrrd(os.path.join(w, "empty.nrrd"), (8, 8, 6), (1, 1, 2), lambda x, y, z: 0)],
+        ["empty.nrrd", "no labelled voxel"])
+refused("one_slice", [nrrd(os.path.join(w, "flat.nrrd"), (8, 8, 1), (1, 1, 2), lambda x, y, z: 1)],
+        ["one slice"])
+with open(os.path.join(w, "junk.nii"), "wb") as f:
+    f.write(b"not a NIfTI image at all" * 20)
+refused("unreadable", [os.path.join(w, "junk.nii")], ["junk.nii"])
+
+
+# Meshes: a closed ellipsoid, and the same with a hole.
+def ellipsoid_obj(path, hole=False, rings=12, around=16):
+    v = [(0, 0, -12.0)]
+    for r in range(1, rings):
+        th = math.pi * r / rings
+        for q in range(around):
+            ph = 2 * math.pi * q / around
+            v.append((5 * math.sin(th) * math.cos(ph), 4 * math.sin(th) * math.sin(ph), -12 * math.cos(th)))
+    v.append((0, 0, 12.0))
+    idx = lambda r, q: 1 + (r - 1) * around + q % around
+    f = []
+    for q in range(around):
+        f.append((0, idx(1, q + 1), idx(1, q)))
+        for r in range(1, rings - 1):
+            f += [(idx(r, q), idx(r, q + 1), idx(r + 1, q + 1)), (idx(r, q), idx(r + 1, q + 1), idx(r + 1, q))]
+        f.append((idx(rings - 1, q), idx(rings - 1, q + 1), len(v) - 1))
+    if hole:
+        del f[20]
+    with open(path, "w") as out:
+        out.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in v)
+        out.writelines(f"f {p + 1} {q + 1} {r + 1}\n" for p, q, r in f)
+    return path
+
+
+mesh = ellipsoid_obj(os.path.join(w, "muscle.obj"))
+code, out, _ = run(a, "bsfit", mesh, "-o", os.path.join(w, "muscle.vtu"), "--slices", "16", "--json")
+m = json.loads(out) if code == 0 else {}
+check(m.get("type") == "surface mesh" and not m.get("folded", True) and m.get("contours") == 16, f"mesh fit: {out}")
+check(abs(m.get("volume_error", 1)) < 0.05 and m.get("surface_what") == "the mesh", f"mesh fidelity: {out}")
+code, out, _ = run(a, "bsfit", mesh, "-o", os.path.join(w, "muscle2.vtu"), "--axis", "0,0,1")
+check("from --axis" in out and "fidelity    boundary to the mesh" in out, f"--axis summary:\n{out}")
+refused("holed_mesh", [ellipsoid_obj(os.path.join(w, "holed.obj"), hole=True)], ["holed.obj", "not closed"])
+refused("label_on_mesh", [mesh, "--label", "1"], ["--label applies to a label volume"])
+
+# The real tibialis anterior, when the shared data is there.
+ta = os.path.join(a.shared_data, "tibialis-anterior", "mask.nrrd")
+if os.path.exists(ta):
+    code, out, _ = run(a, "bsfit", ta, "-o", os.path.join(w, "ta.vtu"), "--json")
+    t = json.loads(out) if code == 0 else {}
+    check(not t.get("folded", True) and abs(t.get("volume_error", 1)) < 0.03, f"TA fit: {out}")
+    check(abs(t.get("source_volume", 0) - 94374) < 1, f"TA voxel volume 94,374 mm^3: {t.get('source_volume')}")
+else:
+    print(f"skipped the tibialis anterior: no {ta}")
+
+finish("cli_bsfit_volume")
