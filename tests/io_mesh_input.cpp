@@ -199,6 +199,9 @@ TEST(MeshInput, BadMeshes) {
   Mesh holed = m;
   holed.t.erase(holed.t.begin() + 30);
   expect_data_error(write_mesh(holed, "holed.obj"), "the mesh is not closed: 3 edges");
+  Mesh doubled = m;  // a triangle twice: its edges lie on three triangles
+  doubled.t.push_back(doubled.t[30]);
+  expect_data_error(write_mesh(doubled, "doubled.obj"), "not a manifold surface");
   Mesh flipped = m;
   std::swap(flipped.t[30][1], flipped.t[30][2]);
   expect_data_error(write_mesh(flipped, "flipped.ply"), "not consistently oriented");

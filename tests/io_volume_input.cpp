@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
 #include <vtkMetaImageWriter.h>
 #include <vtkNIFTIImageWriter.h>
 #include <vtkNew.h>
@@ -95,7 +96,7 @@ fs::path write_nrrd(const Volume& vol, const fs::path& p,
 
 fs::path write_volume(const Volume& vol, const std::string& name) {
   const fs::path p = tmp_dir() / name;
-  const std::string ext = p.extension().string();
+  const std::string ext = name.ends_with(".nii.gz") ? ".nii" : p.extension().string();
   if (ext == ".nrrd") return write_nrrd(vol, p);
   if (ext == ".vti") {
     vtkNew<vtkXMLImageDataWriter> w;
@@ -109,8 +110,17 @@ fs::path write_volume(const Volume& vol, const std::string& name) {
     w->SetCompression(false);
     w->Write();
   } else if (ext == ".nii") {
-    vtkNew<vtkNIFTIImageWriter> w;  // axis-aligned; the origin goes into the qform
-    w->SetInputData(image(vol, false));
+    // The rotation and origin go into the qform; the image itself is at 0, axis-aligned.
+    vtkNew<vtkNIFTIImageWriter> w;
+    Volume at_zero = vol;
+    at_zero.origin = Point(0.0);
+    w->SetInputData(image(at_zero, false));
+    vtkNew<vtkMatrix4x4> q;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) q->SetElement(r, c, vol.R[c][r]);
+      q->SetElement(r, 3, vol.origin[r]);
+    }
+    w->SetQFormMatrix(q);
     w->SetFileName(p.string().c_str());
     w->Write();
   }
@@ -216,7 +226,8 @@ TEST(VolumeInput, EllipsoidConverges) {
 }
 
 // A bent tube (centre line x = 6 sin(pi z / 40), circular cross-sections r = 4 across z, volume
-// pi r^2 L by Cavalieri) in .vti (with a direction matrix), .mha and .nii, slice spacing 2x the
+// pi r^2 L by Cavalieri) in .vti (with a direction matrix), .mha, .nii and .nii.gz (with a
+// rotation in the qform), slice spacing 2x the
 // pixel: the same shape from every reader, and its volume converges. Measured: 1 mm pixels
 // -5.3%, 0.5 mm -1.75% (first order: marching squares on a binary mask cuts the pixel corners,
 // an area loss proportional to perimeter x pixel, large on this thin tube of radius 4 pixels).
@@ -234,9 +245,10 @@ TEST(VolumeInput, BentTubeInEveryFormat) {
                                   static_cast<int>(44 / sp[2]) + 1};
     const Point origin(-9, -6, -2);
     std::vector<double> volumes;
-    for (const std::string name : {"tube.vti", "tube.mha", "tube.nii"}) {
-      // The .vti carries a rotation about z by 90 degrees (the image's i runs along world y).
-      const bool rotated = name == "tube.vti";
+    for (const std::string name : {"tube.vti", "tube.mha", "tube.nii", "rotated.nii.gz"}) {
+      // The .vti and the .nii.gz carry a rotation about z by 90 degrees (the image's i runs along
+      // world y), the NIfTI in its qform.
+      const bool rotated = name == "tube.vti" || name == "rotated.nii.gz";
       glm::dmat3 R(1.0);
       Point o = origin;
       std::array<int, 3> d = dims;
@@ -264,6 +276,7 @@ TEST(VolumeInput, BentTubeInEveryFormat) {
     // v = 0 and changes the volume by the fit's own discretisation (measured 0.04%).
     EXPECT_NEAR(volumes[2], volumes[1], 1e-6 * volumes[1]);
     EXPECT_NEAR(volumes[0], volumes[1], 2e-3 * volumes[1]);
+    EXPECT_NEAR(volumes[3], volumes[0], 1e-6 * volumes[0]);  // the same rotation, gzipped NIfTI
     const double err = std::abs(volumes[0] - exact) / exact;
     std::printf("h %.3g: tube volume %.6g (exact %.6g, error %.3g%%)\n", h, volumes[0], exact,
                 100 * err);

@@ -50,7 +50,8 @@ struct FitReport {
   std::string data_distance_what;  ///< what was measured, for the summary line
   /// Label volumes and surface meshes: the two-sided distance between the solid's boundary surface
   /// (u = 1 and the end caps, tessellated) and the source surface (`surface_what`): Hausdorff
-  /// (largest) and RMS over points sampled evenly by area on both surfaces, in `units`.
+  /// (largest over both surfaces' vertices and triangle centroids) and RMS (each surface's
+  /// area-weighted mean square at its triangle centroids, the two averaged), in `units`.
   std::optional<double> surface_hausdorff, surface_rms;
   std::string surface_what;
   /// The volume the source encloses (mesh volume; voxel count x voxel volume), in units^3.
