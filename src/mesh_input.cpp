@@ -245,6 +245,24 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
   if (m.dropped_degenerate)
     ours.push_back("left out " + std::to_string(m.dropped_degenerate) + " triangles without area");
   if (V < 0) ours.push_back("the mesh's triangles face inwards; its volume is taken unsigned");
+  {
+    // Separate closed pieces (e.g. a muscle exported with its tendon as another shell).
+    std::vector<int> parent(m.vertices.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    const auto find = [&](int i) {
+      while (parent[i] != i) i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    for (const auto& t : m.triangles)
+      parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
+    std::vector<char> root(m.vertices.size(), 0);
+    for (const auto& t : m.triangles) root[find(t[0])] = 1;
+    const auto pieces = std::count(root.begin(), root.end(), 1);
+    if (pieces > 1)
+      ours.push_back("WARNING: the mesh has " + std::to_string(pieces) +
+                     " separate pieces; each plane keeps its largest curve, while the mesh volume "
+                     "counts every piece");
+  }
   if (!extra.empty())
     ours.push_back(
         "WARNING: kept the largest closed curve of each plane; left out others on planes " +

@@ -185,6 +185,21 @@ TEST(MeshInput, CapsuleWithAxis) {
               volume(pca.solid), exact, *pca.report.source_volume, *pca.report.surface_hausdorff,
               *pca.report.surface_rms);
   EXPECT_NEAR(volume(given.solid), volume(pca.solid), 1e-3 * exact);
+  // Two capsules side by side: the planes keep the larger curve each and a warning says why.
+  Mesh two = m;
+  const int n = static_cast<int>(m.v.size());
+  for (const Point& p : m.v)
+    two.v.push_back(p + 30.0 * glm::normalize(glm::cross(kUp, Vector(0, 0, 1))));
+  for (const auto& t : m.t) two.t.push_back({t[0] + n, t[1] + n, t[2] + n});
+  // (Along the capsules: their principal axis would be the line between them.)
+  const io::FitResult both = io::fit_input_file(write_mesh(two, "two.obj"), o);
+  bool warned = false;
+  for (const auto& note : both.report.notes)
+    warned |= note.find("2 separate pieces") != std::string::npos &&
+              note.find("WARNING") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // Twice the volume, to rounding (the tetrahedra now fan from another centre; measured 1.3e-9).
+  EXPECT_NEAR(*both.report.source_volume, 2 * *pca.report.source_volume, 1e-7 * exact);
   EXPECT_EQ(pca.contours.size(), 40u);  // the default --slices
 }
 

@@ -125,11 +125,20 @@ int main(int argc, char** argv) {
       throw Error("--save-contours: a \"" + fit.report.type +
                   "\" input has no contours (contours, label volumes and meshes do)");
     tools::progress("bsfit: writing " + std::to_string(paths.size()) + " output(s)");
-    io::write_outputs(paths, fit.regions, out_options);
-    if (!save_contours.empty()) {
-      io::write_contours_file(save_contours, fit.contours, fit.report.units, fit.report.name,
-                              "bsfit " + std::filesystem::path(input).filename().string());
-      paths.push_back(save_contours);
+    if (save_contours.empty()) {
+      io::write_outputs(paths, fit.regions, out_options);
+    } else {
+      // The contours file joins the outputs' staged write: all of them or none.
+      std::vector<std::filesystem::path> targets = paths;
+      targets.push_back(save_contours);
+      io::write_all_atomically(targets, [&](std::size_t i, const std::filesystem::path& tmp) {
+        if (i < paths.size())
+          io::write_outputs({tmp}, fit.regions, out_options);
+        else
+          io::write_contours_file(tmp, fit.contours, fit.report.units, fit.report.name,
+                                  "bsfit " + std::filesystem::path(input).filename().string());
+      });
+      paths = targets;
     }
     tools::progress_done();
     const double seconds =
