@@ -499,17 +499,20 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
       std::to_string(voxels) + " voxels x " + fixed(voxel_volume, 4) + " mm^3";
 
   // ---- fidelity against the label's surface (marching cubes on the padded mask) ----
+  // Only the label's bounding box, padded by one unlabelled voxel so that the surface closes.
+  std::array<int, 3> box{};
+  for (int a = 0; a < 3; ++a) box[a] = hi[a] - lo[a] + 3;
   vtkNew<vtkImageData> padded;
-  padded->SetDimensions(dims[0] + 2, dims[1] + 2, dims[2] + 2);
-  padded->SetOrigin(-1, -1, -1);
+  padded->SetDimensions(box[0], box[1], box[2]);
+  padded->SetOrigin(lo[0] - 1, lo[1] - 1, lo[2] - 1);  // in index units: points map as voxels do
   padded->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
   auto* pv = static_cast<unsigned char*>(padded->GetScalarPointer());
-  std::fill(pv, pv + static_cast<std::size_t>(dims[0] + 2) * (dims[1] + 2) * (dims[2] + 2), 0);
-  for (int k = 0; k < dims[2]; ++k)
-    for (int j = 0; j < dims[1]; ++j)
-      for (int i = 0; i < dims[0]; ++i)
-        pv[(static_cast<std::size_t>(k + 1) * (dims[1] + 2) + j + 1) * (dims[0] + 2) + i + 1] =
-            mask[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i];
+  std::fill(pv, pv + static_cast<std::size_t>(box[0]) * box[1] * box[2], 0);
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i)
+        pv[(static_cast<std::size_t>(k - lo[2] + 1) * box[1] + j - lo[1] + 1) * box[0] + i - lo[0] +
+           1] = mask[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i];
   vtkNew<vtkDiscreteMarchingCubes> mc;
   mc->SetInputData(padded);
   mc->SetValue(0, 1);
