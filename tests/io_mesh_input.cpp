@@ -140,6 +140,9 @@ TEST(MeshInput, EllipsoidConverges) {
             *r.report.surface_rms);
       EXPECT_LT(err, 0.5 * last_v) << name;
       EXPECT_LT(*r.report.surface_hausdorff, 0.7 * last_h) << name;
+      // A closed form for it: the mesh's tips (vertices on the axis) lie half a plane spacing,
+      // c / n, beyond the end caps, and nothing else is as far (measured within 0.1%).
+      EXPECT_NEAR(*r.report.surface_hausdorff, c / n, 0.01 * c / n) << name;
       // The principal axis is the ellipsoid's long axis (to the mesh's symmetry, 1e-6).
       bool axis_noted = false;
       for (const auto& note : r.report.notes)
