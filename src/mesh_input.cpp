@@ -161,10 +161,9 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
     const Eigen::Vector3d e = es.eigenvectors().col(2);  // the largest spread
     axis = glm::normalize(Vector(e.x(), e.y(), e.z()));
     // The sign of an eigenvector is arbitrary: point it along its largest component.
-    const int big = static_cast<int>(
-        std::max_element(&axis.x, &axis.x + 3,
-                         [](double p, double q) { return std::abs(p) < std::abs(q); }) -
-        &axis.x);
+    int big = 0;
+    for (int d = 1; d < 3; ++d)
+      if (std::abs(axis[d]) > std::abs(axis[big])) big = d;
     if (axis[big] < 0) axis = -axis;
     axis_from = "the principal axis of the enclosed volume";
   }
