@@ -48,6 +48,8 @@ struct LabelImage {
   vtkSmartPointer<vtkDataArray> scalars;
   int components = 1;   // > 1 only where a reader split a short first axis into components
   bool flip_j = false;  // the reader stored rows bottom-up (vtkNrrdReader for LAS spaces)
+  double to_mm = 1;     // NIfTI in metres or microns
+  std::vector<std::string> notes;  // what reading the file did
   std::size_t index(int i, int j, int k) const {
     if (flip_j) j = dims[1] - 1 - j;
     return (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
@@ -170,6 +172,19 @@ LabelImage read_image(const std::filesystem::path& path) {
     if (m)
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) world[b][a] = m->GetElement(a, b);
+    if (h) {
+      const int units = h->GetXYZTUnits() & vtkNIFTIImageHeader::UnitsSpace;
+      if (units == vtkNIFTIImageHeader::UnitsMeter) im.to_mm = 1000;
+      if (units == vtkNIFTIImageHeader::UnitsMicron) im.to_mm = 1e-3;
+      if (im.to_mm != 1)
+        im.notes.push_back(std::string("coordinates converted from ") +
+                           (im.to_mm > 1 ? "metres" : "microns") + " (xyzt_units) to mm");
+      const double slope = h->GetSclSlope(), inter = h->GetSclInter();
+      if (slope != 0 && (slope != 1 || inter != 0))
+        im.notes.push_back("scl_slope " + std::to_string(slope) + " and scl_inter " +
+                           std::to_string(inter) +
+                           " are not applied: labels are the values as stored");
+    }
   } else if (ext == ".mha" || ext == ".mhd") {
     auto r = vtkSmartPointer<vtkMetaImageReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a MetaImage file");
@@ -238,6 +253,7 @@ LabelImage read_image(const std::filesystem::path& path) {
     const glm::dmat3 R(world);
     im.A = R * im.A;
     im.origin = R * first + Vector(world[3]);
+    im.A *= im.to_mm, im.origin *= im.to_mm;
   }
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(glm::length(im.A[a])) || !std::isfinite(glm::length(im.origin)))
@@ -491,6 +507,7 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   if (!gaps.empty())
     ours.push_back("WARNING: slices " + join_numbers(gaps) + " have no voxel of label " +
                    std::to_string(label) + " between slices that have; the solid bridges them");
+  ours.insert(ours.begin(), im.notes.begin(), im.notes.end());
   notes.insert(notes.begin(), ours.begin(), ours.end());
   r.report.type = "label volume";
   r.report.name = path.filename().string() + " label " + std::to_string(label);

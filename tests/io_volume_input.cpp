@@ -12,6 +12,7 @@
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
 #include <vtkMetaImageWriter.h>
+#include <vtkNIFTIImageHeader.h>
 #include <vtkNIFTIImageWriter.h>
 #include <vtkNew.h>
 #include <vtkXMLImageDataWriter.h>
@@ -368,6 +369,30 @@ TEST(VolumeInput, NrrdSpaceDoesNotMoveVoxels) {
   ASSERT_EQ(las.contours.size(), lps.contours.size());
   for (std::size_t i = 0; i < lps.contours.size(); ++i)
     EXPECT_EQ(las.contours[i], lps.contours[i]) << "contour " << i;
+}
+
+// A NIfTI whose xyzt_units say metres is read in millimetres, and the note says so.
+TEST(VolumeInput, NiftiInMetres) {
+  const Volume vol =
+      voxelise({16, 16, 10}, {1e-3, 1e-3, 2e-3}, Point(0.0), glm::dmat3(1.0),
+               [](const Point& x) -> unsigned char {
+                 return std::hypot(x.x - 8e-3, x.y - 8e-3) < 5e-3 && x.z > 1e-3 && x.z < 17e-3;
+               });
+  const fs::path p = tmp_dir() / "metres.nii";
+  vtkNew<vtkNIFTIImageWriter> w;
+  w->SetInputData(image(vol, false));
+  vtkNew<vtkNIFTIImageHeader> h;
+  h->SetXYZTUnits(vtkNIFTIImageHeader::UnitsMeter | vtkNIFTIImageHeader::UnitsSec);
+  w->SetNIFTIHeader(h);
+  w->SetFileName(p.string().c_str());
+  w->Write();
+  const io::FitResult r = io::fit_input_file(p);
+  // 2 mm^3 voxels, to NIfTI's float pixdim (1e-7 relative).
+  EXPECT_NEAR(*r.report.source_volume, 2.0 * vol.count(1), 1e-6 * vol.count(1));
+  bool noted = false;
+  for (const auto& n : r.report.notes)
+    noted |= n.find("converted from metres") != std::string::npos;
+  EXPECT_TRUE(noted);
 }
 
 // Bad volumes: errors that name the file and say what is wrong.
