@@ -371,13 +371,13 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   const std::size_t nvox = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
   for (std::size_t n = 0; n < nvox; ++n) {
     const double x = im.value(n);
+    if (x == 0) continue;  // most of a segmentation: no map look-up
     if (!(std::abs(x) < 9e15) || x != std::floor(x))
       throw DataError(file, "",
                       "voxel " + std::to_string(n) + " holds " + std::to_string(x) +
                           ": a label volume holds whole numbers");
     ++counts[static_cast<long long>(x)];
   }
-  counts.erase(0);
   std::string present;
   for (const auto& [l, c] : counts)
     present +=
