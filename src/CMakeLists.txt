@@ -2,6 +2,11 @@
 # files; the public headers in include/bsolid/io/ include none of them.
 set(BSOLID_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOLegacy FiltersCore FiltersGeometry
     CACHE INTERNAL "VTK modules bsolid::io links")
+# VTK's imported targets live in this folder's scope: the rendering modules of bsolid_view (view/)
+# are found here first, so that their own dependencies (X11, GLEW) are found in this scope too.
+set(BSOLID_VIEW_VTK_COMPONENTS RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType
+    InteractionStyle IOImage IOXML FiltersCore FiltersGeometry FiltersSources)
+find_package(VTK 9 REQUIRED COMPONENTS ${BSOLID_VIEW_VTK_COMPONENTS})
 find_package(VTK 9 REQUIRED COMPONENTS ${BSOLID_VTK_COMPONENTS})
 find_package(CGAL REQUIRED)
 find_package(OpenMesh REQUIRED CONFIG)
@@ -24,3 +29,5 @@ add_library(bsolid::bsolid ALIAS bsolid_all)
 set_target_properties(bsolid_all PROPERTIES EXPORT_NAME bsolid)
 target_link_libraries(bsolid_all INTERFACE bsolid_core bsolid_io)
 install(TARGETS bsolid_all EXPORT bsolidIoTargets)
+
+add_subdirectory(view)

@@ -7,3 +7,12 @@ foreach(tool bsfit bsinfo bsfibres)
   target_compile_definitions(${tool} PRIVATE BSOLID_VERSION="${PROJECT_VERSION}")
   install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+# The tools that draw link bsolid_view (VTK rendering, X) as well.
+foreach(tool bsrender)
+  add_executable(${tool} ${tool}.cpp common.cpp)
+  target_link_libraries(${tool} PRIVATE bsolid::bsolid bsolid::view CLI11::CLI11)
+  target_compile_options(${tool} PRIVATE ${BSOLID_WARNINGS})
+  target_compile_definitions(${tool} PRIVATE BSOLID_VERSION="${PROJECT_VERSION}")
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()

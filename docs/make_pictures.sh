@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Regenerates the pictures in docs/pictures/ from the bundled data with the built tools:
+#   docs/make_pictures.sh [BUILD_DIR]      (default build; needs bsfit, bsfibres, bsrender)
+# bsrender starts its own Xvfb when there is no display.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(dirname "$here")"
+bin="$(cd "${1:-$root/build}" && pwd)/tools"
+data="$root/data"
+out="$here/pictures"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$out"
+
+# The contour soleus (data/soleus-contours.json), coloured by det J: positive everywhere (no fold),
+# falling to 0 only on the axis u = 0, which the end caps reach.
+"$bin/bsfit" "$data/soleus-contours.json" -o "$tmp/soleus.json" --quiet
+"$bin/bsrender" "$tmp/soleus.json" --camera 330,260,-60,0,0,120,0,1,0 \
+  --color JacobianDeterminant --size 640,400 -o "$out/soleus-contours.png"
+
+# The fibre-set soleus (data/soleus-fibres.json, three regions) with 400 Sobol fibres traced by
+# bsfibres, coloured by their pennation angle to the line of action.
+"$bin/bsfit" "$data/soleus-fibres.json" -o "$tmp/soleus-fibres.json" --quiet
+"$bin/bsfibres" "$tmp/soleus-fibres.json" -n 400 --seeds sobol -o "$tmp/fibres.vtp" > /dev/null
+"$bin/bsrender" "$tmp/soleus-fibres.json" "$tmp/fibres.vtp" --view posterior \
+  --color PennationAngle --size 640,400 -o "$out/soleus-fibres.png"
+
+# The profile-curve muscle sketched on two bones (data/profile-example), seen from the side.
+pe="$data/profile-example"
+"$bin/bsfit" "$pe/profiles.json" -o "$tmp/sketched.json" --quiet
+"$bin/bsrender" "$pe/upper.obj" "$pe/lower.obj" "$tmp/sketched.json" --view lateral \
+  --size 320,480 -o "$out/profile-example.png"
+
+ls -l "$out"

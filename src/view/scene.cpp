@@ -1,0 +1,122 @@
+#include "scene.hpp"
+
+#include <bsolid/io/outputs.hpp>
+#include <bsolid/tessellate.hpp>
+
+#include <vtkAlgorithm.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkExecutive.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkStringArray.h>
+
+namespace bsolid::view::detail {
+
+namespace {
+
+vtkSmartPointer<vtkDoubleArray> vectors(const char* name, const std::vector<Vector>& v) {
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
+  for (std::size_t n = 0; n < v.size(); ++n)
+    a->SetTuple3(static_cast<vtkIdType>(n), v[n].x, v[n].y, v[n].z);
+  return a;
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> tris;
+  std::vector<Vector> normals, material;
+  vtkNew<vtkDoubleArray> jac;
+  jac->SetName("JacobianDeterminant");
+  vtkNew<vtkIntArray> region;
+  region->SetName("Region");
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const BSplineSolid& solid = regions[r].solid;
+    const SurfaceTessellation s = tessellate_surface(solid, io::output_resolution(solid, {}));
+    const vtkIdType offset = points->GetNumberOfPoints();
+    for (std::size_t n = 0; n < s.points.size(); ++n) {
+      points->InsertNextPoint(s.points[n].x, s.points[n].y, s.points[n].z);
+      const Point& m = s.material[n];
+      jac->InsertNextValue(solid.jacobian_determinant(m.x, m.y, m.z));
+    }
+    normals.insert(normals.end(), s.normals.begin(), s.normals.end());
+    material.insert(material.end(), s.material.begin(), s.material.end());
+    for (const auto& t : s.triangles) {
+      const vtkIdType ids[3] = {offset + static_cast<vtkIdType>(t[0]),
+                                offset + static_cast<vtkIdType>(t[1]),
+                                offset + static_cast<vtkIdType>(t[2])};
+      tris->InsertNextCell(3, ids);
+      region->InsertNextValue(static_cast<int>(r));
+    }
+  }
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(points);
+  poly->SetPolys(tris);
+  poly->GetPointData()->SetNormals(vectors("Normals", normals));
+  poly->GetPointData()->AddArray(vectors("MaterialCoordinates", material));
+  poly->GetPointData()->AddArray(jac);
+  poly->GetCellData()->AddArray(region);
+  if (regions.size() > 1 || !regions[0].name.empty()) {
+    vtkNew<vtkStringArray> names;
+    names->SetName("RegionNames");
+    for (const auto& r : regions) names->InsertNextValue(r.name);
+    poly->GetFieldData()->AddArray(names);
+  }
+  return poly;
+}
+
+vtkSmartPointer<vtkPolyData> mesh_polydata(const io::BoneMesh& mesh) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (const Point& p : mesh.vertices) points->InsertNextPoint(p.x, p.y, p.z);
+  vtkNew<vtkCellArray> tris;
+  for (const auto& t : mesh.triangles) {
+    const vtkIdType ids[3] = {t[0], t[1], t[2]};
+    tris->InsertNextCell(3, ids);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetPolys(tris);
+  // Smooth shading; splitting at sharp edges keeps the ends of capsule-like bones crisp.
+  vtkNew<vtkPolyDataNormals> normals;
+  normals->SetInputData(poly);
+  normals->SetFeatureAngle(60);
+  normals->Update();
+  return normals->GetOutput();
+}
+
+void VtkErrors::watch(vtkObject* object) {
+  vtkNew<vtkCallbackCommand> cb;
+  cb->SetCallback(&VtkErrors::record);
+  cb->SetClientData(this);
+  object->AddObserver(vtkCommand::ErrorEvent, cb);
+  if (auto* alg = vtkAlgorithm::SafeDownCast(object))
+    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, cb);
+}
+
+// A VTK error reads "ERROR: In <source>, line <n>\n<Class> (<address>): <message>\n": the message
+// alone is what a user can act on.
+void VtkErrors::record(vtkObject*, unsigned long, void* client, void* call) {
+  auto* self = static_cast<VtkErrors*>(client);
+  std::string m = call ? static_cast<const char*>(call) : "unknown error";
+  while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
+  if (const auto nl = m.rfind('\n'); nl != std::string::npos) m.erase(0, nl + 1);
+  if (const auto at = m.find("): "); at != std::string::npos && m.find(" (0x") < at)
+    m.erase(0, at + 3);
+  if (self->text_.empty()) self->text_ = m;
+}
+
+}  // namespace bsolid::view::detail

@@ -1,0 +1,117 @@
+// bsrender: a picture (PNG) of solids, fibres and bones, drawn off screen with VTK.
+#include "common.hpp"
+
+#include <bsolid/view/display.hpp>
+#include <bsolid/view/render.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace bsolid;
+
+const char* kind_name(view::InputKind k) {
+  switch (k) {
+    case view::InputKind::Solid:
+      return "solid";
+    case view::InputKind::Volume:
+      return "volume mesh";
+    case view::InputKind::Fibres:
+      return "fibres";
+    case view::InputKind::Mesh:
+      return "mesh";
+  }
+  return "?";
+}
+
+// "px,py,pz,fx,fy,fz,ux,uy,uz": position, focal point, up.
+view::CameraPose parse_camera(const std::string& text) {
+  double v[9];
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3],
+                  &v[4], &v[5], &v[6], &v[7], &v[8], &tail) != 9)
+    throw std::invalid_argument(
+        "--camera takes nine numbers px,py,pz,fx,fy,fz,ux,uy,uz (position, focal point, up), got "
+        "\"" +
+        text + "\"");
+  return {Point(v[0], v[1], v[2]), Point(v[3], v[4], v[5]), Vector(v[6], v[7], v[8])};
+}
+
+std::array<int, 2> parse_size(const std::string& text) {
+  int w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d,%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0)
+    throw std::invalid_argument("--size takes W,H in pixels, got \"" + text + "\"");
+  return {w, h};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "bsrender: a PNG picture of solids, fibres and bones, drawn off screen with VTK.\n"
+      "Inputs: .json solid files (bsfit -o x.json), .vtu volume meshes, .vtp fibres (bsfibres) or\n"
+      "surfaces, .obj .off .ply .stl meshes (bones). Views in OpenSim's frame (right leg): +x\n"
+      "anterior, +y superior, +z lateral; a named view looks from that side with a parallel\n"
+      "projection, superior and inferior with anterior up. Without an X display bsrender runs\n"
+      "itself under xvfb-run (Debian packages xvfb, xauth).\n"
+      "Example: bsrender soleus.json fibres.vtp --view lateral --color PennationAngle -o a.png"};
+  std::vector<std::string> inputs;
+  std::string output, view_name, camera, color, size = "800,600";
+  double mesh_scale = 1, tube = 0;
+  bool no_bar = false;
+  app.add_option("inputs", inputs, "files to draw")->required()->check(CLI::ExistingFile);
+  app.add_option("-o,--output", output, "the picture (.png)")->required();
+  app.add_option("--view", view_name,
+                 "anterior (default), posterior, lateral, medial, superior or inferior");
+  app.add_option("--camera", camera,
+                 "perspective camera px,py,pz,fx,fy,fz,ux,uy,uz: position, focal point, up "
+                 "(model units; instead of --view)")
+      ->excludes("--view");
+  app.add_option("--color", color,
+                 "colour by a point or cell field, with a colour bar: JacobianDeterminant, Region, "
+                 "MaterialCoordinates:2 (solids); PennationAngle, Length (fibres); NAME:K is "
+                 "component K, a vector without K its magnitude");
+  app.add_flag("--no-color-bar", no_bar, "no colour bar with --color");
+  app.add_option("--size", size, "picture size W,H in pixels (default 800,600)");
+  app.add_option("--mesh-scale", mesh_scale,
+                 "multiply mesh coordinates (1000: OpenSim bones in metres to mm)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--tube-radius", tube,
+                 "fibre tube radius, model units (default 0.25% of the scene)")
+      ->check(CLI::PositiveNumber);
+  app.set_version_flag("--version", std::string("bsrender ") + BSOLID_VERSION);
+  CLI11_PARSE(app, argc, argv);
+
+  return tools::run_tool("bsrender", [&] {
+    view::RenderOptions o;
+    if (!view_name.empty()) o.view = view::parse_view(view_name);
+    if (!camera.empty()) o.camera = parse_camera(camera);
+    o.color = color;
+    o.color_bar = !no_bar;
+    o.size = parse_size(size);
+    o.mesh_scale = mesh_scale;
+    o.tube_radius = tube;
+    view::ensure_display(argc, argv);  // re-executes under xvfb-run when there is no display
+    const auto t0 = std::chrono::steady_clock::now();
+    tools::progress("drawing " + std::to_string(inputs.size()) + " input(s)");
+    std::vector<std::filesystem::path> paths(inputs.begin(), inputs.end());
+    const view::RenderSummary s = view::render_png(paths, output, o);
+    tools::progress_done();
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+      std::printf("input       %s (%s)\n", inputs[i].c_str(), kind_name(s.kinds[i]));
+    if (!color.empty())
+      std::printf("color       %s %.6g .. %.6g on %zu of %zu input(s)\n", color.c_str(),
+                  s.color_range[0], s.color_range[1], s.colored.size(), inputs.size());
+    std::printf("wrote       %s (%s pixels)\n", output.c_str(), size.c_str());
+    std::printf("time        %.2f s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return 0;
+  });
+}
