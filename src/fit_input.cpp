@@ -18,17 +18,10 @@ const std::vector<std::pair<std::string, Plugin>>& plugins() {
   };
   return table;
 }
-}  // namespace
 
-std::vector<std::string> input_types() {
-  std::vector<std::string> names;
-  for (const auto& [name, plugin] : plugins()) names.push_back(name);
-  return names;
-}
-
-FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
+FitResult fit_json(const detail::json& doc, const std::filesystem::path& path,
+                   const FitOptions& options) {
   const std::string file = path.string();
-  const auto doc = detail::parse_json_file(path);
   const detail::Node root{doc, file, ""};
   if (!doc.is_object()) root.fail("expected a JSON object with a \"type\"");
   if (!root.has("type")) {
@@ -53,6 +46,23 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
   std::string known;
   for (const auto& n : input_types()) known += (known.empty() ? "" : ", ") + n;
   root["type"].fail("unknown input type \"" + type + "\" (this build knows: " + known + ")");
+}
+
+}  // namespace
+
+std::vector<std::string> input_types() {
+  std::vector<std::string> names;
+  for (const auto& [name, plugin] : plugins()) names.push_back(name);
+  return names;
+}
+
+FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
+  return fit_json(detail::parse_json_file(path), path, options);
+}
+
+FitResult fit_input_text(const std::string& text, const std::filesystem::path& path,
+                         const FitOptions& options) {
+  return fit_json(detail::parse_json_text(text, path), path, options);
 }
 
 }  // namespace bsolid::io

@@ -83,15 +83,19 @@ json parse_json_file(const std::filesystem::path& path) {
   if (!in) throw DataError(path.string(), "", "cannot open the file for reading");
   std::stringstream ss;
   ss << in.rdbuf();
+  return parse_json_text(ss.str(), path);
+}
+
+json parse_json_text(const std::string& text, const std::filesystem::path& path) {
   try {
-    return json::parse(ss.str());
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     throw DataError(
         path.string(), "",
         std::string("not valid JSON (byte ") + std::to_string(e.byte) + "): " + e.what());
   } catch (const json::exception& e) {
     // e.g. a number too large for a double (1e999): JSON has no infinity. Say where it is.
-    const std::string where = locate_parse_failure(ss.str());
+    const std::string where = locate_parse_failure(text);
     throw DataError(path.string(), where,
                     where.empty() ? std::string("not readable JSON: ") + e.what()
                                   : std::string("not a finite number: ") + e.what());

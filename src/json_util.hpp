@@ -86,5 +86,7 @@ struct Node {
 
 /// Parses a JSON file; a syntax error becomes a DataError with the byte offset.
 json parse_json_file(const std::filesystem::path& path);
+/// The same for text read from (or standing for) `path`, which the messages name.
+json parse_json_text(const std::string& text, const std::filesystem::path& path);
 
 }  // namespace bsolid::io::detail

@@ -9,7 +9,7 @@ foreach(tool bsfit bsinfo bsfibres)
 endforeach()
 
 # The tools that draw link bsolid_view (VTK rendering, X) as well.
-foreach(tool bsrender)
+foreach(tool bsrender bssketch)
   add_executable(${tool} ${tool}.cpp common.cpp)
   target_link_libraries(${tool} PRIVATE bsolid::bsolid bsolid::view CLI11::CLI11)
   target_compile_options(${tool} PRIVATE ${BSOLID_WARNINGS})

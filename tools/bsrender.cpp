@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,27 +27,6 @@ const char* kind_name(view::InputKind k) {
       return "mesh";
   }
   return "?";
-}
-
-// "px,py,pz,fx,fy,fz,ux,uy,uz": position, focal point, up.
-view::CameraPose parse_camera(const std::string& text) {
-  double v[9];
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3],
-                  &v[4], &v[5], &v[6], &v[7], &v[8], &tail) != 9)
-    throw std::invalid_argument(
-        "--camera takes nine numbers px,py,pz,fx,fy,fz,ux,uy,uz (position, focal point, up), got "
-        "\"" +
-        text + "\"");
-  return {Point(v[0], v[1], v[2]), Point(v[3], v[4], v[5]), Vector(v[6], v[7], v[8])};
-}
-
-std::array<int, 2> parse_size(const std::string& text) {
-  int w = 0, h = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%d,%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0)
-    throw std::invalid_argument("--size takes W,H in pixels, got \"" + text + "\"");
-  return {w, h};
 }
 
 }  // namespace
@@ -92,10 +70,16 @@ int main(int argc, char** argv) {
   return tools::run_tool("bsrender", [&] {
     view::RenderOptions o;
     if (!view_name.empty()) o.view = view::parse_view(view_name);
-    if (!camera.empty()) o.camera = parse_camera(camera);
+    if (!camera.empty()) {
+      const auto c = tools::parse_numbers(camera, 9, "--camera",
+                                          "nine numbers px,py,pz,fx,fy,fz,ux,uy,uz (position, "
+                                          "focal point, up)");
+      o.camera = {Point(c[0], c[1], c[2]), Point(c[3], c[4], c[5]), Vector(c[6], c[7], c[8])};
+    }
     o.color = color;
     o.color_bar = !no_bar;
-    o.size = parse_size(size);
+    const auto wh = tools::parse_numbers(size, 2, "--size", "W,H in pixels");
+    o.size = {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
     o.mesh_scale = mesh_scale;
     o.tube_radius = tube;
     view::ensure_display(argc, argv);  // re-executes under xvfb-run when there is no display

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <sstream>
@@ -44,6 +45,28 @@ bsolid::Vector parse_direction(const std::string& text) {
   if (!(glm::length(d) > 0) || !std::isfinite(glm::length(d)))
     throw std::invalid_argument("--line-of-action: \"" + text + "\" is not a non-zero direction");
   return d;
+}
+
+std::vector<double> parse_numbers(const std::string& text, std::size_t n, const std::string& what,
+                                  const std::string& form) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || part.empty() || !std::isfinite(v)) out.clear(), n = SIZE_MAX;
+    if (n == SIZE_MAX) break;
+    out.push_back(v);
+  }
+  if (out.size() != n || text.empty() || text.back() == ',')
+    throw std::invalid_argument(what + " takes " + form + ", got \"" + text + "\"");
+  return out;
 }
 
 int run_tool(const char* tool, const std::function<int()>& body) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace bsolid::tools {
 
@@ -13,6 +14,11 @@ std::array<int, 3> parse_triple(const std::string& text, const std::string& what
 
 /// Parses "X,Y,Z" into a non-zero direction for --line-of-action; throws std::invalid_argument.
 bsolid::Vector parse_direction(const std::string& text);
+
+/// Parses "a,b,..." into exactly `n` finite numbers; throws std::invalid_argument naming `what`
+/// and `form` (e.g. "W,H").
+std::vector<double> parse_numbers(const std::string& text, std::size_t n, const std::string& what,
+                                  const std::string& form);
 
 /// Runs body(); prints a bsolid::Error (or any exception) as "TOOL: error: ..." and returns 1,
 /// 0 on success.

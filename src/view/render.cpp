@@ -246,27 +246,6 @@ void frame_parallel(vtkCamera* cam, const double bounds[6], const double dir[3],
   cam->SetParallelScale(scale > 0 ? scale : 1);
 }
 
-void write_png(vtkRenderWindow* window, const std::filesystem::path& png) {
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->WriteToMemoryOn();
-  writer->Write();
-  vtkUnsignedCharArray* bytes = writer->GetResult();
-  if (!bytes || bytes->GetNumberOfTuples() == 0)
-    throw Error(png.string() + ": VTK made no PNG data");
-  io::write_atomically(png, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes->GetPointer(0)),
-              static_cast<std::streamsize>(bytes->GetNumberOfTuples()));
-    if (!out.flush()) throw Error(tmp.string() + ": cannot write the picture");
-  });
-}
-
 }  // namespace
 
 std::vector<std::string> view_names() {
@@ -484,7 +463,7 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
   errors.watch(window);
   window->Render();
   if (!errors.text().empty()) throw Error("cannot draw: VTK: " + errors.text());
-  write_png(window, png);
+  detail::write_png(window, png);
   return summary;
 }
 

@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include <bsolid/errors.hpp>
+#include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/tessellate.hpp>
 
@@ -13,10 +15,16 @@
 #include <vtkFieldData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyDataNormals.h>
+#include <vtkRenderWindow.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkWindowToImageFilter.h>
+
 #include <vtkStringArray.h>
+#include <fstream>
 
 namespace bsolid::view::detail {
 
@@ -96,6 +104,27 @@ vtkSmartPointer<vtkPolyData> mesh_polydata(const io::BoneMesh& mesh) {
   normals->SetFeatureAngle(60);
   normals->Update();
   return normals->GetOutput();
+}
+
+void write_png(vtkRenderWindow* window, const std::filesystem::path& png) {
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->WriteToMemoryOn();
+  writer->Write();
+  vtkUnsignedCharArray* bytes = writer->GetResult();
+  if (!bytes || bytes->GetNumberOfTuples() == 0)
+    throw Error(png.string() + ": VTK made no PNG data");
+  io::write_atomically(png, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes->GetPointer(0)),
+              static_cast<std::streamsize>(bytes->GetNumberOfTuples()));
+    if (!out.flush()) throw Error(tmp.string() + ": cannot write the picture");
+  });
 }
 
 void VtkErrors::watch(vtkObject* object) {

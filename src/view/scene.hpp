@@ -7,6 +7,7 @@
 
 #include <vtkObject.h>
 #include <vtkPolyData.h>
+#include <vtkRenderWindow.h>
 #include <vtkSmartPointer.h>
 
 #include <filesystem>
@@ -21,6 +22,9 @@ vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions);
 
 /// A bone mesh's triangles with point normals.
 vtkSmartPointer<vtkPolyData> mesh_polydata(const io::BoneMesh& mesh);
+
+/// Writes what `window` shows to `png` atomically.
+void write_png(vtkRenderWindow* window, const std::filesystem::path& png);
 
 /// Collects the first error a VTK object reports (instead of VTK's output window), so that the
 /// exception can say what went wrong.

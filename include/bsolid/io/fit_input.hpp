@@ -53,6 +53,11 @@ struct FitResult {
 /// Reads `path`, picks the plug-in from "type", fits. Throws DataError (file, JSON path, reason).
 FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options = {});
 
+/// The same for an input held in memory as JSON text (e.g. profiles being sketched), as if read
+/// from `path`: messages name it, and relative bone files resolve against its folder.
+FitResult fit_input_text(const std::string& text, const std::filesystem::path& path,
+                         const FitOptions& options = {});
+
 /// The input types this build understands, for --help.
 std::vector<std::string> input_types();
 

@@ -1,0 +1,185 @@
+"""bssketch end to end under Xvfb: a recorded interaction (vtkInteractorEventRecorder events made
+here from known points, replayed with --play) redraws the origin loop of data/profile-example on
+its bone, misses once on the background, adds, undoes, redoes, deletes and drags points, saves;
+the saved points lie on the bones within depth-buffer precision (measured by bsfit's snapping,
+BoneSet's closest point), bsfit fits the saved file, and the screenshot shows bones and solid.
+Skipped without xvfb-run."""
+import json
+import math
+import os
+import re
+import shutil
+import sys
+
+from clitest import args, check, finish, run
+import pngimage
+
+a = args()
+w = a.work
+if not shutil.which("xvfb-run"):
+    print("xvfb-run is not installed (Debian package xvfb): skipped")
+    sys.exit(77)
+os.environ.pop("DISPLAY", None)
+
+code, out, _ = run(a, "bssketch", "--help")
+check("--play" in out and "origin" in out and "undo" in out and "xvfb-run" in out, f"--help:\n{out}")
+
+pe = os.path.join(a.data, "profile-example")
+profiles = json.load(open(os.path.join(pe, "profiles.json")))
+W, H = 700, 700
+# A perspective camera behind the muscle (posterior, -x), looking at the upper bone's origin area.
+pos, focal, up = (-600.0, -170.0, 40.0), (-30.0, -170.0, 0.0), (0.0, 1.0, 0.0)
+camera = ",".join(str(c) for c in (*pos, *focal, *up))
+
+
+def sub(p, q):
+    return [x - y for x, y in zip(p, q)]
+
+
+def dot(p, q):
+    return sum(x * y for x, y in zip(p, q))
+
+
+def cross(p, q):
+    return [p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]]
+
+
+def unit(p):
+    n = math.sqrt(dot(p, p))
+    return [x / n for x in p]
+
+
+def pixel(x):
+    """Window pixel (VTK: from the lower left) of world point x for the camera above: view angle 30
+    degrees vertical, the up vector made orthogonal to the view direction as VTK does."""
+    back = unit(sub(pos, focal))
+    right = unit(cross(up, back))
+    upo = cross(back, right)
+    e = sub(x, pos)
+    ex, ey, ez = dot(e, right), dot(e, upo), dot(e, back)
+    t = math.tan(math.radians(15))
+    nx, ny = ex / (-ez) / (t * W / H), ey / (-ez) / t
+    return int((nx + 1) / 2 * W), int((ny + 1) / 2 * H)
+
+
+# Stream version 1.1: "EventName x y modifiers keycode repeat keysym".
+lines = ["# StreamVersion 1.1"]
+
+
+def key(k):
+    code = ord(k) if len(k) == 1 else 0
+    for ev in ("KeyPressEvent", "CharEvent", "KeyReleaseEvent"):
+        lines.append(f"{ev} {W // 2} {H // 2} 0 {code} 1 {k}")
+
+
+def click(x, y, move_to=None):
+    lines.append(f"MouseMoveEvent {x} {y} 0 0 0 0")
+    lines.append(f"LeftButtonPressEvent {x} {y} 0 0 0 0")
+    if move_to:
+        for s in range(1, 4):
+            mx, my = x + (move_to[0] - x) * s // 3, y + (move_to[1] - y) * s // 3
+            lines.append(f"MouseMoveEvent {mx} {my} 0 0 0 0")
+        x, y = move_to
+    lines.append(f"LeftButtonReleaseEvent {x} {y} 0 0 0 0")
+
+
+# The file's origin points are 1.5 mm off the upper bone's posterior face: the pixels over them
+# show the bone. Clear the origin loop and click it again at those pixels.
+targets = [pixel(p) for p in profiles["origin"]]
+key("o")
+key("n")
+for x, y in targets:
+    click(x, y)
+click(5, H - 5)  # the background, top left: a miss
+extra = pixel([-13.0, -80.0, 0.0])
+click(*extra)          # a ninth point ...
+key("u")               # ... undone,
+key("r")               # redone,
+lines.append(f"MouseMoveEvent {extra[0]} {extra[1]} 0 0 0 0")
+key("x")               # and deleted under the cursor
+# Drag the first point 4 pixels down along the bone.
+click(*targets[0], move_to=(targets[0][0], targets[0][1] - 4))
+key("l")
+key("f")
+key("s")
+events = os.path.join(w, "events.txt")
+with open(events, "w") as f:
+    f.write("\n".join(lines) + "\n")
+
+saved = os.path.join(w, "sketched.json")
+shot = os.path.join(w, "shot.png")
+log = os.path.join(w, "picks.log")
+code, out, err = run(a, "bssketch", "--profiles", os.path.join(pe, "profiles.json"), "--camera", camera,
+                     "--size", f"{W},{H}", "--play", events, "--save", saved, "--screenshot", shot, "--log", log)
+print(out)
+logtext = open(log).read() if os.path.exists(log) else ""
+picks = re.findall(r"pick origin: pixel \((\d+), (\d+)\) depth ([0-9.]+) -> .*? differs by ([0-9.e+-]+) mm "
+                   r"\(depth precision ([0-9.e+-]+) mm, (\d+) bits", logtext)
+print(f"{len(picks)} picks logged; worst exact-pick difference "
+      f"{max((float(p[3]) for p in picks), default=0):.3g} mm, depth precision up to "
+      f"{max((float(p[4]) for p in picks), default=0):.3g} mm")
+# 8 clicks, the extra one, 3 drag moves.
+check(len(picks) == 12, f"12 picks on the bone logged, got {len(picks)}:\n{logtext}")
+check(logtext.count(f"miss: no bone under pixel (5, {H - 5})") == 1, f"one miss on the background:\n{logtext}")
+check("undo" in logtext and "redo" in logtext and "deleted origin point 8" in logtext,
+      f"undo, redo, delete:\n{logtext}")
+# The depth pick against CGAL's exact ray pick: within 1e-3 mm, far below the 0.05 mm a
+# 16-bit buffer with these clipping planes would allow, and above the logged depth precision
+# only by the triangle rasterisation's rounding.
+check(all(float(p[3]) < 1e-3 for p in picks), "every depth pick within 1e-3 mm of the exact ray pick")
+check(os.path.exists(saved), "the profiles were saved")
+check(re.search(r"picks +12 on the bones, 1 missed", out), f"summary counts:\n{out}")
+
+if os.path.exists(saved):
+    s = json.load(open(saved))
+    check(len(s["origin"]) == 8, f"8 origin points saved, got {len(s['origin'])}")
+    check(s["bones"] == ["../../../../data/profile-example/upper.obj", "../../../../data/profile-example/lower.obj"]
+          or all(os.path.exists(os.path.join(os.path.dirname(saved), b)) for b in s["bones"]),
+          f"the bones resolve from the saved file: {s['bones']}")
+    # bsfit snaps the saved loops to the bones with BoneSet's closest point and says how far each
+    # point moved: 0.00 mm (the note rounds to 0.01 mm) means on the surface within that.
+    code, fout, _ = run(a, "bsfit", saved, "-o", os.path.join(w, "sketched.vtu"))
+    m = re.search(r"snapped the origin points to the bones: moved ([0-9., ]+) mm", fout)
+    moved = [float(x) for x in m.group(1).split(",")] if m else []
+    check(len(moved) == 8 and max(moved) <= 0.005, f"the saved origin points lie on the bone: {moved}")
+    check("(no fold)" in fout, f"bsfit fits the saved file without a fold:\n{fout}")
+    # The dragged point followed the cursor 4 pixels down the screen (world -y here, ~0.44 mm a
+    # pixel at this distance) and stayed on the bone (checked above with the others).
+    first = re.search(r"pick origin: pixel \(\d+, \d+\) depth [0-9.]+ -> \(([-0-9.]+), ([-0-9.]+), ([-0-9.]+)\)",
+                      logtext)
+    dy = s["origin"][0][1] - float(first.group(2)) if first else 0
+    check(-2.2 < dy < -1.3, f"the drag moved the first point down by {dy:.3f} mm")
+
+img = pngimage.read(shot)
+check((img.width, img.height) == (W, H), f"screenshot size {img.width}x{img.height}")
+bg = img.rows[2][2]
+ivory = sum(1 for _, _, p in img.pixels() if p[0] > 150 and p[2] > 110 and abs(p[0] - p[1]) < 30 and p[0] - p[2] < 70)
+red = sum(1 for _, _, p in img.pixels() if p[0] > 110 and p[0] > p[1] + 50 and p[0] > p[2] + 50)
+print(f"screenshot: background {bg}, bone pixels {ivory}, muscle pixels {red}")
+check(ivory > 0.01 * W * H and red > 0.01 * W * H, "the screenshot shows bones and the solid")
+
+# Real bones: the OpenSim tibia and foot in metres, a replay that only looks.
+bones = os.path.join(a.shared_data, "opensim-bones")
+if os.path.exists(os.path.join(bones, "tibia_r.vtp")):
+    empty = os.path.join(w, "empty.txt")
+    with open(empty, "w") as f:
+        f.write("# StreamVersion 1.1\n")
+    shot2 = os.path.join(w, "opensim.png")
+    code, out, err = run(a, "bssketch", os.path.join(bones, "tibia_r.vtp"), "--bone-scale", "1000", "--view",
+                         "anterior", "--size", "300,300", "--play", empty, "--screenshot", shot2,
+                         "--save", os.path.join(w, "unused.json"))
+    f = sum(1 for _, _, p in pngimage.read(shot2).pixels() if p[0] > 150 and p[2] > 110) / 300 / 300
+    check(0.01 < f < 0.8, f"the OpenSim tibia is drawn: {f:.3f} of the window")
+else:
+    print("no OpenSim bones in the shared data: that part skipped")
+
+# Bad input: clear errors, nothing saved.
+code, _, err = run(a, "bssketch", os.path.join(a.data, "soleus-contours.json"), "--play", events,
+                   "--save", os.path.join(w, "bad.json"), expect_ok=False)
+check(code != 0 and "soleus-contours.json" in err, f"a non-mesh bone is refused:\n{err}")
+code, _, err = run(a, "bssketch", "--profiles", os.path.join(a.data, "soleus-contours.json"), "--play", events,
+                   "--save", os.path.join(w, "bad.json"), expect_ok=False)
+check(code != 0 and "not a profiles file" in err, f"a non-profiles file is refused:\n{err}")
+check(not os.path.exists(os.path.join(w, "bad.json")), "nothing saved on error")
+
+finish("cli_bssketch")

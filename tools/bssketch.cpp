@@ -1,0 +1,82 @@
+// bssketch: sketch origin, insertion, axial and middle curves on bones in a VTK window and see the
+// profile-curve solid follow (Sect. 6.2); saves a profiles file that bsfit fits.
+#include "common.hpp"
+
+#include <bsolid/errors.hpp>
+#include <bsolid/view/display.hpp>
+#include <bsolid/view/sketch.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+int main(int argc, char** argv) {
+  using namespace bsolid;
+  CLI::App app{
+      "bssketch: sketch a muscle on bones (profile curves, Sect. 6.2 of the paper).\n"
+      "Keys: o origin, i insertion, a axial, m middle (what a click adds to); a click picks the\n"
+      "bone under the cursor through the depth buffer; drag a point to move it along the bone;\n"
+      "x delete, n clear the curve, u undo, r redo, s save, l lattice, f fibres, c camera,\n"
+      "h help, q quit. Left drag off the points rotates, right drag zooms, middle drag pans.\n"
+      "Views in OpenSim's frame: +x anterior, +y superior, +z lateral. Without an X display\n"
+      "bssketch runs itself under xvfb-run (for --play).\n"
+      "Example: bssketch tibia.obj calcn.obj --save soleus.json; then bsfit soleus.json -o s.vtu"};
+  std::vector<std::string> bones;
+  std::string profiles, save = "profiles.json", view_name, camera, size = "1000,800", play, record,
+                        shot, log;
+  double scale = 1, lift = 10;
+  app.add_option("bones", bones, "bone meshes (.obj .off .ply .stl .vtp)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--profiles", profiles, "start from this profiles file (and its bones)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--save", save, "where s saves the profiles (default profiles.json)");
+  app.add_option("--bone-scale", scale, "multiply the bones' coordinates (1000: metres to mm)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--lift", lift,
+                 "axial and middle points stand this far off the bone (model units, default 10)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--view", view_name, "initial view: anterior (default), posterior, lateral, ...");
+  app.add_option("--camera", camera, "initial camera px,py,pz,fx,fy,fz,ux,uy,uz")
+      ->excludes("--view");
+  app.add_option("--size", size, "window size W,H in pixels (default 1000,800)");
+  app.add_option("--play", play, "replay a vtkInteractorEventRecorder file, then stop")
+      ->check(CLI::ExistingFile);
+  app.add_option("--record", record, "record the session's events to this file");
+  app.add_option("--screenshot", shot, "PNG of the window at the end");
+  app.add_option("--log", log, "write the pick log (also on stderr) to this file");
+  app.set_version_flag("--version", std::string("bssketch ") + BSOLID_VERSION);
+  CLI11_PARSE(app, argc, argv);
+
+  return tools::run_tool("bssketch", [&] {
+    view::SketchOptions o;
+    for (const auto& b : bones) o.bones.push_back(b);
+    o.bone_scale = scale;
+    if (!profiles.empty()) o.profiles = profiles;
+    o.save = save;
+    o.lift = lift;
+    if (!view_name.empty()) o.view = view::parse_view(view_name);
+    if (!camera.empty()) {
+      const auto c =
+          tools::parse_numbers(camera, 9, "--camera", "nine numbers px,py,pz,fx,fy,fz,ux,uy,uz");
+      o.camera = {Point(c[0], c[1], c[2]), Point(c[3], c[4], c[5]), Vector(c[6], c[7], c[8])};
+    }
+    const auto wh = tools::parse_numbers(size, 2, "--size", "W,H in pixels");
+    o.size = {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
+    if (!play.empty()) o.play = play;
+    if (!record.empty()) o.record = record;
+    if (!shot.empty()) o.screenshot = shot;
+    if (!log.empty()) o.log = log;
+    if (bones.empty() && profiles.empty()) throw Error("give bone meshes or --profiles FILE");
+    view::ensure_display(argc, argv);
+    const view::SketchSummary s = view::run_sketch(o);
+    std::printf("picks       %d on the bones, %d missed (background)\n", s.picks, s.misses);
+    std::printf("precision   depth buffer %d bits; depth picks within %.3g of the exact ray pick\n",
+                s.depth_bits, s.worst_error);
+    std::printf("solid       %s\n", s.solid_fitted ? "fitted" : "not fitted (too few points)");
+    std::printf("saved       %d time(s) to %s\n", s.saves, save.c_str());
+    if (!shot.empty()) std::printf("screenshot  %s\n", shot.c_str());
+    return 0;
+  });
+}
