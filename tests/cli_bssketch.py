@@ -109,8 +109,10 @@ with open(events, "w") as f:
 saved = os.path.join(w, "sketched.json")
 shot = os.path.join(w, "shot.png")
 log = os.path.join(w, "picks.log")
+recorded = os.path.join(w, "recorded.txt")
 code, out, err = run(a, "bssketch", "--profiles", os.path.join(pe, "profiles.json"), "--camera", camera,
-                     "--size", f"{W},{H}", "--play", events, "--save", saved, "--screenshot", shot, "--log", log)
+                     "--size", f"{W},{H}", "--play", events, "--save", saved, "--screenshot", shot, "--log", log,
+                     "--record", recorded)
 print(out)
 logtext = open(log).read() if os.path.exists(log) else ""
 picks = re.findall(r"pick origin: pixel \((\d+), (\d+)\) depth ([0-9.]+) -> .*? differs by ([0-9.e+-]+) mm "
@@ -149,6 +151,12 @@ if os.path.exists(saved):
                       logtext)
     dy = s["origin"][0][1] - float(first.group(2)) if first else 0
     check(-2.2 < dy < -1.3, f"the drag moved the first point down by {dy:.3f} mm")
+
+# --record wrote what reached the window (VTK's own format); replaying it saves the same file.
+again = os.path.join(w, "again.json")
+run(a, "bssketch", "--profiles", os.path.join(pe, "profiles.json"), "--camera", camera, "--size", f"{W},{H}",
+    "--play", recorded, "--save", again)
+check(os.path.exists(again) and open(again).read() == open(saved).read(), "a recorded session replays the same")
 
 img = pngimage.read(shot)
 check((img.width, img.height) == (W, H), f"screenshot size {img.width}x{img.height}")

@@ -311,6 +311,30 @@ TEST(ProfilesInput, BundledExampleIsFoldFree) {
   EXPECT_TRUE(has_note(r.report, "snapped the origin points")) << all_notes(r.report);
 }
 
+// fit_input_text (bssketch's live fit) is the file reader without the file: the same text fits the
+// same control points bit for bit (same code path after parsing), relative bones resolve against
+// the given path's folder, and bad text names that path.
+TEST(ProfilesInput, TextInMemoryFitsAsTheFile) {
+  const fs::path p =
+      fs::path(BSOLID_TEST_DATA) / ".." / ".." / "data" / "profile-example" / "profiles.json";
+  std::stringstream ss;
+  ss << std::ifstream(p).rdbuf();
+  const io::FitResult a = io::fit_input_file(p);
+  const io::FitResult b = io::fit_input_text(ss.str(), p);
+  ASSERT_EQ(a.solid.control_points().size(), b.solid.control_points().size());
+  for (std::size_t i = 0; i < a.solid.control_points().size(); ++i)
+    ASSERT_EQ(a.solid.control_points()[i], b.solid.control_points()[i]) << i;
+  EXPECT_EQ(b.report.input, p.string());
+  EXPECT_TRUE(has_note(b.report, "snapped the origin points")) << all_notes(b.report);
+  try {
+    io::fit_input_text("{\"type\": \"profiles\", ", "sketch.json");
+    FAIL() << "no exception";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), "sketch.json");
+    EXPECT_NE(e.reason().find("not valid JSON"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ProfilesInput, SoleusOnTheOpenSimBones) {
   if (!fs::exists(kBones)) GTEST_SKIP() << kBones << " absent";
   std::ifstream in(kBones / "soleus-path.json");

@@ -688,22 +688,27 @@ SketchSummary Sketch::run() {
   say("depth buffer " + std::to_string(summary_.depth_bits) + " bits; " +
       std::to_string(bones_.meshes().size()) + " bone(s)");
   refit();
-  vtkNew<vtkInteractorEventRecorder> recorder;
-  recorder->SetInteractor(interactor_);
+  vtkNew<vtkInteractorEventRecorder> player, recorder;
+  if (options_.record) {
+    // Records whatever reaches the interactor: the user's events, or a replay's.
+    recorder->SetInteractor(interactor_);
+    recorder->SetFileName(options_.record->c_str());
+    recorder->On();
+    recorder->Record();
+  }
   if (options_.play) {
     if (!std::filesystem::is_regular_file(*options_.play))
       throw DataError(options_.play->string(), "", "no such file");
-    recorder->SetFileName(options_.play->c_str());
-    recorder->Play();
-    recorder->Off();
+    player->SetInteractor(interactor_);
+    player->SetFileName(options_.play->c_str());
+    player->Play();
+    player->Off();
   } else {
-    if (options_.record) {
-      recorder->SetFileName(options_.record->c_str());
-      recorder->On();
-      recorder->Record();
-    }
     interactor_->Start();
-    if (options_.record) recorder->Stop();
+  }
+  if (options_.record) {
+    recorder->Stop();
+    recorder->Off();
   }
   if (options_.screenshot) {
     redraw();
