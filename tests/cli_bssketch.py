@@ -49,6 +49,58 @@ def unit(p):
     return [x / n for x in p]
 
 
+def closest_on_triangle(p, a, b, c):
+    """The point of triangle abc closest to p (Ericson, Real-Time Collision Detection, 5.1.5)."""
+    ab, ac, ap = sub(b, a), sub(c, a), sub(p, a)
+    d1, d2 = dot(ab, ap), dot(ac, ap)
+    if d1 <= 0 and d2 <= 0:
+        return a
+    bp = sub(p, b)
+    d3, d4 = dot(ab, bp), dot(ac, bp)
+    if d3 >= 0 and d4 <= d3:
+        return b
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0 and d1 >= 0 and d3 <= 0:
+        t = d1 / (d1 - d3)
+        return [a[i] + t * ab[i] for i in range(3)]
+    cp = sub(p, c)
+    d5, d6 = dot(ab, cp), dot(ac, cp)
+    if d6 >= 0 and d5 <= d6:
+        return c
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0 and d2 >= 0 and d6 <= 0:
+        t = d2 / (d2 - d6)
+        return [a[i] + t * ac[i] for i in range(3)]
+    va = d3 * d6 - d5 * d4
+    if va <= 0 and d4 - d3 >= 0 and d5 - d6 >= 0:
+        t = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        return [b[i] + t * (c[i] - b[i]) for i in range(3)]
+    den = 1 / (va + vb + vc)
+    v, u = vb * den, vc * den
+    return [a[i] + ab[i] * v + ac[i] * u for i in range(3)]
+
+
+def read_obj(path):
+    vs, tris = [], []
+    for line in open(path):
+        f = line.split()
+        if f and f[0] == "v":
+            vs.append([float(x) for x in f[1:4]])
+        elif f and f[0] == "f":
+            ids = [int(x.split("/")[0]) - 1 for x in f[1:]]
+            tris += [(ids[0], ids[k], ids[k + 1]) for k in range(1, len(ids) - 1)]
+    return vs, tris
+
+
+def distance_to_mesh(p, mesh):
+    vs, tris = mesh
+    best = float("inf")
+    for i, j, k in tris:
+        q = closest_on_triangle(p, vs[i], vs[j], vs[k])
+        best = min(best, math.sqrt(dot(sub(p, q), sub(p, q))))
+    return best
+
+
 def pixel(x):
     """Window pixel (VTK: from the lower left) of world point x for the camera above: view angle 30
     degrees vertical, the up vector made orthogonal to the view direction as VTK does."""
@@ -138,6 +190,14 @@ if os.path.exists(saved):
     check(s["bones"] == ["../../../../data/profile-example/upper.obj", "../../../../data/profile-example/lower.obj"]
           or all(os.path.exists(os.path.join(os.path.dirname(saved), b)) for b in s["bones"]),
           f"the bones resolve from the saved file: {s['bones']}")
+    # A second algorithm, independent of CGAL: brute-force point-triangle distances to upper.obj.
+    # A depth pick lies within its logged distance of the exact ray pick, which is on the surface,
+    # so that distance bounds its distance to the surface (1% for the log's 3 digits).
+    upper = read_obj(os.path.join(pe, "upper.obj"))
+    dist = [distance_to_mesh(p, upper) for p in s["origin"]]
+    bound = 1.01 * max(float(p[3]) for p in picks) if picks else 0
+    print(f"saved origin points to upper.obj: max {max(dist):.3g} mm (bound {bound:.3g} mm)")
+    check(max(dist) <= bound, f"the saved origin points lie on the bone within the pick error: {dist}")
     # bsfit snaps the saved loops to the bones with BoneSet's closest point and says how far each
     # point moved: 0.00 mm (the note rounds to 0.01 mm) means on the surface within that.
     code, fout, _ = run(a, "bsfit", saved, "-o", os.path.join(w, "sketched.vtu"))
