@@ -29,6 +29,7 @@ profiles = json.load(open(os.path.join(pe, "profiles.json")))
 W, H = 700, 700
 # A perspective camera behind the muscle (posterior, -x), looking at the upper bone's origin area.
 pos, focal, up = (-600.0, -170.0, 40.0), (-30.0, -170.0, 0.0), (0.0, 1.0, 0.0)
+CAMERA = (pos, focal, up)
 camera = ",".join(str(c) for c in (*pos, *focal, *up))
 
 
@@ -101,9 +102,11 @@ def distance_to_mesh(p, mesh):
     return best
 
 
-def pixel(x):
-    """Window pixel (VTK: from the lower left) of world point x for the camera above: view angle 30
-    degrees vertical, the up vector made orthogonal to the view direction as VTK does."""
+def pixel(x, cam=None):
+    """Window pixel (VTK: from the lower left) of world point x for camera (position, focal point,
+    up), by default the one above: view angle 30 degrees vertical, the up vector made orthogonal to
+    the view direction as VTK does."""
+    pos, focal, up = cam or CAMERA
     back = unit(sub(pos, focal))
     right = unit(cross(up, back))
     upo = cross(back, right)
@@ -225,6 +228,33 @@ ivory = sum(1 for _, _, p in img.pixels() if p[0] > 150 and p[2] > 110 and abs(p
 red = sum(1 for _, _, p in img.pixels() if p[0] > 110 and p[0] > p[1] + 50 and p[0] > p[2] + 50)
 print(f"screenshot: background {bg}, bone pixels {ivory}, muscle pixels {red}")
 check(ivory > 0.01 * W * H and red > 0.01 * W * H, "the screenshot shows bones and the solid")
+
+# From scratch on the bare bones: the origin and insertion loops clicked at the example's points
+# (seen from farther back, so that both bones show), the axial curve from centroid to centroid.
+cam2 = ((-700.0, -200.0, 40.0), (-30.0, -200.0, 0.0), (0.0, 1.0, 0.0))
+lines = ["# StreamVersion 1.1"]
+key("o")
+for p in profiles["origin"]:
+    click(*pixel(p, cam2))
+key("i")
+for p in profiles["insertion"]:
+    click(*pixel(p, cam2))
+key("s")
+scratch_events = os.path.join(w, "scratch.txt")
+with open(scratch_events, "w") as f:
+    f.write("\n".join(lines) + "\n")
+scratch = os.path.join(w, "scratch.json")
+code, out, err = run(a, "bssketch", *[os.path.join(pe, b) for b in ("upper.obj", "lower.obj")], "--camera",
+                     ",".join(str(c) for c in (*cam2[0], *cam2[1], *cam2[2])), "--size", f"{W},{H}",
+                     "--play", scratch_events, "--save", scratch)
+check(re.search(r"picks +16 on the bones, 0 missed", out), f"16 picks from scratch:\n{out}")
+if check(os.path.exists(scratch), "the sketch from scratch was saved"):
+    s = json.load(open(scratch))
+    check(len(s["origin"]) == 8 and len(s["insertion"]) == 8 and len(s["axial"]) == 2,
+          f"8 + 8 loop points and a two-point axial curve: {len(s['origin'])}, {len(s['insertion'])}, "
+          f"{len(s['axial'])}")
+    code, fout, _ = run(a, "bsfit", scratch, "-o", os.path.join(w, "scratch.vtu"))
+    check("(no fold)" in fout and "onto lower.obj" in fout, f"bsfit fits the sketch from scratch:\n{fout}")
 
 # Real bones: the OpenSim tibia and foot in metres, a replay that only looks.
 bones = os.path.join(a.shared_data, "opensim-bones")

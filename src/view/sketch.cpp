@@ -97,7 +97,9 @@ vtkStandardNewMacro(SketchStyle)
   // Called by the style.
   int point_near(int x, int y) const;
   void click(int x, int y);
-  void drag(int index, int x, int y, bool done);
+  /// Moves point `index` of the current curve to the bone under (x, y); `done` ends the drag and
+  /// returns whether it moved the point at all.
+  bool drag(int index, int x, int y, bool done);
   void key(const std::string& sym, bool ctrl);
 
  private:
@@ -159,7 +161,8 @@ void SketchStyle::OnMouseMove() {
 void SketchStyle::OnLeftButtonUp() {
   const int* p = Interactor->GetEventPosition();
   if (dragging_ >= 0) {
-    sketch->drag(dragging_, p[0], p[1], true);
+    // A press on a point released without moving is a click like any other: it adds a point.
+    if (!sketch->drag(dragging_, p[0], p[1], true)) sketch->click(p[0], p[1]);
     dragging_ = -1;
     return;
   }
@@ -330,7 +333,7 @@ void Sketch::frame_camera() {
 int Sketch::point_near(int x, int y) const {
   const auto& pts = curves_[mode_];
   int best = -1;
-  double best_d = 10;  // pixels
+  double best_d = 6;  // pixels
   for (std::size_t i = 0; i < pts.size(); ++i) {
     vtkRenderer* r = renderer_.Get();
     r->SetWorldPoint(pts[i].x, pts[i].y, pts[i].z, 1);
@@ -423,18 +426,20 @@ void Sketch::click(int x, int y) {
   refit();
 }
 
-void Sketch::drag(int index, int x, int y, bool done) {
+bool Sketch::drag(int index, int x, int y, bool done) {
   if (done) {
-    if (drag_pushed_) refit();
+    const bool moved = drag_pushed_;
+    if (moved) refit();
     drag_pushed_ = false;
-    return;
+    return moved;
   }
   const auto p = pick(x, y, kPartNames[mode_]);
-  if (!p) return;                                  // off the bones: the point stays where it was
+  if (!p) return false;                            // off the bones: the point stays where it was
   if (!drag_pushed_) push(), drag_pushed_ = true;  // one undo state per drag
   curves_[mode_][index] =
       mode_ == Origin || mode_ == Insertion ? *p : lifted(bones_, *p, options_.lift);
   redraw();
+  return true;
 }
 
 void Sketch::push() {
