@@ -43,7 +43,8 @@ endif()
 set(BSOLID_WARNINGS -Wall -Wextra -Wpedantic)
 
 install(TARGETS bsolid_core EXPORT bsolidCoreTargets)
-install(DIRECTORY include/bsolid DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# include/bsolid/view/ belongs to bsolid_view, which the tools link and the package does not ship.
+install(DIRECTORY include/bsolid DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN view EXCLUDE)
 
 if(BSOLID_BUILD_IO)
   add_subdirectory(src)
