@@ -6,7 +6,7 @@ packages=(
   libeigen3-dev libglm-dev libtbb-dev           # bsolid::core
   libvtk9-dev libcgal-dev libopenmesh-dev libceres-dev nlohmann-json3-dev libboost-dev  # bsolid::io
   libcli11-dev                                  # tools
-  xvfb xauth libgl1-mesa-dri                    # bsrender, bssketch: drawing without a display
+  xvfb libgl1-mesa-dri                          # bsrender, bssketch: drawing without a display
   libgtest-dev libbenchmark-dev                 # tests and benchmarks
 )
 missing=()

@@ -1,7 +1,7 @@
 """bsrender end to end: each kind of input (solid, volume mesh, fibres, bones) drawn off screen,
 pictures that are not blank and that match the view asked for, colour by a field with a colour bar,
 and bad input with a clear error and no picture. Runs without a display: bsrender starts Xvfb
-itself (skipped when xvfb-run is not installed)."""
+itself (skipped when Xvfb is not installed)."""
 import json
 import os
 import shutil
@@ -12,8 +12,8 @@ import pngimage
 
 a = args()
 w = a.work
-if not shutil.which("xvfb-run"):
-    print("xvfb-run is not installed (Debian package xvfb): skipped")
+if not shutil.which("Xvfb"):
+    print("Xvfb is not installed (Debian package xvfb): skipped")
     sys.exit(77)
 os.environ.pop("DISPLAY", None)  # bsrender must find a display of its own
 
@@ -31,7 +31,7 @@ def fraction(img):
 
 
 code, out, _ = run(a, "bsrender", "--help")
-check("xvfb-run" in out and "superior" in out and "--color" in out and "anterior" in out, f"--help:\n{out}")
+check("Xvfb" in out and "superior" in out and "--color" in out and "anterior" in out, f"--help:\n{out}")
 
 # The contour soleus: 80 mm wide (x), 28 thick (y), 240 long (z).
 solid = os.path.join(w, "soleus.json")

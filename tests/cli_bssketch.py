@@ -3,7 +3,7 @@ here from known points, replayed with --play) redraws the origin loop of data/pr
 its bone, misses once on the background, adds, undoes, redoes, deletes and drags points, saves;
 the saved points lie on the bones within depth-buffer precision (measured by bsfit's snapping,
 BoneSet's closest point), bsfit fits the saved file, and the screenshot shows bones and solid.
-Skipped without xvfb-run."""
+Skipped without Xvfb."""
 import json
 import math
 import os
@@ -16,13 +16,13 @@ import pngimage
 
 a = args()
 w = a.work
-if not shutil.which("xvfb-run"):
-    print("xvfb-run is not installed (Debian package xvfb): skipped")
+if not shutil.which("Xvfb"):
+    print("Xvfb is not installed (Debian package xvfb): skipped")
     sys.exit(77)
 os.environ.pop("DISPLAY", None)
 
 code, out, _ = run(a, "bssketch", "--help")
-check("--play" in out and "origin" in out and "undo" in out and "xvfb-run" in out, f"--help:\n{out}")
+check("--play" in out and "origin" in out and "undo" in out and "Xvfb" in out, f"--help:\n{out}")
 
 pe = os.path.join(a.data, "profile-example")
 profiles = json.load(open(os.path.join(pe, "profiles.json")))

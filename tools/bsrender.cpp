@@ -37,8 +37,8 @@ int main(int argc, char** argv) {
       "Inputs: .json solid files (bsfit -o x.json), .vtu volume meshes, .vtp fibres (bsfibres) or\n"
       "surfaces, .obj .off .ply .stl meshes (bones). Views in OpenSim's frame (right leg): +x\n"
       "anterior, +y superior, +z lateral; a named view looks from that side with a parallel\n"
-      "projection, superior and inferior with anterior up. Without an X display bsrender runs\n"
-      "itself under xvfb-run (Debian packages xvfb, xauth).\n"
+      "projection, superior and inferior with anterior up. Without an X display bsrender starts\n"
+      "its own virtual one (Xvfb, Debian package xvfb).\n"
       "Example: bsrender soleus.json fibres.vtp --view lateral --color PennationAngle -o a.png"};
   std::vector<std::string> inputs;
   std::string output, view_name, camera, color, size = "800,600";
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
     o.size = {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
     o.mesh_scale = mesh_scale;
     o.tube_radius = tube;
-    view::ensure_display(argc, argv);  // re-executes under xvfb-run when there is no display
+    view::ensure_display();  // starts Xvfb when there is no display
     const auto t0 = std::chrono::steady_clock::now();
     tools::progress("drawing " + std::to_string(inputs.size()) + " input(s)");
     std::vector<std::filesystem::path> paths(inputs.begin(), inputs.end());

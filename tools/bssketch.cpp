@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
       "x delete, n clear the curve, u undo, r redo, s save, l lattice, f fibres, c camera,\n"
       "h help, q quit. Left drag off the points rotates, right drag zooms, middle drag pans.\n"
       "Views in OpenSim's frame: +x anterior, +y superior, +z lateral. Without an X display\n"
-      "bssketch runs itself under xvfb-run (for --play).\n"
+      "bssketch starts its own virtual one, Xvfb (for --play).\n"
       "Example: bssketch tibia.obj calcn.obj --save soleus.json; then bsfit soleus.json -o s.vtu"};
   std::vector<std::string> bones;
   std::string profiles, save = "profiles.json", view_name, camera, size = "1000,800", play, record,
@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
     if (!shot.empty()) o.screenshot = shot;
     if (!log.empty()) o.log = log;
     if (bones.empty() && profiles.empty()) throw Error("give bone meshes or --profiles FILE");
-    view::ensure_display(argc, argv);
+    view::ensure_display();  // starts Xvfb when there is no display
     const view::SketchSummary s = view::run_sketch(o);
     std::printf("picks       %d on the bones, %d missed (background)\n", s.picks, s.misses);
     std::printf("precision   depth buffer %d bits; depth picks within %.3g of the exact ray pick\n",

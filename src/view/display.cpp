@@ -2,24 +2,34 @@
 #include <bsolid/view/display.hpp>
 
 #include <X11/Xlib.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <string>
-#include <vector>
 
 namespace bsolid::view {
 
 namespace {
-// Set in the environment of the re-executed program, so that it does not try again.
-constexpr const char* kUnderXvfb = "BSOLID_UNDER_XVFB";
+
+pid_t xvfb = 0;  // the virtual X server this process started, if any
+
+void stop_xvfb() {
+  if (xvfb <= 0) return;
+  kill(xvfb, SIGTERM);
+  waitpid(xvfb, nullptr, 0);
+  xvfb = 0;
+}
+
 }  // namespace
 
 bool display_available() {
   // The probe's connection stays open for the program's life: an X server may reset when its
-  // last client leaves (Xvfb under xvfb-run does), refusing VTK's connection a moment later.
+  // last client leaves (Xvfb does by default), refusing VTK's connection a moment later.
   static Display* probe = nullptr;
   if (probe) return true;
   const char* name = std::getenv("DISPLAY");
@@ -28,27 +38,45 @@ bool display_available() {
   return probe != nullptr;
 }
 
-void ensure_display(int argc, char** argv) {
+void ensure_display() {
   if (display_available()) return;
-  if (std::getenv(kUnderXvfb))
-    throw Error("no X display even under xvfb-run (DISPLAY=" +
-                std::string(std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "") + ")");
-  setenv(kUnderXvfb, "1", 1);
-  // 24 bits of depth buffer: picking precision depends on it (picking.hpp).
-  std::vector<std::string> words = {
-      "xvfb-run", "-a", "-s", "-screen 0 1600x1200x24 -nolisten tcp -noreset", "/proc/self/exe"};
-  // /proc/self/exe is this program whatever argv[0] says; the new process sees the link's target.
-  char self[4096];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (n > 0) self[n] = 0, words.back() = self;
-  for (int i = 1; i < argc; ++i) words.push_back(argv[i]);
-  std::vector<char*> args;
-  for (auto& w : words) args.push_back(w.data());
-  args.push_back(nullptr);
-  execvp("xvfb-run", args.data());
-  throw Error(std::string("no X display (DISPLAY is ") +
-              (std::getenv("DISPLAY") ? "unreachable" : "unset") + ") and cannot run xvfb-run (" +
-              std::strerror(errno) + "): install the Debian packages xvfb and xauth");
+  // Xvfb picks a free display number itself and writes it to the pipe (-displayfd): no race with
+  // other programs starting servers at the same time, as xvfb-run -a has.
+  int fds[2];
+  if (pipe(fds) != 0)
+    throw Error(std::string("no X display, and no pipe: ") + std::strerror(errno));
+  const pid_t pid = fork();
+  if (pid < 0) throw Error(std::string("no X display, and cannot fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // the server goes when we go, however we go
+    close(fds[0]);
+    const std::string fd = std::to_string(fds[1]);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    // 24-bit colour; the depth buffer's precision (picking.hpp) is the GL driver's.
+    execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1600x1200x24", "-nolisten",
+           "tcp", "-noreset", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string number;
+  char c = 0;
+  while (read(fds[0], &c, 1) == 1 && c != '\n') number += c;
+  close(fds[0]);
+  xvfb = pid;
+  if (number.empty()) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    xvfb = 0;
+    throw Error(std::string("no X display (DISPLAY is ") +
+                (std::getenv("DISPLAY") ? "unreachable" : "unset") + ") and no virtual one: " +
+                (WIFEXITED(status) && WEXITSTATUS(status) == 127
+                     ? "Xvfb is not installed (Debian package xvfb)"
+                     : "Xvfb did not start"));
+  }
+  std::atexit(stop_xvfb);
+  setenv("DISPLAY", (":" + number).c_str(), 1);
+  if (!display_available()) throw Error("started Xvfb on :" + number + " but cannot connect to it");
 }
 
 }  // namespace bsolid::view

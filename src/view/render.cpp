@@ -322,7 +322,7 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
   }
 
   if (!display_available())
-    throw Error("no X display to draw with (DISPLAY unset or unreachable): run under xvfb-run -a");
+    throw Error("no X display to draw with (DISPLAY unset or unreachable): see ensure_display");
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(1, 1, 1);
   vtkNew<vtkLookupTable> lut;

@@ -70,7 +70,7 @@ struct RenderSummary {
 /// Reads every input (all before any drawing; a bad one throws DataError or Error naming it),
 /// draws them off screen with `options` and writes the picture to `png` atomically. Throws Error
 /// when `options.color` is given and no input has that field (the message lists the fields they
-/// have), and when no OpenGL context can be made (no X display: run under xvfb-run).
+/// have), and when there is no X display (call ensure_display first).
 RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
                          const std::filesystem::path& png, const RenderOptions& options = {});
 
