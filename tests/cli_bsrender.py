@@ -63,6 +63,13 @@ for view, (across, up) in expect.items():
     # The longest extent fills the picture but for the 4% margins on each side.
     check(abs(max(x1 - x0 + 1, y1 - y0 + 1) / SIZE - 0.92) < 0.03, f"{view}: framed tightly")
 
+# A DISPLAY that names no server is no display either: bsrender starts Xvfb all the same.
+os.environ["DISPLAY"] = ":987"
+png = os.path.join(w, "unreachable.png")
+render(png, solid, "--size", "64,64")
+check(os.path.exists(png), "drawn with DISPLAY naming no server")
+os.environ.pop("DISPLAY")
+
 # The volume mesh draws the same outer surface as the solid file.
 png = os.path.join(w, "vtu.png")
 _, out, _ = render(png, vtu, "--view", "superior", "--size", f"{SIZE},{SIZE}")

@@ -1,5 +1,6 @@
 // bsrender's drawing (include/bsolid/view/render.hpp): inputs to VTK poly data, actors, an off
 // screen window, a PNG.
+#include "../path_util.hpp"
 #include "scene.hpp"
 
 #include <bsolid/errors.hpp>
@@ -44,11 +45,7 @@ namespace {
 const char* const kViewNames[] = {"anterior", "posterior", "lateral",
                                   "medial",   "superior",  "inferior"};
 
-std::string lower_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
+using io::detail::lower_extension;
 
 // Reads a VTK XML file with `Reader`; throws DataError with VTK's reason on failure.
 template <class Reader>
