@@ -246,15 +246,23 @@ with open(scratch_events, "w") as f:
 scratch = os.path.join(w, "scratch.json")
 code, out, err = run(a, "bssketch", *[os.path.join(pe, b) for b in ("upper.obj", "lower.obj")], "--camera",
                      ",".join(str(c) for c in (*cam2[0], *cam2[1], *cam2[2])), "--size", f"{W},{H}",
-                     "--play", scratch_events, "--save", scratch)
+                     "--play", scratch_events, "--save", scratch, "--solid", os.path.join(w, "live.json"))
 check(re.search(r"picks +16 on the bones, 0 missed", out), f"16 picks from scratch:\n{out}")
 if check(os.path.exists(scratch), "the sketch from scratch was saved"):
     s = json.load(open(scratch))
     check(len(s["origin"]) == 8 and len(s["insertion"]) == 8 and len(s["axial"]) == 2,
           f"8 + 8 loop points and a two-point axial curve: {len(s['origin'])}, {len(s['insertion'])}, "
           f"{len(s['axial'])}")
-    code, fout, _ = run(a, "bsfit", scratch, "-o", os.path.join(w, "scratch.vtu"))
+    code, fout, _ = run(a, "bsfit", scratch, "-o", os.path.join(w, "scratch.vtu"), "-o", os.path.join(w, "fit.json"))
     check("(no fold)" in fout and "onto lower.obj" in fout, f"bsfit fits the sketch from scratch:\n{fout}")
+    # bsfit's solid is the one bssketch drew: bsfit snaps the points again (moving them by the pick
+    # error, ~2e-5 mm), so the control points agree to within a few times that; 1e-3 mm allows it.
+    live, fit = json.load(open(os.path.join(w, "live.json"))), json.load(open(os.path.join(w, "fit.json")))
+    diff = max((max(abs(p - q) for p, q in zip(u, v)) for u, v in zip(live["control_points"], fit["control_points"])),
+               default=float("inf"))
+    check(len(live["control_points"]) == len(fit["control_points"]) and diff < 1e-3,
+          f"bsfit fits the saved file to the solid bssketch showed: control points differ by {diff:.3g} mm")
+    print(f"live solid against bsfit's: control points within {diff:.3g} mm")
 
 # Real bones: the OpenSim tibia and foot in metres, a replay that only looks.
 bones = os.path.join(a.shared_data, "opensim-bones")

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       "Example: bssketch tibia.obj calcn.obj --save soleus.json; then bsfit soleus.json -o s.vtu"};
   std::vector<std::string> bones;
   std::string profiles, save = "profiles.json", view_name, camera, size = "1000,800", play, record,
-                        shot, log;
+                        shot, log, solid;
   double scale = 1, lift = 10;
   app.add_option("bones", bones, "bone meshes (.obj .off .ply .stl .vtp)")
       ->check(CLI::ExistingFile);
@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--record", record, "record the session's events to this file");
   app.add_option("--screenshot", shot, "PNG of the window at the end");
   app.add_option("--log", log, "write the pick log (also on stderr) to this file");
+  app.add_option("--solid", solid,
+                 "write the last fitted solid at the end (.json .vtu .vtp .obj .vts)");
   app.set_version_flag("--version", std::string("bssketch ") + BSOLID_VERSION);
   CLI11_PARSE(app, argc, argv);
 
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
     if (!record.empty()) o.record = record;
     if (!shot.empty()) o.screenshot = shot;
     if (!log.empty()) o.log = log;
+    if (!solid.empty()) o.solid = solid;
     if (bones.empty() && profiles.empty()) throw Error("give bone meshes or --profiles FILE");
     view::ensure_display();  // starts Xvfb when there is no display
     const view::SketchSummary s = view::run_sketch(o);
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
     std::printf("solid       %s\n", s.solid_fitted ? "fitted" : "not fitted (too few points)");
     std::printf("saved       %d time(s) to %s\n", s.saves, save.c_str());
     if (!shot.empty()) std::printf("screenshot  %s\n", shot.c_str());
+    if (!solid.empty() && s.solid_fitted) std::printf("wrote       %s\n", solid.c_str());
     return 0;
   });
 }

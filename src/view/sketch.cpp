@@ -5,6 +5,7 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fit_input.hpp>
+#include <bsolid/io/outputs.hpp>
 #include <bsolid/picking.hpp>
 #include <bsolid/view/display.hpp>
 #include <bsolid/view/sketch.hpp>
@@ -680,6 +681,7 @@ SketchSummary Sketch::run() {
   }
   io::check_writable(options_.save);
   if (options_.screenshot) io::check_writable(*options_.screenshot);
+  if (options_.solid) io::check_output_paths({*options_.solid});
   if (options_.size[0] < 64 || options_.size[1] < 64)
     throw Error("window size must be at least 64x64 pixels");
   load();
@@ -718,6 +720,13 @@ SketchSummary Sketch::run() {
   if (options_.screenshot) {
     redraw();
     detail::write_png(window_, *options_.screenshot);
+  }
+  if (options_.solid && solid_) {
+    io::OutputOptions out;
+    out.units = units_;
+    out.name = name_;
+    out.source = "bssketch";
+    io::write_outputs({*options_.solid}, *solid_, out);
   }
   return summary_;
 }

@@ -41,6 +41,8 @@ struct SketchOptions {
   std::optional<std::filesystem::path> record;      ///< record the session's events to this file
   std::optional<std::filesystem::path> screenshot;  ///< PNG of the window at the end
   std::optional<std::filesystem::path> log;         ///< the pick log, besides stderr
+  /// The last fitted solid at the end, as a bsfit output (.json, .vtu, ...); none if not fitted.
+  std::optional<std::filesystem::path> solid;
 };
 
 struct SketchSummary {
