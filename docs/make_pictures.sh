@@ -31,4 +31,10 @@ pe="$data/profile-example"
 "$bin/bsrender" "$pe/upper.obj" "$pe/lower.obj" "$tmp/sketched.json" --view lateral \
   --size 320,480 -o "$out/profile-example.png"
 
+# bssketch's window on the same example (its profiles loaded, the control lattice shown), replayed
+# off screen: the key "l" is the only event.
+printf '# StreamVersion 1.1\nKeyPressEvent 0 0 0 108 1 l\n' > "$tmp/keys.txt"
+"$bin/bssketch" --profiles "$pe/profiles.json" --view lateral --size 480,560 --play "$tmp/keys.txt" \
+  --save "$tmp/unused.json" --screenshot "$out/bssketch.png" 2> /dev/null
+
 ls -l "$out"
