@@ -73,26 +73,12 @@ void check_applicable(const std::string& file, const std::string& what, const Fi
 
 }  // namespace
 
-FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
+namespace {
+
+// A JSON input, parsed: its "type" picks the plug-in.
+FitResult fit_json(const detail::json& doc, const std::filesystem::path& path,
+                   const FitOptions& options) {
   const std::string file = path.string();
-  const std::string kind = input_kind(path);
-  if (kind == "volume" || kind == "mesh") {
-    check_applicable(file, kind == "volume" ? "a label volume" : "a surface mesh", options, kind);
-    FitResult r = kind == "volume" ? detail::fit_volume_input(path, options)
-                                   : detail::fit_mesh_input(path, options);
-    if (r.regions.empty()) r.regions.push_back({"", r.solid});
-    r.report.input = file;
-    return r;
-  }
-  if (kind.empty()) {
-    std::string known = ".json";
-    for (const auto& e : volume_extensions()) known += " " + e;
-    for (const auto& e : mesh_extensions()) known += " " + e;
-    throw DataError(
-        file, "",
-        "unknown input format \"" + detail::lower_extension(path) + "\" (known: " + known + ")");
-  }
-  const auto doc = detail::parse_json_file(path);
   const detail::Node root{doc, file, ""};
   if (!doc.is_object()) root.fail("expected a JSON object with a \"type\"");
   if (!root.has("type")) {
@@ -116,6 +102,35 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
   std::string known;
   for (const auto& n : input_types()) known += (known.empty() ? "" : ", ") + n;
   root["type"].fail("unknown input type \"" + type + "\" (this build knows: " + known + ")");
+}
+
+}  // namespace
+
+FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
+  const std::string file = path.string();
+  const std::string kind = input_kind(path);
+  if (kind == "volume" || kind == "mesh") {
+    check_applicable(file, kind == "volume" ? "a label volume" : "a surface mesh", options, kind);
+    FitResult r = kind == "volume" ? detail::fit_volume_input(path, options)
+                                   : detail::fit_mesh_input(path, options);
+    if (r.regions.empty()) r.regions.push_back({"", r.solid});
+    r.report.input = file;
+    return r;
+  }
+  if (kind.empty()) {
+    std::string known = ".json";
+    for (const auto& e : volume_extensions()) known += " " + e;
+    for (const auto& e : mesh_extensions()) known += " " + e;
+    throw DataError(
+        file, "",
+        "unknown input format \"" + detail::lower_extension(path) + "\" (known: " + known + ")");
+  }
+  return fit_json(detail::parse_json_file(path), path, options);
+}
+
+FitResult fit_input_text(const std::string& text, const std::filesystem::path& path,
+                         const FitOptions& options) {
+  return fit_json(detail::parse_json_text(text, path), path, options);
 }
 
 }  // namespace bsolid::io

@@ -77,6 +77,11 @@ struct FitResult {
 /// the contour pipeline. Throws DataError (file, JSON path or "", reason).
 FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options = {});
 
+/// The same for an input held in memory as JSON text (e.g. profiles being sketched), as if read
+/// from `path`: messages name it, and relative bone files resolve against its folder.
+FitResult fit_input_text(const std::string& text, const std::filesystem::path& path,
+                         const FitOptions& options = {});
+
 /// The input types this build understands, for --help.
 std::vector<std::string> input_types();
 /// The file extensions of label volumes and of surface meshes fit_input_file reads.
