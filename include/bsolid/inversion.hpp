@@ -1,0 +1,202 @@
+#pragma once
+// Point inversion: the material coordinates (u, v, w) of a spatial point x in a solid, i.e. the
+// solution of x(u, v, w) = x, the inverse of Eq. 1. Nesting (Sect. 7) needs it: a model embedded in
+// an enveloping solid is stored by the material coordinates of its points.
+//
+// A coarse grid of samples gives the starting points (the nearest few samples to x), then a
+// bounded Gauss-Newton iteration with Levenberg damping solves min |x(u) - x|^2 with the solid's
+// exact first derivatives: open directions are bounded to their domain (a coordinate at its bound
+// whose step points outwards is held there), closed directions wrap. A point outside the solid
+// ends on the boundary at a local minimum of the distance with a residual above the tolerance, and
+// is reported as outside. io/invert.hpp solves the same problem with Ceres.
+#include <bsolid/detail/parallel.hpp>
+#include <bsolid/solid.hpp>
+#include <bsolid/types.hpp>
+
+#include <glm/mat3x3.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <vector>
+
+namespace bsolid {
+
+struct InversionOptions {
+  /// Coarse grid samples per knot span in each direction (plus the far end of an open direction).
+  int samples_per_span = 3;
+  /// Starting points: the nearest grid samples to the target, each refined; the best wins.
+  int starts = 3;
+  int max_iterations = 50;
+  /// A point is inside when |x(u) - x| <= tolerance, in model units; <= 0 means 1e-9 model sizes.
+  double tolerance = 0;
+};
+
+/// The result of inverting one spatial point.
+struct MaterialPoint {
+  Point material{0.0};  ///< (u, v, w) in the solid's domain (parameter units)
+  double residual = 0;  ///< |x(material) - target|, model units
+  bool inside = false;  ///< residual <= the tolerance
+  int iterations = 0;   ///< Gauss-Newton steps of the winning start
+};
+
+/// The coarse grid of samples that seeds the iteration, built once per solid.
+class InversionGrid {
+ public:
+  InversionGrid() = default;
+  InversionGrid(const BSplineSolid& solid, int samples_per_span) {
+    for (int d = 0; d < 3; ++d) {
+      const KnotVector& kv = solid.knots(d);
+      for (int s = kv.degree; s < kv.size(); ++s) {
+        const double a = kv.knots[s], b = kv.knots[s + 1];
+        if (!(b > a)) continue;
+        for (int i = 0; i < samples_per_span; ++i)
+          params_[d].push_back(a + (b - a) * i / samples_per_span);
+      }
+      if (!kv.periodic) params_[d].push_back(kv.upper());
+    }
+    x_ = evaluate_grid(solid, params_[0], params_[1], params_[2]).x;
+    eps_ = 1e-12 * solid.model_size();
+  }
+
+  /// The material coordinates of the `k` samples nearest to p, nearest first.
+  std::vector<Point> nearest(const Point& p, int k) const {
+    const std::size_t kk = static_cast<std::size_t>(std::max(k, 1));
+    std::vector<std::pair<double, std::size_t>> best;  // (distance^2, sample), sorted, size <= kk
+    for (std::size_t n = 0; n < x_.size(); ++n) {
+      const Vector d = x_[n] - p;
+      const double d2 = glm::dot(d, d);
+      if (best.size() == kk && d2 >= best.back().first) continue;
+      // Samples at one position (a collapsed axis or face: every v of u = 0) count once, so that
+      // the starts differ in space.
+      bool repeated = false;
+      for (const auto& b : best) repeated = repeated || glm::length(x_[b.second] - x_[n]) <= eps_;
+      if (repeated) continue;
+      auto it = std::upper_bound(best.begin(), best.end(), std::make_pair(d2, n));
+      best.insert(it, {d2, n});
+      if (best.size() > kk) best.pop_back();
+    }
+    std::vector<Point> out;
+    const std::size_t nu = params_[0].size(), nv = params_[1].size();
+    for (const auto& [d2, n] : best)
+      out.push_back(
+          Point(params_[0][n % nu], params_[1][(n / nu) % nv], params_[2][n / (nu * nv)]));
+    return out;
+  }
+
+  std::size_t size() const { return x_.size(); }
+
+ private:
+  std::array<std::vector<double>, 3> params_;
+  std::vector<Point> x_;
+  double eps_ = 0;
+};
+
+/// The tolerance `options` asks for on `solid` (model units).
+inline double inversion_tolerance(const BSplineSolid& solid, const InversionOptions& options) {
+  return options.tolerance > 0 ? options.tolerance : 1e-9 * solid.model_size();
+}
+
+/// Refines one start by bounded Gauss-Newton with Levenberg damping (see the file comment).
+inline MaterialPoint refine_material_point(const BSplineSolid& solid, const Point& target, Point u,
+                                           int max_iterations) {
+  const double size = std::max(solid.model_size(), std::numeric_limits<double>::min());
+  for (int d = 0; d < 3; ++d) u[d] = solid.to_domain(d, u[d]);
+  SolidDerivatives D = solid.derivatives(u.x, u.y, u.z);
+  double r2 = glm::dot(D.x - target, D.x - target);
+  double lambda = 1e-12;  // relative to the largest diagonal of J^T J
+  MaterialPoint out{u, std::sqrt(r2), false, 0};
+  for (int it = 0; it < max_iterations; ++it) {
+    out.iterations = it + 1;
+    if (std::sqrt(r2) <= 1e-15 * size) break;
+    const glm::dmat3 J(D.xu, D.xv, D.xw);  // columns
+    const Vector r = D.x - target;
+    const glm::dmat3 JtJ = glm::transpose(J) * J;
+    const Vector g = glm::transpose(J) * r;  // gradient of |r|^2 / 2
+    // A coordinate on an open bound whose descent direction leaves the domain is held there.
+    bool fixed[3];
+    for (int d = 0; d < 3; ++d) {
+      const KnotVector& kv = solid.knots(d);
+      fixed[d] =
+          !kv.periodic && ((u[d] <= kv.lower() && g[d] > 0) || (u[d] >= kv.upper() && g[d] < 0));
+    }
+    double diag = 0;
+    for (int d = 0; d < 3; ++d) diag = std::max(diag, JtJ[d][d]);
+    if (!(diag > 0)) break;
+    bool improved = false;
+    for (int tries = 0; tries < 30 && !improved; ++tries) {
+      glm::dmat3 A = JtJ;
+      Vector b = -g;
+      for (int d = 0; d < 3; ++d) {
+        A[d][d] += lambda * diag;
+        if (fixed[d]) {
+          for (int e = 0; e < 3; ++e) A[d][e] = A[e][d] = 0;
+          A[d][d] = 1, b[d] = 0;
+        }
+      }
+      if (!(std::abs(glm::determinant(A)) > 0)) {
+        lambda *= 10;
+        continue;
+      }
+      const Vector step = glm::inverse(A) * b;
+      Point trial = u + step;
+      for (int d = 0; d < 3; ++d) trial[d] = solid.to_domain(d, trial[d]);
+      const SolidDerivatives T = solid.derivatives(trial.x, trial.y, trial.z);
+      const double t2 = glm::dot(T.x - target, T.x - target);
+      if (t2 <= r2) {
+        // Converged when the step no longer moves the parameters (to rounding).
+        const bool tiny = glm::length(step) <= 1e-15;
+        improved = true;
+        u = trial, D = T;
+        // No progress at a near-Newton step: the minimum (inside, or on the boundary outside).
+        const bool stalled = t2 >= r2 * (1 - 1e-14) && lambda <= 1e-9;
+        r2 = t2;
+        lambda = std::max(lambda / 10, 1e-15);
+        if (tiny || stalled) it = max_iterations;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) break;
+  }
+  out.material = u;
+  out.residual = std::sqrt(r2);
+  return out;
+}
+
+/// Material coordinates of one point, starting from the grid's nearest samples.
+inline MaterialPoint invert_point(const BSplineSolid& solid, const InversionGrid& grid,
+                                  const Point& x, const InversionOptions& options = {}) {
+  MaterialPoint best;
+  best.residual = INFINITY;
+  for (const Point& start : grid.nearest(x, options.starts)) {
+    const MaterialPoint m = refine_material_point(solid, x, start, options.max_iterations);
+    if (m.residual < best.residual) best = m;
+    if (best.residual <= 1e-15 * solid.model_size()) break;
+  }
+  best.inside = best.residual <= inversion_tolerance(solid, options);
+  return best;
+}
+
+inline MaterialPoint invert_point(const BSplineSolid& solid, const Point& x,
+                                  const InversionOptions& options = {}) {
+  return invert_point(solid, InversionGrid(solid, options.samples_per_span), x, options);
+}
+
+/// Material coordinates of many points, in parallel, one grid for all.
+inline std::vector<MaterialPoint> invert_points(const BSplineSolid& solid,
+                                                std::span<const Point> points,
+                                                const InversionOptions& options = {}) {
+  const InversionGrid grid(solid, options.samples_per_span);
+  std::vector<MaterialPoint> out(points.size());
+  detail::parallel_for(static_cast<std::ptrdiff_t>(points.size()), 64,
+                       [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+                         for (std::ptrdiff_t i = b; i < e; ++i)
+                           out[i] = invert_point(solid, grid, points[i], options);
+                       });
+  return out;
+}
+
+}  // namespace bsolid

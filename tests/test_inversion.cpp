@@ -1,0 +1,123 @@
+// Point inversion (inversion.hpp): round trips x(u) -> u on open and closed solids, points outside
+// flagged with their distance, the collapsed axis of a contour-like solid, and the coarse grid.
+#include <bsolid/fit.hpp>
+#include <bsolid/inversion.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace {
+
+using bsolid::BSplineSolid;
+using bsolid::Point;
+
+// A bent thick tube: radius 1 + 2u (so u = 0 is an inner wall, not an axis), v around (closed),
+// w along a quarter circle of radius 20.
+struct BentTube {
+  bsolid::Axes3 closed() const { return {false, true, false}; }
+  Point operator()(double u, double v, double w) const {
+    const double t = 2 * std::numbers::pi * v, a = 0.5 * std::numbers::pi * w;
+    const double r = 1 + 2 * u, R = 20 + r * std::cos(t);
+    return {R * std::cos(a), r * std::sin(t), R * std::sin(a)};
+  }
+};
+
+// A solid tube whose u = 0 face collapses to its axis, as a contour solid's does.
+struct AxisTube {
+  bsolid::Axes3 closed() const { return {false, true, false}; }
+  Point operator()(double u, double v, double w) const {
+    const double t = 2 * std::numbers::pi * v;
+    return {3 * u * std::cos(t), 2 * u * std::sin(t), 10 * w};
+  }
+};
+
+BSplineSolid bent() {
+  return bsolid::fit_solid(BentTube{}, {{4, 12, 6}, {2, 2, 3}});
+}
+
+// Distance in v, a closed direction of period 1.
+double dv(double a, double b) {
+  const double d = std::abs(a - b);
+  return std::min(d, 1 - d);
+}
+
+TEST(Inversion, RoundTripRecoversMaterialCoordinates) {
+  const BSplineSolid s = bent();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::vector<Point> params, x;
+  for (int i = 0; i < 300; ++i) params.push_back(Point(U(rng), U(rng), U(rng)));
+  // The faces and corners of the open directions, where the bounds are active.
+  params.push_back(Point(0, 0.3, 0)), params.push_back(Point(1, 0.99, 1)),
+      params.push_back(Point(0, 0, 0.5));
+  for (const Point& p : params) x.push_back(s.evaluate(p.x, p.y, p.z));
+  const auto m = bsolid::invert_points(s, x);
+  double worst = 0;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    EXPECT_TRUE(m[i].inside) << i;
+    worst = std::max({worst, std::abs(m[i].material.x - params[i].x),
+                      dv(m[i].material.y, params[i].y), std::abs(m[i].material.z - params[i].z)});
+  }
+  // 1e-10: Newton converges quadratically to rounding (~1e-15 of a unit domain); the solid's
+  // Jacobian is well conditioned (thick tube), so the parameters are as accurate as the points.
+  EXPECT_LT(worst, 1e-10);
+}
+
+TEST(Inversion, PointsOutsideAreFlaggedWithTheirDistance) {
+  const BSplineSolid s = bent();
+  bsolid::InversionOptions o;
+  // Outside radially: 1 unit beyond the outer wall at mid-length (the surface is within the fit's
+  // error of the generator, ~1e-2 here), beyond the end face, and inside the hole (r < 1).
+  const double a = 0.25 * std::numbers::pi;
+  const Point beyond(24 * std::cos(a), 0, 24 * std::sin(a));
+  const auto m = bsolid::invert_point(s, beyond, o);
+  EXPECT_FALSE(m.inside);
+  EXPECT_NEAR(m.residual, 1.0, 0.05);  // 0.05: the fitted wall differs from r = 3 by the fit error
+  EXPECT_NEAR(m.material.x, 1.0, 1e-12);  // held on the bound u = 1
+  const Point hole(20 * std::cos(a), 0, 20 * std::sin(a));
+  EXPECT_FALSE(bsolid::invert_point(s, hole, o).inside);
+  const Point past_end = s.evaluate(0.5, 0.25, 0) + Point(0, 0, -2);
+  const auto e = bsolid::invert_point(s, past_end, o);
+  EXPECT_FALSE(e.inside);
+  EXPECT_NEAR(e.material.z, 0.0, 1e-12);
+  EXPECT_NEAR(e.residual, 2.0, 1e-6);  // the end face is the plane z = 0 (w = 0 of a plane arc)
+}
+
+TEST(Inversion, CollapsedAxisStillInverts) {
+  const BSplineSolid s = bsolid::fit_solid(AxisTube{}, {{3, 10, 4}, {1, 2, 2}});
+  // det J = 0 on the axis u = 0: the damping keeps the steps finite. Points on the axis have no
+  // unique v, so only the residual and u, w are checked.
+  for (double w : {0.0, 0.3, 1.0}) {
+    const Point on_axis = s.evaluate(0, 0.4, w);
+    const auto m = bsolid::invert_point(s, on_axis);
+    EXPECT_TRUE(m.inside) << w;
+    EXPECT_LT(m.residual, 1e-9 * s.model_size());
+    EXPECT_NEAR(m.material.z, w, 1e-8);
+  }
+  const Point near_axis = s.evaluate(1e-3, 0.7, 0.5);
+  const auto m = bsolid::invert_point(s, near_axis);
+  EXPECT_TRUE(m.inside);
+  EXPECT_NEAR(m.material.x, 1e-3, 1e-10);
+  EXPECT_NEAR(dv(m.material.y, 0.7), 0.0, 1e-7);  // 1e-7: v is ill-conditioned by 1/u near the axis
+}
+
+TEST(Inversion, GridNearestIsTheClosestSample) {
+  const BSplineSolid s = bent();
+  const bsolid::InversionGrid g(s, 2);
+  const Point p = s.evaluate(0.5, 0.5, 0.5);
+  const auto near = g.nearest(p, 4);
+  ASSERT_EQ(near.size(), 4u);
+  // (0.5, 0.5, 0.5) is a sample of this grid (2 per span, even spans): the nearest is exact.
+  const Point q = s.evaluate(near[0].x, near[0].y, near[0].z);
+  EXPECT_LT(glm::length(q - p), 1e-12);
+  for (std::size_t i = 1; i < near.size(); ++i) {
+    const double a = glm::length(s.evaluate(near[i - 1].x, near[i - 1].y, near[i - 1].z) - p);
+    const double b = glm::length(s.evaluate(near[i].x, near[i].y, near[i].z) - p);
+    EXPECT_LE(a, b + 1e-12);
+  }
+}
+
+}  // namespace
