@@ -3,6 +3,7 @@
 #include <bsolid/io/fibre_output.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/io/outputs.hpp>
+#include <bsolid/io/solid_file.hpp>
 
 #include "json_util.hpp"
 
@@ -13,6 +14,10 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options);
 FitResult fit_contours_input(const Node& root, const FitOptions& options);
 FitResult fit_fibres_input(const Node& root, const FitOptions& options);
 FitResult fit_profiles_input(const Node& root, const FitOptions& options);
+
+// A solid file's object of either form (the file's root, or one embedded in another file, such as
+// a nested file's "inner"); `regions_path`, when given, receives the JSON path of "regions".
+SolidsFile read_solids_node(const Node& root, std::string* regions_path = nullptr);
 
 // Output writers: each writes `path` directly (the caller makes it atomic). The meshes take every
 // region, each sampled at output_resolution(its solid, options).

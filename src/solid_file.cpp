@@ -2,6 +2,7 @@
 #include <bsolid/io/solid_file.hpp>
 
 #include "json_util.hpp"
+#include "plugins.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -72,7 +73,12 @@ BSplineSolid read_solid_keys(const Node& root) {
 SolidsFile read_any(const std::filesystem::path& path, std::string* regions_path) {
   const std::string file = path.string();
   const auto doc = detail::parse_json_file(path);
-  const Node root{doc, file, ""};
+  return detail::read_solids_node(Node{doc, file, ""}, regions_path);
+}
+
+}  // namespace
+
+SolidsFile detail::read_solids_node(const Node& root, std::string* regions_path) {
   if (!root.value.is_object()) root.fail("expected a JSON object");
   if (root["format"].string() != "bsolid")
     root["format"].fail("expected \"bsolid\" (this is not a solid file)");
@@ -111,6 +117,8 @@ SolidsFile read_any(const std::filesystem::path& path, std::string* regions_path
   }
   return out;
 }
+
+namespace {
 
 void put_number(std::ostringstream& os, double x) {
   char buf[32];

@@ -1,0 +1,90 @@
+// bsembed: embeds a model (a solid's control points, a mesh, fibres) in an enveloping solid by the
+// material coordinates of its points (Sect. 7, nesting as free-form deformation); bsdeform
+// re-evaluates them when the envelope changes.
+#include "common.hpp"
+
+#include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/nested.hpp>
+#include <bsolid/io/solid_file.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "bsembed: embeds a solid (its control points), a mesh or fibres in an enveloping solid,\n"
+      "storing the material coordinates (u, v, w) of each point in it (a nested file).\n"
+      "Example: bsembed inner.json --in outer.json -o nested.json"};
+  std::string inner, outer, output;
+  double tolerance = 0;
+  bool allow_outside = false, quiet = false;
+  app.add_option("model", inner,
+                 "the model: a solid file (.json), a mesh (.obj .off .ply .stl .vtp) or fibres "
+                 "(.vtp or .obj polylines, as bsfibres writes)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--in", outer, "the enveloping solid file (.json, one region)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("-o,--output", output, "the nested file (.json)")->required();
+  app.add_option("--tolerance", tolerance,
+                 "a point is inside when it is this close to the envelope, in its units "
+                 "(default 1e-9 of the envelope's size)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--allow-outside", allow_outside,
+               "embed points outside the envelope at their nearest boundary point (a note), "
+               "instead of refusing");
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.set_version_flag("--version", std::string("bsembed ") + BSOLID_VERSION);
+  CLI11_PARSE(app, argc, argv);
+
+  return bsolid::tools::run_tool("bsembed", [&] {
+    using namespace bsolid;
+    const auto start = std::chrono::steady_clock::now();
+    io::check_writable(output);
+    const io::SolidFile env = io::read_solid_file(outer);
+    io::NestedFile f;
+    f.inner = io::read_embeddable(inner);
+    f.units = env.units;
+    f.outer_source = std::filesystem::path(outer).filename().string();
+    for (int d = 0; d < 3; ++d) {
+      f.outer_degree[d] = env.solid.degree(d);
+      f.outer_control[d] = env.solid.distinct(d);
+      f.outer_periodic[d] = env.solid.closed(d);
+    }
+    InversionOptions opt;
+    opt.tolerance = tolerance;
+    tools::progress("bsembed: inverting " + std::to_string(f.inner.points.size()) + " points");
+    f.embedding = embed_points(env.solid, f.inner.points, opt);
+    tools::progress_done();
+    const std::size_t out = f.embedding.outside.size();
+    if (out > 0 && !allow_outside)
+      throw DataError(inner, "",
+                      std::to_string(out) + " of " + std::to_string(f.inner.points.size()) +
+                          " points lie outside the envelope " + outer + " (the farthest " +
+                          std::to_string(f.embedding.max_residual) + " " + f.units +
+                          " away, point " + std::to_string(f.embedding.outside[0]) +
+                          " first); --allow-outside embeds them at their nearest boundary point");
+    io::write_nested(output, f);
+    if (quiet) return 0;
+    const char* kinds[] = {"solid", "mesh", "fibres"};
+    std::printf("model       %s (%s, %zu points)\n", inner.c_str(),
+                kinds[static_cast<int>(f.inner.kind)], f.inner.points.size());
+    std::printf("envelope    %s, control %d x %d x %d\n", outer.c_str(), f.outer_control[0],
+                f.outer_control[1], f.outer_control[2]);
+    std::printf("residual    max %.3g %s (tolerance %.3g)\n", f.embedding.max_residual,
+                f.units.c_str(), f.embedding.tolerance);
+    if (out > 0)
+      std::printf(
+          "note        %zu points outside the envelope, embedded at their nearest boundary "
+          "point (they will not follow it exactly)\n",
+          out);
+    std::printf("wrote       %s\n", output.c_str());
+    std::printf("time        %.3f s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return 0;
+  });
+}
