@@ -26,4 +26,9 @@
 #include <bsolid/frames.hpp>
 #include <bsolid/profile_cvsf.hpp>
 #include <bsolid/picking.hpp>
+#include <bsolid/inversion.hpp>
+#include <bsolid/nesting.hpp>
+#include <bsolid/activation.hpp>
+#include <bsolid/hill.hpp>
+#include <bsolid/contraction.hpp>
 // clang-format on
