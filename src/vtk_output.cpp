@@ -156,11 +156,14 @@ void write_vtu(const std::filesystem::path& path, const Regions& regions,
   // whole and can threshold on Region.
   VolumeTessellation all;
   std::vector<int> region_of_cell;
+  std::vector<std::vector<double>> extra(options.point_fields.size());
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const BSplineSolid& solid = regions[r].solid;
     VolumeTessellation m =
         sampled(path, [&] { return tessellate_volume(solid, output_resolution(solid, options)); });
     region_of_cell.insert(region_of_cell.end(), m.cells.size(), static_cast<int>(r));
+    for (std::size_t f = 0; f < extra.size(); ++f)
+      for (const Point& u : m.material) extra[f].push_back(options.point_fields[f].value(r, u));
     if (r == 0) {  // the common single-region case: no copy
       all = std::move(m);
       continue;
@@ -189,6 +192,15 @@ void write_vtu(const std::filesystem::path& path, const Regions& regions,
   for (std::size_t n = 0; n < m.jacobian.size(); ++n)
     jac->SetValue(static_cast<vtkIdType>(n), m.jacobian[n]);
   pd->AddArray(jac);
+  for (std::size_t f = 0; f < extra.size(); ++f) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(options.point_fields[f].name.c_str());
+    a->SetNumberOfComponents(1);
+    a->SetNumberOfTuples(static_cast<vtkIdType>(extra[f].size()));
+    for (std::size_t n = 0; n < extra[f].size(); ++n)
+      a->SetValue(static_cast<vtkIdType>(n), extra[f][n]);
+    pd->AddArray(a);
+  }
   grid->GetCellData()->AddArray(make_ints("Region", region_of_cell));
   add_field_data(grid, options);
   add_region_names(grid, regions);

@@ -93,6 +93,18 @@ class Contraction {
         fixed_[node(i, j, 0)] = 1;
         fixed_[node(i, j, m_[2] - 1)] = setup_.ends == EndCondition::Isometric ? 2 : 3;
       }
+    // Control points that coincide at rest (a collapsed axis u = 0 has one per v) move as one
+    // point: they share the degrees of freedom of the first of them.
+    rep_.resize(N);
+    const double tiny = 1e-9 * rest.model_size() * setup_.unit;
+    for (int k = 0; k < m_[2]; ++k)
+      for (int j = 0; j < m_[1]; ++j)
+        for (int i = 0; i < m_[0]; ++i) {
+          const std::size_t I = node(i, j, k);
+          rep_[I] = I;
+          for (std::size_t J = node(0, 0, k); J < I && rep_[I] == I; ++J)
+            if (rep_[J] == J && glm::length(x_[J] - x_[I]) <= tiny) rep_[I] = J;
+        }
     V0_ = volume(rest) * std::pow(setup_.unit, 3);
     if (!(std::abs(V0_) > 0)) throw Error("contraction: the solid has no volume");
     lump_masses();
@@ -117,7 +129,8 @@ class Contraction {
     std::vector<int> dof(N, -1);
     int n = 0;
     for (std::size_t I = 0; I < N; ++I)
-      if (fixed_[I] == 0) dof[I] = n, n += 3;
+      if (fixed_[I] == 0 && rep_[I] == I) dof[I] = n, n += 3;
+    for (std::size_t I = 0; I < N; ++I) dof[I] = dof[rep_[I]];
     const int plate = n;
     if (setup_.ends == EndCondition::Free) ++n;
     // Entry (node I, component c) of the full system as (reduced index, coefficient).
@@ -185,6 +198,7 @@ class Contraction {
         v_[I] += dv[plate] * axis_;
       } else if (fixed_[I] == 0) {
         for (int c = 0; c < 3; ++c) v_[I][c] += dv[dof[I] + c];
+        if (rep_[I] != I) v_[I] = v_[rep_[I]], x_[I] = x_[rep_[I]] - dt * v_[I];  // one point
       }
       if (fixed_[I] != 1) x_[I] += dt * v_[I];
     }
@@ -512,6 +526,7 @@ class Contraction {
   // 0 free, 1 held (origin), 2 held and moving (isometric insertion), 3 on the sliding plate
   // (free insertion)
   std::vector<char> fixed_;
+  std::vector<std::size_t> rep_;  // the control point whose degrees of freedom each one shares
   std::vector<double> mass_;
   std::vector<Link> links_;
   std::vector<std::size_t> fibre_;  // link index of each fibre link

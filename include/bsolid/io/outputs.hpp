@@ -9,11 +9,13 @@
 // A muscle of several regions (several solids) goes into each output whole: the meshes hold every
 // region's cells with a cell array Region (the region's index) and field data RegionNames; the
 // solid file takes its multi-region form. A .vts holds one structured grid, so it takes one region.
+#include <bsolid/activation.hpp>
 #include <bsolid/io/named_solid.hpp>
 #include <bsolid/solid.hpp>
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,12 +24,26 @@ namespace bsolid::io {
 
 enum class OutputKind { VolumeMesh, Surface, SurfaceObj, Lattice, SolidFile };
 
+/// Extra point data of the .vtu volume mesh: a named scalar at (region index, material point).
+struct PointField {
+  std::string name;
+  std::function<double(std::size_t region, const Point& material)> value;
+};
+
+/// An activation field per region (activation.hpp) as the point data "Activation".
+inline PointField activation_point_field(std::vector<ScalarField> per_region) {
+  return {"Activation",
+          [f = std::move(per_region)](std::size_t r, const Point& m) { return f[r](m); }};
+}
+
 struct OutputOptions {
   /// Samples per direction for meshes; by default 4 per knot span (+1 on open directions).
   std::optional<std::array<int, 3>> resolution;
   std::string units = "mm";
   std::string name;
   std::string source;
+  /// Extra point data of the .vtu (e.g. activation_point_field); none by default.
+  std::vector<PointField> point_fields{};
 };
 
 /// The kind written for this path's extension; throws Error naming the path for an unknown one.

@@ -1,0 +1,48 @@
+#pragma once
+// bssim's files (docs/formats/simulation.md): the simulation input (activation schedule, duration,
+// time step, ends, material constants), and the outputs: a .pvd time series of .vtu frames with
+// point data Activation, FibreStretch and FibreForce, and a CSV of time, activation, length, force
+// and volume.
+#include <bsolid/contraction.hpp>
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace bsolid::io {
+
+struct SimulationInput {
+  ContractionSetup setup;     ///< excitation: the piecewise-linear schedule below
+  double duration = 0.2;      ///< s
+  double dt = 1e-3;           ///< s
+  double frame_every = 0.01;  ///< s between .vtu frames
+  std::vector<std::pair<double, double>> schedule;  ///< (t, excitation), piecewise linear
+  std::string file;
+};
+
+/// Reads a simulation file; `units` are the solid's (mm, cm, m), which set setup.unit. Throws
+/// DataError naming the file and JSON path.
+SimulationInput read_simulation(const std::filesystem::path& path, const std::string& units);
+
+/// One row of the CSV.
+struct SimulationSample {
+  double time, activation, length, tendon_force, fibre_force, volume;
+};
+
+/// A frame to write: the state at one time.
+struct SimulationFrame {
+  double time;
+  Contraction state;
+};
+
+/// Writes the .pvd, its frames beside it (STEM_NNNN.vtu), and the CSV, all or none.
+void write_simulation(const std::filesystem::path& pvd, const std::filesystem::path& csv,
+                      const std::vector<SimulationFrame>& frames,
+                      const std::vector<SimulationSample>& samples, const std::string& units,
+                      const std::string& name);
+
+/// The frame file names write_simulation uses for `count` frames.
+std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& pvd, std::size_t count);
+
+}  // namespace bsolid::io

@@ -1,0 +1,176 @@
+// bssim's input and outputs (io/simulation.hpp, docs/formats/simulation.md).
+#include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/outputs.hpp>
+#include <bsolid/io/simulation.hpp>
+
+#include "json_util.hpp"
+#include "path_util.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace bsolid::io {
+
+namespace {
+
+using detail::Node;
+
+double positive(const Node& n) {
+  const double x = n.number();
+  if (!(x > 0)) n.fail("expected a positive number, got " + std::to_string(x));
+  return x;
+}
+double non_negative(const Node& n) {
+  const double x = n.number();
+  if (x < 0) n.fail("expected a number >= 0, got " + std::to_string(x));
+  return x;
+}
+
+}  // namespace
+
+SimulationInput read_simulation(const std::filesystem::path& path, const std::string& units) {
+  const std::string file = path.string();
+  const auto doc = detail::parse_json_file(path);
+  const Node root{doc, file, ""};
+  if (!root.value.is_object()) root.fail("expected a JSON object");
+  if (root["type"].string() != "simulation")
+    root["type"].fail("expected \"simulation\" (this is not a simulation file)");
+  SimulationInput in;
+  in.file = file;
+  ContractionSetup& s = in.setup;
+  s.unit = units == "mm" ? 1e-3 : units == "cm" ? 1e-2 : units == "m" ? 1.0 : 0.0;
+  if (s.unit == 0)
+    throw DataError(file, "", "the solid's units \"" + units + "\" are not mm, cm or m");
+  if (root.has("duration")) in.duration = positive(root["duration"]);
+  if (root.has("dt")) in.dt = positive(root["dt"]);
+  if (in.dt > in.duration) root["dt"].fail("the time step is longer than the duration");
+  if (root.has("frame_every")) in.frame_every = positive(root["frame_every"]);
+  if (root.has("mode")) {
+    const std::string m = root["mode"].string();
+    if (m == "isometric")
+      s.ends = EndCondition::Isometric;
+    else if (m == "free")
+      s.ends = EndCondition::Free;
+    else
+      root["mode"].fail("expected \"isometric\" or \"free\", got \"" + m + "\"");
+  }
+  if (root.has("excitation")) {
+    const Node e = root["excitation"];
+    if (e.value.is_number()) {
+      const double x = e.number();
+      if (x < 0 || x > 1) e.fail("an excitation is in [0, 1]");
+      in.schedule = {{0.0, x}};
+    } else {
+      e.array(1);
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        const Node p = e[i];
+        if (!p.value.is_array() || p.size() != 2) p.fail("expected [time, excitation]");
+        const double t = p[0].number(), x = p[1].number();
+        if (x < 0 || x > 1) p[1].fail("an excitation is in [0, 1]");
+        if (!in.schedule.empty() && t <= in.schedule.back().first) p[0].fail("times must increase");
+        in.schedule.push_back({t, x});
+      }
+    }
+  } else {
+    in.schedule = {{0.0, 1.0}};
+  }
+  const auto sched = in.schedule;
+  s.excitation = [sched](double t) {
+    if (t <= sched.front().first) return sched.front().second;
+    for (std::size_t i = 1; i < sched.size(); ++i)
+      if (t <= sched[i].first) {
+        const auto [t0, e0] = sched[i - 1];
+        const auto [t1, e1] = sched[i];
+        return e0 + (e1 - e0) * (t - t0) / (t1 - t0);
+      }
+    return sched.back().second;
+  };
+  if (root.has("load")) s.load = root["load"].number();
+  if (root.has("insertion_velocity")) s.insertion_velocity = root["insertion_velocity"].number();
+  if (root.has("optimal_fibre_length"))
+    s.optimal_fibre_length = non_negative(root["optimal_fibre_length"]);
+  if (root.has("max_isometric_force"))
+    s.max_isometric_force = non_negative(root["max_isometric_force"]);
+  if (root.has("material")) {
+    const Node m = root["material"];
+    if (!m.value.is_object()) m.fail("expected an object");
+    ContractionMaterial& c = s.material;
+    const auto set = [&](const char* key, double& to, bool allow_zero) {
+      if (m.has(key)) to = allow_zero ? non_negative(m[key]) : positive(m[key]);
+    };
+    set("density", c.density, false);
+    set("max_stress", c.max_stress, true);
+    set("stiffness", c.stiffness, true);
+    set("viscosity", c.viscosity, true);
+    set("bulk_modulus", c.bulk_modulus, true);
+    set("tau_act", c.hill.tau_act, false);
+    set("tau_deact", c.hill.tau_deact, false);
+    set("v_max", c.hill.v_max, false);
+    set("gamma", c.hill.gamma, false);
+    set("k_pe", c.hill.k_pe, false);
+    set("e0", c.hill.e0, false);
+    set("a_f", c.hill.a_f, false);
+    set("f_len", c.hill.f_len, false);
+    if (c.hill.f_len <= 1) m["f_len"].fail("F_len must exceed 1");
+  }
+  return in;
+}
+
+std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& pvd,
+                                               std::size_t count) {
+  std::vector<std::filesystem::path> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    char tail[32];
+    std::snprintf(tail, sizeof tail, "_%04zu.vtu", i);
+    out.push_back(pvd.parent_path() / (pvd.stem().string() + tail));
+  }
+  return out;
+}
+
+void write_simulation(const std::filesystem::path& pvd, const std::filesystem::path& csv,
+                      const std::vector<SimulationFrame>& frames,
+                      const std::vector<SimulationSample>& samples, const std::string& units,
+                      const std::string& name) {
+  if (detail::lower_extension(pvd) != ".pvd") throw Error(pvd.string() + ": expected a .pvd");
+  const auto vtus = frame_paths(pvd, frames.size());
+  std::vector<std::filesystem::path> targets = vtus;
+  targets.push_back(pvd);
+  targets.push_back(csv);
+  for (const auto& t : targets) check_writable(t);
+  write_all_atomically(targets, [&](std::size_t i, const std::filesystem::path& tmp) {
+    if (i < frames.size()) {
+      const Contraction& c = frames[i].state;
+      OutputOptions o;
+      o.units = units;
+      o.name = name;
+      o.source = "bssim, t = " + std::to_string(frames[i].time) + " s";
+      o.point_fields = {
+          {"Activation", [&c](std::size_t, const Point& m) { return c.activation_at(m); }},
+          {"FibreStretch", [&c](std::size_t, const Point& m) { return c.stretch_at(m); }},
+          {"FibreForce", [&c](std::size_t, const Point& m) { return c.fibre_force_at(m); }}};
+      // tmp has the .vtu extension (write_all_atomically keeps it): write_output picks the mesh.
+      write_output(tmp, c.solid(), o);
+      return;
+    }
+    std::ofstream out(tmp);
+    out.precision(10);
+    if (i == frames.size()) {
+      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+             "  <Collection>\n";
+      for (std::size_t f = 0; f < frames.size(); ++f)
+        out << "    <DataSet timestep=\"" << frames[f].time << "\" file=\""
+            << vtus[f].filename().string() << "\"/>\n";
+      out << "  </Collection>\n</VTKFile>\n";
+    } else {
+      out << "time_s,activation,length_" << units << ",tendon_force_N,fibre_force_N,volume_"
+          << units << "3\n";
+      for (const auto& s : samples)
+        out << s.time << "," << s.activation << "," << s.length << "," << s.tendon_force << ","
+            << s.fibre_force << "," << s.volume << "\n";
+    }
+    if (!out.flush()) throw Error(targets[i].string() + ": cannot write it");
+  });
+}
+
+}  // namespace bsolid::io

@@ -1,0 +1,94 @@
+// bssim: contraction of a B-spline solid muscle (Sect. 5 and its reference [5]): Hill-type fibres
+// along w on a viscoelastic control lattice, tendon-held ends, the exact volume kept by a penalty.
+#include "common.hpp"
+
+#include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/simulation.hpp>
+#include <bsolid/io/solid_file.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "bssim: contraction of a solid muscle: Hill-type fibres (Thelen 2003) along w on its\n"
+      "control lattice, tendons at w = 0 and w = 1, the exact volume kept. Writes a .pvd time\n"
+      "series of .vtu frames (Activation, FibreStretch, FibreForce) and a CSV.\n"
+      "Example: bssim muscle.json --sim twitch.json -o run.pvd"};
+  std::string solid, sim, pvd, csv;
+  bool quiet = false;
+  app.add_option("solid", solid, "the solid file (.json, one region)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--sim", sim, "the simulation file (docs/formats/simulation.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("-o,--output", pvd, "the .pvd; frames go beside it as STEM_NNNN.vtu")->required();
+  app.add_option("--csv", csv, "the CSV (default: the .pvd's name with .csv)");
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.set_version_flag("--version", std::string("bssim ") + BSOLID_VERSION);
+  CLI11_PARSE(app, argc, argv);
+
+  return bsolid::tools::run_tool("bssim", [&] {
+    using namespace bsolid;
+    const auto start = std::chrono::steady_clock::now();
+    const std::filesystem::path out(pvd);
+    const std::filesystem::path table = csv.empty()
+                                            ? std::filesystem::path(out).replace_extension(".csv")
+                                            : std::filesystem::path(csv);
+    io::check_writable(out);
+    io::check_writable(table);
+    const io::SolidFile f = io::read_solid_file(solid);
+    const io::SimulationInput in = io::read_simulation(sim, f.units);
+    Contraction c(f.solid, in.setup);
+    std::vector<io::SimulationFrame> frames;
+    std::vector<io::SimulationSample> samples;
+    const long steps = std::lround(in.duration / in.dt);
+    const long every = std::max(1L, std::lround(in.frame_every / in.dt));
+    const auto sample = [&] {
+      samples.push_back({c.time(), c.mean_activation(), c.length(), c.tendon_force(),
+                         c.fibre_force(), c.volume_now()});
+    };
+    sample();
+    frames.push_back({c.time(), c});
+    double worst = 0;
+    const double L0 = c.length();
+    double Lmin = L0;
+    for (long i = 1; i <= steps; ++i) {
+      c.step(in.dt);
+      sample();
+      worst = std::max(worst, std::abs(samples.back().volume / c.rest_volume() - 1));
+      Lmin = std::min(Lmin, samples.back().length);
+      if (!std::isfinite(samples.back().length))
+        throw Error("the simulation diverged at t = " + std::to_string(c.time()) +
+                    " s (try a smaller dt or a stiffer material)");
+      if (i % every == 0 || i == steps) frames.push_back({c.time(), c});
+      if (i % 10 == 0)
+        tools::progress("bssim: t = " + std::to_string(c.time()) + " s of " +
+                        std::to_string(in.duration));
+    }
+    tools::progress("bssim: writing");
+    io::write_simulation(out, table, frames, samples, f.units, f.name);
+    tools::progress_done();
+    if (quiet) return 0;
+    const char* u = f.units.c_str();
+    std::printf("solid       %s, control %d x %d x %d\n", solid.c_str(), c.lattice()[0],
+                c.lattice()[1], c.lattice()[2]);
+    std::printf("simulation  %s: %ld steps of %g s, %s\n", sim.c_str(), steps, in.dt,
+                in.setup.ends == EndCondition::Free ? "free insertion" : "isometric");
+    std::printf("force       maximum isometric %.4g N; at the end tendon %.4g N, fibres %.4g N\n",
+                c.max_isometric_force(), samples.back().tendon_force, samples.back().fibre_force);
+    std::printf("length      %.5g -> %.5g %s (shortest %.5g)\n", L0, samples.back().length, u,
+                Lmin);
+    std::printf("volume      %.6g %s^3, largest change %.3g%%\n", c.rest_volume(), u, 100 * worst);
+    std::printf("wrote       %s (%zu frames), %s\n", pvd.c_str(), frames.size(),
+                table.string().c_str());
+    std::printf("time        %.3f s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return 0;
+  });
+}
