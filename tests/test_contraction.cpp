@@ -29,7 +29,7 @@ BSplineSolid block(double length) {
 
 // The isometric force after 120 ms of full excitation (activation > 0.99), minus the passive force
 // of the same length without excitation: the active force.
-double active_isometric_force(double length, double optimal, double* fmax) {
+double active_isometric_force(double length, double optimal, double* fmax, double* act) {
   ContractionSetup s;
   s.optimal_fibre_length = optimal;
   Contraction c(block(length), s);
@@ -38,17 +38,18 @@ double active_isometric_force(double length, double optimal, double* fmax) {
   Contraction passive(block(length), p);
   for (int i = 0; i < 120; ++i) c.step(1e-3), passive.step(1e-3);
   *fmax = c.max_isometric_force();
+  *act = c.mean_activation();
   return c.tendon_force() - passive.tendon_force();
 }
 
 TEST(Contraction, IsometricForceFollowsTheForceLengthCurve) {
   const double opt = 40;
-  double best = -1, best_len = 0, fmax = 0;
+  double best = -1, best_len = 0, fmax = 0, act = 0;
   for (double r : {0.7, 0.85, 1.0, 1.15, 1.3}) {
-    const double F = active_isometric_force(r * opt, opt, &fmax);
-    // Links keep their rest lengths, so the fibre stretch is the length ratio r; the force is the
-    // force-length curve's times the maximum, within 3% (end-face links, finite activation).
-    EXPECT_NEAR(F / fmax, active_force_length(r), 0.03) << "length ratio " << r;
+    const double F = active_isometric_force(r * opt, opt, &fmax, &act);
+    // Links keep their rest lengths, so the fibre stretch is the length ratio r and the active
+    // force is a f_L(r) F_max; measured to 1e-3 of F_max (2e-3 allowed: the lattice's end links).
+    EXPECT_NEAR(F / fmax, act * active_force_length(r), 2e-3) << "length ratio " << r;
     if (F > best) best = F, best_len = r;
   }
   EXPECT_EQ(best_len, 1.0);
