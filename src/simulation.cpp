@@ -86,6 +86,20 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
       }
     return sched.back().second;
   };
+  if (root.has("region") && !root["region"].value.is_null()) {
+    // A material box [lo, hi] per direction ("u", "v", "w"; a missing one is [0, 1]): the
+    // excitation's spatial pattern, box_field over the solid (set by the caller, which has it).
+    const Node r = root["region"];
+    if (!r.value.is_object()) r.fail("expected an object {\"u\": [lo, hi], ...}");
+    in.region = std::array<std::array<double, 2>, 3>{{{0, 1}, {0, 1}, {0, 1}}};
+    const char* names[3] = {"u", "v", "w"};
+    for (int d = 0; d < 3; ++d) {
+      if (!r.has(names[d])) continue;
+      const auto lohi = r[names[d]].fixed<2>([](Node n) { return n.number(); });
+      if (!(lohi[0] <= lohi[1])) r[names[d]].fail("expected [lo, hi] with lo <= hi");
+      (*in.region)[d] = lohi;
+    }
+  }
   if (root.has("load")) s.load = root["load"].number();
   if (root.has("insertion_velocity")) s.insertion_velocity = root["insertion_velocity"].number();
   if (root.has("optimal_fibre_length"))

@@ -69,11 +69,23 @@ run(a, "bssim", block, "--sim", rest, "-o", os.path.join(w, "rest.pvd"))
 r = rows(os.path.join(w, "rest.csv"))
 check(all(abs(float(x["length_mm"]) - 40) < 1e-9 for x in r), "zero excitation stays at rest")
 
+# A regional excitation: only the origin half (w < 0.45) is excited; its frames' Activation shows it
+# and the muscle still shortens (less than when excited whole).
+reg = write_json(os.path.join(w, "reg.json"), {"type": "simulation", "duration": 0.04, "mode": "free",
+                                               "excitation": [[0, 0], [0.005, 1]], "region": {"w": [0, 0.45]}})
+run(a, "bssim", block, "--sim", reg, "-o", os.path.join(w, "reg.pvd"))
+r = rows(os.path.join(w, "reg.csv"))
+Lr = float(r[-1]["length_mm"])
+check(L1 < Lr < L0, f"a regional excitation shortens less: {Lr:.2f} mm (whole: {L1:.2f})")
+act = float(r[-1]["activation"])
+check(0.2 < act < 0.8, f"about half the fibre links are active: mean activation {act:.3f}")
+
 # Bad simulation files: named, nothing written.
 for name, sim, what in (("bad-mode", {"type": "simulation", "mode": "sideways"}, "/mode"),
                         ("bad-dt", {"type": "simulation", "duration": 0.01, "dt": 0.1}, "/dt"),
                         ("bad-exc", {"type": "simulation", "excitation": [[0, 0], [0, 1]]}, "/excitation/1/0"),
-                        ("bad-type", {"type": "contours"}, "/type")):
+                        ("bad-type", {"type": "contours"}, "/type"),
+                        ("bad-region", {"type": "simulation", "region": {"w": [0.6, 0.2]}}, "/region/w")):
     path = write_json(os.path.join(w, name + ".json"), sim)
     target = os.path.join(w, name + "-out.pvd")
     code, _, err = run(a, "bssim", block, "--sim", path, "-o", target, expect_ok=False)

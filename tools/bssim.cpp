@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     io::check_writable(out);
     io::check_writable(table);
     const io::SolidFile f = io::read_solid_file(solid);
-    const io::SimulationInput in = io::read_simulation(sim, f.units);
+    io::SimulationInput in = io::read_simulation(sim, f.units);
+    io::apply_region(in, f.solid);
     Contraction c(f.solid, in.setup);
     std::vector<io::SimulationFrame> frames;
     std::vector<io::SimulationSample> samples;

@@ -5,7 +5,9 @@
 // and volume.
 #include <bsolid/contraction.hpp>
 
+#include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,7 +21,18 @@ struct SimulationInput {
   double frame_every = 0.01;  ///< s between .vtu frames
   std::vector<std::pair<double, double>> schedule;  ///< (t, excitation), piecewise linear
   std::string file;
+  /// The "region" box in material coordinates ([lo, hi] for u, v, w), if any: apply it with
+  /// apply_region once the solid is known.
+  std::optional<std::array<std::array<double, 2>, 3>> region;
 };
+
+/// Sets setup.pattern to box_field(solid, region) when the input has a region.
+inline void apply_region(SimulationInput& in, const BSplineSolid& solid) {
+  if (!in.region) return;
+  const auto& r = *in.region;
+  in.setup.pattern =
+      box_field(solid, Point(r[0][0], r[1][0], r[2][0]), Point(r[0][1], r[1][1], r[2][1]));
+}
 
 /// Reads a simulation file; `units` are the solid's (mm, cm, m), which set setup.unit. Throws
 /// DataError naming the file and JSON path.
