@@ -106,6 +106,21 @@ for src, tol in ((fib_obj, 1e-9), (fib_vtp, 1e-7)):
     e_f = max(dist(affine(p), q) for p, q in zip(fv, gv)) if len(gv) == len(fv) else 1e9
     check(e_f < tol and len(lines) == 20, f"fibres from {os.path.basename(src)} move by the map: {e_f:.3g} mm")
 
+# Fibres embedded in the solid they were traced in (the bundled contour soleus, whose u = 0 face
+# collapses to an axis): every point is inside, and the unchanged solid reproduces them.
+sol, sol_fib = os.path.join(w, "soleus.json"), os.path.join(w, "soleus-fibres.obj")
+run(a, "bsfit", os.path.join(a.data, "soleus-contours.json"), "-o", sol, "--quiet")
+run(a, "bsfibres", sol, "-n", "300", "--samples", "32", "-o", sol_fib, "--quiet")
+nested_sol, back = os.path.join(w, "ns.json"), os.path.join(w, "soleus-fibres-back.obj")
+code, out, err = run(a, "bsembed", sol_fib, "--in", sol, "-o", nested_sol)
+check(code == 0 and "fibres, 9600 points" in out, f"all 9600 soleus fibre points inside:\n{out}{err}")
+run(a, "bsdeform", nested_sol, "--outer", sol, "-o", back)
+sv = [[float(x) for x in l.split()[1:]] for l in open(sol_fib) if l.startswith("v ")]
+bv = [[float(x) for x in l.split()[1:]] for l in open(back) if l.startswith("v ")]
+e_s = max(dist(p, q) for p, q in zip(sv, bv)) if len(sv) == len(bv) == 9600 else 1e9
+# 1e-7 mm: the .obj's ~10 digits on a 250 mm muscle; the inversion itself residual ~1e-13 mm.
+check(e_s < 1e-7, f"the soleus reproduces its own fibres: {e_s:.3g} mm")
+
 # Outside: the inner solid shifted out of the envelope is refused, with nothing written.
 out_inner = write_json(os.path.join(w, "out-inner.json"),
                        dict(inner, control_points=[[x, y + 12, z] for x, y, z in q0]))

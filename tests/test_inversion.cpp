@@ -104,6 +104,20 @@ TEST(Inversion, CollapsedAxisStillInverts) {
   EXPECT_NEAR(dv(m.material.y, 0.7), 0.0, 1e-7);  // 1e-7: v is ill-conditioned by 1/u near the axis
 }
 
+TEST(Inversion, PointsNearACollapsedAxisAreAllFound) {
+  // Near u = 0 of a contour-like solid the nearest samples sit on the axis, where x_v = 0: the
+  // third round of starts (inversion_starts) comes in from the side. 1e-9 model sizes.
+  const BSplineSolid s = bsolid::fit_solid(AxisTube{}, {{3, 10, 4}, {1, 2, 2}});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(0, 1);
+  int found = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double u = 0.05 * U(rng) * U(rng);
+    found += bsolid::invert_point(s, s.evaluate(u, U(rng), U(rng))).inside;
+  }
+  EXPECT_EQ(found, 400);
+}
+
 TEST(Inversion, GridNearestIsTheClosestSample) {
   const BSplineSolid s = bent();
   const bsolid::InversionGrid g(s, 2);

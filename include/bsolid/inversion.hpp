@@ -166,17 +166,50 @@ inline MaterialPoint refine_material_point(const BSplineSolid& solid, const Poin
   return out;
 }
 
-/// Material coordinates of one point, starting from the grid's nearest samples.
+/// The starting points of round `round` (0, 1, 2) for x: the nearest `starts` samples; then the
+/// next 3 `starts`; then, for the nearest `starts` samples, the same u and w a quarter of the way
+/// into the domain's first span in u, at 8 values of v: a point near a collapsed axis (u = 0 of
+/// a contour solid, where x_v = 0 and no step can turn v) is reached from the side it lies on.
+inline std::vector<Point> inversion_starts(const BSplineSolid& solid, const InversionGrid& grid,
+                                           const Point& x, int starts, int round) {
+  if (round == 0) return grid.nearest(x, starts);
+  if (round == 1) {
+    std::vector<Point> s = grid.nearest(x, 4 * starts);
+    s.erase(s.begin(),
+            s.begin() + std::min<std::ptrdiff_t>(starts, static_cast<std::ptrdiff_t>(s.size())));
+    return s;
+  }
+  const KnotVector& ku = solid.knots(0);
+  const KnotVector& kv = solid.knots(1);
+  double first = ku.upper();
+  for (int i = ku.degree; i < ku.size(); ++i)
+    if (ku.knots[i + 1] > ku.knots[i]) {
+      first = ku.knots[i + 1];
+      break;
+    }
+  std::vector<Point> s;
+  for (const Point& p : grid.nearest(x, starts))
+    for (int j = 0; j < 8; ++j) {
+      const double u = p.x <= ku.lower() ? ku.lower() + 0.25 * (first - ku.lower()) : p.x;
+      s.push_back(Point(u, kv.lower() + kv.period() * j / 8, p.z));
+    }
+  return s;
+}
+
+/// Material coordinates of one point, starting from the grid's nearest samples (and, for a point
+/// not found inside, from more: inversion_starts).
 inline MaterialPoint invert_point(const BSplineSolid& solid, const InversionGrid& grid,
                                   const Point& x, const InversionOptions& options = {}) {
   MaterialPoint best;
   best.residual = INFINITY;
-  for (const Point& start : grid.nearest(x, options.starts)) {
-    const MaterialPoint m = refine_material_point(solid, x, start, options.max_iterations);
-    if (m.residual < best.residual) best = m;
-    if (best.residual <= 1e-15 * solid.model_size()) break;
-  }
-  best.inside = best.residual <= inversion_tolerance(solid, options);
+  const double tol = inversion_tolerance(solid, options);
+  for (int round = 0; round < 3 && !(best.residual <= tol); ++round)
+    for (const Point& start : inversion_starts(solid, grid, x, options.starts, round)) {
+      const MaterialPoint m = refine_material_point(solid, x, start, options.max_iterations);
+      if (m.residual < best.residual) best = m;
+      if (best.residual <= 1e-15 * solid.model_size()) break;
+    }
+  best.inside = best.residual <= tol;
   return best;
 }
 
