@@ -77,6 +77,40 @@ TEST(Contraction, FreeEndShortensAtConstantVolumeAndBulges) {
   EXPECT_LT(worst, 5e-3);
 }
 
+TEST(Contraction, MassesSumToTheExactMass) {
+  // m_I = density * integral of N_I det J: partition of unity makes the sum density * V (exact
+  // Gauss-Legendre); on a bent solid too. 1e-12 relative: rounding of a few hundred terms.
+  BSplineSolid b = block(40);
+  b.set_control_point(1, 1, 3, b.control_point(1, 1, 3) + Point(2, 1, 0));
+  ContractionSetup s;
+  const Contraction c(b, s);
+  double m = 0;
+  for (double x : c.masses()) {
+    EXPECT_GT(x, 0);
+    m += x;
+  }
+  const double expected = s.material.density * volume(b) * 1e-9;  // mm^3 -> m^3
+  EXPECT_NEAR(m, expected, 1e-12 * expected);
+}
+
+TEST(Contraction, StableAtLargerSteps) {
+  // The implicit step: 5 ms steps on the free contraction stay finite, hold the volume (0.2%
+  // measured) and shorten within 20% as far as 1 ms steps do (measured 14%: first order in dt;
+  // 0.25 ms and 1 ms differ by 0.8%).
+  const auto run = [](double dt) {
+    ContractionSetup s;
+    s.ends = EndCondition::Free;
+    Contraction c(block(40), s);
+    for (int i = 0; i < static_cast<int>(std::lround(0.03 / dt)); ++i) c.step(dt);
+    EXPECT_LT(std::abs(c.volume_now() / c.rest_volume() - 1), 5e-3);
+    return 40 - c.length();
+  };
+  const double fine = run(1e-3), coarse = run(5e-3);
+  ASSERT_TRUE(std::isfinite(coarse));
+  EXPECT_GT(fine, 5);  // mm in 30 ms
+  EXPECT_NEAR(coarse, fine, 0.2 * fine);
+}
+
 TEST(Contraction, ZeroActivationStaysAtRest) {
   for (EndCondition e : {EndCondition::Isometric, EndCondition::Free}) {
     ContractionSetup s;
