@@ -111,6 +111,20 @@ TEST(Contraction, StableAtLargerSteps) {
   EXPECT_NEAR(coarse, fine, 0.2 * fine);
 }
 
+TEST(Contraction, PrescribedInsertionMotion) {
+  // Isometric ends with the insertion moving at 100 mm/s: after 50 ms the muscle is 5 mm longer
+  // (exactly: the held face is moved, not simulated), and being stretched past its optimal length
+  // while active, its tendon force exceeds the isometric force at rest length.
+  ContractionSetup s;
+  s.insertion_velocity = 100;
+  Contraction c(block(40), s);
+  ContractionSetup h;
+  Contraction held(block(40), h);
+  for (int i = 0; i < 50; ++i) c.step(1e-3), held.step(1e-3);
+  EXPECT_NEAR(c.length(), 45.0, 1e-9);
+  EXPECT_GT(c.tendon_force(), held.tendon_force());
+}
+
 TEST(Contraction, ZeroActivationStaysAtRest) {
   for (EndCondition e : {EndCondition::Isometric, EndCondition::Free}) {
     ContractionSetup s;
