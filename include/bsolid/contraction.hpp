@@ -13,7 +13,8 @@
 // - Fibres: link (i, j, k)-(i, j, k+1) adds the tension F (a f_L(l) f_V(v) + f_PE(l)), l the link's
 //   length over its optimal length (its rest length times L_opt / L_rest, L the mean length of the
 //   control polygons along w), v its lengthening rate in optimal lengths per second; F = the
-//   maximum isometric force (default: max_stress * V / L_rest) shared equally by the columns. The
+//   maximum isometric force (default: max_stress * V / L_rest) shared by the columns (i, j) in
+//   proportion to their control points' masses. The
 //   link's activation a follows the excitation e(t) * pattern(u, v, w) at the link's midpoint
 //   through Thelen's activation dynamics.
 // - Integration: linearly implicit (backward) Euler, (M + dt C + dt^2 K) dv = dt (f + dt K v), with
@@ -39,6 +40,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <set>
 #include <vector>
 
 namespace bsolid {
@@ -255,7 +257,7 @@ class Contraction {
   }
   double fibre_force_at(const Point& m) const {
     const std::size_t f = nearest_fibre(m);
-    return fibre_tension(f) / fmax_link_;
+    return fibre_tension(f) / fmax_[f];
   }
   /// Distinct control point positions now and at rest (metres), and their masses (kg).
   const std::vector<Point>& positions() const { return x_; }
@@ -315,6 +317,8 @@ class Contraction {
 
   void build_links() {
     const double tiny = 1e-9 * rest_.model_size() * setup_.unit;
+    // Links between the same two points (the copies of a collapsed axis) count once.
+    std::set<std::pair<std::size_t, std::size_t>> seen;
     for (int k = 0; k < m_[2]; ++k)
       for (int j = 0; j < m_[1]; ++j)
         for (int i = 0; i < m_[0]; ++i)
@@ -336,6 +340,8 @@ class Contraction {
                 if (A == Bn) continue;
                 const double L = glm::length(x_[Bn] - x_[A]);
                 if (L <= tiny) continue;
+                const auto key = std::minmax(rep_[A], rep_[Bn]);
+                if (!seen.insert({key.first, key.second}).second) continue;
                 if (di == 0 && dj == 0 && dk == 1) {
                   fibre_.push_back(links_.size());
                   fibre_k_.push_back(k);
@@ -349,16 +355,32 @@ class Contraction {
       L.k = setup_.material.stiffness * V / (nl * L.rest * L.rest);
       L.c = setup_.material.viscosity * V / (nl * L.rest * L.rest);
     }
-    // Fibre length at rest: the mean control polygon length along w.
-    double total = 0;
-    for (std::size_t f : fibre_) total += links_[f].rest;
-    const double columns = static_cast<double>(m_[0]) * m_[1];
-    const double Lrest = total / columns;
+    // Each column (i, j) of fibre links carries the share of F_max of its control points' masses
+    // (basis-function integrals: its share of the cross-section, summed along w); the copies of a
+    // collapsed axis give theirs to the one column that has links.
+    std::vector<double> column(static_cast<std::size_t>(m_[0]) * m_[1], 0.0);
+    for (int k = 0; k < m_[2]; ++k)
+      for (int j = 0; j < m_[1]; ++j)
+        for (int i = 0; i < m_[0]; ++i) {
+          const std::size_t r = rep_[node(i, j, k)];
+          column[r % column.size()] += mass_[node(i, j, k)];
+        }
+    double total_mass = 0;
+    for (std::size_t f : fibre_) total_mass += column[links_[f].a % column.size()];
+    total_mass /= std::max(1, m_[2] - 1);
+    // The rest fibre length: the columns' control polygon lengths along w, weighted by share.
+    double Lrest = 0;
+    share_.clear();
+    for (std::size_t f : fibre_) {
+      share_.push_back(column[links_[f].a % column.size()] / total_mass);
+      Lrest += share_.back() * links_[f].rest;
+    }
     lopt_ratio_ =
         setup_.optimal_fibre_length > 0 ? setup_.optimal_fibre_length * setup_.unit / Lrest : 1.0;
     fmax_total_ = setup_.max_isometric_force > 0 ? setup_.max_isometric_force
                                                  : setup_.material.max_stress * V / Lrest;
-    fmax_link_ = fmax_total_ / columns;
+    fmax_.clear();
+    for (double sh : share_) fmax_.push_back(fmax_total_ * sh);
     // Each fibre link's excitation pattern at its midpoint (Greville abscissae).
     std::array<std::vector<double>, 3> g;
     for (int d = 0; d < 3; ++d) g[d] = greville_abscissae(rest_, d);
@@ -383,8 +405,8 @@ class Contraction {
     const double vel = glm::dot(d / len, v_[L.b] - v_[L.a]) / lopt;
     const HillParameters& h = setup_.material.hill;
     const double a = activation_[f];
-    return fmax_link_ * (a * active_force_length(len / lopt, h) * force_velocity(vel, a, h) +
-                         passive_force_length(len / lopt, h));
+    return fmax_[f] * (a * active_force_length(len / lopt, h) * force_velocity(vel, a, h) +
+                       passive_force_length(len / lopt, h));
   }
 
   // Internal forces into `force`; with T, also dt^2 K + dt C (K = -df/dx, C = -df/dv, their
@@ -404,12 +426,13 @@ class Contraction {
         const double lopt = L.rest * lopt_ratio_, ln = len / lopt, vn = vr / lopt;
         const double a = activation_[f];
         const double fl = active_force_length(ln, h), fv = force_velocity(vn, a, h);
-        tension += fmax_link_ * (a * fl * fv + passive_force_length(ln, h));
-        kk += std::max(0.0, fmax_link_ *
-                                (a * active_force_length_slope(ln, h) * fv +
-                                 passive_force_length_slope(ln, h)) /
-                                lopt);
-        cc += fmax_link_ * a * fl * force_velocity_slope(vn, a, h) / lopt;
+        const double F = fmax_[f];
+        tension += F * (a * fl * fv + passive_force_length(ln, h));
+        kk += std::max(
+            0.0,
+            F * (a * active_force_length_slope(ln, h) * fv + passive_force_length_slope(ln, h)) /
+                lopt);
+        cc += F * a * fl * force_velocity_slope(vn, a, h) / lopt;
       }
       force[L.a] += tension * n;
       force[L.b] -= tension * n;
@@ -534,7 +557,8 @@ class Contraction {
   std::vector<Point> fibre_uvw_, fibre_material_;
   std::vector<double> pattern_, activation_;
   Vector axis_{0.0};
-  double V0_ = 0, L0_ = 0, t_ = 0, lopt_ratio_ = 1, fmax_total_ = 0, fmax_link_ = 0;
+  double V0_ = 0, L0_ = 0, t_ = 0, lopt_ratio_ = 1, fmax_total_ = 0;
+  std::vector<double> share_, fmax_;  // per fibre link: its column's share of F_max, and its F_max
 };
 
 }  // namespace bsolid
