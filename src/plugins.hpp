@@ -3,6 +3,7 @@
 #include <bsolid/io/fibre_output.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/io/outputs.hpp>
+#include <bsolid/io/solid_file.hpp>
 
 #include "json_util.hpp"
 
@@ -21,6 +22,10 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
 /// the triangle mesh (vertices, triangles) `source` (mesh_input.cpp, CGAL AABB tree).
 void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& vertices,
                       const std::vector<std::array<int, 3>>& triangles, FitReport& report);
+
+// A solid file's object of either form (the file's root, or one embedded in another file, such as
+// a nested file's "inner"); `regions_path`, when given, receives the JSON path of "regions".
+SolidsFile read_solids_node(const Node& root, std::string* regions_path = nullptr);
 
 // Output writers: each writes `path` directly (the caller makes it atomic). The meshes take every
 // region, each sampled at output_resolution(its solid, options).
