@@ -37,6 +37,7 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <string>
 
 namespace bsolid::view {
 
@@ -430,7 +431,13 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
     // Text sized by the picture, not squeezed to the bar's width (which makes titles unreadable).
     sb->UnconstrainedFontSizeOn();
     const int font = std::max(8, options.size[1] / 30);
-    sb->GetTitleTextProperty()->SetFontSize(font * 4 / 5);
+    // A long field name (JacobianDeterminant) shrinks to the strip's width: ~0.6 font sizes a
+    // glyph.
+    const std::string title = parse_field(options.color).name;
+    const double strip = 0.16 * options.size[0];
+    const int fits =
+        static_cast<int>(0.95 * strip / (0.6 * std::max<std::size_t>(title.size(), 1)));
+    sb->GetTitleTextProperty()->SetFontSize(std::max(6, std::min(font * 4 / 5, fits)));
     sb->GetLabelTextProperty()->SetFontSize(font);
     for (vtkTextProperty* t : {sb->GetTitleTextProperty(), sb->GetLabelTextProperty()}) {
       t->SetColor(0, 0, 0);
