@@ -15,19 +15,31 @@ const BSplineSolid& solid64() {
 }
 }  // namespace
 
-static void BM_EvaluatePoints(benchmark::State& state) {
+static void evaluate_random_points(benchmark::State& state, PointsKernel kernel) {
   const BSplineSolid& s = solid64();
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   std::vector<Point> params(1000000);
   for (auto& p : params) p = Point(U(rng), U(rng), U(rng));
   for (auto _ : state) {
-    std::vector<Point> x = evaluate_points(s, params);
+    std::vector<Point> x = evaluate_points(s, params, kernel);
     benchmark::DoNotOptimize(x.data());
   }
   state.counters["points"] = double(params.size());
 }
+
+// The kernel this CPU gets (AVX2 when it has it).
+static void BM_EvaluatePoints(benchmark::State& state) {
+  if (!points_avx2_available()) state.SetLabel("no AVX2: baseline kernel");
+  evaluate_random_points(state, PointsKernel::automatic);
+}
 BENCHMARK(BM_EvaluatePoints)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same with the baseline kernel (two points per SSE2 register), the baseline of the above.
+static void BM_EvaluatePointsSSE2(benchmark::State& state) {
+  evaluate_random_points(state, PointsKernel::baseline);
+}
+BENCHMARK(BM_EvaluatePointsSSE2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The part of BM_EvaluatePoints no kernel can speed up: the result vector of 1e6 points (24 MB),
 // allocated and zeroed by std::vector.

@@ -335,6 +335,13 @@ TEST(Solid, EvaluatePoints) {
   EXPECT_TRUE(bsolid::evaluate_points(s, {}).empty());
 }
 
+// The point kernels to test: the baseline, and the AVX2 ones when this CPU runs them.
+std::vector<bsolid::PointsKernel> point_kernels() {
+  std::vector<bsolid::PointsKernel> k{bsolid::PointsKernel::baseline};
+  if (bsolid::points_avx2_available()) k.push_back(bsolid::PointsKernel::avx2);
+  return k;
+}
+
 TEST(Solid, EvaluatePointsKernelsMatchNaiveSum) {
   // evaluate_points runs kernels compiled for each degree combination 1..3 per direction. Every
   // combination, each direction both open and closed, uniform and not: the values must be those of
@@ -381,14 +388,17 @@ TEST(Solid, EvaluatePointsKernelsMatchNaiveSum) {
           double S = 0;
           for (int d = 0; d < 3; ++d) S += 2 * s.degree(d) / min_gap(s.knots(d));
           const double tol = 1e-13 + std::sqrt(3.0) * 4.5e-16 * S;
-          const std::vector<Point> x = bsolid::evaluate_points(s, params);
-          ASSERT_EQ(x.size(), params.size());
-          for (std::size_t i = 0; i < params.size(); ++i) {
-            const Point& q = params[i];
-            const std::string at = "at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
-                                   ", " + std::to_string(q.z) + ")";
-            ASSERT_EQ(x[i], s.evaluate(q.x, q.y, q.z)) << at;
-            expect_near(x[i], naive_eval(s, q.x, q.y, q.z), tol, at);
+          for (const bsolid::PointsKernel kernel : point_kernels()) {
+            SCOPED_TRACE("kernel " + std::to_string(int(kernel)));
+            const std::vector<Point> x = bsolid::evaluate_points(s, params, kernel);
+            ASSERT_EQ(x.size(), params.size());
+            for (std::size_t i = 0; i < params.size(); ++i) {
+              const Point& q = params[i];
+              const std::string at = "at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
+                                     ", " + std::to_string(q.z) + ")";
+              ASSERT_EQ(x[i], s.evaluate(q.x, q.y, q.z)) << at;
+              expect_near(x[i], naive_eval(s, q.x, q.y, q.z), tol, at);
+            }
           }
         }
 }
@@ -421,11 +431,50 @@ TEST(Solid, EvaluatePointsLargeLatticeMatchesEvaluate) {
         }
     }
     if (params.size() % 2 == 0) params.emplace_back(U(rng), U(rng), U(rng));
-    const std::vector<Point> x = bsolid::evaluate_points(s, params);
-    ASSERT_EQ(x.size(), params.size());
-    for (std::size_t i = 0; i < params.size(); ++i)
-      ASSERT_EQ(x[i], s.evaluate(params[i].x, params[i].y, params[i].z)) << i;
+    for (const bsolid::PointsKernel kernel : point_kernels()) {
+      SCOPED_TRACE("kernel " + std::to_string(int(kernel)));
+      const std::vector<Point> x = bsolid::evaluate_points(s, params, kernel);
+      ASSERT_EQ(x.size(), params.size());
+      for (std::size_t i = 0; i < params.size(); ++i)
+        ASSERT_EQ(x[i], s.evaluate(params[i].x, params[i].y, params[i].z)) << i;
+    }
   }
+}
+
+TEST(Solid, EvaluatePointsAvx2MatchesBaseline) {
+  // The AVX2 kernels (one point per register) and the baseline ones (two points per SSE2
+  // register) do the same operations in the same order: bit-identical results, for every degree
+  // combination 1..3, open and closed, uniform and not, point counts not a multiple of 4 (the
+  // padded lanes), parameters inside, outside, on the ends of the domain and on every knot.
+  if (!bsolid::points_avx2_available()) GTEST_SKIP() << "no AVX2 on this CPU or build";
+  std::mt19937_64 rng(60);
+  std::uniform_real_distribution<double> U(-0.5, 1.5);
+  int combo = 0;
+  for (int pu = 1; pu <= 3; ++pu)
+    for (int pv = 1; pv <= 3; ++pv)
+      for (int pw = 1; pw <= 3; ++pw, ++combo) {
+        const int p[3] = {pu, pv, pw};
+        std::array<Dir, 3> dirs;
+        for (int d = 0; d < 3; ++d)
+          dirs[d] = Dir{p[d], p[d] + 3 + (combo + 2 * d) % 5, ((combo >> d) & 1) != 0,
+                        ((combo + d) % 4) != 0};
+        const BSplineSolid s = make_solid(dirs, rng);
+        SCOPED_TRACE(describe(s));
+        std::vector<Point> params(200 + combo % 4);
+        for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
+        for (int c = 0; c < 8; ++c) params.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+        for (int d = 0; d < 3; ++d)  // every knot, where the span lookup corrects its guess
+          for (int i = s.degree(d); i <= s.count(d); ++i) {
+            Point q(U(rng), U(rng), U(rng));
+            q[d] = s.knots(d).knots[i];
+            params.push_back(q);
+          }
+        const std::vector<Point> a = bsolid::evaluate_points(s, params, bsolid::PointsKernel::avx2);
+        const std::vector<Point> b =
+            bsolid::evaluate_points(s, params, bsolid::PointsKernel::baseline);
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
+      }
 }
 
 TEST(Solid, ClosedDirectionContinuousAcrossSeam) {

@@ -25,6 +25,15 @@
 #include <emmintrin.h>
 #define BSOLID_POINTS_SSE2 1
 #endif
+// AVX2 point kernels, compiled as function versions for any x86-64 target with GCC or Clang and
+// chosen at run time (evaluate_points): the library still runs on a CPU without AVX2. Not "fma":
+// the kernels must round as evaluate() does, and with FMA enabled the compiler may fuse a multiply
+// and an add.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define BSOLID_POINTS_AVX2 1
+#define BSOLID_TARGET_AVX2 __attribute__((target("avx2")))
+#endif
 #if defined(__GNUC__) && !defined(__clang__)
 #define BSOLID_UNROLL _Pragma("GCC unroll 4")
 #elif defined(__clang__)
@@ -313,6 +322,20 @@ void points_basis(const PointsDirection& d, int comp, const Point* params, const
   }
 }
 
+#ifdef BSOLID_POINTS_SSE2
+// The (PV + 1) (PW + 1) rows of PU + 1 control points a point at lattice address p reads.
+template <int PU, int PV, int PW>
+[[gnu::always_inline]] inline void points_prefetch_rows(const double* p, std::ptrdiff_t nu3,
+                                                        std::ptrdiff_t plane3) {
+  for (int c = 0; c <= PW; ++c)
+    for (int b = 0; b <= PV; ++b) {
+      const char* r = reinterpret_cast<const char*>(p + c * plane3 + b * nu3);
+      _mm_prefetch(r, _MM_HINT_T0);
+      _mm_prefetch(r + (3 * (PU + 1) - 1) * sizeof(double), _MM_HINT_T0);
+    }
+}
+#endif
+
 // evaluate() for degrees known at compile time, over the block of points params[idx[0..n)],
 // results to out[idx[i]]. The same operations in the same order as BSplineSolid::evaluate (except
 // that each sum starts from its first term instead of 0 + it, which can only change the sign of a
@@ -336,12 +359,7 @@ void points_block_fixed(const PointsSetup& S, const Point* params, const std::ui
   const double* q = reinterpret_cast<const double*>(S.q);
   const std::ptrdiff_t nu3 = 3 * nu, plane3 = 3 * plane;  // row and plane strides in doubles
   const auto prefetch_rows = [&](const double* p) {
-    for (int c = 0; c <= PW; ++c)
-      for (int b = 0; b <= PV; ++b) {
-        const char* r = reinterpret_cast<const char*>(p + c * plane3 + b * nu3);
-        _mm_prefetch(r, _MM_HINT_T0);
-        _mm_prefetch(r + (3 * (PU + 1) - 1) * sizeof(double), _MM_HINT_T0);
-      }
+    points_prefetch_rows<PU, PV, PW>(p, nu3, plane3);
   };
   // Prefetch distance, in points, for the control points of this block.
   constexpr int kAhead = 4;
@@ -411,6 +429,147 @@ void points_block_fixed(const PointsSetup& S, const Point* params, const std::ui
 #endif
 }
 
+#ifdef BSOLID_POINTS_AVX2
+// base[i[l]] in lane l (a masked gather from zero, which keeps GCC's -Wmaybe-uninitialized quiet).
+BSOLID_TARGET_AVX2 [[gnu::always_inline]] inline __m256d points_gather(const double* base,
+                                                                       __m128i i) {
+  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, i,
+                                  _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
+}
+
+// points_basis for a uniform knot vector, four points per AVX2 register; the same operations as
+// the scalar version (to_domain, span guess and correction, Horner sums), hence the same values.
+// idx[0..n) is padded to a multiple of 4 (within kPointsBlock) by repeating its last entry.
+template <int P>
+BSOLID_TARGET_AVX2 void points_basis_avx2(const PointsDirection& d, int comp, const Point* params,
+                                          const std::uint32_t* idx, int n, std::ptrdiff_t stride,
+                                          double (*N)[kPointsBlock], std::ptrdiff_t* off) {
+  if (!d.finder.uniform) {
+    points_basis<P>(d, comp, params, idx, n, stride, N, off);
+    return;
+  }
+  constexpr int w = P + 1;
+  const PointsDirection dir = d;
+  const SpanFinder& f = dir.finder;
+  const double* t = dir.t.data();
+  const double* param = &params[0][comp];
+  const __m256d a = _mm256_set1_pd(dir.a), b = _mm256_set1_pd(dir.b), T = _mm256_sub_pd(b, a);
+  const __m256d fa = _mm256_set1_pd(f.a), inv_h = _mm256_set1_pd(f.inv_h);
+  const __m128i vp = _mm_set1_epi32(P), top = _mm_set1_epi32(f.spans - 1);
+  const __m128i zero = _mm_setzero_si128(), ww = _mm_set1_epi32(w * w);
+  const __m256i vstride = _mm256_set1_epi64x(stride);
+  const int last = P + f.spans - 1;
+  for (int i = 0; i < n; i += 4) {
+    const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx + i));
+    __m256d u = points_gather(param, _mm_add_epi32(j, _mm_add_epi32(j, j)));
+    // PointsDirection::to_domain.
+    if (!dir.closed) {
+      u = _mm256_blendv_pd(u, b, _mm256_cmp_pd(b, u, _CMP_LT_OQ));
+      u = _mm256_blendv_pd(u, a, _mm256_cmp_pd(u, a, _CMP_LT_OQ));
+    } else {
+      const __m256d in =
+          _mm256_and_pd(_mm256_cmp_pd(u, a, _CMP_GE_OQ), _mm256_cmp_pd(u, b, _CMP_LT_OQ));
+      if (_mm256_movemask_pd(in) != 15) {
+        __m256d x = _mm256_sub_pd(u, a);
+        x = _mm256_sub_pd(x, _mm256_mul_pd(_mm256_floor_pd(_mm256_div_pd(x, T)), T));
+        const __m256d r = _mm256_blendv_pd(_mm256_add_pd(a, x), a, _mm256_cmp_pd(x, T, _CMP_GE_OQ));
+        u = _mm256_blendv_pd(r, u, in);
+      }
+    }
+    // SpanFinder::find, uniform case: the guess, then the rare correction at knots lane by lane.
+    __m128i s = _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_sub_pd(u, fa), inv_h));
+    s = _mm_add_epi32(vp, _mm_min_epi32(_mm_max_epi32(s, zero), top));
+    __m256d ts = points_gather(t, s);
+    const __m256d ts1 = points_gather(t + 1, s);
+    if (_mm256_movemask_pd(
+            _mm256_or_pd(_mm256_cmp_pd(u, ts, _CMP_LT_OQ), _mm256_cmp_pd(u, ts1, _CMP_GE_OQ)))) {
+      alignas(32) double ul[4];
+      alignas(16) int sl[4];
+      _mm256_store_pd(ul, u);
+      _mm_store_si128(reinterpret_cast<__m128i*>(sl), s);
+      for (int l = 0; l < 4; ++l) {
+        while (sl[l] > P && ul[l] < t[sl[l]]) --sl[l];
+        while (sl[l] < last && ul[l] >= t[sl[l] + 1]) ++sl[l];
+      }
+      s = _mm_load_si128(reinterpret_cast<const __m128i*>(sl));
+      ts = points_gather(t, s);
+    }
+    // SpanPolynomials::evaluate_values<P>.
+    const __m128i sp = _mm_sub_epi32(s, vp);
+    const __m256d tau = _mm256_mul_pd(_mm256_sub_pd(u, ts), points_gather(dir.poly.inv_h, sp));
+    const __m128i c = _mm_mullo_epi32(sp, ww);
+    for (int r = 0; r <= P; ++r) {
+      const double* cr = dir.poly.coef + r * w;
+      __m256d x = points_gather(cr + P, c);
+      for (int k = P - 1; k >= 0; --k)
+        x = _mm256_add_pd(_mm256_mul_pd(x, tau), points_gather(cr + k, c));
+      _mm256_store_pd(&N[r][i], x);
+    }
+    __m256i* o = reinterpret_cast<__m256i*>(off + i);
+    _mm256_store_si256(o, _mm256_add_epi64(_mm256_load_si256(o),
+                                           _mm256_mul_epi32(_mm256_cvtepi32_epi64(sp), vstride)));
+  }
+}
+
+// points_block_fixed with one point at a time, its three coordinates in lanes 0-2 of an AVX
+// register: one load serves a whole control point, and the sums are those of
+// BSplineSolid::evaluate, term for term (lane 3 carries a neighbouring coordinate, discarded).
+template <int PU, int PV, int PW>
+BSOLID_TARGET_AVX2 void points_block_avx2(const PointsSetup& S, const Point* params,
+                                          const std::uint32_t* idx, int n, int next_n, Point* out) {
+  static_assert(sizeof(std::ptrdiff_t) == 8 && kPointsBlock % 4 == 0);
+  alignas(32) double Nu[PU + 1][kPointsBlock], Nv[PV + 1][kPointsBlock], Nw[PW + 1][kPointsBlock];
+  alignas(32) std::ptrdiff_t off[kPointsBlock] = {};
+  alignas(16) std::uint32_t id[kPointsBlock];
+  for (int i = 0; i < n; ++i) id[i] = idx[i];
+  for (int i = n; i % 4; ++i) id[i] = idx[n - 1];
+  const std::ptrdiff_t nu = S.nu, plane = S.plane;
+  points_basis_avx2<PU>(S.dir[0], 0, params, id, n, 1, Nu, off);
+  points_basis_avx2<PV>(S.dir[1], 1, params, id, n, nu, Nv, off);
+  points_basis_avx2<PW>(S.dir[2], 2, params, id, n, plane, Nw, off);
+  const double* q = reinterpret_cast<const double*>(S.q);
+  const std::ptrdiff_t nu3 = 3 * nu, plane3 = 3 * plane;
+  constexpr int kAhead = 4;  // prefetch distance in points
+  for (int i = 0; i < kAhead && i < n; ++i)
+    points_prefetch_rows<PU, PV, PW>(q + 3 * off[i], nu3, plane3);
+  for (int i = 0; i < n; ++i) {
+    const double* p = q + 3 * off[i];
+    if (i + kAhead < n) points_prefetch_rows<PU, PV, PW>(q + 3 * off[i + kAhead], nu3, plane3);
+    if (i < next_n) {
+      const char* t = reinterpret_cast<const char*>(params + idx[n + i]);
+      _mm_prefetch(t, _MM_HINT_T0);
+      _mm_prefetch(t + 2 * sizeof(double), _MM_HINT_T0);
+      const char* o = reinterpret_cast<const char*>(out + idx[n + i]);
+      _mm_prefetch(o, _MM_HINT_T0);
+      _mm_prefetch(o + 2 * sizeof(double), _MM_HINT_T0);
+    }
+    __m256d bu[PU + 1], bv[PV + 1], x = _mm256_setzero_pd();
+    for (int a = 0; a <= PU; ++a) bu[a] = _mm256_broadcast_sd(&Nu[a][i]);
+    for (int b = 0; b <= PV; ++b) bv[b] = _mm256_broadcast_sd(&Nv[b][i]);
+    BSOLID_UNROLL for (int c = 0; c <= PW; ++c) {
+      __m256d xv = _mm256_setzero_pd();
+      BSOLID_UNROLL for (int b = 0; b <= PV; ++b) {
+        const double* r = p + c * plane3 + b * nu3;
+        __m256d xu = _mm256_mul_pd(_mm256_loadu_pd(r), bu[0]);
+        BSOLID_UNROLL for (int a = 1; a < PU; ++a) xu =
+            _mm256_add_pd(xu, _mm256_mul_pd(_mm256_loadu_pd(r + 3 * a), bu[a]));
+        // The row's last point, loaded from one double before it so as not to read past the
+        // lattice, then rotated into lanes 0-2.
+        const __m256d ql = _mm256_permute4x64_pd(_mm256_loadu_pd(r + 3 * PU - 1), 0x39);
+        xu = _mm256_add_pd(xu, _mm256_mul_pd(ql, bu[PU]));
+        const __m256d t = _mm256_mul_pd(bv[b], xu);
+        xv = b == 0 ? t : _mm256_add_pd(xv, t);
+      }
+      const __m256d t = _mm256_mul_pd(_mm256_broadcast_sd(&Nw[c][i]), xv);
+      x = c == 0 ? t : _mm256_add_pd(x, t);
+    }
+    double* o = reinterpret_cast<double*>(out + idx[i]);
+    _mm_storeu_pd(o, _mm256_castpd256_pd128(x));
+    _mm_store_sd(o + 2, _mm256_extractf128_pd(x, 1));
+  }
+}
+#endif
+
 // Any degree and knots: BSplineSolid::basis and the sums of evaluate().
 inline void points_block_general(const PointsSetup& S, const Point* params,
                                  const std::uint32_t* idx, int n, int, Point* out) {
@@ -444,20 +603,44 @@ using PointsBlockFn = void (*)(const PointsSetup&, const Point*, const std::uint
                                Point*);
 
 // The kernel for degrees (pu, pv, pw), or null when they are not specialised (1..3 each).
+// The AVX2 versions when `avx2` (the caller checked the CPU).
 template <int PU = 1, int PV = 1, int PW = 1>
-PointsBlockFn points_kernel(int pu, int pv, int pw) {
-  if (PU == pu && PV == pv && PW == pw) return &points_block_fixed<PU, PV, PW>;
-  if constexpr (PW < 3) return points_kernel<PU, PV, PW + 1>(pu, pv, pw);
-  if constexpr (PW == 3 && PV < 3) return points_kernel<PU, PV + 1, 1>(pu, pv, pw);
-  if constexpr (PW == 3 && PV == 3 && PU < 3) return points_kernel<PU + 1, 1, 1>(pu, pv, pw);
+PointsBlockFn points_kernel(int pu, int pv, int pw, [[maybe_unused]] bool avx2) {
+  if (PU == pu && PV == pv && PW == pw) {
+#ifdef BSOLID_POINTS_AVX2
+    if (avx2) return &points_block_avx2<PU, PV, PW>;
+#endif
+    return &points_block_fixed<PU, PV, PW>;
+  }
+  if constexpr (PW < 3) return points_kernel<PU, PV, PW + 1>(pu, pv, pw, avx2);
+  if constexpr (PW == 3 && PV < 3) return points_kernel<PU, PV + 1, 1>(pu, pv, pw, avx2);
+  if constexpr (PW == 3 && PV == 3 && PU < 3) return points_kernel<PU + 1, 1, 1>(pu, pv, pw, avx2);
   return nullptr;
 }
 
 }  // namespace detail
 
-/// x at many material points (params[i] = (u, v, w)), in parallel; the same values as evaluate().
-inline std::vector<Point> evaluate_points(const BSplineSolid& solid,
-                                          std::span<const Point> params) {
+/// The compiled kernels evaluate_points runs for degrees 1-3: all give the same values.
+enum class PointsKernel {
+  automatic,  ///< AVX2 when this CPU has it, else baseline
+  baseline,   ///< two points per SSE2 register on x86-64, scalar elsewhere
+  avx2,       ///< one point per AVX2 register (falls back to baseline without AVX2)
+};
+
+/// Whether this build and CPU run the AVX2 kernels (checked once).
+inline bool points_avx2_available() {
+#ifdef BSOLID_POINTS_AVX2
+  static const bool yes = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+  return yes;
+#else
+  return false;
+#endif
+}
+
+/// x at many material points (params[i] = (u, v, w)), in parallel; the same values as evaluate(),
+/// whichever `kernel`.
+inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<const Point> params,
+                                          PointsKernel kernel_choice = PointsKernel::automatic) {
   std::vector<Point> out(params.size());
   const std::ptrdiff_t N = static_cast<std::ptrdiff_t>(params.size());
   if (N == 0) return out;
@@ -479,7 +662,9 @@ inline std::vector<Point> evaluate_points(const BSplineSolid& solid,
   detail::PointsBlockFn kernel = nullptr;
   bool usable = true;
   for (int d = 0; d < 3; ++d) usable = usable && detail::SolidInternals::poly(solid, d).usable();
-  if (usable) kernel = detail::points_kernel(pu, pv, pw);
+  if (usable)
+    kernel = detail::points_kernel(
+        pu, pv, pw, kernel_choice != PointsKernel::baseline && points_avx2_available());
   if (!kernel) kernel = &detail::points_block_general;
 
   // Locality: random points read p + 1 rows of p + 1 control points in each of p + 1 planes, a
