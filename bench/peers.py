@@ -62,7 +62,7 @@ def main():
     ap.add_argument("--skip-scipy-above", type=int, default=64)
     a = ap.parse_args()
     sizes = [int(s) for s in a.sizes.split(",")]
-    ours = bench_json(a.bench, "BM_FitTensor/(" + "|".join(map(str, sizes)) + ")/|BM_EvaluatePoints/")
+    ours = bench_json(a.bench, "BM_FitTensor/(" + "|".join(map(str, sizes)) + ")/|BM_EvaluatePoints(SSE2)?/")
     print("| N^3 | bsolid TensorFit | splipy interpolate | ratio | scipy make_ndbspl | ratio |")
     print("|---|---|---|---|---|---|")
     for n in sizes:
@@ -83,8 +83,10 @@ def main():
     spl = NdBSpline((t, t, t), c, k)
     pts = np.random.default_rng(2).random((1000000, 3))
     t_nd, _ = best_of(lambda: spl(pts), 3)
-    t_ev = ours["BM_EvaluatePoints/real_time"]
-    print(f"\n1e6 random points: bsolid {t_ev * 1e3:.3g} ms, scipy NdBSpline {t_nd * 1e3:.3g} ms: {t_nd / t_ev:.0f}x")
+    t_ev, t_sse2 = ours["BM_EvaluatePoints/real_time"], ours["BM_EvaluatePointsSSE2/real_time"]
+    print(f"\n1e6 random points: bsolid {t_ev * 1e3:.3g} ms (SSE2 kernel {t_sse2 * 1e3:.3g} ms, "
+          f"{t_sse2 / t_ev:.2f}x), scipy NdBSpline {t_nd * 1e3:.3g} ms: {t_nd / t_ev:.1f}x "
+          f"(SSE2: {t_nd / t_sse2:.1f}x)")
 
 
 if __name__ == "__main__":
