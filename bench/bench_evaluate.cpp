@@ -1,5 +1,6 @@
-// Evaluation: 1e6 random material points (span search + basis per point), and a 100^3 grid by sum
-// factorisation against the same grid evaluated point by point (the baseline run alongside).
+// Evaluation: 1e6 random material points (span search + basis per point) with the kernels this CPU
+// gets and with the SSE2 ones (the baseline run alongside), and a 100^3 grid by sum factorisation
+// against the same grid evaluated point by point.
 #include "bench_common.hpp"
 
 #include <benchmark/benchmark.h>
