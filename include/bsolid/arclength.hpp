@@ -48,7 +48,10 @@ class ArclengthCurve {
     double u = lo + (hi - lo) * (s - s_[k]) / (s_[k + 1] - s_[k]);
     for (int it = 0; it < 50; ++it) {
       const double f = s_[k] + gl(u_[k], u) - s;
-      if (f > 0) hi = u; else lo = u;
+      if (f > 0)
+        hi = u;
+      else
+        lo = u;
       const double speed = glm::length(curve_.tangent(u));
       double next = speed > 0 ? u - f / speed : 0.5 * (lo + hi);
       if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
@@ -81,7 +84,8 @@ class ArclengthCurve {
   }
   void subdivide(double a, double b, double whole, int depth) {
     const double m = 0.5 * (a + b), left = gl(a, m), right = gl(m, b);
-    if (depth < 3 || (depth < 30 && std::abs(left + right - whole) > 1e-14 * std::max(whole, 1e-300))) {
+    if (depth < 3 ||
+        (depth < 30 && std::abs(left + right - whole) > 1e-14 * std::max(whole, 1e-300))) {
       subdivide(a, m, left, depth + 1);
       subdivide(m, b, right, depth + 1);
       return;

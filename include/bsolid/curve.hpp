@@ -15,8 +15,8 @@ class BSplineCurve {
  public:
   BSplineCurve() = default;
 
-  /// `control` holds knots.size() points; for a periodic vector the last `degree` of them must equal
-  /// the first `degree` (use from_distinct() to have them written out).
+  /// `control` holds knots.size() points; for a periodic vector the last `degree` of them must
+  /// equal the first `degree` (use from_distinct() to have them written out).
   BSplineCurve(KnotVector knots, std::vector<Point> control)
       : knots_(std::move(knots)), control_(std::move(control)) {
     validate_knots(knots_);
@@ -64,7 +64,8 @@ class BSplineCurve {
     return x;
   }
 
-  /// Derivatives C^(k)(u), k = 0..order, written to out[0..order] (order <= degree gives non-zero ones).
+  /// Derivatives C^(k)(u), k = 0..order, written to out[0..order] (order <= degree gives non-zero
+  /// ones).
   void derivatives(double u, int order, Point* out) const {
     u = to_domain(u);
     const std::span<const double> t(knots_.knots);

@@ -46,8 +46,10 @@ class EnvelopeLU {
     upper_.assign(col_start_[n], 0.0);
     double scale = 0.0;
     for (const auto& e : entries) {
-      if (e.col < e.row) lower_[row_start_[e.row] + e.col - first_col_[e.row]] += e.value;
-      else upper_[col_start_[e.col] + e.row - first_row_[e.col]] += e.value;
+      if (e.col < e.row)
+        lower_[row_start_[e.row] + e.col - first_col_[e.row]] += e.value;
+      else
+        upper_[col_start_[e.col] + e.row - first_row_[e.col]] += e.value;
       scale = std::max(scale, std::abs(e.value));
     }
     // Crout order: row i of L, then column i of U, each from already finished rows and columns.

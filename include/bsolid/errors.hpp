@@ -24,8 +24,8 @@ class SingularSystem : public Error {
   using Error::Error;
 };
 
-/// Bad input data: names the file, the JSON pointer inside it (RFC 6901, e.g. "/contours/3/points/7")
-/// and what is wrong. Either location may be empty when unknown.
+/// Bad input data: names the file, the JSON pointer inside it (RFC 6901, e.g.
+/// "/contours/3/points/7") and what is wrong. Either location may be empty when unknown.
 class DataError : public Error {
  public:
   DataError(std::string file, std::string json_path, std::string reason)

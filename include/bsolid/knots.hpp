@@ -1,9 +1,10 @@
 #pragma once
 // Knot vectors (The NURBS Book, Sect. 2.2): clamped uniform, clamped user-given, periodic.
 //
-// A KnotVector of degree p holds m + 1 knots t_0 <= ... <= t_m and defines n = m - p basis functions.
-// The domain is [t_p, t_n]. A periodic (closed) knot vector has `distinct() = n - p` control points of
-// its own; the last p control points repeat the first p, so a plain de Boor evaluator reads it as is.
+// A KnotVector of degree p holds m + 1 knots t_0 <= ... <= t_m and defines n = m - p basis
+// functions. The domain is [t_p, t_n]. A periodic (closed) knot vector has `distinct() = n - p`
+// control points of its own; the last p control points repeat the first p, so a plain de Boor
+// evaluator reads it as is.
 #include <bsolid/errors.hpp>
 
 #include <algorithm>
@@ -19,7 +20,8 @@ struct KnotVector {
   std::vector<double> knots;
   bool periodic = false;
 
-  /// Number of basis functions n (= stored control points in this direction, wrapped ones included).
+  /// Number of basis functions n (= stored control points in this direction, wrapped ones
+  /// included).
   int size() const { return static_cast<int>(knots.size()) - degree - 1; }
   /// Number of distinct control points: n, or n - p for a periodic vector.
   int distinct() const { return size() - (periodic ? degree : 0); }
@@ -36,8 +38,9 @@ inline std::string knot_context(int degree, std::size_t count) {
 }  // namespace detail
 
 /// Throws InvalidKnots unless `t` is a knot vector of degree p: p >= 1, at least 2p + 2 knots,
-/// non-decreasing, no multiplicity above p + 1, and a non-empty domain [t_p, t_n]. A periodic vector
-/// must also repeat its spacing: t_{i+n-p} - t_i equals the period for the p knots at each end.
+/// non-decreasing, no multiplicity above p + 1, and a non-empty domain [t_p, t_n]. A periodic
+/// vector must also repeat its spacing: t_{i+n-p} - t_i equals the period for the p knots at each
+/// end.
 inline void validate_knots(const KnotVector& kv) {
   const auto& t = kv.knots;
   const int p = kv.degree;
@@ -47,7 +50,8 @@ inline void validate_knots(const KnotVector& kv) {
     throw InvalidKnots(ctx() + "too few knots (need at least " + std::to_string(2 * p + 2) + ")");
   int mult = 1;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (!std::isfinite(t[i])) throw InvalidKnots(ctx() + "knot " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(t[i]))
+      throw InvalidKnots(ctx() + "knot " + std::to_string(i) + " is not finite");
     if (i == 0) continue;
     if (t[i] < t[i - 1])
       throw InvalidKnots(ctx() + "knots decrease at index " + std::to_string(i) + " (" +
@@ -61,7 +65,8 @@ inline void validate_knots(const KnotVector& kv) {
   if (kv.periodic) {
     const int n = kv.size(), m = n - p;
     if (m < p + 1)
-      throw InvalidKnots(ctx() + "a periodic vector needs at least degree + 1 distinct control points");
+      throw InvalidKnots(ctx() +
+                         "a periodic vector needs at least degree + 1 distinct control points");
     const double T = kv.period(), tol = 1e-12 * (std::abs(T) + std::abs(kv.lower()));
     for (int i = 0; i < 2 * p + 1; ++i)
       if (std::abs(t[i + m] - t[i] - T) > tol)
@@ -74,7 +79,8 @@ inline void validate_knots(const KnotVector& kv) {
 inline KnotVector clamped_uniform_knots(int count, int degree) {
   if (degree < 1 || count < degree + 1)
     throw InvalidKnots("clamped knots of degree " + std::to_string(degree) + " need at least " +
-                       std::to_string(degree + 1) + " control points, got " + std::to_string(count));
+                       std::to_string(degree + 1) + " control points, got " +
+                       std::to_string(count));
   KnotVector kv{degree, std::vector<double>(count + degree + 1), false};
   const int spans = count - degree;
   for (int i = 0; i < count + degree + 1; ++i) {
@@ -107,7 +113,7 @@ inline KnotVector periodic_knots(std::span<const double> breaks, double period, 
                        std::to_string(m));
   KnotVector kv{degree, std::vector<double>(m + 2 * degree + 1), true};
   for (int i = 0; i < m + 2 * degree + 1; ++i) {
-    const int j = i - degree;                       // index into breaks, extended periodically
+    const int j = i - degree;  // index into breaks, extended periodically
     const int q = (j >= 0) ? j / m : -((-j + m - 1) / m);  // floor(j / m)
     kv.knots[i] = breaks[j - q * m] + q * period;
   }

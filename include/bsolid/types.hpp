@@ -1,8 +1,8 @@
 #pragma once
 // Points and vectors of the library: GLM double-precision 3-vectors, so that frames and picking
 // (GLM) and linear algebra (Eigen, through Eigen::Map) share one memory layout.
-#include <glm/vec3.hpp>
 #include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 
 #include <array>
 

@@ -25,8 +25,9 @@ void parallel_for(std::ptrdiff_t n, std::ptrdiff_t grain, const Body& body) {
   tbb::parallel_for(tbb::blocked_range<std::ptrdiff_t>(0, n, std::max<std::ptrdiff_t>(1, grain)),
                     [&](const tbb::blocked_range<std::ptrdiff_t>& r) { body(r.begin(), r.end()); });
 #else
-  const std::ptrdiff_t workers = std::max<std::ptrdiff_t>(
-      1, std::min<std::ptrdiff_t>(std::thread::hardware_concurrency(), n / std::max<std::ptrdiff_t>(1, grain)));
+  const std::ptrdiff_t workers =
+      std::max<std::ptrdiff_t>(1, std::min<std::ptrdiff_t>(std::thread::hardware_concurrency(),
+                                                           n / std::max<std::ptrdiff_t>(1, grain)));
   std::vector<std::thread> pool;
   for (std::ptrdiff_t w = 0; w < workers; ++w)
     pool.emplace_back([&, w] { body(n * w / workers, n * (w + 1) / workers); });
