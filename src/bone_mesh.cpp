@@ -4,6 +4,7 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/bone_mesh.hpp>
 #include "path_util.hpp"
+#include "vtk_util.hpp"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -15,9 +16,7 @@
 #include <OpenMesh/Core/IO/importer/ImporterT.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
-#include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
-#include <vtkCommand.h>
 #include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkObject.h>
@@ -115,24 +114,9 @@ BoneMesh read_vtp(const std::filesystem::path& path) {
   if (!reader->CanReadFile(path.string().c_str()))
     throw DataError(path.string(), "", "not a VTK XML PolyData file");
   reader->SetFileName(path.string().c_str());
-  // Reader errors go to VTK's output window by default; catch them and throw instead.
-  struct Flag {
-    bool failed = false;
-  } flag;
-  vtkNew<vtkCallbackCommand> cb;
-  cb->SetClientData(&flag);
-  cb->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
-    static_cast<Flag*>(data)->failed = true;
-  });
-  reader->AddObserver(vtkCommand::ErrorEvent, cb);
-  // The XML parser and the pipeline report a broken file on VTK's output window as well; the
-  // DataError below says it once, with the file's name.
-  const int display = vtkObject::GetGlobalWarningDisplay();
-  vtkObject::GlobalWarningDisplayOff();
-  reader->Update();
-  vtkObject::SetGlobalWarningDisplay(display);
+  const bool failed = detail::update_quietly(reader);  // the DataError below says it once
   vtkPolyData* pd = reader->GetOutput();
-  if (flag.failed || !pd || !pd->GetPoints())
+  if (failed || !pd || !pd->GetPoints())
     throw DataError(path.string(), "", "VTK cannot read this PolyData file");
   BoneMesh m;
   const vtkIdType n = pd->GetNumberOfPoints();

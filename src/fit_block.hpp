@@ -13,6 +13,15 @@
 
 namespace bsolid::io::detail {
 
+/// "1, 4, 9" of the first `most` numbers, ", ..." after them: the slices or contours a note names.
+inline std::string join_numbers(const std::vector<int>& v, std::size_t most = 12) {
+  std::string s;
+  for (std::size_t k = 0; k < v.size() && k < most; ++k)
+    s += (k ? ", " : "") + std::to_string(v[k]);
+  if (v.size() > most) s += ", ...";
+  return s;
+}
+
 /// Where a value came from: a JSON path in the file, or a command-line option.
 struct ValueOrigin {
   std::string path;    ///< JSON path, or "" for the command line

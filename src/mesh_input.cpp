@@ -70,14 +70,6 @@ Triangles cgal_triangles(const std::vector<Point>& v, const std::vector<std::arr
   return out;
 }
 
-std::string join_numbers(const std::vector<int>& v, std::size_t most = 12) {
-  std::string s;
-  for (std::size_t k = 0; k < v.size() && k < most; ++k)
-    s += (k ? ", " : "") + std::to_string(v[k]);
-  if (v.size() > most) s += ", ...";
-  return s;
-}
-
 }  // namespace
 
 void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& vertices,

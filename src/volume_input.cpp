@@ -6,10 +6,9 @@
 #include "fit_block.hpp"
 #include "path_util.hpp"
 #include "plugins.hpp"
+#include "vtk_util.hpp"
 
-#include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
-#include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDiscreteMarchingCubes.h>
 #include <vtkIdList.h>
@@ -63,20 +62,7 @@ struct LabelImage {
 
 // Runs a VTK reader, turning the errors it reports into a DataError.
 void run_reader(vtkAlgorithm* reader, const std::string& file) {
-  struct Flag {
-    bool failed = false;
-  } flag;
-  vtkNew<vtkCallbackCommand> cb;
-  cb->SetClientData(&flag);
-  cb->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
-    static_cast<Flag*>(data)->failed = true;
-  });
-  reader->AddObserver(vtkCommand::ErrorEvent, cb);
-  const int display = vtkObject::GetGlobalWarningDisplay();
-  vtkObject::GlobalWarningDisplayOff();
-  reader->Update();
-  vtkObject::SetGlobalWarningDisplay(display);
-  if (flag.failed) throw DataError(file, "", "VTK cannot read this file as an image");
+  if (update_quietly(reader)) throw DataError(file, "", "VTK cannot read this file as an image");
 }
 
 // "key: value" (NRRD) or "key = value" (MetaImage) header lines up to the data.
@@ -338,14 +324,6 @@ std::vector<Loop> marching_squares(const std::vector<unsigned char>& mask, int n
     loops.push_back(std::move(L));
   }
   return loops;
-}
-
-std::string join_numbers(const std::vector<int>& v, std::size_t most = 12) {
-  std::string s;
-  for (std::size_t k = 0; k < v.size() && k < most; ++k)
-    s += (k ? ", " : "") + std::to_string(v[k]);
-  if (v.size() > most) s += ", ...";
-  return s;
 }
 
 }  // namespace
