@@ -94,6 +94,35 @@ std::vector<double> numbers_in(const std::string& text) {
   return v;
 }
 
+// A raw NRRD with its data in the same file must hold sizes x bytes per voxel after the header:
+// vtkNrrdReader reads a shorter file without a word.
+void check_raw_nrrd_length(const std::string& file, const std::map<std::string, std::string>& h,
+                           const std::vector<double>& sizes) {
+  if (h.at("encoding") != "raw" || h.count("data file") || h.count("datafile")) return;
+  const std::string& t = h.at("type");
+  const std::map<std::string, int> bytes = {
+      {"uchar", 1},    {"uint8", 1},   {"uint8_t", 1},  {"unsigned char", 1}, {"signed char", 1},
+      {"int8", 1},     {"int8_t", 1},  {"short", 2},    {"ushort", 2},        {"int16", 2},
+      {"uint16", 2},   {"int16_t", 2}, {"uint16_t", 2}, {"int", 4},           {"uint", 4},
+      {"int32", 4},    {"uint32", 4},  {"int32_t", 4},  {"uint32_t", 4},      {"float", 4},
+      {"longlong", 8}, {"int64", 8},   {"uint64", 8},   {"int64_t", 8},       {"uint64_t", 8},
+      {"double", 8}};
+  const auto b = bytes.find(t);
+  if (b == bytes.end()) return;  // VTK's reader judges the rest
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line) && !(line.empty() || line == "\r")) {
+  }
+  const auto start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const double have = in && start >= 0 ? static_cast<double>(in.tellg() - start) : 0;
+  const double need = sizes[0] * sizes[1] * sizes[2] * b->second;
+  if (have < need)
+    throw DataError(file, "",
+                    "the raw data is " + std::to_string(static_cast<long long>(have)) +
+                        " bytes, its sizes need " + std::to_string(static_cast<long long>(need)));
+}
+
 LabelImage read_image(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::string name = path.filename().string();
@@ -115,17 +144,24 @@ LabelImage read_image(const std::filesystem::path& path) {
   if (ext == ".nrrd" || ext == ".nhdr") {
     auto r = vtkSmartPointer<vtkNrrdReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a NRRD file");
-    r->SetFileName(file.c_str());
-    run_reader(r, file);
-    data = r->GetOutput(), keep = r;
     // vtkNrrdReader keeps only the lengths of "space directions", and takes a first axis of 9 or
-    // fewer samples for vector components; the geometry is read from the header here.
+    // fewer samples for vector components; the geometry is read from the header here. It is
+    // checked before VTK reads the data: vtkNrrdReader crashes on a header without sizes.
     const auto h = header_fields(file, ": ", "");
     const auto dim = h.find("dimension"), sizes = h.find("sizes");
     if (dim == h.end() || sizes == h.end() || numbers_in(dim->second) != std::vector<double>{3} ||
         numbers_in(sizes->second).size() != 3)
       throw DataError(file, "", "a label volume is a 3-D NRRD (dimension: 3, three sizes)");
     const std::vector<double> n = numbers_in(sizes->second);
+    for (double x : n)
+      if (!(x >= 1 && x < 1e9) || x != std::floor(x))
+        throw DataError(file, "", "\"sizes\" must be three positive whole numbers");
+    if (h.find("type") == h.end() || h.find("encoding") == h.end())
+      throw DataError(file, "", "the NRRD header has no \"type\" or no \"encoding\"");
+    check_raw_nrrd_length(file, h, n);
+    r->SetFileName(file.c_str());
+    run_reader(r, file);
+    data = r->GetOutput(), keep = r;
     nrrd.emplace();
     for (int a = 0; a < 3; ++a) nrrd->dims[a] = static_cast<int>(n[a]);
     if (auto it = h.find("space directions"); it != h.end()) {

@@ -425,6 +425,19 @@ TEST(VolumeInput, BadVolumes) {
   const fs::path junk = tmp_dir() / "junk.nrrd";
   std::ofstream(junk) << "this is not an image\n";
   expect_data_error(junk, "NRRD");
+  // A header without sizes crashed vtkNrrdReader; raw data shorter than its sizes was read
+  // without a word. Both are refused before VTK reads the data.
+  const fs::path no_sizes = tmp_dir() / "no-sizes.nrrd";
+  std::ofstream(no_sizes) << "NRRD0004\ntype: uint8\n";
+  expect_data_error(no_sizes, "3-D NRRD");
+  const fs::path zero = tmp_dir() / "zero.nrrd";
+  std::ofstream(zero) << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 0 4 4\nencoding: raw\n\n";
+  expect_data_error(zero, "three positive whole numbers");
+  const fs::path short_raw = tmp_dir() / "short-raw.nrrd";
+  std::ofstream(short_raw, std::ios::binary)
+      << "NRRD0004\ntype: uint16\ndimension: 3\nsizes: 10 10 10\nencoding: raw\n\n"
+      << std::string(50, '\1');
+  expect_data_error(short_raw, "the raw data is 50 bytes, its sizes need 2000");
   const fs::path truncated = tmp_dir() / "short.vti";
   std::ofstream(truncated) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\"";
   EXPECT_THROW(io::fit_input_file(truncated), DataError);
