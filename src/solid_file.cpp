@@ -80,6 +80,9 @@ SolidsFile read_any(const std::filesystem::path& path, std::string* regions_path
 
 SolidsFile detail::read_solids_node(const Node& root, std::string* regions_path) {
   if (!root.value.is_object()) root.fail("expected a JSON object");
+  if (!root.has("format") && root.has("type") && root["type"].value.is_string())
+    root.fail("this is a \"" + root["type"].string() +
+              "\" input, not a solid file: fit it first (bsfit INPUT -o solid.json)");
   if (root["format"].string() != "bsolid")
     root["format"].fail("expected \"bsolid\" (this is not a solid file)");
   const int version = root["version"].integer();

@@ -114,6 +114,9 @@ TEST(SolidFile, BadFilesNameTheJsonPath) {
   auto j = good;
   j.erase("format");
   expect_error(j, "/", "missing key \"format\"");
+  // An input file given where a solid file is wanted says what to do with it.
+  expect_error(nlohmann::json{{"type", "contours"}, {"contours", nlohmann::json::array()}}, "/",
+               "\"contours\" input, not a solid file: fit it first");
   j = good, j["format"] = "grid";
   expect_error(j, "/format", "not a solid file");
   j = good, j["version"] = 2;
