@@ -6,6 +6,8 @@
 #include "json_util.hpp"
 #include "path_util.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -46,6 +48,14 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
   if (root.has("dt")) in.dt = positive(root["dt"]);
   if (in.dt > in.duration) root["dt"].fail("the time step is longer than the duration");
   if (root.has("frame_every")) in.frame_every = positive(root["frame_every"]);
+  // Every step's sample and every frame's lattice are kept until the end (written all or none).
+  if (in.duration / in.dt > 1e6)
+    (root.has("dt") ? root["dt"] : root)
+        .fail("duration / dt is " + std::to_string(std::lround(in.duration / in.dt)) +
+              " steps, more than the 1000000 bssim runs (a larger dt)");
+  if (in.duration / std::max(in.frame_every, in.dt) > 1e4)
+    (root.has("frame_every") ? root["frame_every"] : root)
+        .fail("more than 10000 frames (a larger frame_every)");
   if (root.has("mode")) {
     const std::string m = root["mode"].string();
     if (m == "isometric")

@@ -101,6 +101,11 @@ TEST(IoSimulation, BadFilesNameThePath) {
   expect(R"({"type": "simulation", "material": {"density": -1}})", "/material/density", "mm");
   expect(R"({"type": "simulation", "material": {"f_len": 0.9}})", "/material/f_len", "mm");
   expect(R"({"type": "simulation"})", "", "furlong");
+  // Runs that would keep more samples or frames than memory allows are refused up front.
+  expect(R"({"type": "simulation", "duration": 1, "dt": 1e-9})", "/dt", "mm");
+  expect(R"({"type": "simulation", "duration": 2000, "dt": 0.001})", "/dt", "mm");
+  expect(R"({"type": "simulation", "duration": 1, "dt": 1e-5, "frame_every": 1e-5})",
+         "/frame_every", "mm");
 }
 
 }  // namespace
