@@ -130,6 +130,11 @@ check(code != 0 and "outside the envelope" in err and not os.path.exists(refused
 code, out, err = run(a, "bsembed", out_inner, "--in", outer_json, "-o", refused, "--allow-outside")
 check(code == 0 and "note" in out and "outside the envelope" in out, f"--allow-outside notes them:\n{out}")
 
+# The nested file is JSON: another extension is refused before any work.
+code, _, err = run(a, "bsembed", inner_json, "--in", outer_json, "-o", os.path.join(w, "n.xyz"), expect_ok=False)
+check(code != 0 and "name it .json" in err and not os.path.exists(os.path.join(w, "n.xyz")),
+      f"a nested file not named .json refused:\n{err}")
+
 # Bad inputs: a nested file of the wrong format, a broken entry, an envelope of another lattice.
 bad = write_json(os.path.join(w, "bad.json"), dict(nf, format="bsolid"))
 code, _, err = run(a, "bsdeform", bad, "--outer", outer_json, "-o", os.path.join(w, "x.json"), expect_ok=False)

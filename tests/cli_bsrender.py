@@ -188,6 +188,8 @@ bad = [
     ((junk,), "junk.vtp: not a VTK XML PolyData file"),
     ((txt,), "notes.txt: unknown input kind"),
     ((solid, "--size", "100"), "--size takes W,H"),
+    ((solid, "--size", "0,600"), "in 16..8192"),
+    ((solid, "--size", "1e12,600"), "in 16..8192"),
     ((solid, "--camera", "1,2,3,1,2,3,0,1,0"), "--camera: the position must differ"),
     ((os.path.join(a.data, "soleus-contours.json"),), "soleus-contours.json"),
 ]
@@ -198,6 +200,8 @@ for argv, message in bad:
     check(not os.path.exists(png), f"{argv}: no picture left behind")
 code, _, err = render(os.path.join(w, "picture.jpg"), solid, expect_ok=False)
 check(code != 0 and "must be a .png" in err, f"a .jpg output is refused:\n{err}")
+_, out, _ = render(os.path.join(w, "quiet.png"), solid, "--size", "64,64", "-q")
+check(out == "" and os.path.exists(os.path.join(w, "quiet.png")), f"-q prints nothing:\n{out}")
 leftovers = [n for n in os.listdir(w) if n.startswith("bad") or ".tmp" in n]
 check(not leftovers, f"no temporaries: {leftovers}")
 

@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   return bsolid::tools::run_tool("bsembed", [&] {
     using namespace bsolid;
     const auto start = std::chrono::steady_clock::now();
+    if (std::filesystem::path(output).extension() != ".json")
+      throw Error(output + ": the nested file is JSON: name it .json");
     io::check_writable(output);
     const io::SolidFile env = io::read_solid_file(outer);
     io::NestedFile f;

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   std::string output, view_name, camera, color, size = "800,600";
   double mesh_scale = 1, tube = 0;
-  bool no_bar = false;
+  bool no_bar = false, quiet = false;
   app.add_option("inputs", inputs, "files to draw")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--output", output, "the picture (.png)")->required();
   app.add_option("--view", view_name,
@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("--tube-radius", tube,
                  "fibre tube radius, model units (default 0.25% of the scene)")
       ->check(CLI::PositiveNumber);
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bsrender ") + BSOLID_VERSION);
   CLI11_PARSE(app, argc, argv);
 
@@ -78,8 +79,7 @@ int main(int argc, char** argv) {
     }
     o.color = color;
     o.color_bar = !no_bar;
-    const auto wh = tools::parse_numbers(size, 2, "--size", "W,H in pixels");
-    o.size = {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
+    o.size = tools::parse_size(size);
     o.mesh_scale = mesh_scale;
     o.tube_radius = tube;
     view::ensure_display();  // starts Xvfb when there is no display
@@ -88,12 +88,13 @@ int main(int argc, char** argv) {
     std::vector<std::filesystem::path> paths(inputs.begin(), inputs.end());
     const view::RenderSummary s = view::render_png(paths, output, o);
     tools::progress_done();
+    if (quiet) return 0;
     for (std::size_t i = 0; i < inputs.size(); ++i)
       std::printf("input       %s (%s)\n", inputs[i].c_str(), kind_name(s.kinds[i]));
     if (!color.empty())
       std::printf("color       %s %.6g .. %.6g on %zu of %zu input(s)\n", color.c_str(),
                   s.color_range[0], s.color_range[1], s.colored.size(), inputs.size());
-    std::printf("wrote       %s (%s pixels)\n", output.c_str(), size.c_str());
+    std::printf("wrote       %s (%d x %d pixels)\n", output.c_str(), o.size[0], o.size[1]);
     std::printf("time        %.2f s\n",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return 0;

@@ -64,8 +64,7 @@ int main(int argc, char** argv) {
           tools::parse_numbers(camera, 9, "--camera", "nine numbers px,py,pz,fx,fy,fz,ux,uy,uz");
       o.camera = {Point(c[0], c[1], c[2]), Point(c[3], c[4], c[5]), Vector(c[6], c[7], c[8])};
     }
-    const auto wh = tools::parse_numbers(size, 2, "--size", "W,H in pixels");
-    o.size = {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
+    o.size = tools::parse_size(size);
     if (!play.empty()) o.play = play;
     if (!record.empty()) o.record = record;
     if (!shot.empty()) o.screenshot = shot;

@@ -69,6 +69,15 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t n, const 
   return out;
 }
 
+std::array<int, 2> parse_size(const std::string& text) {
+  const std::vector<double> wh = parse_numbers(text, 2, "--size", "W,H in pixels");
+  for (double x : wh)
+    if (x != std::floor(x) || x < 16 || x > 8192)
+      throw std::invalid_argument("--size: \"" + text +
+                                  "\" is not two whole numbers of pixels in 16..8192");
+  return {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
+}
+
 int run_tool(const char* tool, const std::function<int()>& body) {
   try {
     return body();

@@ -20,6 +20,9 @@ bsolid::Vector parse_direction(const std::string& text);
 std::vector<double> parse_numbers(const std::string& text, std::size_t n, const std::string& what,
                                   const std::string& form);
 
+/// Parses "--size W,H" into whole pixel counts in 16..8192; throws std::invalid_argument.
+std::array<int, 2> parse_size(const std::string& text);
+
 /// Runs body(); prints a bsolid::Error (or any exception) as "TOOL: error: ..." and returns 1,
 /// 0 on success.
 int run_tool(const char* tool, const std::function<int()>& body);
