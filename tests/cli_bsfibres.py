@@ -107,7 +107,7 @@ def refused(name, *argv, words=()):
 
 refused("zero_line", uni, "--line-of-action", "0,0,0", words=["--line-of-action"])
 refused("bad_line", uni, "--line-of-action", "up", words=["--line-of-action"])
-refused("not_a_solid", os.path.join(a.data, "fibres-unipennate.json"), words=["fibres-unipennate.json", "missing key \"format\""])
+refused("not_a_solid", os.path.join(a.data, "fibres-unipennate.json"), words=["fibres-unipennate.json", "a \"fibres\" input, not a solid file: fit it first"])
 refused("bad_seeds", uni, "--seeds", "halton")
 code, _, err = run(a, "bsfibres", uni, "-o", os.path.join(w, "ok.vtp"), "-o", os.path.join(w, "f.vtu"), expect_ok=False)
 check(code != 0 and ".vtu" in err and not os.path.exists(os.path.join(w, "ok.vtp")), f"bad extension: {err}")
