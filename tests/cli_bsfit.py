@@ -47,6 +47,12 @@ def refused(name, doc_or_path, words, *extra):
     check(not os.path.exists(target), f"{name}: no output left")
 
 
+# --smoothing and --end-tolerance are >= 0: a negative value or NaN is refused, not ignored.
+for option, value in (("--smoothing", "-1"), ("--smoothing", "nan"), ("--end-tolerance", "-0.5")):
+    code, _, err = run(a, "bsfit", os.path.join(a.data, "soleus-contours.json"), "-o", os.path.join(w, "s.vtu"),
+                       option, value, expect_ok=False)
+    check(code != 0 and option in err and "expected a number >= 0" in err, f"{option} {value} refused: {err}")
+
 bad = dict(good); bad["counts"] = [3, 8, 6]
 refused("wrong_count", bad, ["wrong_count.json", "/points", "144"])
 bad = dict(good); bad["points"] = [p[:] for p in pts]; bad["points"][7][1] = None

@@ -133,6 +133,7 @@ def ellipsoid_obj(path, hole=False, rings=12, around=16):
 
 
 mesh = ellipsoid_obj(os.path.join(w, "muscle.obj"))
+refused("axis_zero", [mesh, "--axis", "0,0,0"], ["--axis: \"0,0,0\" is not a non-zero direction"])
 code, out, _ = run(a, "bsfit", mesh, "-o", os.path.join(w, "muscle.vtu"), "--slices", "16", "--json")
 m = json.loads(out) if code == 0 else {}
 check(m.get("type") == "surface mesh" and not m.get("folded", True) and m.get("contours") == 16, f"mesh fit: {out}")

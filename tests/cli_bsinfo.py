@@ -40,6 +40,11 @@ code, _, err = run(a, "bsinfo", grid, expect_ok=False)
 check(code != 0 and "box.json" in err and "/" in err, f"a non-solid file is refused: {err}")
 code, _, err = run(a, "bsinfo", os.path.join(a.work, "absent.json"), expect_ok=False)
 check(code != 0, "an absent file is refused")
+# Numbers that must be positive: NaN and 0 are refused with a short message naming the option.
+for value in ("nan", "0", "-1"):
+    code, _, err = run(a, "bsinfo", grid, "--density", value, expect_ok=False)
+    check(code != 0 and "--density" in err and "expected a number > 0" in err and len(err) < 200,
+          f"--density {value} refused clearly: {err}")
 
 # ---- --architecture on the bundled synthetic fibre sets (truth: data/generate_fibre_sets.py) ----
 def fitted(name, folder=None):

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--tolerance", tolerance,
                  "a point is inside when it is this close to the envelope, in its units "
                  "(default 1e-9 of the envelope's size)")
-      ->check(CLI::PositiveNumber);
+      ->check(bsolid::tools::check_positive);
   app.add_flag("--allow-outside", allow_outside,
                "embed points outside the envelope at their nearest boundary point (a note), "
                "instead of refusing");

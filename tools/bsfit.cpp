@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
   app.add_option("--resolution", resolution,
                  "mesh samples per direction for .vtu/.vtp/.obj (default: 4 per knot span)");
   app.add_option("--smoothing", smoothing,
-                 "contours: smoothing of the profile curves along w, 0 = interpolate (see docs)");
+                 "contours: smoothing of the profile curves along w, 0 = interpolate (see docs)")
+      ->check(bsolid::tools::check_non_negative);
   app.add_option("--bone", bones,
                  "profiles: a bone mesh (.obj .off .ply .stl .vtp) to snap origin and insertion "
                  "points to; repeat --bone for several")
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_option("--end-tolerance", end_tolerance,
                  "profiles: how far the axial curve may start/end from the loops' centroids, in "
-                 "loop radii (default 0.5)");
+                 "loop radii (default 0.5)")
+      ->check(bsolid::tools::check_non_negative);
   app.add_option("--label", label,
                  "label volumes: the label to fit (default: the only nonzero one)");
   app.add_option("--slice-axis", slice_axis,
@@ -103,7 +105,7 @@ int main(int argc, char** argv) {
     options.bones = bones;
     options.label = label;
     if (!slice_axis.empty()) options.slice_axis = slice_axis[0] - 'i';
-    if (!axis.empty()) options.axis = tools::parse_direction(axis);
+    if (!axis.empty()) options.axis = tools::parse_direction(axis, "--axis");
     options.slices = slices;
     options.sampling = at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
     io::OutputOptions out_options;

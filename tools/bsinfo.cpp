@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--density", density, "density in g/cm^3 (default 1.056, skeletal muscle)")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::check_positive);
   app.add_flag("--json", as_json, "print one JSON object instead of text");
   app.add_flag("--architecture", arch,
                "measure fibre length, pennation, PCSA and force on fibres traced in the solid");
@@ -144,11 +144,11 @@ int main(int argc, char** argv) {
                  "long axis of inertia)");
   app.add_option("--specific-tension", tension,
                  "architecture: specific tension in N/cm^2 (default 60)")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::check_positive);
   app.add_option("--sarcomere-length", sarcomere,
                  "architecture: measured sarcomere length in um; normalises fibre length to "
                  "2.7 um (optimal fibre length)")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::check_positive);
   app.set_version_flag("--version", std::string("bsinfo ") + BSOLID_VERSION);
   CLI11_PARSE(app, argc, argv);
 

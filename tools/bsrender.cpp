@@ -60,10 +60,10 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "picture size W,H in pixels (default 800,600)");
   app.add_option("--mesh-scale", mesh_scale,
                  "multiply mesh coordinates (1000: OpenSim bones in metres to mm)")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::check_positive);
   app.add_option("--tube-radius", tube,
                  "fibre tube radius, model units (default 0.25% of the scene)")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::check_positive);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bsrender ") + BSOLID_VERSION);
   CLI11_PARSE(app, argc, argv);

@@ -33,10 +33,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--save", save, "where s saves the profiles (default profiles.json)");
   app.add_option("--bone-scale", scale, "multiply the bones' coordinates (1000: metres to mm)")
-      ->check(CLI::PositiveNumber);
+      ->check(bsolid::tools::check_positive);
   app.add_option("--lift", lift,
                  "axial and middle points stand this far off the bone (model units, default 10)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(bsolid::tools::check_non_negative);
   app.add_option("--view", view_name, "initial view: anterior (default), posterior, lateral, ...");
   app.add_option("--camera", camera, "initial camera px,py,pz,fx,fy,fz,ux,uy,uz")
       ->excludes("--view");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <sstream>
 #include <stdexcept>
@@ -36,15 +37,37 @@ std::array<int, 3> parse_triple(const std::string& text, const std::string& what
   return out;
 }
 
-bsolid::Vector parse_direction(const std::string& text) {
+bsolid::Vector parse_direction(const std::string& text, const std::string& what) {
   double x[3];
   char tail = 0;
   if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x[0], &x[1], &x[2], &tail) != 3)
-    throw std::invalid_argument("--line-of-action takes a direction X,Y,Z, got \"" + text + "\"");
+    throw std::invalid_argument(what + " takes a direction X,Y,Z, got \"" + text + "\"");
   const bsolid::Vector d(x[0], x[1], x[2]);
   if (!(glm::length(d) > 0) || !std::isfinite(glm::length(d)))
-    throw std::invalid_argument("--line-of-action: \"" + text + "\" is not a non-zero direction");
+    throw std::invalid_argument(what + ": \"" + text + "\" is not a non-zero direction");
   return d;
+}
+
+namespace {
+
+// "" when text is one finite number at least (above) zero, else the complaint.
+std::string check_number(const std::string& text, bool zero_allowed) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  const bool ok =
+      !text.empty() && *end == '\0' && std::isfinite(x) && (zero_allowed ? x >= 0 : x > 0);
+  if (ok) return "";
+  return std::string(zero_allowed ? "expected a number >= 0" : "expected a number > 0") +
+         ", got \"" + text + "\"";
+}
+
+}  // namespace
+
+std::string check_positive(const std::string& text) {
+  return check_number(text, false);
+}
+std::string check_non_negative(const std::string& text) {
+  return check_number(text, true);
 }
 
 std::vector<double> parse_numbers(const std::string& text, std::size_t n, const std::string& what,

@@ -12,8 +12,15 @@ namespace bsolid::tools {
 /// Parses "a,b,c" into three positive integers; throws std::invalid_argument naming `what`.
 std::array<int, 3> parse_triple(const std::string& text, const std::string& what);
 
-/// Parses "X,Y,Z" into a non-zero direction for --line-of-action; throws std::invalid_argument.
-bsolid::Vector parse_direction(const std::string& text);
+/// Parses "X,Y,Z" into a non-zero direction for `what` (--line-of-action, --axis); throws
+/// std::invalid_argument.
+bsolid::Vector parse_direction(const std::string& text,
+                               const std::string& what = "--line-of-action");
+
+/// Checks for CLI11's Option::check: "" when `text` is a finite number > 0 (>= 0), else what is
+/// wrong (CLI11's own PositiveNumber accepts NaN and prints the whole double range).
+std::string check_positive(const std::string& text);
+std::string check_non_negative(const std::string& text);
 
 /// Parses "a,b,..." into exactly `n` finite numbers; throws std::invalid_argument naming `what`
 /// and `form` (e.g. "W,H").
