@@ -19,6 +19,7 @@
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -172,6 +173,16 @@ void write_poly_obj(const std::filesystem::path& path, const NestedFile& f,
   if (!out.flush()) throw Error(path.string() + ": cannot write the deformed model");
 }
 
+// Fibre files are read here, not by read_bone_mesh (which checks its vertices): a NaN point would
+// be "embedded" with an infinite residual and written to the nested file as null.
+EmbeddedModel finite_points(EmbeddedModel m, const std::filesystem::path& path) {
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+    if (!std::isfinite(m.points[i].x) || !std::isfinite(m.points[i].y) ||
+        !std::isfinite(m.points[i].z))
+      throw DataError(path.string(), "", "point " + std::to_string(i) + " is not a finite point");
+  return m;
+}
+
 }  // namespace
 
 EmbeddedModel read_embeddable(const std::filesystem::path& path) {
@@ -186,9 +197,9 @@ EmbeddedModel read_embeddable(const std::filesystem::path& path) {
                       r.solid.control_points().end());
     return m;
   }
-  if (ext == ".vtp") return read_vtp(path);
+  if (ext == ".vtp") return finite_points(read_vtp(path), path);
   if (ext == ".obj" && std::filesystem::is_regular_file(path) && obj_has_lines_only(path))
-    return read_obj_lines(path);
+    return finite_points(read_obj_lines(path), path);
   if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") {
     BoneMesh mesh = read_bone_mesh(path);
     EmbeddedModel m;

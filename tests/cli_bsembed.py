@@ -130,6 +130,20 @@ check(code != 0 and "outside the envelope" in err and not os.path.exists(refused
 code, out, err = run(a, "bsembed", out_inner, "--in", outer_json, "-o", refused, "--allow-outside")
 check(code == 0 and "note" in out and "outside the envelope" in out, f"--allow-outside notes them:\n{out}")
 
+# A fibre point that is not finite is refused (it was embedded with an infinite residual).
+nan_vtp = os.path.join(w, "nan-fibre.vtp")
+with open(nan_vtp, "w") as f:
+    f.write('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="0.1" byte_order="LittleEndian">'
+            '<PolyData><Piece NumberOfPoints="2" NumberOfVerts="0" NumberOfLines="1" NumberOfStrips="0" '
+            'NumberOfPolys="0"><Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">'
+            'nan 0 20 0 0 30</DataArray></Points><Lines><DataArray type="Int64" Name="connectivity" '
+            'format="ascii">0 1</DataArray><DataArray type="Int64" Name="offsets" format="ascii">2'
+            '</DataArray></Lines></Piece></PolyData></VTKFile>\n')
+nan_out = os.path.join(w, "nan-nested.json")
+code, _, err = run(a, "bsembed", nan_vtp, "--in", outer_json, "-o", nan_out, "--allow-outside", expect_ok=False)
+check(code != 0 and "point 0 is not a finite point" in err and not os.path.exists(nan_out),
+      f"a NaN fibre point refused:\n{err}")
+
 # The nested file is JSON: another extension is refused before any work.
 code, _, err = run(a, "bsembed", inner_json, "--in", outer_json, "-o", os.path.join(w, "n.xyz"), expect_ok=False)
 check(code != 0 and "name it .json" in err and not os.path.exists(os.path.join(w, "n.xyz")),
