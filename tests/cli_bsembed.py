@@ -145,7 +145,7 @@ check(code != 0 and "point 0 is not a finite point" in err and not os.path.exist
       f"a NaN fibre point refused:\n{err}")
 
 # The nested file is JSON: another extension is refused before any work.
-code, _, err = run(a, "bsembed", inner_json, "--in", outer_json, "-o", os.path.join(w, "n.xyz"), expect_ok=False)
+code, _, err = run(a, "bsembed", inner_json, "--outer", outer_json, "-o", os.path.join(w, "n.xyz"), expect_ok=False)
 check(code != 0 and "name it .json" in err and not os.path.exists(os.path.join(w, "n.xyz")),
       f"a nested file not named .json refused:\n{err}")
 

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
                  "(.vtp or .obj polylines, as bsfibres writes)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--in", outer, "the enveloping solid file (.json, one region)")
+  app.add_option("--in,--outer", outer,
+                 "the enveloping solid file (.json, one region); --outer as in bsdeform")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("-o,--output", output, "the nested file (.json)")->required();
