@@ -6,6 +6,7 @@
 #include <bsolid/tessellate.hpp>
 
 #include "plugins.hpp"
+#include "vtk_util.hpp"
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
@@ -60,16 +61,6 @@ vtkSmartPointer<vtkPoints> make_points(const std::vector<Point>& x) {
   return pts;
 }
 
-vtkSmartPointer<vtkDoubleArray> make_vectors(const char* name, const std::vector<Vector>& v) {
-  auto a = vtkSmartPointer<vtkDoubleArray>::New();
-  a->SetName(name);
-  a->SetNumberOfComponents(3);
-  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
-  for (std::size_t n = 0; n < v.size(); ++n)
-    a->SetTuple3(static_cast<vtkIdType>(n), v[n].x, v[n].y, v[n].z);
-  return a;
-}
-
 template <std::size_t K>
 vtkSmartPointer<vtkCellArray> make_cells(const std::vector<std::array<std::size_t, K>>& cells) {
   auto c = vtkSmartPointer<vtkCellArray>::New();
@@ -89,15 +80,6 @@ vtkSmartPointer<vtkIntArray> make_ints(const char* name, const std::vector<int>&
   a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
   for (std::size_t n = 0; n < v.size(); ++n) a->SetValue(static_cast<vtkIdType>(n), v[n]);
   return a;
-}
-
-// RegionNames[i] names Region i; left out for the one unnamed solid of a single-region input.
-void add_region_names(vtkDataObject* data, const Regions& regions) {
-  if (regions.size() == 1 && regions[0].name.empty()) return;
-  vtkNew<vtkStringArray> a;
-  a->SetName("RegionNames");
-  for (const auto& r : regions) a->InsertNextValue(r.name);
-  data->GetFieldData()->AddArray(a);
 }
 
 // Units, name and source travel with the data set so a viewer can label it.

@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include "../vtk_util.hpp"
+
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/outputs.hpp>
@@ -27,20 +29,6 @@
 #include <fstream>
 
 namespace bsolid::view::detail {
-
-namespace {
-
-vtkSmartPointer<vtkDoubleArray> vectors(const char* name, const std::vector<Vector>& v) {
-  auto a = vtkSmartPointer<vtkDoubleArray>::New();
-  a->SetName(name);
-  a->SetNumberOfComponents(3);
-  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
-  for (std::size_t n = 0; n < v.size(); ++n)
-    a->SetTuple3(static_cast<vtkIdType>(n), v[n].x, v[n].y, v[n].z);
-  return a;
-}
-
-}  // namespace
 
 vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions) {
   vtkNew<vtkPoints> points;
@@ -73,16 +61,11 @@ vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions) {
   auto poly = vtkSmartPointer<vtkPolyData>::New();
   poly->SetPoints(points);
   poly->SetPolys(tris);
-  poly->GetPointData()->SetNormals(vectors("Normals", normals));
-  poly->GetPointData()->AddArray(vectors("MaterialCoordinates", material));
+  poly->GetPointData()->SetNormals(io::detail::make_vectors("Normals", normals));
+  poly->GetPointData()->AddArray(io::detail::make_vectors("MaterialCoordinates", material));
   poly->GetPointData()->AddArray(jac);
   poly->GetCellData()->AddArray(region);
-  if (regions.size() > 1 || !regions[0].name.empty()) {
-    vtkNew<vtkStringArray> names;
-    names->SetName("RegionNames");
-    for (const auto& r : regions) names->InsertNextValue(r.name);
-    poly->GetFieldData()->AddArray(names);
-  }
+  io::detail::add_region_names(poly, regions);
   return poly;
 }
 
