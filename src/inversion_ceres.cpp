@@ -67,18 +67,10 @@ MaterialPoint solve_from(const BSplineSolid& solid, const Point& target, const P
 
 MaterialPoint invert_point_ceres(const BSplineSolid& solid, const InversionGrid& grid,
                                  const Point& x, const InversionOptions& options) {
-  MaterialPoint best;
-  best.residual = INFINITY;
-  const double tol = inversion_tolerance(solid, options);
   // The core solver's starts, round by round while the point is not found inside.
-  for (int round = 0; round < 3 && !(best.residual <= tol); ++round)
-    for (const Point& start : inversion_starts(solid, grid, x, options.starts, round)) {
-      const MaterialPoint m = solve_from(solid, x, start, options.max_iterations);
-      if (m.residual < best.residual) best = m;
-      if (best.residual <= 1e-15 * solid.model_size()) break;
-    }
-  best.inside = best.residual <= tol;
-  return best;
+  return invert_point_using(solid, grid, x, options, [&](const Point& start) {
+    return solve_from(solid, x, start, options.max_iterations);
+  });
 }
 
 std::vector<MaterialPoint> invert_points_ceres(const BSplineSolid& solid,

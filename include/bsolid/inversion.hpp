@@ -196,21 +196,32 @@ inline std::vector<Point> inversion_starts(const BSplineSolid& solid, const Inve
   return s;
 }
 
-/// Material coordinates of one point, starting from the grid's nearest samples (and, for a point
-/// not found inside, from more: inversion_starts).
-inline MaterialPoint invert_point(const BSplineSolid& solid, const InversionGrid& grid,
-                                  const Point& x, const InversionOptions& options = {}) {
+/// The search around a local solver: refine(start) -> MaterialPoint from each of the grid's
+/// nearest samples, round by round while the point is not found inside (inversion_starts); the
+/// best wins. Shared by invert_point and the Ceres adapter (io/invert.hpp).
+template <class Refine>
+MaterialPoint invert_point_using(const BSplineSolid& solid, const InversionGrid& grid,
+                                 const Point& x, const InversionOptions& options, Refine&& refine) {
   MaterialPoint best;
   best.residual = INFINITY;
   const double tol = inversion_tolerance(solid, options);
   for (int round = 0; round < 3 && !(best.residual <= tol); ++round)
     for (const Point& start : inversion_starts(solid, grid, x, options.starts, round)) {
-      const MaterialPoint m = refine_material_point(solid, x, start, options.max_iterations);
+      const MaterialPoint m = refine(start);
       if (m.residual < best.residual) best = m;
       if (best.residual <= 1e-15 * solid.model_size()) break;
     }
   best.inside = best.residual <= tol;
   return best;
+}
+
+/// Material coordinates of one point, starting from the grid's nearest samples (and, for a point
+/// not found inside, from more: inversion_starts).
+inline MaterialPoint invert_point(const BSplineSolid& solid, const InversionGrid& grid,
+                                  const Point& x, const InversionOptions& options = {}) {
+  return invert_point_using(solid, grid, x, options, [&](const Point& start) {
+    return refine_material_point(solid, x, start, options.max_iterations);
+  });
 }
 
 inline MaterialPoint invert_point(const BSplineSolid& solid, const Point& x,
