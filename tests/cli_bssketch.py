@@ -287,5 +287,17 @@ code, _, err = run(a, "bssketch", "--profiles", os.path.join(a.data, "soleus-con
                    "--save", os.path.join(w, "bad.json"), expect_ok=False)
 check(code != 0 and "not a profiles file" in err, f"a non-profiles file is refused:\n{err}")
 check(not os.path.exists(os.path.join(w, "bad.json")), "nothing saved on error")
+# Paths are checked before the window opens: an event file that is not one (it replayed nothing,
+# silently), a screenshot not named .png (a PNG was written under any name), a recording into a
+# missing folder (nothing was recorded, silently).
+upper_obj = os.path.join(pe, "upper.obj")
+not_events = os.path.join(a.data, "soleus-contours.json")
+for extra, words in ((["--play", not_events], "not a vtkInteractorEventRecorder file"),
+                     (["--play", events, "--screenshot", os.path.join(w, "bad.jpg")], "must be a .png"),
+                     (["--play", events, "--record", os.path.join(w, "absent", "r.txt")], "does not exist")):
+    code, _, err = run(a, "bssketch", upper_obj, *extra, "--save", os.path.join(w, "bad.json"), expect_ok=False)
+    check(code != 0 and words in err, f"{extra}: refused with '{words}':\n{err}")
+check(not os.path.exists(os.path.join(w, "bad.json")) and not os.path.exists(os.path.join(w, "bad.jpg")),
+      "nothing written on error")
 
 finish("cli_bssketch")

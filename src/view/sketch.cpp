@@ -2,6 +2,8 @@
 // fitted to them, a custom interactor style for picking, dragging and the keys.
 #include "scene.hpp"
 
+#include "../path_util.hpp"
+
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fit_input.hpp>
@@ -678,13 +680,26 @@ void Sketch::key(const std::string& sym, bool ctrl) {
 }
 
 SketchSummary Sketch::run() {
-  if (options_.log) {
-    io::check_writable(*options_.log);
-    log_.open(*options_.log);
-  }
+  // Every path is checked before anything is opened or written.
+  if (options_.log) io::check_writable(*options_.log);
   io::check_writable(options_.save);
-  if (options_.screenshot) io::check_writable(*options_.screenshot);
+  if (options_.screenshot) {
+    if (io::detail::lower_extension(*options_.screenshot) != ".png")
+      throw Error(options_.screenshot->string() + ": the screenshot must be a .png");
+    io::check_writable(*options_.screenshot);
+  }
+  if (options_.record) io::check_writable(*options_.record);
   if (options_.solid) io::check_output_paths({*options_.solid});
+  if (options_.play) {
+    std::ifstream events(*options_.play);
+    std::string first;
+    std::getline(events, first);
+    if (first.rfind("# StreamVersion", 0) != 0)
+      throw DataError(options_.play->string(), "",
+                      "not a vtkInteractorEventRecorder file (its first line is \"# StreamVersion "
+                      "1.1\")");
+  }
+  if (options_.log) log_.open(*options_.log);
   if (options_.size[0] < 64 || options_.size[1] < 64)
     throw Error("window size must be at least 64x64 pixels");
   load();
