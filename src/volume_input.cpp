@@ -123,6 +123,57 @@ void check_raw_nrrd_length(const std::string& file, const std::map<std::string, 
                         " bytes, its sizes need " + std::to_string(static_cast<long long>(need)));
 }
 
+// MetaIO reads a short or missing data file with only a message on the console (and leaves the
+// rest of the voxels uninitialised): the header and the data's length are checked first.
+void check_metaimage_header(const std::filesystem::path& path,
+                            const std::map<std::string, std::string>& h) {
+  const std::string file = path.string();
+  const auto get = [&](const char* key) {
+    const auto it = h.find(key);
+    return it == h.end() ? std::string() : it->second;
+  };
+  const std::vector<double> n = numbers_in(get("DimSize"));
+  if (numbers_in(get("NDims")) != std::vector<double>{3} || n.size() != 3)
+    throw DataError(file, "", "a label volume is a 3-D MetaImage (NDims = 3, three DimSize)");
+  for (double x : n)
+    if (!(x >= 1 && x < 1e9) || x != std::floor(x))
+      throw DataError(file, "", "DimSize must be three positive whole numbers");
+  const std::string type = get("ElementType"), where = get("ElementDataFile");
+  if (type.empty() || where.empty())
+    throw DataError(file, "", "the MetaImage header has no ElementType or no ElementDataFile");
+  const std::string compressed = get("CompressedData");
+  if (compressed == "True" || compressed == "true" || where == "LIST" ||
+      where.find('%') != std::string::npos)
+    return;  // VTK's reader judges these
+  const std::map<std::string, int> bytes = {
+      {"MET_CHAR", 1},      {"MET_UCHAR", 1},     {"MET_SHORT", 2}, {"MET_USHORT", 2},
+      {"MET_INT", 4},       {"MET_UINT", 4},      {"MET_FLOAT", 4}, {"MET_DOUBLE", 8},
+      {"MET_LONG_LONG", 8}, {"MET_ULONG_LONG", 8}};
+  const auto b = bytes.find(type);
+  const std::string channels = get("ElementNumberOfChannels");
+  if (b == bytes.end() || (!channels.empty() && channels != "1")) return;
+  double have = 0;
+  if (where == "LOCAL") {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    while (std::getline(in, line) && line.rfind("ElementDataFile", 0) != 0) {
+    }
+    const auto start = in.tellg();
+    in.seekg(0, std::ios::end);
+    have = in && start >= 0 ? static_cast<double>(in.tellg() - start) : 0;
+  } else {
+    const std::filesystem::path raw = path.parent_path() / where;
+    if (!std::filesystem::is_regular_file(raw))
+      throw DataError(file, "", "its data file " + raw.string() + " does not exist");
+    have = static_cast<double>(std::filesystem::file_size(raw));
+  }
+  const double need = n[0] * n[1] * n[2] * b->second;
+  if (have < need)
+    throw DataError(file, "",
+                    "the data is " + std::to_string(static_cast<long long>(have)) +
+                        " bytes, DimSize needs " + std::to_string(static_cast<long long>(need)));
+}
+
 LabelImage read_image(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::string name = path.filename().string();
@@ -210,11 +261,12 @@ LabelImage read_image(const std::filesystem::path& path) {
   } else if (ext == ".mha" || ext == ".mhd") {
     auto r = vtkSmartPointer<vtkMetaImageReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a MetaImage file");
+    const auto h = header_fields(file, " = ", "ElementDataFile");
+    check_metaimage_header(path, h);
     r->SetFileName(file.c_str());
     run_reader(r, file);
     data = r->GetOutput(), keep = r;
     // vtkMetaImageReader ignores the orientation; its rows are the axes' directions.
-    const auto h = header_fields(file, " = ", "ElementDataFile");
     for (const char* key : {"TransformMatrix", "Rotation", "Orientation"})
       if (auto it = h.find(key); it != h.end()) {
         const std::vector<double> v = numbers_in(it->second);

@@ -438,6 +438,22 @@ TEST(VolumeInput, BadVolumes) {
       << "NRRD0004\ntype: uint16\ndimension: 3\nsizes: 10 10 10\nencoding: raw\n\n"
       << std::string(50, '\1');
   expect_data_error(short_raw, "the raw data is 50 bytes, its sizes need 2000");
+  // MetaIO read a short or missing data file with a console message only (uninitialised voxels
+  // became labels).
+  const fs::path short_mha = tmp_dir() / "short.mha";
+  std::ofstream(short_mha, std::ios::binary)
+      << "ObjectType = Image\nNDims = 3\nDimSize = 40 40 40\nElementType = MET_UCHAR\n"
+         "ElementDataFile = LOCAL\n"
+      << std::string(64, '\1');
+  expect_data_error(short_mha, "the data is 64 bytes, DimSize needs 64000");
+  const fs::path no_raw = tmp_dir() / "no-raw.mhd";
+  std::ofstream(no_raw) << "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\n"
+                           "ElementType = MET_UCHAR\nElementDataFile = absent.raw\n";
+  expect_data_error(no_raw, "absent.raw does not exist");
+  const fs::path flat_mha = tmp_dir() / "2d.mha";
+  std::ofstream(flat_mha) << "ObjectType = Image\nNDims = 2\nDimSize = 4 4\n"
+                             "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n";
+  expect_data_error(flat_mha, "3-D MetaImage");
   const fs::path truncated = tmp_dir() / "short.vti";
   std::ofstream(truncated) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\"";
   EXPECT_THROW(io::fit_input_file(truncated), DataError);
