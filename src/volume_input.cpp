@@ -239,6 +239,20 @@ LabelImage read_image(const std::filesystem::path& path) {
     run_reader(r, file);
     data = r->GetOutput(), keep = r;
     vtkNIFTIImageHeader* h = r->GetNIFTIHeader();
+    // As MetaIO, the NIfTI reader reads a short file without a word (uninitialised voxels).
+    if (h && ext == ".nii") {
+      double need = static_cast<double>(h->GetVoxOffset());
+      double voxels = 1;
+      for (int a = 1; a <= std::max<vtkTypeInt64>(1, std::min<vtkTypeInt64>(h->GetDim(0), 7)); ++a)
+        voxels *= static_cast<double>(std::max<vtkTypeInt64>(1, h->GetDim(a)));
+      need += voxels * h->GetBitPix() / 8;
+      const double have = static_cast<double>(std::filesystem::file_size(path));
+      if (have < need)
+        throw DataError(file, "",
+                        "the file is " + std::to_string(static_cast<long long>(have)) +
+                            " bytes, its header needs " +
+                            std::to_string(static_cast<long long>(need)));
+    }
     vtkMatrix4x4* m = h && h->GetSFormCode() > 0   ? r->GetSFormMatrix()
                       : h && h->GetQFormCode() > 0 ? r->GetQFormMatrix()
                                                    : nullptr;

@@ -454,6 +454,11 @@ TEST(VolumeInput, BadVolumes) {
   std::ofstream(flat_mha) << "ObjectType = Image\nNDims = 2\nDimSize = 4 4\n"
                              "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n";
   expect_data_error(flat_mha, "3-D MetaImage");
+  // A NIfTI whose data stops short of its header's dimensions: write a good one, cut it.
+  const fs::path short_nii = write_volume(
+      voxelise({16, 16, 8}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), blob), "short.nii");
+  fs::resize_file(short_nii, fs::file_size(short_nii) - 100);
+  expect_data_error(short_nii, "bytes, its header needs");
   const fs::path truncated = tmp_dir() / "short.vti";
   std::ofstream(truncated) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\"";
   EXPECT_THROW(io::fit_input_file(truncated), DataError);
