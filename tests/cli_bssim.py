@@ -41,6 +41,13 @@ iso = write_json(os.path.join(w, "iso.json"), {"type": "simulation", "duration":
 pvd = os.path.join(w, "iso.pvd")
 code, out, _ = run(a, "bssim", block, "--sim", iso, "-o", pvd)
 r = rows(os.path.join(w, "iso.csv"))
+# A left-handed lattice (z mirrored) has the same volume; the summary printed -4000 for it.
+mirrored = write_json(os.path.join(w, "mirrored.json"), {
+    "format": "bsolid", "version": 1, "units": "mm", "degree": degree, "periodic": [False] * 3, "knots": knots,
+    "control_points": [[10 * u - 5, 10 * v - 5, -40 * t] for t in g[2] for v in g[1] for u in g[0]]})
+short = write_json(os.path.join(w, "short.json"), {"type": "simulation", "duration": 0.002, "dt": 0.001})
+code, out_m, _ = run(a, "bssim", mirrored, "--sim", short, "-o", os.path.join(w, "mirrored.pvd"))
+check("volume      4000 mm^3" in out_m, f"a left-handed solid's volume is positive:\n{out_m}")
 check(list(r[0].keys()) == ["time_s", "activation", "length_mm", "tendon_force_N", "fibre_force_N", "volume_mm3"],
       f"CSV columns: {list(r[0].keys())}")
 F, act = float(r[-1]["tendon_force_N"]), float(r[-1]["activation"])

@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
                 c.max_isometric_force(), samples.back().tendon_force, samples.back().fibre_force);
     std::printf("length      %.5g -> %.5g %s (shortest %.5g)\n", L0, samples.back().length, u,
                 Lmin);
-    std::printf("volume      %.6g %s^3, largest change %.3g%%\n", c.rest_volume(), u, 100 * worst);
+    std::printf("volume      %.6g %s^3, largest change %.3g%%\n", std::abs(c.rest_volume()), u,
+                100 * worst);
     std::printf("wrote       %s (%zu frames), %s\n", pvd.c_str(), frames.size(),
                 table.string().c_str());
     std::printf("time        %.3f s\n",
