@@ -84,6 +84,10 @@ nested_mesh, mesh_out, mesh_vtp = os.path.join(w, "nm.json"), os.path.join(w, "o
 code, out, _ = run(a, "bsembed", oct_obj, "--in", outer_json, "-o", nested_mesh)
 check("mesh, 6 points" in out, f"mesh embedded:\n{out}")
 run(a, "bsdeform", nested_mesh, "--outer", moved_json, "-o", mesh_out, "-o", mesh_vtp)
+code, _, err = run(a, "bsdeform", nested_mesh, "--outer", moved_json, "-o", os.path.join(w, "mesh.json"),
+                   expect_ok=False)
+check(code != 0 and "the deformed mesh can be written as .obj .vtp" in err
+      and not os.path.exists(os.path.join(w, "mesh.json")), f"a mesh is not written as a solid file:\n{err}")
 mv = [[float(x) for x in l.split()[1:]] for l in open(mesh_out) if l.startswith("v ")]
 mf = [[int(x) - 1 for x in l.split()[1:]] for l in open(mesh_out) if l.startswith("f ")]
 e_mesh = max(dist(affine(p), q) for p, q in zip(verts, mv)) if len(mv) == 6 else 1e9
