@@ -6,10 +6,9 @@
 #include "fit_block.hpp"
 #include "path_util.hpp"
 #include "plugins.hpp"
+#include "vtk_util.hpp"
 
-#include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
-#include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDiscreteMarchingCubes.h>
 #include <vtkIdList.h>
@@ -63,20 +62,7 @@ struct LabelImage {
 
 // Runs a VTK reader, turning the errors it reports into a DataError.
 void run_reader(vtkAlgorithm* reader, const std::string& file) {
-  struct Flag {
-    bool failed = false;
-  } flag;
-  vtkNew<vtkCallbackCommand> cb;
-  cb->SetClientData(&flag);
-  cb->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
-    static_cast<Flag*>(data)->failed = true;
-  });
-  reader->AddObserver(vtkCommand::ErrorEvent, cb);
-  const int display = vtkObject::GetGlobalWarningDisplay();
-  vtkObject::GlobalWarningDisplayOff();
-  reader->Update();
-  vtkObject::SetGlobalWarningDisplay(display);
-  if (flag.failed) throw DataError(file, "", "VTK cannot read this file as an image");
+  if (update_quietly(reader)) throw DataError(file, "", "VTK cannot read this file as an image");
 }
 
 // "key: value" (NRRD) or "key = value" (MetaImage) header lines up to the data.
@@ -108,6 +94,86 @@ std::vector<double> numbers_in(const std::string& text) {
   return v;
 }
 
+// A raw NRRD with its data in the same file must hold sizes x bytes per voxel after the header:
+// vtkNrrdReader reads a shorter file without a word.
+void check_raw_nrrd_length(const std::string& file, const std::map<std::string, std::string>& h,
+                           const std::vector<double>& sizes) {
+  if (h.at("encoding") != "raw" || h.count("data file") || h.count("datafile")) return;
+  const std::string& t = h.at("type");
+  const std::map<std::string, int> bytes = {
+      {"uchar", 1},    {"uint8", 1},   {"uint8_t", 1},  {"unsigned char", 1}, {"signed char", 1},
+      {"int8", 1},     {"int8_t", 1},  {"short", 2},    {"ushort", 2},        {"int16", 2},
+      {"uint16", 2},   {"int16_t", 2}, {"uint16_t", 2}, {"int", 4},           {"uint", 4},
+      {"int32", 4},    {"uint32", 4},  {"int32_t", 4},  {"uint32_t", 4},      {"float", 4},
+      {"longlong", 8}, {"int64", 8},   {"uint64", 8},   {"int64_t", 8},       {"uint64_t", 8},
+      {"double", 8}};
+  const auto b = bytes.find(t);
+  if (b == bytes.end()) return;  // VTK's reader judges the rest
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line) && !(line.empty() || line == "\r")) {
+  }
+  const auto start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const double have = in && start >= 0 ? static_cast<double>(in.tellg() - start) : 0;
+  const double need = sizes[0] * sizes[1] * sizes[2] * b->second;
+  if (have < need)
+    throw DataError(file, "",
+                    "the raw data is " + std::to_string(static_cast<long long>(have)) +
+                        " bytes, its sizes need " + std::to_string(static_cast<long long>(need)));
+}
+
+// MetaIO reads a short or missing data file with only a message on the console (and leaves the
+// rest of the voxels uninitialised): the header and the data's length are checked first.
+void check_metaimage_header(const std::filesystem::path& path,
+                            const std::map<std::string, std::string>& h) {
+  const std::string file = path.string();
+  const auto get = [&](const char* key) {
+    const auto it = h.find(key);
+    return it == h.end() ? std::string() : it->second;
+  };
+  const std::vector<double> n = numbers_in(get("DimSize"));
+  if (numbers_in(get("NDims")) != std::vector<double>{3} || n.size() != 3)
+    throw DataError(file, "", "a label volume is a 3-D MetaImage (NDims = 3, three DimSize)");
+  for (double x : n)
+    if (!(x >= 1 && x < 1e9) || x != std::floor(x))
+      throw DataError(file, "", "DimSize must be three positive whole numbers");
+  const std::string type = get("ElementType"), where = get("ElementDataFile");
+  if (type.empty() || where.empty())
+    throw DataError(file, "", "the MetaImage header has no ElementType or no ElementDataFile");
+  const std::string compressed = get("CompressedData");
+  if (compressed == "True" || compressed == "true" || where == "LIST" ||
+      where.find('%') != std::string::npos)
+    return;  // VTK's reader judges these
+  const std::map<std::string, int> bytes = {
+      {"MET_CHAR", 1},      {"MET_UCHAR", 1},     {"MET_SHORT", 2}, {"MET_USHORT", 2},
+      {"MET_INT", 4},       {"MET_UINT", 4},      {"MET_FLOAT", 4}, {"MET_DOUBLE", 8},
+      {"MET_LONG_LONG", 8}, {"MET_ULONG_LONG", 8}};
+  const auto b = bytes.find(type);
+  const std::string channels = get("ElementNumberOfChannels");
+  if (b == bytes.end() || (!channels.empty() && channels != "1")) return;
+  double have = 0;
+  if (where == "LOCAL") {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    while (std::getline(in, line) && line.rfind("ElementDataFile", 0) != 0) {
+    }
+    const auto start = in.tellg();
+    in.seekg(0, std::ios::end);
+    have = in && start >= 0 ? static_cast<double>(in.tellg() - start) : 0;
+  } else {
+    const std::filesystem::path raw = path.parent_path() / where;
+    if (!std::filesystem::is_regular_file(raw))
+      throw DataError(file, "", "its data file " + raw.string() + " does not exist");
+    have = static_cast<double>(std::filesystem::file_size(raw));
+  }
+  const double need = n[0] * n[1] * n[2] * b->second;
+  if (have < need)
+    throw DataError(file, "",
+                    "the data is " + std::to_string(static_cast<long long>(have)) +
+                        " bytes, DimSize needs " + std::to_string(static_cast<long long>(need)));
+}
+
 LabelImage read_image(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::string name = path.filename().string();
@@ -129,17 +195,24 @@ LabelImage read_image(const std::filesystem::path& path) {
   if (ext == ".nrrd" || ext == ".nhdr") {
     auto r = vtkSmartPointer<vtkNrrdReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a NRRD file");
-    r->SetFileName(file.c_str());
-    run_reader(r, file);
-    data = r->GetOutput(), keep = r;
     // vtkNrrdReader keeps only the lengths of "space directions", and takes a first axis of 9 or
-    // fewer samples for vector components; the geometry is read from the header here.
+    // fewer samples for vector components; the geometry is read from the header here. It is
+    // checked before VTK reads the data: vtkNrrdReader crashes on a header without sizes.
     const auto h = header_fields(file, ": ", "");
     const auto dim = h.find("dimension"), sizes = h.find("sizes");
     if (dim == h.end() || sizes == h.end() || numbers_in(dim->second) != std::vector<double>{3} ||
         numbers_in(sizes->second).size() != 3)
       throw DataError(file, "", "a label volume is a 3-D NRRD (dimension: 3, three sizes)");
     const std::vector<double> n = numbers_in(sizes->second);
+    for (double x : n)
+      if (!(x >= 1 && x < 1e9) || x != std::floor(x))
+        throw DataError(file, "", "\"sizes\" must be three positive whole numbers");
+    if (h.find("type") == h.end() || h.find("encoding") == h.end())
+      throw DataError(file, "", "the NRRD header has no \"type\" or no \"encoding\"");
+    check_raw_nrrd_length(file, h, n);
+    r->SetFileName(file.c_str());
+    run_reader(r, file);
+    data = r->GetOutput(), keep = r;
     nrrd.emplace();
     for (int a = 0; a < 3; ++a) nrrd->dims[a] = static_cast<int>(n[a]);
     if (auto it = h.find("space directions"); it != h.end()) {
@@ -166,6 +239,20 @@ LabelImage read_image(const std::filesystem::path& path) {
     run_reader(r, file);
     data = r->GetOutput(), keep = r;
     vtkNIFTIImageHeader* h = r->GetNIFTIHeader();
+    // As MetaIO, the NIfTI reader reads a short file without a word (uninitialised voxels).
+    if (h && ext == ".nii") {
+      double need = static_cast<double>(h->GetVoxOffset());
+      double voxels = 1;
+      for (int a = 1; a <= std::max<vtkTypeInt64>(1, std::min<vtkTypeInt64>(h->GetDim(0), 7)); ++a)
+        voxels *= static_cast<double>(std::max<vtkTypeInt64>(1, h->GetDim(a)));
+      need += voxels * h->GetBitPix() / 8;
+      const double have = static_cast<double>(std::filesystem::file_size(path));
+      if (have < need)
+        throw DataError(file, "",
+                        "the file is " + std::to_string(static_cast<long long>(have)) +
+                            " bytes, its header needs " +
+                            std::to_string(static_cast<long long>(need)));
+    }
     vtkMatrix4x4* m = h && h->GetSFormCode() > 0   ? r->GetSFormMatrix()
                       : h && h->GetQFormCode() > 0 ? r->GetQFormMatrix()
                                                    : nullptr;
@@ -188,11 +275,12 @@ LabelImage read_image(const std::filesystem::path& path) {
   } else if (ext == ".mha" || ext == ".mhd") {
     auto r = vtkSmartPointer<vtkMetaImageReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a MetaImage file");
+    const auto h = header_fields(file, " = ", "ElementDataFile");
+    check_metaimage_header(path, h);
     r->SetFileName(file.c_str());
     run_reader(r, file);
     data = r->GetOutput(), keep = r;
     // vtkMetaImageReader ignores the orientation; its rows are the axes' directions.
-    const auto h = header_fields(file, " = ", "ElementDataFile");
     for (const char* key : {"TransformMatrix", "Rotation", "Orientation"})
       if (auto it = h.find(key); it != h.end()) {
         const std::vector<double> v = numbers_in(it->second);
@@ -338,14 +426,6 @@ std::vector<Loop> marching_squares(const std::vector<unsigned char>& mask, int n
     loops.push_back(std::move(L));
   }
   return loops;
-}
-
-std::string join_numbers(const std::vector<int>& v, std::size_t most = 12) {
-  std::string s;
-  for (std::size_t k = 0; k < v.size() && k < most; ++k)
-    s += (k ? ", " : "") + std::to_string(v[k]);
-  if (v.size() > most) s += ", ...";
-  return s;
 }
 
 }  // namespace

@@ -84,6 +84,10 @@ nested_mesh, mesh_out, mesh_vtp = os.path.join(w, "nm.json"), os.path.join(w, "o
 code, out, _ = run(a, "bsembed", oct_obj, "--in", outer_json, "-o", nested_mesh)
 check("mesh, 6 points" in out, f"mesh embedded:\n{out}")
 run(a, "bsdeform", nested_mesh, "--outer", moved_json, "-o", mesh_out, "-o", mesh_vtp)
+code, _, err = run(a, "bsdeform", nested_mesh, "--outer", moved_json, "-o", os.path.join(w, "mesh.json"),
+                   expect_ok=False)
+check(code != 0 and "the deformed mesh can be written as .obj .vtp" in err
+      and not os.path.exists(os.path.join(w, "mesh.json")), f"a mesh is not written as a solid file:\n{err}")
 mv = [[float(x) for x in l.split()[1:]] for l in open(mesh_out) if l.startswith("v ")]
 mf = [[int(x) - 1 for x in l.split()[1:]] for l in open(mesh_out) if l.startswith("f ")]
 e_mesh = max(dist(affine(p), q) for p, q in zip(verts, mv)) if len(mv) == 6 else 1e9
@@ -129,6 +133,25 @@ code, out, err = run(a, "bsembed", out_inner, "--in", outer_json, "-o", refused,
 check(code != 0 and "outside the envelope" in err and not os.path.exists(refused), f"outside refused:\n{err}")
 code, out, err = run(a, "bsembed", out_inner, "--in", outer_json, "-o", refused, "--allow-outside")
 check(code == 0 and "note" in out and "outside the envelope" in out, f"--allow-outside notes them:\n{out}")
+
+# A fibre point that is not finite is refused (it was embedded with an infinite residual).
+nan_vtp = os.path.join(w, "nan-fibre.vtp")
+with open(nan_vtp, "w") as f:
+    f.write('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="0.1" byte_order="LittleEndian">'
+            '<PolyData><Piece NumberOfPoints="2" NumberOfVerts="0" NumberOfLines="1" NumberOfStrips="0" '
+            'NumberOfPolys="0"><Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">'
+            'nan 0 20 0 0 30</DataArray></Points><Lines><DataArray type="Int64" Name="connectivity" '
+            'format="ascii">0 1</DataArray><DataArray type="Int64" Name="offsets" format="ascii">2'
+            '</DataArray></Lines></Piece></PolyData></VTKFile>\n')
+nan_out = os.path.join(w, "nan-nested.json")
+code, _, err = run(a, "bsembed", nan_vtp, "--in", outer_json, "-o", nan_out, "--allow-outside", expect_ok=False)
+check(code != 0 and "point 0 is not a finite point" in err and not os.path.exists(nan_out),
+      f"a NaN fibre point refused:\n{err}")
+
+# The nested file is JSON: another extension is refused before any work.
+code, _, err = run(a, "bsembed", inner_json, "--outer", outer_json, "-o", os.path.join(w, "n.xyz"), expect_ok=False)
+check(code != 0 and "name it .json" in err and not os.path.exists(os.path.join(w, "n.xyz")),
+      f"a nested file not named .json refused:\n{err}")
 
 # Bad inputs: a nested file of the wrong format, a broken entry, an envelope of another lattice.
 bad = write_json(os.path.join(w, "bad.json"), dict(nf, format="bsolid"))

@@ -425,6 +425,40 @@ TEST(VolumeInput, BadVolumes) {
   const fs::path junk = tmp_dir() / "junk.nrrd";
   std::ofstream(junk) << "this is not an image\n";
   expect_data_error(junk, "NRRD");
+  // A header without sizes crashed vtkNrrdReader; raw data shorter than its sizes was read
+  // without a word. Both are refused before VTK reads the data.
+  const fs::path no_sizes = tmp_dir() / "no-sizes.nrrd";
+  std::ofstream(no_sizes) << "NRRD0004\ntype: uint8\n";
+  expect_data_error(no_sizes, "3-D NRRD");
+  const fs::path zero = tmp_dir() / "zero.nrrd";
+  std::ofstream(zero) << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 0 4 4\nencoding: raw\n\n";
+  expect_data_error(zero, "three positive whole numbers");
+  const fs::path short_raw = tmp_dir() / "short-raw.nrrd";
+  std::ofstream(short_raw, std::ios::binary)
+      << "NRRD0004\ntype: uint16\ndimension: 3\nsizes: 10 10 10\nencoding: raw\n\n"
+      << std::string(50, '\1');
+  expect_data_error(short_raw, "the raw data is 50 bytes, its sizes need 2000");
+  // MetaIO read a short or missing data file with a console message only (uninitialised voxels
+  // became labels).
+  const fs::path short_mha = tmp_dir() / "short.mha";
+  std::ofstream(short_mha, std::ios::binary)
+      << "ObjectType = Image\nNDims = 3\nDimSize = 40 40 40\nElementType = MET_UCHAR\n"
+         "ElementDataFile = LOCAL\n"
+      << std::string(64, '\1');
+  expect_data_error(short_mha, "the data is 64 bytes, DimSize needs 64000");
+  const fs::path no_raw = tmp_dir() / "no-raw.mhd";
+  std::ofstream(no_raw) << "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\n"
+                           "ElementType = MET_UCHAR\nElementDataFile = absent.raw\n";
+  expect_data_error(no_raw, "absent.raw does not exist");
+  const fs::path flat_mha = tmp_dir() / "2d.mha";
+  std::ofstream(flat_mha) << "ObjectType = Image\nNDims = 2\nDimSize = 4 4\n"
+                             "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n";
+  expect_data_error(flat_mha, "3-D MetaImage");
+  // A NIfTI whose data stops short of its header's dimensions: write a good one, cut it.
+  const fs::path short_nii = write_volume(
+      voxelise({16, 16, 8}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), blob), "short.nii");
+  fs::resize_file(short_nii, fs::file_size(short_nii) - 100);
+  expect_data_error(short_nii, "bytes, its header needs");
   const fs::path truncated = tmp_dir() / "short.vti";
   std::ofstream(truncated) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\"";
   EXPECT_THROW(io::fit_input_file(truncated), DataError);

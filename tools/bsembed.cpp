@@ -26,14 +26,15 @@ int main(int argc, char** argv) {
                  "(.vtp or .obj polylines, as bsfibres writes)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--in", outer, "the enveloping solid file (.json, one region)")
+  app.add_option("--in,--outer", outer,
+                 "the enveloping solid file (.json, one region); --outer as in bsdeform")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("-o,--output", output, "the nested file (.json)")->required();
   app.add_option("--tolerance", tolerance,
                  "a point is inside when it is this close to the envelope, in its units "
                  "(default 1e-9 of the envelope's size)")
-      ->check(CLI::PositiveNumber);
+      ->check(bsolid::tools::check_positive);
   app.add_flag("--allow-outside", allow_outside,
                "embed points outside the envelope at their nearest boundary point (a note), "
                "instead of refusing");
@@ -44,6 +45,8 @@ int main(int argc, char** argv) {
   return bsolid::tools::run_tool("bsembed", [&] {
     using namespace bsolid;
     const auto start = std::chrono::steady_clock::now();
+    if (std::filesystem::path(output).extension() != ".json")
+      throw Error(output + ": the nested file is JSON: name it .json");
     io::check_writable(output);
     const io::SolidFile env = io::read_solid_file(outer);
     io::NestedFile f;

@@ -33,10 +33,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--save", save, "where s saves the profiles (default profiles.json)");
   app.add_option("--bone-scale", scale, "multiply the bones' coordinates (1000: metres to mm)")
-      ->check(CLI::PositiveNumber);
+      ->check(bsolid::tools::check_positive);
   app.add_option("--lift", lift,
                  "axial and middle points stand this far off the bone (model units, default 10)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(bsolid::tools::check_non_negative);
   app.add_option("--view", view_name, "initial view: anterior (default), posterior, lateral, ...");
   app.add_option("--camera", camera, "initial camera px,py,pz,fx,fy,fz,ux,uy,uz")
       ->excludes("--view");
@@ -64,8 +64,7 @@ int main(int argc, char** argv) {
           tools::parse_numbers(camera, 9, "--camera", "nine numbers px,py,pz,fx,fy,fz,ux,uy,uz");
       o.camera = {Point(c[0], c[1], c[2]), Point(c[3], c[4], c[5]), Vector(c[6], c[7], c[8])};
     }
-    const auto wh = tools::parse_numbers(size, 2, "--size", "W,H in pixels");
-    o.size = {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
+    o.size = tools::parse_size(size);
     if (!play.empty()) o.play = play;
     if (!record.empty()) o.record = record;
     if (!shot.empty()) o.screenshot = shot;
