@@ -153,22 +153,25 @@ std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& pvd,
 }
 
 void write_simulation(const std::filesystem::path& pvd, const std::filesystem::path& csv,
-                      const std::vector<SimulationFrame>& frames,
+                      std::size_t count,
+                      const std::function<const Contraction&(std::size_t k)>& frame,
                       const std::vector<SimulationSample>& samples, const std::string& units,
                       const std::string& name) {
   if (detail::lower_extension(pvd) != ".pvd") throw Error(pvd.string() + ": expected a .pvd");
-  const auto vtus = frame_paths(pvd, frames.size());
+  const auto vtus = frame_paths(pvd, count);
+  std::vector<double> times;
   std::vector<std::filesystem::path> targets = vtus;
   targets.push_back(pvd);
   targets.push_back(csv);
   for (const auto& t : targets) check_writable(t);
   write_all_atomically(targets, [&](std::size_t i, const std::filesystem::path& tmp) {
-    if (i < frames.size()) {
-      const Contraction& c = frames[i].state;
+    if (i < count) {
+      const Contraction& c = frame(i);
+      times.push_back(c.time());
       OutputOptions o;
       o.units = units;
       o.name = name;
-      o.source = "bssim, t = " + std::to_string(frames[i].time) + " s";
+      o.source = "bssim, t = " + std::to_string(c.time()) + " s";
       o.point_fields = {
           {"Activation", [&c](std::size_t, const Point& m) { return c.activation_at(m); }},
           {"FibreStretch", [&c](std::size_t, const Point& m) { return c.stretch_at(m); }},
@@ -179,12 +182,12 @@ void write_simulation(const std::filesystem::path& pvd, const std::filesystem::p
     }
     std::ofstream out(tmp);
     out.precision(10);
-    if (i == frames.size()) {
+    if (i == count) {
       out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
              "  <Collection>\n";
-      for (std::size_t f = 0; f < frames.size(); ++f)
-        out << "    <DataSet timestep=\"" << frames[f].time << "\" file=\""
-            << vtus[f].filename().string() << "\"/>\n";
+      for (std::size_t f = 0; f < count; ++f)
+        out << "    <DataSet timestep=\"" << times[f] << "\" file=\"" << vtus[f].filename().string()
+            << "\"/>\n";
       out << "  </Collection>\n</VTKFile>\n";
     } else {
       out << "time_s,activation,length_" << units << ",tendon_force_N,fibre_force_N,volume_"

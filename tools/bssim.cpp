@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,34 +47,39 @@ int main(int argc, char** argv) {
     io::SimulationInput in = io::read_simulation(sim, f.units);
     io::apply_region(in, f.solid);
     Contraction c(f.solid, in.setup);
-    std::vector<io::SimulationFrame> frames;
     std::vector<io::SimulationSample> samples;
     const long steps = std::lround(in.duration / in.dt);
     const long every = std::max(1L, std::lround(in.frame_every / in.dt));
+    // Frames at step 0, every `every` steps, and at the last step.
+    const std::size_t frames =
+        1 + static_cast<std::size_t>(steps / every) + (steps % every != 0 ? 1 : 0);
     const auto sample = [&] {
       samples.push_back({c.time(), c.mean_activation(), c.length(), c.tendon_force(),
                          c.fibre_force(), c.volume_now()});
     };
     sample();
-    frames.push_back({c.time(), c});
     double worst = 0;
     const double L0 = c.length();
     double Lmin = L0;
-    for (long i = 1; i <= steps; ++i) {
-      c.step(in.dt);
-      sample();
-      worst = std::max(worst, std::abs(samples.back().volume / c.rest_volume() - 1));
-      Lmin = std::min(Lmin, samples.back().length);
-      if (!std::isfinite(samples.back().length))
-        throw Error("the simulation diverged at t = " + std::to_string(c.time()) +
-                    " s (try a smaller dt or a stiffer material)");
-      if (i % every == 0 || i == steps) frames.push_back({c.time(), c});
-      if (i % 10 == 0)
-        tools::progress("bssim: t = " + std::to_string(c.time()) + " s of " +
-                        std::to_string(in.duration));
-    }
-    tools::progress("bssim: writing");
-    io::write_simulation(out, table, frames, samples, f.units, f.name);
+    long done = 0;
+    // Each frame is written as soon as the run reaches it: only the current state is held.
+    const auto advance_to = [&](std::size_t k) -> const Contraction& {
+      for (const long target = std::min(steps, static_cast<long>(k) * every); done < target;) {
+        c.step(in.dt);
+        ++done;
+        sample();
+        worst = std::max(worst, std::abs(samples.back().volume / c.rest_volume() - 1));
+        Lmin = std::min(Lmin, samples.back().length);
+        if (!std::isfinite(samples.back().length))
+          throw Error("the simulation diverged at t = " + std::to_string(c.time()) +
+                      " s (try a smaller dt or a stiffer material)");
+        if (done % 10 == 0)
+          tools::progress("bssim: t = " + std::to_string(c.time()) + " s of " +
+                          std::to_string(in.duration));
+      }
+      return c;
+    };
+    io::write_simulation(out, table, frames, advance_to, samples, f.units, f.name);
     tools::progress_done();
     if (quiet) return 0;
     const char* u = f.units.c_str();
@@ -87,8 +93,7 @@ int main(int argc, char** argv) {
                 Lmin);
     std::printf("volume      %.6g %s^3, largest change %.3g%%\n", std::abs(c.rest_volume()), u,
                 100 * worst);
-    std::printf("wrote       %s (%zu frames), %s\n", pvd.c_str(), frames.size(),
-                table.string().c_str());
+    std::printf("wrote       %s (%zu frames), %s\n", pvd.c_str(), frames, table.string().c_str());
     std::printf("time        %.3f s\n",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     return 0;

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -43,15 +44,14 @@ struct SimulationSample {
   double time, activation, length, tendon_force, fibre_force, volume;
 };
 
-/// A frame to write: the state at one time.
-struct SimulationFrame {
-  double time;
-  Contraction state;
-};
-
-/// Writes the .pvd, its frames beside it (STEM_NNNN.vtu), and the CSV, all or none.
+/// Runs the simulation and writes it at once, so that only the current state is held in memory:
+/// frame(k), called for k = 0 .. count - 1 in order, brings the simulation to frame k and returns
+/// its state; `samples` (filled as it runs) is read after the last frame. Writes the .pvd, its
+/// frames beside it (STEM_NNNN.vtu), and the CSV, all or none: if frame(k) throws (a diverged run),
+/// nothing is written.
 void write_simulation(const std::filesystem::path& pvd, const std::filesystem::path& csv,
-                      const std::vector<SimulationFrame>& frames,
+                      std::size_t count,
+                      const std::function<const Contraction&(std::size_t k)>& frame,
                       const std::vector<SimulationSample>& samples, const std::string& units,
                       const std::string& name);
 
