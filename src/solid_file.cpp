@@ -186,9 +186,11 @@ SolidFile read_solid_file(const std::filesystem::path& path) {
   std::string regions_path;
   SolidsFile all = read_any(path, &regions_path);
   if (all.regions.size() > 1)
-    throw DataError(path.string(), regions_path,
-                    "the file holds " + std::to_string(all.regions.size()) +
-                        " regions, and this reader takes one solid (read_solids reads them all)");
+    throw DataError(
+        path.string(), regions_path,
+        "the file holds " + std::to_string(all.regions.size()) +
+            " regions, and a single solid is expected here (bsinfo, bsfibres and bsrender "
+            "take every region; in code, io::read_solids)");
   SolidFile out{std::move(all.regions[0].solid), all.units, all.name, all.source};
   if (out.name.empty()) out.name = all.regions[0].name;
   return out;

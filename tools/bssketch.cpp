@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
   app.add_option("--profiles", profiles, "start from this profiles file (and its bones)")
       ->check(CLI::ExistingFile);
   app.add_option("--save", save, "where s saves the profiles (default profiles.json)");
-  app.add_option("--bone-scale", scale, "multiply the bones' coordinates (1000: metres to mm)")
+  app.add_option(
+         "--bone-scale,--mesh-scale", scale,
+         "multiply the bones' coordinates (1000: metres to mm; --mesh-scale as in bsrender)")
       ->check(bsolid::tools::check_positive);
   app.add_option("--lift", lift,
                  "axial and middle points stand this far off the bone (model units, default 10)")
