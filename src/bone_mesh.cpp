@@ -3,13 +3,9 @@
 // and CGAL's AABB tree for closest points and ray hits.
 #include <bsolid/errors.hpp>
 #include <bsolid/io/bone_mesh.hpp>
+#include "cgal_triangles.hpp"
 #include "path_util.hpp"
 #include "vtk_util.hpp"
-
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -230,17 +226,8 @@ BoneMesh read_bone_mesh(const std::filesystem::path& path, double scale) {
 // ---- the AABB tree ----
 
 namespace {
-using K = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<K::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-
-K::Point_3 cgal(const Point& p) {
-  return K::Point_3(p.x, p.y, p.z);
-}
-Point ours(const K::Point_3& p) {
-  return Point(p.x(), p.y(), p.z());
-}
+using namespace detail::aabb;
+using K = detail::aabb::Kernel;
 }  // namespace
 
 struct BoneSet::Impl {

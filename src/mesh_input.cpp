@@ -3,6 +3,7 @@
 // (CGAL Polygon_mesh_slicer), the largest closed curve per plane, then the contour pipeline. And
 // the fidelity measure shared with label volumes: the two-sided distance between the solid's
 // boundary and a source surface, through CGAL AABB trees.
+#include "cgal_triangles.hpp"
 #include "fit_block.hpp"
 #include "plugins.hpp"
 
@@ -15,12 +16,8 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_slicer.h>
-#include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <Eigen/Eigenvalues>
@@ -34,14 +31,7 @@ namespace bsolid::io::detail {
 
 namespace {
 
-using Kd = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<Kd::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<Kd, Triangles::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kd, Primitive>>;
-
-Kd::Point_3 cgal(const Point& p) {
-  return Kd::Point_3(p.x, p.y, p.z);
-}
+using namespace aabb;
 
 // One side of the two-sided distance: from points spread over `from` (each triangle's centroid,
 // weighted by its area, and every vertex for the largest distance) to the surface in `to`.
