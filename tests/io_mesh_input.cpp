@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_fit_error.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -90,17 +92,6 @@ const Point kCentre(10, -5, 30);
 glm::dmat3 frame() {
   const Vector e1 = glm::normalize(glm::cross(kUp, Vector(0, 0, 1)));
   return glm::dmat3(e1, glm::cross(kUp, e1), kUp);
-}
-
-void expect_data_error(const fs::path& file, const std::string& words,
-                       const io::FitOptions& options = {}) {
-  try {
-    io::fit_input_file(file, options);
-    ADD_FAILURE() << "no error; expected one with: " << words;
-  } catch (const DataError& e) {
-    EXPECT_EQ(e.file(), file.string());
-    EXPECT_NE(e.reason().find(words), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

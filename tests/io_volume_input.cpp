@@ -7,7 +7,9 @@
 #include <bsolid/tessellate.hpp>
 
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
+#include "expect_fit_error.hpp"
 
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
@@ -160,17 +162,6 @@ double boundary_error(const BSplineSolid& s, const std::function<double(const Po
   double worst = 0;
   for (const Point& p : t.points) worst = std::max(worst, dist(p));
   return worst;
-}
-
-void expect_data_error(const fs::path& file, const std::string& words,
-                       const io::FitOptions& options = {}) {
-  try {
-    io::fit_input_file(file, options);
-    ADD_FAILURE() << "no error; expected one with: " << words;
-  } catch (const DataError& e) {
-    EXPECT_EQ(e.file(), file.string());
-    EXPECT_NE(e.reason().find(words), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace
