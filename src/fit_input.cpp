@@ -1,9 +1,12 @@
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>
+#include <bsolid/io/untangle.hpp>
 
 #include "path_util.hpp"
 #include "plugins.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <utility>
 
@@ -106,6 +109,44 @@ FitResult fit_json(const detail::json& doc, const std::filesystem::path& path,
 
 }  // namespace
 
+namespace {
+
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+// The last stage of every fit: the fold certificate, and untangling where it finds a fold.
+FitResult untangled(FitResult r, const FitOptions& options) {
+  if (!options.untangle) return r;
+  for (std::size_t k = 0; k < r.regions.size(); ++k) {
+    const FoldCertificate before = certify_jacobian(r.regions[k].solid);
+    if (before.fold_free()) continue;
+    const std::string what =
+        r.regions[k].name.empty() ? std::string("the solid") : "region " + r.regions[k].name;
+    const UntangleResult u = untangle(r.regions[k].solid, {}, &before);
+    const std::string was = before.folded()
+                                ? "folded (worst det J " + number(before.folds.front().det_j) + ")"
+                                : "not proven fold-free";
+    if (u.after.fold_free()) {
+      r.regions[k].solid = u.solid;
+      r.report.notes.push_back(what + " " + was + ": untangled by moving control points (at most " +
+                               number(u.control_max) + " " + r.report.units +
+                               "); the boundary moved at most " + number(u.boundary_max) + " " +
+                               r.report.units + ", RMS " + number(u.boundary_rms) +
+                               " (fidelity figures are of the fit before untangling)");
+    } else {
+      r.report.notes.push_back(what + " " + was + ": untangling failed after " +
+                               std::to_string(u.rounds) + " rounds; kept the fit as it was");
+    }
+  }
+  r.solid = r.regions[0].solid;
+  return r;
+}
+
+}  // namespace
+
 FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
   const std::string file = path.string();
   const std::string kind = input_kind(path);
@@ -115,7 +156,7 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
                                    : detail::fit_mesh_input(path, options);
     if (r.regions.empty()) r.regions.push_back({"", r.solid});
     r.report.input = file;
-    return r;
+    return untangled(std::move(r), options);
   }
   if (kind.empty()) {
     std::string known = ".json";
@@ -125,12 +166,12 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
         file, "",
         "unknown input format \"" + detail::lower_extension(path) + "\" (known: " + known + ")");
   }
-  return fit_json(detail::parse_json_file(path), path, options);
+  return untangled(fit_json(detail::parse_json_file(path), path, options), options);
 }
 
 FitResult fit_input_text(const std::string& text, const std::filesystem::path& path,
                          const FitOptions& options) {
-  return fit_json(detail::parse_json_text(text, path), path, options);
+  return untangled(fit_json(detail::parse_json_text(text, path), path, options), options);
 }
 
 }  // namespace bsolid::io

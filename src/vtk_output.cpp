@@ -3,6 +3,7 @@
 // sets and writes them as binary, compressed XML. The .bezier.vtu outputs convert bezier.hpp's
 // exact Bezier form instead of a sampling.
 #include <bsolid/bezier.hpp>
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/tessellate.hpp>
 
 #include "plugins.hpp"
@@ -133,6 +134,40 @@ void write_xml(const std::filesystem::path& path, vtkDataObject* data, const cha
                    (log.text.empty() ? std::string() : " (VTK: " + log.text + ")"));
 }
 
+// The fold certificate on the mesh: JacobianDeterminant exactly 0 on a collapsed face (not rounding
+// noise of either sign), and per cell the proven sign of det J on its knot-span box (FoldSign:
+// +1 positive, -1 negative, 0 both signs inside, 2 not proven).
+void mark_folds(const BSplineSolid& solid, VolumeTessellation& m, std::vector<int>& fold_sign) {
+  const FoldCertificate cert = certify_jacobian(solid);
+  for (const CollapsedFace& f : cert.collapsed) {
+    const auto& kv = solid.knots(f.direction);
+    const double at = f.end ? kv.upper() : kv.lower(), tol = 1e-12 * kv.period();
+    for (std::size_t n = 0; n < m.material.size(); ++n)
+      if (std::abs(m.material[n][f.direction] - at) <= tol) m.jacobian[n] = 0;
+  }
+  const BezierSolid b = bezier_solid(solid);
+  for (const auto& cell : m.cells) {
+    int span[3];
+    for (int d = 0; d < 3; ++d) {
+      // The cell's centre; across a closed seam its corners read both ends of the period.
+      const double first = m.material[cell[0]][d], period = solid.knots(d).period();
+      double sum = 0;
+      for (std::size_t id : cell) {
+        double x = m.material[id][d];
+        if (solid.closed(d) && std::abs(x - first) > 0.5 * period)
+          x += x < first ? period : -period;
+        sum += x;
+      }
+      const double c = solid.to_domain(d, sum / double(cell.size()));
+      const auto& br = b.breaks[d];
+      span[d] =
+          std::clamp(static_cast<int>(std::upper_bound(br.begin(), br.end(), c) - br.begin()) - 1,
+                     0, b.spans(d) - 1);
+    }
+    fold_sign.push_back(cert.span_sign[cert.span_index(span[0], span[1], span[2])]);
+  }
+}
+
 }  // namespace
 
 void write_vtu(const std::filesystem::path& path, const Regions& regions,
@@ -140,13 +175,14 @@ void write_vtu(const std::filesystem::path& path, const Regions& regions,
   // Every region's hexahedra in one grid, region after region, so that a viewer shows the muscle
   // whole and can threshold on Region.
   VolumeTessellation all;
-  std::vector<int> region_of_cell;
+  std::vector<int> region_of_cell, fold_sign;
   std::vector<std::vector<double>> extra(options.point_fields.size());
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const BSplineSolid& solid = regions[r].solid;
     VolumeTessellation m =
         sampled(path, [&] { return tessellate_volume(solid, output_resolution(solid, options)); });
     region_of_cell.insert(region_of_cell.end(), m.cells.size(), static_cast<int>(r));
+    mark_folds(solid, m, fold_sign);
     for (std::size_t f = 0; f < extra.size(); ++f)
       for (const Point& u : m.material) extra[f].push_back(options.point_fields[f].value(r, u));
     if (r == 0) {  // the common single-region case: no copy
@@ -187,6 +223,7 @@ void write_vtu(const std::filesystem::path& path, const Regions& regions,
     pd->AddArray(a);
   }
   grid->GetCellData()->AddArray(make_ints("Region", region_of_cell));
+  grid->GetCellData()->AddArray(make_ints("FoldSign", fold_sign));
   add_field_data(grid, options);
   add_region_names(grid, regions);
   write_xml<vtkXMLUnstructuredGridWriter>(path, grid, "volume mesh");

@@ -3,7 +3,7 @@ import json
 import math
 import os
 
-from clitest import args, check, finish, run, write_json
+from clitest import args, check, det_j, finish, run, write_json
 
 a = args()
 w = a.work
@@ -84,19 +84,44 @@ check(code != 0 and "--control" in err, f"bad --control: {err}")
 soleus = os.path.join(a.data, "soleus-contours.json")
 if check(os.path.exists(soleus), "data/soleus-contours.json is bundled"):
     code, out, err = run(a, "bsfit", soleus, "-o", os.path.join(w, "soleus.vtu"), "-o", os.path.join(w, "soleus.json"))
-    check("(no fold)" in out, f"bundled soleus fits without folds:\n{out}")
+    check("no fold (proven)" in out, f"bundled soleus fits without folds:\n{out}")
 
 # ---- the fibres input: several regions in every output, bad fibre sets refused ----
 fib = os.path.join(a.data, "soleus-fibres.json")
 outs = [os.path.join(w, "soleus-fibres" + e) for e in (".json", ".vtu", ".vtp", ".obj")]
 code, out, err = run(a, "bsfit", fib, *sum((["-o", o] for o in outs), []))
 for line in ("(fibres, soleus (synthetic))", "reversed 3 fibres digitised insertion to origin",
-             "regions     3: posterior, marginal, anterior", "region      marginal: control", "(no fold)",
+             "regions     3: posterior, marginal, anterior", "region      marginal: control",
+             "every region fold-free (proven)", "region marginal folded (worst det J", "untangled",
              "fidelity    fibre points to the solid"):
     check(line in out, f"fibres summary has '{line}':\n{out}")
 check(all(os.path.getsize(o) > 0 for o in outs), "every output of a fibre fit is written")
 check([r["name"] for r in json.load(open(outs[0]))["regions"]] == ["posterior", "marginal", "anterior"],
       "the solid file holds the three regions")
+
+# The fold certificate against an independent evaluation (clitest.det_j: de Boor and central
+# differences in Python): the fibre soleus's marginal region folds as fitted, and the worst point the
+# certificate reports has det J < 0 there (1e-6 differences of a ~100 mm model: ~1e-4 relative);
+# the regions proven fold-free have det J > 0 at every one of 9^3 samples.
+raw = os.path.join(w, "raw-fibres.json")
+code, out, err = run(a, "bsfit", fib, "-o", raw, "--no-untangle", "--json")
+summary = json.loads(out) if code == 0 else {"regions": []}
+regions = {r["name"]: r for r in json.load(open(raw))["regions"]} if code == 0 else {}
+for rs in summary["regions"]:
+    reg = regions[rs["name"]]
+    if rs["folded"]:
+        box = rs["fold"]["boxes"][0]
+        pt = [x + 1e-7 * (0.5 * (r0 + r1) - x) for x, (r0, r1) in zip(box["point"], (box["u"], box["v"], box["w"]))]
+        value = det_j(reg, *pt)
+        check(value < 0 and abs(value - box["detJ"]) < 1e-3 * abs(rs["detJ_certified_max"]),
+              f"{rs['name']}: certified fold det J {box['detJ']} at {box['point']}, independent {value}")
+    else:
+        samples = [det_j(reg, (i + 0.5) / 9, (j + 0.5) / 9, (k + 0.5) / 9) for i in range(9) for j in range(9) for k in range(9)]
+        check(min(samples) > 0 and rs["detJ_certified_min"] <= min(samples) and max(samples) <= rs["detJ_certified_max"],
+              f"{rs['name']}: proven fold-free, samples {min(samples)}..{max(samples)} within "
+              f"[{rs['detJ_certified_min']}, {rs['detJ_certified_max']}]")
+check([r["name"] for r in summary["regions"] if r["folded"]] == ["marginal"],
+      f"the certificate finds the marginal region's fold and no other: {[r['folded'] for r in summary['regions']]}")
 code, _, err = run(a, "bsfit", fib, "-o", os.path.join(w, "lat.json"), "-o", os.path.join(w, "lat.vts"),
                    expect_ok=False)
 check(code != 0 and ".vts" in err and "3 regions" in err, f"a .vts of three regions is refused: {err}")

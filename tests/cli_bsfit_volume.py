@@ -4,7 +4,7 @@ import json
 import math
 import os
 
-from clitest import args, check, finish, run, write_json
+from clitest import args, check, det_j, finish, run, write_json
 
 a = args()
 w = a.work
@@ -148,7 +148,15 @@ ta = os.path.join(a.shared_data, "tibialis-anterior", "mask.nrrd")
 if os.path.exists(ta):
     code, out, _ = run(a, "bsfit", ta, "-o", os.path.join(w, "ta.vtu"), "--json")
     t = json.loads(out) if code == 0 else {}
-    check(not t.get("folded", True) and abs(t.get("volume_error", 1)) < 0.03, f"TA fit: {out}")
+    check(not t.get("folded", True) and abs(t.get("volume_error", 1)) < 0.01, f"TA fit: {out}")
+    # As fitted (no untangling) the certificate's verdict agrees with an independent evaluation.
+    code, out, _ = run(a, "bsfit", ta, "-o", os.path.join(w, "ta-raw.json"), "--json", "--no-untangle")
+    t = json.loads(out) if code == 0 else {}
+    if t.get("folded"):
+        raw = json.load(open(os.path.join(w, "ta-raw.json")))
+        box = t["fold"]["boxes"][0]
+        pt = [x + 1e-7 * (0.5 * (r0 + r1) - x) for x, (r0, r1) in zip(box["point"], (box["u"], box["v"], box["w"]))]
+        check(det_j(raw, *pt) < 0, f"TA as fitted: certified fold at {box['point']} has det J < 0 independently")
     check(abs(t.get("source_volume", 0) - 94374) < 1, f"TA voxel volume 94,374 mm^3: {t.get('source_volume')}")
 else:
     print(f"skipped the tibialis anterior: no {ta}")

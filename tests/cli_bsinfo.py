@@ -19,13 +19,17 @@ run(a, "bsfit", grid, "-o", solid, "--quiet")
 
 code, out, _ = run(a, "bsinfo", solid, "--json")
 info = json.loads(out)
-for key in ("volume", "mass", "centroid", "bbox", "detJ_min", "detJ_max", "units"):
+for key in ("volume", "mass", "centroid", "bbox", "detJ_min", "detJ_max", "detJ_certified_min",
+            "detJ_certified_max", "fold_free", "units"):
     check(key in info, f"bsinfo --json lacks {key}")
 # Rounding only: the Gauss rule integrates the constant det J exactly.
 check(abs(info["volume"] - 24.0) < 1e-9, f"volume {info['volume']} != 24")
 check(abs(info["mass"] - 24.0 * 1.056e-3) < 1e-12, f"mass {info['mass']} g != 0.025344 g")
 check(all(abs(c - e) < 1e-12 for c, e in zip(info["centroid"], [1, 1.5, 2])), "centroid")
 check(abs(info["detJ_min"] - 24.0) < 1e-9 and abs(info["detJ_max"] - 24.0) < 1e-9, "det J of a box")
+# The certificate of an affine box: every Bernstein coefficient is det J = 24 (rounding margin ~1e-14).
+check(abs(info["detJ_certified_min"] - 24.0) < 1e-9 and abs(info["detJ_certified_max"] - 24.0) < 1e-9
+      and info["fold_free"] and info["sign"] == "positive", f"certified det J of a box: {info}")
 check(info["units"] == "mm", "units")
 
 code, out, _ = run(a, "bsinfo", solid, "--density", "2")

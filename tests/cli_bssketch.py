@@ -207,7 +207,7 @@ if os.path.exists(saved):
     m = re.search(r"snapped the origin points to the bones: moved ([0-9., ]+) mm", fout)
     moved = [float(x) for x in m.group(1).split(",")] if m else []
     check(len(moved) == 8 and max(moved) <= 0.005, f"the saved origin points lie on the bone: {moved}")
-    check("(no fold)" in fout, f"bsfit fits the saved file without a fold:\n{fout}")
+    check("no fold (proven)" in fout, f"bsfit fits the saved file without a fold:\n{fout}")
     # The dragged point followed the cursor 4 pixels down the screen (world -y here, ~0.44 mm a
     # pixel at this distance) and stayed on the bone (checked above with the others).
     first = re.search(r"pick origin: pixel \(\d+, \d+\) depth [0-9.]+ -> \(([-0-9.]+), ([-0-9.]+), ([-0-9.]+)\)",
@@ -254,7 +254,7 @@ if check(os.path.exists(scratch), "the sketch from scratch was saved"):
           f"8 + 8 loop points and a two-point axial curve: {len(s['origin'])}, {len(s['insertion'])}, "
           f"{len(s['axial'])}")
     code, fout, _ = run(a, "bsfit", scratch, "-o", os.path.join(w, "scratch.vtu"), "-o", os.path.join(w, "fit.json"))
-    check("(no fold)" in fout and "onto lower.obj" in fout, f"bsfit fits the sketch from scratch:\n{fout}")
+    check("no fold (proven)" in fout and "onto lower.obj" in fout, f"bsfit fits the sketch from scratch:\n{fout}")
     # bsfit's solid is the one bssketch drew: bsfit snaps the points again (moving them by the pick
     # error, ~2e-5 mm), so the control points agree to within a few times that; 1e-3 mm allows it.
     live, fit = json.load(open(os.path.join(w, "live.json"))), json.load(open(os.path.join(w, "fit.json")))

@@ -17,7 +17,7 @@ if check(os.path.exists(example), "data/profile-example/profiles.json is bundled
     code, out, err = run(a, "bsfit", example, *sum((["-o", o] for o in outs), []))
     for o in outs:
         check(os.path.exists(o) and os.path.getsize(o) > 0, f"{o} written")
-    check("(no fold)" in out, f"bundled profile example fits without folds:\n{out}")
+    check("no fold (proven)" in out, f"bundled profile example fits without folds:\n{out}")
     check("snapped the origin points to the bones" in out and "onto upper.obj" in out, f"snapping reported:\n{out}")
     check("fidelity    loop points to the boundary" in out, f"fidelity line:\n{out}")
     solid = json.load(open(outs[1]))
@@ -32,7 +32,7 @@ if check(os.path.exists(example), "data/profile-example/profiles.json is bundled
     check("snapped" not in out, f"no bones, no snapping:\n{out}")
     code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "snapped.json"),
                          "--bone", os.path.join(src, "upper.obj"), "--bone", os.path.join(src, "lower.obj"))
-    check("onto upper.obj" in out and "onto lower.obj" in out and "(no fold)" in out, f"--bone snaps:\n{out}")
+    check("onto upper.obj" in out and "onto lower.obj" in out and "no fold (proven)" in out, f"--bone snaps:\n{out}")
 
 
 def refused(name, doc, words, *extra):
@@ -54,7 +54,7 @@ def ring(cx, cy, cz, r, m):
 good = {"type": "profiles", "units": "mm", "origin": ring(0, 0, 0, 4, 8), "insertion": ring(0, 0, 40, 3, 8),
         "axial": [[0, 0, 0], [0, 0, 40]]}
 code, out, err = run(a, "bsfit", write_json(os.path.join(w, "good.json"), good), "-o", os.path.join(w, "good.vtu"))
-check("(no fold)" in out and "middle loop generated" in out, f"a plain tube fits:\n{out}")
+check("no fold (proven)" in out and "middle loop generated" in out, f"a plain tube fits:\n{out}")
 
 bad = dict(good, origin=good["origin"][:2])
 refused("two_points", bad, ["two_points.json", "/origin", "at least 3"])

@@ -1,6 +1,7 @@
 """Shared by the cli_*.py end-to-end tests: argument parsing, running tools, checks."""
 import argparse
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -46,3 +47,58 @@ def finish(passed_checks_name):
         print(f"{passed_checks_name}: {len(FAILURES)} check(s) failed")
         sys.exit(1)
     print(f"{passed_checks_name}: all checks passed")
+
+
+# ---- an independent evaluator of the solid file (docs/formats/solid.md), for checking claims ----
+def _basis(knots, p, t):
+    """Index of the first non-zero basis function and the p + 1 values at t (Cox-de Boor)."""
+    n = len(knots) - p - 1
+    t = min(max(t, knots[p]), knots[n])
+    s = p
+    while s < n - 1 and knots[s + 1] <= t:
+        s += 1
+    N = [1.0] + [0.0] * p
+    left, right = [0.0] * (p + 1), [0.0] * (p + 1)
+    for j in range(1, p + 1):
+        left[j] = t - knots[s + 1 - j]
+        right[j] = knots[s + j] - t
+        saved = 0.0
+        for r in range(j):
+            tmp = N[r] / (right[r + 1] + left[j - r])
+            N[r] = saved + right[r + 1] * tmp
+            saved = left[j - r] * tmp
+        N[j] = saved
+    return s - p, N
+
+
+def evaluate_solid(region, u, v, w):
+    """x(u, v, w) of one solid of a solid file; closed directions wrap into [0, 1)."""
+    p, n, K, q = region["degree"], region["counts"], region["knots"], region["control_points"]
+    t = [u, v, w]
+    for d in range(3):
+        if region["periodic"][d]:
+            t[d] = t[d] - math.floor(t[d])
+    b = [_basis(K[d], p[d], t[d]) for d in range(3)]
+    x = [0.0, 0.0, 0.0]
+    for c in range(p[2] + 1):
+        for bb in range(p[1] + 1):
+            for a in range(p[0] + 1):
+                wgt = b[0][1][a] * b[1][1][bb] * b[2][1][c]
+                idx = ((b[2][0] + c) * n[1] + b[1][0] + bb) * n[0] + b[0][0] + a
+                for k in range(3):
+                    x[k] += wgt * q[idx][k]
+    return x
+
+
+def det_j(region, u, v, w, h=1e-6):
+    """det J by central differences (one-sided at a clamped end)."""
+    cols = []
+    for d in range(3):
+        lo, hi = [u, v, w], [u, v, w]
+        lo[d] = max(lo[d] - h, 0.0) if not region["periodic"][d] else lo[d] - h
+        hi[d] = min(hi[d] + h, 1.0) if not region["periodic"][d] else hi[d] + h
+        a, b = evaluate_solid(region, *lo), evaluate_solid(region, *hi)
+        cols.append([(b[k] - a[k]) / (hi[d] - lo[d]) for k in range(3)])
+    xu, xv, xw = cols
+    cross = [xv[1] * xw[2] - xv[2] * xw[1], xv[2] * xw[0] - xv[0] * xw[2], xv[0] * xw[1] - xv[1] * xw[0]]
+    return sum(xu[k] * cross[k] for k in range(3))

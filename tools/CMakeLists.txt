@@ -1,7 +1,7 @@
 # Command-line tools: thin front ends that parse, call the library, report.
 find_package(CLI11 REQUIRED)
 foreach(tool bsfit bsinfo bsfibres bsembed bsdeform bssim)
-  add_executable(${tool} ${tool}.cpp common.cpp)
+  add_executable(${tool} ${tool}.cpp common.cpp fold_report.cpp)
   target_link_libraries(${tool} PRIVATE bsolid::bsolid CLI11::CLI11)
   target_compile_options(${tool} PRIVATE ${BSOLID_WARNINGS})
   target_compile_definitions(${tool} PRIVATE BSOLID_VERSION="${PROJECT_VERSION}")
@@ -10,7 +10,7 @@ endforeach()
 
 # The tools that draw link bsolid_view (VTK rendering, X) as well.
 foreach(tool bsrender bssketch)
-  add_executable(${tool} ${tool}.cpp common.cpp)
+  add_executable(${tool} ${tool}.cpp common.cpp fold_report.cpp)
   target_link_libraries(${tool} PRIVATE bsolid::bsolid bsolid::view CLI11::CLI11)
   target_compile_options(${tool} PRIVATE ${BSOLID_WARNINGS})
   target_compile_definitions(${tool} PRIVATE BSOLID_VERSION="${PROJECT_VERSION}")

@@ -1,5 +1,6 @@
 // bsfit: fit a B-spline solid to an input file and write it in one or more formats.
 #include "common.hpp"
+#include "fold_report.hpp"
 
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fit_input.hpp>
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   std::string input;
   std::vector<std::string> outputs;
   std::string control, degree, resolution;
-  bool at_maxima = false, quiet = false;
+  bool at_maxima = false, quiet = false, no_untangle = false;
   double smoothing = -1;
   std::vector<std::string> bones;
   double end_tolerance = -1;
@@ -89,6 +90,9 @@ int main(int argc, char** argv) {
   app.add_flag("--sample-at-maxima", at_maxima,
                "sample the CVSF at the basis maxima u_max instead of a uniform grid");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.add_flag("--no-untangle", no_untangle,
+               "keep a fit whose fold certificate finds a fold as it is (by default control points "
+               "move as little as possible until no fold is proven; the notes say how far)");
   app.set_version_flag("--version", std::string("bsfit ") + BSOLID_VERSION);
   CLI11_PARSE(app, argc, argv);
 
@@ -108,6 +112,7 @@ int main(int argc, char** argv) {
     if (!axis.empty()) options.axis = tools::parse_direction(axis, "--axis");
     options.slices = slices;
     options.sampling = at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
+    options.untangle = !no_untangle;
     io::OutputOptions out_options;
     if (!resolution.empty())
       out_options.resolution = tools::parse_triple(resolution, "--resolution");
@@ -120,9 +125,9 @@ int main(int argc, char** argv) {
     out_options.source = std::filesystem::path(input).filename().string();
     tools::progress("bsfit: measuring");
     std::vector<double> V;
-    std::vector<JacobianRange> J;
+    std::vector<FoldCertificate> J;
     for (const auto& r : fit.regions)
-      V.push_back(std::abs(volume(r.solid))), J.push_back(jacobian_range(r.solid));
+      V.push_back(std::abs(volume(r.solid))), J.push_back(certify_jacobian(r.solid));
     if (!save_contours.empty() && fit.contours.empty())
       throw Error("--save-contours: a \"" + fit.report.type +
                   "\" input has no contours (contours, label volumes and meshes do)");
@@ -154,24 +159,30 @@ int main(int argc, char** argv) {
       j["units"] = r.units;
       j["notes"] = r.notes;
       double total = 0;
-      JacobianRange all{INFINITY, -INFINITY, Point(0.0)};
       j["regions"] = nlohmann::json::array();
       for (std::size_t k = 0; k < fit.regions.size(); ++k) {
         const BSplineSolid& rs = fit.regions[k].solid;
-        j["regions"].push_back(
-            {{"name", fit.regions[k].name},
-             {"control_points", {rs.distinct(0), rs.distinct(1), rs.distinct(2)}},
-             {"degree", {rs.degree(0), rs.degree(1), rs.degree(2)}},
-             {"volume", V[k]},
-             {"detJ_min", J[k].min},
-             {"detJ_max", J[k].max}});
+        nlohmann::json rj = tools::fold_json(J[k]);
+        rj["name"] = fit.regions[k].name;
+        rj["control_points"] = {rs.distinct(0), rs.distinct(1), rs.distinct(2)};
+        rj["degree"] = {rs.degree(0), rs.degree(1), rs.degree(2)};
+        rj["volume"] = V[k];
+        j["regions"].push_back(rj);
         total += V[k];
-        all.min = std::min(all.min, J[k].min), all.max = std::max(all.max, J[k].max);
       }
       j["volume"] = total;
-      j["detJ_min"] = all.min;
-      j["detJ_max"] = all.max;
-      j["folded"] = !(all.min > 0);
+      if (fit.regions.size() == 1) {
+        j.update(tools::fold_json(J[0]));
+      } else {
+        double lo = INFINITY, hi = -INFINITY;
+        bool folded = false;
+        for (const auto& c : J)
+          lo = std::min(lo, c.lower), hi = std::max(hi, c.upper), folded |= !c.fold_free();
+        j["detJ_certified_min"] = lo;
+        j["detJ_certified_max"] = hi;
+        j["folded"] = folded;
+        j["fold_free"] = !folded;
+      }
       if (r.data_distance_max) {
         j["data_distance_what"] = r.data_distance_what;
         j["data_distance_max"] = *r.data_distance_max;
@@ -196,9 +207,6 @@ int main(int argc, char** argv) {
     }
     if (quiet) return 0;
     const char* u = r.units.c_str();
-    const auto fold = [](const JacobianRange& j) {
-      return j.min > 0 ? " (no fold)" : "  WARNING: folded (det J <= 0 inside)";
-    };
     std::printf("input       %s (%s%s%s)\n", r.input.c_str(), r.type.c_str(),
                 r.name.empty() ? "" : ", ", r.name.c_str());
     for (const auto& note : r.notes) std::printf("note        %s\n", note.c_str());
@@ -207,25 +215,30 @@ int main(int argc, char** argv) {
                   s.distinct(2), s.closed(1) ? ", v closed" : "");
       std::printf("degree      %d, %d, %d\n", s.degree(0), s.degree(1), s.degree(2));
       std::printf("volume      %.6g %s^3\n", V[0], u);
-      std::printf("det J       %.4g .. %.4g %s^3%s\n", J[0].min, J[0].max, u, fold(J[0]));
+      std::printf("det J       %s\n", tools::fold_line(J[0], r.units).c_str());
     } else {
       std::string names;
       for (const auto& reg : fit.regions) names += (names.empty() ? "" : ", ") + reg.name;
       std::printf("regions     %zu: %s\n", fit.regions.size(), names.c_str());
       double total = 0;
-      JacobianRange all{INFINITY, -INFINITY, Point(0.0)};
+      int folded = 0;
       for (std::size_t k = 0; k < fit.regions.size(); ++k) {
         const BSplineSolid& rs = fit.regions[k].solid;
         std::printf(
-            "region      %s: control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3, "
-            "det J %.4g .. %.4g%s\n",
+            "region      %s: control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3\n"
+            "              %s\n",
             fit.regions[k].name.c_str(), rs.distinct(0), rs.distinct(1), rs.distinct(2),
-            rs.degree(0), rs.degree(1), rs.degree(2), V[k], u, J[k].min, J[k].max, fold(J[k]));
+            rs.degree(0), rs.degree(1), rs.degree(2), V[k], u,
+            tools::fold_line(J[k], r.units).c_str());
         total += V[k];
-        all.min = std::min(all.min, J[k].min), all.max = std::max(all.max, J[k].max);
+        folded += !J[k].fold_free();
       }
       std::printf("volume      %.6g %s^3 (all regions)\n", total, u);
-      std::printf("det J       %.4g .. %.4g %s^3%s\n", all.min, all.max, u, fold(all));
+      if (folded)
+        std::printf("det J       WARNING: %d of %zu regions not proven fold-free\n", folded,
+                    fit.regions.size());
+      else
+        std::printf("det J       every region fold-free (proven)\n");
     }
     if (r.data_distance_max)
       std::printf("fidelity    %s: max %.4g %s, RMS %.4g %s\n", r.data_distance_what.c_str(),

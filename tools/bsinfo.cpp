@@ -1,6 +1,7 @@
 // bsinfo: volume, mass, centroid, bounding box and det J range of a solid file; with
 // --architecture, the muscle architecture of its fibres (length, pennation, PCSA, force).
 #include "common.hpp"
+#include "fold_report.hpp"
 
 #include <bsolid/architecture.hpp>
 #include <bsolid/io/solid_file.hpp>
@@ -30,14 +31,14 @@ double cm_per_unit(const std::string& units) {
 
 struct Measures {
   MassProperties mass;  // grams
-  JacobianRange J;
+  FoldCertificate J;
   Point lo{INFINITY}, hi{-INFINITY};
 };
 
 Measures measure(const BSplineSolid& s, double density_per_unit3) {
   Measures m;
   m.mass = mass_properties(s, density_per_unit3);
-  m.J = jacobian_range(s);
+  m.J = certify_jacobian(s);
   const auto g =
       evaluate_grid(s, uniform_parameters(s.knots(0), 33), uniform_parameters(s.knots(1), 33),
                     uniform_parameters(s.knots(2), 33));
@@ -51,8 +52,7 @@ nlohmann::json measures_json(const Measures& m) {
   j["mass"] = m.mass.mass;
   j["centroid"] = {m.mass.centroid.x, m.mass.centroid.y, m.mass.centroid.z};
   j["bbox"] = {{m.lo.x, m.lo.y, m.lo.z}, {m.hi.x, m.hi.y, m.hi.z}};
-  j["detJ_min"] = m.J.min;
-  j["detJ_max"] = m.J.max;
+  j.update(tools::fold_json(m.J));
   return j;
 }
 
@@ -164,11 +164,12 @@ int main(int argc, char** argv) {
       std::vector<MassProperties> mp;
       for (const auto& p : parts) {
         mp.push_back(p.mass);
-        whole.J.min = std::min(whole.J.min, p.J.min);
-        whole.J.max = std::max(whole.J.max, p.J.max);
         whole.lo = glm::min(whole.lo, p.lo), whole.hi = glm::max(whole.hi, p.hi);
       }
       whole.mass = combine_mass_properties(mp);
+      std::vector<FoldCertificate> certs;
+      for (const auto& p : parts) certs.push_back(p.J);
+      whole.J = tools::combine_certificates(certs);
     }
 
     std::optional<MuscleFibres> sampled;
@@ -239,9 +240,6 @@ int main(int argc, char** argv) {
     }
 
     const char* u = f.units.c_str();
-    const auto fold = [](const JacobianRange& J) {
-      return J.min > 0 ? " (no fold)" : "  WARNING: folded (det J <= 0 inside)";
-    };
     const double V = std::abs(whole.mass.volume);
     std::printf("solid       %s%s%s\n", input.c_str(), f.name.empty() ? "" : " ", f.name.c_str());
     if (f.regions.size() == 1) {
@@ -257,16 +255,17 @@ int main(int argc, char** argv) {
                 whole.mass.centroid.z, u);
     std::printf("bbox        %.6g %.6g %.6g .. %.6g %.6g %.6g %s\n", whole.lo.x, whole.lo.y,
                 whole.lo.z, whole.hi.x, whole.hi.y, whole.hi.z, u);
-    std::printf("det J       %.4g .. %.4g%s\n", whole.J.min, whole.J.max, fold(whole.J));
+    std::printf("det J       %s%s\n",
+                single ? "" : "all regions: ", tools::fold_line(whole.J, f.units).c_str());
     if (!single)
       for (std::size_t r = 0; r < f.regions.size(); ++r) {
         const BSplineSolid& s = f.regions[r].solid;
         std::printf(
             "region      %s: control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3, "
-            "mass %.6g g, det J %.4g .. %.4g%s\n",
+            "mass %.6g g\n              %s\n",
             f.regions[r].name.c_str(), s.distinct(0), s.distinct(1), s.distinct(2), s.degree(0),
             s.degree(1), s.degree(2), std::abs(parts[r].mass.volume), u, parts[r].mass.mass,
-            parts[r].J.min, parts[r].J.max, fold(parts[r].J));
+            tools::fold_line(parts[r].J, f.units).c_str());
       }
     if (arch) {
       const Vector& l = sampled->line_of_action;

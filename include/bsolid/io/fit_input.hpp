@@ -34,6 +34,9 @@ struct FitOptions {
   /// enclosed volume) and the number of slicing planes (--slices).
   std::optional<Vector> axis;
   std::optional<int> slices;
+  /// When the fold certificate finds a fold, move control points as little as possible until it
+  /// proves none (io/untangle.hpp); the notes say how far the boundary moved (--no-untangle: off).
+  bool untangle = true;
 };
 
 /// What the fit did and how faithful it is, for the summary.

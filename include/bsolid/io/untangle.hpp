@@ -1,0 +1,43 @@
+#pragma once
+// Untangling: the last stage of a fit whose fold certificate finds a fold. Control points move as
+// little as possible so that det J is positive (of the solid's orientation) everywhere off a
+// collapsed face, and the certificate proves it. Anchors: high-order mesh untangling (Toulorge,
+// Geuzaine, Remacle, Lambrechts, J. Comput. Phys. 2013) and B-spline volume parameterisation by
+// optimisation (Xu, Mourrain, Duvigneau, Galligo 2013).
+//
+// The solve (Ceres, in src/untangle.cpp): least squares of the control points' displacements
+// (scaled by the model's size) plus a stiff penalty max(0, tau - s det J(x_k)) / tau at sample
+// points x_k in and around the folded knot-span boxes, tau a small fraction of the mean |det J|;
+// each round adds the samples where the certificate still finds a fold, until it proves none or the
+// rounds run out. Points of a collapsed face move together, so the face stays collapsed; a closed
+// direction's wrapped copies move with their originals.
+#include <bsolid/fold_certificate.hpp>
+#include <bsolid/solid.hpp>
+
+namespace bsolid::io {
+
+struct UntangleOptions {
+  /// det J is pushed to at least this fraction of the mean |det J| at the samples.
+  double target_fraction = 0.05;
+  /// Rounds of (solve, certify) before giving up.
+  int rounds = 10;
+  /// Samples per direction in each folded knot-span box (and its neighbours).
+  int samples = 5;
+};
+
+struct UntangleResult {
+  BSplineSolid solid;  ///< the untangled solid (the input when nothing was folded)
+  FoldCertificate before, after;
+  bool changed = false;  ///< any control point moved
+  int rounds = 0;
+  /// Movement of the boundary (every open face off a collapsed one, sampled densely at the same
+  /// material coordinates before and after), model units.
+  double boundary_max = 0, boundary_rms = 0;
+  double control_max = 0;  ///< largest control point displacement, model units
+};
+
+/// Untangles `solid` (see the file comment). `before` may pass the certificate already computed.
+UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& options = {},
+                        const FoldCertificate* before = nullptr);
+
+}  // namespace bsolid::io

@@ -1,0 +1,318 @@
+// Untangling by Ceres (see include/bsolid/io/untangle.hpp).
+#include <bsolid/io/untangle.hpp>
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <vector>
+
+namespace bsolid::io {
+
+namespace {
+
+// Distinct knots of direction d's domain: the ends of its knot spans.
+std::vector<double> breaks_of(const KnotVector& kv) {
+  std::vector<double> b;
+  for (int s = kv.degree; s <= kv.size(); ++s)
+    if (b.empty() || kv.knots[s] > b.back()) b.push_back(kv.knots[s]);
+  return b;
+}
+
+// Control points that must move as one: a closed direction's wrapped copies, and the points of a
+// collapsed face along the direction(s) it collapses.
+struct Groups {
+  std::vector<int> of;  // stored index -> group
+  std::vector<std::vector<std::size_t>> members;
+};
+
+Groups make_groups(const BSplineSolid& s) {
+  const int n[3] = {s.count(0), s.count(1), s.count(2)};
+  const auto& q = s.control_points();
+  Point lo(INFINITY), hi(-INFINITY);
+  for (const Point& p : q) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const double tol = 1e-9 * glm::length(hi - lo);
+  // collapse[d][end][f]: the face i_d = end collapses along f.
+  bool collapse[3][2][3] = {};
+  for (int d = 0; d < 3; ++d) {
+    if (s.closed(d)) continue;
+    for (int end = 0; end < 2; ++end)
+      for (int f = 0; f < 3; ++f) {
+        if (f == d) continue;
+        const int g = 3 - d - f;
+        bool same = true;
+        for (int ig = 0; ig < n[g] && same; ++ig)
+          for (int i = 1; i < n[f] && same; ++i) {
+            int a[3], b[3];
+            a[d] = b[d] = end ? n[d] - 1 : 0;
+            a[g] = b[g] = ig;
+            a[f] = 0, b[f] = i;
+            same = glm::length(q[s.index(a[0], a[1], a[2])] - q[s.index(b[0], b[1], b[2])]) <= tol;
+          }
+        collapse[d][end][f] = same;
+      }
+  }
+  Groups G;
+  G.of.assign(q.size(), -1);
+  std::map<std::array<int, 3>, int> id;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        std::array<int, 3> c{i, j, k};
+        for (int d = 0; d < 3; ++d)
+          if (s.closed(d)) c[d] %= s.distinct(d);
+        for (int d = 0; d < 3; ++d)
+          for (int end = 0; end < 2; ++end)
+            if (!s.closed(d) && c[d] == (end ? n[d] - 1 : 0))
+              for (int f = 0; f < 3; ++f)
+                if (collapse[d][end][f]) c[f] = 0;
+        auto [it, fresh] = id.try_emplace(c, static_cast<int>(G.members.size()));
+        if (fresh) G.members.emplace_back();
+        const std::size_t stored = s.index(i, j, k);
+        G.of[stored] = it->second;
+        G.members[it->second].push_back(stored);
+      }
+  return G;
+}
+
+// det J at one material point as a function of the control points in its support.
+struct Sample {
+  std::vector<int> blocks;                // group of each parameter block
+  std::vector<int> slot;                  // local support point -> parameter block
+  std::vector<std::array<double, 3>> dw;  // d/du, d/dv, d/dw basis products per support point
+  double target = 0;
+};
+
+class DetPenalty : public ceres::CostFunction {
+ public:
+  DetPenalty(const Sample* sample, double sign, double scale)
+      : s_(sample), sign_(sign), scale_(scale) {
+    set_num_residuals(1);
+    for (std::size_t b = 0; b < sample->blocks.size(); ++b)
+      mutable_parameter_block_sizes()->push_back(3);
+  }
+  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    Vector xu(0.0), xv(0.0), xw(0.0);
+    for (std::size_t l = 0; l < s_->slot.size(); ++l) {
+      const double* q = params[s_->slot[l]];
+      const Vector p(q[0], q[1], q[2]);
+      xu += s_->dw[l][0] * p, xv += s_->dw[l][1] * p, xw += s_->dw[l][2] * p;
+    }
+    const double det = glm::dot(xu, glm::cross(xv, xw));
+    const double gap = s_->target - sign_ * det;
+    const bool active = gap > 0;
+    residuals[0] = active ? scale_ * gap : 0.0;
+    if (jacobians) {
+      for (std::size_t b = 0; b < s_->blocks.size(); ++b)
+        if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 3, 0.0);
+      if (active) {
+        const Vector cu = glm::cross(xv, xw), cv = glm::cross(xw, xu), cw = glm::cross(xu, xv);
+        for (std::size_t l = 0; l < s_->slot.size(); ++l) {
+          double* J = jacobians[s_->slot[l]];
+          if (!J) continue;
+          const Vector g = s_->dw[l][0] * cu + s_->dw[l][1] * cv + s_->dw[l][2] * cw;
+          for (int c = 0; c < 3; ++c) J[c] -= scale_ * sign_ * g[c];
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  const Sample* s_;
+  double sign_, scale_;
+};
+
+struct Displacement {
+  Point origin;
+  double scale;
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    for (int c = 0; c < 3; ++c) r[c] = (q[c] - origin[c]) * scale;
+    return true;
+  }
+};
+
+// Boundary movement: every open face off a collapsed one, 33 x 33 samples.
+void boundary_movement(const BSplineSolid& a, const BSplineSolid& b,
+                       const std::vector<CollapsedFace>& collapsed, double& max, double& rms) {
+  double sum2 = 0;
+  std::size_t count = 0;
+  max = 0;
+  for (int d = 0; d < 3; ++d) {
+    if (a.closed(d)) continue;
+    for (int end = 0; end < 2; ++end) {
+      bool skip = false;
+      for (const auto& f : collapsed) skip |= f.direction == d && f.end == end;
+      if (skip) continue;
+      const int e = (d + 1) % 3, g = (d + 2) % 3;
+      for (int i = 0; i <= 32; ++i)
+        for (int j = 0; j <= 32; ++j) {
+          double t[3];
+          t[d] = end ? a.knots(d).upper() : a.knots(d).lower();
+          t[e] = a.knots(e).lower() + a.knots(e).period() * i / 32;
+          t[g] = a.knots(g).lower() + a.knots(g).period() * j / 32;
+          const double dist =
+              glm::length(a.evaluate(t[0], t[1], t[2]) - b.evaluate(t[0], t[1], t[2]));
+          max = std::max(max, dist);
+          sum2 += dist * dist;
+          ++count;
+        }
+    }
+  }
+  rms = count ? std::sqrt(sum2 / double(count)) : 0;
+}
+
+}  // namespace
+
+UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& options,
+                        const FoldCertificate* before) {
+  UntangleResult r;
+  r.solid = solid;
+  r.before = before ? *before : certify_jacobian(solid);
+  r.after = r.before;
+  if (!r.before.folded() && r.before.sign != JacobianSign::Undetermined) return r;
+
+  const Groups groups = make_groups(solid);
+  const auto& q0 = solid.control_points();
+  Point lo(INFINITY), hi(-INFINITY);
+  for (const Point& p : q0) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const double size = std::max(glm::length(hi - lo), 1e-300);
+  const double sign = r.before.volume < 0 ? -1.0 : 1.0;
+  double domain = 1;
+  for (int d = 0; d < 3; ++d) domain *= solid.knots(d).period();
+  const double tau = options.target_fraction * std::abs(r.before.volume) / domain;
+  if (!(tau > 0)) return r;
+  std::array<std::vector<double>, 3> br;
+  for (int d = 0; d < 3; ++d) br[d] = breaks_of(solid.knots(d));
+  const std::array<int, 3> spans{int(br[0].size()) - 1, int(br[1].size()) - 1,
+                                 int(br[2].size()) - 1};
+
+  // Knot-span boxes to sample: the folded ones and their neighbours, growing round by round.
+  // Samples per direction in each box.
+  std::map<std::array<int, 3>, int> boxes;
+  const auto add_folds = [&](const FoldCertificate& c) {
+    for (const FoldBox& f : c.folds)
+      for (int dk = -1; dk <= 1; ++dk)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            std::array<int, 3> b{f.span[0] + di, f.span[1] + dj, f.span[2] + dk};
+            bool ok = true;
+            for (int d = 0; d < 3; ++d) {
+              if (solid.closed(d)) b[d] = (b[d] + spans[d]) % spans[d];
+              ok = ok && b[d] >= 0 && b[d] < spans[d];
+            }
+            if (ok) boxes.try_emplace(b, std::max(options.samples, 2));
+          }
+  };
+  add_folds(r.before);
+
+  std::vector<std::array<double, 3>> params(groups.members.size());
+  for (std::size_t g = 0; g < params.size(); ++g) {
+    const Point& p = q0[groups.members[g][0]];
+    params[g] = {p.x, p.y, p.z};
+  }
+  BSplineSolid current = solid;
+  for (int round = 1; round <= options.rounds; ++round) {
+    r.rounds = round;
+    std::vector<Sample> samples;
+    const auto add_sample = [&](const std::array<int, 3>& b, double t[3], double target) {
+      // The side of a knot that belongs to this box: a hair inside it.
+      for (int d = 0; d < 3; ++d) {
+        const double mid = 0.5 * (br[d][b[d]] + br[d][b[d] + 1]);
+        t[d] += 1e-9 * (mid - t[d]);
+      }
+      Sample s;
+      s.target = target;
+      detail::BasisAt B[3];
+      for (int d = 0; d < 3; ++d) current.basis(d, t[d], true, B[d]);
+      std::map<int, int> slot_of;
+      for (int z = 0; z <= current.degree(2); ++z)
+        for (int y = 0; y <= current.degree(1); ++y)
+          for (int x = 0; x <= current.degree(0); ++x) {
+            const std::size_t stored =
+                current.index(B[0].first + x, B[1].first + y, B[2].first + z);
+            const int g = groups.of[stored];
+            auto [it, fresh] = slot_of.try_emplace(g, static_cast<int>(s.blocks.size()));
+            if (fresh) s.blocks.push_back(g);
+            s.slot.push_back(it->second);
+            s.dw.push_back({B[0].dN[x] * B[1].N[y] * B[2].N[z], B[0].N[x] * B[1].dN[y] * B[2].N[z],
+                            B[0].N[x] * B[1].N[y] * B[2].dN[z]});
+          }
+      samples.push_back(std::move(s));
+    };
+    // Off a collapsed face, where det J = 0 by construction, the target shrinks with the distance
+    // to it (f: the fraction of the box's span in direction d).
+    const auto scaled_target = [&](const std::array<int, 3>& b, int d, double& f) {
+      double factor = 1;
+      for (const auto& face : r.before.collapsed) {
+        if (face.direction != d || b[d] != (face.end ? spans[d] - 1 : 0)) continue;
+        if ((face.end ? 1 - f : f) < 0.05) f = face.end ? 0.95 : 0.05;
+        factor *= face.end ? 1 - f : f;
+      }
+      return factor;
+    };
+    for (const auto& [b, m] : boxes)
+      for (int c = 0; c < m; ++c)
+        for (int bb = 0; bb < m; ++bb)
+          for (int a = 0; a < m; ++a) {
+            const int abc[3] = {a, bb, c};
+            double t[3], target = tau;
+            for (int d = 0; d < 3; ++d) {
+              double f = double(abc[d]) / (m - 1);
+              target *= scaled_target(b, d, f);
+              t[d] = br[d][b[d]] + f * (br[d][b[d] + 1] - br[d][b[d]]);
+            }
+            add_sample(b, t, target);
+          }
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    std::set<int> used;
+    // Stiff penalty: a violation of tau costs as much as moving a control point by 1000 model
+    // sizes.
+    const double penalty = 1e3 / tau;
+    for (const Sample& s : samples) {
+      std::vector<double*> blocks;
+      for (int g : s.blocks) blocks.push_back(params[g].data()), used.insert(g);
+      problem.AddResidualBlock(new DetPenalty(&s, sign, penalty), nullptr, blocks);
+    }
+    for (int g : used) {
+      const Point& p = q0[groups.members[g][0]];
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<Displacement, 3, 3>(new Displacement{p, 1.0 / size}),
+          nullptr, params[g].data());
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = 50;
+    so.logging_type = ceres::SILENT;
+    so.num_threads = 2;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (std::getenv("BSOLID_DEBUG_UNTANGLE"))
+      std::fprintf(stderr, "untangle round %d: %zu boxes, %zu samples, %zu blocks: %s\n", round,
+                   boxes.size(), samples.size(), used.size(), summary.BriefReport().c_str());
+
+    std::vector<Point> q = q0;
+    for (std::size_t g = 0; g < params.size(); ++g)
+      for (std::size_t stored : groups.members[g])
+        q[stored] = Point(params[g][0], params[g][1], params[g][2]);
+    current = BSplineSolid(solid.knot_vectors(), q);
+    r.after = certify_jacobian(current);
+    if (r.after.fold_free()) break;
+    add_folds(r.after);
+  }
+  r.solid = current;
+  r.changed = true;
+  for (std::size_t i = 0; i < q0.size(); ++i)
+    r.control_max = std::max(r.control_max, glm::length(current.control_points()[i] - q0[i]));
+  boundary_movement(solid, current, r.before.collapsed, r.boundary_max, r.boundary_rms);
+  return r;
+}
+
+}  // namespace bsolid::io
