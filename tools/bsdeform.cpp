@@ -1,5 +1,6 @@
 // bsdeform: re-evaluates a model embedded by bsembed in a changed enveloping solid (Sect. 7).
 #include "common.hpp"
+#include "fold_report.hpp"
 
 #include <bsolid/io/nested.hpp>
 #include <bsolid/io/solid_file.hpp>
@@ -45,7 +46,9 @@ int main(int argc, char** argv) {
     if (quiet) return 0;
     std::printf("model       %s (%zu points, from %s)\n", nested.c_str(), f.inner.points.size(),
                 f.inner.source.c_str());
-    std::printf("envelope    %s\n", outer.c_str());
+    // A folded envelope maps its nested models non-injectively: the certificate says whether it can.
+    std::printf("envelope    %s\n            %s\n", outer.c_str(),
+                tools::fold_line(certify_jacobian(env.solid), env.units).c_str());
     if (!f.embedding.outside.empty())
       std::printf(
           "note        %zu points were outside the original envelope (embedded at their "

@@ -1,6 +1,7 @@
 // bssim: contraction of a B-spline solid muscle (Sect. 5 and its reference [5]): Hill-type fibres
 // along w on a viscoelastic control lattice, tendon-held ends, the exact volume kept by a penalty.
 #include "common.hpp"
+#include "fold_report.hpp"
 
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/simulation.hpp>
@@ -62,6 +63,9 @@ int main(int argc, char** argv) {
     const double L0 = c.length();
     double Lmin = L0;
     long done = 0;
+    // Every frame's fold certificate: a contraction that folds the lattice is reported, not hidden.
+    std::size_t folded_frames = 0, unproven_frames = 0;
+    std::string first_fold;
     // Each frame is written as soon as the run reaches it: only the current state is held.
     const auto advance_to = [&](std::size_t k) -> const Contraction& {
       for (const long target = std::min(steps, static_cast<long>(k) * every); done < target;) {
@@ -77,6 +81,12 @@ int main(int argc, char** argv) {
           tools::progress("bssim: t = " + std::to_string(c.time()) + " s of " +
                           std::to_string(in.duration));
       }
+      const FoldCertificate fc = certify_jacobian(c.solid());
+      if (fc.folded() && first_fold.empty())
+        first_fold = "frame " + std::to_string(k) + " (t = " + std::to_string(c.time()) +
+                     " s): " + tools::fold_line(fc, f.units);
+      folded_frames += fc.folded();
+      unproven_frames += !fc.fold_free() && !fc.folded();
       return c;
     };
     io::write_simulation(out, table, frames, advance_to, samples, f.units, f.name);
@@ -93,6 +103,14 @@ int main(int argc, char** argv) {
                 Lmin);
     std::printf("volume      %.6g %s^3, largest change %.3g%%\n", std::abs(c.rest_volume()), u,
                 100 * worst);
+    if (folded_frames)
+      std::printf("det J       WARNING: %zu of %zu frames fold (proven); the first, %s\n",
+                  folded_frames, frames, first_fold.c_str());
+    else if (unproven_frames)
+      std::printf("det J       WARNING: no frame folds, but %zu of %zu are not proven fold-free\n",
+                  unproven_frames, frames);
+    else
+      std::printf("det J       every frame fold-free (proven)\n");
     std::printf("wrote       %s (%zu frames), %s\n", pvd.c_str(), frames, table.string().c_str());
     std::printf("time        %.3f s\n",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

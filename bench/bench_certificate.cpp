@@ -1,0 +1,52 @@
+// The fold certificate's cost on a contour-like solid of 3 x 32 x 19 control points (degrees 1, 2,
+// 2, v closed, a collapsed axis), against the sampled preview jacobian_range (4^3 cell centres per
+// knot-span box) on the same solid, the baseline run alongside.
+#include <bsolid/fit.hpp>
+#include <bsolid/fold_certificate.hpp>
+#include <bsolid/measures.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+
+using namespace bsolid;
+
+namespace {
+// A bent, tapered, lobed tube as the contour plug-in maps one: u radial from the axis.
+struct LobedTube {
+  Axes3 closed() const { return {false, true, false}; }
+  Point operator()(double u, double v, double w) const {
+    const double t = 2 * std::numbers::pi * v;
+    const double r = (12 + 4 * std::sin(std::numbers::pi * w)) * (1 + 0.15 * std::cos(3 * t));
+    const Point axis(30 * std::sin(1.2 * w), 0, 250 * w);
+    return axis + u * r * Point(std::cos(t), 0.7 * std::sin(t), 0.0);
+  }
+};
+const BSplineSolid& solid() {
+  static const BSplineSolid s = fit_solid(LobedTube{}, SolidShape{{3, 32, 19}, {1, 2, 2}});
+  return s;
+}
+}  // namespace
+
+static void BM_CertifyJacobian(benchmark::State& state) {
+  const BSplineSolid& s = solid();
+  FoldCertificate c;
+  for (auto _ : state) {
+    c = certify_jacobian(s);
+    benchmark::DoNotOptimize(c.lower);
+  }
+  state.counters["fold_free"] = c.fold_free();
+  state.counters["boxes"] = static_cast<double>(c.boxes_examined);
+  state.counters["lower"] = c.lower;
+}
+BENCHMARK(BM_CertifyJacobian)->Unit(benchmark::kMillisecond);
+
+static void BM_SampledJacobianRange(benchmark::State& state) {
+  const BSplineSolid& s = solid();
+  for (auto _ : state) {
+    const JacobianRange r = jacobian_range(s);
+    benchmark::DoNotOptimize(r.min);
+  }
+}
+BENCHMARK(BM_SampledJacobianRange)->Unit(benchmark::kMillisecond);
