@@ -6,6 +6,8 @@ packages=(
   libeigen3-dev libglm-dev libtbb-dev           # bsolid::core
   libvtk9-dev libcgal-dev libopenmesh-dev libceres-dev nlohmann-json3-dev libboost-dev  # bsolid::io
   libcli11-dev                                  # tools
+  libtinyxml2-dev                               # bsolid::io: OpenSim .osim models
+  python3-venv                                  # osim_* tests: OpenSim from PyPI in a venv
   xvfb libgl1-mesa-dri                          # bsrender, bssketch: drawing without a display
   libgtest-dev libbenchmark-dev                 # tests and benchmarks
 )

@@ -48,6 +48,18 @@ if(BSOLID_BUILD_IO)
   endforeach()
 endif()
 
+# OpenSim round trip (tests/osim): OpenSim 4.6 from PyPI, installed by the first test that needs
+# it into a venv under the build tree, is the reference; they skip only when pip cannot reach it.
+add_executable(hill_probe osim/hill_probe.cpp)
+target_link_libraries(hill_probe PRIVATE bsolid::core)
+target_compile_options(hill_probe PRIVATE ${BSOLID_WARNINGS})
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(BSOLID_OSIM_VENV ${CMAKE_CURRENT_BINARY_DIR}/opensim-venv)
+add_test(NAME osim_hill COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/osim/osim_hill.py
+  --probe $<TARGET_FILE:hill_probe> --venv ${BSOLID_OSIM_VENV}
+  --work ${CMAKE_CURRENT_BINARY_DIR}/osim/hill)
+set_tests_properties(osim_hill PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
+
 # The examples/ are the package tests: consumer_install installs the build tree once into a fresh
 # prefix (a fixture), then each consumer_<example> configures and builds an example against it with
 # find_package(bsolid) and runs it. core_fit uses bsolid::core alone; io_convert converts a solid

@@ -68,15 +68,15 @@ TEST(IoSimulation, ReadsValuesDefaultsAndSchedule) {
   const auto p = tmp("sim.json");
   write(p, R"({"type": "simulation", "duration": 0.05, "mode": "free", "load": 2,
                "excitation": [[0, 0], [0.01, 1], [0.03, 1], [0.04, 0.5]],
-               "material": {"tau_act": 0.015, "bulk_modulus": 2e9}})");
+               "material": {"tau_act": 0.012, "bulk_modulus": 2e9}})");
   const io::SimulationInput in = io::read_simulation(p, "cm");
   EXPECT_EQ(in.duration, 0.05);
   EXPECT_EQ(in.dt, 1e-3);  // the default
   EXPECT_EQ(in.setup.unit, 1e-2);
   EXPECT_EQ(in.setup.ends, EndCondition::Free);
   EXPECT_EQ(in.setup.load, 2.0);
-  EXPECT_EQ(in.setup.material.hill.tau_act, 0.015);
-  EXPECT_EQ(in.setup.material.hill.tau_deact, 0.040);  // the default
+  EXPECT_EQ(in.setup.material.hill.tau_act, 0.012);
+  EXPECT_EQ(in.setup.material.hill.tau_deact, 0.050);  // the default
   EXPECT_EQ(in.setup.material.bulk_modulus, 2e9);
   EXPECT_NEAR(in.setup.excitation(0.005), 0.5, 1e-15);
   EXPECT_NEAR(in.setup.excitation(0.035), 0.75, 1e-15);

@@ -1,9 +1,9 @@
 #pragma once
 // The Hill-type muscle curves of Thelen (2003), "Adjustment of muscle mechanics model parameters to
 // simulate dynamic contractions in older adults", J. Biomech. Eng. 125(1):70-77, as OpenSim's
-// Thelen2003Muscle implements them, with their published constants:
+// Thelen2003Muscle implements them:
 //   active force-length   f_L(l) = exp(-(l - 1)^2 / gamma),                     gamma = 0.45
-//   passive force-length  f_PE(l) = (exp(k_PE (l - 1) / e0) - 1) / (exp(k_PE) - 1), k_PE = 4,
+//   passive force-length  f_PE(l) = (exp(k_PE (l - 1) / e0) - 1) / (exp(k_PE) - 1), k_PE = 5,
 //                                                                                 e0 = 0.6
 //   force-velocity        the inverse of Thelen's Eq. 6 (velocity from force), A_f = 0.25,
 //                         F_len = 1.4, V_max = 10 optimal lengths per second, scaled by
@@ -11,9 +11,13 @@
 //   activation dynamics   da/dt = (e - a) / tau, tau = tau_act (0.5 + 1.5 a) when e > a,
 //                         tau_deact / (0.5 + 1.5 a) otherwise (Thelen's Eq. 1)
 // l is the fibre length over the optimal fibre length, forces are in units of the maximum
-// isometric force. The time constants 10 ms and 40 ms are OpenSim's Thelen2003Muscle defaults
-// (activation_time_constant 0.010 s, deactivation_time_constant 0.040 s); the paper's own values
-// were not available to check here, so they are parameters.
+// isometric force. Every default is what OpenSim 4.6's default-constructed Thelen2003Muscle reports
+// (KshapeActive 0.45, KshapePassive 5, FmaxMuscleStrain 0.6, Af 0.25, Flen 1.4,
+// max_contraction_velocity 10, activation/deactivation time constants 0.015/0.050 s), and the
+// curves equal the ones it prints (tests/osim_hill.py checks both against OpenSim from PyPI), with
+// one difference: above 0.95 F_len OpenSim continues the lengthening branch as a straight line
+// (its fv_linear_extrap_threshold), where this one keeps the hyperbola towards F_len. The tendons
+// here are rigid, so OpenSim's FmaxTendonStrain (0.04) has no counterpart.
 #include <algorithm>
 #include <cmath>
 
@@ -21,13 +25,13 @@ namespace bsolid {
 
 struct HillParameters {
   double gamma = 0.45;       ///< width of the active force-length Gaussian
-  double k_pe = 4;           ///< exponential shape of the passive force
+  double k_pe = 5;           ///< exponential shape of the passive force
   double e0 = 0.6;           ///< passive strain at one maximum isometric force
   double a_f = 0.25;         ///< force-velocity shape (Hill's a / F_max)
   double f_len = 1.4;        ///< force-velocity: the asymptote of lengthening, in F_max
   double v_max = 10;         ///< maximum shortening velocity, optimal lengths per second
-  double tau_act = 0.010;    ///< s
-  double tau_deact = 0.040;  ///< s
+  double tau_act = 0.015;    ///< s
+  double tau_deact = 0.050;  ///< s
 };
 
 /// Active force-length f_L(l) and its derivative, l = length / optimal length.
