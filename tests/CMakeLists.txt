@@ -59,6 +59,12 @@ add_test(NAME osim_hill COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR
   --probe $<TARGET_FILE:hill_probe> --venv ${BSOLID_OSIM_VENV}
   --work ${CMAKE_CURRENT_BINARY_DIR}/osim/hill)
 set_tests_properties(osim_hill PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
+if(BSOLID_BUILD_IO)
+  add_test(NAME osim_pose COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/osim/osim_pose.py
+    --bsosim $<TARGET_FILE:bsosim> --venv ${BSOLID_OSIM_VENV} --shared-data ${BSOLID_SHARED_DATA}
+    --work ${CMAKE_CURRENT_BINARY_DIR}/osim/pose)
+  set_tests_properties(osim_pose PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
+endif()
 
 # The examples/ are the package tests: consumer_install installs the build tree once into a fresh
 # prefix (a fixture), then each consumer_<example> configures and builds an example against it with

@@ -1,6 +1,6 @@
 # Command-line tools: thin front ends that parse, call the library, report.
 find_package(CLI11 REQUIRED)
-foreach(tool bsfit bsinfo bsfibres bsembed bsdeform bssim)
+foreach(tool bsfit bsinfo bsfibres bsembed bsdeform bssim bsosim)
   add_executable(${tool} ${tool}.cpp common.cpp)
   target_link_libraries(${tool} PRIVATE bsolid::bsolid CLI11::CLI11)
   target_compile_options(${tool} PRIVATE ${BSOLID_WARNINGS})

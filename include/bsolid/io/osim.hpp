@@ -1,0 +1,132 @@
+#pragma once
+// OpenSim models (.osim, OpenSim 4's XML): the bodies with their meshes, the joints that connect
+// them, their coordinates, and each muscle's GeometryPath; the bodies posed in ground at given
+// coordinate values, as OpenSim's Frame::getTransformInGround places them. Lengths are in the
+// model's metres and angles in radians throughout. This header includes no XML parser.
+#include <bsolid/types.hpp>
+
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace bsolid::io {
+
+/// A rigid transform: a point p of a body's frame is at rotation * p + translation in ground.
+struct RigidTransform {
+  glm::dmat3 rotation{1.0};
+  Vector translation{0.0};
+  Point apply(const Point& p) const { return rotation * p + translation; }
+  RigidTransform operator*(const RigidTransform& o) const {
+    return {rotation * o.rotation, rotation * o.translation + translation};
+  }
+  RigidTransform inverse() const {
+    const glm::dmat3 rt = glm::transpose(rotation);
+    return {rt, -(rt * translation)};
+  }
+};
+
+/// A mesh attached to a body (attached_geometry/Mesh), in the body's frame.
+struct OsimMesh {
+  std::string file;             ///< mesh_file as written
+  std::filesystem::path found;  ///< where it is (next to the model or in Geometry/), or empty
+  Vector scale{1.0};            ///< scale_factors
+};
+
+struct OsimBody {
+  std::string name;
+  double mass = 0;
+  std::vector<OsimMesh> meshes;
+};
+
+struct OsimCoordinate {
+  std::string name, joint;
+  double default_value = 0;
+  std::array<double, 2> range{0, 0};
+  bool locked = false;
+  bool rotational = false;  ///< drives a rotation (radians), else a translation (metres)
+};
+
+struct OsimJoint {
+  std::string name, type;     ///< type: CustomJoint, PinJoint, SliderJoint, WeldJoint
+  std::string parent, child;  ///< body names ("ground" for the ground)
+  std::vector<std::string> coordinates;
+};
+
+/// A point of a muscle's path. A ConditionalPathPoint is on the path only while its coordinate is
+/// within range; a MovingPathPoint's location is three functions of coordinates (`location` is
+/// then its place at the default coordinates).
+struct OsimPathPoint {
+  std::string name, type;  ///< type: PathPoint, ConditionalPathPoint or MovingPathPoint
+  std::string body;        ///< the body whose frame holds `location`
+  Point location{0.0};
+  std::string coordinate;             ///< conditional: the coordinate tested
+  std::array<double, 2> range{0, 0};  ///< conditional: the range it is active in
+  std::array<std::string, 3> moving;  ///< moving: the coordinates of x, y, z
+};
+
+struct OsimMuscle {
+  std::string name, type;  ///< type: the XML element, e.g. Millard2012EquilibriumMuscle
+  double max_isometric_force = 0, optimal_fiber_length = 0, tendon_slack_length = 0,
+         pennation_angle_at_optimal = 0, max_contraction_velocity = 0;  ///< NaN when absent
+  std::vector<OsimPathPoint> path;
+  int wrap_objects = 0;  ///< PathWrapSet entries: wrapping is not evaluated (lengths ignore it)
+};
+
+/// Coordinate values by name (radians or metres); a coordinate not named keeps its default.
+using OsimCoordinates = std::map<std::string, double>;
+
+/// A path point placed in ground at a pose.
+struct OsimPosedPoint {
+  Point position{0.0};
+  bool active = true;  ///< false for a ConditionalPathPoint out of its range
+};
+
+class OsimModel {
+ public:
+  const std::string& name() const;
+  const std::filesystem::path& file() const;
+  const std::vector<OsimBody>& bodies() const;  ///< the ground first
+  const std::vector<OsimJoint>& joints() const;
+  const std::vector<OsimCoordinate>& coordinates() const;
+  const std::vector<OsimMuscle>& muscles() const;
+  /// Throws bsolid::Error naming the file for an unknown name.
+  const OsimBody& body(const std::string& name) const;
+  const OsimMuscle& muscle(const std::string& name) const;
+  const OsimCoordinate& coordinate(const std::string& name) const;
+
+  /// The default value of every coordinate, with `values` over it; throws bsolid::Error for a
+  /// name that is no coordinate of the model.
+  OsimCoordinates values(const OsimCoordinates& values = {}) const;
+  /// Every body's transform in ground (by name, "ground" included) at these coordinates.
+  std::map<std::string, RigidTransform> pose(const OsimCoordinates& values = {}) const;
+  /// A muscle's path points in ground at these coordinates, one per OsimMuscle::path entry.
+  std::vector<OsimPosedPoint> path_in_ground(const std::string& muscle,
+                                             const OsimCoordinates& values = {}) const;
+  /// The path's length: the straight segments between its active points (no wrapping).
+  double path_length(const std::string& muscle, const OsimCoordinates& values = {}) const;
+  /// OpenSim's moment arm -dL/dq about `coordinate`, by a central difference of path_length
+  /// with step h (1e-6 rad or m: the error, ~h^2 L''' + eps L / h, is below 1e-9 m here).
+  double moment_arm(const std::string& muscle, const std::string& coordinate,
+                    const OsimCoordinates& values = {}, double h = 1e-6) const;
+
+  struct Impl;
+
+ private:
+  OsimModel() = default;  // made by read_osim only
+  friend OsimModel read_osim(const std::filesystem::path& path);
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// Reads an .osim file. Throws DataError(file, where, reason), `where` an XML path such as
+/// "JointSet/CustomJoint[knee_r]/SpatialTransform/TransformAxis[translation1]", for a file that
+/// is not XML or not a model, a joint or function type it does not evaluate, a frame it cannot
+/// resolve, or numbers that are not numbers.
+OsimModel read_osim(const std::filesystem::path& path);
+
+}  // namespace bsolid::io
