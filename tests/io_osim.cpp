@@ -1,0 +1,292 @@
+// io::read_osim on small models written here, checked against closed forms: a SimmSpline
+// reproduces a cubic (the Forsythe-Malcolm-Moler end conditions are exact for cubics) and
+// continues linearly outside its knots; Linear, Polynomial and Multiplier functions; a Pin joint
+// with rotated offset frames, a Weld and a Slider; a two-point path about the pin whose length and
+// moment arm are known in closed form; conditional and moving points; errors naming the file and
+// the XML path. On gait2392 (shared data, when present) the counts and soleus_r's parameters as
+// the file states them, and its moment arm as OpenSim 4.6 measured it (tests/osim/osim_pose.py
+// compares the whole model with OpenSim itself).
+#include <bsolid/errors.hpp>
+#include <bsolid/io/osim.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace bsolid;
+
+fs::path write(const std::string& name, const std::string& text) {
+  const fs::path d = fs::path(BSOLID_TEST_TMP) / "osim";
+  fs::create_directories(d);
+  std::ofstream(d / name) << text;
+  return d / name;
+}
+
+std::string axis(const char* name, const char* coordinate, const char* dir, const std::string& f) {
+  return std::string("<TransformAxis name=\"") + name + "\"><coordinates>" + coordinate +
+         "</coordinates><axis>" + dir + "</axis>" + f + "</TransformAxis>";
+}
+const std::string kZero = "<Constant name=\"function\"><value>0</value></Constant>";
+
+double cubic(double x) {
+  return 0.3 * x * x * x - x * x + 0.5 * x + 2;
+}
+
+// ground -> slide: a CustomJoint translating along x, y, z by a SimmSpline of a cubic, a
+// LinearFunction and a MultiplierFunction of a PolynomialFunction of q.
+std::string function_model() {
+  std::string xs, ys;
+  for (double x : {-1.0, -0.4, 0.1, 0.35, 1.2, 2.0}) {
+    xs += std::to_string(x) + " ";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g ", cubic(x));
+    ys += buf;
+  }
+  return R"(<?xml version="1.0"?><OpenSimDocument Version="40000"><Model name="f">
+<Ground name="ground"/><BodySet><objects><Body name="slide"><mass>1</mass></Body></objects></BodySet>
+<JointSet><objects><CustomJoint name="j"><socket_parent_frame>/ground</socket_parent_frame>
+<socket_child_frame>/bodyset/slide</socket_child_frame>
+<coordinates><Coordinate name="q"><default_value>0.2</default_value><range>-1 2</range></Coordinate></coordinates>
+<SpatialTransform>)" +
+         axis("rotation1", "", "1 0 0", kZero) + axis("rotation2", "", "0 1 0", kZero) +
+         axis("rotation3", "", "0 0 1", kZero) +
+         axis("translation1", "q", "1 0 0",
+              "<SimmSpline name=\"function\"><x>" + xs + "</x><y>" + ys + "</y></SimmSpline>") +
+         axis("translation2", "q", "0 1 0",
+              "<LinearFunction name=\"function\"><coefficients>2 0.5</coefficients>"
+              "</LinearFunction>") +
+         axis("translation3", "q", "0 0 1",
+              "<MultiplierFunction name=\"function\"><function><PolynomialFunction>"
+              "<coefficients>1 0 -2</coefficients></PolynomialFunction></function>"
+              "<scale>3</scale></MultiplierFunction>") +
+         "</SpatialTransform></CustomJoint></objects></JointSet></Model></OpenSimDocument>";
+}
+
+TEST(IoOsim, FunctionsOfACustomJoint) {
+  const io::OsimModel m = io::read_osim(write("functions.osim", function_model()));
+  ASSERT_EQ(m.bodies().size(), 2u);
+  EXPECT_EQ(m.bodies()[0].name, "ground");
+  EXPECT_FALSE(m.coordinate("q").rotational);  // it drives translations only
+  // The spline's end conditions are exact for a cubic: reproduced to rounding (1e-12 m).
+  for (double q : {-0.9, -0.4, 0.0, 0.2, 0.7, 1.5, 1.99}) {
+    const auto x = m.pose({{"q", q}}).at("slide").translation;
+    EXPECT_NEAR(x.x, cubic(q), 1e-12) << q;
+    EXPECT_NEAR(x.y, 2 * q + 0.5, 1e-15) << q;
+    EXPECT_NEAR(x.z, 3 * (q * q - 2), 1e-14) << q;
+  }
+  // Outside the knots: the end value plus the end slope (the cubic's derivative) times the step.
+  const double slope_hi = 0.9 * 4 - 2 * 2 + 0.5;
+  EXPECT_NEAR(m.pose({{"q", 2.5}}).at("slide").translation.x, cubic(2) + 0.5 * slope_hi, 1e-12);
+  const double slope_lo = 0.9 - 2 * -1.0 + 0.5;
+  EXPECT_NEAR(m.pose({{"q", -1.5}}).at("slide").translation.x, cubic(-1) - 0.5 * slope_lo, 1e-12);
+  // The default coordinate when none is given.
+  EXPECT_NEAR(m.pose().at("slide").translation.y, 2 * 0.2 + 0.5, 1e-15);
+}
+
+// ground -> arm (PinJoint; the ground's frame at (0, 1, 0) turned 0.3 rad about z, the arm's at
+// (0, 0.5, 0)), arm -> hand (WeldJoint at the arm's (0, -0.5, 0)), ground -> cart (SliderJoint).
+// A muscle from the ground at (0.2, 1, 0) to the arm at (0, -0.2, 0), 0.7 below the pin; a
+// conditional point active for q in [0, 0.5]; a moving point whose x is q.
+const char* kPinModel = R"(<?xml version="1.0"?><OpenSimDocument Version="40000"><Model name="pin">
+<Ground name="ground"/>
+<BodySet><objects>
+ <Body name="arm"><mass>2</mass><attached_geometry><Mesh name="g"><scale_factors>1 2 3</scale_factors>
+   <mesh_file>arm.vtp</mesh_file></Mesh></attached_geometry></Body>
+ <Body name="hand"><mass>1</mass></Body><Body name="cart"><mass>1</mass></Body>
+</objects></BodySet>
+<JointSet><objects>
+ <PinJoint name="elbow"><socket_parent_frame>ground_offset</socket_parent_frame>
+  <socket_child_frame>arm_offset</socket_child_frame>
+  <coordinates><Coordinate name="q"><default_value>0.4</default_value><range>-1 1</range></Coordinate></coordinates>
+  <frames>
+   <PhysicalOffsetFrame name="ground_offset"><socket_parent>/ground</socket_parent>
+    <translation>0 1 0</translation><orientation>0 0 0.3</orientation></PhysicalOffsetFrame>
+   <PhysicalOffsetFrame name="arm_offset"><socket_parent>/bodyset/arm</socket_parent>
+    <translation>0 0.5 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame>
+  </frames></PinJoint>
+ <WeldJoint name="wrist"><socket_parent_frame>arm_end</socket_parent_frame>
+  <socket_child_frame>/bodyset/hand</socket_child_frame>
+  <frames><PhysicalOffsetFrame name="arm_end"><socket_parent>/bodyset/arm</socket_parent>
+    <translation>0 -0.5 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame></frames>
+ </WeldJoint>
+ <SliderJoint name="rail"><socket_parent_frame>/ground</socket_parent_frame>
+  <socket_child_frame>/bodyset/cart</socket_child_frame>
+  <coordinates><Coordinate name="s"><default_value>0.25</default_value><range>0 1</range></Coordinate></coordinates>
+ </SliderJoint>
+</objects></JointSet>
+<ForceSet><objects>
+ <Millard2012EquilibriumMuscle name="flexor"><max_isometric_force>500</max_isometric_force>
+  <optimal_fiber_length>0.1</optimal_fiber_length><tendon_slack_length>0.2</tendon_slack_length>
+  <pennation_angle_at_optimal>0.1</pennation_angle_at_optimal>
+  <GeometryPath name="path"><PathPointSet><objects>
+   <PathPoint name="o"><socket_parent_frame>/ground</socket_parent_frame><location>0.2 1 0</location></PathPoint>
+   <PathPoint name="i"><socket_parent_frame>/bodyset/arm</socket_parent_frame><location>0 -0.2 0</location></PathPoint>
+  </objects></PathPointSet></GeometryPath></Millard2012EquilibriumMuscle>
+ <Thelen2003Muscle name="odd"><GeometryPath><PathPointSet><objects>
+   <PathPoint name="a"><socket_parent_frame>/ground</socket_parent_frame><location>0 0 0</location></PathPoint>
+   <ConditionalPathPoint name="c"><socket_parent_frame>/bodyset/hand</socket_parent_frame>
+    <location>0 0 0</location><socket_coordinate>/jointset/elbow/q</socket_coordinate><range>0 0.5</range></ConditionalPathPoint>
+   <MovingPathPoint name="m"><socket_parent_frame>/bodyset/cart</socket_parent_frame>
+    <socket_x_coordinate>/jointset/elbow/q</socket_x_coordinate><socket_y_coordinate>/jointset/rail/s</socket_y_coordinate>
+    <socket_z_coordinate>/jointset/elbow/q</socket_z_coordinate>
+    <x_location><LinearFunction><coefficients>1 0</coefficients></LinearFunction></x_location>
+    <y_location><Constant><value>0.1</value></Constant></y_location>
+    <z_location><Constant><value>0</value></Constant></z_location></MovingPathPoint>
+  </objects></PathPointSet><PathWrapSet><objects><WrapCylinder name="w"/></objects></PathWrapSet></GeometryPath></Thelen2003Muscle>
+</objects></ForceSet></Model></OpenSimDocument>)";
+
+TEST(IoOsim, PinWeldSliderAndAPathAboutThePin) {
+  const fs::path file = write("pin.osim", kPinModel);
+  std::ofstream(file.parent_path() / "arm.vtp") << "";  // the mesh is looked up, not read
+  const io::OsimModel m = io::read_osim(file);
+  EXPECT_EQ(m.name(), "pin");
+  ASSERT_EQ(m.joints().size(), 3u);
+  EXPECT_EQ(m.joints()[0].parent, "ground");
+  EXPECT_EQ(m.joints()[0].child, "arm");
+  EXPECT_TRUE(m.coordinate("q").rotational);
+  EXPECT_FALSE(m.coordinate("s").rotational);
+  const auto& arm = m.body("arm");
+  ASSERT_EQ(arm.meshes.size(), 1u);
+  EXPECT_EQ(arm.meshes[0].scale, Vector(1, 2, 3));
+  EXPECT_EQ(arm.meshes[0].found, file.parent_path() / "arm.vtp");
+  EXPECT_TRUE(m.body("hand").meshes.empty());
+
+  for (double q : {-0.8, 0.0, 0.4, 0.9}) {
+    const double phi = q + 0.3;  // the offset's turn plus the pin's
+    const auto x = m.pose({{"q", q}, {"s", 0.6}});
+    // 1e-15: a few roundings of unit-size sines and cosines.
+    const Point arm_origin = x.at("arm").translation;
+    EXPECT_NEAR(arm_origin.x, 0.5 * std::sin(phi), 1e-15);
+    EXPECT_NEAR(arm_origin.y, 1 - 0.5 * std::cos(phi), 1e-15);
+    EXPECT_NEAR(x.at("arm").rotation[0][0], std::cos(phi), 1e-15);  // [col][row]
+    EXPECT_NEAR(x.at("arm").rotation[0][1], std::sin(phi), 1e-15);
+    const Point hand = x.at("hand").translation;
+    EXPECT_NEAR(hand.x, std::sin(phi), 1e-15);
+    EXPECT_NEAR(hand.y, 1 - std::cos(phi), 1e-15);
+    EXPECT_EQ(x.at("cart").translation, Vector(0.6, 0, 0));
+
+    // |origin - insertion|^2 = 0.2^2 + 0.7^2 - 2 (0.2)(0.7) sin(phi); -dL/dq = 0.14 cos(phi) / L.
+    const double L = std::sqrt(0.53 - 0.28 * std::sin(phi));
+    EXPECT_NEAR(m.path_length("flexor", {{"q", q}}), L, 1e-15);
+    // The central difference (h = 1e-6) errs by ~h^2 L''' + eps L / h, about 1e-10 m.
+    EXPECT_NEAR(m.moment_arm("flexor", "q", {{"q", q}}), 0.14 * std::cos(phi) / L, 1e-9);
+
+    const auto odd = m.path_in_ground("odd", {{"q", q}, {"s", 0.6}});
+    ASSERT_EQ(odd.size(), 3u);
+    EXPECT_EQ(odd[1].active, q >= 0 && q <= 0.5);
+    EXPECT_NEAR(glm::distance(odd[1].position, hand), 0, 1e-15);
+    EXPECT_NEAR(glm::distance(odd[2].position, Point(0.6 + q, 0.1, 0)), 0, 1e-15);
+    // The inactive point is left out of the length.
+    const double direct = glm::length(odd[2].position);
+    const double via =
+        glm::length(odd[1].position) + glm::distance(odd[1].position, odd[2].position);
+    EXPECT_NEAR(m.path_length("odd", {{"q", q}, {"s", 0.6}}), odd[1].active ? via : direct, 1e-15);
+  }
+  const auto& flexor = m.muscle("flexor");
+  EXPECT_EQ(flexor.type, "Millard2012EquilibriumMuscle");
+  EXPECT_EQ(flexor.max_isometric_force, 500);
+  EXPECT_EQ(flexor.optimal_fiber_length, 0.1);
+  EXPECT_TRUE(std::isnan(m.muscle("odd").max_contraction_velocity));  // absent
+  EXPECT_EQ(m.muscle("odd").wrap_objects, 1);
+  EXPECT_EQ(m.muscle("odd").path[2].type, "MovingPathPoint");
+  EXPECT_EQ(m.muscle("odd").path[2].location, Point(0.4, 0.1, 0));  // at the defaults
+  EXPECT_THROW(m.values({{"elbow_angle", 1}}), Error);
+  EXPECT_THROW(m.path_length("biceps"), Error);
+}
+
+void expect_data_error(const std::string& name, const std::string& text, const std::string& where,
+                       const std::string& words) {
+  const fs::path file = write(name, text);
+  try {
+    io::read_osim(file);
+    ADD_FAILURE() << name << ": no error; expected one with: " << words;
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.file(), file.string());
+    EXPECT_EQ(e.json_path(), where) << e.what();
+    EXPECT_NE(e.reason().find(words), std::string::npos) << e.what();
+  }
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto k = s.find(from);
+  EXPECT_NE(k, std::string::npos) << from;
+  return s.replace(k, from.size(), to);
+}
+
+TEST(IoOsim, BadModelsNameTheFileAndTheElement) {
+  expect_data_error("not-xml.osim", "<OpenSimDocument><Model>", "", "not readable XML");
+  expect_data_error("not-model.osim", "<?xml version=\"1.0\"?><svg/>", "",
+                    "expected <OpenSimDocument>");
+  expect_data_error(
+      "ball.osim",
+      replaced(replaced(kPinModel, "<WeldJoint", "<BallJoint"), "</WeldJoint>", "</BallJoint>"),
+      "JointSet/BallJoint[wrist]", "joint type BallJoint is not supported");
+  expect_data_error(
+      "nan.osim", replaced(kPinModel, "<translation>0 1 0", "<translation>0 one 0"),
+      "JointSet/PinJoint[elbow]/frames/PhysicalOffsetFrame[ground_offset]/translation",
+      "'one' is not a finite number");
+  expect_data_error(
+      "frame.osim",
+      replaced(kPinModel, "<socket_parent>/bodyset/arm</socket_parent>\n    <translation>0 0.5",
+               "<socket_parent>/bodyset/leg</socket_parent>\n    <translation>0 0.5"),
+      "JointSet/PinJoint[elbow]/frames/PhysicalOffsetFrame[arm_offset]/socket_parent",
+      "'/bodyset/leg' is not a body");
+  expect_data_error("coordinate.osim",
+                    replaced(kPinModel, "<socket_coordinate>/jointset/elbow/q",
+                             "<socket_coordinate>/jointset/elbow/r"),
+                    "ForceSet/Thelen2003Muscle[odd]/GeometryPath/PathPointSet/"
+                    "ConditionalPathPoint[c]/socket_coordinate",
+                    "'r' is not a coordinate");
+  expect_data_error(
+      "spline.osim", replaced(function_model(), "<x>-1.000000 -0.400000", "<x>-1.000000 -1.400000"),
+      "JointSet/CustomJoint[j]/SpatialTransform/TransformAxis[translation1]/SimmSpline[function]/x",
+      "x must increase");
+  expect_data_error(
+      "gcv.osim",
+      replaced(replaced(function_model(), "<LinearFunction name=\"function\">",
+                        "<GCVSpline name=\"function\">"),
+               "</LinearFunction>", "</GCVSpline>"),
+      "JointSet/CustomJoint[j]/SpatialTransform/TransformAxis[translation2]/GCVSpline[function]",
+      "function type GCVSpline is not supported");
+  expect_data_error(
+      "loose.osim",
+      replaced(
+          kPinModel,
+          "<socket_parent_frame>/ground</socket_parent_frame>\n  <socket_child_frame>/bodyset/cart",
+          "<socket_parent_frame>/bodyset/cart</socket_parent_frame>\n  "
+          "<socket_child_frame>/bodyset/cart"),
+      "JointSet", "joint rail is not connected to the ground");
+  EXPECT_THROW(io::read_osim(fs::path(BSOLID_TEST_TMP) / "osim" / "absent.osim"), DataError);
+}
+
+TEST(IoOsim, Gait2392AsTheFileStatesIt) {
+  const fs::path file =
+      fs::path(BSOLID_SHARED_DATA) / "opensim-gait2392" / "gait2392_millard2012muscle.osim";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is absent";
+  const io::OsimModel m = io::read_osim(file);
+  EXPECT_EQ(m.bodies().size(), 13u);  // ground and 12 bodies
+  EXPECT_EQ(m.coordinates().size(), 23u);
+  EXPECT_EQ(m.muscles().size(), 92u);
+  for (const auto& b : m.bodies())
+    for (const auto& mesh : b.meshes) EXPECT_FALSE(mesh.found.empty()) << mesh.file;
+  const auto& soleus = m.muscle("soleus_r");
+  EXPECT_EQ(soleus.optimal_fiber_length, 0.05);
+  EXPECT_EQ(soleus.tendon_slack_length, 0.25);
+  EXPECT_NEAR(soleus.pennation_angle_at_optimal, 0.436, 5e-4);  // the data README's rounding
+  EXPECT_NEAR(soleus.max_isometric_force, 3549, 0.5);
+  ASSERT_EQ(soleus.path.size(), 2u);
+  EXPECT_EQ(soleus.path[0].body, "tibia_r");
+  EXPECT_EQ(soleus.path[1].body, "calcn_r");
+  // OpenSim 4.6's computeMomentArm at the default pose, as the issue states it (-0.04535 m,
+  // rounded to 1e-5 m).
+  EXPECT_NEAR(m.moment_arm("soleus_r", "ankle_angle_r"), -0.04535, 5e-6);
+}
+
+}  // namespace
