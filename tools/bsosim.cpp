@@ -1,13 +1,19 @@
 // bsosim: what an OpenSim model (.osim) holds, and its bodies and muscle paths posed in ground.
+#include <bsolid/architecture.hpp>
+#include <bsolid/centroid_curve.hpp>
 #include <bsolid/errors.hpp>
+#include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/osim.hpp>
+#include <bsolid/io/solid_file.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +52,90 @@ nlohmann::json transform_json(const io::RigidTransform& x) {
   return {{"rotation", rows}, {"translation", {x.translation.x, x.translation.y, x.translation.z}}};
 }
 
+double metres_per_unit(const std::string& units) {
+  if (units == "mm") return 1e-3;
+  if (units == "cm") return 1e-2;
+  if (units == "m") return 1.0;
+  throw Error("unknown units \"" + units + "\" (bsosim knows mm, cm, m)");
+}
+
+struct NewMuscle {
+  io::OsimMuscle muscle;
+  Architecture architecture;        // the whole muscle, in the solid's units
+  double metres = 1, tension = 60;  // per solid unit; N/cm^2
+  double reference_length = 0;      // the path's length at the reference pose, m
+  std::vector<double> section_w;    // w of each path point
+};
+
+// A muscle from a solid: its path the centroid curve of the cross-sections (area-weighted over
+// the regions at each w), the sections at w < split fixed in the origin body, the others in the
+// insertion body, all placed from the solid's frame (the body `frame` at the reference pose q);
+// its parameters from the solid's fibres (architecture.hpp), the tendon slack length chosen so
+// that at the reference pose the fibres are at their optimal length:
+//   tendon_slack_length = path length - optimal_fiber_length cos(pennation_angle_at_optimal),
+// and the tendon rigid (ignore_tendon_compliance) when it is shorter than the fibres: an elastic
+// tendon that short is too stiff for OpenSim's integrators (Millard et al. 2013 advise a rigid
+// one below a ratio of 1).
+NewMuscle muscle_from_solid(const io::OsimModel& model, const io::OsimCoordinates& q,
+                            const std::string& file, const std::string& frame,
+                            const std::array<std::string, 2>& bodies, int sections, double split,
+                            const std::string& name, const std::string& type, double tension,
+                            std::optional<double> sarcomere, std::size_t fibres) {
+  const io::SolidsFile f = io::read_solids(file);
+  NewMuscle out;
+  out.metres = metres_per_unit(f.units);
+  out.tension = tension;
+  std::vector<const BSplineSolid*> solids;
+  for (const auto& r : f.regions) solids.push_back(&r.solid);
+  FibreSampling fs;
+  fs.count = fibres;
+  fs.samples = 16;
+  const MuscleFibres sampled = sample_muscle_fibres(solids, fs);
+  ArchitectureParameters ap;
+  const double cm = out.metres * 100;
+  ap.specific_tension = tension * cm * cm;  // N per unit^2
+  ap.sarcomere_length = sarcomere;
+  out.architecture = architectures(sampled, ap).back();
+
+  const auto pose = model.pose(q);
+  const io::RigidTransform solid_in_ground = pose.at(frame);
+  io::OsimMuscle& m = out.muscle;
+  m.name = name;
+  m.type = type;
+  const Architecture& a = out.architecture;
+  m.optimal_fiber_length = a.optimal_fibre_length.value_or(a.length.mean) * out.metres;
+  m.pennation_angle_at_optimal = a.pennation_at_optimal;
+  m.max_isometric_force = a.max_isometric_force;
+  m.max_contraction_velocity = 10;  // OpenSim's default, optimal fibre lengths per second
+  for (int i = 0; i < sections; ++i) {
+    const double w = static_cast<double>(i) / (sections - 1);
+    Point first(0.0);
+    double area = 0;
+    for (const auto* s : solids) {
+      const KnotVector& k = s->knots(2);
+      const SectionCentroid c = section_centroid(*s, k.lower() + (k.upper() - k.lower()) * w);
+      first += c.area * c.centroid;
+      area += c.area;
+    }
+    const Point ground = solid_in_ground.apply(first / area * out.metres);
+    io::OsimPathPoint p;
+    p.name = name + "-P" + std::to_string(i + 1);
+    p.type = "PathPoint";
+    p.body = w < split ? bodies[0] : bodies[1];
+    p.location = pose.at(p.body).inverse().apply(ground);
+    m.path.push_back(p);
+    out.section_w.push_back(w);
+  }
+  out.reference_length = model.with_muscle(m).path_length(name, q);
+  m.tendon_slack_length =
+      out.reference_length - m.optimal_fiber_length * std::cos(m.pennation_angle_at_optimal);
+  if (!(m.tendon_slack_length > 0))
+    throw Error(file + ": the path is " + std::to_string(out.reference_length) +
+                " m at the reference pose, no longer than the fibres along it: no tendon");
+  m.ignore_tendon_compliance = m.tendon_slack_length < m.optimal_fiber_length;
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,6 +147,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> given, muscles, moment_arms;
   int sweep = 0;
   bool as_json = false;
+  std::string solid_file, solid_frame, bodies_text, new_name, type = "Millard2012EquilibriumMuscle",
+                                                              into;
+  int sections = 11;
+  double split = 1, tension = 60;
+  std::optional<double> sarcomere;
+  std::size_t fibres = 200;
   app.add_option("model", input, "OpenSim model (.osim)")->required();
   app.add_option("--coordinate", given,
                  "NAME=VALUE, degrees for a rotational coordinate, metres otherwise; repeatable");
@@ -67,13 +163,61 @@ int main(int argc, char** argv) {
                  "with --moment-arm: also at N evenly spaced values over the coordinate's range")
       ->check(CLI::Range(2, 10000));
   app.add_flag("--json", as_json, "print one JSON object instead of text");
+  app.add_option("--solid", solid_file,
+                 "a muscle solid (bsolid .json): its centroid curve becomes a new muscle's path");
+  app.add_option("--bodies", bodies_text, "with --solid: ORIGIN,INSERTION bodies");
+  app.add_option("--solid-frame", solid_frame,
+                 "with --solid: the body whose frame, at the pose of --coordinate, holds the "
+                 "solid's coordinates (default: the origin body)");
+  app.add_option("--sections", sections, "with --solid: cross-sections on the path (default 11)")
+      ->check(CLI::Range(2, 1000));
+  app.add_option("--split", split,
+                 "with --solid: sections at w >= SPLIT move with the insertion body (default 1: "
+                 "the insertion section only)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--name", new_name, "with --solid: the new muscle's name (default: the file's)");
+  app.add_option("--muscle-type", type,
+                 "with --solid: Millard2012EquilibriumMuscle (default) or "
+                 "Thelen2003Muscle")
+      ->check(CLI::IsMember({"Millard2012EquilibriumMuscle", "Thelen2003Muscle"}));
+  app.add_option("--specific-tension", tension,
+                 "with --solid: N/cm^2 for the maximum isometric force (default 60)")
+      ->check(tools::check_positive);
+  app.add_option("--sarcomere-length", sarcomere,
+                 "with --solid: measured sarcomere length in um, normalising the fibre length "
+                 "to 2.7 um (optimal fibre length)")
+      ->check(tools::check_positive);
+  app.add_option("--fibres", fibres, "with --solid: fibres sampled for the architecture (200)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--into", into,
+                 "with --solid: write a copy of the model with the new muscle (in place of a "
+                 "force of the same name) to this .osim");
   CLI11_PARSE(app, argc, argv);
 
   return tools::run_tool("bsosim", [&] {
-    const io::OsimModel model = io::read_osim(input);
+    io::OsimModel model = io::read_osim(input);
     io::OsimCoordinates set;
     for (const auto& g : given) set.insert(parse_coordinate(model, g));
     const io::OsimCoordinates q = model.values(set);
+    std::optional<NewMuscle> made;
+    if (solid_file.empty() && (!bodies_text.empty() || !into.empty()))
+      throw Error("--bodies and --into need a --solid");
+    if (!solid_file.empty()) {
+      const auto comma = bodies_text.find(',');
+      if (comma == std::string::npos || bodies_text.find(',', comma + 1) != std::string::npos)
+        throw Error("--solid needs --bodies ORIGIN,INSERTION");
+      const std::array<std::string, 2> bodies{bodies_text.substr(0, comma),
+                                              bodies_text.substr(comma + 1)};
+      for (const auto& b : bodies) model.body(b);
+      if (solid_frame.empty()) solid_frame = bodies[0];
+      model.body(solid_frame);
+      if (new_name.empty()) new_name = std::filesystem::path(solid_file).stem().string();
+      if (!into.empty()) io::check_writable(into);
+      made = muscle_from_solid(model, q, solid_file, solid_frame, bodies, sections, split, new_name,
+                               type, tension, sarcomere, fibres);
+      if (!into.empty()) io::write_osim_with_muscle(model, made->muscle, into);
+      model = model.with_muscle(made->muscle);
+    }
     if (!moment_arms.empty() && muscles.empty()) throw Error("--moment-arm needs a --muscle");
     for (const auto& c : moment_arms) model.coordinate(c);
     for (const auto& m : muscles) model.muscle(m);
@@ -81,6 +225,26 @@ int main(int argc, char** argv) {
 
     nlohmann::json out;
     out["model"] = model.name();
+    if (made) {
+      const Architecture& a = made->architecture;
+      const auto& m = made->muscle;
+      out["new_muscle"] = {{"name", m.name},
+                           {"type", m.type},
+                           {"max_isometric_force", m.max_isometric_force},
+                           {"optimal_fiber_length", m.optimal_fiber_length},
+                           {"pennation_angle_at_optimal", m.pennation_angle_at_optimal},
+                           {"tendon_slack_length", m.tendon_slack_length},
+                           {"max_contraction_velocity", m.max_contraction_velocity},
+                           {"ignore_tendon_compliance", m.ignore_tendon_compliance},
+                           {"reference_length", made->reference_length},
+                           {"pcsa_cm2", a.pcsa * made->metres * made->metres * 1e4},
+                           {"specific_tension_n_per_cm2", made->tension},
+                           {"mean_fibre_length", a.length.mean * made->metres},
+                           {"mean_pennation", a.pennation.mean},
+                           {"volume_cm3", a.volume * std::pow(made->metres * 100, 3)},
+                           {"section_w", made->section_w},
+                           {"written", into}};
+    }
     out["coordinates"] = q;
     for (const auto& b : model.bodies()) {
       nlohmann::json meshes = nlohmann::json::array();
@@ -139,6 +303,24 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("model        %s (%s)\n", model.name().c_str(), input.c_str());
+    if (made) {
+      const auto& j = out["new_muscle"];
+      std::printf(
+          "new muscle   %s (%s) from %s: %zu path points on %s\n"
+          "  max_isometric_force %.6g N (PCSA %.4g cm^2 x %.4g N/cm^2)\n"
+          "  optimal_fiber_length %.6g m, pennation_angle_at_optimal %.6g rad (%.4g deg)\n"
+          "  tendon_slack_length %.6g m (path %.6g m at the reference pose - L_opt cos(pennation))"
+          "\n",
+          made->muscle.name.c_str(), made->muscle.type.c_str(), solid_file.c_str(),
+          made->muscle.path.size(), bodies_text.c_str(), j["max_isometric_force"].get<double>(),
+          j["pcsa_cm2"].get<double>(), tension, j["optimal_fiber_length"].get<double>(),
+          j["pennation_angle_at_optimal"].get<double>(),
+          j["pennation_angle_at_optimal"].get<double>() * kDeg,
+          j["tendon_slack_length"].get<double>(), made->reference_length);
+      if (made->muscle.ignore_tendon_compliance)
+        std::printf("  rigid tendon (ignore_tendon_compliance): shorter than the fibres\n");
+      if (!into.empty()) std::printf("  written into a copy of the model: %s\n", into.c_str());
+    }
     std::printf("bodies       %zu (ground included), joints %zu, coordinates %zu\n",
                 model.bodies().size(), model.joints().size(), model.coordinates().size());
     std::printf(

@@ -74,6 +74,7 @@ struct OsimMuscle {
   std::string name, type;  ///< type: the XML element, e.g. Millard2012EquilibriumMuscle
   double max_isometric_force = 0, optimal_fiber_length = 0, tendon_slack_length = 0,
          pennation_angle_at_optimal = 0, max_contraction_velocity = 0;  ///< NaN when absent
+  bool ignore_tendon_compliance = false;  ///< a rigid tendon (ignore_tendon_compliance)
   std::vector<OsimPathPoint> path;
   int wrap_objects = 0;  ///< PathWrapSet entries: wrapping is not evaluated (lengths ignore it)
 };
@@ -115,6 +116,11 @@ class OsimModel {
   double moment_arm(const std::string& muscle, const std::string& coordinate,
                     const OsimCoordinates& values = {}, double h = 1e-6) const;
 
+  /// A copy of this model with `muscle` added, or in place of the muscle of that name. Its path
+  /// points must be plain PathPoints on bodies of the model (locations in the body frames,
+  /// metres); throws bsolid::Error otherwise.
+  OsimModel with_muscle(const OsimMuscle& muscle) const;
+
   struct Impl;
 
  private:
@@ -128,5 +134,14 @@ class OsimModel {
 /// is not XML or not a model, a joint or function type it does not evaluate, a frame it cannot
 /// resolve, or numbers that are not numbers.
 OsimModel read_osim(const std::filesystem::path& path);
+
+/// Writes a copy of model.file() (every element and comment kept, re-indented) with `muscle` in its
+/// ForceSet, in place of the force of that name or appended, to `out`, all or nothing: an element
+/// of type muscle.type with max_isometric_force, optimal_fiber_length, tendon_slack_length,
+/// pennation_angle_at_optimal, max_contraction_velocity (the finite ones), ignore_tendon_compliance
+/// when set (OpenSim's defaults for the rest) and a GeometryPath of its PathPoints. Throws
+/// bsolid::Error for a muscle with_muscle refuses.
+void write_osim_with_muscle(const OsimModel& model, const OsimMuscle& muscle,
+                            const std::filesystem::path& out);
 
 }  // namespace bsolid::io
