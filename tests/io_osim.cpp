@@ -201,6 +201,76 @@ TEST(IoOsim, PinWeldSliderAndAPathAboutThePin) {
   EXPECT_THROW(m.path_length("biceps"), Error);
 }
 
+TEST(IoOsim, WritesAMuscleIntoACopyAndReadsItBack) {
+  const fs::path file = write("pin-write.osim", kPinModel);
+  const io::OsimModel m = io::read_osim(file);
+  io::OsimMuscle added;
+  added.name = "added";
+  added.type = "Thelen2003Muscle";
+  added.max_isometric_force = 123.456789012345678;
+  added.optimal_fiber_length = 0.1 / 3;
+  added.tendon_slack_length = 0.2;
+  added.pennation_angle_at_optimal = 0.3;
+  added.max_contraction_velocity = 10;
+  added.ignore_tendon_compliance = true;
+  const auto point = [](std::string name, std::string body, Point at) {
+    io::OsimPathPoint p;
+    p.name = std::move(name);
+    p.type = "PathPoint";
+    p.body = std::move(body);
+    p.location = at;
+    return p;
+  };
+  added.path = {point("a", "ground", {0.2, 1, 0}), point("b", "arm", {0, -0.2, 0}),
+                point("c", "hand", {0.1, 0, 0})};
+  const io::OsimModel with = m.with_muscle(added);
+  EXPECT_EQ(with.muscles().size(), 3u);
+  EXPECT_EQ(m.muscles().size(), 2u);  // the original is unchanged
+  // a-b is the flexor's path; b-c runs from 0.7 below the pin to 1 below it plus 0.1 sideways.
+  const double phi = 0.4 + 0.3;
+  const double ab = std::sqrt(0.53 - 0.28 * std::sin(phi)), bc = std::sqrt(0.3 * 0.3 + 0.1 * 0.1);
+  EXPECT_NEAR(with.path_length("added"), ab + bc, 1e-15);
+
+  const fs::path out = fs::path(BSOLID_TEST_TMP) / "osim" / "written.osim";
+  fs::remove(out);
+  io::write_osim_with_muscle(m, added, out);
+  const io::OsimModel back = io::read_osim(out);
+  ASSERT_EQ(back.muscles().size(), 3u);
+  const auto& r = back.muscle("added");
+  // Written with 17 significant digits: read back to the last bit.
+  EXPECT_EQ(r.type, "Thelen2003Muscle");
+  EXPECT_EQ(r.max_isometric_force, added.max_isometric_force);
+  EXPECT_EQ(r.optimal_fiber_length, added.optimal_fiber_length);
+  EXPECT_EQ(r.tendon_slack_length, 0.2);
+  EXPECT_EQ(r.pennation_angle_at_optimal, 0.3);
+  EXPECT_TRUE(r.ignore_tendon_compliance);
+  ASSERT_EQ(r.path.size(), 3u);
+  EXPECT_EQ(r.path[1].body, "arm");
+  EXPECT_EQ(r.path[2].location, Point(0.1, 0, 0));
+  EXPECT_EQ(back.path_length("added"), with.path_length("added"));
+  EXPECT_EQ(back.muscle("odd").path[1].type, "ConditionalPathPoint");  // the rest kept
+
+  // In place of a muscle of the same name, at its place.
+  added.name = "flexor";
+  io::write_osim_with_muscle(m, added, out);
+  const io::OsimModel replaced = io::read_osim(out);
+  ASSERT_EQ(replaced.muscles().size(), 2u);
+  EXPECT_EQ(replaced.muscles()[0].name, "flexor");
+  EXPECT_EQ(replaced.muscles()[0].path.size(), 3u);
+
+  // Refused, and nothing written: a point on no body, a point of another type.
+  const fs::path none = fs::path(BSOLID_TEST_TMP) / "osim" / "refused.osim";
+  fs::remove(none);
+  io::OsimMuscle bad = added;
+  bad.path[2].body = "leg";
+  EXPECT_THROW(io::write_osim_with_muscle(m, bad, none), Error);
+  EXPECT_THROW(m.with_muscle(bad), Error);
+  bad = added;
+  bad.path[1].type = "MovingPathPoint";
+  EXPECT_THROW(io::write_osim_with_muscle(m, bad, none), Error);
+  EXPECT_FALSE(fs::exists(none));
+}
+
 void expect_data_error(const std::string& name, const std::string& text, const std::string& where,
                        const std::string& words) {
   const fs::path file = write(name, text);

@@ -1,0 +1,94 @@
+"""bsosim end to end on a small model written here (no OpenSim needed; tests/osim/ compares with
+OpenSim itself): a PinJoint arm below a ground frame at (0, 1, 0), its pivot 0.5 m above the arm's
+origin, and a muscle from the ground at (0.2, 1, 0) to the arm 0.7 m below the pivot, so that at
+pin angle q the arm's origin is at (0.5 sin q, 1 - 0.5 cos q, 0) m and the moment arm is
+0.14 cos q / sqrt(0.53 - 0.28 sin q) m; --coordinate takes degrees; --sweep spans the range; bad
+options and files are refused with messages that say what is wrong, and --into writes nothing
+when the muscle cannot be made."""
+import json
+import math
+import os
+
+from clitest import args, check, finish, run, write_json
+
+a = args()
+w = a.work
+MODEL = """<?xml version="1.0"?><OpenSimDocument Version="40000"><Model name="pin">
+<Ground name="ground"/>
+<BodySet><objects><Body name="arm"><mass>2</mass></Body></objects></BodySet>
+<JointSet><objects>
+ <PinJoint name="elbow"><socket_parent_frame>ground_offset</socket_parent_frame>
+  <socket_child_frame>arm_offset</socket_child_frame>
+  <coordinates><Coordinate name="q"><default_value>0</default_value><range>-1 1</range></Coordinate></coordinates>
+  <frames>
+   <PhysicalOffsetFrame name="ground_offset"><socket_parent>/ground</socket_parent>
+    <translation>0 1 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame>
+   <PhysicalOffsetFrame name="arm_offset"><socket_parent>/bodyset/arm</socket_parent>
+    <translation>0 0.5 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame>
+  </frames></PinJoint>
+</objects></JointSet>
+<ForceSet><objects>
+ <Millard2012EquilibriumMuscle name="flexor"><max_isometric_force>500</max_isometric_force>
+  <GeometryPath name="path"><PathPointSet><objects>
+   <PathPoint name="o"><socket_parent_frame>/ground</socket_parent_frame><location>0.2 1 0</location></PathPoint>
+   <PathPoint name="i"><socket_parent_frame>/bodyset/arm</socket_parent_frame><location>0 -0.2 0</location></PathPoint>
+  </objects></PathPointSet></GeometryPath></Millard2012EquilibriumMuscle>
+</objects></ForceSet></Model></OpenSimDocument>"""
+model = os.path.join(w, "pin.osim")
+with open(model, "w") as f:
+    f.write(MODEL)
+
+code, out, _ = run(a, "bsosim", model)
+check("bodies       2 (ground included), joints 1, coordinates 1" in out, f"summary:\n{out}")
+
+q = math.radians(30)
+code, out, _ = run(a, "bsosim", model, "--coordinate", "q=30", "--muscle", "flexor", "--moment-arm", "q", "--json")
+j = json.loads(out)
+check(abs(j["coordinates"]["q"] - q) < 1e-15, f"q = 30 deg read as {j['coordinates']['q']} rad")
+arm = j["bodies"]["arm"]
+# 1e-15 m: a few roundings of unit-size numbers.
+check(max(abs(x - y) for x, y in zip(arm["translation"], [0.5 * math.sin(q), 1 - 0.5 * math.cos(q), 0])) < 1e-15,
+      f"arm origin {arm['translation']}")
+check(abs(arm["rotation"][0][1] + math.sin(q)) < 1e-15, f"arm rotation {arm['rotation']}")
+L = math.sqrt(0.53 - 0.28 * math.sin(q))
+flexor = j["muscles"]["flexor"]
+check(abs(flexor["length"] - L) < 1e-15, f"length {flexor['length']} != {L}")
+# The central difference (h = 1e-6 rad) errs by ~1e-10 m here.
+check(abs(flexor["moment_arm"]["q"] - 0.14 * math.cos(q) / L) < 1e-9, f"moment arm {flexor['moment_arm']}")
+check(flexor["max_isometric_force"] == 500 and flexor["path"][1]["body"] == "arm", f"muscle {flexor}")
+
+code, out, _ = run(a, "bsosim", model, "--muscle", "flexor", "--moment-arm", "q", "--sweep", "5", "--json")
+rows = json.loads(out)["muscles"]["flexor"]["sweep"]["q"]
+check([round(r[0], 12) for r in rows] == [-1.0, -0.5, 0.0, 0.5, 1.0], f"sweep values {rows}")
+check(all(abs(r[1] - 0.14 * math.cos(r[0]) / math.sqrt(0.53 - 0.28 * math.sin(r[0]))) < 1e-9 for r in rows),
+      f"sweep moment arms {rows}")
+
+# A straight block solid has fibres as long as its path: no room for a tendon, refused.
+pts = [[10 * i - 5, -5 - 100 * k, 10 * jj - 5] for k in (0, 1) for jj in (0, 1) for i in (0, 1)]
+grid = write_json(os.path.join(w, "block.json"), {"type": "grid", "units": "mm", "degree": [1, 1, 1],
+                                                  "counts": [2, 2, 2], "points": pts})
+block = os.path.join(w, "block.solid.json")
+run(a, "bsfit", grid, "-o", block, "--quiet")
+into = os.path.join(w, "with-block.osim")
+bad = [
+    (["--coordinate", "q=abc"], "'abc' is not a number"),
+    (["--coordinate", "knee=10"], "no coordinate named 'knee'"),
+    (["--coordinate", "q"], "expected NAME=VALUE"),
+    (["--moment-arm", "q"], "--moment-arm needs a --muscle"),
+    (["--muscle", "biceps"], "no muscle named 'biceps'"),
+    (["--into", into], "--bodies and --into need a --solid"),
+    (["--solid", block, "--bodies", "arm"], "--solid needs --bodies ORIGIN,INSERTION"),
+    (["--solid", block, "--bodies", "ground,leg"], "no body named 'leg'"),
+    (["--solid", block, "--bodies", "ground,arm", "--into", into], "no tendon"),
+    (["--solid", block, "--bodies", "ground,arm", "--into", os.path.join(w, "missing", "x.osim")], "missing"),
+]
+for extra, words in bad:
+    code, out, err = run(a, "bsosim", model, *extra, expect_ok=False)
+    check(code == 1 and words in err, f"bsosim {' '.join(extra)}: exit {code}, stderr {err!r}; expected {words!r}")
+check(not os.path.exists(into), "a refused --into wrote a file")
+notxml = os.path.join(w, "broken.osim")
+with open(notxml, "w") as f:
+    f.write("<OpenSimDocument><Model>")
+code, _, err = run(a, "bsosim", notxml, expect_ok=False)
+check(code == 1 and "broken.osim" in err and "not readable XML" in err, f"broken model: {err!r}")
+finish("cli_bsosim")
