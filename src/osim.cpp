@@ -3,6 +3,7 @@
 // its two offset frames, X_FM the joint's own motion (a CustomJoint's SpatialTransform: three
 // rotations in sequence, each about its axis in the frame the previous ones left, and a
 // translation along three axes of F).
+#include <bsolid/centroid_curve.hpp>
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/osim.hpp>
@@ -15,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -544,6 +546,88 @@ void write_osim_with_muscle(const OsimModel& model, const OsimMuscle& muscle,
     if (doc.SaveFile(tmp.string().c_str()) != tinyxml2::XML_SUCCESS)
       throw Error(out.string() + ": cannot write: " + doc.ErrorStr());
   });
+}
+
+OsimMuscle centroid_path(const OsimModel& model, const OsimCoordinates& reference,
+                         const Regions& solid, const SolidMuscleOptions& o) {
+  for (const auto& b : o.bodies) model.body(b);  // throws for an unknown body
+  const std::string frame = o.frame.empty() ? o.bodies[0] : o.frame;
+  model.body(frame);
+  if (o.sections < 2) throw Error("muscle from a solid: need at least 2 sections");
+  if (solid.empty()) throw Error("muscle from a solid: no solid");
+  const auto pose = model.pose(reference);
+  const RigidTransform solid_in_ground = pose.at(frame);
+  OsimMuscle m;
+  m.name = o.name;
+  m.type = o.type;
+  for (int i = 0; i < o.sections; ++i) {
+    const double w = static_cast<double>(i) / (o.sections - 1);
+    Point first(0.0);
+    double area = 0;
+    for (const auto& r : solid) {
+      const KnotVector& k = r.solid.knots(2);
+      const SectionCentroid c = section_centroid(r.solid, k.lower() + (k.upper() - k.lower()) * w);
+      first += c.area * c.centroid;
+      area += c.area;
+    }
+    const Point ground = solid_in_ground.apply(first / area * o.metres_per_unit);
+    OsimPathPoint p;
+    p.name = o.name + "-P" + std::to_string(i + 1);
+    p.type = "PathPoint";
+    p.body = w < o.split ? o.bodies[0] : o.bodies[1];
+    p.location = pose.at(p.body).inverse().apply(ground);
+    m.path.push_back(p);
+  }
+  return m;
+}
+
+std::pair<std::string, double> parse_coordinate_value(const OsimModel& model,
+                                                      const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error("--coordinate '" + text + "': expected NAME=VALUE");
+  const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size() || errno == ERANGE || !std::isfinite(v))
+    throw Error("--coordinate '" + text + "': '" + value + "' is not a number");
+  const OsimCoordinate& c = model.coordinate(name);  // throws for an unknown name
+  return {name, c.rotational ? v * std::numbers::pi / 180 : v};
+}
+
+SolidMuscle muscle_from_solid(const OsimModel& model, const OsimCoordinates& reference,
+                              const Regions& solid, const SolidMuscleOptions& o) {
+  SolidMuscle out;
+  out.muscle = centroid_path(model, reference, solid, o);
+  std::vector<const BSplineSolid*> solids;
+  for (const auto& r : solid) solids.push_back(&r.solid);
+  FibreSampling fs;
+  fs.count = o.fibres;
+  fs.samples = 16;  // the measures use the exact curves; the samples are only for display
+  const MuscleFibres sampled = sample_muscle_fibres(solids, fs);
+  ArchitectureParameters ap;
+  const double cm = o.metres_per_unit * 100;
+  ap.specific_tension = o.specific_tension * cm * cm;  // N per unit^2
+  ap.sarcomere_length = o.sarcomere_length;
+  out.architecture = architectures(sampled, ap).back();
+  OsimMuscle& m = out.muscle;
+  const Architecture& a = out.architecture;
+  m.optimal_fiber_length = a.optimal_fibre_length.value_or(a.length.mean) * o.metres_per_unit;
+  m.pennation_angle_at_optimal = a.pennation_at_optimal;
+  m.max_isometric_force = a.max_isometric_force;
+  m.max_contraction_velocity = 10;  // OpenSim's default, optimal fibre lengths per second
+  for (int i = 0; i < o.sections; ++i)
+    out.section_w.push_back(static_cast<double>(i) / (o.sections - 1));
+  out.reference_length = model.with_muscle(m).path_length(o.name, reference);
+  m.tendon_slack_length =
+      out.reference_length - m.optimal_fiber_length * std::cos(m.pennation_angle_at_optimal);
+  if (!(m.tendon_slack_length > 0))
+    throw Error("muscle from a solid: the path is " + std::to_string(out.reference_length) +
+                " m at the reference pose, no longer than the fibres along it (" +
+                std::to_string(m.optimal_fiber_length) + " m): no tendon");
+  m.ignore_tendon_compliance = m.tendon_slack_length < m.optimal_fiber_length;
+  return out;
 }
 
 OsimModel read_osim(const std::filesystem::path& path) {

@@ -4,7 +4,8 @@ origin, and a muscle from the ground at (0.2, 1, 0) to the arm 0.7 m below the p
 pin angle q the arm's origin is at (0.5 sin q, 1 - 0.5 cos q, 0) m and the moment arm is
 0.14 cos q / sqrt(0.53 - 0.28 sin q) m; --coordinate takes degrees; --sweep spans the range; bad
 options and files are refused with messages that say what is wrong, and --into writes nothing
-when the muscle cannot be made."""
+when the muscle cannot be made. bsinfo --moment-arm on a straight block along the muscle: the
+moment arm of its centroid line in closed form."""
 import json
 import math
 import os
@@ -91,4 +92,45 @@ with open(notxml, "w") as f:
     f.write("<OpenSimDocument><Model>")
 code, _, err = run(a, "bsosim", notxml, expect_ok=False)
 check(code == 1 and "broken.osim" in err and "not readable XML" in err, f"broken model: {err!r}")
+# bsinfo --moment-arm: a straight block (mm, in the ground frame) from the muscle's origin
+# (0.2, 1, 0) m to its insertion (0, 0.3, 0) m at q = 0. Its 11 section centroids lie on that
+# line; the last moves with the arm, so the moment arm is the last segment's, from the fixed
+# P10 = O + 0.9 (I - O) to I(q) = (0.7 sin q, 1 - 0.7 cos q, 0): -dL/dq = -(I - P10) . I'(q) / |I - P10|.
+O, I = [200.0, 1000.0, 0.0], [0.0, 300.0, 0.0]
+axis = [I[i] - O[i] for i in range(3)]
+n = math.hypot(axis[0], axis[1])
+side = [-axis[1] / n * 8, axis[0] / n * 8, 0.0]  # 16 mm wide in the xy-plane, 10 mm in z
+corner = lambda end, s1, s2: [end[i] + s1 * side[i] + s2 * [0, 0, 5][i] for i in range(3)]
+pts = [corner(end, s1, s2) for end in (O, I) for s2 in (-1, 1) for s1 in (-1, 1)]
+grid = write_json(os.path.join(w, "oblique.json"), {"type": "grid", "units": "mm", "degree": [1, 1, 1],
+                                                    "counts": [2, 2, 2], "points": pts})
+oblique = os.path.join(w, "oblique.solid.json")
+run(a, "bsfit", grid, "-o", oblique, "--quiet")
+code, out, _ = run(a, "bsinfo", oblique, "--osim", model, "--bodies", "ground,arm", "--solid-frame", "ground",
+                   "--moment-arm", "q", "--sweep", "3", "--json")
+loa = json.loads(out)["line_of_action"]
+check(abs(loa["length"] - math.hypot(0.2, 0.7)) < 1e-12, f"line of action length {loa['length']}")
+
+
+def expected_arm(q):
+    p10 = [0.02, 0.37, 0.0]
+    ins = [0.7 * math.sin(q), 1 - 0.7 * math.cos(q), 0.0]
+    d = [ins[i] - p10[i] for i in range(3)]
+    dI = [0.7 * math.cos(q), 0.7 * math.sin(q), 0.0]
+    return -sum(d[i] * dI[i] for i in range(3)) / math.sqrt(sum(x * x for x in d))
+
+
+# The central difference (h = 1e-6) errs by ~1e-10 m on this 7 cm segment.
+check(abs(loa["moment_arm"]["q"] - expected_arm(0)) < 1e-8, f"bsinfo moment arm {loa['moment_arm']}, "
+      f"expected {expected_arm(0)}")
+check(all(abs(r[1] - expected_arm(r[0])) < 1e-8 for r in loa["sweep"]["q"]), f"bsinfo sweep {loa['sweep']}")
+code, out, _ = run(a, "bsinfo", oblique, "--osim", model, "--bodies", "ground,arm", "--solid-frame", "ground",
+                   "--moment-arm", "q")
+check("moment arm  about q: " in out, f"bsinfo text:\n{out}")
+for extra, words in [(["--moment-arm", "q"], "--moment-arm needs --osim"),
+                     (["--osim", model], "--osim and --bodies go with --moment-arm"),
+                     (["--osim", model, "--moment-arm", "q", "--bodies", "arm"], "--bodies ORIGIN,INSERTION"),
+                     (["--osim", model, "--moment-arm", "knee", "--bodies", "ground,arm"], "no coordinate named 'knee'")]:
+    code, out, err = run(a, "bsinfo", oblique, *extra, expect_ok=False)
+    check(code == 1 and words in err, f"bsinfo {' '.join(extra)}: exit {code}, stderr {err!r}; expected {words!r}")
 finish("cli_bsosim")

@@ -3,6 +3,7 @@
 #include "common.hpp"
 
 #include <bsolid/architecture.hpp>
+#include <bsolid/io/osim.hpp>
 #include <bsolid/io/solid_file.hpp>
 #include <bsolid/measures.hpp>
 
@@ -112,6 +113,45 @@ void print_architecture(const Architecture& a, const ArchitectureUnits& u, const
       indent, a.max_isometric_force, L * u.metres_per_unit, a.pennation_at_optimal);
 }
 
+// --moment-arm: the line of action through the cross-sections' centroids, its parts moving with
+// the two bodies of an OpenSim model, and OpenSim's moment arm -dL/dq about each coordinate.
+nlohmann::json moment_arms(const io::SolidsFile& f, const std::string& model_file,
+                           const std::string& bodies, const std::string& frame,
+                           const std::vector<std::string>& given,
+                           const std::vector<std::string>& coordinates, int sweep) {
+  const io::OsimModel model = io::read_osim(model_file);
+  io::OsimCoordinates set;
+  for (const auto& g : given) set.insert(io::parse_coordinate_value(model, g));
+  const io::OsimCoordinates q = model.values(set);
+  const auto comma = bodies.find(',');
+  if (comma == std::string::npos || bodies.find(',', comma + 1) != std::string::npos)
+    throw Error("--moment-arm needs --bodies ORIGIN,INSERTION");
+  io::SolidMuscleOptions o;
+  o.bodies = {bodies.substr(0, comma), bodies.substr(comma + 1)};
+  o.frame = frame;
+  o.metres_per_unit = cm_per_unit(f.units) / 100;
+  o.name = "line_of_action";
+  const io::OsimModel with = model.with_muscle(io::centroid_path(model, q, f.regions, o));
+  nlohmann::json j = {{"model", model_file},
+                      {"bodies", bodies},
+                      {"sections", o.sections},
+                      {"length", with.path_length(o.name, q)},
+                      {"units", "m"}};
+  for (const auto& c : coordinates) {
+    j["moment_arm"][c] = with.moment_arm(o.name, c, q);
+    if (sweep < 2) continue;
+    const io::OsimCoordinate& co = model.coordinate(c);
+    nlohmann::json rows = nlohmann::json::array();
+    for (int k = 0; k < sweep; ++k) {
+      io::OsimCoordinates qk = q;
+      qk[c] = co.range[0] + (co.range[1] - co.range[0]) * k / (sweep - 1);
+      rows.push_back({qk[c], with.moment_arm(o.name, c, qk)});
+    }
+    j["sweep"][c] = rows;  // [value (rad or m), moment arm (m)]
+  }
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,6 +189,23 @@ int main(int argc, char** argv) {
                  "architecture: measured sarcomere length in um; normalises fibre length to "
                  "2.7 um (optimal fibre length)")
       ->check(tools::check_positive);
+  std::string osim, osim_bodies, solid_frame;
+  std::vector<std::string> osim_coordinates, moment_arm;
+  int sweep = 0;
+  app.add_option("--moment-arm", moment_arm,
+                 "moment arm -dL/dq (m) about this coordinate of --osim of the line of action "
+                 "through the cross-sections' centroids; repeatable");
+  app.add_option("--osim", osim, "moment arm: the OpenSim model (.osim)")->check(CLI::ExistingFile);
+  app.add_option("--bodies", osim_bodies,
+                 "moment arm: ORIGIN,INSERTION bodies (the insertion section moves with the "
+                 "insertion body, the others with the origin body)");
+  app.add_option("--solid-frame", solid_frame,
+                 "moment arm: the body whose frame holds the solid (default: the origin body)");
+  app.add_option("--coordinate", osim_coordinates,
+                 "moment arm: NAME=VALUE (degrees or metres) of the pose the solid is in; "
+                 "repeatable");
+  app.add_option("--sweep", sweep, "moment arm: also at N values over the coordinate's range")
+      ->check(CLI::Range(2, 10000));
   app.set_version_flag("--version", std::string("bsinfo ") + BSOLID_VERSION);
   CLI11_PARSE(app, argc, argv);
 
@@ -192,8 +249,17 @@ int main(int argc, char** argv) {
       archs = architectures(*sampled, ap);
     }
 
+    std::optional<nlohmann::json> arms;
+    if (!moment_arm.empty()) {
+      if (osim.empty()) throw Error("--moment-arm needs --osim MODEL and --bodies");
+      arms = moment_arms(f, osim, osim_bodies, solid_frame, osim_coordinates, moment_arm, sweep);
+    } else if (!osim.empty() || !osim_bodies.empty()) {
+      throw Error("--osim and --bodies go with --moment-arm");
+    }
+
     if (as_json) {
       nlohmann::json j = measures_json(whole);
+      if (arms) j["line_of_action"] = *arms;
       j["units"] = f.units;
       j["mass_units"] = "g";
       j["density"] = density;
@@ -279,6 +345,19 @@ int main(int argc, char** argv) {
           std::printf("region      %s: %zu fibres\n", f.regions[r].name.c_str(), archs[r].fibres);
           print_architecture(archs[r], au, "  ");
         }
+    }
+    if (arms) {
+      std::printf("line of action %d cross-section centroids on %s (%s): %.6g m long\n",
+                  (*arms)["sections"].get<int>(), osim_bodies.c_str(), osim.c_str(),
+                  (*arms)["length"].get<double>());
+      for (const auto& c : moment_arm) {
+        std::printf("moment arm  about %s: %.6g m (-dL/dq)\n", c.c_str(),
+                    (*arms)["moment_arm"][c].get<double>());
+        if (arms->contains("sweep"))
+          for (const auto& row : (*arms)["sweep"][c])
+            std::printf("            at %.6g: %.6g m\n", row[0].get<double>(),
+                        row[1].get<double>());
+      }
     }
     return 0;
   });

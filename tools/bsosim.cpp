@@ -1,6 +1,4 @@
 // bsosim: what an OpenSim model (.osim) holds, and its bodies and muscle paths posed in ground.
-#include <bsolid/architecture.hpp>
-#include <bsolid/centroid_curve.hpp>
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/osim.hpp>
@@ -24,27 +22,6 @@ namespace {
 using namespace bsolid;
 constexpr double kDeg = 180 / std::numbers::pi;
 
-// "NAME=VALUE", VALUE in degrees for a rotational coordinate and metres otherwise (as OpenSim's
-// GUI shows them); returned in radians or metres.
-std::pair<std::string, double> parse_coordinate(const io::OsimModel& model,
-                                                const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw Error("--coordinate '" + text + "': expected NAME=VALUE");
-  const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != value.size() || !std::isfinite(v))
-    throw Error("--coordinate '" + text + "': '" + value + "' is not a number");
-  const io::OsimCoordinate& c = model.coordinate(name);  // throws for an unknown name
-  return {name, c.rotational ? v / kDeg : v};
-}
-
 nlohmann::json transform_json(const io::RigidTransform& x) {
   nlohmann::json rows = nlohmann::json::array();
   for (int r = 0; r < 3; ++r)
@@ -57,83 +34,6 @@ double metres_per_unit(const std::string& units) {
   if (units == "cm") return 1e-2;
   if (units == "m") return 1.0;
   throw Error("unknown units \"" + units + "\" (bsosim knows mm, cm, m)");
-}
-
-struct NewMuscle {
-  io::OsimMuscle muscle;
-  Architecture architecture;        // the whole muscle, in the solid's units
-  double metres = 1, tension = 60;  // per solid unit; N/cm^2
-  double reference_length = 0;      // the path's length at the reference pose, m
-  std::vector<double> section_w;    // w of each path point
-};
-
-// A muscle from a solid: its path the centroid curve of the cross-sections (area-weighted over
-// the regions at each w), the sections at w < split fixed in the origin body, the others in the
-// insertion body, all placed from the solid's frame (the body `frame` at the reference pose q);
-// its parameters from the solid's fibres (architecture.hpp), the tendon slack length chosen so
-// that at the reference pose the fibres are at their optimal length:
-//   tendon_slack_length = path length - optimal_fiber_length cos(pennation_angle_at_optimal),
-// and the tendon rigid (ignore_tendon_compliance) when it is shorter than the fibres: an elastic
-// tendon that short is too stiff for OpenSim's integrators (Millard et al. 2013 advise a rigid
-// one below a ratio of 1).
-NewMuscle muscle_from_solid(const io::OsimModel& model, const io::OsimCoordinates& q,
-                            const std::string& file, const std::string& frame,
-                            const std::array<std::string, 2>& bodies, int sections, double split,
-                            const std::string& name, const std::string& type, double tension,
-                            std::optional<double> sarcomere, std::size_t fibres) {
-  const io::SolidsFile f = io::read_solids(file);
-  NewMuscle out;
-  out.metres = metres_per_unit(f.units);
-  out.tension = tension;
-  std::vector<const BSplineSolid*> solids;
-  for (const auto& r : f.regions) solids.push_back(&r.solid);
-  FibreSampling fs;
-  fs.count = fibres;
-  fs.samples = 16;
-  const MuscleFibres sampled = sample_muscle_fibres(solids, fs);
-  ArchitectureParameters ap;
-  const double cm = out.metres * 100;
-  ap.specific_tension = tension * cm * cm;  // N per unit^2
-  ap.sarcomere_length = sarcomere;
-  out.architecture = architectures(sampled, ap).back();
-
-  const auto pose = model.pose(q);
-  const io::RigidTransform solid_in_ground = pose.at(frame);
-  io::OsimMuscle& m = out.muscle;
-  m.name = name;
-  m.type = type;
-  const Architecture& a = out.architecture;
-  m.optimal_fiber_length = a.optimal_fibre_length.value_or(a.length.mean) * out.metres;
-  m.pennation_angle_at_optimal = a.pennation_at_optimal;
-  m.max_isometric_force = a.max_isometric_force;
-  m.max_contraction_velocity = 10;  // OpenSim's default, optimal fibre lengths per second
-  for (int i = 0; i < sections; ++i) {
-    const double w = static_cast<double>(i) / (sections - 1);
-    Point first(0.0);
-    double area = 0;
-    for (const auto* s : solids) {
-      const KnotVector& k = s->knots(2);
-      const SectionCentroid c = section_centroid(*s, k.lower() + (k.upper() - k.lower()) * w);
-      first += c.area * c.centroid;
-      area += c.area;
-    }
-    const Point ground = solid_in_ground.apply(first / area * out.metres);
-    io::OsimPathPoint p;
-    p.name = name + "-P" + std::to_string(i + 1);
-    p.type = "PathPoint";
-    p.body = w < split ? bodies[0] : bodies[1];
-    p.location = pose.at(p.body).inverse().apply(ground);
-    m.path.push_back(p);
-    out.section_w.push_back(w);
-  }
-  out.reference_length = model.with_muscle(m).path_length(name, q);
-  m.tendon_slack_length =
-      out.reference_length - m.optimal_fiber_length * std::cos(m.pennation_angle_at_optimal);
-  if (!(m.tendon_slack_length > 0))
-    throw Error(file + ": the path is " + std::to_string(out.reference_length) +
-                " m at the reference pose, no longer than the fibres along it: no tendon");
-  m.ignore_tendon_compliance = m.tendon_slack_length < m.optimal_fiber_length;
-  return out;
 }
 
 }  // namespace
@@ -197,9 +97,10 @@ int main(int argc, char** argv) {
   return tools::run_tool("bsosim", [&] {
     io::OsimModel model = io::read_osim(input);
     io::OsimCoordinates set;
-    for (const auto& g : given) set.insert(parse_coordinate(model, g));
+    for (const auto& g : given) set.insert(io::parse_coordinate_value(model, g));
     const io::OsimCoordinates q = model.values(set);
-    std::optional<NewMuscle> made;
+    std::optional<io::SolidMuscle> made;
+    double metres = 1;
     if (solid_file.empty() && (!bodies_text.empty() || !into.empty()))
       throw Error("--bodies and --into need a --solid");
     if (!solid_file.empty()) {
@@ -213,8 +114,19 @@ int main(int argc, char** argv) {
       model.body(solid_frame);
       if (new_name.empty()) new_name = std::filesystem::path(solid_file).stem().string();
       if (!into.empty()) io::check_writable(into);
-      made = muscle_from_solid(model, q, solid_file, solid_frame, bodies, sections, split, new_name,
-                               type, tension, sarcomere, fibres);
+      const io::SolidsFile f = io::read_solids(solid_file);
+      io::SolidMuscleOptions o;
+      o.bodies = bodies;
+      o.frame = solid_frame;
+      o.metres_per_unit = metres = metres_per_unit(f.units);
+      o.sections = sections;
+      o.split = split;
+      o.name = new_name;
+      o.type = type;
+      o.specific_tension = tension;
+      o.sarcomere_length = sarcomere;
+      o.fibres = fibres;
+      made = io::muscle_from_solid(model, q, f.regions, o);
       if (!into.empty()) io::write_osim_with_muscle(model, made->muscle, into);
       model = model.with_muscle(made->muscle);
     }
@@ -237,11 +149,11 @@ int main(int argc, char** argv) {
                            {"max_contraction_velocity", m.max_contraction_velocity},
                            {"ignore_tendon_compliance", m.ignore_tendon_compliance},
                            {"reference_length", made->reference_length},
-                           {"pcsa_cm2", a.pcsa * made->metres * made->metres * 1e4},
-                           {"specific_tension_n_per_cm2", made->tension},
-                           {"mean_fibre_length", a.length.mean * made->metres},
+                           {"pcsa_cm2", a.pcsa * metres * metres * 1e4},
+                           {"specific_tension_n_per_cm2", tension},
+                           {"mean_fibre_length", a.length.mean * metres},
                            {"mean_pennation", a.pennation.mean},
-                           {"volume_cm3", a.volume * std::pow(made->metres * 100, 3)},
+                           {"volume_cm3", a.volume * std::pow(metres * 100, 3)},
                            {"section_w", made->section_w},
                            {"written", into}};
     }

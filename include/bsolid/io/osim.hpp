@@ -3,6 +3,8 @@
 // them, their coordinates, and each muscle's GeometryPath; the bodies posed in ground at given
 // coordinate values, as OpenSim's Frame::getTransformInGround places them. Lengths are in the
 // model's metres and angles in radians throughout. This header includes no XML parser.
+#include <bsolid/architecture.hpp>
+#include <bsolid/io/named_solid.hpp>
 #include <bsolid/types.hpp>
 
 #include <glm/mat3x3.hpp>
@@ -12,7 +14,9 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bsolid::io {
@@ -143,5 +147,50 @@ OsimModel read_osim(const std::filesystem::path& path);
 /// bsolid::Error for a muscle with_muscle refuses.
 void write_osim_with_muscle(const OsimModel& model, const OsimMuscle& muscle,
                             const std::filesystem::path& out);
+
+/// How muscle_from_solid makes a muscle of a solid.
+struct SolidMuscleOptions {
+  std::array<std::string, 2> bodies;  ///< origin and insertion bodies
+  std::string frame;                  ///< the body whose frame holds the solid; default bodies[0]
+  double metres_per_unit = 1e-3;      ///< the solid's units (1e-3 for mm)
+  int sections = 11;                  ///< cross-sections on the path, >= 2
+  double split = 1;  ///< sections at w >= split move with the insertion body, the rest the origin's
+  std::string name, type = "Millard2012EquilibriumMuscle";
+  double specific_tension = 60;            ///< N/cm^2
+  std::optional<double> sarcomere_length;  ///< um
+  std::size_t fibres = 200;                ///< sampled for the architecture
+};
+
+struct SolidMuscle {
+  OsimMuscle muscle;              ///< PathPoints on the two bodies, metres
+  Architecture architecture;      ///< the whole muscle, in the solid's units
+  double reference_length = 0;    ///< the path's length at the reference pose, m
+  std::vector<double> section_w;  ///< w of each path point
+};
+
+/// The path alone of muscle_from_solid (no parameters): the centroids of `options.sections`
+/// cross-sections as PathPoints on the two bodies, for a line of action and its moment arms.
+OsimMuscle centroid_path(const OsimModel& model, const OsimCoordinates& reference,
+                         const Regions& solid, const SolidMuscleOptions& options);
+
+/// "NAME=VALUE" as the tools take it: VALUE in degrees for a rotational coordinate, metres
+/// otherwise (as OpenSim's GUI shows them); returns the name and the value in radians or metres.
+/// Throws bsolid::Error naming the text for a malformed one or an unknown coordinate.
+std::pair<std::string, double> parse_coordinate_value(const OsimModel& model,
+                                                      const std::string& text);
+
+/// A muscle from a solid (one or several regions sharing w from origin to insertion), placed
+/// from the frame `options.frame` at the reference pose `reference`: its path the centroids of
+/// the cross-sections (centroid_curve.hpp, area-weighted over the regions at each w); its
+/// parameters the solid's architecture (architecture.hpp): max_isometric_force = PCSA x specific
+/// tension, optimal_fiber_length = the mean fibre length (x 2.7 / sarcomere length when given),
+/// pennation_angle_at_optimal, max_contraction_velocity 10 (OpenSim's default), and
+///   tendon_slack_length = path length at the reference pose - optimal_fiber_length cos(pennation)
+/// (the fibres optimal and the tendon slack in the pose the solid was built in), the tendon rigid
+/// (ignore_tendon_compliance) when shorter than the fibres: an elastic tendon that short is too
+/// stiff for OpenSim's integrators. Throws bsolid::Error when no tendon is left or a body is not
+/// in the model.
+SolidMuscle muscle_from_solid(const OsimModel& model, const OsimCoordinates& reference,
+                              const Regions& solid, const SolidMuscleOptions& options);
 
 }  // namespace bsolid::io
