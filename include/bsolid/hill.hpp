@@ -15,9 +15,9 @@
 // (KshapeActive 0.45, KshapePassive 5, FmaxMuscleStrain 0.6, Af 0.25, Flen 1.4,
 // max_contraction_velocity 10, activation/deactivation time constants 0.015/0.050 s), and the
 // curves equal the ones it prints (tests/osim/osim_hill.py checks both against OpenSim from PyPI)
-// but for one difference: above 0.95 F_len OpenSim continues the lengthening branch as a straight line
-// (its fv_linear_extrap_threshold), where this one keeps the hyperbola towards F_len. The tendons
-// here are rigid, so OpenSim's FmaxTendonStrain (0.04) has no counterpart.
+// but for one difference: above 0.95 F_len OpenSim continues the lengthening branch as a straight
+// line (its fv_linear_extrap_threshold), where this one keeps the hyperbola towards F_len. The
+// tendons here are rigid, so OpenSim's FmaxTendonStrain (0.04) has no counterpart.
 #include <algorithm>
 #include <cmath>
 
