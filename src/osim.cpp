@@ -100,6 +100,33 @@ struct Function {
   double scale = 1;
   std::shared_ptr<const Function> inner;
 
+  /// d f / dq (one-sided at a knot, where the spline's pieces agree to rounding).
+  double slope(double q) const {
+    switch (kind) {
+      case Kind::Constant:
+        return 0;
+      case Kind::Linear:
+        return coef[0];
+      case Kind::Polynomial: {
+        double v = 0, dv = 0;
+        for (double k : coef) dv = dv * q + v, v = v * q + k;
+        return dv;
+      }
+      case Kind::Multiplier:
+        return scale * inner->slope(q);
+      case Kind::PiecewiseLinear:
+      case Kind::Spline:
+        break;
+    }
+    const std::size_t n = x.size();
+    if (q <= x[0]) return b[0];
+    if (q >= x[n - 1]) return b[n - 1];
+    const std::size_t k =
+        std::min<std::size_t>(std::upper_bound(x.begin(), x.end(), q) - x.begin() - 1, n - 2);
+    const double t = q - x[k];
+    return b[k] + t * (2 * c[k] + 3 * t * d[k]);
+  }
+
   double operator()(double q) const {
     switch (kind) {
       case Kind::Constant:
@@ -458,6 +485,81 @@ void check_new_muscle(const OsimModel& model, const OsimMuscle& m) {
   }
 }
 }  // namespace
+
+double OsimModel::geometric_moment_arm(const std::string& name, const std::string& coordinate_name,
+                                       const OsimCoordinates& given) const {
+  const OsimCoordinate& co = coordinate(coordinate_name);
+  std::size_t m = 0;
+  const OsimMuscle& muscle = impl_->muscle(name, &m);
+  const OsimCoordinates q = values(given);
+  const auto x = pose(q);
+  const std::string why = "geometric moment arm about " + co.name + ": ";
+  // The joint the coordinate drives, its axis in ground and the rate f'(q).
+  const Impl::Joint* joint = nullptr;
+  for (const auto& j : impl_->kinematics)
+    if (j.coordinate == co.name ||
+        std::any_of(j.axes.begin(), j.axes.end(),
+                    [&](const Impl::Axis& a) { return a.coordinate == co.name; }))
+      joint = &j;
+  if (!joint) throw Error(why + "no joint moves with it");
+  const RigidTransform frame = x.at(joint->parent) * joint->parent_offset;  // F in ground
+  Vector k{0, 0, 1};
+  double rate = 1;
+  if (joint->kind == Impl::Joint::Kind::Custom) {
+    int driven = -1;
+    glm::dmat3 before(1.0);  // the rotations ahead of the driven one, F -> that axis's frame
+    for (int i = 0; i < 6; ++i) {
+      const Impl::Axis& a = joint->axes[i];
+      if (a.coordinate == co.name) {
+        if (i >= 3 || driven >= 0)
+          throw Error(why + "it drives more than one rotation or a translation of joint " +
+                      co.joint + " (use -dL/dq)");
+        driven = i;
+        k = before * a.axis;
+        rate = a.f.slope(q.at(co.name));
+      }
+      if (i < 3 && driven < 0)
+        before =
+            before * axis_rotation(a.axis, a.f(a.coordinate.empty() ? 0.0 : q.at(a.coordinate)));
+    }
+  } else if (joint->kind != Impl::Joint::Kind::Pin) {
+    throw Error(why + "joint " + co.joint + " does not turn");
+  }
+  // The axis passes through the joint's translation p_FM (constant in this coordinate).
+  Vector p_fm(0.0);
+  if (joint->kind == Impl::Joint::Kind::Custom)
+    for (int i = 3; i < 6; ++i) {
+      const Impl::Axis& a = joint->axes[i];
+      p_fm += a.f(a.coordinate.empty() ? 0.0 : q.at(a.coordinate)) * a.axis;
+    }
+  k = frame.rotation * k;
+  const Point o = frame.apply(p_fm);
+  // Bodies moving with the joint's child.
+  std::set<std::string> moving = {joint->child};
+  for (const auto& j : impl_->kinematics)
+    if (moving.count(j.parent)) moving.insert(j.child);
+  const auto posed = path_in_ground(name, q);
+  double arm = 0;
+  const OsimPathPoint* last = nullptr;
+  Point last_at{0.0};
+  for (std::size_t i = 0; i < posed.size(); ++i) {
+    const OsimPathPoint& p = muscle.path[i];
+    if (p.type == "MovingPathPoint" &&
+        std::find(p.moving.begin(), p.moving.end(), co.name) != p.moving.end())
+      throw Error(why + "point " + p.name + " of " + name + " moves with it (use -dL/dq)");
+    if (!posed[i].active) continue;
+    if (last && moving.count(last->body) != moving.count(p.body)) {
+      const bool here = moving.count(p.body) > 0;
+      const Point child = here ? posed[i].position : last_at,
+                  other = here ? last_at : posed[i].position;
+      const Vector u = glm::normalize(other - child);
+      arm += glm::dot(glm::cross(child - o, u), k) * rate;
+    }
+    last = &p;
+    last_at = posed[i].position;
+  }
+  return arm;
+}
 
 OsimModel OsimModel::with_muscle(const OsimMuscle& muscle) const {
   check_new_muscle(*this, muscle);

@@ -177,6 +177,8 @@ TEST(IoOsim, PinWeldSliderAndAPathAboutThePin) {
     EXPECT_NEAR(m.path_length("flexor", {{"q", q}}), L, 1e-15);
     // The central difference (h = 1e-6) errs by ~h^2 L''' + eps L / h, about 1e-10 m.
     EXPECT_NEAR(m.moment_arm("flexor", "q", {{"q", q}}), 0.14 * std::cos(phi) / L, 1e-9);
+    // The geometric one is exact: rounding only.
+    EXPECT_NEAR(m.geometric_moment_arm("flexor", "q", {{"q", q}}), 0.14 * std::cos(phi) / L, 1e-15);
 
     const auto odd = m.path_in_ground("odd", {{"q", q}, {"s", 0.6}});
     ASSERT_EQ(odd.size(), 3u);
@@ -197,6 +199,8 @@ TEST(IoOsim, PinWeldSliderAndAPathAboutThePin) {
   EXPECT_EQ(m.muscle("odd").wrap_objects, 1);
   EXPECT_EQ(m.muscle("odd").path[2].type, "MovingPathPoint");
   EXPECT_EQ(m.muscle("odd").path[2].location, Point(0.4, 0.1, 0));  // at the defaults
+  EXPECT_THROW(m.geometric_moment_arm("odd", "q"), Error);          // a point moves with q
+  EXPECT_THROW(m.geometric_moment_arm("flexor", "s"), Error);       // a slider does not turn
   EXPECT_THROW(m.values({{"elbow_angle", 1}}), Error);
   EXPECT_THROW(m.path_length("biceps"), Error);
 }
@@ -357,6 +361,13 @@ TEST(IoOsim, Gait2392AsTheFileStatesIt) {
   // OpenSim 4.6's computeMomentArm at the default pose, as the issue states it (-0.04535 m,
   // rounded to 1e-5 m).
   EXPECT_NEAR(m.moment_arm("soleus_r", "ankle_angle_r"), -0.04535, 5e-6);
+  // The ankle turns about one axis: the geometric moment arm is -dL/dq, to the central
+  // difference's error (~1e-10 m).
+  for (double a : {-0.5, 0.0, 0.3})
+    EXPECT_NEAR(m.geometric_moment_arm("soleus_r", "ankle_angle_r", {{"ankle_angle_r", a}}),
+                m.moment_arm("soleus_r", "ankle_angle_r", {{"ankle_angle_r", a}}), 1e-9);
+  // The knee angle also translates the tibia (SimmSplines): refused.
+  EXPECT_THROW(m.geometric_moment_arm("semimem_r", "knee_angle_r"), Error);
 }
 
 }  // namespace

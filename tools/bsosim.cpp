@@ -189,6 +189,11 @@ int main(int argc, char** argv) {
            {"path", points}};
       for (const auto& c : moment_arms) {
         j["moment_arm"][c] = model.moment_arm(name, c, q);
+        try {
+          j["geometric_moment_arm"][c] = model.geometric_moment_arm(name, c, q);
+        } catch (const Error& e) {
+          j["geometric_moment_arm"][c] = e.what();  // why there is none
+        }
         if (sweep >= 2) {
           const auto& co = model.coordinate(c);
           nlohmann::json s = nlohmann::json::array();
@@ -258,8 +263,14 @@ int main(int argc, char** argv) {
                     p["body"].get<std::string>().c_str(),
                     p["active"].get<bool>() ? "active  " : "inactive", p["ground"][0].get<double>(),
                     p["ground"][1].get<double>(), p["ground"][2].get<double>());
-      for (const auto& c : moment_arms)
-        std::printf("  moment arm about %s: %.6f m\n", c.c_str(), j["moment_arm"][c].get<double>());
+      for (const auto& c : moment_arms) {
+        const auto& g = j["geometric_moment_arm"][c];
+        const std::string geometric = g.is_number()
+                                          ? "geometric " + std::to_string(g.get<double>()) + " m"
+                                          : g.get<std::string>();
+        std::printf("  moment arm about %s: %.6f m (-dL/dq); %s\n", c.c_str(),
+                    j["moment_arm"][c].get<double>(), geometric.c_str());
+      }
     }
     return 0;
   });

@@ -6,7 +6,9 @@ muscle's active path points equal the ones GeometryPath::getCurrentPath places (
 length equals getLength (1e-9 m), so conditional and moving points are on and off and where
 OpenSim has them; the moment arms of soleus_r (ankle), rect_fem_r (knee, moving points),
 semimem_r (knee, a conditional point) and glut_max1_r (hip) agree with computeMomentArm within 1%
-(the acceptance bound of the issue; measured ~1e-8 relative) over 9 values across the range."""
+(the acceptance bound of the issue; measured ~1e-8 relative) over 9 values across the range, and so
+does the geometric moment arm (r x u) . k about the ankle and hip axes (the knee, which also
+translates, has none and says so)."""
 import argparse
 import json
 import math
@@ -149,12 +151,20 @@ for k, (pose, theirs) in enumerate(zip(poses, ref["poses"])):
         worst["length"] = max(worst["length"], dl)
         check(dl <= 1e-9, f"pose {k}: {mname} length {o['length']}, OpenSim {t['length']}")
 
+worst["geometric_rel"] = 0.0
 for (mname, c), rows in zip(sweeps, ref["sweeps"]):
     for v, theirs in rows:
-        ours = bsosim({c: v}, "--muscle", mname, "--moment-arm", c)["muscles"][mname]["moment_arm"][c]
+        j = bsosim({c: v}, "--muscle", mname, "--moment-arm", c)["muscles"][mname]
+        ours, geometric = j["moment_arm"][c], j["geometric_moment_arm"][c]
         rel = abs(ours - theirs) / max(abs(theirs), 1e-3)  # relative; 1 mm floor for near-zero arms
         worst["moment_arm_rel"] = max(worst["moment_arm_rel"], rel)
         check(rel <= 0.01, f"{mname} about {c} at {v}: {ours} m, OpenSim {theirs} m")
+        if c == "knee_angle_r":  # the knee also translates: no single axis, said so
+            check(isinstance(geometric, str) and "translation" in geometric, f"knee geometric: {geometric}")
+            continue
+        rel = abs(geometric - theirs) / max(abs(theirs), 1e-3)
+        worst["geometric_rel"] = max(worst["geometric_rel"], rel)
+        check(rel <= 0.01, f"{mname} about {c} at {v}: geometric {geometric} m, OpenSim {theirs} m")
 print(f"{len(poses)} poses x {len(ref['poses'][0]['bodies'])} bodies x {len(muscle_names)} muscles; "
       f"{sum(len(r) for r in ref['sweeps'])} moment arms; largest differences {worst}")
 if failures:

@@ -119,6 +119,14 @@ class OsimModel {
   /// with step h (1e-6 rad or m: the error, ~h^2 L''' + eps L / h, is below 1e-9 m here).
   double moment_arm(const std::string& muscle, const std::string& coordinate,
                     const OsimCoordinates& values = {}, double h = 1e-6) const;
+  /// The geometric moment arm: for each path segment between a point moving with the joint's
+  /// child and one that does not, (r x u) . k f'(q), k the unit axis the coordinate turns about,
+  /// r from a point of the axis to the child's end, u the unit direction from that end to the
+  /// other; summed. It is -dL/dq exactly where the coordinate only turns its joint about one axis
+  /// (a PinJoint, or one CustomJoint rotation with nothing else depending on it); throws
+  /// bsolid::Error for a coordinate that also translates or drives a moving point.
+  double geometric_moment_arm(const std::string& muscle, const std::string& coordinate,
+                              const OsimCoordinates& values = {}) const;
 
   /// A copy of this model with `muscle` added, or in place of the muscle of that name. Its path
   /// points must be plain PathPoints on bodies of the model (locations in the body frames,
