@@ -39,6 +39,8 @@ model = os.path.join(w, "pin.osim")
 with open(model, "w") as f:
     f.write(MODEL)
 
+code, out, _ = run(a, "bsosim", "--version")
+check(out.startswith("bsosim "), f"--version: {out!r}")
 code, out, _ = run(a, "bsosim", model)
 check("bodies       2 (ground included), joints 1, coordinates 1" in out, f"summary:\n{out}")
 

@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
   app.add_option("--into", into,
                  "with --solid: write a copy of the model with the new muscle (in place of a "
                  "force of the same name) to this .osim");
+  app.set_version_flag("--version", std::string("bsosim ") + BSOLID_VERSION);
   CLI11_PARSE(app, argc, argv);
 
   return tools::run_tool("bsosim", [&] {
