@@ -1,0 +1,204 @@
+#pragma once
+// OpenSim models (.osim, OpenSim 4's XML): the bodies with their meshes, the joints that connect
+// them, their coordinates, and each muscle's GeometryPath; the bodies posed in ground at given
+// coordinate values, as OpenSim's Frame::getTransformInGround places them. Lengths are in the
+// model's metres and angles in radians throughout. This header includes no XML parser.
+#include <bsolid/architecture.hpp>
+#include <bsolid/io/named_solid.hpp>
+#include <bsolid/types.hpp>
+
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace bsolid::io {
+
+/// A rigid transform: a point p of a body's frame is at rotation * p + translation in ground.
+struct RigidTransform {
+  glm::dmat3 rotation{1.0};
+  Vector translation{0.0};
+  Point apply(const Point& p) const { return rotation * p + translation; }
+  RigidTransform operator*(const RigidTransform& o) const {
+    return {rotation * o.rotation, rotation * o.translation + translation};
+  }
+  RigidTransform inverse() const {
+    const glm::dmat3 rt = glm::transpose(rotation);
+    return {rt, -(rt * translation)};
+  }
+};
+
+/// A mesh attached to a body (attached_geometry/Mesh), in the body's frame.
+struct OsimMesh {
+  std::string file;             ///< mesh_file as written
+  std::filesystem::path found;  ///< where it is (next to the model or in Geometry/), or empty
+  Vector scale{1.0};            ///< scale_factors
+};
+
+struct OsimBody {
+  std::string name;
+  double mass = 0;
+  std::vector<OsimMesh> meshes;
+};
+
+struct OsimCoordinate {
+  std::string name, joint;
+  double default_value = 0;
+  std::array<double, 2> range{0, 0};
+  bool locked = false;
+  bool rotational = false;  ///< drives a rotation (radians), else a translation (metres)
+};
+
+struct OsimJoint {
+  std::string name, type;     ///< type: CustomJoint, PinJoint, SliderJoint, WeldJoint
+  std::string parent, child;  ///< body names ("ground" for the ground)
+  std::vector<std::string> coordinates;
+};
+
+/// A point of a muscle's path. A ConditionalPathPoint is on the path only while its coordinate is
+/// within range; a MovingPathPoint's location is three functions of coordinates (`location` is
+/// then its place at the default coordinates).
+struct OsimPathPoint {
+  std::string name, type;  ///< type: PathPoint, ConditionalPathPoint or MovingPathPoint
+  std::string body;        ///< the body whose frame holds `location`
+  Point location{0.0};
+  std::string coordinate;             ///< conditional: the coordinate tested
+  std::array<double, 2> range{0, 0};  ///< conditional: the range it is active in
+  std::array<std::string, 3> moving;  ///< moving: the coordinates of x, y, z
+};
+
+struct OsimMuscle {
+  std::string name, type;  ///< type: the XML element, e.g. Millard2012EquilibriumMuscle
+  double max_isometric_force = 0, optimal_fiber_length = 0, tendon_slack_length = 0,
+         pennation_angle_at_optimal = 0, max_contraction_velocity = 0;  ///< NaN when absent
+  bool ignore_tendon_compliance = false;  ///< a rigid tendon (ignore_tendon_compliance)
+  std::vector<OsimPathPoint> path;
+  int wrap_objects = 0;  ///< PathWrapSet entries: wrapping is not evaluated (lengths ignore it)
+};
+
+/// Coordinate values by name (radians or metres); a coordinate not named keeps its default.
+using OsimCoordinates = std::map<std::string, double>;
+
+/// A path point placed in ground at a pose.
+struct OsimPosedPoint {
+  Point position{0.0};
+  bool active = true;  ///< false for a ConditionalPathPoint out of its range
+};
+
+class OsimModel {
+ public:
+  const std::string& name() const;
+  const std::filesystem::path& file() const;
+  const std::vector<OsimBody>& bodies() const;  ///< the ground first
+  const std::vector<OsimJoint>& joints() const;
+  const std::vector<OsimCoordinate>& coordinates() const;
+  const std::vector<OsimMuscle>& muscles() const;
+  /// Throws bsolid::Error naming the file for an unknown name.
+  const OsimBody& body(const std::string& name) const;
+  const OsimMuscle& muscle(const std::string& name) const;
+  const OsimCoordinate& coordinate(const std::string& name) const;
+
+  /// The default value of every coordinate, with `values` over it; throws bsolid::Error for a
+  /// name that is no coordinate of the model.
+  OsimCoordinates values(const OsimCoordinates& values = {}) const;
+  /// Every body's transform in ground (by name, "ground" included) at these coordinates.
+  std::map<std::string, RigidTransform> pose(const OsimCoordinates& values = {}) const;
+  /// A muscle's path points in ground at these coordinates, one per OsimMuscle::path entry.
+  std::vector<OsimPosedPoint> path_in_ground(const std::string& muscle,
+                                             const OsimCoordinates& values = {}) const;
+  /// The path's length: the straight segments between its active points (no wrapping).
+  double path_length(const std::string& muscle, const OsimCoordinates& values = {}) const;
+  /// OpenSim's moment arm -dL/dq about `coordinate`, by a central difference of path_length
+  /// with step h (1e-6 rad or m: the error, ~h^2 L''' + eps L / h, is below 1e-9 m here).
+  double moment_arm(const std::string& muscle, const std::string& coordinate,
+                    const OsimCoordinates& values = {}, double h = 1e-6) const;
+  /// The geometric moment arm: for each path segment between a point moving with the joint's
+  /// child and one that does not, (r x u) . k f'(q), k the unit axis the coordinate turns about,
+  /// r from a point of the axis to the child's end, u the unit direction from that end to the
+  /// other; summed. It is -dL/dq exactly where the coordinate only turns its joint about one axis
+  /// (a PinJoint, or one CustomJoint rotation with nothing else depending on it); throws
+  /// bsolid::Error for a coordinate that also translates or drives a moving point.
+  double geometric_moment_arm(const std::string& muscle, const std::string& coordinate,
+                              const OsimCoordinates& values = {}) const;
+
+  /// A copy of this model with `muscle` added, or in place of the muscle of that name. Its path
+  /// points must be plain PathPoints on bodies of the model (locations in the body frames,
+  /// metres); throws bsolid::Error otherwise.
+  OsimModel with_muscle(const OsimMuscle& muscle) const;
+
+  struct Impl;
+
+ private:
+  OsimModel() = default;  // made by read_osim only
+  friend OsimModel read_osim(const std::filesystem::path& path);
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// Reads an .osim file. Throws DataError(file, where, reason), `where` an XML path such as
+/// "JointSet/CustomJoint[knee_r]/SpatialTransform/TransformAxis[translation1]", for a file that
+/// is not XML or not a model, a joint or function type it does not evaluate, a frame it cannot
+/// resolve, or numbers that are not numbers.
+OsimModel read_osim(const std::filesystem::path& path);
+
+/// Writes a copy of model.file() (every element and comment kept, re-indented) with `muscle` in its
+/// ForceSet, in place of the force of that name or appended, to `out`, all or nothing: an element
+/// of type muscle.type with max_isometric_force, optimal_fiber_length, tendon_slack_length,
+/// pennation_angle_at_optimal, max_contraction_velocity (the finite ones), ignore_tendon_compliance
+/// when set (OpenSim's defaults for the rest) and a GeometryPath of its PathPoints. Throws
+/// bsolid::Error for a muscle with_muscle refuses.
+void write_osim_with_muscle(const OsimModel& model, const OsimMuscle& muscle,
+                            const std::filesystem::path& out);
+
+/// How muscle_from_solid makes a muscle of a solid.
+struct SolidMuscleOptions {
+  std::array<std::string, 2> bodies;  ///< origin and insertion bodies
+  std::string frame;                  ///< the body whose frame holds the solid; default bodies[0]
+  double metres_per_unit = 1e-3;      ///< the solid's units (1e-3 for mm)
+  int sections = 11;                  ///< cross-sections on the path, >= 2
+  double split = 1;  ///< sections at w >= split move with the insertion body, the rest the origin's
+  std::string name, type = "Millard2012EquilibriumMuscle";
+  double specific_tension = 60;            ///< N/cm^2
+  std::optional<double> sarcomere_length;  ///< um
+  std::size_t fibres = 200;                ///< sampled for the architecture
+};
+
+struct SolidMuscle {
+  OsimMuscle muscle;              ///< PathPoints on the two bodies, metres
+  Architecture architecture;      ///< the whole muscle, in the solid's units
+  double reference_length = 0;    ///< the path's length at the reference pose, m
+  std::vector<double> section_w;  ///< w of each path point
+};
+
+/// The path alone of muscle_from_solid (no parameters): the centroids of `options.sections`
+/// cross-sections as PathPoints on the two bodies, for a line of action and its moment arms.
+OsimMuscle centroid_path(const OsimModel& model, const OsimCoordinates& reference,
+                         const Regions& solid, const SolidMuscleOptions& options);
+
+/// "NAME=VALUE" as the tools take it: VALUE in degrees for a rotational coordinate, metres
+/// otherwise (as OpenSim's GUI shows them); returns the name and the value in radians or metres.
+/// Throws bsolid::Error naming the text for a malformed one or an unknown coordinate.
+std::pair<std::string, double> parse_coordinate_value(const OsimModel& model,
+                                                      const std::string& text);
+
+/// A muscle from a solid (one or several regions sharing w from origin to insertion), placed
+/// from the frame `options.frame` at the reference pose `reference`: its path the centroids of
+/// the cross-sections (centroid_curve.hpp, area-weighted over the regions at each w); its
+/// parameters the solid's architecture (architecture.hpp): max_isometric_force = PCSA x specific
+/// tension, optimal_fiber_length = the mean fibre length (x 2.7 / sarcomere length when given),
+/// pennation_angle_at_optimal, max_contraction_velocity 10 (OpenSim's default), and
+///   tendon_slack_length = path length at the reference pose - optimal_fiber_length cos(pennation)
+/// (the fibres optimal and the tendon slack in the pose the solid was built in), the tendon rigid
+/// (ignore_tendon_compliance) when shorter than the fibres: an elastic tendon that short is too
+/// stiff for OpenSim's integrators. Throws bsolid::Error when no tendon is left or a body is not
+/// in the model.
+SolidMuscle muscle_from_solid(const OsimModel& model, const OsimCoordinates& reference,
+                              const Regions& solid, const SolidMuscleOptions& options);
+
+}  // namespace bsolid::io

@@ -1,0 +1,278 @@
+// bsosim: what an OpenSim model (.osim) holds, and its bodies and muscle paths posed in ground.
+#include <bsolid/errors.hpp>
+#include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/osim.hpp>
+#include <bsolid/io/solid_file.hpp>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+
+namespace {
+
+using namespace bsolid;
+constexpr double kDeg = 180 / std::numbers::pi;
+
+nlohmann::json transform_json(const io::RigidTransform& x) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r)
+    rows.push_back({x.rotation[0][r], x.rotation[1][r], x.rotation[2][r]});  // GLM: [col][row]
+  return {{"rotation", rows}, {"translation", {x.translation.x, x.translation.y, x.translation.z}}};
+}
+
+double metres_per_unit(const std::string& units) {
+  if (units == "mm") return 1e-3;
+  if (units == "cm") return 1e-2;
+  if (units == "m") return 1.0;
+  throw Error("unknown units \"" + units + "\" (bsosim knows mm, cm, m)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "bsosim: an OpenSim model's bodies, joints, coordinates and muscle paths, posed in ground\n"
+      "at its default coordinates or at given values. Example: bsosim gait2392.osim\n"
+      "--coordinate ankle_angle_r=10 --muscle soleus_r --moment-arm ankle_angle_r --json"};
+  std::string input;
+  std::vector<std::string> given, muscles, moment_arms;
+  int sweep = 0;
+  bool as_json = false;
+  std::string solid_file, solid_frame, bodies_text, new_name, type = "Millard2012EquilibriumMuscle",
+                                                              into;
+  int sections = 11;
+  double split = 1, tension = 60;
+  std::optional<double> sarcomere;
+  std::size_t fibres = 200;
+  app.add_option("model", input, "OpenSim model (.osim)")->required();
+  app.add_option("--coordinate", given,
+                 "NAME=VALUE, degrees for a rotational coordinate, metres otherwise; repeatable");
+  app.add_option("--muscle", muscles, "print this muscle's path in ground; repeatable");
+  app.add_option("--moment-arm", moment_arms,
+                 "with --muscle: the moment arm -dL/dq about this coordinate; repeatable");
+  app.add_option("--sweep", sweep,
+                 "with --moment-arm: also at N evenly spaced values over the coordinate's range")
+      ->check(CLI::Range(2, 10000));
+  app.add_flag("--json", as_json, "print one JSON object instead of text");
+  app.add_option("--solid", solid_file,
+                 "a muscle solid (bsolid .json): its centroid curve becomes a new muscle's path");
+  app.add_option("--bodies", bodies_text, "with --solid: ORIGIN,INSERTION bodies");
+  app.add_option("--solid-frame", solid_frame,
+                 "with --solid: the body whose frame, at the pose of --coordinate, holds the "
+                 "solid's coordinates (default: the origin body)");
+  app.add_option("--sections", sections, "with --solid: cross-sections on the path (default 11)")
+      ->check(CLI::Range(2, 1000));
+  app.add_option("--split", split,
+                 "with --solid: sections at w >= SPLIT move with the insertion body (default 1: "
+                 "the insertion section only)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--name", new_name, "with --solid: the new muscle's name (default: the file's)");
+  app.add_option("--muscle-type", type,
+                 "with --solid: Millard2012EquilibriumMuscle (default) or "
+                 "Thelen2003Muscle")
+      ->check(CLI::IsMember({"Millard2012EquilibriumMuscle", "Thelen2003Muscle"}));
+  app.add_option("--specific-tension", tension,
+                 "with --solid: N/cm^2 for the maximum isometric force (default 60)")
+      ->check(tools::check_positive);
+  app.add_option("--sarcomere-length", sarcomere,
+                 "with --solid: measured sarcomere length in um, normalising the fibre length "
+                 "to 2.7 um (optimal fibre length)")
+      ->check(tools::check_positive);
+  app.add_option("--fibres", fibres, "with --solid: fibres sampled for the architecture (200)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--into", into,
+                 "with --solid: write a copy of the model with the new muscle (in place of a "
+                 "force of the same name) to this .osim");
+  app.set_version_flag("--version", std::string("bsosim ") + BSOLID_VERSION);
+  CLI11_PARSE(app, argc, argv);
+
+  return tools::run_tool("bsosim", [&] {
+    io::OsimModel model = io::read_osim(input);
+    io::OsimCoordinates set;
+    for (const auto& g : given) set.insert(io::parse_coordinate_value(model, g));
+    const io::OsimCoordinates q = model.values(set);
+    std::optional<io::SolidMuscle> made;
+    double metres = 1;
+    if (solid_file.empty() && (!bodies_text.empty() || !into.empty()))
+      throw Error("--bodies and --into need a --solid");
+    if (!solid_file.empty()) {
+      const auto comma = bodies_text.find(',');
+      if (comma == std::string::npos || bodies_text.find(',', comma + 1) != std::string::npos)
+        throw Error("--solid needs --bodies ORIGIN,INSERTION");
+      const std::array<std::string, 2> bodies{bodies_text.substr(0, comma),
+                                              bodies_text.substr(comma + 1)};
+      for (const auto& b : bodies) model.body(b);
+      if (solid_frame.empty()) solid_frame = bodies[0];
+      model.body(solid_frame);
+      if (new_name.empty()) new_name = std::filesystem::path(solid_file).stem().string();
+      if (!into.empty()) io::check_writable(into);
+      const io::SolidsFile f = io::read_solids(solid_file);
+      io::SolidMuscleOptions o;
+      o.bodies = bodies;
+      o.frame = solid_frame;
+      o.metres_per_unit = metres = metres_per_unit(f.units);
+      o.sections = sections;
+      o.split = split;
+      o.name = new_name;
+      o.type = type;
+      o.specific_tension = tension;
+      o.sarcomere_length = sarcomere;
+      o.fibres = fibres;
+      made = io::muscle_from_solid(model, q, f.regions, o);
+      if (!into.empty()) io::write_osim_with_muscle(model, made->muscle, into);
+      model = model.with_muscle(made->muscle);
+    }
+    if (!moment_arms.empty() && muscles.empty()) throw Error("--moment-arm needs a --muscle");
+    for (const auto& c : moment_arms) model.coordinate(c);
+    for (const auto& m : muscles) model.muscle(m);
+    const auto pose = model.pose(q);
+
+    nlohmann::json out;
+    out["model"] = model.name();
+    if (made) {
+      const Architecture& a = made->architecture;
+      const auto& m = made->muscle;
+      out["new_muscle"] = {{"name", m.name},
+                           {"type", m.type},
+                           {"max_isometric_force", m.max_isometric_force},
+                           {"optimal_fiber_length", m.optimal_fiber_length},
+                           {"pennation_angle_at_optimal", m.pennation_angle_at_optimal},
+                           {"tendon_slack_length", m.tendon_slack_length},
+                           {"max_contraction_velocity", m.max_contraction_velocity},
+                           {"ignore_tendon_compliance", m.ignore_tendon_compliance},
+                           {"reference_length", made->reference_length},
+                           {"pcsa_cm2", a.pcsa * metres * metres * 1e4},
+                           {"specific_tension_n_per_cm2", tension},
+                           {"mean_fibre_length", a.length.mean * metres},
+                           {"mean_pennation", a.pennation.mean},
+                           {"volume_cm3", a.volume * std::pow(metres * 100, 3)},
+                           {"section_w", made->section_w},
+                           {"written", into}};
+    }
+    out["coordinates"] = q;
+    for (const auto& b : model.bodies()) {
+      nlohmann::json meshes = nlohmann::json::array();
+      for (const auto& m : b.meshes)
+        meshes.push_back({{"file", m.file},
+                          {"found", m.found.string()},
+                          {"scale", {m.scale.x, m.scale.y, m.scale.z}}});
+      out["bodies"][b.name] = transform_json(pose.at(b.name));
+      out["bodies"][b.name]["meshes"] = meshes;
+    }
+    for (const auto& name : muscles) {
+      const io::OsimMuscle& m = model.muscle(name);
+      const auto posed = model.path_in_ground(name, q);
+      nlohmann::json points = nlohmann::json::array();
+      for (std::size_t i = 0; i < posed.size(); ++i)
+        points.push_back(
+            {{"name", m.path[i].name},
+             {"type", m.path[i].type},
+             {"body", m.path[i].body},
+             {"active", posed[i].active},
+             {"ground", {posed[i].position.x, posed[i].position.y, posed[i].position.z}}});
+      nlohmann::json& j = out["muscles"][name];
+      j = {{"type", m.type},
+           {"length", model.path_length(name, q)},
+           {"wrap_objects", m.wrap_objects},
+           {"max_isometric_force", m.max_isometric_force},
+           {"optimal_fiber_length", m.optimal_fiber_length},
+           {"tendon_slack_length", m.tendon_slack_length},
+           {"pennation_angle_at_optimal", m.pennation_angle_at_optimal},
+           {"path", points}};
+      for (const auto& c : moment_arms) {
+        j["moment_arm"][c] = model.moment_arm(name, c, q);
+        try {
+          j["geometric_moment_arm"][c] = model.geometric_moment_arm(name, c, q);
+        } catch (const Error& e) {
+          j["geometric_moment_arm"][c] = e.what();  // why there is none
+        }
+        if (sweep >= 2) {
+          const auto& co = model.coordinate(c);
+          nlohmann::json s = nlohmann::json::array();
+          for (int k = 0; k < sweep; ++k) {
+            io::OsimCoordinates qk = q;
+            qk[c] = co.range[0] + (co.range[1] - co.range[0]) * k / (sweep - 1);
+            s.push_back({qk[c], model.moment_arm(name, c, qk), model.path_length(name, qk)});
+          }
+          j["sweep"][c] = s;  // [value, moment arm, length] rows
+        }
+      }
+    }
+    if (as_json) {
+      std::printf("%s\n", out.dump(1).c_str());
+      return 0;
+    }
+
+    int conditional = 0, moving = 0, wrapped = 0;
+    for (const auto& m : model.muscles()) {
+      wrapped += m.wrap_objects > 0;
+      for (const auto& p : m.path) {
+        conditional += p.type == "ConditionalPathPoint";
+        moving += p.type == "MovingPathPoint";
+      }
+    }
+    std::printf("model        %s (%s)\n", model.name().c_str(), input.c_str());
+    if (made) {
+      const auto& j = out["new_muscle"];
+      std::printf(
+          "new muscle   %s (%s) from %s: %zu path points on %s\n"
+          "  max_isometric_force %.6g N (PCSA %.4g cm^2 x %.4g N/cm^2)\n"
+          "  optimal_fiber_length %.6g m, pennation_angle_at_optimal %.6g rad (%.4g deg)\n"
+          "  tendon_slack_length %.6g m (path %.6g m at the reference pose - L_opt cos(pennation))"
+          "\n",
+          made->muscle.name.c_str(), made->muscle.type.c_str(), solid_file.c_str(),
+          made->muscle.path.size(), bodies_text.c_str(), j["max_isometric_force"].get<double>(),
+          j["pcsa_cm2"].get<double>(), tension, j["optimal_fiber_length"].get<double>(),
+          j["pennation_angle_at_optimal"].get<double>(),
+          j["pennation_angle_at_optimal"].get<double>() * kDeg,
+          j["tendon_slack_length"].get<double>(), made->reference_length);
+      if (made->muscle.ignore_tendon_compliance)
+        std::printf("  rigid tendon (ignore_tendon_compliance): shorter than the fibres\n");
+      if (!into.empty()) std::printf("  written into a copy of the model: %s\n", into.c_str());
+    }
+    std::printf("bodies       %zu (ground included), joints %zu, coordinates %zu\n",
+                model.bodies().size(), model.joints().size(), model.coordinates().size());
+    std::printf(
+        "muscles      %zu: %d conditional and %d moving path points; %d with wrap objects "
+        "(wrapping is not evaluated)\n",
+        model.muscles().size(), conditional, moving, wrapped);
+    for (const auto& b : model.bodies()) {
+      const auto& x = pose.at(b.name);
+      int missing = 0;
+      for (const auto& m : b.meshes) missing += m.found.empty();
+      std::printf("  %-12s at %9.5f %9.5f %9.5f m, %zu mesh(es)%s\n", b.name.c_str(),
+                  x.translation.x, x.translation.y, x.translation.z, b.meshes.size(),
+                  missing ? (", " + std::to_string(missing) + " not found").c_str() : "");
+    }
+    for (const auto& name : muscles) {
+      const auto& j = out["muscles"][name];
+      std::printf("%s: %s, length %.6f m, %zu path points\n", name.c_str(),
+                  j["type"].get<std::string>().c_str(), j["length"].get<double>(),
+                  j["path"].size());
+      for (const auto& p : j["path"])
+        std::printf("  %-16s %-20s on %-10s %s at %9.5f %9.5f %9.5f\n",
+                    p["name"].get<std::string>().c_str(), p["type"].get<std::string>().c_str(),
+                    p["body"].get<std::string>().c_str(),
+                    p["active"].get<bool>() ? "active  " : "inactive", p["ground"][0].get<double>(),
+                    p["ground"][1].get<double>(), p["ground"][2].get<double>());
+      for (const auto& c : moment_arms) {
+        const auto& g = j["geometric_moment_arm"][c];
+        const std::string geometric = g.is_number()
+                                          ? "geometric " + std::to_string(g.get<double>()) + " m"
+                                          : g.get<std::string>();
+        std::printf("  moment arm about %s: %.6f m (-dL/dq); %s\n", c.c_str(),
+                    j["moment_arm"][c].get<double>(), geometric.c_str());
+      }
+    }
+    return 0;
+  });
+}
