@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs what is missing, builds, and then
 #   ./build.sh demo   fits the bundled soleus contours to soleus.vtu (and soleus.json)
-#   ./build.sh test   runs the whole ctest suite
+#   ./build.sh test   runs the whole ctest suite, then the Python package's pytest suite
 #   ./build.sh build  only builds (into ./build)
 # Environment: BUILD_DIR (default ./build), JOBS (default: the number of cores).
 set -euo pipefail
@@ -24,5 +24,15 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir "$build_dir" -j "$jobs" --output-on-failure
+    # The Python package: pip install . into a venv under the build dir, then pytest against the
+    # tools just built.
+    venv="$build_dir/pyenv"
+    [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+    "$venv/bin/pip" install -q numpy scipy pytest nibabel nanobind scikit-build-core
+    launcher=()
+    command -v ccache >/dev/null && launcher=(--config-settings=cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --no-build-isolation \
+      --config-settings=build-dir="$build_dir/{wheel_tag}" "${launcher[@]}" .
+    BSOLID_TOOLS="$build_dir/tools" "$venv/bin/python" -m pytest -q python/tests
     ;;
 esac

@@ -8,6 +8,7 @@ packages=(
   libcli11-dev                                  # tools
   xvfb libgl1-mesa-dri                          # bsrender, bssketch: drawing without a display
   libgtest-dev libbenchmark-dev                 # tests and benchmarks
+  python3-dev python3-venv                      # the Python package (pip install ., build.sh test)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -41,8 +41,8 @@ from ._bsolid import (
 
 __version__ = _bsolid.__version__
 
-for _cls in (Error, DataError, InvalidKnots, SingularSystem, Solid, Fibres):
-    _cls.__module__ = "bsolid"
+for _cls in (Error, DataError, InvalidKnots, SingularSystem):
+    _cls.__module__ = "bsolid"  # tracebacks say bsolid.DataError
 
 __all__ = [
     "Solid", "Fibres", "FitResult", "Error", "DataError", "InvalidKnots", "SingularSystem",
@@ -52,6 +52,15 @@ __all__ = [
 ]
 
 _METRES_PER_UNIT = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
+
+
+def _data_error(file: str, json_path: str, reason: str) -> DataError:
+    """A DataError raised from Python, worded and carrying .file/.json_path/.reason as the C++
+    ones do ("file: at /json/path: reason")."""
+    msg = (f"{file}: " if file else "") + (f"at {json_path}: " if json_path else "") + reason
+    e = DataError(msg)
+    e.file, e.json_path, e.reason = file, json_path, reason
+    return e
 
 
 # ---- Solid: construction and the methods that are simpler in Python ----
@@ -343,21 +352,21 @@ def _jsonable(x):
     return x
 
 
-def fit_input(data: Mapping, name: str = "input.json", folder: str | os.PathLike = ".",
+def fit_input(data: Mapping, name: str = "input.json", folder: str | os.PathLike | None = None,
               **options) -> FitResult:
     """Fits an input held in memory in the JSON form of docs/formats/ (a dict whose "type" is
     grid, contours, fibres or profiles; numpy arrays allowed anywhere a list is), exactly as
     bsfit fits the same file. Messages name ``name``; relative bone files resolve in ``folder``.
     Python floats go through JSON by their shortest round-trip repr: no digit is lost."""
     text = json.dumps(_jsonable(data), allow_nan=True)
-    return _result(_bsolid._fit_text(text, os.path.join(os.fspath(folder), name),
-                                     _options(**options)))
+    path = name if folder is None else os.path.join(os.fspath(folder), name)
+    return _result(_bsolid._fit_text(text, path, _options(**options)))
 
 
 def _points(a, what: str) -> list:
     p = np.asarray(a, dtype=np.float64)
     if p.ndim != 2 or p.shape[1] != 3:
-        raise DataError(what, "", f"expected an (n, 3) array of points, got shape {p.shape}")
+        raise _data_error(what, "", f"expected an (n, 3) array of points, got shape {p.shape}")
     return p.tolist()
 
 
@@ -393,7 +402,7 @@ def fit_grid(points, degree: Sequence[int] = (2, 2, 2), periodic: Sequence[bool]
     (Eq. 2; docs/formats/grid.md); a closed direction gives its distinct samples only."""
     p = np.asarray(points, dtype=np.float64)
     if p.ndim != 4 or p.shape[3] != 3:
-        raise DataError("grid", "", f"expected points of shape (nu, nv, nw, 3), got {p.shape}")
+        raise _data_error("grid", "", f"expected points of shape (nu, nv, nw, 3), got {p.shape}")
     flat = p.transpose(2, 1, 0, 3).reshape(-1, 3)  # u fastest, then v, then w
     d = {"type": "grid", "units": units, "degree": [int(x) for x in degree],
          "periodic": [bool(x) for x in periodic], "counts": list(p.shape[:3]), "points": flat}
@@ -402,7 +411,7 @@ def fit_grid(points, degree: Sequence[int] = (2, 2, 2), periodic: Sequence[bool]
 
 def fit_profiles(origin, insertion, axial, middle=None, bones: Sequence = (), units: str = "mm",
                  name: str = "", fit_block: Mapping | None = None,
-                 folder: str | os.PathLike = ".", **options) -> FitResult:
+                 folder: str | os.PathLike | None = None, **options) -> FitResult:
     """Fits profile curves sketched on bones (Sect. 6): origin and insertion loops (n, 3), the
     axial curve (m, 3) between them, optionally a middle loop; ``bones`` are mesh files (or
     {"file", "scale"}) relative to ``folder`` (docs/formats/profiles.md)."""
@@ -437,27 +446,27 @@ def fit_labels(labels, affine=None, spacing=None, origin=None, name: str = "labe
     Messages name ``name``."""
     a = np.asarray(labels)
     if a.ndim != 3:
-        raise DataError(name, "", f"a label volume is a 3-D array, got shape {a.shape}")
+        raise _data_error(name, "", f"a label volume is a 3-D array, got shape {a.shape}")
     if a.dtype == np.bool_:
         a = a.astype(np.uint8)
     t = _NRRD_TYPES.get(a.dtype.name)
     if t is None:
-        raise DataError(name, "", f"labels of dtype {a.dtype} are not supported (integers or floats)")
+        raise _data_error(name, "", f"labels of dtype {a.dtype} are not supported (integers or floats)")
     if affine is not None:
         if spacing is not None or origin is not None:
             raise Error("fit_labels: give either affine or spacing and origin, not both")
         A = np.asarray(affine, dtype=np.float64)
         if A.shape not in ((4, 4), (3, 4)):
-            raise DataError(name, "", f"the affine must be 4 x 4 (or 3 x 4), got {A.shape}")
+            raise _data_error(name, "", f"the affine must be 4 x 4 (or 3 x 4), got {A.shape}")
         directions, o = A[:3, :3], A[:3, 3]
     else:
         sp = np.ones(3) if spacing is None else np.asarray(spacing, dtype=np.float64).ravel()
         o = np.zeros(3) if origin is None else np.asarray(origin, dtype=np.float64).ravel()
         if sp.shape != (3,) or o.shape != (3,):
-            raise DataError(name, "", "spacing and origin must give three numbers each")
+            raise _data_error(name, "", "spacing and origin must give three numbers each")
         directions = np.diag(sp)
     if not np.all(np.isfinite(directions)) or not np.all(np.isfinite(o)):
-        raise DataError(name, "", "the image's geometry is not finite")
+        raise _data_error(name, "", "the image's geometry is not finite")
 
     def vec(v):
         return "(" + ",".join(repr(float(x)) for x in v) + ")"
@@ -488,7 +497,7 @@ def fit_mesh(vertices, faces, name: str = "mesh", **options) -> FitResult:
     smoothing. Messages name ``name``."""
     v = np.asarray(vertices, dtype=np.float64)
     if v.ndim != 2 or v.shape[1] != 3:
-        raise DataError(name, "", f"vertices: expected an (n, 3) array, got shape {v.shape}")
+        raise _data_error(name, "", f"vertices: expected an (n, 3) array, got shape {v.shape}")
     if isinstance(faces, np.ndarray) and faces.ndim == 2:
         polys = [faces[:, k] for k in range(faces.shape[1])]
         conn = np.stack(polys, axis=1).astype(np.int64).ravel()
@@ -498,7 +507,7 @@ def fit_mesh(vertices, faces, name: str = "mesh", **options) -> FitResult:
         conn = np.concatenate(lists) if lists else np.zeros(0, dtype=np.int64)
         offsets = np.cumsum([len(f) for f in lists], dtype=np.int64)
     if conn.size and (conn.min() < 0 or conn.max() >= len(v)):
-        raise DataError(name, "", f"faces: a vertex index is outside 0 .. {len(v) - 1}")
+        raise _data_error(name, "", f"faces: a vertex index is outside 0 .. {len(v) - 1}")
 
     def numbers(x):
         return " ".join(repr(float(y)) if x.dtype.kind == "f" else str(int(y)) for y in x.ravel())

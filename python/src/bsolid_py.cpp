@@ -614,7 +614,21 @@ default).)")
           nb::gil_scoped_release release;
           return io::fit_input_file(path, o);
         });
-        if (!shown.empty()) r.report.input = shown;
+        if (!shown.empty()) {
+          // The temporary file's name stands for the caller's wherever the report says it.
+          const std::string tmp = path.filename().string();
+          const auto rename = [&](std::string& text) {
+            for (std::size_t at = text.find(tmp); at != std::string::npos;
+                 at = text.find(tmp, at + shown.size()))
+              text.replace(at, tmp.size(), shown);
+          };
+          r.report.input = shown;
+          rename(r.report.name);
+          for (auto& n : r.report.notes) rename(n);
+          rename(r.report.data_distance_what);
+          rename(r.report.surface_what);
+          rename(r.report.source_volume_what);
+        }
         return fit_result(std::move(r));
       },
       "path"_a, "options"_a, "shown"_a = "");

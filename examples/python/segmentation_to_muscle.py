@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""A muscle from a segmentation, in Python: load a label map with nibabel, fit a B-spline solid to
+one label, measure it, trace fibres, write the outputs and render a picture off screen (pyvista).
+
+    python examples/python/segmentation_to_muscle.py SEG.nii.gz --label 88 -o out/
+
+With no arguments it uses ../shared/data/totalsegmentator-abdomen/example_seg.nii.gz (label 88, the
+left iliopsoas) when present. Needs: bsolid (pip install .), nibabel; pyvista for the picture."""
+import argparse
+import os
+import pathlib
+import sys
+
+import nibabel as nib
+import numpy as np
+
+import bsolid
+
+HERE = pathlib.Path(__file__).resolve().parent
+DEFAULT = HERE.parents[1].parent / "shared" / "data" / "totalsegmentator-abdomen" / "example_seg.nii.gz"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("segmentation", nargs="?", default=str(DEFAULT))
+    ap.add_argument("--label", type=int, default=88)
+    ap.add_argument("-o", "--out", default="muscle-out")
+    ap.add_argument("--no-picture", action="store_true")
+    a = ap.parse_args()
+    out = pathlib.Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    img = nib.load(a.segmentation)
+    labels = np.asanyarray(img.dataobj)  # (i, j, k) voxels, as stored
+    print(f"{a.segmentation}: {labels.shape} voxels, voxel size {img.header.get_zooms()[:3]} mm")
+
+    fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=os.path.basename(a.segmentation))
+    for note in fit.notes:
+        print("note   ", note)
+    for warning in fit.warnings:
+        print("WARNING", warning)
+    s = fit.solid
+    m = s.mass_properties(density=1.056e-3)  # g/mm^3
+    r = fit.report
+    print(f"solid   {s.distinct} control points, degrees {s.degrees}, {len(fit.contours)} contours")
+    print(f"volume  {abs(m['volume']):.0f} mm^3 (voxels {r['source_volume']:.0f} mm^3), "
+          f"mass {m['mass']:.1f} g, centroid {np.round(m['centroid'], 1)} mm")
+    print(f"surface Hausdorff {r['surface_hausdorff']:.2f} mm, RMS {r['surface_rms']:.2f} mm "
+          f"to {r['surface_what']}")
+    J = s.jacobian_range()
+    print(f"det J   {J['min']:.4g} .. {J['max']:.4g} mm^3 ({'no fold' if J['min'] > 0 else 'FOLDED'})")
+
+    fibres = s.fibres(count=300)
+    arch = fibres.architecture()
+    print(f"fibres  {fibres.count}, length {arch['fibre_length']['mean']:.1f} mm, "
+          f"pennation {arch['pennation_deg']['mean']:.1f} deg, PCSA {arch['pcsa']:.0f} mm^2")
+
+    s.write(out / "muscle.vtu", out / "muscle.json", out / "muscle.bezier.vtu")
+    fibres.write([out / "fibres.vtp"])
+    print(f"wrote   {out}/muscle.vtu muscle.json muscle.bezier.vtu fibres.vtp")
+
+    if a.no_picture:
+        return 0
+    try:
+        import pyvista as pv
+    except ImportError:
+        print("picture skipped: pyvista is not installed (pip install pyvista)")
+        return 0
+    pv.OFF_SCREEN = True
+    if not os.environ.get("DISPLAY"):
+        try:
+            pv.start_xvfb()  # needs Xvfb (scripts/install-deps.sh installs it)
+        except OSError as e:
+            print(f"picture skipped: no display and no Xvfb ({e})")
+            return 0
+    p = pv.Plotter(off_screen=True, window_size=(900, 900))
+    p.add_mesh(s.to_pyvista().extract_surface(), scalars="JacobianDeterminant", opacity=0.35,
+               cmap="viridis", scalar_bar_args={"title": "det J (mm^3)"})
+    p.add_mesh(fibres.to_pyvista(), scalars="PennationAngle", cmap="plasma", line_width=2,
+               scalar_bar_args={"title": "pennation (deg)"})
+    p.view_isometric()
+    p.screenshot(str(out / "muscle.png"))
+    print(f"picture {out}/muscle.png")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
