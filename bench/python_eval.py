@@ -29,12 +29,16 @@ def best_of(f, repeats):
 
 
 def bench_json(binary, filt):
+    """The best of 5 repetitions of each benchmark, seconds."""
     r = subprocess.run([binary, f"--benchmark_filter={filt}", "--benchmark_format=json",
-                        "--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true"],
-                       capture_output=True, text=True, check=True)
+                        "--benchmark_repetitions=5"], capture_output=True, text=True, check=True)
     scale = {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}
-    return {b["run_name"]: b["real_time"] * scale[b["time_unit"]]
-            for b in json.loads(r.stdout)["benchmarks"] if b.get("aggregate_name") == "min"}
+    best = {}
+    for b in json.loads(r.stdout)["benchmarks"]:
+        if b.get("run_type") == "iteration":
+            t = b["real_time"] * scale[b["time_unit"]]
+            best[b["run_name"]] = min(best.get(b["run_name"], t), t)
+    return best
 
 
 def tube_lattice(n, p=2):

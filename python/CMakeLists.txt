@@ -13,7 +13,9 @@ if(NOT nanobind_DIR)
 endif()
 find_package(nanobind CONFIG REQUIRED)
 
-nanobind_add_module(_bsolid NB_STATIC src/bsolid_py.cpp)
+# NOMINSIZE: nanobind compiles for size (-Os) by default, which made the header math (evaluate_grid,
+# the fits) 3-5x slower than the C++ build.
+nanobind_add_module(_bsolid NB_STATIC NOMINSIZE src/bsolid_py.cpp)
 target_link_libraries(_bsolid PRIVATE bsolid::bsolid)
 target_compile_options(_bsolid PRIVATE ${BSOLID_WARNINGS})
 target_compile_definitions(_bsolid PRIVATE BSOLID_PY_VERSION="${PROJECT_VERSION}")

@@ -4,8 +4,8 @@ one label, measure it, trace fibres, write the outputs and render a picture off 
 
     python examples/python/segmentation_to_muscle.py SEG.nii.gz --label 88 -o out/
 
-With no arguments it uses ../shared/data/totalsegmentator-abdomen/example_seg.nii.gz (label 88, the
-left iliopsoas) when present. Needs: bsolid (pip install .), nibabel; pyvista for the picture."""
+With no arguments it uses ../shared/data/totalsegmentator-abdomen/example_seg.nii.gz (label 86, the
+left autochthon muscle) when present. Needs: bsolid (pip install .), nibabel; pyvista for the picture."""
 import argparse
 import os
 import pathlib
@@ -23,7 +23,7 @@ DEFAULT = HERE.parents[1].parent / "shared" / "data" / "totalsegmentator-abdomen
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("segmentation", nargs="?", default=str(DEFAULT))
-    ap.add_argument("--label", type=int, default=88)
+    ap.add_argument("--label", type=int, default=86)
     ap.add_argument("-o", "--out", default="muscle-out")
     ap.add_argument("--no-picture", action="store_true")
     a = ap.parse_args()
@@ -34,11 +34,19 @@ def main():
     labels = np.asanyarray(img.dataobj)  # (i, j, k) voxels, as stored
     print(f"{a.segmentation}: {labels.shape} voxels, voxel size {img.header.get_zooms()[:3]} mm")
 
-    fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=os.path.basename(a.segmentation))
+    name = os.path.basename(a.segmentation)
+    fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name)
     for note in fit.notes:
         print("note   ", note)
-    for warning in fit.warnings:
-        print("WARNING", warning)
+    if fit.warnings:
+        # Warnings come back instead of being printed: here a fold at bsfit's default smoothing
+        # (2) on these 3 mm voxels; smoother profile curves remove it (16 does on label 86).
+        for warning in fit.warnings:
+            print("WARNING", warning)
+        print("refit   with smoothing 16")
+        fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name, smoothing=16)
+        for warning in fit.warnings:
+            print("WARNING", warning)
     s = fit.solid
     m = s.mass_properties(density=1.056e-3)  # g/mm^3
     r = fit.report
@@ -61,20 +69,18 @@ def main():
 
     if a.no_picture:
         return 0
+    if not os.environ.get("DISPLAY"):
+        # PyPI's VTK renders without a display through EGL; asking for it first skips a warning
+        # about the missing X server.
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     try:
         import pyvista as pv
     except ImportError:
         print("picture skipped: pyvista is not installed (pip install pyvista)")
         return 0
     pv.OFF_SCREEN = True
-    if not os.environ.get("DISPLAY"):
-        try:
-            pv.start_xvfb()  # needs Xvfb (scripts/install-deps.sh installs it)
-        except OSError as e:
-            print(f"picture skipped: no display and no Xvfb ({e})")
-            return 0
     p = pv.Plotter(off_screen=True, window_size=(900, 900))
-    p.add_mesh(s.to_pyvista().extract_surface(), scalars="JacobianDeterminant", opacity=0.35,
+    p.add_mesh(s.to_pyvista().extract_surface(algorithm="dataset_surface"), scalars="JacobianDeterminant", opacity=0.35,
                cmap="viridis", scalar_bar_args={"title": "det J (mm^3)"})
     p.add_mesh(fibres.to_pyvista(), scalars="PennationAngle", cmap="plasma", line_width=2,
                scalar_bar_args={"title": "pennation (deg)"})

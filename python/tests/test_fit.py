@@ -160,15 +160,10 @@ def test_label_volume_from_nibabel_equals_bsfit(tmp_path, label):
     path, labels, affine = nifti_case(label)
     theirs, summary = bsfit(tmp_path, path, "--label", label)
     fit = bsolid.fit_labels(labels, affine, label=label, name=path.name)
-    # The geometry reaches the reader through NRRD text (repr: exact) instead of the NIfTI
-    # header's float32 sform as VTK reads it: equal to 1e-9 of the model size, not bit for bit.
-    size = np.ptp(theirs[0].control_points.reshape(-1, 3), axis=0).max()
-    np.testing.assert_allclose(fit.solid.control_points, theirs[0].control_points, rtol=0,
-                               atol=1e-9 * size)
-    assert fit.solid.shape == theirs[0].shape
-    assert fit.report["source_volume"] == pytest.approx(summary["source_volume"], rel=1e-9)
-    assert fit.summary()["volume"] == pytest.approx(summary["volume"], rel=1e-9)
-    assert fit.report["surface_hausdorff"] == pytest.approx(summary["surface_hausdorff"], rel=1e-6)
+    # nibabel's affine holds the header's float32 sform exactly, as VTK's reader does, and the
+    # NRRD text carries it by repr: the same doubles reach the same slicing, so the same solid.
+    same_solids(fit.solids, theirs)
+    same_summary(fit, summary)
 
 
 def test_label_volume_with_spacing_equals_bsfit_on_the_nrrd(tmp_path):
