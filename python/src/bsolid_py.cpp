@@ -8,6 +8,7 @@
 #include <bsolid/architecture.hpp>
 #include <bsolid/bezier.hpp>
 #include <bsolid/errors.hpp>
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fibre_output.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/io/outputs.hpp>
@@ -65,6 +66,12 @@ Array points_array(std::vector<Point>&& v) {
 Array lattice_array(std::vector<Point>&& v, std::size_t n0, std::size_t n1, std::size_t n2) {
   const auto s0 = std::int64_t(3), s1 = s0 * std::int64_t(n0), s2 = s1 * std::int64_t(n1);
   return owned(std::move(v), {n0, n1, n2, 3}, {s0, s1, s2, 1});
+}
+
+// (n0, n1, n2) indexed [i, j, k] over values stored u fastest.
+Array lattice_scalars(std::vector<double>&& v, std::array<int, 3> n) {
+  const auto n0 = std::size_t(n[0]), n1 = std::size_t(n[1]), n2 = std::size_t(n[2]);
+  return owned(std::move(v), {n0, n1, n2}, {1, std::int64_t(n0), std::int64_t(n0 * n1)});
 }
 
 Array scalars_array(std::vector<double>&& v) {
@@ -532,6 +539,67 @@ default).)")
           "Smallest and largest det J (units^3) at the centres of per_span cells per knot span in "
           "each direction, and the (u, v, w) of the smallest: a fold shows as min <= 0. A sampled "
           "bound, not a certificate.")
+      .def(
+          "certify",
+          [](const Solid& s, double min_size, int max_boxes_per_span) {
+            if (!(min_size > 0 && min_size <= 1))
+              throw Error("certify: min_size must be in (0, 1]");
+            if (max_boxes_per_span < 1) throw Error("certify: max_boxes_per_span must be >= 1");
+            FoldCertificateOptions o;
+            o.min_size = min_size, o.max_boxes_per_span = max_boxes_per_span;
+            FoldCertificate c;
+            {
+              nb::gil_scoped_release release;
+              c = certify_jacobian(s.solid, o);
+            }
+            nb::dict d;
+            d["sign"] = to_string(c.sign);
+            d["fold_free"] = c.fold_free();
+            d["folded"] = c.folded();
+            d["lower"] = c.lower, d["upper"] = c.upper;
+            d["min_value"] = c.min_value, d["max_value"] = c.max_value;
+            d["argmin"] = vec3(c.argmin), d["argmax"] = vec3(c.argmax);
+            d["volume"] = c.volume;
+            d["folded_volume_fraction"] = c.folded_volume_fraction;
+            nb::list collapsed;
+            for (const auto& f : c.collapsed) {
+              nb::dict e;
+              e["direction"] = std::string(1, "uvw"[f.direction]);
+              e["end"] = f.end;
+              e["along"] = f.along;
+              e["spread"] = f.spread;
+              collapsed.append(e);
+            }
+            d["collapsed"] = collapsed;
+            nb::list folds;
+            for (const auto& f : c.folds) {
+              nb::dict e;
+              e["span"] = f.span;
+              e["range"] = f.range;
+              e["point"] = vec3(f.point);
+              e["det_j"] = f.det_j;
+              e["volume"] = f.volume;
+              folds.append(e);
+            }
+            d["folds"] = folds;
+            std::vector<double> signs(c.span_sign.begin(), c.span_sign.end());
+            d["span_sign"] = lattice_scalars(std::move(signs), c.spans);
+            d["boxes_examined"] = c.boxes_examined;
+            d["unresolved_boxes"] = c.unresolved_boxes;
+            d["description"] = describe(c, s.units);
+            return d;
+          },
+          "min_size"_a = 1.0 / 4096, "max_boxes_per_span"_a = 4096,
+          "The fold certificate (fold_certificate.hpp): det J bounded over the whole solid from "
+          "the "
+          "Bernstein coefficients of every knot-span box, subdividing until its sign is proven. "
+          "A dict: sign ('positive', 'negative', 'folded', 'undetermined'), fold_free, folded, "
+          "certified bounds lower <= det J <= upper (units^3), attained min_value/max_value at "
+          "argmin/argmax (u, v, w), volume (units^3, signed), folded_volume_fraction, collapsed "
+          "faces (direction, end, along, spread), folds (per knot-span box: span, range, point, "
+          "det_j, volume), span_sign (spans_u, spans_v, spans_w) of +1, -1, 0 (both), 2 (not "
+          "proven), boxes_examined, unresolved_boxes and a one-line description. Runs without the "
+          "GIL.")
       .def(
           "bezier",
           [](const Solid& s) {
