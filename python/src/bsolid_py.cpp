@@ -507,7 +507,11 @@ default).)")
           "det [x_u x_v x_w] at N material points: uvw (N, 3) -> (N,) in units^3; positive where "
           "the solid is not folded.")
       .def(
-          "volume", [](const Solid& s) { return volume(s.solid); },
+          "volume",
+          [](const Solid& s) {
+            nb::gil_scoped_release release;
+            return volume(s.solid);
+          },
           "Exact volume (Gauss-Legendre per knot-span box) in units^3, signed: negative for a "
           "left-handed parameterisation.")
       .def(
@@ -528,7 +532,11 @@ default).)")
           "jacobian_range",
           [](const Solid& s, int per_span) {
             if (per_span < 1) throw Error("jacobian_range: per_span must be at least 1");
-            const JacobianRange r = jacobian_range(s.solid, per_span);
+            JacobianRange r;
+            {
+              nb::gil_scoped_release release;
+              r = jacobian_range(s.solid, per_span);
+            }
             nb::dict d;
             d["min"] = r.min;
             d["max"] = r.max;

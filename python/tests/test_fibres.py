@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import bsolid
-from conftest import tool, tool_error, tool_json
+from conftest import tool, tool_json
 
 
 def test_fibres_lie_on_their_isocurves(fibres_file):

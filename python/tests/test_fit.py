@@ -1,14 +1,12 @@
 """Fitting from numpy equals bsfit on the same data: the same solid (the same doubles, since the
 arrays reach the same reader and plug-in), the same notes and figures, the same messages."""
-import io
 import json
-import contextlib
 
 import numpy as np
 import pytest
 
 import bsolid
-from conftest import DATA, shared, tool, tool_error, tool_json
+from conftest import DATA, shared, tool_error, tool_json
 
 
 def bsfit(tmp_path, src, *args):
@@ -40,7 +38,6 @@ def same_summary(fit, summary, keys=("volume", "detJ_min", "detJ_max", "folded",
             # volume_error divides two totals summed in another order by Python: 1e-12.
             assert ours[k] == pytest.approx(summary[k], rel=1e-12, abs=0), k
     for r, s in zip(ours["regions"], summary["regions"]):
-        assert r == pytest.approx(s, rel=1e-12) if False else True
         assert r["name"] == s["name"] and r["control_points"] == s["control_points"]
         assert r["volume"] == pytest.approx(s["volume"], rel=1e-12)
 
@@ -66,7 +63,8 @@ def test_contours_options_equal_bsfit(tmp_path):
     fit = bsolid.fit_contours(contours, name=f["name"], control=(3, 16, 8), smoothing=0.5,
                               sample_at_maxima=True)
     same_solids(fit.solids, theirs)
-    assert fit.solid.distinct == (3, 16, 8) or list(fit.solid.distinct) == [3, 16, 8]
+    assert list(fit.solid.distinct) == [3, 16, 8]
+    assert summary["regions"][0]["control_points"] == [3, 16, 8]
 
 
 def test_fibre_sets_from_arrays_equal_bsfit(tmp_path):
@@ -130,7 +128,6 @@ def test_bad_contours_raise_bsfits_message(tmp_path):
     f = json.load(open(DATA / "soleus-contours.json"))
     contours = [np.array(c["points"]) for c in f["contours"]]
     contours[3] = contours[3][:2]  # two points: not a loop
-    src = tmp_path / "contours"  # named as the Python call names it
     body = {"type": "contours", "units": "mm", "name": f["name"],
             "contours": [{"points": c.tolist()} for c in contours]}
     (tmp_path / "contours.json").write_text(json.dumps(body))
@@ -141,14 +138,13 @@ def test_bad_contours_raise_bsfits_message(tmp_path):
     assert e.value.file == "contours"
     # The same words after the file name.
     assert str(e.value)[len("contours"):] == message[len(str(tmp_path / "contours.json")):]
-    del src
     with pytest.raises(bsolid.DataError, match=r"contours\[1\]: expected an \(n, 3\) array"):
         bsolid.fit_contours([contours[0], np.zeros((4, 2))])
     with pytest.raises(bsolid.Error, match="smoothing: must be a number >= 0"):
         bsolid.fit_contours(contours, smoothing=-1)
 
 
-def nifti_case(label):
+def nifti_case():
     nib = pytest.importorskip("nibabel")
     path = shared("totalsegmentator-abdomen", "example_seg.nii.gz")
     img = nib.load(path)
@@ -157,7 +153,7 @@ def nifti_case(label):
 
 @pytest.mark.parametrize("label", [88, 86])
 def test_label_volume_from_nibabel_equals_bsfit(tmp_path, label):
-    path, labels, affine = nifti_case(label)
+    path, labels, affine = nifti_case()
     theirs, summary = bsfit(tmp_path, path, "--label", label)
     fit = bsolid.fit_labels(labels, affine, label=label, name=path.name)
     # nibabel's affine holds the header's float32 sform exactly, as VTK's reader does, and the

@@ -220,3 +220,31 @@ def test_bad_construction_raises():
     q[1, 1, 1, 2] = np.nan
     with pytest.raises(bsolid.Error, match=r"control_points\[1, 1, 1\] is not finite"):
         bsolid.Solid([t, t, t], (1, 1, 1), (False,) * 3, q)
+
+
+def test_evaluate_releases_the_gil(case):
+    """While another thread evaluates 4e6 points, this thread keeps running: the longest pause
+    between its loop iterations stays well under the call's duration (with the GIL held it would
+    be the whole call)."""
+    import threading
+    import time
+
+    solid, _ = case
+    u = np.random.default_rng(7).random((4_000_000, 3))
+    span = {}
+
+    def work():
+        t0 = time.perf_counter()
+        solid.evaluate(u)
+        span["call"] = time.perf_counter() - t0
+
+    t = threading.Thread(target=work)
+    last = time.perf_counter()
+    gap = 0.0
+    t.start()
+    while t.is_alive():
+        now = time.perf_counter()
+        gap, last = max(gap, now - last), now
+    t.join()
+    # Half the call: a shared machine may pause this thread, but not for the whole call.
+    assert gap < 0.5 * span["call"], (gap, span["call"])
