@@ -28,7 +28,8 @@ case "$mode" in
     # tools just built.
     venv="$build_dir/pyenv"
     [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
-    "$venv/bin/pip" install -q numpy scipy pytest nibabel nanobind scikit-build-core
+    # pyvista is optional for users; installed here so that the to_pyvista tests run.
+    "$venv/bin/pip" install -q numpy scipy pytest nibabel pyvista nanobind scikit-build-core
     launcher=()
     command -v ccache >/dev/null && launcher=(--config-settings=cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
     CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --no-build-isolation \
