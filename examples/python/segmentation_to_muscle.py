@@ -38,13 +38,18 @@ def main():
     fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name)
     for note in fit.notes:
         print("note   ", note)
-    if fit.warnings:
-        # Warnings come back instead of being printed: here a fold at bsfit's default smoothing
-        # (2) on these 3 mm voxels; smoother profile curves remove it (16 does on label 86).
+    cert = fit.solid.certify()
+    if fit.warnings or not cert["fold_free"]:
+        # Warnings come back instead of being printed. bsfit's check samples det J at cell
+        # centres; the certificate bounds it everywhere and also catches a fold between samples
+        # (on label 86 at the default 3 x 36 x 16 both find one). Fewer control points around and
+        # along follow the 3 mm voxels' jaggedness less, and remove it.
         for warning in fit.warnings:
             print("WARNING", warning)
-        print("refit   with smoothing 16")
-        fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name, smoothing=16)
+        print("WARNING", cert["description"])
+        print("refit   with 3 x 24 x 10 control points")
+        fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name, control=(3, 24, 10))
+        cert = fit.solid.certify()
         for warning in fit.warnings:
             print("WARNING", warning)
     s = fit.solid
@@ -55,8 +60,7 @@ def main():
           f"mass {m['mass']:.1f} g, centroid {np.round(m['centroid'], 1)} mm")
     print(f"surface Hausdorff {r['surface_hausdorff']:.2f} mm, RMS {r['surface_rms']:.2f} mm "
           f"to {r['surface_what']}")
-    J = s.jacobian_range()
-    print(f"det J   {J['min']:.4g} .. {J['max']:.4g} mm^3 ({'no fold' if J['min'] > 0 else 'FOLDED'})")
+    print(f"fold    {cert['description']}")
 
     fibres = s.fibres(count=300)
     arch = fibres.architecture()
