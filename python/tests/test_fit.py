@@ -249,3 +249,21 @@ def test_mesh_errors():
         bsolid.fit_mesh(v, f, name="tet")
     with pytest.raises(bsolid.DataError, match="outside 0 .. 3"):
         bsolid.fit_mesh(v, np.array([[0, 1, 4]]))
+
+
+def test_outputs_equal_bsfits(tmp_path):
+    src = DATA / "soleus-fibres.json"  # three regions: every mesh holds them all
+    names = ["m.json", "m.obj", "m.vtp", "m.vtu", "m.bezier.vtu"]
+    (tmp_path / "tool").mkdir(), (tmp_path / "py").mkdir()
+    args = []
+    for n in names:
+        args += ["-o", tmp_path / "tool" / n]
+    tool_json("bsfit", src, *args)
+    fit = bsolid.fit(src)
+    fit.write(*[tmp_path / "py" / n for n in names])
+    for n in names:
+        assert (tmp_path / "py" / n).read_bytes() == (tmp_path / "tool" / n).read_bytes(), n
+    # A .vts holds one structured grid: refused for three regions before anything is written.
+    with pytest.raises(bsolid.Error, match="vts"):
+        fit.write(tmp_path / "py" / "x.json", tmp_path / "py" / "x.vts")
+    assert not (tmp_path / "py" / "x.json").exists()
