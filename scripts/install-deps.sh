@@ -10,6 +10,7 @@ packages=(
   python3-venv                                  # osim_* tests: OpenSim from PyPI in a venv
   xvfb libgl1-mesa-dri                          # bsrender, bssketch: drawing without a display
   libgtest-dev libbenchmark-dev                 # tests and benchmarks
+  python3-dev python3-venv                      # the Python package (pip install ., build.sh test)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""A muscle from a segmentation, in Python: load a label map with nibabel, fit a B-spline solid to
+one label, measure it, trace fibres, write the outputs and render a picture off screen (pyvista).
+
+    python examples/python/segmentation_to_muscle.py SEG.nii.gz --label 88 -o out/
+
+With no arguments it uses ../shared/data/totalsegmentator-abdomen/example_seg.nii.gz (label 86, the
+left autochthon muscle) when present. Needs: bsolid (pip install .), nibabel; pyvista for the picture."""
+import argparse
+import os
+import pathlib
+import sys
+
+import nibabel as nib
+import numpy as np
+
+import bsolid
+
+HERE = pathlib.Path(__file__).resolve().parent
+DEFAULT = HERE.parents[1].parent / "shared" / "data" / "totalsegmentator-abdomen" / "example_seg.nii.gz"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("segmentation", nargs="?", default=str(DEFAULT))
+    ap.add_argument("--label", type=int, default=86)
+    ap.add_argument("-o", "--out", default="muscle-out")
+    ap.add_argument("--no-picture", action="store_true")
+    a = ap.parse_args()
+    out = pathlib.Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    img = nib.load(a.segmentation)
+    labels = np.asanyarray(img.dataobj)  # (i, j, k) voxels, as stored
+    print(f"{a.segmentation}: {labels.shape} voxels, voxel size {img.header.get_zooms()[:3]} mm")
+
+    name = os.path.basename(a.segmentation)
+    fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name)
+    for note in fit.notes:
+        print("note   ", note)
+    cert = fit.solid.certify()
+    if fit.warnings or not cert["fold_free"]:
+        # Warnings come back instead of being printed. bsfit's check samples det J at cell
+        # centres; the certificate bounds it everywhere and also catches a fold between samples
+        # (on label 86 at the default 3 x 36 x 16 both find one). Fewer control points around and
+        # along follow the 3 mm voxels' jaggedness less, and remove it.
+        for warning in fit.warnings:
+            print("WARNING", warning)
+        print("WARNING", cert["description"])
+        print("refit   with 3 x 24 x 10 control points")
+        fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name, control=(3, 24, 10))
+        cert = fit.solid.certify()
+        for warning in fit.warnings:
+            print("WARNING", warning)
+    s = fit.solid
+    m = s.mass_properties(density=1.056e-3)  # g/mm^3
+    r = fit.report
+    print(f"solid   {s.distinct} control points, degrees {s.degrees}, {len(fit.contours)} contours")
+    print(f"volume  {abs(m['volume']):.0f} mm^3 (voxels {r['source_volume']:.0f} mm^3), "
+          f"mass {m['mass']:.1f} g, centroid {np.round(m['centroid'], 1)} mm")
+    print(f"surface Hausdorff {r['surface_hausdorff']:.2f} mm, RMS {r['surface_rms']:.2f} mm "
+          f"to {r['surface_what']}")
+    print(f"fold    {cert['description']}")
+
+    fibres = s.fibres(count=300)
+    arch = fibres.architecture()
+    print(f"fibres  {fibres.count}, length {arch['fibre_length']['mean']:.1f} mm, "
+          f"pennation {arch['pennation_deg']['mean']:.1f} deg, PCSA {arch['pcsa']:.0f} mm^2")
+
+    s.write(out / "muscle.vtu", out / "muscle.json", out / "muscle.bezier.vtu")
+    fibres.write([out / "fibres.vtp"])
+    print(f"wrote   {out}/muscle.vtu muscle.json muscle.bezier.vtu fibres.vtp")
+
+    if a.no_picture:
+        return 0
+    if not os.environ.get("DISPLAY"):
+        # PyPI's VTK renders without a display through EGL; asking for it first skips a warning
+        # about the missing X server.
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    try:
+        import pyvista as pv
+    except ImportError:
+        print("picture skipped: pyvista is not installed (pip install pyvista)")
+        return 0
+    pv.OFF_SCREEN = True
+    p = pv.Plotter(off_screen=True, window_size=(900, 900))
+    p.add_mesh(s.to_pyvista().extract_surface(algorithm="dataset_surface"), scalars="JacobianDeterminant", opacity=0.35,
+               cmap="viridis", scalar_bar_args={"title": "det J (mm^3)"})
+    p.add_mesh(fibres.to_pyvista(), scalars="PennationAngle", cmap="plasma", line_width=2,
+               scalar_bar_args={"title": "pennation (deg)"})
+    p.view_isometric()
+    p.screenshot(str(out / "muscle.png"))
+    print(f"picture {out}/muscle.png")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
