@@ -245,21 +245,26 @@ class FitResult:
 
     def summary(self) -> dict:
         """The figures of ``bsfit --json`` (without outputs and time): per region control points,
-        degree, volume (units^3, unsigned) and sampled det J range; totals; fidelity."""
+        degree, volume (units^3, unsigned) and the fold certificate; totals; fidelity."""
         r = self.report
         out = {k: r[k] for k in ("input", "type", "name", "units", "notes")}
         regions, total = [], 0.0
-        jmin, jmax = math.inf, -math.inf
+        lo, hi, folded = math.inf, -math.inf, False
         for s in self.solids:
             V = abs(s.volume())
-            J = s.jacobian_range()
+            c = s.certify()
             regions.append({"name": s.region, "control_points": list(s.distinct),
-                            "degree": list(s.degrees), "volume": V, "detJ_min": J["min"],
-                            "detJ_max": J["max"]})
+                            "degree": list(s.degrees), "volume": V,
+                            "detJ_certified_min": c["lower"], "detJ_certified_max": c["upper"],
+                            "detJ_min": c["min_value"], "detJ_max": c["max_value"],
+                            "folded": not c["fold_free"], "fold_free": c["fold_free"]})
             total += V
-            jmin, jmax = min(jmin, J["min"]), max(jmax, J["max"])
-        out.update(regions=regions, volume=total, detJ_min=jmin, detJ_max=jmax,
-                   folded=not (jmin > 0))
+            lo, hi = min(lo, c["lower"]), max(hi, c["upper"])
+            folded = folded or not c["fold_free"]
+        out.update(regions=regions, volume=total, detJ_certified_min=lo, detJ_certified_max=hi,
+                   folded=folded, fold_free=not folded)
+        if len(regions) == 1:
+            out.update(detJ_min=regions[0]["detJ_min"], detJ_max=regions[0]["detJ_max"])
         for k in ("data_distance_what", "data_distance_max", "data_distance_rms", "surface_what",
                   "surface_hausdorff", "surface_rms", "source_volume", "source_volume_what"):
             if k in r:
@@ -286,9 +291,9 @@ class FitResult:
 
 def _options(control=None, degree=None, smoothing=None, end_tolerance=None, bones=None,
              label=None, slice_axis=None, axis=None, slices=None,
-             sample_at_maxima=False) -> dict:
-    """bsfit's options, checked as bsfit checks them."""
-    o: dict[str, Any] = {"sample_at_maxima": bool(sample_at_maxima)}
+             sample_at_maxima=False, untangle=True) -> dict:
+    """bsfit's options, checked as bsfit checks them (untangle=False: bsfit --no-untangle)."""
+    o: dict[str, Any] = {"sample_at_maxima": bool(sample_at_maxima), "untangle": bool(untangle)}
     for key, value in (("control", control), ("degree", degree)):
         if value is not None:
             v = tuple(int(x) for x in value)
@@ -321,12 +326,10 @@ def _options(control=None, degree=None, smoothing=None, end_tolerance=None, bone
 def _result(raw: dict) -> FitResult:
     r = FitResult(solids=raw["solids"], report=raw["report"], contours=raw["contours"])
     for s in r.solids:
-        J = s.jacobian_range()
-        if not (J["min"] > 0):
+        c = s.certify()
+        if not c["fold_free"]:
             where = f"region {s.region}: " if s.region else ""
-            r.warnings.append(f"{where}folded (det J <= 0 inside: min {J['min']:.4g} "
-                              f"{r.report['units']}^3 at (u, v, w) = "
-                              f"({J['argmin'][0]:.3g}, {J['argmin'][1]:.3g}, {J['argmin'][2]:.3g}))")
+            r.warnings.append(where + c["description"])
     return r
 
 
@@ -334,7 +337,7 @@ def fit(path: str | os.PathLike, **options) -> FitResult:
     """Fits an input file as ``bsfit`` does: JSON inputs by their "type", label volumes
     (.nrrd .nii .nii.gz .mha .mhd .vti) and surface meshes (.stl .obj .ply .off .vtp). Options
     are bsfit's: control=(nu, nv, nw), degree=(pu, pv, pw), smoothing, end_tolerance, bones,
-    label, slice_axis ('i', 'j', 'k'), axis=(x, y, z), slices, sample_at_maxima."""
+    label, slice_axis ('i', 'j', 'k'), axis=(x, y, z), slices, sample_at_maxima, untangle."""
     return _result(_bsolid._fit_file(os.fspath(path), _options(**options)))
 
 

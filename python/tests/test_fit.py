@@ -26,7 +26,7 @@ def same_solids(ours, theirs):
         np.testing.assert_array_equal(a.control_points, b.control_points)  # bit for bit
 
 
-def same_summary(fit, summary, keys=("volume", "detJ_min", "detJ_max", "folded",
+def same_summary(fit, summary, keys=("volume", "detJ_certified_min", "detJ_certified_max", "folded",
                                      "data_distance_max", "data_distance_rms", "surface_hausdorff",
                                      "surface_rms", "source_volume", "volume_error", "contours")):
     ours = fit.summary()

@@ -160,8 +160,9 @@ def test_volume_mass_centroid_inertia_equal_quadrature_and_bsinfo(case):
     assert abs(solid.volume()) == pytest.approx(info["volume"], rel=1e-13)
     assert solid.mass(1.056e-3) == pytest.approx(info["mass"], rel=1e-15)  # g/cm^3 -> g/mm^3
     np.testing.assert_array_equal(solid.centroid(), info["centroid"])
-    J = solid.jacobian_range()
-    assert (J["min"], J["max"]) == (info["detJ_min"], info["detJ_max"])
+    c = solid.certify()
+    assert (c["lower"], c["upper"]) == (info["detJ_certified_min"], info["detJ_certified_max"])
+    assert (c["min_value"], c["max_value"]) == (info["detJ_min"], info["detJ_max"])
 
 
 def bernstein(p, t):
