@@ -125,10 +125,18 @@ FitResult untangled(FitResult r, const FitOptions& options) {
     if (before.fold_free()) continue;
     const std::string what =
         r.regions[k].name.empty() ? std::string("the solid") : "region " + r.regions[k].name;
-    const UntangleResult u = untangle(r.regions[k].solid, {}, &before);
     const std::string was = before.folded()
                                 ? "folded (worst det J " + number(before.folds.front().det_j) + ")"
                                 : "not proven fold-free";
+    // A fibre set's or a sketch's parameterisation carries its fibres and curves: moving control
+    // points would change the architecture measured from it. Only contour stacks are untangled.
+    if (r.contours.empty()) {
+      r.report.notes.push_back(what + " " + was +
+                               ": left as fitted (only contour, label-volume and mesh fits are "
+                               "untangled: here the fibres or curves themselves cross)");
+      continue;
+    }
+    const UntangleResult u = untangle(r.regions[k].solid, {}, &before);
     if (u.after.fold_free()) {
       r.regions[k].solid = u.solid;
       r.report.notes.push_back(what + " " + was + ": untangled by moving control points (at most " +

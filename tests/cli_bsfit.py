@@ -92,7 +92,8 @@ outs = [os.path.join(w, "soleus-fibres" + e) for e in (".json", ".vtu", ".vtp", 
 code, out, err = run(a, "bsfit", fib, *sum((["-o", o] for o in outs), []))
 for line in ("(fibres, soleus (synthetic))", "reversed 3 fibres digitised insertion to origin",
              "regions     3: posterior, marginal, anterior", "region      marginal: control",
-             "every region fold-free (proven)", "region marginal folded (worst det J", "untangled",
+             "WARNING: 1 of 3 regions not proven fold-free", "region marginal folded (worst det J",
+             "left as fitted",
              "fidelity    fibre points to the solid"):
     check(line in out, f"fibres summary has '{line}':\n{out}")
 check(all(os.path.getsize(o) > 0 for o in outs), "every output of a fibre fit is written")

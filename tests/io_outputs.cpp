@@ -6,6 +6,8 @@
 #include <bsolid/solid.hpp>
 #include <bsolid/tessellate.hpp>
 
+#include <bsolid/fold_certificate.hpp>
+
 #include <gtest/gtest.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -149,12 +151,42 @@ TEST(Outputs, VolumeMeshReadsBackWithVtk) {
   expect_array(pd->GetArray("FibreDirection"), 3, m.fibre);
   ASSERT_NE(pd->GetVectors(), nullptr);
   EXPECT_STREQ(pd->GetVectors()->GetName(), "FibreDirection");
+  // det J as tessellated, but exactly 0 on the collapsed axis u = 0 (the fold certificate's face).
   std::vector<Point> jac;
-  for (double J : m.jacobian) jac.push_back(Point(J, 0, 0));
+  for (std::size_t n = 0; n < m.jacobian.size(); ++n)
+    jac.push_back(Point(m.material[n].x == 0 ? 0.0 : m.jacobian[n], 0, 0));
   expect_array(pd->GetArray("JacobianDeterminant"), 1, jac);
+  // The proven sign per cell: this spindle is fold-free, so +1 in every cell.
+  vtkDataArray* sign = g->GetCellData()->GetArray("FoldSign");
+  ASSERT_NE(sign, nullptr);
+  ASSERT_EQ(sign->GetNumberOfTuples(), g->GetNumberOfCells());
+  for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c) ASSERT_EQ(sign->GetComponent(c, 0), 1.0);
   EXPECT_EQ(field_string(g, "Units"), "mm");
   EXPECT_EQ(field_string(g, "Name"), "spindle");
   EXPECT_EQ(field_string(g, "Source"), "io_outputs test");
+}
+
+TEST(Outputs, FoldSignMarksTheFoldedKnotSpanBoxes) {
+  const fs::path dir = folder(), path = dir / "folded.vtu";
+  BSplineSolid s = spindle();
+  // Push an interior rim point through the axis: the boxes around it fold.
+  s.set_control_point(1, 2, 2, -1.5 * s.control_point(2, 2, 2) + Point(0, 0, 60.0 * 2 / 4));
+  const bsolid::FoldCertificate cert = bsolid::certify_jacobian(s);
+  ASSERT_TRUE(cert.folded());
+  bsolid::io::write_output(path, s, options());
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkDataArray* sign = reader->GetOutput()->GetCellData()->GetArray("FoldSign");
+  ASSERT_NE(sign, nullptr);
+  int proven_positive = 0, folding = 0;
+  for (vtkIdType c = 0; c < sign->GetNumberOfTuples(); ++c) {
+    const double x = sign->GetComponent(c, 0);
+    proven_positive += x == 1;
+    folding += x == 0 || x == -1;
+  }
+  EXPECT_GT(folding, 0);
+  EXPECT_GT(proven_positive, 0);
 }
 
 TEST(Outputs, SurfaceReadsBackWithVtk) {

@@ -34,8 +34,10 @@ struct FitOptions {
   /// enclosed volume) and the number of slicing planes (--slices).
   std::optional<Vector> axis;
   std::optional<int> slices;
-  /// When the fold certificate finds a fold, move control points as little as possible until it
-  /// proves none (io/untangle.hpp); the notes say how far the boundary moved (--no-untangle: off).
+  /// When the fold certificate finds a fold in a fit of contours (a contours file, a label volume, a
+  /// mesh), move control points as little as possible until it proves none (io/untangle.hpp); the
+  /// notes say how far the boundary moved (--no-untangle: off). Fibre-set and profile fits are
+  /// reported, not changed: their parameterisation is their fibres and curves.
   bool untangle = true;
 };
 
