@@ -1,7 +1,10 @@
 // ArclengthCurve (arclength.hpp): exact length of a straight line, the length of a closed curve
 // against composite Simpson on 10^6 intervals, the inverse parameter_at, and equal spacing of
-// at_fraction checked by an independent Simpson integration.
+// at_fraction checked by an independent Simpson integration; bounded work on curves that stand
+// still, turn at a cusp, or lie 2 m from the origin.
 #include <bsolid/arclength.hpp>
+
+#include <chrono>
 
 #include <gtest/gtest.h>
 
@@ -123,6 +126,60 @@ TEST(Arclength, AtFractionEquallySpaced) {
     EXPECT_NEAR(glm::length(x - c.evaluate(u)), 0.0, 1e-12 * L);
     prev_u = u;
   }
+}
+
+TEST(Arclength, ZeroLengthRefusedQuickly) {
+  // All control points at one place, 2 m from the origin: the speed is rounding noise, never a
+  // length. It must throw at once (the old recursion halved such a curve to 2^30 pieces).
+  const Point P(2000.0, -1500.0, 1600.0);
+  const BSplineCurve c(bsolid::clamped_knots({0, 0, 0, 0.5, 1, 1, 1}, 2), {P, P, P, P});
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(ArclengthCurve{c}, bsolid::Error);
+  const BSplineCurve loop =
+      BSplineCurve::from_distinct(bsolid::periodic_uniform_knots(5, 2), {P, P, P, P, P});
+  EXPECT_THROW(ArclengthCurve{loop}, bsolid::Error);
+  // Generous: well under a millisecond each on this machine; a hang would take hours.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+}
+
+TEST(Arclength, CuspBoundedAndAccurate) {
+  // A quadratic with its middle control point doubled back: C(u) = (1 - 2u)^2-like motion along x
+  // stops and reverses at a cusp, where |C'| has a kink that no polynomial rule resolves. The work
+  // must stay bounded (pieces along the kink only) and the length exact: the curve runs from
+  // x = 0 out to x = 1/2 and back to 0 (control points 0, 1, 0 on a Bezier: x(u) = 2u(1 - u)),
+  // so its length is 2 * 1/2 = 1. Tolerance 1e-10: the pieces beside the cusp end at depth 30.
+  const BSplineCurve c(bsolid::clamped_knots({0, 0, 0, 1, 1, 1}, 2),
+                       {Point(0, 0, 0), Point(1, 0, 0), Point(0, 0, 0)});
+  const ArclengthCurve ac(c);
+  EXPECT_NEAR(ac.length(), 1.0, 1e-10);
+  EXPECT_LE(ac.pieces(), 2u * ArclengthCurve::kMaxDepth + 2);
+  EXPECT_NEAR(glm::length(ac.at_fraction(0.5) - Point(0.5, 0, 0)), 0.0, 1e-9);
+}
+
+TEST(Arclength, FarFromOriginLikeNearIt) {
+  // The closed loop moved 2 m away: the same length to 1e-12 relative (the speed differences
+  // lose ~log10(2000 / 3) digits to rounding, far below that), and few pieces.
+  const BSplineCurve c = closed_loop();
+  std::vector<Point> moved;
+  for (const Point& x : c.control_points()) moved.push_back(x + Point(1200, -900, 1600));
+  const ArclengthCurve near(c), far(BSplineCurve(c.knots(), moved));
+  EXPECT_NEAR(far.length(), near.length(), 1e-12 * near.length());
+  EXPECT_LE(far.pieces(), 4 * near.pieces());
+}
+
+TEST(Arclength, KronrodRuleExactOnPolynomials) {
+  // Along a straight line at speed s(u) = polynomial >= 0 the length is the polynomial's integral.
+  // A cubic x(u) with x'(u) = 1 + u^2 on one Bezier span: length 1 + 1/3 exactly. The 15-point
+  // rule integrates degree 22 exactly; 1e-15 relative is the rounding of the sum.
+  // x(u) = u + u^3 / 3: Bezier control points 0, 1/3, 2/3, 4/3.
+  const BSplineCurve c(
+      bsolid::clamped_knots({0, 0, 0, 0, 1, 1, 1, 1}, 3),
+      {Point(0, 0, 0), Point(1.0 / 3, 0, 0), Point(2.0 / 3, 0, 0), Point(4.0 / 3, 0, 0)});
+  const ArclengthCurve ac(c);
+  EXPECT_NEAR(ac.length(), 4.0 / 3, 1e-15);
+  EXPECT_EQ(ac.pieces(), 1u);  // the two rules agree at once
+  // Partial: integral of 1 + u^2 from 0 to 0.3 = 0.3 + 0.009.
+  EXPECT_NEAR(ac.arclength_at(0.3), 0.309, 1e-15);
 }
 
 }  // namespace
