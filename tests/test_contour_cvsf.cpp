@@ -172,11 +172,13 @@ TEST(ContourCvsf, AnalyticVolumesWithinHalfPercentAtDefaults) {
 }
 
 // Convergence: the volume error falls as nv grows (the sections' interpolation error goes as
-// nv^-2 or faster) until it meets the floor of the contours' own 48-point interpolants; along w the
-// cylinder is exact at any count and the bent tube converges with nw.
+// nv^-2 or faster) until it meets the floor of the contours' own 48-point curves (least squares
+// without in-plane smoothing here, as near to interpolation as the fit goes: the default smoothing
+// of half an edge takes ~0.1% off this ellipse's area, a floor above 1e-4); along w the cylinder is
+// exact at any count and the bent tube converges with nw.
 TEST(ContourCvsf, VolumeConvergesAsCountsGrow) {
   {
-    const ContourCvsf f(elliptic_cylinder(3, 2, 10, 11, 48));
+    const ContourCvsf f(elliptic_cylinder(3, 2, 10, 11, 48), {.outline_smoothing = 0});
     double prev = INFINITY;
     for (int nv : {8, 16, 32}) {
       const double err =
@@ -188,7 +190,8 @@ TEST(ContourCvsf, VolumeConvergesAsCountsGrow) {
   }
   {
     const double R = 10, r = 2, sweep = pi / 2, exact = pi * r * r * R * sweep;
-    const ContourCvsf f(torus_segment(R, r, sweep, 16, 40), {.smoothing = 0});
+    const ContourCvsf f(torus_segment(R, r, sweep, 16, 40),
+                        {.outline_smoothing = 0, .smoothing = 0});
     double prev = INFINITY;
     for (int n : {4, 8, 16}) {
       const double err =
@@ -201,21 +204,29 @@ TEST(ContourCvsf, VolumeConvergesAsCountsGrow) {
 }
 
 // Twist: an input whose sample order is rotated from slice to slice must give the same solid as the
-// untwisted one. The continuous shift makes them agree to the minimiser's tolerance (1e-10 of the
-// perimeter), far inside 1e-7 of the model size; with whole-sample shifts alone the two differ by
-// a third of the model size (measured), so this test fails without the refinement.
+// untwisted one. Each contour's curve is a least-squares fit on knots that start at its first
+// point, so a rotated input gives a slightly different curve: the two solids agree to the fits'
+// own residual (each contour's largest vertex distance, here ~1% of the size; bound: twice the
+// worst of them). With whole-sample shifts alone the two differ by a third of the model size
+// (measured), so this test still fails without the refinement.
 TEST(ContourCvsf, TwistedAndUntwistedInputsFitTheSameSolid) {
   const Stack plain = lopsided(15, 37);
   const ContourCvsf a(plain), b(twist(plain));
   const SolidShape shape{{3, 16, 8}, {1, 2, 2}};
   const BSplineSolid sa = fit_solid(a, shape), sb = fit_solid(b, shape);
-  EXPECT_LT(max_control_distance(sa, sb), 1e-7 * sa.model_size());
+  double residual = 0;
+  for (const ContourCvsf* f : {&a, &b})
+    for (const auto& c : f->contours()) residual = std::max(residual, c.fit_max);
+  EXPECT_LT(residual, 0.02 * sa.model_size());
+  EXPECT_LT(max_control_distance(sa, sb), 2 * residual);
   // The untwisted stack of a shape that only changes smoothly needs no large shift.
   for (std::size_t i = 1; i < a.size(); ++i) EXPECT_LT(std::abs(a.contour(i).shift), 0.05) << i;
 }
 
 // On a circular cylinder with evenly spaced points the arclength fraction of point r is r / m, so
-// the shift that undoes a rotation by r samples is known exactly.
+// the shift that undoes a rotation by r samples is known exactly. Tolerance 1e-4 of the perimeter:
+// the fitted curves are not exact circles (a wobble of period 1/m, which the 64 re-indexing
+// samples do not resolve symmetrically), which moves the minimum by up to ~4e-5 (measured).
 TEST(ContourCvsf, ShiftUndoesAKnownRotation) {
   const int m = 40;
   const ContourCvsf f(twist(elliptic_cylinder(2, 2, 10, 9, m)));
@@ -223,7 +234,7 @@ TEST(ContourCvsf, ShiftUndoesAKnownRotation) {
     const double r = static_cast<double>((i * 7 + 3) % m) / m;
     double expect = -r;
     if (expect < -0.5) expect += 1;
-    EXPECT_NEAR(f.contour(i).shift, expect, 1e-7) << "contour " << i;
+    EXPECT_NEAR(f.contour(i).shift, expect, 1e-4) << "contour " << i;
   }
 }
 
@@ -253,7 +264,8 @@ TEST(ContourCvsf, BoundaryProperties) {
   const Stack st = lopsided(9, 29);
   const ContourCvsf f(st, {.smoothing = 0});
   const double size = 10;
-  EXPECT_LT(glm::length(f.contour_point(0, 0.0) - st[0][0]), 1e-9 * size);  // v = 0 at point 0
+  // v = 0 at point 0, to the contour fit's own residual there.
+  EXPECT_LE(glm::length(f.contour_point(0, 0.0) - st[0][0]), f.contour(0).fit_max * (1 + 1e-9));
   for (double v : {0.0, 0.13, 0.5, 0.77}) {
     for (double w : {0.0, 0.3, 1.0}) EXPECT_LT(glm::length(f(0, v, w) - f.axis(w)), 1e-12 * size);
     const std::vector<double> wi = f.slice_positions(v);
@@ -263,10 +275,14 @@ TEST(ContourCvsf, BoundaryProperties) {
       EXPECT_LT(glm::length(f(1, v, wi[i]) - f.contour_point(i, v)), 1e-9 * size)
           << "v " << v << " contour " << i;
   }
-  // Points map to their own v: C_i(v_j) is point j.
+  // Points map to their own v: C_i(v_j) is point j up to the fit's residual (the largest vertex
+  // distance it records, itself independent: computed by the fit at its own parameters), and that
+  // residual is small for this smooth shape (under 1% of the size).
   const std::vector<double> vs = f.point_parameters(4);
+  EXPECT_LT(f.contour(4).fit_max, 0.01 * size);
   for (std::size_t j = 0; j < vs.size(); ++j)
-    EXPECT_LT(glm::length(f.contour_point(4, vs[j]) - f.contour(4).points[j]), 1e-9 * size);
+    EXPECT_LE(glm::length(f.contour_point(4, vs[j]) - f.contour(4).points[j]),
+              f.contour(4).fit_max * (1 + 1e-6) + 1e-9 * size);
 }
 
 // A straight profile is a polynomial the smoothing penalty leaves alone, so with smoothing on the

@@ -5,13 +5,22 @@
 //
 // The contour CVSF uses it for its profile and axis curves: interpolating curves through
 // pixel-jagged contours overshoot between slices, and a solid fitted to many samples of them folds.
+//
+// Closed outlines (fit_closed_curve, approximate_closed_curve) are fitted, not interpolated: the
+// outline a label map or a mesh slice gives is a staircase or a polygon with edges of very uneven
+// length, and interpolating its vertices is ill-conditioned (near-coincident vertices) and follows
+// every pixel step. A least-squares spline on evenly spaced periodic knots with a second-difference
+// penalty is well posed for any closed polygon with some length.
 #include <bsolid/interpolate.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <span>
 #include <string>
 #include <vector>
@@ -97,6 +106,160 @@ inline BSplineCurve smooth_curve(const std::vector<Point>& points, int degree, d
   std::vector<Point> ctrl(n);
   for (int i = 0; i < n; ++i) ctrl[i] = Point(c(i, 0), c(i, 1), c(i, 2));
   return BSplineCurve(std::move(kv), std::move(ctrl));
+}
+
+/// A closed curve fitted to a closed polygon, and how well.
+struct ClosedCurveFit {
+  BSplineCurve curve;
+  /// The curve parameter of each polygon vertex (its arclength fraction along the polygon), in
+  /// [0, 1): the curve's domain.
+  std::vector<double> params;
+  /// Distance of the vertices from the curve at their own parameters (an upper bound of the
+  /// distance to the curve): RMS weighted by the polygon length each vertex stands for, and max.
+  double rms = 0, max = 0;
+  int count = 0;  ///< distinct control points
+};
+
+/// The closed B-spline of degree p with `count` distinct control points on uniform periodic knots
+/// that minimises
+///
+///     sum_i w_i |C(t_i) - X_i|^2  +  lambda * sum_j |c_{j-1} - 2 c_j + c_{j+1}|^2
+///
+/// over data X_i with weights w_i (sum 1) taken from the polygon: every vertex at its arclength
+/// fraction t_i, weighted by half its two edges, and on an edge longer than two knot spans also
+/// evenly spaced points inside it (where a vertex-only fit would be held by the penalty alone).
+/// lambda = l^4 m^3 / L^4 for a smoothing length l (m controls, polygon length L): the discrete
+/// form of (1/L) int |C - X|^2 ds + (l^4 / L) int |C''|^2 ds, a smoothing spline that damps a
+/// wave of length 2 pi l to a half and shorter ones as (l k)^-4. Solved in the polygon's local
+/// frame (about its vertex mean), so far from the origin the fit is the same, translated.
+/// Throws Error for fewer than 3 vertices, a polygon without length, or count < p + 1.
+inline ClosedCurveFit fit_closed_curve(const std::vector<Point>& polygon, int degree, int count,
+                                       double smoothing_length) {
+  const int n = static_cast<int>(polygon.size()), p = degree, m = count;
+  if (n < 3) throw Error("closed curve fit: needs at least 3 points, got " + std::to_string(n));
+  if (p < 1 || p > kMaxDegree || m < p + 1)
+    throw Error("closed curve fit: degree " + std::to_string(p) + " needs at least " +
+                std::to_string(p + 1) + " control points, got " + std::to_string(m));
+  if (!(smoothing_length >= 0) || !std::isfinite(smoothing_length))
+    throw Error("closed curve fit: the smoothing length must be finite and >= 0");
+  Point centre(0.0);
+  for (const Point& x : polygon) centre += x;
+  centre /= static_cast<double>(n);
+  std::vector<double> len(n);
+  double L = 0;
+  for (int j = 0; j < n; ++j) L += len[j] = glm::length(polygon[(j + 1) % n] - polygon[j]);
+  double reach = 0;
+  for (const Point& x : polygon) reach = std::max(reach, glm::length(x - centre));
+  if (!(L > 1e-12 * reach) || !(reach > 0) || !std::isfinite(L))
+    throw Error("closed curve fit: the " + std::to_string(n) + " points have no length");
+
+  // Trapezoid weights along each edge: its end vertices and inner points (when it is longer
+  // than a knot span) share its length, so the data stand for the polygon evenly however unevenly
+  // its vertices are spaced.
+  const double span = L / m;
+  std::vector<int> inner(n);
+  std::vector<double> vertex_w(n, 0.0);
+  for (int j = 0; j < n; ++j) {
+    // An edge up to two spans long is held by its end vertices and the penalty; a longer one gets
+    // a point per span inside (vertices on a smooth outline lie on it, chords do not: keeping
+    // inner points off ordinary edges keeps the fit's area that of the outline, not the polygon).
+    inner[j] = len[j] > 2 * span ? static_cast<int>(std::min(std::floor(len[j] / span), 64.0)) : 0;
+    const double piece = len[j] / (inner[j] + 1) / L;
+    vertex_w[j] += 0.5 * piece;
+    vertex_w[(j + 1) % n] += 0.5 * piece;
+  }
+  struct Datum {
+    double t, w;
+    Vector x;  // about the centre
+  };
+  std::vector<Datum> data;
+  data.reserve(static_cast<std::size_t>(2 * n));
+  ClosedCurveFit out;
+  out.count = m;
+  out.params.resize(n);
+  double s = 0;
+  for (int j = 0; j < n; ++j) {
+    out.params[j] = s / L;
+    data.push_back({s / L, vertex_w[j], polygon[j] - centre});
+    const double piece = len[j] / (inner[j] + 1);
+    for (int k = 1; k <= inner[j]; ++k)
+      data.push_back(
+          {(s + k * piece) / L, piece / L,
+           polygon[j] + (k * piece / len[j]) * (polygon[(j + 1) % n] - polygon[j]) - centre});
+    s += len[j];
+  }
+
+  // Normal equations (B^T W B + lambda D^T D) c = B^T W X, cyclic and sparse.
+  KnotVector kv = periodic_uniform_knots(m, p);
+  const std::span<const double> knots(kv.knots);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(data.size() * (p + 1) * (p + 1) + 9 * static_cast<std::size_t>(m));
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
+  for (const Datum& d : data) {
+    const double t = std::min(d.t, std::nextafter(1.0, 0.0));
+    const int sp = find_span(knots, p, t);
+    double N[kMaxDegree + 1];
+    basis_functions(sp, t, p, knots, N);
+    for (int a = 0; a <= p; ++a) {
+      const int ia = (sp - p + a) % m;
+      for (int b = 0; b <= p; ++b) entries.emplace_back(ia, (sp - p + b) % m, d.w * N[a] * N[b]);
+      rhs(ia, 0) += d.w * N[a] * d.x.x;
+      rhs(ia, 1) += d.w * N[a] * d.x.y;
+      rhs(ia, 2) += d.w * N[a] * d.x.z;
+    }
+  }
+  const double lambda = std::pow(smoothing_length / L, 4) * std::pow(static_cast<double>(m), 3);
+  // A floor of 1e-9 of the data's weight per control point: conditioning only, far below any
+  // smoothing that shows (a 1e-9 change of the highest-frequency wiggle).
+  const double lam = std::max(lambda, 1e-9 / m);
+  for (int j = 0; j < m; ++j) {
+    const int a = (j + m - 1) % m, c = (j + 1) % m;
+    const int idx[3] = {a, j, c};
+    const double coef[3] = {1, -2, 1};
+    for (int x = 0; x < 3; ++x)
+      for (int y = 0; y < 3; ++y) entries.emplace_back(idx[x], idx[y], lam * coef[x] * coef[y]);
+  }
+  Eigen::SparseMatrix<double> A(m, m);
+  A.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  if (ldlt.info() != Eigen::Success)
+    throw SingularSystem("closed curve fit: the normal equations of " + std::to_string(n) +
+                         " points and " + std::to_string(m) + " control points are singular");
+  const Eigen::MatrixXd c = ldlt.solve(rhs);
+  std::vector<Point> ctrl(m);
+  for (int j = 0; j < m; ++j) ctrl[j] = centre + Vector(c(j, 0), c(j, 1), c(j, 2));
+  out.curve = BSplineCurve::from_distinct(std::move(kv), std::move(ctrl));
+  double sum2 = 0;
+  for (int j = 0; j < n; ++j) {
+    const double d = glm::length(out.curve.evaluate(out.params[j]) - polygon[j]);
+    sum2 += vertex_w[j] * d * d;
+    out.max = std::max(out.max, d);
+  }
+  out.rms = std::sqrt(sum2 / std::accumulate(vertex_w.begin(), vertex_w.end(), 0.0));
+  return out;
+}
+
+/// A closed outline fitted within `tolerance`: fit_closed_curve with the smallest control count
+/// of the sequence m0, 2 m0, 4 m0, ... whose vertex RMS is within the tolerance, where m0 = one
+/// control point per smoothing length along the outline, clamped to [min(n, 8), n] (n vertices;
+/// a count above n would invent detail). At most `max_count` (and n); where even that misses the
+/// tolerance the last fit is returned and its rms says by how much.
+inline ClosedCurveFit approximate_closed_curve(const std::vector<Point>& polygon, int degree,
+                                               double smoothing_length, double tolerance,
+                                               int max_count = 1024) {
+  const int n = static_cast<int>(polygon.size());
+  double L = 0;
+  for (int j = 0; j < n; ++j) L += glm::length(polygon[(j + 1) % n] - polygon[j]);
+  const int hi = std::max(degree + 1, std::min(n, max_count));
+  const int lo = std::max(degree + 1, std::min(n, 8));
+  const double per = smoothing_length > 0 ? L / smoothing_length : n;
+  int m = std::clamp(static_cast<int>(std::ceil(std::min(per, 1e9))), lo, hi);
+  ClosedCurveFit fit = fit_closed_curve(polygon, degree, m, smoothing_length);
+  while (!(fit.rms <= tolerance) && m < hi) {
+    m = std::min(2 * m, hi);
+    fit = fit_closed_curve(polygon, degree, m, smoothing_length);
+  }
+  return fit;
 }
 
 }  // namespace bsolid

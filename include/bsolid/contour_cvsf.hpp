@@ -4,8 +4,11 @@
 //
 //     CVSF(u, v, w) = axis(w) + u (profile_v(w) - axis(w)),     closed() = {false, true, false}
 //
-// - each contour is a closed interpolating B-spline curve (degree 2, chord length), traversed by
-//   arclength: C_i(v), v in [0, 1);
+// - each contour is a closed B-spline curve (degree 2) fitted to its outline by least squares
+//   with a smoothing length of the outline's own resolution (a pixel, a mesh edge;
+//   approximate_closed_curve), traversed by arclength: C_i(v), v in [0, 1). Outlines are not
+//   interpolated: pixel staircases and mesh slices with edges of 0.3 to 10 mm in one loop make
+//   interpolation follow every step, or fail as singular;
 // - every contour runs counter-clockwise seen from the top (about the local direction of the
 // stack),
 //   so u (out), v (around), w (up) is right-handed and det J > 0; reversed ones are recorded;
@@ -100,9 +103,20 @@ inline PlanarContour analyse_contour(std::span<const Point> pts) {
 inline constexpr double kDefaultContourSmoothing = 2.0;
 
 struct ContourCvsfOptions {
-  /// Degree of each contour's closed interpolating curve (the paper: 2; a contour of 3 points
-  /// allows at most 2).
+  /// Degree of each contour's closed curve (the paper: 2; a contour of 3 points allows at most 2).
   int contour_degree = 2;
+  /// The outlines' own resolution, in the contours' units: the in-plane pixel of a label map, the
+  /// mean edge of a mesh. 0 = each contour's median edge length. A contour's curve is fitted with
+  /// smoothing length outline_smoothing * outline_scale and one control point per such length
+  /// (more where needed to meet outline_tolerance); see approximate_closed_curve.
+  double outline_scale = 0;
+  double outline_smoothing = 0.5;
+  /// RMS distance allowed between a contour's outline and its curve; 0 = half the outline scale.
+  double outline_tolerance = 0;
+  /// The geometric tolerance default_counts chooses the v count for: RMS distance of the contour
+  /// points from their contour resampled at nv points. 0 = 1% of the contours' mean equivalent
+  /// diameter.
+  double tolerance = 0;
   /// Degree of the profile and axis curves along w (the plug-in uses the solid's w degree).
   int profile_degree = 2;
   /// lambda of smooth_curve for the profile and axis curves: the weight of the squared third
@@ -237,6 +251,10 @@ class ContourCvsf {
     /// [-0.5, 0.5): the re-indexing shift (0 on the first contour).
     double shift = 0;
     ArclengthCurve curve;
+    /// How the curve fits the outline: control points, RMS and largest vertex distance, and the
+    /// outline scale and tolerance it was fitted for.
+    int fit_count = 0;
+    double fit_rms = 0, fit_max = 0, fit_scale = 0, fit_tolerance = 0;
     double offset = 0;                    ///< arclength fraction of v = 0 on `curve`
     std::vector<double> point_fractions;  ///< arclength fraction of each point on `curve`
   };
@@ -355,7 +373,8 @@ class ContourCvsf {
   ///   of interior control points to deform.
   /// - v: the contours' complexity: the smallest even count from 8 at which every contour, replaced
   ///   by the closed degree-pv interpolant of that many arclength samples, keeps its points within
-  ///   1% of the contours' mean equivalent diameter (RMS over all points; 2 sqrt(area / pi)) and
+  ///   options().tolerance (RMS over all points; default 1% of the contours' mean equivalent
+  ///   diameter 2 sqrt(area / pi)) and
   ///   the stack its area within 0.1% (the volume). Elongated, lobed or cornered sections need
   ///   more; capped by count_limits().
   /// - w: about one control layer per two contour spacings, ceil((n + 1) / 2), at least pw + 1:
@@ -372,9 +391,10 @@ class ContourCvsf {
     for (const auto& c : contours_)
       total += curve_area(c.curve.curve(), c.plane, 16 * static_cast<int>(c.points.size()));
     const double diameter = 2 * std::sqrt(total / n / std::numbers::pi);
+    const double tol = options_.tolerance > 0 ? options_.tolerance : 0.01 * diameter;
     for (; nv < lim[1]; nv += 2) {
       const auto [rms, area] = resampled_error(nv, degrees[1]);
-      if (rms <= 0.01 * diameter && std::abs(area - total) <= 1e-3 * total) break;
+      if (rms <= tol && std::abs(area - total) <= 1e-3 * total) break;
     }
     nv = std::max(std::min(nv, lim[1]), degrees[1] + 1);
     const int nw = std::clamp((n + 2) / 2, std::min(degrees[2] + 1, n), n);
@@ -467,9 +487,26 @@ class ContourCvsf {
     }
   }
 
+  // The median edge: the outline's own resolution where none is given (robust to a few long or
+  // crowded edges).
+  static double median_edge(const std::vector<Point>& pts) {
+    std::vector<double> e(pts.size());
+    for (std::size_t j = 0; j < pts.size(); ++j)
+      e[j] = glm::length(pts[(j + 1) % pts.size()] - pts[j]);
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return e[e.size() / 2];
+  }
+
   void build_curve(Contour& c) const {
-    std::vector<double> s = detail::curve_parameters(c.points, true, Parameterization::ChordLength);
-    c.curve = ArclengthCurve(interpolate_curve(c.points, options_.contour_degree, true));
+    c.fit_scale = options_.outline_scale > 0 ? options_.outline_scale : median_edge(c.points);
+    c.fit_tolerance =
+        options_.outline_tolerance > 0 ? options_.outline_tolerance : 0.5 * c.fit_scale;
+    ClosedCurveFit fit = approximate_closed_curve(
+        c.points, std::min<int>(options_.contour_degree, c.points.size() - 1),
+        options_.outline_smoothing * c.fit_scale, c.fit_tolerance);
+    c.fit_count = fit.count, c.fit_rms = fit.rms, c.fit_max = fit.max;
+    const std::vector<double>& s = fit.params;
+    c.curve = ArclengthCurve(std::move(fit.curve));
     const BSplineCurve& bc = c.curve.curve();
     c.point_fractions.resize(s.size());
     for (std::size_t j = 0; j < s.size(); ++j)
