@@ -12,6 +12,7 @@
 
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/io/atomic_write.hpp>
+#include <bsolid/measures.hpp>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
@@ -221,10 +222,42 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     contours[i] = std::move(r.points);
   }
 
+  // ---- the local frame: centred on the points and scaled to unit size ----
+  // Geometry far from the origin (scanner or Visible Human coordinates, z ~ 1.6 m) then fits as
+  // it does at the origin: the same solid, translated; every tolerance below is scaled with it.
+  Point centre(0.0);
+  std::size_t npoints = 0;
+  for (const auto& c : contours)
+    for (const Point& x : c) centre += x, ++npoints;
+  centre /= static_cast<double>(npoints);
+  double S = 0;
+  for (const auto& c : contours)
+    for (const Point& x : c) S = std::max(S, glm::length(x - centre));
+  std::vector<double> edges;
+  for (const auto& c : contours)
+    for (std::size_t j = 0; j < c.size(); ++j)
+      edges.push_back(glm::length(c[(j + 1) % c.size()] - c[j]));
+  std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+  const double median_edge = edges[edges.size() / 2];
+  std::vector<std::vector<Point>> local(n);
+  for (int i = 0; i < n; ++i)
+    for (const Point& x : contours[i]) local[i].push_back((x - centre) / S);
+  double tolerance = median_edge / 2;
+  std::string tolerance_what = "half the contours' median edge";
+  if (options.tolerance) {
+    if (!(*options.tolerance > 0) || !std::isfinite(*options.tolerance))
+      throw DataError(file, "", "--tolerance must be a finite number > 0");
+    tolerance = *options.tolerance, tolerance_what = "--tolerance";
+  } else if (stack.tolerance > 0) {
+    tolerance = stack.tolerance, tolerance_what = stack.tolerance_what;
+  }
+  cvsf_options.outline_scale = stack.outline_scale / S;
+  cvsf_options.tolerance = tolerance / S;
+
   // ---- the CVSF and the counts the data supports ----
   std::optional<ContourCvsf> cvsf;
   try {
-    cvsf.emplace(contours, cvsf_options);
+    cvsf.emplace(local, cvsf_options);
   } catch (const DataError&) {
     throw;
   } catch (const Error& e) {
@@ -232,7 +265,123 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
   }
   const std::array<int, 3> limits = cvsf->count_limits();
   const bool chosen = !counts;
-  if (!counts) counts = cvsf->default_counts(degrees);
+
+  // Distance of the contour points (every `stride`-th) from the boundary u = 1 of a solid in the
+  // local frame, in the input's units: max and RMS. Each projection starts at the point's own v
+  // and where that v's profile meets its slice; the slice positions vary slowly with v, so a table
+  // of them is interpolated.
+  constexpr int T = 64;
+  std::vector<std::vector<double>> table(T);
+  for (int t = 0; t < T; ++t) table[t] = cvsf->slice_positions(double(t) / T);
+  const auto fidelity = [&](const BSplineSolid& solid, std::size_t stride) {
+    double worst = 0, sum2 = 0;
+    std::size_t count = 0, seen = 0;
+    for (int i = 0; i < n; ++i) {
+      const std::vector<double> vs = cvsf->point_parameters(i);
+      const auto& pts = cvsf->contour(i).points;
+      for (std::size_t j = 0; j < vs.size(); ++j) {
+        if (seen++ % stride) continue;
+        const double x = vs[j] * T;
+        const int a = static_cast<int>(std::floor(x)) % T;
+        const double f = x - std::floor(x);
+        const double w0 = (1 - f) * table[a][i] + f * table[(a + 1) % T][i];
+        const BoundaryPoint bp = closest_boundary_point(solid, pts[j], vs[j], w0);
+        worst = std::max(worst, bp.distance);
+        sum2 += bp.distance * bp.distance;
+        ++count;
+      }
+    }
+    return std::array<double, 2>{
+        worst * S, S * std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(count, 1)))};
+  };
+  const auto fit = [&](const std::array<int, 3>& c) {
+    try {
+      return fit_solid(*cvsf, SolidShape{c, degrees}, options.sampling);
+    } catch (const DataError&) {
+      throw;
+    } catch (const Error& e) {
+      fail_stack(std::string("fitting the solid: ") + e.what());
+    }
+    return BSplineSolid{};
+  };
+
+  // ---- counts from the tolerance: v from the contours, w the smallest that meets it unfolded ----
+  std::optional<BSplineSolid> chosen_solid;
+  std::string count_note;
+  if (!counts) {
+    const std::array<int, 3> base = cvsf->default_counts(degrees);
+    const int lo = std::min(std::max(degrees[2] + 1, 4), limits[2]);
+    std::vector<int> tries;
+    for (double w = lo; static_cast<int>(w) < limits[2]; w = std::ceil(w * 1.4))
+      tries.push_back(static_cast<int>(w));
+    tries.push_back(limits[2]);
+    // 1 in `stride` of the points is enough to compare counts (at most ~1500 projections a try).
+    const std::size_t stride = std::max<std::size_t>(1, npoints / 1500);
+    // The stack's own volume by the trapezoid rule on the contour areas and the distances between
+    // their centroids: a count whose solid differs from it by more than 0.5% has lost shape along w
+    // (smoothed away a taper) even where the RMS distance is within the tolerance.
+    double stack_volume = 0;
+    for (int i = 0; i + 1 < n; ++i) {
+      const PlanarContour &a = cvsf->contour(i).plane, &b = cvsf->contour(i + 1).plane;
+      stack_volume += 0.5 * (a.area + b.area) * glm::length(b.centroid - a.centroid);
+    }
+    struct Try {
+      int nw;
+      double rms, dv;
+      bool unfolded;
+      BSplineSolid solid;
+      bool meets(double tol) const { return rms <= tol && std::abs(dv) <= 0.005; }
+    };
+    std::vector<Try> done;
+    std::optional<std::size_t> pick;
+    int meets_but_folds = 0;
+    for (int nw : tries) {
+      BSplineSolid sol = fit({base[0], base[1], nw});
+      const double rms = fidelity(sol, stride)[1];
+      const bool unfolded = jacobian_range(sol, 8).min > 0;
+      const double dv = std::abs(volume(sol)) / stack_volume - 1;
+      done.push_back({nw, rms, dv, unfolded, std::move(sol)});
+      if (done.back().meets(tolerance) && unfolded) {
+        pick = done.size() - 1;
+        break;
+      }
+      // More layers follow the slices more closely and fold more readily: two folded tries that
+      // meet the tolerance end the search.
+      if (done.back().meets(tolerance) && ++meets_but_folds >= 2) break;
+    }
+    std::string why;
+    if (!pick) {
+      // No try both meets the tolerance and is unfolded: the closest unfolded one, else the one
+      // closest to the tolerance.
+      for (std::size_t k = 0; k < done.size(); ++k)
+        if (done[k].unfolded && (!pick || done[k].rms < done[*pick].rms)) pick = k;
+      if (pick) {
+        why = "WARNING: no count meets the tolerance unfolded; kept the closest unfolded one";
+      } else {
+        pick = 0;
+        for (std::size_t k = 0; k < done.size(); ++k)
+          if (done[k].rms < done[*pick].rms) pick = k;
+        why =
+            "WARNING: every count tried folds (sampled det J <= 0); kept the closest to the "
+            "tolerance";
+      }
+    }
+    std::string tried;
+    for (const Try& t : done)
+      tried += (tried.empty() ? "" : ", ") + std::to_string(t.nw) + " (RMS " + fixed(t.rms, 3) +
+               ", volume " + (t.dv >= 0 ? "+" : "") + fixed(100 * t.dv, 2) + "%" +
+               (t.unfolded ? "" : ", folds") + ")";
+    counts = std::array<int, 3>{base[0], base[1], done[*pick].nw};
+    chosen_solid = std::move(done[*pick].solid);
+    count_note = "control points " + std::to_string(base[0]) + " x " + std::to_string(base[1]) +
+                 " x " + std::to_string((*counts)[2]) + " chosen for a tolerance of " +
+                 fixed(tolerance, 3) + " " + report.units + " RMS (" + tolerance_what +
+                 "; --tolerance): v the fewest whose resampled contours keep it, w the fewest "
+                 "whose solid keeps it, keeps the stack's trapezoid volume within 0.5% and has no "
+                 "sampled fold (det J at 8 points per span), of " +
+                 tried + (why.empty() ? "" : "; " + why) +
+                 "; override with --control or fit.control_points";
+  }
   for (int d = 0; d < 3; ++d) {
     const int c = (*counts)[d], p = degrees[d];
     if (c < p + 1)
@@ -249,12 +398,11 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
   }
 
   FitResult result;
-  try {
-    result.solid = fit_solid(*cvsf, SolidShape{*counts, degrees}, options.sampling);
-  } catch (const DataError&) {
-    throw;
-  } catch (const Error& e) {
-    fail_stack(std::string("fitting the solid: ") + e.what());
+  const BSplineSolid local_solid = chosen_solid ? std::move(*chosen_solid) : fit(*counts);
+  {
+    std::vector<Point> world = local_solid.control_points();
+    for (Point& x : world) x = centre + S * x;
+    result.solid = BSplineSolid(local_solid.knot_vectors(), std::move(world));
   }
 
   // ---- notes: every repair and choice ----
@@ -292,7 +440,7 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
       if (f > 0.5 / static_cast<double>(c.points.size())) {
         moved.push_back(i);
         fractions.push_back(f);
-        if (f > largest) largest = f, largest_at = i, largest_mm = f * c.curve.length();
+        if (f > largest) largest = f, largest_at = i, largest_mm = f * c.curve.length() * S;
       }
     }
     if (moved.empty()) {
@@ -316,38 +464,35 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
                     "): they pass near, not through, the contours; 0 interpolates them");
   else
     notes.push_back("profile and axis curves interpolate the contours (smoothing 0)");
-  if (chosen)
-    notes.push_back("control points " + std::to_string((*counts)[0]) + " x " +
-                    std::to_string((*counts)[1]) + " x " + std::to_string((*counts)[2]) +
-                    " chosen from the data: v from the contours' shape, w from the contour count "
-                    "(" +
-                    std::to_string(n) + "); override with --control or fit.control_points");
+  {
+    // How the outlines were fitted (least squares, not interpolation).
+    int most = 0, least = std::numeric_limits<int>::max(), over = 0;
+    double worst = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto& c = cvsf->contour(i);
+      most = std::max(most, c.fit_count), least = std::min(least, c.fit_count);
+      worst = std::max(worst, c.fit_rms * S);
+      over += c.fit_rms > c.fit_tolerance * (1 + 1e-9);
+    }
+    notes.push_back(
+        "contours fitted by closed least-squares splines (" + std::to_string(least) + " to " +
+        std::to_string(most) + " control points), smoothed over half of " +
+        (stack.outline_scale > 0
+             ? stack.outline_what + " (" + fixed(stack.outline_scale, 3) + " " + report.units + ")"
+             : std::string("each contour's median edge")) +
+        ": outline RMS up to " + fixed(worst, 3) + " " + report.units +
+        (over ? "; WARNING: " + std::to_string(over) +
+                    " contours miss their outline tolerance at the most control "
+                    "points they allow"
+              : std::string()));
+  }
+  if (chosen) notes.push_back(count_note);
 
   // ---- fidelity: every kept contour point to the boundary u = 1 ----
-  // Start each projection at the point's own v and where that v's profile meets its slice; the
-  // slice positions vary slowly with v, so a table of them is interpolated.
-  constexpr int T = 64;
-  std::vector<std::vector<double>> table(T);
-  for (int t = 0; t < T; ++t) table[t] = cvsf->slice_positions(double(t) / T);
-  double worst = 0, sum2 = 0;
-  std::size_t count = 0;
-  for (int i = 0; i < n; ++i) {
-    const std::vector<double> vs = cvsf->point_parameters(i);
-    const auto& pts = cvsf->contour(i).points;
-    for (std::size_t j = 0; j < vs.size(); ++j) {
-      const double x = vs[j] * T;
-      const int a = static_cast<int>(std::floor(x)) % T;
-      const double f = x - std::floor(x);
-      const double w0 = (1 - f) * table[a][i] + f * table[(a + 1) % T][i];
-      const BoundaryPoint bp = closest_boundary_point(result.solid, pts[j], vs[j], w0);
-      worst = std::max(worst, bp.distance);
-      sum2 += bp.distance * bp.distance;
-      ++count;
-    }
-  }
+  const auto [worst, rms] = fidelity(local_solid, 1);
   report.data_distance_what = "contour points to the boundary";
   report.data_distance_max = worst;
-  report.data_distance_rms = std::sqrt(sum2 / static_cast<double>(count));
+  report.data_distance_rms = rms;
   result.report = std::move(report);
   result.contours = std::move(contours);
   return result;

@@ -101,6 +101,13 @@ struct ContourStack {
   std::vector<std::vector<Point>> contours;
   ShapeChoice shape;       ///< degrees checked; counts (if any) checked against the data here
   double smoothing = 2.0;  ///< ContourCvsfOptions::smoothing
+  /// The outlines' own resolution (the in-plane pixel, a mesh's mean edge; 0 = each contour's
+  /// median edge) and the default geometric tolerance (RMS distance of the contour points from the
+  /// boundary; 0 = half the median edge of all contours), each with what it is, for the notes.
+  double outline_scale = 0;
+  std::string outline_what;
+  double tolerance = 0;
+  std::string tolerance_what;
   std::function<void(int i, const std::string& why)> fail_contour;  ///< must throw
   std::function<void(const std::string& why)> fail_stack;           ///< must throw
 };

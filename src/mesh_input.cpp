@@ -112,6 +112,54 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
                               " is used twice in the same direction)");
   }
 
+  // ---- topology: a contour solid is a ball, so every closed piece must be a sphere ----
+  // Separate closed pieces (e.g. a muscle exported with its tendon as another shell) are noted
+  // below; a handle (a hole through the surface, genus > 0) is refused: V - E + F = 2 - 2 genus
+  // per piece.
+  std::vector<int> parent(m.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const auto& t : m.triangles)
+    parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
+  long pieces = 0, used = 0;
+  {
+    std::vector<char> root(m.vertices.size(), 0), seen(m.vertices.size(), 0);
+    for (const auto& t : m.triangles)
+      for (int v : t) {
+        used += !seen[v];
+        seen[v] = 1;
+        root[find(v)] = 1;
+      }
+    pieces = std::count(root.begin(), root.end(), 1);
+  }
+  double mean_edge = 0;
+  {
+    std::map<std::pair<int, int>, int> undirected;
+    for (const auto& t : m.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        if (undirected.emplace(std::minmax(a, b), 0).second)
+          mean_edge += glm::length(m.vertices[a] - m.vertices[b]);
+      }
+    const long E = static_cast<long>(undirected.size()), F = static_cast<long>(m.triangles.size());
+    mean_edge /= static_cast<double>(E);
+    const long chi = used - E + F;
+    if (chi != 2 * pieces) {
+      const long genus = (2 * pieces - chi) / 2;
+      throw DataError(file, "",
+                      "the surface has genus " + std::to_string(genus) +
+                          " (Euler characteristic V - E + F = " + std::to_string(used) + " - " +
+                          std::to_string(E) + " + " + std::to_string(F) + " = " +
+                          std::to_string(chi) + " over " + std::to_string(pieces) +
+                          " closed piece" + (pieces > 1 ? "s" : "") +
+                          ", a sphere has 2): it has a "
+                          "hole through it, and a muscle solid has none");
+    }
+  }
+
   // ---- volume and principal axes of the enclosed solid (signed tetrahedra from the centroid) ----
   Point ref(0.0);
   for (const Point& p : m.vertices) ref += p;
@@ -214,6 +262,10 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
   FitBlock block;
   stack.shape = choose_shape(block, options, {1, 2, 2}, file);
   stack.smoothing = contour_smoothing(options, file);
+  stack.outline_scale = mean_edge;
+  stack.outline_what = "the mesh's mean edge";
+  stack.tolerance = 0.2 * mean_edge;
+  stack.tolerance_what = "a fifth of the mesh's mean edge";
   FitResult r = fit_contour_stack(stack, options);
 
   std::vector<std::string> ours;
@@ -227,18 +279,6 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
     ours.push_back("left out " + std::to_string(m.dropped_degenerate) + " triangles without area");
   if (V < 0) ours.push_back("the mesh's triangles face inwards; its volume is taken unsigned");
   {
-    // Separate closed pieces (e.g. a muscle exported with its tendon as another shell).
-    std::vector<int> parent(m.vertices.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    const auto find = [&](int i) {
-      while (parent[i] != i) i = parent[i] = parent[parent[i]];
-      return i;
-    };
-    for (const auto& t : m.triangles)
-      parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
-    std::vector<char> root(m.vertices.size(), 0);
-    for (const auto& t : m.triangles) root[find(t[0])] = 1;
-    const auto pieces = std::count(root.begin(), root.end(), 1);
     if (pieces > 1)
       ours.push_back("WARNING: the mesh has " + std::to_string(pieces) +
                      " separate pieces; each plane keeps its largest curve, while the mesh volume "

@@ -552,6 +552,24 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
     slice_of.push_back(s);
   }
   const std::string ax = kAxisName[axis];
+  // The voxels of the end slices fill their slabs: the solid runs on to the slabs' outer faces,
+  // half a slice beyond the end contours, by a copy of each end contour there. Then its volume
+  // and the voxel count measure the same thing, also where the field of view cuts the muscle.
+  {
+    const Vector half = 0.5 * im.A[axis];
+    std::vector<Point> first = stack.contours.front(), last = stack.contours.back();
+    for (Point& x : first) x -= half;
+    for (Point& x : last) x += half;
+    stack.contours.insert(stack.contours.begin(), std::move(first));
+    stack.contours.push_back(std::move(last));
+    slice_of.insert(slice_of.begin(), slice_of.front());
+    slice_of.push_back(slice_of.back());
+  }
+  const double pixel = std::sqrt(pixel_area);
+  stack.outline_scale = pixel;
+  stack.outline_what = "the in-plane pixel";
+  stack.tolerance = 0.5 * pixel;
+  stack.tolerance_what = "half the in-plane pixel";
   stack.fail_contour = [&](int i, const std::string& why) {
     throw DataError(file, "", "slice " + ax + " = " + std::to_string(slice_of[i]) + ": " + why);
   };
@@ -573,7 +591,7 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
       " x " + fixed(glm::length(im.A[2]), 3) + " mm; sliced along " + ax + " (" +
       (options.slice_axis ? "--slice-axis"
                           : "the axis it spans longest, " + fixed(span[axis], 1) + " mm") +
-      "): " + std::to_string(slice_of.size()) + " contours, slices " +
+      "): " + std::to_string(slice_of.size() - 2) + " contours, slices " +
       std::to_string(slice_of.front()) + " to " + std::to_string(slice_of.back()) +
       " (marching squares at 0.5)");
   if (!pieces_dropped.empty() || !holes_dropped.empty())
@@ -584,6 +602,19 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
                    (!pieces_dropped.empty() && !holes_dropped.empty() ? " and " : "") +
                    (holes_dropped.empty() ? "" : "holes on slices " + join_numbers(holes_dropped)) +
                    " (" + fixed(dropped_area, 1) + " mm^2 in all)");
+  ours.push_back("the solid runs half a slice (" + fixed(0.5 * glm::length(im.A[axis]), 3) +
+                 " mm) beyond the end contours, to the outer faces of the end slices, as the "
+                 "voxels do");
+  // A label in the first or last slice of the image runs on beyond it: the field of view cut it.
+  for (int end = 0; end < 2; ++end) {
+    const int at = end == 0 ? lo[axis] : hi[axis];
+    if (at != (end == 0 ? 0 : dims[axis] - 1)) continue;
+    ours.push_back("WARNING: label " + std::to_string(label) + " touches the " +
+                   (end == 0 ? "first" : "last") + " slice of the image (" + ax + " = " +
+                   std::to_string(at) +
+                   "): the field of view cuts the muscle there; the solid "
+                   "and the reference volume are the part in view");
+  }
   if (!gaps.empty())
     ours.push_back("WARNING: slices " + join_numbers(gaps) + " have no voxel of label " +
                    std::to_string(label) + " between slices that have; the solid bridges them");

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   std::optional<long long> label;
   std::string slice_axis, axis, save_contours;
   std::optional<int> slices;
+  std::optional<double> tolerance;
   bool as_json = false;
   app.add_option("input", input, "input file: JSON with a \"type\", a label volume or a mesh")
       ->required()
@@ -82,6 +83,12 @@ int main(int argc, char** argv) {
                  "surface meshes: long axis X,Y,Z to slice across (default: principal axis)");
   app.add_option("--slices", slices, "surface meshes: number of slicing planes (default 40)")
       ->check(CLI::Range(3, 100000));
+  app.add_option("--tolerance", tolerance,
+                 "contours, label volumes, meshes: RMS distance (input units, e.g. mm) allowed "
+                 "between the contour points and the solid's boundary; the fewest control points "
+                 "that meet it unfolded are chosen (default: half the in-plane pixel, a fifth of "
+                 "a mesh's mean edge, half the contours' median edge)")
+      ->check(bsolid::tools::check_positive);
   app.add_option("--save-contours", save_contours,
                  "write the contours fitted (e.g. those extracted from a volume or mesh) as a "
                  "contours JSON file");
@@ -107,6 +114,7 @@ int main(int argc, char** argv) {
     if (!slice_axis.empty()) options.slice_axis = slice_axis[0] - 'i';
     if (!axis.empty()) options.axis = tools::parse_direction(axis, "--axis");
     options.slices = slices;
+    options.tolerance = tolerance;
     options.sampling = at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
     io::OutputOptions out_options;
     if (!resolution.empty())

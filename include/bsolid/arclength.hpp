@@ -96,7 +96,7 @@ class ArclengthCurve {
   double arclength_at(double u) const {
     u = std::clamp(u, u_.front(), u_.back());
     const auto k = piece_of_parameter(u);
-    return s_[k] + kronrod(u_[k], u).first;
+    return s_[k] + gauss(u_[k], u);
   }
 
   /// Curve parameter at arclength s in [0, length()], accurate to ~1e-13 of the length.
@@ -108,7 +108,7 @@ class ArclengthCurve {
     double lo = u_[k], hi = u_[k + 1];
     double u = lo + (hi - lo) * (s - s_[k]) / (s_[k + 1] - s_[k]);
     for (int it = 0; it < 50; ++it) {
-      const double f = s_[k] + kronrod(u_[k], u).first - s;
+      const double f = s_[k] + gauss(u_[k], u) - s;
       if (f > 0)
         hi = u;
       else
@@ -153,6 +153,20 @@ class ArclengthCurve {
       if (q % 2 == 1) g += wg[q / 2] * f;
     }
     return {k * h, g * h};
+  }
+  // The 7-point Gauss rule alone, within part of an accepted piece: there it agrees with the
+  // Kronrod rule to the tolerance, at half the evaluations (inversion calls it in a loop).
+  double gauss(double a, double b) const {
+    static constexpr double x[4] = {0.949107912342758525, 0.741531185599394440,
+                                    0.405845151377397167, 0.0};
+    static constexpr double wg[4] = {0.129484966168869693, 0.279705391489276668,
+                                     0.381830050505118945, 0.417959183673469388};
+    const double h = 0.5 * (b - a), c = 0.5 * (a + b);
+    double g = wg[3] * glm::length(curve_.tangent(c));
+    for (int q = 0; q < 3; ++q)
+      g += wg[q] *
+           (glm::length(curve_.tangent(c - h * x[q])) + glm::length(curve_.tangent(c + h * x[q])));
+    return g * h;
   }
   std::size_t piece_of_parameter(double u) const {
     const auto it = std::upper_bound(u_.begin(), u_.end(), u);

@@ -34,6 +34,10 @@ struct FitOptions {
   /// enclosed volume) and the number of slicing planes (--slices).
   std::optional<Vector> axis;
   std::optional<int> slices;
+  /// Contour stacks (contours, label volumes, meshes): the geometric tolerance the control counts
+  /// are chosen for, in the input's units (--tolerance; default: half the in-plane pixel for a
+  /// label volume, a fifth of the mean edge for a mesh, half the median edge for contours).
+  std::optional<double> tolerance;
 };
 
 /// What the fit did and how faithful it is, for the summary.
