@@ -135,17 +135,14 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
       }
     pieces = std::count(root.begin(), root.end(), 1);
   }
-  double mean_edge = 0;
   {
     std::map<std::pair<int, int>, int> undirected;
     for (const auto& t : m.triangles)
       for (int k = 0; k < 3; ++k) {
         const int a = t[k], b = t[(k + 1) % 3];
-        if (undirected.emplace(std::minmax(a, b), 0).second)
-          mean_edge += glm::length(m.vertices[a] - m.vertices[b]);
+        undirected.emplace(std::minmax(a, b), 0);
       }
     const long E = static_cast<long>(undirected.size()), F = static_cast<long>(m.triangles.size());
-    mean_edge /= static_cast<double>(E);
     const long chi = used - E + F;
     if (chi != 2 * pieces) {
       const long genus = (2 * pieces - chi) / 2;
@@ -221,22 +218,25 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
   stack.file = file;
   std::vector<int> extra;
   std::vector<double> at(N);
-  for (int i = 0; i < N; ++i) {
-    at[i] = t0 + (i + 0.5) * h;
-    const Point o = ref + at[i] * axis;
+  // The largest closed curve (by area in the plane) where the plane at t along the axis meets the
+  // mesh, its area, and how many closed curves there were.
+  struct Cut {
+    std::vector<Point> kept;
+    double area = -1;
+    int closed = 0;
+  };
+  const auto cut_at = [&](double t) {
+    const Point o = ref + t * axis;
     std::vector<std::vector<K::Point_3>> polylines;
     slicer(K::Plane_3(K::Point_3(o.x, o.y, o.z), K::Vector_3(axis.x, axis.y, axis.z)),
            std::back_inserter(polylines));
-    // In the plane's own frame: the largest closed curve by enclosed area.
     const Vector e1 = glm::normalize(
         glm::cross(axis, std::abs(axis.x) < 0.9 ? Vector(1, 0, 0) : Vector(0, 1, 0)));
     const Vector e2 = glm::cross(axis, e1);
-    double best = -1;
-    std::vector<Point> kept;
-    int closed = 0;
+    Cut c;
     for (const auto& pl : polylines) {
       if (pl.size() < 4 || pl.front() != pl.back()) continue;
-      ++closed;
+      ++c.closed;
       std::vector<Point> pts;
       for (std::size_t j = 0; j + 1 < pl.size(); ++j)
         pts.push_back(Point(CGAL::to_double(pl[j].x()), CGAL::to_double(pl[j].y()),
@@ -246,14 +246,37 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
         const Vector p = pts[j] - o, q = pts[(j + 1) % pts.size()] - o;
         area += 0.5 * (glm::dot(p, e1) * glm::dot(q, e2) - glm::dot(q, e1) * glm::dot(p, e2));
       }
-      if (std::abs(area) > best) best = std::abs(area), kept = std::move(pts);
+      if (std::abs(area) > c.area) c.area = std::abs(area), c.kept = std::move(pts);
     }
-    if (kept.empty())
+    return c;
+  };
+  std::vector<double> areas;
+  for (int i = 0; i < N; ++i) {
+    at[i] = t0 + (i + 0.5) * h;
+    Cut c = cut_at(at[i]);
+    if (c.kept.empty())
       throw DataError(file, "",
                       "plane " + std::to_string(i) + " (" + fixed(at[i] - t0, 2) +
                           " mm along the axis) meets the mesh in no closed curve");
-    if (closed > 1) extra.push_back(i);
-    stack.contours.push_back(std::move(kept));
+    if (c.closed > 1) extra.push_back(i);
+    areas.push_back(c.area);
+    stack.contours.push_back(std::move(c.kept));
+  }
+  // Where the mesh ends in a flat or blunt face, the half spacing beyond the outer planes holds
+  // real volume: a plane just inside each end (2% of a spacing) closes the solid there when its
+  // curve is still a quarter of the next plane's area or more. A tapering tip has no such curve
+  // and is left as it is (the volume beyond the outer plane is then small).
+  std::vector<std::string> end_notes;
+  for (int end = 0; end < 2; ++end) {
+    const double t = end == 0 ? t0 + 0.02 * h : t1 - 0.02 * h;
+    Cut c = cut_at(t);
+    const double next = end == 0 ? areas.front() : areas.back();
+    if (c.kept.size() < 3 || !(c.area >= 0.25 * next)) continue;
+    end_notes.push_back(std::string(end == 0 ? "start" : "end"));
+    if (end == 0)
+      stack.contours.insert(stack.contours.begin(), std::move(c.kept));
+    else
+      stack.contours.push_back(std::move(c.kept));
   }
   stack.fail_contour = [&](int i, const std::string& why) {
     throw DataError(file, "", "plane " + std::to_string(i) + ": " + why);
@@ -262,10 +285,18 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
   FitBlock block;
   stack.shape = choose_shape(block, options, {1, 2, 2}, file);
   stack.smoothing = contour_smoothing(options, file);
-  stack.outline_scale = mean_edge;
-  stack.outline_what = "the mesh's mean edge";
-  stack.tolerance = 0.2 * mean_edge;
-  stack.tolerance_what = "a fifth of the mesh's mean edge";
+  // The outlines' resolution is the slices' own mean edge: the mesh's edges along the axis (a
+  // long prism side, say) say nothing of the detail around a section.
+  double slice_edge = 0;
+  std::size_t slice_edges = 0;
+  for (const auto& c : stack.contours)
+    for (std::size_t j = 0; j < c.size(); ++j, ++slice_edges)
+      slice_edge += glm::length(c[(j + 1) % c.size()] - c[j]);
+  slice_edge /= static_cast<double>(std::max<std::size_t>(slice_edges, 1));
+  stack.outline_scale = slice_edge;
+  stack.outline_what = "the slices' mean edge";
+  stack.tolerance = 0.2 * slice_edge;
+  stack.tolerance_what = "a fifth of the slices' mean edge";
   FitResult r = fit_contour_stack(stack, options);
 
   std::vector<std::string> ours;
@@ -284,6 +315,10 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
                      " separate pieces; each plane keeps its largest curve, while the mesh volume "
                      "counts every piece");
   }
+  if (!end_notes.empty())
+    ours.push_back("the mesh ends bluntly at its " + end_notes.front() +
+                   (end_notes.size() > 1 ? " and " + end_notes.back() : std::string()) +
+                   ": a plane 2% of a spacing inside closes the solid there");
   if (!extra.empty())
     ours.push_back(
         "WARNING: kept the largest closed curve of each plane; left out others on planes " +

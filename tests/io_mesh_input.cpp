@@ -226,3 +226,87 @@ TEST(MeshInput, BadMeshes) {
   expect_data_error(ok, "3 contours cannot carry degree 3", o);
   expect_data_error(tmp_dir() / "absent.stl", "no such file");
 }
+
+// An elliptic prism (a = 15, b = 9 mm, 60 mm long) whose outline has edges from 0.3 to 9 mm
+// (30:1, as real exported meshes have), closed by fans to the cap centres; and the same mesh 2 m
+// away. Interpolating such a slice was singular; the fitted solid must keep the mesh's exact
+// volume (polygon area x length) within 0.5% (measured -0.09%), be fold-free by the sampled det J,
+// and the far one be the near one translated (the fit runs in a local frame).
+TEST(MeshInput, UnevenEdgesAnywhere) {
+  const double a = 15, b = 9, H = 60;
+  // Angular steps growing geometrically by 30^(1/35) then shrinking back: edges 30:1.
+  std::vector<double> step;
+  for (int j = 0; j < 36; ++j) step.push_back(std::pow(30.0, j / 35.0));
+  for (int j = 34; j >= 1; --j) step.push_back(step[j]);
+  double total = 0;
+  for (double x : step) total += x;
+  std::vector<Point> ring;
+  double phi = 0;
+  for (double x : step) {
+    ring.push_back(Point(a * std::cos(phi), b * std::sin(phi), 0));
+    phi += 2 * pi * x / total;
+  }
+  const int m = static_cast<int>(ring.size());
+  double shortest = INFINITY, longest = 0, area = 0;
+  for (int j = 0; j < m; ++j) {
+    const Point &p = ring[j], &q = ring[(j + 1) % m];
+    shortest = std::min(shortest, glm::length(q - p)),
+    longest = std::max(longest, glm::length(q - p));
+    area += 0.5 * (p.x * q.y - q.x * p.y);
+  }
+  ASSERT_GT(longest / shortest, 25);
+  const double exact = area * H;
+  BSplineSolid near;
+  for (const Vector shift : {Vector(0.0), Vector(-800, 1100, 1600)}) {
+    Mesh mesh;
+    for (int z = 0; z < 2; ++z)
+      for (const Point& p : ring) mesh.v.push_back(p + Vector(0, 0, z * H) + shift);
+    mesh.v.push_back(Point(0, 0, 0) + shift);
+    mesh.v.push_back(Point(0, 0, H) + shift);
+    const int c0 = 2 * m, c1 = 2 * m + 1;
+    for (int j = 0; j < m; ++j) {
+      const int k = (j + 1) % m;
+      mesh.t.push_back({j, k, m + k});
+      mesh.t.push_back({j, m + k, m + j});
+      mesh.t.push_back({c0, k, j});
+      mesh.t.push_back({c1, m + j, m + k});
+    }
+    const io::FitResult r = io::fit_input_file(write_mesh(mesh, "prism.obj"));
+    const double V = volume(r.solid), err = (V - exact) / exact;
+    std::printf("shift %.0f: volume %.6g (mesh %.6g, %+.3f%%), %zu contours\n", shift.z, V, exact,
+                100 * err, r.contours.size());
+    // 1e-6: the mesh reader keeps vertices in single precision (~1e-4 mm at 1.6 m).
+    EXPECT_NEAR(*r.report.source_volume, exact, 1e-6 * exact);
+    EXPECT_LT(std::abs(err), 0.005);
+    EXPECT_GT(jacobian_range(r.solid, 8).min, 0);
+    if (shift == Vector(0.0)) {
+      near = r.solid;
+      continue;
+    }
+    ASSERT_EQ(near.control_points().size(), r.solid.control_points().size());
+    double d = 0;
+    for (std::size_t i = 0; i < near.control_points().size(); ++i)
+      d = std::max(d, glm::length(r.solid.control_points()[i] - shift - near.control_points()[i]));
+    // Single-precision vertices again: 2 m away they move by up to ~1e-4 mm, so 1e-3 mm.
+    EXPECT_LT(d, 1e-3);
+  }
+}
+
+// A torus (genus 1) is refused by its Euler characteristic, quickly, with a clear message.
+TEST(MeshInput, GenusRefused) {
+  Mesh t;
+  const int U = 24, V = 12;
+  for (int i = 0; i < U; ++i)
+    for (int j = 0; j < V; ++j) {
+      const double u = 2 * pi * i / U, v = 2 * pi * j / V;
+      t.v.push_back(Point((20 + 6 * std::cos(v)) * std::cos(u),
+                          (20 + 6 * std::cos(v)) * std::sin(u), 6 * std::sin(v)));
+    }
+  const auto id = [&](int i, int j) { return (i % U) * V + (j % V); };
+  for (int i = 0; i < U; ++i)
+    for (int j = 0; j < V; ++j) {
+      t.t.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.t.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  expect_data_error(write_mesh(t, "torus.obj"), "genus 1");
+}

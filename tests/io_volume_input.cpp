@@ -19,6 +19,7 @@
 #include <vtkNew.h>
 #include <vtkXMLImageDataWriter.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -460,4 +461,66 @@ TEST(VolumeInput, BadVolumes) {
   io::FitOptions o;
   o.slices = 12;
   expect_data_error(ok, "--slices applies to a surface mesh", o);
+}
+
+// A staircase-pixelated elliptic cylinder (a = 24, b = 14 mm, 8 slices of 3 mm, one empty slice
+// at either end) at 1 and 0.25 mm pixels, and the same image moved 2 m away: the solid's volume
+// within 0.5% of the exact pi a b H (the label fills whole slabs, so H = 24 mm; measured +0.15%
+// and -0.41%), fold-free by the sampled det J, and the far copy the near one translated (to 1e-6 of
+// the size: the fit runs in a local frame, so only rounding differs).
+TEST(VolumeInput, StaircaseEllipseAnyPixelAnywhere) {
+  const double a = 24, b = 14, dz = 3, exact = pi * a * b * 8 * dz;
+  for (double h : {1.0, 0.25}) {
+    std::array<int, 3> dims{static_cast<int>(std::ceil(2 * (a + 3) / h)),
+                            static_cast<int>(std::ceil(2 * (b + 3) / h)), 10};
+    const Point centre((dims[0] - 1) * h / 2 + 0.3 * h, (dims[1] - 1) * h / 2 - 0.2 * h, 0);
+    BSplineSolid near;
+    // The far copy at 1 mm only: at 0.25 mm the surface fidelity alone takes seconds.
+    for (const Vector shift : {Vector(0.0), Vector(1200, -900, 1600)}) {
+      if (h < 1 && shift != Vector(0.0)) continue;
+      const Volume vol =
+          voxelise(dims, {h, h, dz}, Point(shift), glm::dmat3(1.0), [&](const Point& x) {
+            const Vector d = x - Point(shift) - centre;
+            const int k = static_cast<int>(std::lround((x.z - shift.z) / dz));
+            return k >= 1 && k <= 8 && d.x * d.x / (a * a) + d.y * d.y / (b * b) <= 1 ? 1 : 0;
+          });
+      const auto t0 = std::chrono::steady_clock::now();
+      const io::FitResult r = io::fit_input_file(write_volume(vol, "ellipse.nrrd"));
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double V = volume(r.solid), err = (V - exact) / exact;
+      std::printf("h %.3g shift %.0f: volume %.6g (exact %.6g, %+.3f%%), voxels %+.3f%%, %.2f s\n",
+                  h, shift.z, V, exact, 100 * err, 100 * (*r.report.source_volume / exact - 1),
+                  secs);
+      EXPECT_LT(std::abs(err), 0.005) << "h " << h;
+      EXPECT_GT(jacobian_range(r.solid, 8).min, 0);
+      if (shift == Vector(0.0)) {
+        near = r.solid;
+        continue;
+      }
+      ASSERT_EQ(near.control_points().size(), r.solid.control_points().size());
+      double d = 0;
+      for (std::size_t i = 0; i < near.control_points().size(); ++i)
+        d = std::max(d,
+                     glm::length(r.solid.control_points()[i] - shift - near.control_points()[i]));
+      EXPECT_LT(d, 1e-6 * 2 * a) << "h " << h;
+    }
+  }
+}
+
+// A label in the first slice of the image is cut by the field of view: a warning names that end.
+TEST(VolumeInput, FieldOfViewCutIsWarned) {
+  const Volume vol =
+      voxelise({30, 30, 20}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) {
+        const double dx = x.x - 14.5, dy = x.y - 14.5;
+        return x.z < 36.5 && dx * dx + dy * dy <= 100 ? 1 : 0;  // slices 0 to 18 of 0 to 19
+      });
+  const io::FitResult r = io::fit_input_file(write_volume(vol, "cut.nrrd"));
+  int first = 0, last = 0;
+  for (const auto& n : r.report.notes) {
+    first += n.find("WARNING") != std::string::npos && n.find("first slice") != std::string::npos;
+    last += n.find("last slice") != std::string::npos;
+  }
+  EXPECT_EQ(first, 1);
+  EXPECT_EQ(last, 0);  // slice 19 is empty: the label ends inside the image there
 }
