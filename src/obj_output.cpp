@@ -8,6 +8,7 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <iostream>
@@ -61,6 +62,27 @@ class CapturedErrors {
   bool log_was_on_, err_to_cerr_;
   std::ostringstream buffer_;
 };
+// For each point, the first point that coincides with it (within eps): the boundary faces are
+// tessellated one by one, so their seams (the closed v, the edges of the end caps, the collapsed
+// axis) repeat points. Sharing them makes the surface watertight, so bsfit reads its own .obj back
+// as a closed mesh.
+std::vector<std::size_t> weld(const std::vector<Point>& p, double eps) {
+  std::vector<std::size_t> order(p.size()), rep(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) order[i] = rep[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return p[a].x < p[b].x || (p[a].x == p[b].x && a < b);
+  });
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    const std::size_t i = order[a];
+    for (std::size_t b = a + 1; b < order.size() && p[order[b]].x - p[i].x <= eps; ++b) {
+      const std::size_t j = order[b];
+      if (rep[j] == j && glm::length(p[j] - p[i]) <= eps) rep[j] = rep[i];
+    }
+  }
+  // Representatives first in index order, so each point's representative is its smallest twin.
+  for (std::size_t i = 0; i < p.size(); ++i) rep[i] = std::min(rep[i], rep[rep[i]]);
+  return rep;
+}
 }  // namespace
 
 void write_obj(const std::filesystem::path& path, const Regions& regions,
@@ -77,13 +99,17 @@ void write_obj(const std::filesystem::path& path, const Regions& regions,
       throw Error(path.string() + ": " + e.what());
     }
     first_face.push_back(mesh.n_faces());
-    std::vector<ObjMesh::VertexHandle> vh;
-    vh.reserve(s.points.size());
+    const std::vector<std::size_t> rep = weld(s.points, 1e-9 * region.solid.model_size());
+    std::vector<ObjMesh::VertexHandle> vh(s.points.size());
     for (std::size_t n = 0; n < s.points.size(); ++n) {
-      vh.push_back(mesh.add_vertex(vec(s.points[n])));
-      mesh.set_normal(vh.back(), vec(s.normals[n]));
+      if (rep[n] != n) continue;
+      vh[n] = mesh.add_vertex(vec(s.points[n]));
+      mesh.set_normal(vh[n], vec(s.normals[n]));
     }
+    for (std::size_t n = 0; n < s.points.size(); ++n) vh[n] = vh[rep[n]];
     for (const auto& t : s.triangles) {
+      // A triangle whose corners welded together has no area left.
+      if (rep[t[0]] == rep[t[1]] || rep[t[1]] == rep[t[2]] || rep[t[0]] == rep[t[2]]) continue;
       if (mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid()) continue;
       // The half-edge structure refuses a triangle that would make a vertex or edge non-manifold
       // (possible where slivers were dropped around a collapsed edge); OBJ itself has no such

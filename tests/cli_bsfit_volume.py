@@ -76,10 +76,12 @@ for o in outs + [contours]:
 check(contours in s.get("outputs", []), "the contours file is listed among the outputs")
 saved = json.load(open(contours))
 check(saved["type"] == "contours" and len(saved["contours"]) == s.get("contours"), "contours file layout")
-# The saved contours are the ones fitted: fitting them again gives the same solid.
+# The saved contours are the ones fitted: fitting them again gives nearly the same solid. Not the
+# same to rounding: a contours file carries no pixel size, so the refit smooths each outline by
+# its median edge and takes half the median edge as its tolerance (measured: 0.25% apart), so 1%.
 code, out2, _ = run(a, "bsfit", contours, "-o", os.path.join(w, "again.json"), "--json")
 again = json.loads(out2) if code == 0 else {}
-check(abs(again.get("volume", 0) - s.get("volume", 1)) < 1e-9 * s.get("volume", 1),
+check(abs(again.get("volume", 0) - s.get("volume", 1)) < 1e-2 * s.get("volume", 1),
       f"refit of the saved contours: {again.get('volume')} vs {s.get('volume')}")
 leftovers = [f for f in os.listdir(w) if ".tmp" in f]
 check(not leftovers, f"no temporaries left: {leftovers}")
@@ -152,5 +154,29 @@ if os.path.exists(ta):
     check(abs(t.get("source_volume", 0) - 94374) < 1, f"TA voxel volume 94,374 mm^3: {t.get('source_volume')}")
 else:
     print(f"skipped the tibialis anterior: no {ta}")
+
+# The real anconeus (a quad mesh with uneven vertex spacing; it used to run without end), when the
+# shared data is there: it fits within the targets (volume 1% of the mesh's, boundary RMS
+# 1% of the mean section diameter, about 0.18 mm here), says how it chose its counts, prints no
+# progress when stderr is not a terminal, and its own .obj output is a closed mesh that fits again.
+anc = os.path.join(a.shared_data, "anconeus", "anconeus.obj")
+if os.path.exists(anc):
+    anc_obj = os.path.join(w, "anconeus-fit.obj")
+    code, out, err = run(a, "bsfit", anc, "-o", os.path.join(w, "anc.vtu"), "-o", anc_obj, "--json")
+    t = json.loads(out) if code == 0 else {}
+    check(abs(t.get("volume_error", 1)) < 0.01, f"anconeus volume within 1%: {t.get('volume_error')}")
+    check(t.get("surface_rms", 1) < 0.18, f"anconeus boundary RMS < 0.18 mm: {t.get('surface_rms')}")
+    check(not t.get("folded", True), f"anconeus unfolded (sampled): {t.get('detJ_min')}")
+    check(t.get("time", 99) < 5, f"anconeus under 5 s: {t.get('time')}")
+    check(any("chosen for a tolerance" in n for n in t.get("notes", [])), "anconeus counts explained")
+    check(err == "", f"no progress on a non-terminal stderr: {err!r}")
+    code, out, _ = run(a, "bsfit", anc_obj, "-o", os.path.join(w, "anc2.json"), "--json")
+    t2 = json.loads(out) if code == 0 else {}
+    check(abs(t2.get("volume_error", 1)) < 0.01, f"bsfit's own .obj fits again: {out[-400:]}")
+    code, out, _ = run(a, "bsfit", anc, "-o", os.path.join(w, "anc3.json"), "--tolerance", "0.05")
+    check("tolerance of 0.050 mm RMS (--tolerance" in out, f"--tolerance said: {out}")
+    refused("bad_tolerance", [anc, "--tolerance", "0"], ["--tolerance"])
+else:
+    print(f"skipped the anconeus: no {anc}")
 
 finish("cli_bsfit_volume")
