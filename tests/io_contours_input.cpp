@@ -98,7 +98,7 @@ TEST(ContoursInput, FitsACleanStack) {
   EXPECT_LE(*r.report.data_distance_rms, *r.report.data_distance_max);
   EXPECT_TRUE(r.solid.closed(1));
   EXPECT_FALSE(has_note(r.report, "reversed")) << all_notes(r.report);
-  EXPECT_TRUE(has_note(r.report, "chosen from the data")) << all_notes(r.report);
+  EXPECT_TRUE(has_note(r.report, "chosen for a tolerance")) << all_notes(r.report);
 }
 
 // Every repair is said: closing points, repeated points, reversed and rotated contours.
@@ -234,7 +234,7 @@ TEST(ContoursInput, FitBlockAndOverrides) {
   EXPECT_EQ(r.solid.distinct(1), 12);
   EXPECT_EQ(r.solid.distinct(2), 5);
   EXPECT_TRUE(has_note(r.report, "interpolate the contours (smoothing 0)")) << all_notes(r.report);
-  EXPECT_FALSE(has_note(r.report, "chosen from the data"));
+  EXPECT_FALSE(has_note(r.report, "chosen for a tolerance"));
   io::FitOptions o;
   o.control = std::array<int, 3>{3, 10, 4};
   o.settings["smoothing"] = 5;

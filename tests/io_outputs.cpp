@@ -209,27 +209,41 @@ TEST(Outputs, ObjReadsBackWithOpenMesh) {
   ASSERT_TRUE(OpenMesh::IO::read_mesh(mesh, path.string(), opt));
   EXPECT_TRUE(opt.check(OpenMesh::IO::Options::VertexNormal));
   const auto sf = bsolid::tessellate_surface(s, *o.resolution);
-  ASSERT_EQ(mesh.n_vertices(), sf.points.size());
-  ASSERT_EQ(mesh.n_faces(), sf.triangles.size());
-  // OpenMesh's OBJ writer goes through single precision (and 9 decimals): positions agree to
-  // float rounding, 2^-23 relative, plus the last printed decimal; unit normals to 1e-7.
-  for (const auto vh : mesh.vertices()) {
-    const Point& x = sf.points[vh.idx()];
-    const auto& y = mesh.point(vh);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(y[c], x[c], 1.2e-7 * std::abs(x[c]) + 1e-9);
-    const auto& n = mesh.normal(vh);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(n[c], sf.normals[vh.idx()][c], 1e-7);
-  }
-  // Same triangles, same winding (a face may start at any of its corners).
+  // The faces' seams share their vertices: fewer vertices than the tessellation's points, and the
+  // surface is closed (every edge has two faces), so bsfit can read it back as a muscle mesh.
+  const double eps = 1e-6 * s.model_size();
+  const auto same = [&](const Point& a, const Point& b) { return glm::length(a - b) <= eps; };
+  EXPECT_LT(mesh.n_vertices(), sf.points.size());
+  for (const auto eh : mesh.edges()) EXPECT_FALSE(mesh.is_boundary(eh)) << "edge " << eh.idx();
+  // Same triangles in the same order and winding, less those whose corners were welded together
+  // (a face may start at any of its corners). OpenMesh's OBJ writer goes through single precision
+  // (and 9 decimals): positions agree to float rounding, 2^-23 relative, plus the last decimal.
+  std::size_t k = 0;
   for (const auto fh : mesh.faces()) {
-    std::vector<std::size_t> got;
-    for (const auto v : fh.vertices()) got.push_back(static_cast<std::size_t>(v.idx()));
+    std::vector<Point> got;
+    for (const auto v : fh.vertices()) {
+      const auto& y = mesh.point(v);
+      got.push_back(Point(y[0], y[1], y[2]));
+      const auto& n = mesh.normal(v);
+      EXPECT_NEAR(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0, 1e-6);
+    }
     ASSERT_EQ(got.size(), 3u);
-    const auto& t = sf.triangles[fh.idx()];
-    std::vector<std::size_t> want(t.begin(), t.end());
-    std::rotate(got.begin(), std::min_element(got.begin(), got.end()), got.end());
-    std::rotate(want.begin(), std::min_element(want.begin(), want.end()), want.end());
-    EXPECT_EQ(got, want) << "face " << fh.idx();
+    const auto corners = [&](std::size_t t) {
+      return std::vector<Point>{sf.points[sf.triangles[t][0]], sf.points[sf.triangles[t][1]],
+                                sf.points[sf.triangles[t][2]]};
+    };
+    while (k < sf.triangles.size()) {
+      const auto c = corners(k);
+      if (!same(c[0], c[1]) && !same(c[1], c[2]) && !same(c[0], c[2])) break;
+      ++k;
+    }
+    ASSERT_LT(k, sf.triangles.size());
+    const auto want = corners(k++);
+    bool match = false;
+    for (int r = 0; r < 3; ++r)
+      match = match || (same(got[0], want[r]) && same(got[1], want[(r + 1) % 3]) &&
+                        same(got[2], want[(r + 2) % 3]));
+    EXPECT_TRUE(match) << "face " << fh.idx();
   }
 }
 
@@ -247,7 +261,16 @@ TEST(Outputs, ObjKeepsEveryTriangleOfAPinchedSurface) {
   ObjMesh mesh;
   ASSERT_TRUE(OpenMesh::IO::read_mesh(mesh, path.string()));
   EXPECT_EQ(mesh.n_faces(), sf.triangles.size());
-  EXPECT_GE(mesh.n_vertices(), sf.points.size());  // more only if corners had to be split
+  // At least one vertex per distinct point (counted here pairwise, 1e-6 of the size); more only
+  // if corners had to be split.
+  std::size_t distinct = 0;
+  for (std::size_t i = 0; i < sf.points.size(); ++i) {
+    bool seen = false;
+    for (std::size_t j = 0; j < i && !seen; ++j)
+      seen = glm::length(sf.points[i] - sf.points[j]) <= 1e-6 * s.model_size();
+    distinct += !seen;
+  }
+  EXPECT_GE(mesh.n_vertices(), distinct);
 }
 
 TEST(Outputs, LatticeReadsBackWithVtk) {

@@ -222,7 +222,7 @@ TEST(VolumeInput, EllipsoidConverges) {
 // pi r^2 L by Cavalieri) in .vti (with a direction matrix), .mha, .nii and .nii.gz (with a
 // rotation in the qform), slice spacing 2x the
 // pixel: the same shape from every reader, and its volume converges. Measured: 1 mm pixels
-// -5.3%, 0.5 mm -1.75% (first order: marching squares on a binary mask cuts the pixel corners,
+// -5.4%, 0.5 mm -1.8% (first order: marching squares on a binary mask cuts the pixel corners,
 // an area loss proportional to perimeter x pixel, large on this thin tube of radius 4 pixels).
 TEST(VolumeInput, BentTubeInEveryFormat) {
   const double r0 = 4, L = 40;
@@ -230,10 +230,12 @@ TEST(VolumeInput, BentTubeInEveryFormat) {
     const double cx = 6 * std::sin(pi * x.z / L);
     return x.z >= 0 && x.z <= L && (x.x - cx) * (x.x - cx) + x.y * x.y <= r0 * r0 ? 1 : 0;
   };
-  const double exact = pi * r0 * r0 * L;
   double last = INFINITY;
   for (double h : {1.0, 0.5}) {
     const std::array<double, 3> sp{h, h, 2 * h};
+    // The slices with centres at z = 0 .. L are labelled whole, and the solid runs to their outer
+    // faces: the voxels' tube is L + one slice long.
+    const double exact = pi * r0 * r0 * (L + sp[2]);
     const std::array<int, 3> dims{static_cast<int>(24 / h) + 1, static_cast<int>(12 / h) + 1,
                                   static_cast<int>(44 / sp[2]) + 1};
     const Point origin(-9, -6, -2);
@@ -300,10 +302,11 @@ TEST(VolumeInput, RealTibialisAnterior) {
 
   std::ifstream in(dir / "contours.json");
   const nlohmann::json ref = nlohmann::json::parse(in);
-  ASSERT_EQ(r.contours.size(), ref["contours"].size());
-  for (std::size_t i = 0; i < r.contours.size(); ++i) {
+  // The fitted contours are the file's and, first and last, the end ones moved half a slice out.
+  ASSERT_EQ(r.contours.size(), ref["contours"].size() + 2);
+  for (std::size_t i = 0; i < ref["contours"].size(); ++i) {
     std::vector<std::array<double, 3>> a, b;
-    for (const Point& p : r.contours[i]) a.push_back({p.x, p.y, p.z});
+    for (const Point& p : r.contours[i + 1]) a.push_back({p.x, p.y, p.z});
     for (const auto& p : ref["contours"][i]["points"])
       b.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
     // Exact: both are the edge midpoints of the same pixels, in the same order from the same
@@ -343,7 +346,7 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
   EXPECT_NE(notes.find("other pieces on slices 7, 8 and holes on slices 5, 6"), std::string::npos)
       << notes;
   EXPECT_NE(notes.find("sliced along k (--slice-axis)"), std::string::npos) << notes;
-  EXPECT_EQ(r.contours.size(), 10u);
+  EXPECT_EQ(r.contours.size(), 12u);  // 10 slices and a copy of each end one half a slice out
   EXPECT_GT(jacobian_range(r.solid).min, 0);
 }
 
