@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace {
@@ -64,6 +66,121 @@ TEST(SmoothCurve, RejectsBadArguments) {
   const auto p = noisy_arc(5);
   EXPECT_THROW(smooth_curve(p, 2, -1.0), Error);
   EXPECT_THROW(smooth_curve(std::vector<Point>(p.begin(), p.begin() + 2), 2, 1.0), Error);
+}
+
+// A pixel staircase: the outline marching squares gives of an ellipse (a = 20, b = 11 pixels,
+// centre off the grid) on a binary mask, i.e. the midpoints of the pixel edges where the mask
+// changes, in order. Built here by walking the mask's boundary cells.
+std::vector<Point> staircase_ellipse(double a, double b, double pixel, Point shift) {
+  const double cx = 0.37, cy = -0.21;
+  const auto in = [&](int i, int j) {
+    const double x = i + 0.5 - cx, y = j + 0.5 - cy;  // pixel centres, in pixels
+    return x * x / (a * a) + y * y / (b * b) <= 1;
+  };
+  // The boundary of the union of pixels as a polygon of pixel corners, counter-clockwise: for each
+  // column, the top and bottom of its run (an ellipse's columns are single runs).
+  const int I = static_cast<int>(a) + 2;
+  std::vector<Point> lower, upper;
+  for (int i = -I; i <= I; ++i) {
+    int lo = 1 << 20, hi = -(1 << 20);
+    for (int j = -I; j <= I; ++j)
+      if (in(i, j)) lo = std::min(lo, j), hi = std::max(hi, j + 1);
+    if (lo > hi) continue;
+    lower.push_back(Point(i, lo, 0)), lower.push_back(Point(i + 1, lo, 0));
+    upper.push_back(Point(i + 1, hi, 0)), upper.push_back(Point(i, hi, 0));
+  }
+  std::vector<Point> loop = lower;
+  loop.insert(loop.end(), upper.rbegin(), upper.rend());
+  // Corners to edge midpoints (what marching squares at 0.5 returns), without repeats.
+  std::vector<Point> out;
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const Point m = 0.5 * (loop[k] + loop[(k + 1) % loop.size()]);
+    if (out.empty() || glm::length(m - out.back()) > 1e-12) out.push_back(m);
+  }
+  if (glm::length(out.front() - out.back()) < 1e-12) out.pop_back();
+  for (Point& p : out) p = shift + pixel * p;
+  return out;
+}
+
+double area_in_plane(const BSplineCurve& c, int dense) {
+  double A2 = 0;
+  Point prev = c.evaluate(c.lower());
+  for (int k = 1; k <= dense; ++k) {
+    const Point cur = c.evaluate(c.lower() + (c.upper() - c.lower()) * k / dense);
+    A2 += prev.x * cur.y - cur.x * prev.y;
+    prev = cur;
+  }
+  return 0.5 * A2;
+}
+
+// Staircase outlines at 1 and 0.25 mm pixels (the same 20 x 11 mm ellipse), and 2 m away: the
+// fitted curve's area is the outline's within 0.5%, its vertex RMS within half a pixel, and the
+// far one is the near one translated (1e-9 of the size: the fit is solved about the vertex mean).
+TEST(ClosedCurveFit, StaircaseEllipse) {
+  const double A = std::numbers::pi * 20 * 11;
+  for (double pixel : {1.0, 0.25}) {
+    const double a = 20 / pixel, b = 11 / pixel;
+    const auto near_pts = staircase_ellipse(a, b, pixel, Point(0.0));
+    const auto far_pts = staircase_ellipse(a, b, pixel, Point(1200, -900, 1600));
+    const ClosedCurveFit near = approximate_closed_curve(near_pts, 2, 0.5 * pixel, 0.5 * pixel);
+    const ClosedCurveFit far = approximate_closed_curve(far_pts, 2, 0.5 * pixel, 0.5 * pixel);
+    // Against the outline's own polygon area (the data): the staircase's midpoints cut the pixel
+    // corners, 0.5% under the ellipse at 1 mm (the exact-volume check of the same shape through
+    // a label map is VolumeInput.StaircaseEllipseAnyPixelAnywhere).
+    double poly = 0;
+    for (std::size_t j = 0; j < near_pts.size(); ++j) {
+      const Point &p = near_pts[j], &q = near_pts[(j + 1) % near_pts.size()];
+      poly += 0.5 * (p.x * q.y - q.x * p.y);
+    }
+    EXPECT_NEAR(poly, A, 0.01 * A);  // the staircase is the ellipse to about a pixel's corner
+    EXPECT_NEAR(area_in_plane(near.curve, 4000), poly, 0.005 * poly) << "pixel " << pixel;
+    EXPECT_LE(near.rms, 0.5 * pixel);
+    ASSERT_EQ(near.count, far.count);
+    for (std::size_t i = 0; i < near.curve.control_points().size(); ++i)
+      EXPECT_LT(glm::length(far.curve.control_points()[i] - Point(1200, -900, 1600) -
+                            near.curve.control_points()[i]),
+                1e-9 * 2000);
+  }
+}
+
+// A polygon with edges from 0.3 to 9 (30:1) on an ellipse: interpolating its vertices is badly
+// conditioned; the fit is not, and keeps the polygon's area within 0.5% with its vertices within
+// a fifth of the mean edge.
+TEST(ClosedCurveFit, EdgesSpanning30To1) {
+  std::vector<double> step;
+  for (int j = 0; j < 36; ++j) step.push_back(std::pow(30.0, j / 35.0));
+  for (int j = 34; j >= 1; --j) step.push_back(step[j]);
+  double total = 0;
+  for (double x : step) total += x;
+  std::vector<Point> ring;
+  double phi = 0;
+  for (double x : step) {
+    ring.push_back(Point(15 * std::cos(phi), 9 * std::sin(phi), 0));
+    phi += 2 * std::numbers::pi * x / total;
+  }
+  double area = 0, L = 0, shortest = INFINITY, longest = 0;
+  for (std::size_t j = 0; j < ring.size(); ++j) {
+    const Point &p = ring[j], &q = ring[(j + 1) % ring.size()];
+    area += 0.5 * (p.x * q.y - q.x * p.y), L += glm::length(q - p);
+    shortest = std::min(shortest, glm::length(q - p)),
+    longest = std::max(longest, glm::length(q - p));
+  }
+  ASSERT_GT(longest / shortest, 25);
+  const double mean = L / ring.size();
+  const ClosedCurveFit f = approximate_closed_curve(ring, 2, 0.5 * mean, 0.2 * mean);
+  EXPECT_NEAR(area_in_plane(f.curve, 4000), area, 0.005 * area);
+  EXPECT_LE(f.rms, 0.2 * mean);
+}
+
+// Degenerate outlines are refused at once, never looped on.
+TEST(ClosedCurveFit, DegenerateRefusedQuickly) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Point P(1500, 20, -1600);
+  EXPECT_THROW(fit_closed_curve({P, P, P, P}, 2, 4, 0.1), Error);              // no length
+  EXPECT_THROW(fit_closed_curve({P, P + Vector(1, 0, 0)}, 2, 3, 0.1), Error);  // 2 points
+  EXPECT_THROW(fit_closed_curve({P, P + Vector(1, 0, 0), P + Vector(0, 1, 0)}, 2, 2, 0.1),
+               Error);  // fewer controls than the degree needs
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
 }
 
 }  // namespace
