@@ -19,6 +19,7 @@
 #include <vtkNew.h>
 #include <vtkXMLImageDataWriter.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -221,7 +222,7 @@ TEST(VolumeInput, EllipsoidConverges) {
 // pi r^2 L by Cavalieri) in .vti (with a direction matrix), .mha, .nii and .nii.gz (with a
 // rotation in the qform), slice spacing 2x the
 // pixel: the same shape from every reader, and its volume converges. Measured: 1 mm pixels
-// -5.3%, 0.5 mm -1.75% (first order: marching squares on a binary mask cuts the pixel corners,
+// -5.4%, 0.5 mm -1.8% (first order: marching squares on a binary mask cuts the pixel corners,
 // an area loss proportional to perimeter x pixel, large on this thin tube of radius 4 pixels).
 TEST(VolumeInput, BentTubeInEveryFormat) {
   const double r0 = 4, L = 40;
@@ -229,10 +230,12 @@ TEST(VolumeInput, BentTubeInEveryFormat) {
     const double cx = 6 * std::sin(pi * x.z / L);
     return x.z >= 0 && x.z <= L && (x.x - cx) * (x.x - cx) + x.y * x.y <= r0 * r0 ? 1 : 0;
   };
-  const double exact = pi * r0 * r0 * L;
   double last = INFINITY;
   for (double h : {1.0, 0.5}) {
     const std::array<double, 3> sp{h, h, 2 * h};
+    // The slices with centres at z = 0 .. L are labelled whole, and the solid runs to their outer
+    // faces: the voxels' tube is L + one slice long.
+    const double exact = pi * r0 * r0 * (L + sp[2]);
     const std::array<int, 3> dims{static_cast<int>(24 / h) + 1, static_cast<int>(12 / h) + 1,
                                   static_cast<int>(44 / sp[2]) + 1};
     const Point origin(-9, -6, -2);
@@ -299,10 +302,11 @@ TEST(VolumeInput, RealTibialisAnterior) {
 
   std::ifstream in(dir / "contours.json");
   const nlohmann::json ref = nlohmann::json::parse(in);
-  ASSERT_EQ(r.contours.size(), ref["contours"].size());
-  for (std::size_t i = 0; i < r.contours.size(); ++i) {
+  // The fitted contours are the file's and, first and last, the end ones moved half a slice out.
+  ASSERT_EQ(r.contours.size(), ref["contours"].size() + 2);
+  for (std::size_t i = 0; i < ref["contours"].size(); ++i) {
     std::vector<std::array<double, 3>> a, b;
-    for (const Point& p : r.contours[i]) a.push_back({p.x, p.y, p.z});
+    for (const Point& p : r.contours[i + 1]) a.push_back({p.x, p.y, p.z});
     for (const auto& p : ref["contours"][i]["points"])
       b.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
     // Exact: both are the edge midpoints of the same pixels, in the same order from the same
@@ -342,7 +346,7 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
   EXPECT_NE(notes.find("other pieces on slices 7, 8 and holes on slices 5, 6"), std::string::npos)
       << notes;
   EXPECT_NE(notes.find("sliced along k (--slice-axis)"), std::string::npos) << notes;
-  EXPECT_EQ(r.contours.size(), 10u);
+  EXPECT_EQ(r.contours.size(), 12u);  // 10 slices and a copy of each end one half a slice out
   EXPECT_GT(jacobian_range(r.solid).min, 0);
 }
 
@@ -460,4 +464,66 @@ TEST(VolumeInput, BadVolumes) {
   io::FitOptions o;
   o.slices = 12;
   expect_data_error(ok, "--slices applies to a surface mesh", o);
+}
+
+// A staircase-pixelated elliptic cylinder (a = 24, b = 14 mm, 8 slices of 3 mm, one empty slice
+// at either end) at 1 and 0.25 mm pixels, and the same image moved 2 m away: the solid's volume
+// within 0.5% of the exact pi a b H (the label fills whole slabs, so H = 24 mm; measured +0.15%
+// and -0.41%), fold-free by the sampled det J, and the far copy the near one translated (to 1e-6 of
+// the size: the fit runs in a local frame, so only rounding differs).
+TEST(VolumeInput, StaircaseEllipseAnyPixelAnywhere) {
+  const double a = 24, b = 14, dz = 3, exact = pi * a * b * 8 * dz;
+  for (double h : {1.0, 0.25}) {
+    std::array<int, 3> dims{static_cast<int>(std::ceil(2 * (a + 3) / h)),
+                            static_cast<int>(std::ceil(2 * (b + 3) / h)), 10};
+    const Point centre((dims[0] - 1) * h / 2 + 0.3 * h, (dims[1] - 1) * h / 2 - 0.2 * h, 0);
+    BSplineSolid near;
+    // The far copy at 1 mm only: at 0.25 mm the surface fidelity alone takes seconds.
+    for (const Vector shift : {Vector(0.0), Vector(1200, -900, 1600)}) {
+      if (h < 1 && shift != Vector(0.0)) continue;
+      const Volume vol =
+          voxelise(dims, {h, h, dz}, Point(shift), glm::dmat3(1.0), [&](const Point& x) {
+            const Vector d = x - Point(shift) - centre;
+            const int k = static_cast<int>(std::lround((x.z - shift.z) / dz));
+            return k >= 1 && k <= 8 && d.x * d.x / (a * a) + d.y * d.y / (b * b) <= 1 ? 1 : 0;
+          });
+      const auto t0 = std::chrono::steady_clock::now();
+      const io::FitResult r = io::fit_input_file(write_volume(vol, "ellipse.nrrd"));
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double V = volume(r.solid), err = (V - exact) / exact;
+      std::printf("h %.3g shift %.0f: volume %.6g (exact %.6g, %+.3f%%), voxels %+.3f%%, %.2f s\n",
+                  h, shift.z, V, exact, 100 * err, 100 * (*r.report.source_volume / exact - 1),
+                  secs);
+      EXPECT_LT(std::abs(err), 0.005) << "h " << h;
+      EXPECT_GT(jacobian_range(r.solid, 8).min, 0);
+      if (shift == Vector(0.0)) {
+        near = r.solid;
+        continue;
+      }
+      ASSERT_EQ(near.control_points().size(), r.solid.control_points().size());
+      double d = 0;
+      for (std::size_t i = 0; i < near.control_points().size(); ++i)
+        d = std::max(d,
+                     glm::length(r.solid.control_points()[i] - shift - near.control_points()[i]));
+      EXPECT_LT(d, 1e-6 * 2 * a) << "h " << h;
+    }
+  }
+}
+
+// A label in the first slice of the image is cut by the field of view: a warning names that end.
+TEST(VolumeInput, FieldOfViewCutIsWarned) {
+  const Volume vol =
+      voxelise({30, 30, 20}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) {
+        const double dx = x.x - 14.5, dy = x.y - 14.5;
+        return x.z < 36.5 && dx * dx + dy * dy <= 100 ? 1 : 0;  // slices 0 to 18 of 0 to 19
+      });
+  const io::FitResult r = io::fit_input_file(write_volume(vol, "cut.nrrd"));
+  int first = 0, last = 0;
+  for (const auto& n : r.report.notes) {
+    first += n.find("WARNING") != std::string::npos && n.find("first slice") != std::string::npos;
+    last += n.find("last slice") != std::string::npos;
+  }
+  EXPECT_EQ(first, 1);
+  EXPECT_EQ(last, 0);  // slice 19 is empty: the label ends inside the image there
 }

@@ -34,6 +34,10 @@ struct FitOptions {
   /// enclosed volume) and the number of slicing planes (--slices).
   std::optional<Vector> axis;
   std::optional<int> slices;
+  /// Contour stacks (contours, label volumes, meshes): the geometric tolerance the control counts
+  /// are chosen for, in the input's units (--tolerance; default: half the in-plane pixel for a
+  /// label volume, a fifth of the mean edge for a mesh, half the median edge for contours).
+  std::optional<double> tolerance;
   /// When the fold certificate finds a fold in a fit of contours (a contours file, a label volume, a
   /// mesh), move control points as little as possible until it proves none (io/untangle.hpp); the
   /// notes say how far the boundary moved (--no-untangle: off). Fibre-set and profile fits are
