@@ -26,6 +26,7 @@
 #include <bsolid/detail/parallel.hpp>
 #include <bsolid/fit.hpp>
 #include <bsolid/interpolate.hpp>
+#include <bsolid/section_map.hpp>
 #include <bsolid/solid.hpp>
 
 #include <Eigen/Core>
@@ -34,8 +35,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -96,6 +99,10 @@ inline PlanarContour analyse_contour(std::span<const Point> pts) {
   return c;
 }
 
+/// Triangulates a counter-clockwise section polygon for its mean-value map (the io layer's
+/// bsolid::io::triangulate_section; the core has no triangulator).
+using SectionTriangulator = std::function<SectionMesh(const std::vector<Point2>& polygon)>;
+
 /// The smoothing weight ContourCvsf uses unless told otherwise; see ContourCvsfOptions::smoothing.
 inline constexpr double kDefaultContourSmoothing = 2.0;
 
@@ -118,6 +125,18 @@ struct ContourCvsfOptions {
   /// clamped to [64, 128]. The shift is then refined continuously, so the result does not depend
   /// on where the input's samples start.
   int resolution = 0;
+  /// The map from u to each slice. Radial is the paper's CVSF (axis(w) + u (profile_v(w) -
+  /// axis(w))), which folds wherever a section is not star-shaped about its centroid. With a
+  /// mean-value map on any slice, CVSF(u, v, w) is the smoothing spline along w through the
+  /// slices' points M_i(u, v) (the same construction as profile_v, which is the case u = 1), and
+  /// u = 0 runs through the maps' centres.
+  SectionMapKind section_map = SectionMapKind::Radial;
+  /// Required unless section_map is Radial.
+  SectionTriangulator triangulate;
+  /// Arclength samples of each contour curve that bound its section polygon (the map's boundary
+  /// is that polygon; the gap to the curve, a sagitta of O(1 / samples^2), is added back in
+  /// proportion to u).
+  int section_samples = 256;
 };
 
 /// Closest point on the face u = 1 of a solid (v closed, w clamped to [0, 1]) to p: damped
@@ -275,11 +294,13 @@ class ContourCvsf {
     std::vector<Point> centroids(n);
     for (int i = 0; i < n; ++i) centroids[i] = contours_[i].plane.centroid;
     axis_ = ArclengthCurve(smooth_curve(centroids, options.profile_degree, options.smoothing));
+    build_section_maps();
   }
 
   Axes3 closed() const { return {false, true, false}; }
 
   Point operator()(double u, double v, double w) const {
+    if (mapped_) return mapped_curve(u, v).at_fraction(std::clamp(w, 0.0, 1.0));
     const Point a = axis(w);
     return a + u * (profile_curve(v).at_fraction(std::clamp(w, 0.0, 1.0)) - a);
   }
@@ -289,6 +310,20 @@ class ContourCvsf {
                                  const std::vector<double>& ws) const {
     const std::size_t nu = us.size(), nv = vs.size(), nw = ws.size();
     std::vector<Point> out(nu * nv * nw), a(nw);
+    if (mapped_) {
+      // One curve along w per (u, v).
+      parallel_for(static_cast<std::ptrdiff_t>(nu * nv), 1,
+                   [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+                     for (std::ptrdiff_t ij = b; ij < e; ++ij) {
+                       const std::size_t i = static_cast<std::size_t>(ij) % nu,
+                                         j = static_cast<std::size_t>(ij) / nu;
+                       const ArclengthCurve c = mapped_curve(us[i], vs[j]);
+                       for (std::size_t k = 0; k < nw; ++k)
+                         out[(k * nv + j) * nu + i] = c.at_fraction(std::clamp(ws[k], 0.0, 1.0));
+                     }
+                   });
+      return out;
+    }
     for (std::size_t k = 0; k < nw; ++k) a[k] = axis(ws[k]);
     parallel_for(static_cast<std::ptrdiff_t>(nv), 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
       for (std::ptrdiff_t j = b; j < e; ++j) {
@@ -301,6 +336,30 @@ class ContourCvsf {
       }
     });
     return out;
+  }
+
+  /// Which map each slice uses (Radial or MeanValue; all Radial unless options().section_map says
+  /// otherwise).
+  const std::vector<SectionMapKind>& section_maps_used() const { return used_; }
+  /// Slice i's mean-value map in its plane's (e1, e2) coordinates about plane.mean, if it has one.
+  const std::optional<SectionMap>& section_map(std::size_t i) const { return maps_[i]; }
+  /// M_i(u, v): the point of slice i at (u, v) under the map it uses (u = 1: C_i(v)).
+  Point slice_point(std::size_t i, double u, double v) const {
+    const Contour& c = contours_[i];
+    const Point rim = contour_point(i, v);
+    if (!maps_[i]) return c.plane.centroid + u * (rim - c.plane.centroid);
+    const auto lift = [&](const Point2& p) {
+      return c.plane.mean + p[0] * c.plane.e1 + p[1] * c.plane.e2;
+    };
+    const SectionMap& m = *maps_[i];
+    return lift(m(u, v)) + u * (rim - lift(m(1.0, v)));
+  }
+  /// The curve along w through M_i(u, v), i = 0 .. n - 1, as profile_curve builds it (with a
+  /// mean-value map, CVSF(u, v, w) is this curve at arclength fraction w).
+  ArclengthCurve mapped_curve(double u, double v) const {
+    std::vector<Point> p(contours_.size());
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = slice_point(i, u, v);
+    return ArclengthCurve(smooth_curve(p, options_.profile_degree, options_.smoothing));
   }
 
   std::size_t size() const { return contours_.size(); }
@@ -352,7 +411,7 @@ class ContourCvsf {
 
   /// Control counts from the data, for degrees (pu, pv, pw):
   /// - u: 3. The CVSF is linear in u, so any count >= 2 reproduces it exactly; 3 gives one layer
-  ///   of interior control points to deform.
+  ///   of interior control points to deform. 5 when a slice has a mean-value map (not linear in u).
   /// - v: the contours' complexity: the smallest even count from 8 at which every contour, replaced
   ///   by the closed degree-pv interpolant of that many arclength samples, keeps its points within
   ///   1% of the contours' mean equivalent diameter (RMS over all points; 2 sqrt(area / pi)) and
@@ -363,7 +422,9 @@ class ContourCvsf {
   std::array<int, 3> default_counts(const std::array<int, 3>& degrees = {1, 2, 2}) const {
     const auto lim = count_limits();
     const int n = static_cast<int>(contours_.size());
-    const int nu = std::max(3, degrees[0] + 1);
+    // A mean-value map bends the u lines (around a bone, into an L's arm): 5 layers with degree
+    // 2 keep the crescent and L stacks of tests/io_section_mesh.cpp fold-free, 3 fold.
+    const int nu = std::max(mapped_ ? 5 : 3, degrees[0] + 1);
     int nv = std::max(8, degrees[1] + 1);
     nv += nv % 2;
     // The reference is the area inside the contour curves (a polygon's vertices lie on its curve,
@@ -520,8 +581,44 @@ class ContourCvsf {
     }
   }
 
+  // Each slice's map (after the re-indexing, so the polygon's first vertex is v = 0 and vertex k
+  // sits at v = k / samples, at angle 2 pi k / samples on the disk).
+  void build_section_maps() {
+    const std::size_t n = contours_.size();
+    maps_.assign(n, std::nullopt);
+    used_.assign(n, SectionMapKind::Radial);
+    mapped_ = false;
+    if (options_.section_map == SectionMapKind::Radial) return;
+    if (!options_.triangulate)
+      throw Error("contour CVSF: a mean-value section map needs a triangulator");
+    const int m = options_.section_samples;
+    if (m < 8) throw Error("contour CVSF: section_samples must be at least 8");
+    for (std::size_t i = 0; i < n; ++i) {
+      const PlanarContour& pl = contours_[i].plane;
+      std::vector<Point2> poly(m);
+      std::vector<double> t(m);
+      for (int k = 0; k < m; ++k) {
+        t[k] = double(k) / m;
+        poly[k] = pl.project(contour_point(i, t[k]));
+      }
+      if (options_.section_map == SectionMapKind::Auto &&
+          star_shaped_about(poly, pl.project(pl.centroid)))
+        continue;
+      try {
+        maps_[i].emplace(poly, options_.triangulate(poly), t);
+      } catch (const Error& e) {
+        throw Error("contour CVSF: section map of contour " + std::to_string(i) + ": " + e.what());
+      }
+      used_[i] = SectionMapKind::MeanValue;
+      mapped_ = true;
+    }
+  }
+
   ContourCvsfOptions options_;
   std::vector<Contour> contours_;
+  std::vector<std::optional<SectionMap>> maps_;
+  std::vector<SectionMapKind> used_;
+  bool mapped_ = false;  ///< some slice has a mean-value map
   ArclengthCurve axis_;
   int resolution_ = 64;
 };

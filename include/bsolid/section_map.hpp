@@ -48,6 +48,13 @@ struct SectionMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
+/// How u = 0 .. 1 runs across each slice of a contour CVSF (ContourCvsfOptions::section_map).
+enum class SectionMapKind {
+  Radial,     ///< centroid + u (C_i(v) - centroid): one-to-one only on star-shaped sections
+  MeanValue,  ///< the mean-value map of the unit disk onto the section (section_map.hpp)
+  Auto,       ///< Radial on slices star-shaped about their centroid, MeanValue on the others
+};
+
 namespace detail::section {
 inline double cross(const Point2& o, const Point2& a, const Point2& b) {
   return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
