@@ -12,6 +12,7 @@
 
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/section_mesh.hpp>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
@@ -185,12 +186,14 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
   const std::string& file = stack.file;
   FitReport report;
   report.units = stack.units;
-  const std::array<int, 3> degrees = stack.shape.degrees;
+  std::array<int, 3> degrees = stack.shape.degrees;
   std::optional<std::array<int, 3>> counts = stack.shape.counts;
   const ValueOrigin& count_origin = stack.shape.count_origin;
   ContourCvsfOptions cvsf_options;
   cvsf_options.profile_degree = degrees[2];
   cvsf_options.smoothing = stack.smoothing;
+  cvsf_options.section_map = options.section_map;
+  cvsf_options.triangulate = [](const std::vector<Point2>& p) { return triangulate_section(p); };
   const auto fail_stack = [&](const std::string& why) {
     stack.fail_stack(why);
     throw DataError(file, "", why);  // fail_stack throws; this keeps the compiler sure of it
@@ -231,6 +234,15 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     fail_stack(e.what());
   }
   const std::array<int, 3> limits = cvsf->count_limits();
+  std::vector<int> mapped;
+  for (int i = 0; i < n; ++i)
+    if (cvsf->section_maps_used()[i] == SectionMapKind::MeanValue) mapped.push_back(i);
+  // A mean-value map is not linear in u: degree 1 would need many more layers (measured in
+  // tests/io_section_mesh.cpp), so u becomes quadratic unless the degrees were given.
+  const bool raised_u = !mapped.empty() && degrees[0] < 2 &&
+                        stack.shape.degree_origin.path.empty() &&
+                        stack.shape.degree_origin.option.empty();
+  if (raised_u) degrees[0] = 2;
   const bool chosen = !counts;
   if (!counts) counts = cvsf->default_counts(degrees);
   for (int d = 0; d < 3; ++d) {
@@ -310,6 +322,17 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
           ", " + fixed(largest_mm, 2) + " " + report.units + ")");
     }
   }
+  if (!mapped.empty())
+    notes.push_back("section map: " + std::to_string(mapped.size()) + " of " + std::to_string(n) +
+                    " contours (" + list(mapped) +
+                    ") use a one-to-one mean-value map of the disk (u = 0 at its centre), " +
+                    (cvsf_options.section_map == SectionMapKind::Auto
+                         ? "since they are not star-shaped about their centroid; the others the "
+                           "radial map"
+                         : "as --section-map asked") +
+                    (raised_u ? "; degree 2 in u" : ""));
+  else if (cvsf_options.section_map == SectionMapKind::Auto)
+    notes.push_back("section map: radial (every contour is star-shaped about its centroid)");
   if (cvsf_options.smoothing > 0)
     notes.push_back("profile and axis curves are smoothing splines along w (smoothing " +
                     fixed(cvsf_options.smoothing, 3) +

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   std::optional<long long> label;
   std::string slice_axis, axis, save_contours;
   std::optional<int> slices;
+  std::string section_map = "auto";
   bool as_json = false;
   app.add_option("input", input, "input file: JSON with a \"type\", a label volume or a mesh")
       ->required()
@@ -82,6 +83,11 @@ int main(int argc, char** argv) {
                  "surface meshes: long axis X,Y,Z to slice across (default: principal axis)");
   app.add_option("--slices", slices, "surface meshes: number of slicing planes (default 40)")
       ->check(CLI::Range(3, 100000));
+  app.add_option("--section-map", section_map,
+                 "contour stacks: how u runs across each slice: radial (the paper), mean-value "
+                 "(one-to-one on any section) or auto (radial where a slice is star-shaped about "
+                 "its centroid; default)")
+      ->check(CLI::IsMember({"radial", "mean-value", "auto"}));
   app.add_option("--save-contours", save_contours,
                  "write the contours fitted (e.g. those extracted from a volume or mesh) as a "
                  "contours JSON file");
@@ -107,6 +113,9 @@ int main(int argc, char** argv) {
     if (!slice_axis.empty()) options.slice_axis = slice_axis[0] - 'i';
     if (!axis.empty()) options.axis = tools::parse_direction(axis, "--axis");
     options.slices = slices;
+    options.section_map = section_map == "radial"       ? SectionMapKind::Radial
+                          : section_map == "mean-value" ? SectionMapKind::MeanValue
+                                                        : SectionMapKind::Auto;
     options.sampling = at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
     io::OutputOptions out_options;
     if (!resolution.empty())

@@ -4,6 +4,7 @@
 // (Sect. 5, one solid per region), and the plug-ins that follow.
 #include <bsolid/fit.hpp>
 #include <bsolid/io/named_solid.hpp>
+#include <bsolid/section_map.hpp>
 #include <bsolid/solid.hpp>
 
 #include <array>
@@ -34,6 +35,10 @@ struct FitOptions {
   /// enclosed volume) and the number of slicing planes (--slices).
   std::optional<Vector> axis;
   std::optional<int> slices;
+  /// Contour stacks (contours, label volumes, meshes): how u runs across each slice (--section-map;
+  /// see ContourCvsfOptions::section_map). Auto keeps the paper's radial map on slices that are
+  /// star-shaped about their centroid and maps the others one-to-one.
+  SectionMapKind section_map = SectionMapKind::Auto;
 };
 
 /// What the fit did and how faithful it is, for the summary.
