@@ -132,7 +132,7 @@ struct ContourCvsfOptions {
   /// u = 0 runs through the maps' centres.
   SectionMapKind section_map = SectionMapKind::Radial;
   /// Required unless section_map is Radial.
-  SectionTriangulator triangulate;
+  SectionTriangulator triangulate = {};
   /// Arclength samples of each contour curve that bound its section polygon (the map's boundary
   /// is that polygon; the gap to the curve, a sagitta of O(1 / samples^2), is added back in
   /// proportion to u).
