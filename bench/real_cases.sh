@@ -3,7 +3,7 @@
 # volume against the source's own (voxels in view, or the closed mesh's volume), the RMS distance
 # of the contour points from the solid's boundary (meshes: the two-sided boundary-to-mesh RMS)
 # against the target (half the in-plane pixel for
-# a label map, 1% of the mean section diameter for a mesh), the sampled det J, wall time and peak
+# a label map, 1% of the mean section diameter for a mesh), the fold certificate (and untangling), wall time and peak
 # memory (/usr/bin/time -v), and the control counts chosen.
 #
 #   bench/real_cases.sh [BUILD_DIR] [DATA_DIR]
@@ -30,7 +30,7 @@ cases=(
   "TotalSeg 88|totalsegmentator-abdomen/example_seg.nii.gz|--label 88|3"
   "TotalSeg 89|totalsegmentator-abdomen/example_seg.nii.gz|--label 89|3"
 )
-printf "| case | control | volume vs source | RMS (target) | det J min (sampled) | time | memory |\n"
+printf "| case | control | volume vs source | RMS (target) | fold certificate | time | memory |\n"
 printf "|---|---|---|---|---|---|---|\n"
 for c in "${cases[@]}"; do
   IFS='|' read -r name input extra pixel <<<"$c"
@@ -67,8 +67,13 @@ if target is None:
     area = s["source_volume"] / length
     target = 0.01 * 2 * math.sqrt(area / math.pi)
 ok = "ok" if rms <= target else "MISSED"
-fold = "no fold" if s["detJ_min"] > 0 else "FOLDS"
+fold = "proven fold-free" if s["fold_free"] else ("FOLDED" if s.get("sign") == "folded" else "not proven")
+moved = [n for n in s["notes"] if "untangled by moving" in n or "untangling failed" in n]
+if moved:
+    import re
+    m = re.search(r"boundary moved at most ([0-9.e+-]+) mm, RMS ([0-9.e+-]+)", moved[0])
+    fold += f", untangled (boundary moved max {m.group(1)}, RMS {m.group(2)} mm)" if m else ", untangling failed"
 print(f"| {name} | {' x '.join(map(str, r['control_points']))} | {vtxt} | {rms:.3f} mm "
-      f"({target:.3f}, {ok}) | {s['detJ_min']:.4g} ({fold}) | {secs} | {kb / 1024:.0f} MB |")
+      f"({target:.3f}, {ok}) | {fold} | {secs} | {kb / 1024:.0f} MB |")
 PY
 done

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   std::string slice_axis, axis, save_contours;
   std::optional<int> slices;
   std::optional<double> tolerance;
+  std::string section_map = "auto";
   bool as_json = false;
   app.add_option("input", input, "input file: JSON with a \"type\", a label volume or a mesh")
       ->required()
@@ -90,6 +91,11 @@ int main(int argc, char** argv) {
                  "that meet it unfolded are chosen (default: half the in-plane pixel, a fifth of "
                  "a mesh's mean edge, half the contours' median edge)")
       ->check(bsolid::tools::check_positive);
+  app.add_option("--section-map", section_map,
+                 "contour stacks: how u runs across each slice: radial (the paper), mean-value "
+                 "(one-to-one on any section) or auto (radial where a slice is star-shaped about "
+                 "its centroid; default)")
+      ->check(CLI::IsMember({"radial", "mean-value", "auto"}));
   app.add_option("--save-contours", save_contours,
                  "write the contours fitted (e.g. those extracted from a volume or mesh) as a "
                  "contours JSON file");
@@ -119,6 +125,9 @@ int main(int argc, char** argv) {
     if (!axis.empty()) options.axis = tools::parse_direction(axis, "--axis");
     options.slices = slices;
     options.tolerance = tolerance;
+    options.section_map = section_map == "radial"       ? SectionMapKind::Radial
+                          : section_map == "mean-value" ? SectionMapKind::MeanValue
+                                                        : SectionMapKind::Auto;
     options.sampling = at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
     options.untangle = !no_untangle;
     io::OutputOptions out_options;

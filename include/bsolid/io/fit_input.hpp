@@ -4,6 +4,7 @@
 // (Sect. 5, one solid per region), and the plug-ins that follow.
 #include <bsolid/fit.hpp>
 #include <bsolid/io/named_solid.hpp>
+#include <bsolid/section_map.hpp>
 #include <bsolid/solid.hpp>
 
 #include <array>
@@ -43,6 +44,10 @@ struct FitOptions {
   /// notes say how far the boundary moved (--no-untangle: off). Fibre-set and profile fits are
   /// reported, not changed: their parameterisation is their fibres and curves.
   bool untangle = true;
+  /// Contour stacks (contours, label volumes, meshes): how u runs across each slice (--section-map;
+  /// see ContourCvsfOptions::section_map). Auto keeps the paper's radial map on slices that are
+  /// star-shaped about their centroid and maps the others one-to-one.
+  SectionMapKind section_map = SectionMapKind::Auto;
 };
 
 /// What the fit did and how faithful it is, for the summary.
