@@ -143,6 +143,7 @@ FitResult fit_contours_input(const Node& root, const FitOptions& options) {
   const Node fit = has_fit ? root["fit"] : root;
   if (has_fit && !fit.value.is_object()) fit.fail("expected an object");
   FitBlock block;
+  check_fit_keys(root, {"smoothing"});
   read_fit_block(root, block);
   ContourStack stack;
   stack.file = file;

@@ -4,6 +4,9 @@
 // errors that point at whichever of the two a bad value came from.
 #include "plugins.hpp"
 
+#include <bsolid/io/limits.hpp>
+
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <optional>
@@ -57,6 +60,19 @@ inline void read_fit_block(const Node& owner, FitBlock& b) {
   }
 }
 
+/// Fails on a key of owner's "fit" object other than control_points, degree and `extra`: a
+/// misspelt "smothing" would otherwise be ignored while the user believes it applied.
+inline void check_fit_keys(const Node& owner, const std::vector<std::string>& extra) {
+  if (!owner.has("fit") || !owner["fit"].value.is_object()) return;
+  const Node fit = owner["fit"];
+  std::string known = "control_points, degree";
+  for (const auto& k : extra) known += ", " + k;
+  for (const auto& [key, value] : fit.value.items())
+    if (key != "control_points" && key != "degree" &&
+        std::find(extra.begin(), extra.end(), key) == extra.end())
+      fit[key].fail("unknown key \"" + key + "\" in the fit block (known: " + known + ")");
+}
+
 /// The shape to fit: the command line over the file's block over the defaults. Degrees are
 /// checked here; counts (absent: the plug-in chooses) are the plug-in's to check against its data.
 struct ShapeChoice {
@@ -86,6 +102,18 @@ inline ShapeChoice choose_shape(const FitBlock& block, const FitOptions& options
   if (options.control) {
     s.counts = *options.control;
     s.count_origin = {"", "--control"};
+  }
+  // Before the plug-in samples its CVSF at that many points.
+  if (s.counts) {
+    const std::uint64_t n = saturating_product({(*s.counts)[0], (*s.counts)[1], (*s.counts)[2]});
+    if (n > limit_value(kControlPointLimit)) {
+      try {
+        check_limit(kControlPointLimit, n, file, s.count_origin.path);
+      } catch (const DataError& e) {
+        if (!s.count_origin.path.empty()) throw;
+        throw DataError(file, "", "--control: " + e.reason());
+      }
+    }
   }
   return s;
 }

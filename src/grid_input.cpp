@@ -2,6 +2,8 @@
 // control point, u fastest; the solid interpolates point (i, j, k) at u_max.
 #include "plugins.hpp"
 
+#include <bsolid/io/limits.hpp>
+
 namespace bsolid::io::detail {
 
 FitResult fit_grid_input(const Node& root, const FitOptions& options) {
@@ -28,8 +30,10 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options) {
                              std::to_string(spec.counts[d]) + " points cannot carry degree " +
                              std::to_string(spec.degrees[d]) + " (need at least degree + 1)");
   const Node pts = root["points"];
-  const std::size_t expected =
-      static_cast<std::size_t>(spec.counts[0]) * spec.counts[1] * spec.counts[2];
+  // Saturating: 3 counts near 2^31 wrap a 64-bit product round to a small number otherwise.
+  const std::uint64_t expected =
+      saturating_product({spec.counts[0], spec.counts[1], spec.counts[2]});
+  check_limit(kControlPointLimit, expected, root.file, root["counts"].path);
   pts.array();
   if (pts.size() != expected)
     pts.fail("expected " + std::to_string(spec.counts[0]) + " x " + std::to_string(spec.counts[1]) +

@@ -1,4 +1,5 @@
 #include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/limits.hpp>
 #include <bsolid/io/solid_file.hpp>
 
 #include "json_util.hpp"
@@ -19,7 +20,15 @@ namespace {
 // The solid keys (degree, periodic, knots, control_points) of `root`, the file's top level or one
 // entry of "regions".
 BSplineSolid read_solid_keys(const Node& root) {
-  const auto degree = root["degree"].fixed<3>([](Node n) { return n.integer(); });
+  // The basis evaluation keeps kMaxDegree + 1 values on the stack: a higher degree must not reach
+  // it.
+  const auto degree = root["degree"].fixed<3>([](Node n) {
+    const int p = n.integer();
+    if (p < 1 || p > kMaxDegree)
+      n.fail("degree " + std::to_string(p) + " is out of range (1 to " +
+             std::to_string(kMaxDegree) + ")");
+    return p;
+  });
   const auto periodic = root["periodic"].fixed<3>([](Node n) { return n.boolean(); });
   std::array<KnotVector, 3> kv;
   const Node knots = root["knots"];
@@ -40,8 +49,9 @@ BSplineSolid read_solid_keys(const Node& root) {
              std::to_string(kv[d].upper()) + "]");
   }
   const Node cp = root["control_points"];
+  const std::uint64_t expected = saturating_product({kv[0].size(), kv[1].size(), kv[2].size()});
+  check_limit(kControlPointLimit, expected, root.file, cp.path);
   std::vector<Point> q = cp.points();
-  const std::size_t expected = static_cast<std::size_t>(kv[0].size()) * kv[1].size() * kv[2].size();
   if (q.size() != expected)
     cp.fail("expected " + std::to_string(kv[0].size()) + " x " + std::to_string(kv[1].size()) +
             " x " + std::to_string(kv[2].size()) + " = " + std::to_string(expected) +
