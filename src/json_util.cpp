@@ -76,6 +76,26 @@ std::string locate_parse_failure(const std::string& text) {
   return loc.failed;
 }
 
+// The parser's message without its "[json.exception.parse_error.101] parse error at line 1, column
+// 7: " prefix (internal names a user cannot act on); the line and column are kept in our words.
+std::string parser_words(const json::exception& e) {
+  std::string m = e.what();
+  if (m.rfind("[json.exception.", 0) == 0) {
+    const std::size_t close = m.find("] ");
+    if (close != std::string::npos) m.erase(0, close + 2);
+  }
+  const std::string lead = "parse error at ";
+  if (m.rfind(lead, 0) == 0) {
+    const std::size_t colon = m.find(": ");
+    if (colon != std::string::npos)
+      m = m.substr(lead.size(), colon - lead.size()) + ": " + m.substr(colon + 2);
+  }
+  const std::string syntax = "syntax error while parsing ";
+  if (const std::size_t at = m.find(syntax); at != std::string::npos)
+    m.replace(at, syntax.size(), "in a JSON ");
+  return m;
+}
+
 }  // namespace
 
 json parse_json_file(const std::filesystem::path& path) {
@@ -87,18 +107,22 @@ json parse_json_file(const std::filesystem::path& path) {
 }
 
 json parse_json_text(const std::string& text, const std::filesystem::path& path) {
+  // The parser takes a NUL byte for the end of the text and would ignore whatever follows it.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw DataError(path.string(), "",
+                    "not valid JSON (byte " + std::to_string(nul + 1) +
+                        "): a NUL byte, which JSON text cannot contain (is this a binary file?)");
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
-    throw DataError(
-        path.string(), "",
-        std::string("not valid JSON (byte ") + std::to_string(e.byte) + "): " + e.what());
+    throw DataError(path.string(), "",
+                    "not valid JSON (byte " + std::to_string(e.byte) + "): " + parser_words(e));
   } catch (const json::exception& e) {
     // e.g. a number too large for a double (1e999): JSON has no infinity. Say where it is.
     const std::string where = locate_parse_failure(text);
     throw DataError(path.string(), where,
-                    where.empty() ? std::string("not readable JSON: ") + e.what()
-                                  : std::string("not a finite number: ") + e.what());
+                    where.empty() ? "not readable JSON: " + parser_words(e)
+                                  : "not a finite number: " + parser_words(e));
   }
 }
 

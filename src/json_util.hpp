@@ -6,7 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -31,7 +33,11 @@ struct Node {
     return {value.at(key), file, path + "/" + key};
   }
   Node operator[](std::size_t i) const {
-    return {value.at(i), file, path + "/" + std::to_string(i)};
+    if (!value.is_array()) fail(std::string("expected an array, got ") + value.type_name());
+    if (i >= value.size())
+      fail("expected at least " + std::to_string(i + 1) + " entries, got " +
+           std::to_string(value.size()));
+    return {value[i], file, path + "/" + std::to_string(i)};
   }
   std::size_t size() const { return value.size(); }
 
@@ -55,6 +61,11 @@ struct Node {
   int integer() const {
     if (!value.is_number_integer())
       fail(std::string("expected an integer, got ") + value.type_name());
+    // get<int>() wraps 4294967297 round to 1: refuse what an int cannot hold instead.
+    if (value.is_number_unsigned()
+            ? value.get<std::uint64_t>() > INT_MAX
+            : value.get<std::int64_t>() < INT_MIN || value.get<std::int64_t>() > INT_MAX)
+      fail("integer " + value.dump() + " is out of range");
     return value.get<int>();
   }
   bool boolean() const {
