@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bsdeform ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = bsolid::tools::parse_command_line(app, argc, argv, "bsdeform"))
+    return *code;
 
   return bsolid::tools::run_tool("bsdeform", [&] {
     using namespace bsolid;

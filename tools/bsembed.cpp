@@ -33,14 +33,15 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "the nested file (.json)")->required();
   app.add_option("--tolerance", tolerance,
                  "a point is inside when it is this close to the envelope, in its units "
-                 "(default 1e-9 of the envelope's size)")
+                 "(default 1e-9 of the envelope's size, or two float ulps for a single-precision "
+                 "input such as bsfit's .obj)")
       ->check(bsolid::tools::check_positive);
   app.add_flag("--allow-outside", allow_outside,
                "embed points outside the envelope at their nearest boundary point (a note), "
                "instead of refusing");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bsembed ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = bsolid::tools::parse_command_line(app, argc, argv, "bsembed")) return *code;
 
   return bsolid::tools::run_tool("bsembed", [&] {
     using namespace bsolid;
@@ -60,6 +61,10 @@ int main(int argc, char** argv) {
     }
     InversionOptions opt;
     opt.tolerance = tolerance;
+    // A file written in single precision (bsfit's .obj) is ~1e-6 off the solid it came from:
+    // the default tolerance (1e-9 of the size) would call its boundary points outside.
+    if (tolerance == 0 && f.inner.precision > 1e-9 * env.solid.model_size())
+      opt.tolerance = f.inner.precision;
     tools::progress("bsembed: inverting " + std::to_string(f.inner.points.size()) + " points");
     f.embedding = embed_points(env.solid, f.inner.points, opt);
     tools::progress_done();

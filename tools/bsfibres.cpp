@@ -63,14 +63,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sobol", "random", "grid"}));
   app.add_option("--seed", seed,
                  "random: the generator's seed (default 0); sobol: a digital shift from it (0: "
-                 "the plain sequence); grid: unused");
+                 "the plain sequence); grid: unused")
+      ->check(tools::check_whole_non_negative);
   app.add_option("--samples", samples, "points per fibre, evenly along its length (default 64)")
       ->check(CLI::Range(2, 100000));
   app.add_option("--line-of-action", line,
                  "direction X,Y,Z for the pennation angle (default: the principal long axis)");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bsfibres ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = tools::parse_command_line(app, argc, argv, "bsfibres")) return *code;
 
   return tools::run_tool("bsfibres", [&] {
     const auto start = std::chrono::steady_clock::now();

@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
                "sample the CVSF at the basis maxima u_max instead of a uniform grid");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bsfit ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = tools::parse_command_line(app, argc, argv, "bsfit")) return *code;
 
   return tools::run_tool("bsfit", [&] {
     const auto start = std::chrono::steady_clock::now();

@@ -128,8 +128,10 @@ int main(int argc, char** argv) {
   app.add_option("solid", input, "solid file (.json, format \"bsolid\")")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--density", density, "density in g/cm^3 (default 1.056, skeletal muscle)")
-      ->check(tools::check_positive);
+  // Upper bounds well above any tissue (bone ~2 g/cm^3) keep the mass and force finite.
+  app.add_option("--density", density,
+                 "density in g/cm^3 (default 1.056, skeletal muscle; at most 100)")
+      ->check(tools::check_positive_at_most(100));
   app.add_flag("--json", as_json, "print one JSON object instead of text");
   app.add_flag("--architecture", arch,
                "measure fibre length, pennation, PCSA and force on fibres traced in the solid");
@@ -138,19 +140,20 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
   app.add_option("--seeds", seeds, "architecture: seed points sobol (default), random or grid")
       ->check(CLI::IsMember({"sobol", "random", "grid"}));
-  app.add_option("--seed", seed, "architecture: random generator seed; for sobol a digital shift");
+  app.add_option("--seed", seed, "architecture: random generator seed; for sobol a digital shift")
+      ->check(tools::check_whole_non_negative);
   app.add_option("--line-of-action", line,
                  "architecture: direction X,Y,Z of the line of action (default: the principal "
                  "long axis of inertia)");
   app.add_option("--specific-tension", tension,
-                 "architecture: specific tension in N/cm^2 (default 60)")
-      ->check(tools::check_positive);
+                 "architecture: specific tension in N/cm^2 (default 60; at most 1000)")
+      ->check(tools::check_positive_at_most(1000));
   app.add_option("--sarcomere-length", sarcomere,
                  "architecture: measured sarcomere length in um; normalises fibre length to "
                  "2.7 um (optimal fibre length)")
       ->check(tools::check_positive);
   app.set_version_flag("--version", std::string("bsinfo ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = tools::parse_command_line(app, argc, argv, "bsinfo")) return *code;
 
   return tools::run_tool("bsinfo", [&] {
     const io::SolidsFile f = io::read_solids(input);

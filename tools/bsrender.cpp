@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
       ->check(tools::check_positive);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bsrender ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = tools::parse_command_line(app, argc, argv, "bsrender")) return *code;
 
   return tools::run_tool("bsrender", [&] {
     view::RenderOptions o;

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv, "the CSV (default: the .pvd's name with .csv)");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bssim ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = bsolid::tools::parse_command_line(app, argc, argv, "bssim")) return *code;
 
   return bsolid::tools::run_tool("bssim", [&] {
     using namespace bsolid;

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--solid", solid,
                  "write the last fitted solid at the end (.json .vtu .vtp .obj .vts)");
   app.set_version_flag("--version", std::string("bssketch ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = tools::parse_command_line(app, argc, argv, "bssketch")) return *code;
 
   return tools::run_tool("bssketch", [&] {
     view::SketchOptions o;

@@ -2,12 +2,16 @@
 
 #include <bsolid/errors.hpp>
 
+#include <CLI/CLI.hpp>
+
 #include <unistd.h>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
@@ -70,6 +74,23 @@ std::string check_non_negative(const std::string& text) {
   return check_number(text, true);
 }
 
+std::function<std::string(const std::string&)> check_positive_at_most(double most) {
+  return [most](const std::string& text) {
+    std::string why = check_number(text, false);
+    if (why.empty() && std::strtod(text.c_str(), nullptr) <= most) return why;
+    char range[64];
+    std::snprintf(range, sizeof range, "expected a number in (0, %g]", most);
+    return std::string(range) + ", got \"" + text + "\"";
+  };
+}
+
+std::string check_whole_non_negative(const std::string& text) {
+  const bool ok = !text.empty() && text.size() <= 20 &&
+                  text.find_first_not_of("0123456789") == std::string::npos &&
+                  (text.size() < 20 || text <= "18446744073709551615");
+  return ok ? "" : "expected a whole number >= 0, got \"" + text + "\"";
+}
+
 std::vector<double> parse_numbers(const std::string& text, std::size_t n, const std::string& what,
                                   const std::string& form) {
   std::vector<double> out;
@@ -101,13 +122,44 @@ std::array<int, 2> parse_size(const std::string& text) {
   return {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
 }
 
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // the help text, on stdout, exit 0
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // CLI11's own codes (105, 106, 109...) differ by kind; scripts need one code for "usage".
+    std::fprintf(stderr, "%s: usage error: %s (see %s --help)\n", tool, e.what(), tool);
+    return kExitUsage;
+  }
+  return std::nullopt;
+}
+
 int run_tool(const char* tool, const std::function<int()>& body) {
+  // Past a file size limit (ulimit -f) the kernel's default for SIGXFSZ kills the process in the
+  // middle of a write; ignored, the write fails with EFBIG and the staged write cleans up.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return body();
+  } catch (const std::invalid_argument& e) {
+    progress_done();
+    std::fprintf(stderr, "%s: usage error: %s (see %s --help)\n", tool, e.what(), tool);
+    return kExitUsage;
+  } catch (const std::bad_alloc&) {
+    progress_done();
+    std::fprintf(stderr,
+                 "%s: error: out of memory: the input asks for more than this machine can hold "
+                 "(lower the counts it asks for; README.md lists the limits)\n",
+                 tool);
+    return kExitData;
   } catch (const std::exception& e) {
     progress_done();
     std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
-    return 1;
+    return kExitData;
   }
 }
 

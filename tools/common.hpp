@@ -4,8 +4,13 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}
 
 namespace bsolid::tools {
 
@@ -21,6 +26,11 @@ bsolid::Vector parse_direction(const std::string& text,
 /// wrong (CLI11's own PositiveNumber accepts NaN and prints the whole double range).
 std::string check_positive(const std::string& text);
 std::string check_non_negative(const std::string& text);
+/// A check like check_positive with an upper bound: physical quantities (a density of 1e308
+/// g/cm^3) that would overflow the measures downstream are refused, naming the range.
+std::function<std::string(const std::string&)> check_positive_at_most(double most);
+/// For a seed read as an unsigned integer: CLI11 would read "-1" as 2^64 - 1.
+std::string check_whole_non_negative(const std::string& text);
 
 /// Parses "a,b,..." into exactly `n` finite numbers; throws std::invalid_argument naming `what`
 /// and `form` (e.g. "W,H").
@@ -30,8 +40,17 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t n, const 
 /// Parses "--size W,H" into whole pixel counts in 16..8192; throws std::invalid_argument.
 std::array<int, 2> parse_size(const std::string& text);
 
-/// Runs body(); prints a bsolid::Error (or any exception) as "TOOL: error: ..." and returns 1,
-/// 0 on success.
+/// Exit codes shared by the tools (README.md, docs/tools.md): 0 success, 1 bad data or a failed
+/// run, 2 a usage error (an unknown option, a missing argument, a malformed option value).
+inline constexpr int kExitData = 1;
+inline constexpr int kExitUsage = 2;
+
+/// Parses the command line with CLI11. Returns nothing when the tool should run; 0 after --help
+/// or --version; kExitUsage after printing "TOOL: usage error: ..." on stderr.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool);
+
+/// Runs body(); prints a bsolid::Error (or any exception) as "TOOL: error: ..." and returns 1
+/// (kExitUsage for std::invalid_argument, which the option parsers above throw), 0 on success.
 int run_tool(const char* tool, const std::function<int()>& body);
 
 /// True when stderr is a terminal (progress lines go there only then).
