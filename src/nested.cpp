@@ -8,6 +8,7 @@
 #include "json_util.hpp"
 #include "path_util.hpp"
 #include "plugins.hpp"
+#include "vtk_util.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -19,6 +20,7 @@
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -43,7 +45,9 @@ EmbeddedModel read_vtp(const std::filesystem::path& path) {
   vtkPolyData* poly = reader->GetOutput();
   if (!poly || reader->GetErrorCode() != 0 || poly->GetNumberOfPoints() == 0)
     throw DataError(file, "", "cannot read it as VTK XML PolyData with points");
+  detail::check_cell_ids(poly, file);
   EmbeddedModel m;
+  if (poly->GetPoints()->GetDataType() == VTK_FLOAT) m.precision = 1;  // marks: single precision
   m.source = path.filename().string();
   for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
     double x[3];
@@ -150,11 +154,17 @@ void write_poly_vtp(const std::filesystem::path& path, const NestedFile& f,
   for (const Point& u : f.embedding.material) mc->InsertNextTuple3(u.x, u.y, u.z);
   poly->GetPointData()->AddArray(mc);
   vtkNew<vtkXMLPolyDataWriter> w;
-  w->SetFileName(path.c_str());
+  // In memory first: VTK 9.1's XML writer crashes when a file write fails (disk full).
+  w->WriteToOutputStringOn();
   w->SetInputData(poly);
   w->SetDataModeToBinary();
   w->SetCompressorTypeToZLib();
   if (w->Write() == 0) throw Error(path.string() + ": cannot write the deformed model");
+  const std::string text = w->GetOutputString();
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out) throw Error(path.string() + ": cannot write the deformed model (disk full?)");
 }
 
 void write_poly_obj(const std::filesystem::path& path, const NestedFile& f,
@@ -185,6 +195,17 @@ EmbeddedModel finite_points(EmbeddedModel m, const std::filesystem::path& path) 
 
 }  // namespace
 
+namespace {
+// Two float ulps (2^-23 relative each) at the largest coordinate magnitude of `m`.
+EmbeddedModel single_precision(EmbeddedModel m) {
+  double largest = 0;
+  for (const Point& p : m.points)
+    largest = std::max({largest, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  m.precision = 2 * std::ldexp(largest, -23);
+  return m;
+}
+}  // namespace
+
 EmbeddedModel read_embeddable(const std::filesystem::path& path) {
   const std::string ext = detail::lower_extension(path);
   if (ext == ".json") {
@@ -197,9 +218,12 @@ EmbeddedModel read_embeddable(const std::filesystem::path& path) {
                       r.solid.control_points().end());
     return m;
   }
-  if (ext == ".vtp") return finite_points(read_vtp(path), path);
+  if (ext == ".vtp") {
+    EmbeddedModel m = finite_points(read_vtp(path), path);
+    return m.precision > 0 ? single_precision(std::move(m)) : m;
+  }
   if (ext == ".obj" && std::filesystem::is_regular_file(path) && obj_has_lines_only(path))
-    return finite_points(read_obj_lines(path), path);
+    return single_precision(finite_points(read_obj_lines(path), path));
   if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") {
     BoneMesh mesh = read_bone_mesh(path);
     EmbeddedModel m;
@@ -207,7 +231,7 @@ EmbeddedModel read_embeddable(const std::filesystem::path& path) {
     m.points = std::move(mesh.vertices);
     m.triangles = std::move(mesh.triangles);
     m.source = path.filename().string();
-    return m;
+    return single_precision(std::move(m));
   }
   throw DataError(
       path.string(), "",
@@ -279,6 +303,15 @@ NestedFile read_nested(const std::filesystem::path& path) {
     root["material_coordinates"].fail("expected " + std::to_string(n) +
                                       " entries, one per point, got " +
                                       std::to_string(f.embedding.material.size()));
+  // Material coordinates are parameters of the envelope: outside [0, 1] they would be evaluated
+  // off its knot vectors (bsembed writes them inside; a hand-edited file may not).
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point& m = f.embedding.material[i];
+    for (int d = 0; d < 3; ++d)
+      if (!(m[d] >= 0.0 && m[d] <= 1.0))
+        root["material_coordinates"][i][static_cast<std::size_t>(d)].fail(
+            "a material coordinate must lie in [0, 1]");
+  }
   f.embedding.residual.assign(n, 0.0);
   if (root.has("residuals") && root["residuals"].array().size() == n)
     for (std::size_t i = 0; i < n; ++i) f.embedding.residual[i] = root["residuals"][i].number();

@@ -4,16 +4,24 @@
 #include <bsolid/io/named_solid.hpp>
 #include <bsolid/types.hpp>
 
+#include <bsolid/errors.hpp>
+
 #include <vtkAlgorithm.h>
 #include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
 #include <vtkCommand.h>
+#include <vtkDataArray.h>
 #include <vtkDataObject.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkObject.h>
+#include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <string>
 
 #include <vector>
 
@@ -38,6 +46,46 @@ inline bool update_quietly(vtkAlgorithm* reader) {
   vtkObject::SetGlobalWarningDisplay(display);
   reader->RemoveObserver(tag);  // the flag lives on this stack frame only
   return flag.failed;
+}
+
+/// Throws DataError(file, ...) unless every cell of `cells` names points 0..points-1 and its
+/// offsets run from 0 up to the connectivity's length: VTK's XML readers take both as written,
+/// and a negative or too large id crashes a mapper or filter that follows.
+inline void check_cell_array(vtkCellArray* cells, vtkIdType points, const char* what,
+                             const std::string& file) {
+  if (!cells || cells->GetNumberOfCells() == 0) return;
+  vtkDataArray* conn = cells->GetConnectivityArray();
+  vtkDataArray* off = cells->GetOffsetsArray();
+  const vtkIdType n = conn->GetNumberOfValues(), m = off->GetNumberOfValues();
+  for (vtkIdType i = 0; i < m; ++i) {
+    const double o = off->GetComponent(i, 0);
+    if ((i == 0 && o != 0) || (i > 0 && o < off->GetComponent(i - 1, 0)) ||
+        (i == m - 1 && o != static_cast<double>(n)))
+      throw DataError(file, "",
+                      std::string("the ") + what + "' offsets are not increasing from 0 to " +
+                          std::to_string(n) + " (offset " + std::to_string(i) + ")");
+  }
+  for (vtkIdType i = 0; i < n; ++i) {
+    const double id = conn->GetComponent(i, 0);
+    if (id < 0 || id >= static_cast<double>(points))
+      throw DataError(file, "",
+                      std::string("the ") + what + " name point " +
+                          std::to_string(static_cast<long long>(id)) + ", but the file has " +
+                          std::to_string(points) + " points (0-based)");
+  }
+}
+
+/// check_cell_array on every cell array of a PolyData or UnstructuredGrid.
+inline void check_cell_ids(vtkDataObject* data, const std::string& file) {
+  if (auto* pd = vtkPolyData::SafeDownCast(data)) {
+    const vtkIdType n = pd->GetNumberOfPoints();
+    check_cell_array(pd->GetVerts(), n, "vertices", file);
+    check_cell_array(pd->GetLines(), n, "lines", file);
+    check_cell_array(pd->GetPolys(), n, "polygons", file);
+    check_cell_array(pd->GetStrips(), n, "strips", file);
+  } else if (auto* ug = vtkUnstructuredGrid::SafeDownCast(data)) {
+    check_cell_array(ug->GetCells(), ug->GetNumberOfPoints(), "cells", file);
+  }
 }
 
 /// A 3-component double array named `name` holding `v` (point data such as Normals).

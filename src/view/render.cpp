@@ -1,6 +1,7 @@
 // bsrender's drawing (include/bsolid/view/render.hpp): inputs to VTK poly data, actors, an off
 // screen window, a PNG.
 #include "../path_util.hpp"
+#include "../vtk_util.hpp"
 #include "scene.hpp"
 
 #include <bsolid/errors.hpp>
@@ -69,6 +70,7 @@ vtkSmartPointer<vtkDataObject> read_xml(const std::filesystem::path& path, const
     throw DataError(file, "",
                     std::string("VTK cannot read this ") + what + " file" +
                         (errors.text().empty() ? "" : " (VTK: " + errors.text() + ")"));
+  io::detail::check_cell_ids(out, file);
   return out;
 }
 
