@@ -38,10 +38,15 @@ void write_atomically(const std::filesystem::path& target,
   std::error_code ec;
   try {
     write(tmp);
-    fs::rename(tmp, target);
   } catch (...) {
     fs::remove(tmp, ec);
     throw;
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(tmp, ec);
+    throw Error(target.string() + ": cannot write: " + why);
   }
 }
 
@@ -62,8 +67,19 @@ void write_all_atomically(
       for (std::size_t at; (at = what.find(tmps[i].string())) != std::string::npos;)
         what.replace(at, tmps[i].string().size(), targets[i].string());
     throw Error(what);
+  } catch (...) {
+    for (const auto& t : tmps) std::filesystem::remove(t, ec);
+    throw;
   }
-  for (std::size_t i = 0; i < targets.size(); ++i) std::filesystem::rename(tmps[i], targets[i]);
+  // A rename can still fail (the target became a folder, another file system): no temporary of
+  // the outputs not yet renamed may stay behind.
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    std::filesystem::rename(tmps[i], targets[i], ec);
+    if (!ec) continue;
+    for (std::size_t j = i; j < tmps.size(); ++j) std::filesystem::remove(tmps[j], ec);
+    throw Error(targets[i].string() + ": cannot write: " + ec.message() +
+                (i ? " (the outputs before it on the command line were written)" : ""));
+  }
 }
 
 }  // namespace bsolid::io

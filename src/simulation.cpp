@@ -127,7 +127,8 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
     set("max_stress", c.max_stress, true);
     set("stiffness", c.stiffness, true);
     set("viscosity", c.viscosity, true);
-    set("bulk_modulus", c.bulk_modulus, true);
+    // Zero would drop the volume penalty, the one thing that keeps the volume (docs: "kept").
+    set("bulk_modulus", c.bulk_modulus, false);
     set("tau_act", c.hill.tau_act, false);
     set("tau_deact", c.hill.tau_deact, false);
     set("v_max", c.hill.v_max, false);
@@ -140,6 +141,35 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
   }
   return in;
 }
+
+namespace {
+// A file name as an XML attribute value: "r&d_0000.vtu" must be written r&amp;d_0000.vtu.
+std::string xml_attribute(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+}  // namespace
 
 std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& pvd,
                                                std::size_t count) {
@@ -186,8 +216,8 @@ void write_simulation(const std::filesystem::path& pvd, const std::filesystem::p
       out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
              "  <Collection>\n";
       for (std::size_t f = 0; f < count; ++f)
-        out << "    <DataSet timestep=\"" << times[f] << "\" file=\"" << vtus[f].filename().string()
-            << "\"/>\n";
+        out << "    <DataSet timestep=\"" << times[f] << "\" file=\""
+            << xml_attribute(vtus[f].filename().string()) << "\"/>\n";
       out << "  </Collection>\n</VTKFile>\n";
     } else {
       out << "time_s,activation,length_" << units << ",tendon_force_N,fibre_force_N,volume_"

@@ -30,6 +30,9 @@
 #include <vtkXMLStructuredGridWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -123,7 +126,9 @@ void write_xml(const std::filesystem::path& path, vtkDataObject* data, const cha
   writer->AddObserver(vtkCommand::ErrorEvent, on_error);
   // The pipeline executive reports the writer's failure once more, in a page of pipeline state.
   writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, on_error);
-  writer->SetFileName(path.c_str());
+  // VTK 9.1's XML writers crash (a free of uninitialised position arrays) when a write to the
+  // file fails mid-piece, as on a full disk: the document is built in memory and written here.
+  writer->WriteToOutputStringOn();
   writer->SetInputData(data);
   writer->SetDataModeToBinary();
   writer->SetCompressorTypeToZLib();
@@ -131,6 +136,13 @@ void write_xml(const std::filesystem::path& path, vtkDataObject* data, const cha
   if (writer->Write() == 0 || !log.text.empty())
     fail(path, std::string("cannot write the ") + what +
                    (log.text.empty() ? std::string() : " (VTK: " + log.text + ")"));
+  const std::string text = writer->GetOutputString();
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out)
+    fail(path, std::string("cannot write the ") + what + ": " + std::strerror(errno) +
+                   " (disk full or a file size limit?)");
 }
 
 }  // namespace

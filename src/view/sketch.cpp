@@ -2,6 +2,7 @@
 // fitted to them, a custom interactor style for picking, dragging and the keys.
 #include "scene.hpp"
 
+#include "../json_util.hpp"
 #include "../path_util.hpp"
 
 #include <bsolid/errors.hpp>
@@ -99,6 +100,7 @@ vtkStandardNewMacro(SketchStyle)
   explicit Sketch(const SketchOptions& o) : options_(o) {}
 
   SketchSummary run();
+  SketchSummary run_checked();  // run() once the paths are checked and the log is open
 
   // Called by the style.
   int point_near(int x, int y) const;
@@ -194,18 +196,14 @@ void Sketch::load() {
   for (const auto& b : options_.bones) bone_files_.push_back({b, options_.bone_scale});
   if (options_.profiles) {
     const std::string file = options_.profiles->string();
-    std::ifstream in(*options_.profiles);
-    if (!in) throw DataError(file, "", "cannot open the file for reading");
-    nlohmann::json doc;
-    try {
-      in >> doc;
-    } catch (const nlohmann::json::exception& e) {
-      throw DataError(file, "", std::string("not valid JSON: ") + e.what());
-    }
-    if (!doc.is_object() || doc.value("type", "") != "profiles")
+    // The inputs' parser: its messages name the byte, and a NUL byte does not end the text.
+    const nlohmann::json doc = io::detail::parse_json_file(*options_.profiles);
+    const io::detail::Node root{doc, file, ""};
+    if (!doc.is_object() || !doc.contains("type") || !doc["type"].is_string() ||
+        doc["type"] != "profiles")
       throw DataError(file, "/type", "not a profiles file (\"type\": \"profiles\")");
-    units_ = doc.value("units", "mm");
-    name_ = doc.value("name", "");
+    if (root.has("units")) units_ = root["units"].string();
+    if (root.has("name")) name_ = root["name"].string();
     if (doc.contains("fit")) fit_block_ = doc["fit"];
     const auto read = [&](const char* key) {
       std::vector<Point> out;
@@ -232,7 +230,8 @@ void Sketch::load() {
       for (const auto& b : doc["bones"]) {
         if (b.is_string())
           bone_files_.push_back({base / b.get<std::string>(), 1});
-        else if (b.is_object() && b.contains("file"))
+        else if (b.is_object() && b.contains("file") && b["file"].is_string() &&
+                 (!b.contains("scale") || b["scale"].is_number()))
           bone_files_.push_back({base / b["file"].get<std::string>(), b.value("scale", 1.0)});
         else
           throw DataError(file, "/bones",
@@ -352,6 +351,16 @@ int Sketch::point_near(int x, int y) const {
 }
 
 std::optional<Point> Sketch::pick(int x, int y, const char* what) {
+  // A replayed event can name any pixel; the depth read below must stay inside the window.
+  const int* window_size = window_->GetSize();
+  if (x < 0 || y < 0 || x >= window_size[0] || y >= window_size[1]) {
+    ++summary_.misses;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "miss: pixel (%d, %d) is outside the %dx%d window for the %s", x,
+                  y, window_size[0], window_size[1], what);
+    say(buf);
+    return std::nullopt;
+  }
   // Only the bones in the depth buffer, and the clipping planes tight around them (the paper's
   // precision remark: depth resolution shrinks as far / near grows).
   std::vector<vtkProp*> hidden;
@@ -699,9 +708,28 @@ SketchSummary Sketch::run() {
                       "not a vtkInteractorEventRecorder file (its first line is \"# StreamVersion "
                       "1.1\")");
   }
-  if (options_.log) log_.open(*options_.log);
   if (options_.size[0] < 64 || options_.size[1] < 64)
     throw Error("window size must be at least 64x64 pixels");
+  if (!options_.log) return run_checked();
+  // The log is staged like every output: a run that fails leaves an existing log as it was.
+  const std::filesystem::path tmp = io::temporary_beside(*options_.log);
+  log_.open(tmp);
+  if (!log_) throw Error(options_.log->string() + ": cannot write the log");
+  try {
+    SketchSummary s = run_checked();
+    log_.close();
+    if (!log_) throw Error(options_.log->string() + ": writing the log failed (disk full?)");
+    std::filesystem::rename(tmp, *options_.log);
+    return s;
+  } catch (...) {
+    log_.close();
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+}
+
+SketchSummary Sketch::run_checked() {
   load();
   if (!display_available()) throw Error("no X display to open a window on");
   build_scene();
