@@ -3,6 +3,7 @@
 // and CGAL's AABB tree for closest points and ray hits.
 #include <bsolid/errors.hpp>
 #include <bsolid/io/bone_mesh.hpp>
+#include <bsolid/io/limits.hpp>
 #include "cgal_triangles.hpp"
 #include "path_util.hpp"
 #include "vtk_util.hpp"
@@ -24,8 +25,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <map>
 #include <numeric>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -79,6 +84,183 @@ void add_polygons(BoneMesh& m, const std::vector<std::vector<int>>& faces,
       m.triangles.push_back(t);
     }
   }
+}
+
+// ---- header counts, checked before a reader allocates for them ----
+// The readers trust a header's counts: an OFF or PLY that claims 10^12 vertices (or -1, read as
+// 2^64 - 1) is allocated for before its data runs out, and a binary PLY without end_header is
+// searched to the end of the file and past it. Each count is held to the file's real length: the
+// fewest bytes an element can take in that encoding times the count must fit in what follows.
+
+[[noreturn]] void header_fail(const std::string& file, const std::string& why) {
+  throw DataError(file, "", why);
+}
+
+// A header count: a whole number >= 0 within the mesh limit.
+std::uint64_t header_count(const std::string& token, const char* what, const std::string& file) {
+  if (token.empty() || token.find_first_not_of("0123456789") != std::string::npos ||
+      token.size() > 18)
+    header_fail(file, std::string("the header's ") + what + " count \"" + token +
+                          "\" is not a whole number >= 0");
+  const std::uint64_t n = std::stoull(token);
+  check_limit(kMeshElementLimit, n, file);
+  return n;
+}
+
+void check_fits(std::uint64_t need, std::uint64_t have, const std::string& counts,
+                const std::string& file) {
+  if (need > have)
+    header_fail(file, "the header claims " + counts + ", which needs at least " +
+                          std::to_string(need) + " bytes, but the file has " +
+                          std::to_string(have) + " after its header (truncated?)");
+}
+
+void check_off_header(const std::filesystem::path& path, std::uint64_t size) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  std::string word;
+  std::vector<std::string> tokens;
+  bool binary = false;
+  // "[ST][C][N][4][n]OFF [BINARY]", then the counts, with '#' comments between.
+  while (tokens.size() < 4 && in >> word) {
+    if (word[0] == '#') {
+      std::getline(in, word);
+      continue;
+    }
+    if (tokens.empty() && word.find("OFF") == std::string::npos)
+      header_fail(file, "not an OFF file: it must start with OFF");
+    if (tokens.size() == 1 && word == "BINARY") {
+      binary = true;
+      break;
+    }
+    tokens.push_back(word);
+  }
+  // A binary OFF's counts are binary too; OpenMesh checks them against its own reads.
+  if (binary || tokens.empty() || tokens[0].find('4') != std::string::npos ||
+      tokens[0].find("nOFF") != std::string::npos)
+    return;
+  if (tokens.size() < 4) header_fail(file, "the OFF header ends before its vertex and face counts");
+  const std::uint64_t nv = header_count(tokens[1], "vertex", file);
+  const std::uint64_t nf = header_count(tokens[2], "face", file);
+  const auto at = in.tellg();
+  const std::uint64_t rest = at < 0 ? 0 : size - static_cast<std::uint64_t>(at);
+  // ASCII: a vertex is at least "0 0 0\n" (6 bytes), a face at least "0\n" (2).
+  check_fits(6 * nv + 2 * nf, rest,
+             std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces", file);
+}
+
+// Bytes of one PLY scalar type, 0 when unknown.
+int ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32")
+    return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
+    header_fail(file, "not a PLY file: its first line must be \"ply\"");
+  bool ascii = false, ended = false;
+  std::uint64_t need = 0, element_bytes = 0, count = 0, lines = 1;
+  std::string counts;
+  const auto close_element = [&] { need += count * element_bytes; };
+  // A header is a few hundred bytes; 64 KiB without end_header is not a header.
+  while (static_cast<std::uint64_t>(in.tellg()) < 65536 && std::getline(in, line)) {
+    ++lines;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "end_header") {
+      ended = true;
+      break;
+    }
+    if (key == "format") {
+      std::string f;
+      ls >> f;
+      ascii = f == "ascii";
+    } else if (key == "element") {
+      close_element();
+      std::string name, n;
+      ls >> name >> n;
+      count = header_count(n, ("\"" + name + "\" element").c_str(), file);
+      counts += (counts.empty() ? "" : ", ") + n + " " + name;
+      element_bytes = 0;
+    } else if (key == "property") {
+      std::string type;
+      ls >> type;
+      // ASCII: a number and a separator; binary: the type's size, or a list's count alone.
+      if (ascii)
+        element_bytes += 2;
+      else if (type == "list") {
+        std::string count_type;
+        ls >> count_type;
+        element_bytes += static_cast<std::uint64_t>(std::max(ply_type_size(count_type), 1));
+      } else {
+        element_bytes += static_cast<std::uint64_t>(std::max(ply_type_size(type), 1));
+      }
+    }
+  }
+  if (!ended)
+    header_fail(file, "the PLY header has no end_header line (within its first " +
+                          std::to_string(lines) + " lines / 64 KiB)");
+  close_element();
+  const auto at = in.tellg();
+  const std::uint64_t rest = at < 0 ? 0 : size - static_cast<std::uint64_t>(at);
+  check_fits(need, rest, counts, file);
+}
+
+void check_stl_header(const std::filesystem::path& path, std::uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  char head[84] = {};
+  in.read(head, sizeof head);
+  if (in.gcount() < 84) return;  // too short to be binary; OpenMesh reads (or refuses) ASCII
+  if (std::string(head, 5) == "solid") return;
+  std::uint32_t n = 0;
+  std::memcpy(&n, head + 80, 4);  // little-endian on every machine this builds for
+  check_limit(kMeshElementLimit, n, path.string());
+  check_fits(50ull * n, size - 84, std::to_string(n) + " triangles", path.string());
+}
+
+// NumberOfPoints / NumberOfPolys... of every <Piece>: within the limit, and for uncompressed
+// data within what the file can hold (a compressed block can shrink ~1000-fold, so only the limit
+// applies there).
+void check_vtp_header(const std::filesystem::path& path, std::uint64_t size) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  std::string head(65536, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const bool compressed = head.find("compressor=") != std::string::npos;
+  std::uint64_t points = 0;
+  for (const char* attr : {"NumberOfPoints=\"", "NumberOfVerts=\"", "NumberOfLines=\"",
+                           "NumberOfStrips=\"", "NumberOfPolys=\""}) {
+    for (std::size_t at = head.find(attr); at != std::string::npos; at = head.find(attr, at + 1)) {
+      const std::size_t from = at + std::strlen(attr), to = head.find('"', from);
+      if (to == std::string::npos) continue;
+      const std::string value = head.substr(from, to - from);
+      const std::string name(attr + 8, std::strlen(attr) - 10);
+      const std::uint64_t n = header_count(value, name.c_str(), file);
+      if (attr[8] == 'P' && attr[9] == 'o' && attr[10] == 'i') points += n;
+    }
+  }
+  // Uncompressed, a point is three numbers of at least 2 bytes each (ASCII "0 ").
+  if (!compressed) check_fits(6 * points, size, std::to_string(points) + " points", file);
+}
+
+void check_mesh_header(const std::filesystem::path& path, const std::string& ext) {
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec) return;  // the reader reports an unreadable file
+  if (ext == ".off") check_off_header(path, size);
+  if (ext == ".ply") check_ply_header(path, size);
+  if (ext == ".stl") check_stl_header(path, size);
+  if (ext == ".vtp") check_vtp_header(path, size);
 }
 
 BoneMesh read_openmesh(const std::filesystem::path& path) {
@@ -203,6 +385,7 @@ BoneMesh read_bone_mesh(const std::filesystem::path& path, double scale) {
   if (!std::filesystem::is_regular_file(path)) throw DataError(file, "", "no such file");
   if (!(scale > 0) || !std::isfinite(scale))
     throw DataError(file, "", "the scale must be a finite number > 0");
+  check_mesh_header(path, ext);
   BoneMesh m;
   if (ext == ".vtp") {
     m = read_vtp(path);
