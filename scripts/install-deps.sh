@@ -5,6 +5,7 @@ packages=(
   build-essential cmake ninja-build pkg-config python3
   libeigen3-dev libglm-dev libtbb-dev           # bsolid::core
   libvtk9-dev libcgal-dev libopenmesh-dev libceres-dev nlohmann-json3-dev libboost-dev  # bsolid::io
+  zlib1g-dev                                    # bsolid::io: length of compressed volumes
   libcli11-dev                                  # tools
   xvfb libgl1-mesa-dri                          # bsrender, bssketch: drawing without a display
   libgtest-dev libbenchmark-dev                 # tests and benchmarks

@@ -13,6 +13,8 @@ find_package(CGAL REQUIRED)
 find_package(OpenMesh REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres REQUIRED)
+# Compressed label volumes are inflated once to check their length (VTK fills a short one with 0).
+find_package(ZLIB REQUIRED)
 
 file(GLOB BSOLID_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bsolid_io ${BSOLID_IO_SOURCES})
@@ -20,7 +22,8 @@ add_library(bsolid::io ALIAS bsolid_io)
 set_target_properties(bsolid_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_compile_options(bsolid_io PRIVATE ${BSOLID_WARNINGS})
 target_link_libraries(bsolid_io PUBLIC bsolid_core
-  PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL OpenMeshCore Ceres::ceres ${VTK_LIBRARIES})
+  PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL OpenMeshCore Ceres::ceres ZLIB::ZLIB
+          ${VTK_LIBRARIES})
 target_compile_definitions(bsolid_io PRIVATE _USE_MATH_DEFINES)
 # OpenMesh and VTK are shared libraries the static bsolid_io needs at link time of its users.
 install(TARGETS bsolid_io EXPORT bsolidIoTargets

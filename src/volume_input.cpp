@@ -11,6 +11,7 @@
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkDiscreteMarchingCubes.h>
+#include <vtkDoubleArray.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkMatrix3x3.h>
@@ -26,8 +27,15 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkXMLImageDataReader.h>
 
+#include <bsolid/io/limits.hpp>
+
+#include <zlib.h>
+
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -94,11 +102,205 @@ std::vector<double> numbers_in(const std::string& text) {
   return v;
 }
 
+// ---- header and data checks made before a VTK reader runs (issue 15: the readers trust a
+// header's sizes, read "nan" spacing as 1, and fill a truncated compressed stream with zeros) ----
+
+// Every number in `text` ("(1,0,0) (0,1,0)", "1 1 7"): a token that is not a finite number is an
+// error naming `key`, not the end of the list (a "nan" spacing was read as no spacing, then 1).
+std::vector<double> strict_numbers(const std::string& text, const std::string& file,
+                                   const std::string& key) {
+  std::string t = text;
+  for (char& c : t)
+    if (c == '(' || c == ')' || c == ',') c = ' ';
+  std::istringstream s(t);
+  std::vector<double> v;
+  for (std::string token; s >> token;) {
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(x))
+      throw DataError(file, "", "\"" + key + "\": \"" + token + "\" is not a finite number");
+    v.push_back(x);
+  }
+  return v;
+}
+
+// Voxels of `dims` against the voxel limit (the product saturates instead of wrapping).
+void check_voxels(const std::vector<double>& dims, const std::string& file) {
+  std::array<std::int64_t, 3> n{};
+  for (int a = 0; a < 3; ++a)
+    n[a] = dims[a] < 9e18 ? static_cast<std::int64_t>(dims[a]) : INT64_MAX;
+  check_limit(kVoxelLimit, saturating_product(n), file);
+}
+
+// Bytes a gzip (or zlib, `gzip` false) stream of `in` from `at` inflates to, stopping once
+// `enough` is reached; throws when the stream is cut short or corrupt: zlib's readers in VTK take
+// the bytes that did inflate and leave the rest of the voxels 0.
+std::uint64_t inflated_length(const std::filesystem::path& path, std::uint64_t at,
+                              std::uint64_t enough, bool gzip) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(at));
+  z_stream z{};
+  // 15 + 32: zlib or gzip header, detected; 15: zlib only.
+  if (inflateInit2(&z, gzip ? 15 + 32 : 15) != Z_OK) throw Error(file + ": zlib failed to start");
+  std::vector<unsigned char> src(1 << 16), dst(1 << 18);
+  std::uint64_t out = 0;
+  int rc = Z_OK;
+  while (out < enough && rc != Z_STREAM_END) {
+    if (z.avail_in == 0) {
+      in.read(reinterpret_cast<char*>(src.data()), static_cast<std::streamsize>(src.size()));
+      z.avail_in = static_cast<uInt>(in.gcount());
+      z.next_in = src.data();
+      if (z.avail_in == 0) break;  // the file ends inside the stream
+    }
+    z.avail_out = static_cast<uInt>(dst.size());
+    z.next_out = dst.data();
+    rc = inflate(&z, Z_NO_FLUSH);
+    out += dst.size() - z.avail_out;
+    if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) {
+      inflateEnd(&z);
+      throw DataError(file, "",
+                      std::string("the compressed data is corrupt (zlib: ") +
+                          (z.msg ? z.msg : "error " + std::to_string(rc)) + ")");
+    }
+  }
+  inflateEnd(&z);
+  return out;
+}
+
+void check_inflated(const std::filesystem::path& path, std::uint64_t at, double need, bool gzip) {
+  const auto got = inflated_length(path, at, static_cast<std::uint64_t>(need), gzip);
+  if (static_cast<double>(got) < need)
+    throw DataError(path.string(), "",
+                    "the compressed data inflates to " + std::to_string(got) +
+                        " bytes, its sizes need " + std::to_string(static_cast<long long>(need)) +
+                        " (truncated?)");
+}
+
+// Where a NRRD's (or MetaImage's) attached data starts: after the blank line (NRRD) or the
+// ElementDataFile line (MetaImage).
+std::uint64_t data_start(const std::string& file, bool nrrd) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (nrrd ? (line.empty() || line == "\r") : line.rfind("ElementDataFile", 0) == 0) break;
+  }
+  const auto at = in.tellg();
+  return at < 0 ? std::filesystem::file_size(file) : static_cast<std::uint64_t>(at);
+}
+
+// An ASCII-encoded NRRD's voxels, read here: vtkNrrdReader takes its text for raw bytes.
+vtkSmartPointer<vtkImageData> read_ascii_nrrd(const std::string& file,
+                                              const std::vector<double>& sizes) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(data_start(file, true)));
+  const auto count = static_cast<vtkIdType>(sizes[0] * sizes[1] * sizes[2]);
+  vtkNew<vtkDoubleArray> values;
+  values->SetNumberOfTuples(count);
+  std::string token;
+  for (vtkIdType n = 0; n < count; ++n) {
+    if (!(in >> token))
+      throw DataError(file, "",
+                      "the ASCII data has " + std::to_string(n) + " values, its sizes need " +
+                          std::to_string(count));
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(x))
+      throw DataError(
+          file, "",
+          "value " + std::to_string(n) + " of the ASCII data, \"" + token + "\", is not a number");
+    values->SetValue(n, x);
+  }
+  if (in >> token)
+    throw DataError(
+        file, "",
+        "the ASCII data holds more values than its sizes (" + std::to_string(count) + ")");
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(static_cast<int>(sizes[0]), static_cast<int>(sizes[1]),
+                       static_cast<int>(sizes[2]));
+  image->GetPointData()->SetScalars(values);
+  return image;
+}
+
+// NIfTI-1 (348-byte) and NIfTI-2 (540-byte) headers: dim[0] in 1..7 and dims 1..3 >= 1 before
+// vtkNIFTIImageReader runs (dim[3] = 0 crashes it), and the voxels within the limit.
+void check_nifti_header(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  unsigned char h[540] = {};
+  int got = 0;
+  if (gzFile g = gzopen(file.c_str(), "rb")) {  // reads plain files too
+    got = gzread(g, h, sizeof h);
+    gzclose(g);
+  }
+  const auto i32 = [&](int at, bool swap) {
+    std::uint32_t v;
+    std::memcpy(&v, h + at, 4);
+    if (swap) v = __builtin_bswap32(v);
+    return static_cast<std::int32_t>(v);
+  };
+  int version = 0;
+  bool swap = false;
+  for (bool s : {false, true}) {
+    if (got >= 348 && i32(0, s) == 348) version = 1, swap = s;
+    if (got >= 540 && i32(0, s) == 540) version = 2, swap = s;
+  }
+  if (version == 0) throw DataError(file, "", "not a NIfTI file (sizeof_hdr is not 348 or 540)");
+  std::int64_t dim[8];
+  for (int a = 0; a < 8; ++a) {
+    if (version == 1) {
+      std::uint16_t v;
+      std::memcpy(&v, h + 40 + 2 * a, 2);
+      if (swap) v = __builtin_bswap16(v);
+      dim[a] = static_cast<std::int16_t>(v);
+    } else {
+      std::uint64_t v;
+      std::memcpy(&v, h + 16 + 8 * a, 8);
+      if (swap) v = __builtin_bswap64(v);
+      dim[a] = static_cast<std::int64_t>(v);
+    }
+  }
+  if (dim[0] < 3 || dim[0] > 7)
+    throw DataError(file, "",
+                    "dim[0] is " + std::to_string(dim[0]) + ": a label volume has 3 dimensions");
+  for (int a = 1; a <= 3; ++a)
+    if (dim[a] < 1)
+      throw DataError(file, "",
+                      "dim[" + std::to_string(a) + "] is " + std::to_string(dim[a]) +
+                          ": every axis needs at least one voxel");
+  check_limit(kVoxelLimit, saturating_product({dim[1], dim[2], dim[3]}), file);
+}
+
+// A VTI's WholeExtent within the voxel limit before vtkXMLImageDataReader allocates for it.
+void check_vti_header(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  std::string head(65536, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const std::string key = "WholeExtent=\"";
+  const std::size_t at = head.find(key);
+  if (at == std::string::npos) return;  // the reader says what is missing
+  const std::size_t end = head.find('"', at + key.size());
+  if (end == std::string::npos) return;
+  const std::vector<double> e =
+      strict_numbers(head.substr(at + key.size(), end - at - key.size()), file, "WholeExtent");
+  if (e.size() != 6) throw DataError(file, "", "\"WholeExtent\" must give six whole numbers");
+  std::vector<double> dims(3);
+  for (int a = 0; a < 3; ++a) {
+    dims[a] = e[2 * a + 1] - e[2 * a] + 1;
+    if (!(dims[a] >= 1) || e[2 * a] != std::floor(e[2 * a]) || dims[a] != std::floor(dims[a]))
+      throw DataError(file, "", "\"WholeExtent\" must give six whole numbers, lo <= hi");
+  }
+  check_voxels(dims, file);
+}
+
 // A raw NRRD with its data in the same file must hold sizes x bytes per voxel after the header:
 // vtkNrrdReader reads a shorter file without a word.
 void check_raw_nrrd_length(const std::string& file, const std::map<std::string, std::string>& h,
                            const std::vector<double>& sizes) {
-  if (h.at("encoding") != "raw" || h.count("data file") || h.count("datafile")) return;
+  const std::string& encoding = h.at("encoding");
+  const bool gzip = encoding == "gzip" || encoding == "gz";
+  if ((encoding != "raw" && !gzip) || h.count("data file") || h.count("datafile")) return;
   const std::string& t = h.at("type");
   const std::map<std::string, int> bytes = {
       {"uchar", 1},    {"uint8", 1},   {"uint8_t", 1},  {"unsigned char", 1}, {"signed char", 1},
@@ -109,6 +311,10 @@ void check_raw_nrrd_length(const std::string& file, const std::map<std::string, 
       {"double", 8}};
   const auto b = bytes.find(t);
   if (b == bytes.end()) return;  // VTK's reader judges the rest
+  if (gzip) {
+    check_inflated(file, data_start(file, true), sizes[0] * sizes[1] * sizes[2] * b->second, true);
+    return;
+  }
   std::ifstream in(file, std::ios::binary);
   std::string line;
   while (std::getline(in, line) && !(line.empty() || line == "\r")) {
@@ -138,12 +344,22 @@ void check_metaimage_header(const std::filesystem::path& path,
   for (double x : n)
     if (!(x >= 1 && x < 1e9) || x != std::floor(x))
       throw DataError(file, "", "DimSize must be three positive whole numbers");
+  check_voxels(n, file);
+  for (const char* key : {"ElementSpacing", "ElementSize", "Offset", "Origin", "Position"}) {
+    const auto it = h.find(key);
+    if (it == h.end()) continue;
+    const std::vector<double> v = strict_numbers(it->second, file, key);
+    if (v.size() != 3) throw DataError(file, "", std::string(key) + " must give three numbers");
+    if (key[0] == 'E')
+      for (double x : v)
+        if (x == 0) throw DataError(file, "", std::string(key) + " must not be zero");
+  }
   const std::string type = get("ElementType"), where = get("ElementDataFile");
   if (type.empty() || where.empty())
     throw DataError(file, "", "the MetaImage header has no ElementType or no ElementDataFile");
   const std::string compressed = get("CompressedData");
-  if (compressed == "True" || compressed == "true" || where == "LIST" ||
-      where.find('%') != std::string::npos)
+  const bool zlib = compressed == "True" || compressed == "true";
+  if (where == "LIST" || where.find('%') != std::string::npos || (zlib && where != "LOCAL"))
     return;  // VTK's reader judges these
   const std::map<std::string, int> bytes = {
       {"MET_CHAR", 1},      {"MET_UCHAR", 1},     {"MET_SHORT", 2}, {"MET_USHORT", 2},
@@ -152,6 +368,10 @@ void check_metaimage_header(const std::filesystem::path& path,
   const auto b = bytes.find(type);
   const std::string channels = get("ElementNumberOfChannels");
   if (b == bytes.end() || (!channels.empty() && channels != "1")) return;
+  if (zlib) {
+    check_inflated(path, data_start(file, false), n[0] * n[1] * n[2] * b->second, false);
+    return;
+  }
   double have = 0;
   if (where == "LOCAL") {
     std::ifstream in(path, std::ios::binary);
@@ -191,7 +411,8 @@ LabelImage read_image(const std::filesystem::path& path) {
     glm::dmat3 A{1.0};
     Point origin{0.0};
   };
-  std::optional<Geometry> nrrd;  // all of it from a NRRD header
+  std::optional<Geometry> nrrd;               // all of it from a NRRD header
+  vtkSmartPointer<vtkImageData> ascii_image;  // an ASCII NRRD's voxels, read here
   if (ext == ".nrrd" || ext == ".nhdr") {
     auto r = vtkSmartPointer<vtkNrrdReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a NRRD file");
@@ -201,31 +422,40 @@ LabelImage read_image(const std::filesystem::path& path) {
     const auto h = header_fields(file, ": ", "");
     const auto dim = h.find("dimension"), sizes = h.find("sizes");
     if (dim == h.end() || sizes == h.end() || numbers_in(dim->second) != std::vector<double>{3} ||
-        numbers_in(sizes->second).size() != 3)
+        strict_numbers(sizes->second, file, "sizes").size() != 3)
       throw DataError(file, "", "a label volume is a 3-D NRRD (dimension: 3, three sizes)");
-    const std::vector<double> n = numbers_in(sizes->second);
+    const std::vector<double> n = strict_numbers(sizes->second, file, "sizes");
     for (double x : n)
       if (!(x >= 1 && x < 1e9) || x != std::floor(x))
         throw DataError(file, "", "\"sizes\" must be three positive whole numbers");
+    check_voxels(n, file);
     if (h.find("type") == h.end() || h.find("encoding") == h.end())
       throw DataError(file, "", "the NRRD header has no \"type\" or no \"encoding\"");
     check_raw_nrrd_length(file, h, n);
-    r->SetFileName(file.c_str());
-    run_reader(r, file);
-    data = r->GetOutput(), keep = r;
+    const std::string encoding = h.at("encoding");
+    if ((encoding == "ascii" || encoding == "text" || encoding == "txt") && !h.count("data file") &&
+        !h.count("datafile")) {
+      ascii_image = read_ascii_nrrd(file, n);
+      data = ascii_image;
+    } else {
+      r->SetFileName(file.c_str());
+      run_reader(r, file);
+      data = r->GetOutput(), keep = r;
+    }
     nrrd.emplace();
     for (int a = 0; a < 3; ++a) nrrd->dims[a] = static_cast<int>(n[a]);
     if (auto it = h.find("space directions"); it != h.end()) {
-      const std::vector<double> v = numbers_in(it->second);
+      const std::vector<double> v = strict_numbers(it->second, file, "space directions");
       if (v.size() != 9)
         throw DataError(file, "", "\"space directions\" must give three vectors of three numbers");
       for (int a = 0; a < 3; ++a) nrrd->A[a] = Vector(v[3 * a], v[3 * a + 1], v[3 * a + 2]);
-    } else if (auto sp = h.find("spacings"); sp != h.end() && numbers_in(sp->second).size() == 3) {
-      const std::vector<double> v = numbers_in(sp->second);
+    } else if (auto sp = h.find("spacings"); sp != h.end()) {
+      const std::vector<double> v = strict_numbers(sp->second, file, "spacings");
+      if (v.size() != 3) throw DataError(file, "", "\"spacings\" must give three numbers");
       for (int a = 0; a < 3; ++a) nrrd->A[a][a] = v[a];
     }
     if (auto it = h.find("space origin"); it != h.end()) {
-      const std::vector<double> v = numbers_in(it->second);
+      const std::vector<double> v = strict_numbers(it->second, file, "space origin");
       if (v.size() != 3) throw DataError(file, "", "\"space origin\" must give three numbers");
       nrrd->origin = Point(v[0], v[1], v[2]);
     }
@@ -235,18 +465,22 @@ LabelImage read_image(const std::filesystem::path& path) {
   } else if (ext == ".nii" || name.ends_with(".nii.gz")) {
     auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a NIfTI file");
+    check_nifti_header(path);
     r->SetFileName(file.c_str());
     run_reader(r, file);
     data = r->GetOutput(), keep = r;
     vtkNIFTIImageHeader* h = r->GetNIFTIHeader();
     // As MetaIO, the NIfTI reader reads a short file without a word (uninitialised voxels).
-    if (h && ext == ".nii") {
+    if (h) {
       double need = static_cast<double>(h->GetVoxOffset());
       double voxels = 1;
       for (int a = 1; a <= std::max<vtkTypeInt64>(1, std::min<vtkTypeInt64>(h->GetDim(0), 7)); ++a)
         voxels *= static_cast<double>(std::max<vtkTypeInt64>(1, h->GetDim(a)));
       need += voxels * h->GetBitPix() / 8;
-      const double have = static_cast<double>(std::filesystem::file_size(path));
+      // .nii.gz: the whole file is one gzip stream, cut short or not.
+      if (ext != ".nii") check_inflated(path, 0, need, true);
+      const double have =
+          ext != ".nii" ? need : static_cast<double>(std::filesystem::file_size(path));
       if (have < need)
         throw DataError(file, "",
                         "the file is " + std::to_string(static_cast<long long>(have)) +
@@ -293,6 +527,7 @@ LabelImage read_image(const std::filesystem::path& path) {
   } else if (ext == ".vti") {
     auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a VTK XML ImageData file");
+    check_vti_header(path);
     r->SetFileName(file.c_str());
     run_reader(r, file);
     data = r->GetOutput(), keep = r;
