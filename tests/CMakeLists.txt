@@ -46,6 +46,8 @@ if(BSOLID_BUILD_IO)
       --work ${CMAKE_CURRENT_BINARY_DIR}/cli/${name})
     set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   endforeach()
+  # Issue 15's regression corpus: `ctest -L fuzz` runs it (and the fuzz targets' corpora, fuzz/).
+  set_tests_properties(cli_fuzz_regressions PROPERTIES LABELS fuzz)
 endif()
 
 # The examples/ are the package tests: consumer_install installs the build tree once into a fresh

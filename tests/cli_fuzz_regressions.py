@@ -1,0 +1,248 @@
+"""Issue 15's regression corpus (ctest label `fuzz`): every input that once crashed, hung, ran out of
+memory, was read wrongly or lost a file, run through the tool that failed on it. Each must now end
+within its time and memory bound with the documented exit code (1 bad data, 2 usage) and a message
+in our words naming what is wrong (no library exception text), leaving no temporary behind.
+
+The inputs are small files in tests/data/fuzz-regressions/ (each case says what it was; every file
+there must be used by a case) or are made here from the bundled data."""
+import glob
+import json
+import os
+import resource
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+
+from clitest import args, check, finish, write_json
+
+a = args()
+w = a.work
+corpus = os.path.join(a.test_data, "fuzz-regressions")
+used = set()
+
+# 2 GB of address space and 120 s: the blow-ups needed 4-11 GB and the hangs never ended.
+MEMORY = 2 << 30
+
+
+# AddressSanitizer reserves terabytes of address space for its shadow: under it (ASAN_OPTIONS set,
+# as build.sh's sanitizer run does) the bound is its own allocator's, not RLIMIT_AS.
+SANITIZED = "ASAN_OPTIONS" in os.environ
+
+
+def limited(fsize=None):
+    def apply():
+        if not SANITIZED:
+            resource.setrlimit(resource.RLIMIT_AS, (MEMORY, MEMORY))
+        if fsize is not None:
+            resource.setrlimit(resource.RLIMIT_FSIZE, (fsize, fsize))
+    return apply
+
+
+def run_limited(tool, *argv, fsize=None, cwd=None):
+    cmd = [os.path.join(a.bin, tool), *map(str, argv)]
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, errors="replace", timeout=120,
+                           preexec_fn=limited(fsize), cwd=cwd)
+    except subprocess.TimeoutExpired:
+        return None, "", "timed out after 120 s"
+    return r.returncode, r.stdout, r.stderr
+
+
+def input_file(name):
+    used.add(name)
+    path = os.path.join(corpus, name)
+    check(os.path.exists(path), f"corpus file {name} is missing")
+    return path
+
+
+def temporaries(folder):
+    return [f for f in os.listdir(folder) if ".tmp" in f]
+
+
+def expect(label, tool, argv, code, words, fsize=None):
+    """Runs `tool argv` bounded; checks the exit code, that stderr says `words` (each of them) after
+    the tool's prefix, shows no library internals, and that no temporary is left in the work folder."""
+    rc, out, err = run_limited(tool, *argv, fsize=fsize)
+    first = err.strip().splitlines()[0] if err.strip() else ""
+    ok = check(rc == code, f"{label}: exit code {rc}, expected {code}\n{out}\n{err}")
+    if ok:
+        for word in words:
+            check(word in err, f"{label}: stderr lacks {word!r}:\n{err}")
+        check(first.startswith(tool + ": "), f"{label}: message without the '{tool}: ' prefix: {first!r}")
+        check("json.exception" not in err and "what():" not in err,
+              f"{label}: library internals in the message:\n{err}")
+    check(not temporaries(w), f"{label}: temporaries left: {temporaries(w)}")
+    print(f"{label}: exit {rc}: {first[:160]}")
+    return rc, out, err
+
+
+out_json = os.path.join(w, "out.json")
+
+# ---- crashes ----
+# Degree 16 overran the basis functions' fixed arrays (kMaxDegree = 15) in bsinfo's evaluation.
+expect("solid degree 16", "bsinfo", [input_file("solid-degree16.json")], 1,
+       ["/degree/0", "degree 16 is out of range (1 to 15)"])
+# Counts whose product is 2^64 wrapped to 0 and matched an empty point list.
+expect("grid counts overflow", "bsfit", [input_file("grid-counts-overflow.json"), "-o", out_json], 1,
+       ["/counts", "exceed the limit of", "BSOLID_MAX_CONTROL_POINTS"])
+# NIfTI dim[3] = 0 crashed vtkNIFTIImageReader.
+expect("nifti dim[3] = 0", "bsfit", [input_file("nii-dim3-zero.nii"), "-o", out_json], 1,
+       ["dim[3] is 0"])
+# A negative point id in a VTP crashed bsrender's mapper and was embedded by bsembed.
+neg_vtp = input_file("vtp-negative-id.vtp")
+expect("vtp negative id, bsrender", "bsrender", [neg_vtp, "-o", os.path.join(w, "neg.png")], 1,
+       ["name point -1"])
+box = os.path.join(w, "box.json")
+write_json(box, {"format": "bsolid", "version": 1, "units": "mm", "degree": [1, 1, 1], "periodic": [False] * 3,
+                 "knots": [[0, 0, 1, 1]] * 3,
+                 "control_points": [[40 * i - 15, 40 * j - 15, 40 * k - 15] for k in (0, 1) for j in (0, 1) for i in (0, 1)]})
+expect("vtp negative id, bsembed", "bsembed", [neg_vtp, "--in", box, "-o", os.path.join(w, "n.json")], 1,
+       ["name point -1"])
+# A replayed click at pixel (1e9, -1e9) read the depth buffer outside the window.
+bones = os.path.join(a.data, "profile-example")
+if os.path.isdir(bones) and shutil.which("Xvfb") or os.environ.get("DISPLAY"):
+    bone = sorted(glob.glob(os.path.join(bones, "*.obj")))[:1]
+    rc, out, err = expect("bssketch click far outside", "bssketch",
+                          [*bone, "--play", input_file("sketch-click-far.txt"), "--save", os.path.join(w, "p.json")],
+                          0, [])
+    check("outside the" in err, f"the far click is reported as outside the window:\n{err}")
+else:
+    used.add("sketch-click-far.txt")
+    print("bssketch click: skipped (no display and no Xvfb)")
+
+# ---- hangs ----
+expect("ply binary without end_header", "bsfit", [input_file("ply-binary-no-end-header.ply"), "-o", out_json], 1,
+       ["no end_header"])
+
+# ---- memory: header counts held to the file's length and to the limits ----
+expect("ply count beyond the file", "bsfit", [input_file("ply-huge-count.ply"), "-o", out_json], 1,
+       ["1000000 vertex", "needs at least"])
+expect("off negative count", "bsfit", [input_file("off-negative-count.off"), "-o", out_json], 1,
+       ["vertex count \"-1\" is not a whole number"])
+expect("off count beyond the file", "bsfit", [input_file("off-huge-count.off"), "-o", out_json], 1,
+       ["50000000 faces", "needs at least"])
+expect("vtp NumberOfPoints", "bsfit", [input_file("vtp-huge-points.vtp"), "-o", out_json], 1,
+       ["exceed the limit", "BSOLID_MAX_MESH_ELEMENTS"])
+expect("nrrd sizes", "bsfit", [input_file("nrrd-huge-sizes.nrrd"), "-o", out_json], 1,
+       ["1000000000000000 voxels exceed the limit", "BSOLID_MAX_VOXELS"])
+expect("vti WholeExtent", "bsfit", [input_file("vti-huge-extent.vti"), "-o", out_json], 1,
+       ["voxels exceed the limit"])
+contours = json.load(open(os.path.join(a.data, "soleus-contours.json")))
+contours["fit"] = {"control_points": [1000, 1000, 1000]}
+big = write_json(os.path.join(w, "big-fit.json"), contours)
+expect("fit.control_points 1000^3", "bsfit", [big, "-o", out_json], 1,
+       ["/fit/control_points", "1000000000 control points exceed the limit of 16777216"])
+contours = json.load(open(os.path.join(a.data, "soleus-contours.json")))
+contours["fit"] = {"smothing": 1}
+typo = write_json(os.path.join(w, "typo-fit.json"), contours)
+expect("unknown fit key", "bsfit", [typo, "-o", out_json], 1,
+       ["/fit/smothing", "unknown key \"smothing\""])
+expect("--control 1000^3", "bsfit", [os.path.join(a.data, "soleus-contours.json"), "--control", "1000,1000,1000",
+                                      "-o", out_json], 1, ["--control: 1000000000 control points"])
+
+# ---- silent wrong answers ----
+expect("nrrd gzip truncated", "bsfit", [input_file("nrrd-gzip-truncated.nrrd"), "-o", out_json], 1,
+       ["inflates to", "truncated?"])
+expect("mha zlib truncated", "bsfit", [input_file("mha-zlib-truncated.mha"), "-o", out_json], 1,
+       ["inflates to"])
+expect("nii.gz truncated", "bsfit", [input_file("nii-gz-truncated.nii.gz"), "-o", out_json], 1,
+       ["inflates to"])
+expect("nrrd nan spacing", "bsfit", [input_file("nrrd-nan-spacing.nrrd"), "-o", out_json], 1,
+       ["\"spacings\": \"nan\" is not a finite number"])
+expect("mha nan spacing", "bsfit", [input_file("mha-nan-spacing.mha"), "-o", out_json], 1,
+       ["ElementSpacing\": \"nan\" is not a finite number"])
+expect("json NUL byte", "bsfit", [input_file("json-nul-byte.json"), "-o", out_json], 1,
+       ["byte 73", "NUL byte"])
+expect("integer wraps", "bsfit", [input_file("grid-degree-wraps.json"), "-o", out_json], 1,
+       ["/degree/0", "integer 4294967297 is out of range"])
+# The parser stops on the "}" after "tru" (byte 52 of 52), which it names, in our words.
+expect("json syntax", "bsfit", [input_file("json-syntax.json"), "-o", out_json], 1,
+       ["not valid JSON (byte 52)", "line 1, column 52", "invalid literal"])
+sim = os.path.join(w, "sim.json")
+write_json(sim, {"type": "simulation", "duration": 0.002, "dt": 0.001, "material": {"bulk_modulus": 0}})
+expect("bulk_modulus 0", "bssim", [box, "--sim", sim, "-o", os.path.join(w, "s.pvd")], 1,
+       ["/material/bulk_modulus"])
+
+# ---- valid input misread: an ASCII NRRD was taken for raw bytes (labels 48 '0', 49 '1', 32 ' ').
+# The same voxels raw and as text must give the same solid, bit for bit (same voxels, same code).
+cyl = [1 if (i - 11.5) ** 2 + (j - 11.5) ** 2 <= 36 else 0 for k in range(10) for j in range(24) for i in range(24)]
+head = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 24 24 10\nspacings: 1 1 2\nencoding: {}\n\n"
+raw_nrrd, ascii_nrrd = os.path.join(w, "cyl-raw.nrrd"), os.path.join(w, "cyl-ascii.nrrd")
+with open(raw_nrrd, "wb") as f:
+    f.write(head.format("raw").encode() + bytes(cyl))
+with open(ascii_nrrd, "w") as f:
+    f.write(head.format("ascii") + "\n".join(" ".join(map(str, cyl[r * 24:(r + 1) * 24])) for r in range(240)) + "\n")
+solids = []
+for src in (raw_nrrd, ascii_nrrd):
+    dst = src.replace(".nrrd", ".json")
+    rc, out, err = run_limited("bsfit", src, "-o", dst)
+    check(rc == 0, f"bsfit {os.path.basename(src)}: exit {rc}\n{err}")
+    solids.append(json.load(open(dst)) if rc == 0 else {})
+check(solids[0].get("control_points") and solids[0].get("control_points") == solids[1].get("control_points")
+      and solids[0].get("knots") == solids[1].get("knots"), "the ASCII NRRD fits the same solid as the raw one")
+
+# ---- usage errors: exit code 2, the tool's prefix, on stderr ----
+soleus = os.path.join(a.data, "soleus-contours.json")
+expect("unknown option", "bsfit", [soleus, "--no-such-option", "-o", out_json], 2,
+       ["usage error", "--no-such-option"])
+expect("missing argument", "bsinfo", [], 2, ["usage error", "solid is required"])
+expect("--seed -1", "bsfibres", [box, "--seed", "-1", "-o", os.path.join(w, "f.vtp")], 2,
+       ["usage error", "expected a whole number >= 0"])
+expect("--density 1e308", "bsinfo", [box, "--density", "1e308"], 2, ["usage error", "(0, 100]"])
+expect("--control 0", "bsfit", [soleus, "--control", "0,4,4", "-o", out_json], 2, ["usage error"])
+rc, out, err = run_limited("bsinfo", "--help")
+check(rc == 0 and "--density" in out and not err, f"--help: exit {rc}, on stdout:\n{out}\n{err}")
+
+# ---- lost or left files ----
+# A 4 KiB file size limit (ulimit -f 4): SIGXFSZ killed bsfit inside VTK's writer, leaving a
+# temporary. Now the write fails with EFBIG: exit 1, no temporary, the existing output unchanged.
+vtu = os.path.join(w, "full.vtu")
+with open(vtu, "w") as f:
+    f.write("previous contents\n")
+expect("disk full", "bsfit", [soleus, "-o", vtu], 1, ["full.vtu", "cannot write"], fsize=4096)
+check(open(vtu).read() == "previous contents\n", "a failed write changed the existing output")
+# bssketch --log: a run that fails on its input leaves an existing log as it was.
+log = os.path.join(w, "sketch.log")
+with open(log, "w") as f:
+    f.write("yesterday's log\n")
+bad_profiles = write_json(os.path.join(w, "bad-profiles.json"), {"type": "profiles", "units": 5})
+expect("bssketch --log kept", "bssketch", ["--profiles", bad_profiles, "--log", log, "--save", os.path.join(w, "p2.json")],
+       1, ["/units", "expected a string"])
+check(open(log).read() == "yesterday's log\n", "a failed bssketch run changed the existing log")
+
+# ---- outputs other tools read: the .pvd is XML-escaped ----
+pvd = os.path.join(w, "r&d.pvd")
+rc, out, err = run_limited("bssim", box, "--sim", write_json(os.path.join(w, "ok.json"),
+                           {"type": "simulation", "duration": 0.002, "dt": 0.001}), "-o", pvd)
+check(rc == 0, f"bssim -o r&d.pvd: exit {rc}\n{err}")
+if rc == 0:
+    try:
+        files = [d.get("file") for d in ET.parse(pvd).getroot().iter("DataSet")]
+        check(files and all(f.startswith("r&d_") and os.path.exists(os.path.join(w, f)) for f in files),
+              f"r&d.pvd lists its frames: {files}")
+    except ET.ParseError as e:
+        check(False, f"r&d.pvd is not well-formed XML: {e}")
+
+# ---- bsembed takes bsfit's own .obj (single precision) of the envelope it was fitted as ----
+sol_json, sol_obj = os.path.join(w, "soleus.json"), os.path.join(w, "soleus.obj")
+rc, out, err = run_limited("bsfit", soleus, "-o", sol_json, "-o", sol_obj)
+check(rc == 0, f"bsfit soleus: exit {rc}\n{err}")
+nested = os.path.join(w, "soleus-nested.json")
+rc, out, err = run_limited("bsembed", sol_obj, "--in", sol_json, "-o", nested)
+check(rc == 0 and os.path.exists(nested), f"bsembed of bsfit's own .obj: exit {rc}\n{out}\n{err}")
+if rc == 0:
+    doc = json.load(open(nested))
+    # Tolerance: two float ulps at the largest coordinate, the rounding the .obj carries.
+    largest = max(abs(c) for p in doc["points"] for c in p)
+    check(doc["outside"] == [] and doc["tolerance"] <= 2 * largest * 2 ** -23 * 1.0000001,
+          f"no point outside, tolerance {doc['tolerance']} for coordinates up to {largest}")
+    # Material coordinates are envelope parameters: a hand-edited 1.5 is refused by bsdeform.
+    doc["material_coordinates"][0][0] = 1.5
+    bad_nested = write_json(os.path.join(w, "bad-nested.json"), doc)
+    expect("material coordinate 1.5", "bsdeform", [bad_nested, "--outer", sol_json, "-o", os.path.join(w, "d.obj")], 1,
+           ["/material_coordinates/0/0", "must lie in [0, 1]"])
+
+# Every kept input is run by a case above.
+unused = sorted(set(os.listdir(corpus)) - used - {"README.md"})
+check(not unused, f"corpus files no case runs: {unused}")
+finish("cli_fuzz_regressions")
