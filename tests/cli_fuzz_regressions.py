@@ -140,6 +140,36 @@ expect("unknown fit key", "bsfit", [typo, "-o", out_json], 1,
 expect("--control 1000^3", "bsfit", [os.path.join(a.data, "soleus-contours.json"), "--control", "1000,1000,1000",
                                       "-o", out_json], 1, ["--control: 1000000000 control points"])
 
+# bsinfo on a valid 100^3-control-point solid (degree 2) needed 11 GB: its quadrature grid (490^3
+# points with derivatives) was held at once. Now in slabs, within the 2 GB bound. Control points
+# at the Greville abscissae of the box 10 x 20 x 30 make the solid that box exactly (linear
+# precision): volume 6000 to 2e-8 relative (Gauss-Legendre is exact here; the volume is one running
+# sum of 1.2e8 terms, whose rounding is bounded by N eps = 1.3e-8; measured 1.2e-9).
+def clamped(n, p):
+    s = n - p
+    return [min(max(i - p, 0), s) / s for i in range(n + p + 1)]
+
+
+def greville(k, p):
+    return [sum(k[i + 1:i + p + 1]) / p for i in range(len(k) - p - 1)]
+
+
+kv = clamped(100, 2)
+g = greville(kv, 2)
+big_solid = os.path.join(w, "big-solid.json")
+with open(big_solid, "w") as f:
+    f.write('{"format": "bsolid", "version": 1, "units": "mm", "degree": [2, 2, 2], '
+            '"periodic": [false, false, false], "knots": [%s, %s, %s], "control_points": [' % ((json.dumps(kv),) * 3))
+    f.write(",".join(f"[{10 * u!r},{20 * v!r},{30 * t!r}]" for t in g for v in g for u in g))
+    f.write("]}")
+rc, out, err = run_limited("bsinfo", big_solid, "--json")
+ok = check(rc == 0, f"bsinfo on a 100^3 solid within 2 GB: exit {rc}\n{err[-500:]}")
+if ok:
+    vol = json.loads(out)["volume"]
+    check(abs(vol - 6000) < 6000 * 2e-8, f"100^3 solid volume {vol!r}, expected 6000")
+    print(f"bsinfo 100^3: exit 0, volume {vol!r}")
+os.remove(big_solid)
+
 # ---- silent wrong answers ----
 expect("nrrd gzip truncated", "bsfit", [input_file("nrrd-gzip-truncated.nrrd"), "-o", out_json], 1,
        ["inflates to", "truncated?"])
@@ -188,7 +218,7 @@ expect("unknown option", "bsfit", [soleus, "--no-such-option", "-o", out_json], 
 expect("missing argument", "bsinfo", [], 2, ["usage error", "solid is required"])
 expect("--seed -1", "bsfibres", [box, "--seed", "-1", "-o", os.path.join(w, "f.vtp")], 2,
        ["usage error", "expected a whole number >= 0"])
-expect("--density 1e308", "bsinfo", [box, "--density", "1e308"], 2, ["usage error", "(0, 100]"])
+expect("--density 1e308", "bsinfo", [box, "--density", "1e308"], 2, ["usage error", "expected a number > 0 and at most 100"])
 expect("--control 0", "bsfit", [soleus, "--control", "0,4,4", "-o", out_json], 2, ["usage error"])
 rc, out, err = run_limited("bsinfo", "--help")
 check(rc == 0 and "--density" in out and not err, f"--help: exit {rc}, on stdout:\n{out}\n{err}")

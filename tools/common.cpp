@@ -79,7 +79,7 @@ std::function<std::string(const std::string&)> check_positive_at_most(double mos
     std::string why = check_number(text, false);
     if (why.empty() && std::strtod(text.c_str(), nullptr) <= most) return why;
     char range[64];
-    std::snprintf(range, sizeof range, "expected a number in (0, %g]", most);
+    std::snprintf(range, sizeof range, "expected a number > 0 and at most %g", most);
     return std::string(range) + ", got \"" + text + "\"";
   };
 }

@@ -37,6 +37,26 @@ inline void span_rule(const KnotVector& kv, int q, std::vector<double>& x, std::
     }
   }
 }
+/// Calls f(g, k0) on the grid us x vs x ws evaluated a slab of w values at a time (g's k indexes
+/// ws[k0 + k]), so that at most ~2^21 points with derivatives (~200 MB) are held at once: a
+/// 100^3-control-point solid's quadrature grid (490^3 points) needed 11 GB in one piece. Each
+/// w-plane is evaluated on its own either way, so the values are the same bit for bit.
+template <class F>
+void for_grid_slabs(const BSplineSolid& solid, const std::vector<double>& us,
+                    const std::vector<double>& vs, const std::vector<double>& ws, F&& f) {
+  const std::size_t plane = std::max<std::size_t>(1, us.size() * vs.size());
+  const std::size_t slab = std::max<std::size_t>(1, (std::size_t{1} << 21) / plane);
+  for (std::size_t k0 = 0; k0 < ws.size(); k0 += slab) {
+    const std::size_t k1 = std::min(ws.size(), k0 + slab);
+    const GridSamples g =
+        evaluate_grid(solid, us, vs,
+                      std::vector<double>(ws.begin() + static_cast<std::ptrdiff_t>(k0),
+                                          ws.begin() + static_cast<std::ptrdiff_t>(k1)),
+                      true);
+    f(g, k0);
+  }
+}
+
 }  // namespace detail
 
 /// Exact volume and mass properties (to rounding) by Gauss-Legendre on every knot-span box.
@@ -46,21 +66,22 @@ inline MassProperties mass_properties(const BSplineSolid& solid, double density 
   for (int d = 0; d < 3; ++d)
     // ceil(5p / 2): exact for x x^T det J (degree 5p - 1). (4p + 1) / 2 + 1 fell short for p >= 3.
     detail::span_rule(solid.knots(d), (5 * solid.degree(d) + 1) / 2, x[d], w[d]);
-  const GridSamples g = evaluate_grid(solid, x[0], x[1], x[2], true);
   double V = 0;
   Point first(0.0);
   glm::dmat3 second(0.0);  // integral of x x^T det J
-  for (std::size_t k = 0; k < x[2].size(); ++k)
-    for (std::size_t j = 0; j < x[1].size(); ++j)
-      for (std::size_t i = 0; i < x[0].size(); ++i) {
-        const std::size_t n = g.index(i, j, k);
-        const double dv = w[0][i] * w[1][j] * w[2][k] * g.jacobian(n);
-        const Point& p = g.x[n];
-        V += dv;
-        first += dv * p;
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) second[a][b] += dv * p[a] * p[b];
-      }
+  detail::for_grid_slabs(solid, x[0], x[1], x[2], [&](const GridSamples& g, std::size_t k0) {
+    for (std::size_t k = 0; k < g.params[2].size(); ++k)
+      for (std::size_t j = 0; j < x[1].size(); ++j)
+        for (std::size_t i = 0; i < x[0].size(); ++i) {
+          const std::size_t n = g.index(i, j, k);
+          const double dv = w[0][i] * w[1][j] * w[2][k0 + k] * g.jacobian(n);
+          const Point& p = g.x[n];
+          V += dv;
+          first += dv * p;
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) second[a][b] += dv * p[a] * p[b];
+        }
+  });
   MassProperties m;
   m.volume = V;
   m.mass = density * std::abs(V);
@@ -83,12 +104,13 @@ inline double volume(const BSplineSolid& solid) {
   std::array<std::vector<double>, 3> x, w;
   for (int d = 0; d < 3; ++d)
     detail::span_rule(solid.knots(d), (3 * solid.degree(d) + 1) / 2, x[d], w[d]);
-  const GridSamples g = evaluate_grid(solid, x[0], x[1], x[2], true);
   double V = 0;
-  for (std::size_t k = 0; k < x[2].size(); ++k)
-    for (std::size_t j = 0; j < x[1].size(); ++j)
-      for (std::size_t i = 0; i < x[0].size(); ++i)
-        V += w[0][i] * w[1][j] * w[2][k] * g.jacobian(g.index(i, j, k));
+  detail::for_grid_slabs(solid, x[0], x[1], x[2], [&](const GridSamples& g, std::size_t k0) {
+    for (std::size_t k = 0; k < g.params[2].size(); ++k)
+      for (std::size_t j = 0; j < x[1].size(); ++j)
+        for (std::size_t i = 0; i < x[0].size(); ++i)
+          V += w[0][i] * w[1][j] * w[2][k0 + k] * g.jacobian(g.index(i, j, k));
+  });
   return V;
 }
 
@@ -111,15 +133,16 @@ inline JacobianRange jacobian_range(const BSplineSolid& solid, int per_span = 4)
       for (int i = 0; i < per_span; ++i) t[d].push_back(a + (b - a) * (i + 0.5) / per_span);
     }
   }
-  const GridSamples g = evaluate_grid(solid, t[0], t[1], t[2], true);
   JacobianRange r{INFINITY, -INFINITY, Point(0.0)};
-  for (std::size_t k = 0; k < t[2].size(); ++k)
-    for (std::size_t j = 0; j < t[1].size(); ++j)
-      for (std::size_t i = 0; i < t[0].size(); ++i) {
-        const double J = g.jacobian(g.index(i, j, k));
-        if (J < r.min) r.min = J, r.argmin = Point(t[0][i], t[1][j], t[2][k]);
-        r.max = std::max(r.max, J);
-      }
+  detail::for_grid_slabs(solid, t[0], t[1], t[2], [&](const GridSamples& g, std::size_t k0) {
+    for (std::size_t k = 0; k < g.params[2].size(); ++k)
+      for (std::size_t j = 0; j < t[1].size(); ++j)
+        for (std::size_t i = 0; i < t[0].size(); ++i) {
+          const double J = g.jacobian(g.index(i, j, k));
+          if (J < r.min) r.min = J, r.argmin = Point(t[0][i], t[1][j], t[2][k0 + k]);
+          r.max = std::max(r.max, J);
+        }
+  });
   return r;
 }
 

@@ -431,7 +431,8 @@ void points_block_fixed(const PointsSetup& S, const Point* params, const std::ui
 
 #ifdef BSOLID_POINTS_AVX2
 // base[i[l]] in lane l (a masked gather from zero, which keeps GCC's -Wmaybe-uninitialized quiet).
-BSOLID_TARGET_AVX2 [[gnu::always_inline]] inline __m256d points_gather(const double* base,
+// The standard attribute first: clang refuses one after a GNU __attribute__.
+[[gnu::always_inline]] BSOLID_TARGET_AVX2 inline __m256d points_gather(const double* base,
                                                                        __m128i i) {
   return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, i,
                                   _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
