@@ -13,6 +13,22 @@ endif()
 option(BSOLID_BUILD_IO "Build bsolid::io (VTK, CGAL, OpenMesh, Ceres adapters) and the tools" ON)
 option(BSOLID_BUILD_TESTS "Build the ctest suite" ON)
 option(BSOLID_BUILD_BENCH "Build the Google Benchmark suite" OFF)
+option(BSOLID_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(BSOLID_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(BSOLID_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BSOLID_BUILD_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # Coverage and ASan in the readers themselves, not only in the fuzz entry points.
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
+if(BSOLID_SANITIZE)
+  # Every target, tests and tools alike; UB is an error (no recovery) so ctest sees it fail.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -57,6 +73,10 @@ if(BSOLID_BUILD_TESTS)
 endif()
 if(BSOLID_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(BSOLID_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 # ---- the CMake package: find_package(bsolid CONFIG) ----

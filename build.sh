@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs what is missing, builds, and then
 #   ./build.sh demo   fits the bundled soleus contours to soleus.vtu (and soleus.json)
-#   ./build.sh test   runs the whole ctest suite
+#   ./build.sh test   runs the whole ctest suite, then again in a second build (BUILD_DIR-asan) with
+#                     AddressSanitizer + UndefinedBehaviorSanitizer (SANITIZE=0 skips it)
 #   ./build.sh build  only builds (into ./build)
 # Environment: BUILD_DIR (default ./build), JOBS (default: the number of cores).
 set -euo pipefail
@@ -24,5 +25,17 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir "$build_dir" -j "$jobs" --output-on-failure
+    if [ "${SANITIZE:-1}" != 0 ]; then
+      # The same suite instrumented. Leak checking is off: VTK's and Mesa's singletons (the render
+      # window, the X connection, the object factories) are never freed and would fail every test
+      # that draws; use-after-free, overflows and undefined behaviour still fail the test. The
+      # consumer_* tests are left out: they build the examples against the installed static
+      # library, which would need the sanitizer runtime at their link.
+      asan_dir="${build_dir}-asan"
+      cmake -S . -B "$asan_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBSOLID_SANITIZE=ON
+      cmake --build "$asan_dir" -j "$jobs"
+      ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+        ctest --test-dir "$asan_dir" -j "$jobs" --output-on-failure -E '^consumer_'
+    fi
     ;;
 esac

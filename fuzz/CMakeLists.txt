@@ -1,0 +1,35 @@
+# libFuzzer targets, one per reader family (-DBSOLID_BUILD_FUZZ=ON, clang only: the top level adds
+# -fsanitize=fuzzer-no-link,address to everything so the readers are instrumented too).
+#   ctest -L fuzz           each target once over its seeds and kept corpus (the regressions)
+#   ctest -L fuzz-run       a bounded run of each (BSOLID_FUZZ_SECONDS, default 25 s)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(BSOLID_FUZZ_SECONDS 25 CACHE STRING "Seconds of each bounded fuzz run (ctest -L fuzz-run)")
+set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
+add_custom_target(fuzz_seeds ALL
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py ${PROJECT_SOURCE_DIR} ${seeds}
+  COMMENT "fuzz seeds from data/ and tests/data/fuzz-regressions/")
+foreach(t json volume mesh)
+  add_executable(fuzz_${t} fuzz_${t}.cpp)
+  target_link_libraries(fuzz_${t} PRIVATE bsolid::bsolid)
+  target_compile_options(fuzz_${t} PRIVATE ${BSOLID_WARNINGS} -fsanitize=fuzzer)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzz_${t} fuzz_seeds)
+  # fuzz/corpus/TARGET/: inputs a run found (crashers once fixed, new coverage), kept in git.
+  set(kept)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+    set(kept ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+  endif()
+  # -runs=0: every input of the directories once, no mutation; any crash fails the test.
+  add_test(NAME fuzz_${t}_regressions
+    COMMAND fuzz_${t} -runs=0 -rss_limit_mb=2048 -timeout=30 ${seeds}/${t} ${kept})
+  set_tests_properties(fuzz_${t}_regressions PROPERTIES LABELS fuzz TIMEOUT 600
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  # New inputs go to a scratch corpus in the build tree; a crash leaves crash-* there to keep.
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch/${t})
+  file(MAKE_DIRECTORY ${scratch})
+  add_test(NAME fuzz_${t}_run
+    COMMAND fuzz_${t} -max_total_time=${BSOLID_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=20
+            -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ -print_final_stats=1 ${scratch} ${seeds}/${t} ${kept})
+  set_tests_properties(fuzz_${t}_run PROPERTIES LABELS fuzz-run TIMEOUT 300
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endforeach()

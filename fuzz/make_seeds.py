@@ -1,0 +1,36 @@
+"""Seeds for the libFuzzer targets from the repository's data: each seed is the selector byte the
+target reads first (which reader) followed by a file that reader takes. Usage:
+make_seeds.py SOURCE_DIR OUT_DIR (writes OUT_DIR/json, OUT_DIR/volume, OUT_DIR/mesh)."""
+import glob
+import os
+import sys
+
+src, out = sys.argv[1], sys.argv[2]
+
+
+def put(target, selector, path):
+    os.makedirs(os.path.join(out, target), exist_ok=True)
+    with open(path, "rb") as f:
+        body = f.read()
+    if len(body) > 1 << 20:  # libFuzzer's inputs stay small; the big soleus files add nothing
+        return
+    name = f"{selector}-{os.path.basename(path)}"
+    with open(os.path.join(out, target, name), "wb") as f:
+        f.write(bytes([selector]) + body)
+
+
+regressions = os.path.join(src, "tests", "data", "fuzz-regressions")
+jsons = glob.glob(os.path.join(src, "data", "**", "*.json"), recursive=True) + \
+    glob.glob(os.path.join(regressions, "*.json"))
+for p in jsons:
+    put("json", 0, p)  # as a solid file
+    put("json", 1, p)  # as a fit input
+# The fuzz targets' own kept crashers and inputs (fuzz/corpus/TARGET/) are already prefixed.
+ext_volume = {".nrrd": 0, ".nii": 1, ".mha": 2, ".vti": 3}
+ext_mesh = {".obj": 0, ".stl": 1, ".ply": 2, ".off": 3, ".vtp": 4}
+for p in glob.glob(os.path.join(regressions, "*")) + glob.glob(os.path.join(src, "data", "**", "*"), recursive=True):
+    e = os.path.splitext(p)[1].lower()
+    if e in ext_volume:
+        put("volume", ext_volume[e], p)
+    if e in ext_mesh:
+        put("mesh", ext_mesh[e], p)
