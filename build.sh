@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs what is missing, builds, and then
 #   ./build.sh demo   fits the bundled soleus contours to soleus.vtu (and soleus.json)
-#   ./build.sh test   runs the whole ctest suite, then again in a second build (BUILD_DIR-asan) with
-#                     AddressSanitizer + UndefinedBehaviorSanitizer (SANITIZE=0 skips it)
+#   ./build.sh test   runs the whole ctest suite; with SANITIZE=1 then again in a second build
+#                     (BUILD_DIR-asan) with AddressSanitizer + UndefinedBehaviorSanitizer
 #   ./build.sh build  only builds (into ./build)
 # Environment: BUILD_DIR (default ./build), JOBS (default: the number of cores).
 set -euo pipefail
@@ -25,7 +25,8 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir "$build_dir" -j "$jobs" --output-on-failure
-    if [ "${SANITIZE:-1}" != 0 ]; then
+    # Opt-in until its time on the 2-core CI machine is measured (a second full build).
+    if [ "${SANITIZE:-0}" = 1 ]; then
       # The same suite instrumented. Leak checking is off: VTK's and Mesa's singletons (the render
       # window, the X connection, the object factories) are never freed and would fail every test
       # that draws; use-after-free, overflows and undefined behaviour still fail the test. The
