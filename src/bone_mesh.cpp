@@ -173,9 +173,20 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
   while (static_cast<std::uint64_t>(in.tellg()) < 65536 && std::getline(in, line)) {
     ++lines;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // OpenMesh's header parser crashes on a line it does not expect (found by fuzz_mesh: a
+    // mangled "property" keyword): only the PLY header's own words and printable text pass.
+    for (unsigned char c : line)
+      if (c < 0x20 && c != '\t')
+        header_fail(file,
+                    "line " + std::to_string(lines) + " of the PLY header holds a control byte");
     std::istringstream ls(line);
     std::string key;
     ls >> key;
+    if (key != "format" && key != "comment" && key != "obj_info" && key != "element" &&
+        key != "property" && key != "end_header")
+      header_fail(file, "line " + std::to_string(lines) + " of the PLY header starts with \"" +
+                            key.substr(0, 40) +
+                            "\" (expected format, comment, element, property or end_header)");
     if (key == "end_header") {
       ended = true;
       break;
@@ -194,6 +205,16 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
     } else if (key == "property") {
       std::string type;
       ls >> type;
+      std::string count_type_word, item_type;
+      if (type == "list") {
+        std::istringstream again(line);
+        std::string skip;
+        again >> skip >> skip >> count_type_word >> item_type;
+      }
+      if (type == "list" ? ply_type_size(count_type_word) == 0 || ply_type_size(item_type) == 0
+                         : ply_type_size(type) == 0)
+        header_fail(file,
+                    "line " + std::to_string(lines) + " of the PLY header: unknown property type");
       // ASCII: a number and a separator; binary: the type's size, or a list's count alone.
       if (ascii)
         element_bytes += 2;

@@ -111,12 +111,22 @@ else:
     print("bssketch click: skipped (no display and no Xvfb)")
 
 # ---- hangs ----
+# The binary data where the header should end is refused as header text holding control bytes.
 expect("ply binary without end_header", "bsfit", [input_file("ply-binary-no-end-header.ply"), "-o", out_json], 1,
-       ["no end_header"])
+       ["of the PLY header holds a control byte"])
+# A text header that never ends is still refused within 64 KiB.
+no_end = os.path.join(w, "no-end.ply")
+with open(no_end, "w") as f:
+    f.write("ply\nformat ascii 1.0\n" + "comment x\n" * 10000)
+expect("ply text without end_header", "bsfit", [no_end, "-o", out_json], 1, ["no end_header"])
 
 # ---- memory: header counts held to the file's length and to the limits ----
 expect("ply count beyond the file", "bsfit", [input_file("ply-huge-count.ply"), "-o", out_json], 1,
        ["1000000 vertex", "needs at least"])
+# Found by fuzz_mesh (libFuzzer, mutated from ply-huge-count.ply): a mangled "property" keyword
+# crashed OpenMesh's PLY header parser (SEGV in _PLYReader_::can_u_read).
+expect("ply mangled property", "bsfit", [input_file("ply-mangled-property.ply"), "-o", out_json], 1,
+       ["of the PLY header"])
 expect("off negative count", "bsfit", [input_file("off-negative-count.off"), "-o", out_json], 1,
        ["vertex count \"-1\" is not a whole number"])
 expect("off count beyond the file", "bsfit", [input_file("off-huge-count.off"), "-o", out_json], 1,
