@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs what is missing, builds, and then
 #   ./build.sh demo   fits the bundled soleus contours to soleus.vtu (and soleus.json)
-#   ./build.sh test   runs the whole ctest suite, then the Python package's pytest suite
+#   ./build.sh test   runs the whole ctest suite, then the Python package's pytest suite; with
+#                     SANITIZE=1 the ctest suite again in a second build (BUILD_DIR-asan) with
+#                     AddressSanitizer + UndefinedBehaviorSanitizer
 #   ./build.sh build  only builds (into ./build)
 # Environment: BUILD_DIR (default ./build), JOBS (default: the number of cores).
 set -euo pipefail
@@ -35,5 +37,18 @@ case "$mode" in
     CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --no-build-isolation \
       --config-settings=build-dir="$build_dir/{wheel_tag}" "${launcher[@]}" .
     BSOLID_TOOLS="$build_dir/tools" "$venv/bin/python" -m pytest -q python/tests
+    # Opt-in until its time on the 2-core CI machine is measured (a second full build).
+    if [ "${SANITIZE:-0}" = 1 ]; then
+      # The same suite instrumented. Leak checking is off: VTK's and Mesa's singletons (the render
+      # window, the X connection, the object factories) are never freed and would fail every test
+      # that draws; use-after-free, overflows and undefined behaviour still fail the test. The
+      # consumer_* tests are left out: they build the examples against the installed static
+      # library, which would need the sanitizer runtime at their link.
+      asan_dir="${build_dir}-asan"
+      cmake -S . -B "$asan_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBSOLID_SANITIZE=ON
+      cmake --build "$asan_dir" -j "$jobs"
+      ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+        ctest --test-dir "$asan_dir" -j "$jobs" --output-on-failure -E '^consumer_'
+    fi
     ;;
 esac

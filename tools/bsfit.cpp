@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
                "keep a fit whose fold certificate finds a fold as it is (by default control points "
                "move as little as possible until no fold is proven; the notes say how far)");
   app.set_version_flag("--version", std::string("bsfit ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = tools::parse_command_line(app, argc, argv, "bsfit")) return *code;
 
   return tools::run_tool("bsfit", [&] {
     const auto start = std::chrono::steady_clock::now();
