@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,19 @@ class ArclengthCurve {
 
   /// Throws Error for a curve of zero length (all control points together, or a curve that
   /// doubles back onto a point) and when the budget of pieces runs out.
-  explicit ArclengthCurve(BSplineCurve curve) : curve_(std::move(curve)) {
+  explicit ArclengthCurve(BSplineCurve curve) : curve_(std::move(curve)) { init(false); }
+
+  /// The same, but a curve that stands still is kept with length 0 (parameter_at gives its start)
+  /// instead of refused: for callers to whom "no length" is an answer (a fibre of no length).
+  ArclengthCurve(BSplineCurve curve, std::nothrow_t) : curve_(std::move(curve)) { init(true); }
+
+  const BSplineCurve& curve() const { return curve_; }
+  double length() const { return s_.back(); }
+  /// Pieces the integration used (for tests of the bounded work).
+  std::size_t pieces() const { return u_.size() - 1; }
+
+ private:
+  void init(bool allow_still) {
     const auto& t = curve_.knots().knots;
     const int p = curve_.degree(), n = curve_.knots().size();
     const auto& P = curve_.control_points();
@@ -50,7 +63,13 @@ class ArclengthCurve {
       }
     // Rounding of the control points' coordinates leaves a speed of ~1e-16 of their reach where
     // the curve stands still: below 1e-12 of the extent (or of the reach) there is no curve.
-    if (spans.empty() || !(rough > 1e-12 * std::max(extent, 1e-3 * reach)) || !std::isfinite(rough))
+    const bool still =
+        spans.empty() || !(rough > 1e-12 * std::max(extent, 1e-3 * reach)) || !std::isfinite(rough);
+    if (still && allow_still) {
+      u_ = {t[p], t[n]}, s_ = {0.0, 0.0};
+      return;
+    }
+    if (still)
       throw Error("arclength: the curve has zero length (its " + std::to_string(P.size()) +
                   " control points span " + std::to_string(extent) +
                   "): a curve that stands still has no arclength parameter");
@@ -87,11 +106,7 @@ class ArclengthCurve {
     }
   }
 
-  const BSplineCurve& curve() const { return curve_; }
-  double length() const { return s_.back(); }
-  /// Pieces the integration used (for tests of the bounded work).
-  std::size_t pieces() const { return u_.size() - 1; }
-
+ public:
   /// Arclength from the start of the domain to parameter u (u inside the domain).
   double arclength_at(double u) const {
     u = std::clamp(u, u_.front(), u_.back());

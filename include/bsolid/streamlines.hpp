@@ -48,7 +48,7 @@ struct TracedFibre {
 inline TracedFibre trace_fibre(const BSplineSolid& solid, double u, double v, int samples = 64) {
   TracedFibre f;
   f.u = u, f.v = v;
-  f.curve = ArclengthCurve(w_isocurve(solid, u, v));
+  f.curve = ArclengthCurve(w_isocurve(solid, u, v), std::nothrow);  // no length is an answer here
   f.length = f.curve.length();
   const BSplineCurve& c = f.curve.curve();
   const auto unit = [](const Vector& t) {
