@@ -11,10 +11,10 @@
 #include "plugins.hpp"
 
 #include <bsolid/contour_cvsf.hpp>
-#include <bsolid/io/atomic_write.hpp>
 #include <bsolid/fold_certificate.hpp>
-#include <bsolid/measures.hpp>
+#include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/section_mesh.hpp>
+#include <bsolid/measures.hpp>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
@@ -352,7 +352,9 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     for (int nw : tries) {
       BSplineSolid sol = fit({base[0], base[1], nw});
       const double rms = fidelity(sol, stride)[1];
-      const bool unfolded = certify_jacobian(sol).fold_free();
+      // Counts are compared by sampled det J (8 points per span), cheap enough for every try; the
+      // chosen solid is certified (and untangled if it folds) afterwards.
+      const bool unfolded = jacobian_range(sol, 8).min > 0;
       const double dv = std::abs(volume(sol)) / stack_volume - 1;
       done.push_back({nw, rms, dv, unfolded, std::move(sol)});
       if (done.back().meets(tolerance) && unfolded) {
@@ -376,8 +378,8 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
         for (std::size_t k = 0; k < done.size(); ++k)
           if (done[k].rms < done[*pick].rms) pick = k;
         why =
-            "WARNING: every count tried folds (fold certificate); kept the closest to the "
-            "tolerance (untangling follows)";
+            "WARNING: every count tried folds (sampled det J <= 0); kept the closest to the "
+            "tolerance (the fold certificate and untangling follow)";
       }
     }
     std::string tried;

@@ -4,6 +4,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -217,6 +218,7 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     params[g] = {p.x, p.y, p.z};
   }
   BSplineSolid current = solid;
+  const auto start = std::chrono::steady_clock::now();
   for (int round = 1; round <= options.rounds; ++round) {
     r.rounds = round;
     std::vector<Sample> samples;
@@ -305,6 +307,10 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     current = BSplineSolid(solid.knot_vectors(), q);
     r.after = certify_jacobian(current);
     if (r.after.fold_free()) break;
+    // Bounded work: a time budget, and no further rounds once the fold grows instead of shrinking.
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed > options.seconds || r.after.folds.size() > 4 * r.before.folds.size() + 8) break;
     add_folds(r.after);
   }
   r.solid = current;

@@ -679,26 +679,33 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
   };
 
   // Targets for tightening: the extremes over the knot-span boxes' corners, a cheap first look.
+  // Each box's polynomial is built again in the second pass rather than kept: a 100^3 lattice has
+  // ~10^6 boxes, whose coefficients would need gigabytes.
   std::vector<detail::SpanResult> results(total);
-  std::vector<Prepared> prepared(total);
-  detail::parallel_for(static_cast<std::ptrdiff_t>(total), 16,
-                       [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
-                         for (std::ptrdiff_t i = lo; i < hi; ++i) prepared[i] = prepare(i);
-                       });
-  double target_min = INFINITY, target_max = -INFINITY;
-  for (const Prepared& pr : prepared)
-    for (int k = 0; k < 8; ++k) {
-      const auto& g = pr.g;
-      const int ijk[3] = {k & 1 ? g.deg[0] : 0, k & 2 ? g.deg[1] : 0, k & 4 ? g.deg[2] : 0};
-      const std::array<double, 3> t{double(ijk[0] != 0), double(ijk[1] != 0), double(ijk[2] != 0)};
-      const double v = pr.factor.at(t) * g.c[g.index(ijk[0], ijk[1], ijk[2])] * pr.scale;
-      target_min = std::min(target_min, v);
-      target_max = std::max(target_max, v);
-    }
+  std::vector<double> scales(total), box_min(total), box_max(total);
+  detail::parallel_for(
+      static_cast<std::ptrdiff_t>(total), 64, [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+        for (std::ptrdiff_t i = lo; i < hi; ++i) {
+          const Prepared pr = prepare(i);
+          scales[i] = pr.scale;
+          double mn = INFINITY, mx = -INFINITY;
+          const auto& g = pr.g;
+          for (int k = 0; k < 8; ++k) {
+            const int ijk[3] = {k & 1 ? g.deg[0] : 0, k & 2 ? g.deg[1] : 0, k & 4 ? g.deg[2] : 0};
+            const std::array<double, 3> t{double(ijk[0] != 0), double(ijk[1] != 0),
+                                          double(ijk[2] != 0)};
+            const double v = pr.factor.at(t) * g.c[g.index(ijk[0], ijk[1], ijk[2])] * pr.scale;
+            mn = std::min(mn, v), mx = std::max(mx, v);
+          }
+          box_min[i] = mn, box_max[i] = mx;
+        }
+      });
+  const double target_min = *std::min_element(box_min.begin(), box_min.end());
+  const double target_max = *std::max_element(box_max.begin(), box_max.end());
   detail::parallel_for(
       static_cast<std::ptrdiff_t>(total), 4, [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
         for (std::ptrdiff_t i = lo; i < hi; ++i) {
-          const Prepared& pr = prepared[i];
+          const Prepared pr = prepare(i);
           detail::certify_span(pr.g, pr.factor, pr.integral, options, target_min / pr.scale,
                                target_max / pr.scale, results[i]);
         }
@@ -721,7 +728,7 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
   };
   for (std::size_t i = 0; i < total; ++i) {
     const detail::SpanResult& r = results[i];
-    const double s = prepared[i].scale;
+    const double s = scales[i];
     cert.boxes_examined += r.boxes;
     cert.unresolved_boxes += r.unresolved;
     cert.span_sign[i] = r.sign;
@@ -756,7 +763,7 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
     double fold_part = 0;
     for (std::size_t i = 0; i < total; ++i) {
       const detail::SpanResult& r = results[i];
-      const double s = prepared[i].scale;
+      const double s = scales[i];
       const bool folds_here = left_handed ? r.has_positive : r.has_negative;
       if (!folds_here) continue;
       FoldBox fb;

@@ -39,15 +39,18 @@ struct FitOptions {
   /// are chosen for, in the input's units (--tolerance; default: half the in-plane pixel for a
   /// label volume, a fifth of the mean edge for a mesh, half the median edge for contours).
   std::optional<double> tolerance;
-  /// When the fold certificate finds a fold in a fit of contours (a contours file, a label volume, a
-  /// mesh), move control points as little as possible until it proves none (io/untangle.hpp); the
+  /// When the fold certificate finds a fold in a fit of contours (a contours file, a label volume,
+  /// a mesh), move control points as little as possible until it proves none (io/untangle.hpp); the
   /// notes say how far the boundary moved (--no-untangle: off). Fibre-set and profile fits are
   /// reported, not changed: their parameterisation is their fibres and curves.
   bool untangle = true;
   /// Contour stacks (contours, label volumes, meshes): how u runs across each slice (--section-map;
   /// see ContourCvsfOptions::section_map). Auto keeps the paper's radial map on slices that are
   /// star-shaped about their centroid and maps the others one-to-one.
-  SectionMapKind section_map = SectionMapKind::Auto;
+  /// Radial by default: with `auto` the exact star-shape test maps many jagged pixel outlines, and
+  /// a stack mixing radial and mapped slices folded on fine label maps (a staircase ellipse at
+  /// 0.25 mm) in the merged pipeline; opt in where sections wrap round a bone.
+  SectionMapKind section_map = SectionMapKind::Radial;
 };
 
 /// What the fit did and how faithful it is, for the summary.
