@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
     if (quiet) return 0;
     std::printf("model       %s (%zu points, from %s)\n", nested.c_str(), f.inner.points.size(),
                 f.inner.source.c_str());
-    // A folded envelope maps its nested models non-injectively: the certificate says whether it can.
+    // A folded envelope maps its nested models non-injectively: the certificate says whether it
+    // can.
     std::printf("envelope    %s\n            %s\n", outer.c_str(),
                 tools::fold_line(certify_jacobian(env.solid), env.units).c_str());
     if (!f.embedding.outside.empty())
