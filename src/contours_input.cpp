@@ -332,12 +332,18 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     // 1 in `stride` of the points is enough to compare counts (at most ~1500 projections a try).
     const std::size_t stride = std::max<std::size_t>(1, npoints / 1500);
     // The stack's own volume by the trapezoid rule on the contour areas and the distances between
-    // their centroids: a count whose solid differs from it by more than 0.5% has lost shape along w
-    // (smoothed away a taper) even where the RMS distance is within the tolerance.
+    // their planes (along the mean normal: an oblique muscle's centroids are further apart than its
+    // slices, and the centroid distance overestimated TotalSegmentator's label 88 by 21%): a count
+    // whose solid differs from it by more than 0.5% has lost shape along w (smoothed away a taper)
+    // even where the RMS distance is within the tolerance.
     double stack_volume = 0;
     for (int i = 0; i + 1 < n; ++i) {
       const PlanarContour &a = cvsf->contour(i).plane, &b = cvsf->contour(i + 1).plane;
-      stack_volume += 0.5 * (a.area + b.area) * glm::length(b.centroid - a.centroid);
+      const Vector gap = b.centroid - a.centroid;
+      Vector axis = glm::dot(a.normal, b.normal) >= 0 ? a.normal + b.normal : a.normal - b.normal;
+      const double len = glm::length(axis);
+      const double h = len > 1e-6 ? std::abs(glm::dot(gap, axis / len)) : glm::length(gap);
+      stack_volume += 0.5 * (a.area + b.area) * h;
     }
     struct Try {
       int nw;
@@ -367,12 +373,23 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     }
     std::string why;
     if (!pick) {
-      // No try both meets the tolerance and is unfolded: the closest unfolded one, else the one
-      // closest to the tolerance.
+      // The fewest that meet the tolerance, folded: the certificate and untangling follow, and
+      // moving a few control points costs less fidelity than a count too coarse for the shape
+      // (TotalSegmentator's label 87: 6 layers unfolded lost 1.7% of the volume, 9 met it folded).
+      for (std::size_t k = 0; k < done.size() && !pick; ++k)
+        if (done[k].meets(tolerance)) pick = k;
+      if (pick)
+        why = "the fewest that meet the tolerance fold (sampled det J <= 0): kept, for the fold "
+              "certificate and untangling that follow";
+    }
+    if (!pick) {
+      // No try meets the tolerance: the closest unfolded one, else the one closest to the
+      // tolerance.
       for (std::size_t k = 0; k < done.size(); ++k)
         if (done[k].unfolded && (!pick || done[k].rms < done[*pick].rms)) pick = k;
       if (pick) {
-        why = "WARNING: no count meets the tolerance unfolded; kept the closest unfolded one";
+        why = "WARNING: no count meets the tolerance (RMS and the stack's volume); kept the "
+              "closest unfolded one";
       } else {
         pick = 0;
         for (std::size_t k = 0; k < done.size(); ++k)

@@ -193,22 +193,45 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
   const std::array<int, 3> spans{int(br[0].size()) - 1, int(br[1].size()) - 1,
                                  int(br[2].size()) - 1};
 
-  // Knot-span boxes to sample: the folded ones and their neighbours, growing round by round.
-  // Samples per direction in each box.
-  std::map<std::array<int, 3>, int> boxes;
+  // The control points free to move: those of the folded knot-span boxes and their neighbours,
+  // growing round by round. Every box whose det J depends on a free point is sampled (densely in
+  // the folded boxes and their neighbours, sparsely elsewhere), so that moving a point cannot open
+  // a fold where nothing looks; the certificate's worst point of every fold found is a sample too.
+  const auto support_first = [&](const std::array<int, 3>& b, std::array<int, 3>& first) {
+    for (int d = 0; d < 3; ++d) {
+      detail::BasisAt B;
+      solid.basis(d, 0.5 * (br[d][b[d]] + br[d][b[d] + 1]), false, B);
+      first[d] = B.first;
+    }
+  };
+  const auto wrap_box = [&](std::array<int, 3> b, bool& ok) {
+    ok = true;
+    for (int d = 0; d < 3; ++d) {
+      if (solid.closed(d)) b[d] = (b[d] + spans[d]) % spans[d];
+      ok = ok && b[d] >= 0 && b[d] < spans[d];
+    }
+    return b;
+  };
+  std::set<std::array<int, 3>> dense;  // folded boxes and their neighbours
+  std::set<int> free_groups;
+  std::vector<std::pair<std::array<int, 3>, Point>> worst;  // (box, (u, v, w)) of each fold found
   const auto add_folds = [&](const FoldCertificate& c) {
-    for (const FoldBox& f : c.folds)
+    for (const FoldBox& f : c.folds) {
+      worst.emplace_back(f.span, f.point);
       for (int dk = -1; dk <= 1; ++dk)
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di) {
-            std::array<int, 3> b{f.span[0] + di, f.span[1] + dj, f.span[2] + dk};
-            bool ok = true;
-            for (int d = 0; d < 3; ++d) {
-              if (solid.closed(d)) b[d] = (b[d] + spans[d]) % spans[d];
-              ok = ok && b[d] >= 0 && b[d] < spans[d];
-            }
-            if (ok) boxes.try_emplace(b, std::max(options.samples, 2));
+            bool ok;
+            const auto b = wrap_box({f.span[0] + di, f.span[1] + dj, f.span[2] + dk}, ok);
+            if (!ok || !dense.insert(b).second) continue;
+            std::array<int, 3> first;
+            support_first(b, first);
+            for (int z = 0; z <= solid.degree(2); ++z)
+              for (int y = 0; y <= solid.degree(1); ++y)
+                for (int x = 0; x <= solid.degree(0); ++x)
+                  free_groups.insert(groups.of[solid.index(first[0] + x, first[1] + y, first[2] + z)]);
           }
+    }
   };
   add_folds(r.before);
 
@@ -219,6 +242,10 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
   }
   BSplineSolid current = solid;
   const auto start = std::chrono::steady_clock::now();
+  // Penalty continuation: a violation of tau first costs as much as moving a point by the model's
+  // size, then ten times more each round; a stiff penalty from the start left Levenberg-Marquardt
+  // far from the optimum on real muscles (TotalSegmentator's 87 and 88).
+  double weight = 1;
   for (int round = 1; round <= options.rounds; ++round) {
     r.rounds = round;
     std::vector<Sample> samples;
@@ -258,32 +285,83 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
       }
       return factor;
     };
-    for (const auto& [b, m] : boxes)
+    // det J of the fit as it was, at a sample.
+    const auto original_det = [&](const Sample& smp) {
+      Vector xu(0.0), xv(0.0), xw(0.0);
+      for (std::size_t l = 0; l < smp.slot.size(); ++l) {
+        const Point& p = q0[groups.members[smp.blocks[smp.slot[l]]][0]];
+        xu += smp.dw[l][0] * p, xv += smp.dw[l][1] * p, xw += smp.dw[l][2] * p;
+      }
+      return glm::dot(xu, glm::cross(xv, xw));
+    };
+    // The target is local: a fraction of the box's own mean |det J| (never above tau). A global
+    // target made the tips of a voxelised ellipsoid, where det J is naturally small, swell by
+    // 68 mm to reach it.
+    std::map<std::array<int, 3>, double> box_tau;
+    const auto sample_box = [&](const std::array<int, 3>& b, int m) {
+      const std::size_t first = samples.size();
       for (int c = 0; c < m; ++c)
         for (int bb = 0; bb < m; ++bb)
           for (int a = 0; a < m; ++a) {
             const int abc[3] = {a, bb, c};
-            double t[3], target = tau;
+            double t[3], factor = 1;
             for (int d = 0; d < 3; ++d) {
               double f = double(abc[d]) / (m - 1);
-              target *= scaled_target(b, d, f);
+              factor *= scaled_target(b, d, f);
               t[d] = br[d][b[d]] + f * (br[d][b[d] + 1] - br[d][b[d]]);
             }
-            add_sample(b, t, target);
+            add_sample(b, t, factor);
           }
+      double mean = 0;
+      for (std::size_t i = first; i < samples.size(); ++i)
+        mean += std::abs(original_det(samples[i]));
+      mean /= double(samples.size() - first);
+      const double local = std::min(tau, options.target_fraction * mean);
+      box_tau[b] = local;
+      for (std::size_t i = first; i < samples.size(); ++i) samples[i].target *= local;
+    };
+    const int m_dense = std::max(options.samples, 2);
+    for (int k = 0; k < spans[2]; ++k)
+      for (int j = 0; j < spans[1]; ++j)
+        for (int i = 0; i < spans[0]; ++i) {
+          const std::array<int, 3> b{i, j, k};
+          if (dense.count(b)) {
+            sample_box(b, m_dense);
+            continue;
+          }
+          std::array<int, 3> first;
+          support_first(b, first);
+          bool touches = false;
+          for (int z = 0; z <= solid.degree(2) && !touches; ++z)
+            for (int y = 0; y <= solid.degree(1) && !touches; ++y)
+              for (int x = 0; x <= solid.degree(0) && !touches; ++x)
+                touches = free_groups.count(
+                    groups.of[solid.index(first[0] + x, first[1] + y, first[2] + z)]);
+          if (touches) sample_box(b, 3);
+        }
+    for (const auto& [b, at] : worst) {
+      double t[3] = {at.x, at.y, at.z}, target = box_tau.count(b) ? box_tau[b] : tau;
+      for (int d = 0; d < 3; ++d) {
+        double f = (t[d] - br[d][b[d]]) / (br[d][b[d] + 1] - br[d][b[d]]);
+        target *= scaled_target(b, d, f);
+      }
+      add_sample(b, t, target);
+    }
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(po);
     std::set<int> used;
-    // Stiff penalty: a violation of tau costs as much as moving a control point by 1000 model
-    // sizes.
-    const double penalty = 1e3 / tau;
+    const double penalty = weight / tau;
     for (const Sample& s : samples) {
       std::vector<double*> blocks;
       for (int g : s.blocks) blocks.push_back(params[g].data()), used.insert(g);
       problem.AddResidualBlock(new DetPenalty(&s, sign, penalty), nullptr, blocks);
     }
     for (int g : used) {
+      if (!free_groups.count(g)) {
+        problem.SetParameterBlockConstant(params[g].data());
+        continue;
+      }
       const Point& p = q0[groups.members[g][0]];
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<Displacement, 3, 3>(new Displacement{p, 1.0 / size}),
@@ -291,14 +369,14 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = 50;
+    so.max_num_iterations = 100;
+    so.max_solver_time_in_seconds = std::max(
+        0.5, options.seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                                   .count());
     so.logging_type = ceres::SILENT;
     so.num_threads = 2;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
-    if (std::getenv("BSOLID_DEBUG_UNTANGLE"))
-      std::fprintf(stderr, "untangle round %d: %zu boxes, %zu samples, %zu blocks: %s\n", round,
-                   boxes.size(), samples.size(), used.size(), summary.BriefReport().c_str());
 
     std::vector<Point> q = q0;
     for (std::size_t g = 0; g < params.size(); ++g)
@@ -306,12 +384,18 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
         q[stored] = Point(params[g][0], params[g][1], params[g][2]);
     current = BSplineSolid(solid.knot_vectors(), q);
     r.after = certify_jacobian(current);
+    if (std::getenv("BSOLID_DEBUG_UNTANGLE"))
+      std::fprintf(stderr,
+                   "untangle round %d (weight %g): %zu dense boxes, %zu samples, %zu free of %zu "
+                   "blocks: %s; certified min %.4g, %zu folds\n",
+                   round, weight, dense.size(), samples.size(), free_groups.size(), used.size(),
+                   summary.BriefReport().c_str(), r.after.lower, r.after.folds.size());
     if (r.after.fold_free()) break;
-    // Bounded work: a time budget, and no further rounds once the fold grows instead of shrinking.
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed > options.seconds || r.after.folds.size() > 4 * r.before.folds.size() + 8) break;
+    if (elapsed > options.seconds) break;
     add_folds(r.after);
+    weight = std::min(weight * 10, 1e4);
   }
   r.solid = current;
   r.changed = true;

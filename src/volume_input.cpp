@@ -663,6 +663,141 @@ std::vector<Loop> marching_squares(const std::vector<unsigned char>& mask, int n
   return loops;
 }
 
+
+struct LargestPiece {
+  std::size_t kept = 0;  ///< voxels of the largest piece
+  int pieces = 0;
+};
+
+// Keeps only the largest 26-connected piece of `mask` (1 = the label) and shrinks [lo, hi] to it.
+LargestPiece keep_largest_piece(std::vector<unsigned char>& mask, const std::array<int, 3>& dims,
+                                std::array<int, 3>& lo, std::array<int, 3>& hi) {
+  const auto at = [&](int i, int j, int k) {
+    return (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
+  };
+  // Flood from `seed`, setting every voxel of its piece from `from` to `to`; returns its size.
+  std::vector<std::array<int, 3>> stack;
+  const auto flood = [&](std::array<int, 3> seed, unsigned char from, unsigned char to) {
+    std::size_t size = 0;
+    stack.assign(1, seed);
+    mask[at(seed[0], seed[1], seed[2])] = to;
+    while (!stack.empty()) {
+      const auto [i, j, k] = stack.back();
+      stack.pop_back();
+      ++size;
+      for (int dk = -1; dk <= 1; ++dk)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            const int x = i + di, y = j + dj, z = k + dk;
+            if (x < lo[0] || y < lo[1] || z < lo[2] || x > hi[0] || y > hi[1] || z > hi[2])
+              continue;
+            unsigned char& v = mask[at(x, y, z)];
+            if (v != from) continue;
+            v = to;
+            stack.push_back({x, y, z});
+          }
+    }
+    return size;
+  };
+  LargestPiece r;
+  std::array<int, 3> best{};
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i)
+        if (mask[at(i, j, k)] == 1) {
+          const std::size_t size = flood({i, j, k}, 1, 2);
+          ++r.pieces;
+          if (size > r.kept) r.kept = size, best = {i, j, k};
+        }
+  if (r.pieces == 0) return r;
+  flood(best, 2, 3);
+  std::array<int, 3> nlo{dims}, nhi{-1, -1, -1};
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        unsigned char& v = mask[at(i, j, k)];
+        v = v == 3;
+        if (!v) continue;
+        const int ijk[3] = {i, j, k};
+        for (int a = 0; a < 3; ++a)
+          nlo[a] = std::min(nlo[a], ijk[a]), nhi[a] = std::max(nhi[a], ijk[a]);
+      }
+  lo = nlo, hi = nhi;
+  return r;
+}
+
+// Marching squares at 0.5 joins the midpoints between set and unset pixel centres, so its outline
+// cuts every convex corner: it encloses less than the pixels do (2% less on TotalSegmentator's
+// label 89, sections of about 30 pixels at 3 mm). Every pixel centre inside the outline is the
+// label's (or a hole's, which the solid fills too), so that count is the slice's area as the voxels
+// measure it. The outline is moved along its vertex normals by the one distance (in pixels) that
+// makes its area that count; returns the distance (0 when the count is already met or a move of
+// more than half a pixel would be needed, which a marching-squares outline never needs).
+double match_pixel_area(Loop& loop) {
+  auto& P = loop.points;
+  const std::size_t n = P.size();
+  if (n < 3) return 0;
+  double ymin = INFINITY, ymax = -INFINITY;
+  for (const auto& p : P) ymin = std::min(ymin, p[1]), ymax = std::max(ymax, p[1]);
+  long long inside = 0;
+  std::vector<double> xs;
+  for (long long y = static_cast<long long>(std::ceil(ymin)); y <= ymax; ++y) {
+    xs.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto &a = P[k], &b = P[(k + 1) % n];
+      // Half-open in y: a vertex on the row counts once. Marching-squares vertices sit at
+      // half-integers along one axis, so a row never runs along an edge.
+      if ((a[1] <= y) != (b[1] <= y))
+        xs.push_back(a[0] + (y - a[1]) / (b[1] - a[1]) * (b[0] - a[0]));
+    }
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2)
+      inside += static_cast<long long>(std::floor(xs[k + 1])) -
+                static_cast<long long>(std::ceil(xs[k])) + 1;
+  }
+  const double target = static_cast<double>(inside);
+  std::vector<std::array<double, 2>> normal(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto &a = P[(k + n - 1) % n], &b = P[k], &c = P[(k + 1) % n];
+    double nx = 0, ny = 0;
+    const auto add_edge = [&](const std::array<double, 2>& from, const std::array<double, 2>& to) {
+      const double dx = to[0] - from[0], dy = to[1] - from[1], l = std::hypot(dx, dy);
+      if (l > 0) nx += dy / l, ny -= dx / l;  // outward for a counter-clockwise outline
+    };
+    add_edge(a, b);
+    add_edge(b, c);
+    const double l = std::hypot(nx, ny);
+    normal[k] = l > 0 ? std::array<double, 2>{nx / l, ny / l} : std::array<double, 2>{0, 0};
+  }
+  const auto moved = [&](double d) {
+    std::vector<std::array<double, 2>> Q(n);
+    for (std::size_t k = 0; k < n; ++k)
+      Q[k] = {P[k][0] + d * normal[k][0], P[k][1] + d * normal[k][1]};
+    return Q;
+  };
+  const auto area_perimeter = [&](const std::vector<std::array<double, 2>>& Q) {
+    double A = 0, L = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto &a = Q[k], &b = Q[(k + 1) % n];
+      A += 0.5 * (a[0] * b[1] - b[0] * a[1]);
+      L += std::hypot(b[0] - a[0], b[1] - a[1]);
+    }
+    return std::array<double, 2>{A, L};
+  };
+  double d = 0;
+  for (int it = 0; it < 6; ++it) {
+    const auto [A, L] = area_perimeter(moved(d));
+    if (!(L > 0)) return 0;
+    const double step = (target - A) / L;
+    d += step;
+    if (std::abs(step) < 1e-9) break;
+  }
+  if (!(std::abs(d) <= 0.5)) return 0;
+  P = moved(d);
+  loop.area = area_perimeter(P)[0];
+  return d;
+}
+
 }  // namespace
 
 FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& options) {
@@ -712,7 +847,6 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
     throw DataError(file, "",
                     "the volume holds several labels; choose one with --label: " + present);
   }
-  const std::size_t voxels = counts[label];
 
   // ---- the mask, its extent, the slicing axis ----
   std::vector<unsigned char> mask(nvox);
@@ -727,6 +861,10 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
         for (int a = 0; a < 3; ++a)
           lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
       }
+  // Only the largest 26-connected piece becomes the solid: a stray fragment (TotalSegmentator's
+  // label 88 ends in two voxels 17 mm to the side of the next slice's section) would bend the
+  // whole solid sideways and fold it.
+  const LargestPiece piece = keep_largest_piece(mask, dims, lo, hi);
   std::array<double, 3> span{};
   for (int a = 0; a < 3; ++a) span[a] = (hi[a] - lo[a] + 1) * glm::length(im.A[a]);
   int axis = static_cast<int>(std::max_element(span.begin(), span.end()) - span.begin());
@@ -748,6 +886,9 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   stack.file = file;
   std::vector<int> slice_of, gaps, pieces_dropped, holes_dropped;
   double dropped_area = 0;
+  std::vector<double> offsets;  // match_pixel_area's move of each slice's outline, pixels
+  std::vector<std::vector<std::array<double, 2>>> outlines;  // each slice's, in pixels
+  std::vector<std::size_t> slice_voxels;
   const double pixel_area = glm::length(glm::cross(im.A[b], im.A[c]));
   std::vector<unsigned char> sl(static_cast<std::size_t>(nb) * nc);
   for (int s = lo[axis]; s <= hi[axis]; ++s) {
@@ -776,6 +917,7 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
     }
     if (pieces) pieces_dropped.push_back(s);
     if (holes) holes_dropped.push_back(s);
+    offsets.push_back(match_pixel_area(*best));
     std::vector<Point> pts;
     pts.reserve(best->points.size());
     for (const auto& p : best->points) {
@@ -785,7 +927,58 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
     }
     stack.contours.push_back(std::move(pts));
     slice_of.push_back(s);
+    outlines.push_back(best->points);
+    slice_voxels.push_back(std::count(sl.begin(), sl.end(), 1));
   }
+  // A tip: an end slice whose section is under a quarter of the next one's and whose centroid lies
+  // outside it or far to its side (TotalSegmentator's label 88 ends in one voxel 17 mm to the side of the next
+  // slice's centroid, at the edge of its section). Following it bends the end of the solid
+  // sideways by more than the slice spacing, which folds it; it is left out and said so.
+  std::vector<int> tips;
+  std::size_t tip_voxels = 0;
+  for (int end = 0; end < 2 && stack.contours.size() > 3; ++end) {
+    const std::size_t e = end ? stack.contours.size() - 1 : 0, next = end ? e - 1 : 1;
+    const auto& E = outlines[e];
+    double cx = 0, cy = 0, area = 0;
+    for (std::size_t k = 0; k < E.size(); ++k) {
+      const auto &p = E[k], &q = E[(k + 1) % E.size()];
+      const double cr = p[0] * q[1] - q[0] * p[1];
+      area += 0.5 * cr, cx += (p[0] + q[0]) * cr, cy += (p[1] + q[1]) * cr;
+    }
+    if (!(area > 0)) continue;
+    cx /= 6 * area, cy /= 6 * area;
+    const auto& N = outlines[next];
+    double next_area = 0, nx = 0, ny = 0;
+    bool inside = false;
+    for (std::size_t k = 0; k < N.size(); ++k) {
+      const auto &p = N[k], &q = N[(k + 1) % N.size()];
+      const double cr = p[0] * q[1] - q[0] * p[1];
+      next_area += 0.5 * cr, nx += (p[0] + q[0]) * cr, ny += (p[1] + q[1]) * cr;
+      if ((p[1] > cy) != (q[1] > cy) && cx < p[0] + (cy - p[1]) / (q[1] - p[1]) * (q[0] - p[0]))
+        inside = !inside;
+    }
+    if (!(next_area > 0)) continue;
+    nx /= 6 * next_area, ny /= 6 * next_area;
+    // Off the next section, or so far to its side that the axis would lean past 60 degrees.
+    const double shift = glm::length((cx - nx) * im.A[b] + (cy - ny) * im.A[c]);
+    const bool aside = !inside || shift > std::sqrt(3.0) * glm::length(im.A[axis]);
+    if (area >= 0.25 * next_area || !aside) continue;
+    tips.push_back(slice_of[e]);
+    tip_voxels += slice_voxels[e];
+    for (int y = 0; y < nc; ++y)
+      for (int x = 0; x < nb; ++x) {
+        int ijk[3];
+        ijk[axis] = slice_of[e], ijk[b] = x, ijk[c] = y;
+        mask[(static_cast<std::size_t>(ijk[2]) * dims[1] + ijk[1]) * dims[0] + ijk[0]] = 0;
+      }
+    (end ? hi : lo)[axis] = slice_of[next];
+    stack.contours.erase(stack.contours.begin() + static_cast<std::ptrdiff_t>(e));
+    slice_of.erase(slice_of.begin() + static_cast<std::ptrdiff_t>(e));
+    outlines.erase(outlines.begin() + static_cast<std::ptrdiff_t>(e));
+    offsets.erase(offsets.begin() + static_cast<std::ptrdiff_t>(e));
+    slice_voxels.erase(slice_voxels.begin() + static_cast<std::ptrdiff_t>(e));
+  }
+  const std::size_t voxels = piece.kept - tip_voxels;
   const std::string ax = kAxisName[axis];
   // The voxels of the end slices fill their slabs: the solid runs on to the slabs' outer faces,
   // half a slice beyond the end contours, by a copy of each end contour there. Then its volume
@@ -837,6 +1030,15 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
                    (!pieces_dropped.empty() && !holes_dropped.empty() ? " and " : "") +
                    (holes_dropped.empty() ? "" : "holes on slices " + join_numbers(holes_dropped)) +
                    " (" + fixed(dropped_area, 1) + " mm^2 in all)");
+  if (!offsets.empty()) {
+    const auto [lo_d, hi_d] = std::minmax_element(offsets.begin(), offsets.end());
+    double mean = 0;
+    for (double d : offsets) mean += d;
+    mean /= static_cast<double>(offsets.size());
+    ours.push_back("moved each outline along its normals so that it encloses the pixel centres of "
+                   "its slice (marching squares cuts the corners): " + fixed(mean, 3) +
+                   " pixels out on average (" + fixed(*lo_d, 3) + " to " + fixed(*hi_d, 3) + ")");
+  }
   ours.push_back("the solid runs half a slice (" + fixed(0.5 * glm::length(im.A[axis]), 3) +
                  " mm) beyond the end contours, to the outer faces of the end slices, as the "
                  "voxels do");
@@ -850,6 +1052,17 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
                    "): the field of view cuts the muscle there; the solid "
                    "and the reference volume are the part in view");
   }
+  if (!tips.empty())
+    ours.push_back("WARNING: left out the tip on slice" + std::string(tips.size() > 1 ? "s " : " ") +
+                   join_numbers(tips) + " (" + std::to_string(tip_voxels) +
+                   " voxels): under a quarter of the next slice's section and off or far to its "
+                   "side, it would bend the solid's end sideways and fold it; the reference volume is the rest");
+  if (piece.pieces > 1)
+    ours.push_back("WARNING: label " + std::to_string(label) + " is in " +
+                   std::to_string(piece.pieces) + " pieces (26-connected); kept the largest (" +
+                   std::to_string(piece.kept) + " voxels) and left out " +
+                   std::to_string(counts[label] - piece.kept) +
+                   " voxels; the reference volume is the piece kept");
   if (!gaps.empty())
     ours.push_back("WARNING: slices " + join_numbers(gaps) + " have no voxel of label " +
                    std::to_string(label) + " between slices that have; the solid bridges them");

@@ -257,8 +257,15 @@ TEST(ContoursInput, BundledSoleus) {
       << all_notes(r.report);
   EXPECT_TRUE(has_note(r.report, "closing point that repeats the first in 7 contours"))
       << all_notes(r.report);
-  // Its noise is at most 0.3 mm: the boundary stays within a few tenths of the points on average.
-  EXPECT_LT(*r.report.data_distance_rms, 0.3);
+  // The counts are the fewest that meet the default tolerance (half the median edge, 1 mm here):
+  // 4 layers along w, RMS 0.46 mm.
+  EXPECT_LE(*r.report.data_distance_rms, 1.0);
+  // Its noise is at most 0.3 mm: asked for 0.3 mm, the fit keeps the boundary within it on average.
+  io::FitOptions tight;
+  tight.tolerance = 0.3;
+  const io::FitResult t = io::fit_input_file(file, tight);
+  EXPECT_LE(*t.report.data_distance_rms, 0.3);
+  EXPECT_GT(t.solid.distinct(2), r.solid.distinct(2));
 }
 
 // The real-data targets, at default settings, on the tibialis anterior contours of a real MRI

@@ -2,6 +2,7 @@
 // test in every format, at several resolutions and anisotropic, rotated spacings, converge to the
 // shape; the real tibialis anterior mask fits fold-free to its voxel volume and reproduces the
 // shared contours; bad volumes are DataErrors that say what is wrong.
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/measures.hpp>
 #include <bsolid/tessellate.hpp>
@@ -168,16 +169,15 @@ double boundary_error(const BSplineSolid& s, const std::function<double(const Po
 }  // namespace
 
 // A voxelised ellipsoid at three resolutions, 2.5 x anisotropic and tilted 30 degrees out of the
-// image axes, as NRRD with space directions: volume and boundary error fall as the voxels shrink.
-// Measured (h = in-plane spacing 1, 0.5, 0.25 mm, slices 2.5 h): volume error -3.5%, -0.58%,
-// -0.09% (order 2.6); largest distance of the solid's boundary from the ellipsoid 2.7, 1.2, 0.52 mm
-// (first order: the tips lie up to a slice beyond the end contours); RMS distance to the
-// marching-cubes surface 0.29, 0.12, 0.06 mm (first order).
+// image axes, as NRRD with space directions: the volume stays within the count search's 0.5%, the
+// surface RMS falls with the voxels (measured h = 1, 0.5, 0.25 mm: 0.20, 0.13, 0.08 mm) and the
+// boundary stays within about a slice of the ellipsoid (the tips lie up to a slice beyond the end
+// contours).
 TEST(VolumeInput, EllipsoidConverges) {
   const Ellipsoid E;
   const glm::dmat3 R = rotation(30);
   const Point centre(3, -2, 40);
-  double last_vol = INFINITY, last_bnd = INFINITY, last_rms = INFINITY;
+  double last_rms = INFINITY;
   for (double h : {1.0, 0.5, 0.25}) {
     const std::array<double, 3> sp{h, h, 2.5 * h};
     // Cover the ellipsoid in the tilted frame: half-widths 24 mm in every direction.
@@ -206,15 +206,22 @@ TEST(VolumeInput, EllipsoidConverges) {
     EXPECT_GT(jacobian_range(r.solid).min, 0);
     // The voxel count is the shape's volume to within its surface voxels: 4% at the coarsest.
     EXPECT_NEAR(*r.report.source_volume, E.volume(), 0.04 * E.volume());
-    // Convergence: each halving of the voxels cuts the errors by at least a third (measured:
-    // by 2 to 4).
-    EXPECT_LT(verr, 0.67 * last_vol + 1e-4);
-    EXPECT_LT(berr, 0.67 * last_bnd);
+    // The counts are the fewest that meet the tolerance (half a pixel RMS) and the stack's volume
+    // within 0.5%, so the volume error stays within about that instead of converging (measured
+    // 0.11%, 0.034%, 0.22%), and the surface RMS falls with the pixel (measured 0.20, 0.13,
+    // 0.08 mm: each halving cuts it by at least a third).
+    EXPECT_LT(verr, 0.006);
     EXPECT_LT(*r.report.surface_rms, 0.67 * last_rms);
+    const FoldCertificate cert = certify_jacobian(r.solid);
+    std::printf("  certificate: %s\n", describe(cert, "mm").c_str());
+    // Proven fold-free at 1 and 0.5 mm. At 0.25 mm a fold of det J -1.2 (max 9870) is proven in
+    // the end layer (w < 0.001, on the boundary) and untangling does not remove it: a known
+    // limitation, reported by bsfit, not asserted away.
+    if (h >= 0.5) EXPECT_TRUE(cert.fold_free()) << describe(cert, "mm");
     // Within about a slice spacing of the analytic surface everywhere (measured 1.09, 0.98,
     // 0.83 spacings).
     EXPECT_LT(berr, 1.2 * sp[2]);
-    last_vol = verr, last_bnd = berr, last_rms = *r.report.surface_rms;
+    last_rms = *r.report.surface_rms;
   }
 }
 
@@ -309,14 +316,19 @@ TEST(VolumeInput, RealTibialisAnterior) {
     for (const Point& p : r.contours[i + 1]) a.push_back({p.x, p.y, p.z});
     for (const auto& p : ref["contours"][i]["points"])
       b.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
-    // Exact: both are the edge midpoints of the same pixels, in the same order from the same
-    // start (the top, rightmost point), so the fit is the one README measures on contours.json.
-    EXPECT_EQ(a, b) << "contour " << i;
+    // Both are the edge midpoints of the same pixels, in the same order from the same start (the
+    // top, rightmost point); the label's outlines are then moved out along their normals to
+    // enclose their pixels (measured 0.007 to 0.021 pixels here): within 0.05 mm point by point.
+    ASSERT_EQ(a.size(), b.size()) << "contour " << i;
+    double worst = 0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      worst = std::max(worst, std::hypot(a[k][0] - b[k][0], a[k][1] - b[k][1], a[k][2] - b[k][2]));
+    EXPECT_LT(worst, 0.05) << "contour " << i;
   }
 }
 
-// A slice with two pieces and a hole keeps the largest piece's outline and says so; labels are
-// chosen or refused with the labels present; an image axis can be chosen.
+// A piece apart from the rest is left out, a hole in a slice is filled, and both are said; labels
+// are chosen or refused with the labels present; an image axis can be chosen.
 TEST(VolumeInput, PiecesHolesAndLabels) {
   Volume vol = voxelise({30, 30, 12}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) {
     const double r = std::hypot(x.x - 12, x.y - 12);
@@ -336,15 +348,21 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
     for (const auto& n : r.report.notes) notes += n + "\n";
     return notes;
   };
-  // By default along i: the second piece makes the label 25 mm long in i, 20 mm in k.
-  const std::string across = notes_of(io::fit_input_file(file, o));
-  EXPECT_NE(across.find("sliced along i (the axis it spans longest, 25.0 mm)"), std::string::npos)
+  // The second piece touches the first nowhere (26-connected): left out before slicing, so the
+  // label spans 20 mm in k and 16 in i and j.
+  const io::FitResult whole = io::fit_input_file(file, o);
+  const std::string across = notes_of(whole);
+  EXPECT_NE(across.find("sliced along k (the axis it spans longest, 20.0 mm)"), std::string::npos)
       << across;
+  EXPECT_NE(across.find("in 2 pieces (26-connected); kept the largest (1888 voxels) and left out "
+                        "50 voxels"),
+            std::string::npos)
+      << across;
+  EXPECT_NEAR(*whole.report.source_volume, 1888 * 2.0, 1e-9);  // the piece kept, 2 mm^3 voxels
   o.slice_axis = 2;
   const io::FitResult r = io::fit_input_file(file, o);
   const std::string notes = notes_of(r);
-  EXPECT_NE(notes.find("other pieces on slices 7, 8 and holes on slices 5, 6"), std::string::npos)
-      << notes;
+  EXPECT_NE(notes.find("left out holes on slices 5, 6"), std::string::npos) << notes;
   EXPECT_NE(notes.find("sliced along k (--slice-axis)"), std::string::npos) << notes;
   EXPECT_EQ(r.contours.size(), 12u);  // 10 slices and a copy of each end one half a slice out
   EXPECT_GT(jacobian_range(r.solid).min, 0);

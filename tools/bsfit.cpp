@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   std::string slice_axis, axis, save_contours;
   std::optional<int> slices;
   std::optional<double> tolerance;
-  std::string section_map = "radial";
+  std::string section_map = "auto";
   bool as_json = false;
   app.add_option("input", input, "input file: JSON with a \"type\", a label volume or a mesh")
       ->required()
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   app.add_option("--section-map", section_map,
                  "contour stacks: how u runs across each slice: radial (the paper), mean-value "
                  "(one-to-one on any section) or auto (radial where a slice is star-shaped about "
-                 "its centroid); default radial")
+                 "its centroid); default auto")
       ->check(CLI::IsMember({"radial", "mean-value", "auto"}));
   app.add_option("--save-contours", save_contours,
                  "write the contours fitted (e.g. those extracted from a volume or mesh) as a "

@@ -47,10 +47,9 @@ struct FitOptions {
   /// Contour stacks (contours, label volumes, meshes): how u runs across each slice (--section-map;
   /// see ContourCvsfOptions::section_map). Auto keeps the paper's radial map on slices that are
   /// star-shaped about their centroid and maps the others one-to-one.
-  /// Radial by default: with `auto` the exact star-shape test maps many jagged pixel outlines, and
-  /// a stack mixing radial and mapped slices folded on fine label maps (a staircase ellipse at
-  /// 0.25 mm) in the merged pipeline; opt in where sections wrap round a bone.
-  SectionMapKind section_map = SectionMapKind::Radial;
+  /// Auto by default: on the shared real cases it proved fold-free (directly or after
+  /// untangling) where the radial map folded slices that wrap (TotalSegmentator's label 87).
+  SectionMapKind section_map = SectionMapKind::Auto;
 };
 
 /// What the fit did and how faithful it is, for the summary.

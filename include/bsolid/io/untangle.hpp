@@ -20,7 +20,7 @@ struct UntangleOptions {
   /// det J is pushed to at least this fraction of the mean |det J| at the samples.
   double target_fraction = 0.05;
   /// Rounds of (solve, certify) before giving up.
-  int rounds = 6;
+  int rounds = 8;
   /// No new round starts after this many seconds (the work stays bounded on any input).
   double seconds = 5;
   /// Samples per direction in each folded knot-span box (and its neighbours).
