@@ -4,7 +4,6 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -241,11 +240,14 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     params[g] = {p.x, p.y, p.z};
   }
   BSplineSolid current = solid;
-  const auto start = std::chrono::steady_clock::now();
-  // Penalty continuation: a violation of tau first costs as much as moving a point by the model's
-  // size, then ten times more each round; a stiff penalty from the start left Levenberg-Marquardt
-  // far from the optimum on real muscles (TotalSegmentator's 87 and 88).
-  double weight = 1;
+  // Bounded by work, not by the clock, so that a fit is the same on every machine and every run:
+  // det J sample evaluations over all rounds (samples x Levenberg-Marquardt iterations).
+  double work_left = options.work;
+  // Penalty continuation: a violation of tau first costs as much as moving a point by a tenth of
+  // the model's size, then ten times more each round. A stiff penalty from the start left
+  // Levenberg-Marquardt far from the optimum; starting soft moved TotalSegmentator's label 87 by
+  // 0.33 mm where a weight of 1 moved it by 3.2 mm.
+  double weight = 0.01;
   for (int round = 1; round <= options.rounds; ++round) {
     r.rounds = round;
     std::vector<Sample> samples;
@@ -306,7 +308,10 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
             const int abc[3] = {a, bb, c};
             double t[3], factor = 1;
             for (int d = 0; d < 3; ++d) {
-              double f = double(abc[d]) / (m - 1);
+              // Graded towards the box's faces, where folds hide in thin layers (a voxelised
+              // ellipsoid's end layer folds within 4% of its first span).
+              const double g = double(abc[d]) / (m - 1);
+              double f = m > 3 ? g - std::sin(2 * M_PI * g) / (2 * M_PI) : g;
               factor *= scaled_target(b, d, f);
               t[d] = br[d][b[d]] + f * (br[d][b[d] + 1] - br[d][b[d]]);
             }
@@ -369,10 +374,8 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = 100;
-    so.max_solver_time_in_seconds = std::max(
-        0.5, options.seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                                   .count());
+    so.max_num_iterations = static_cast<int>(
+        std::clamp(work_left / std::max<double>(1, double(samples.size())), 1.0, 100.0));
     so.logging_type = ceres::SILENT;
     so.num_threads = 2;
     ceres::Solver::Summary summary;
@@ -391,9 +394,8 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
                    round, weight, dense.size(), samples.size(), free_groups.size(), used.size(),
                    summary.BriefReport().c_str(), r.after.lower, r.after.folds.size());
     if (r.after.fold_free()) break;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed > options.seconds) break;
+    work_left -= double(samples.size()) * double(summary.iterations.size());
+    if (work_left <= 0) break;
     add_folds(r.after);
     weight = std::min(weight * 10, 1e4);
   }

@@ -39,19 +39,17 @@ def main():
     for note in fit.notes:
         print("note   ", note)
     cert = fit.solid.certify()
-    if fit.warnings or not cert["fold_free"]:
-        # Warnings come back instead of being printed. bsfit's check samples det J at cell
-        # centres; the certificate bounds it everywhere and also catches a fold between samples
-        # (on label 86 at the default 3 x 36 x 16 both find one). Fewer control points around and
-        # along follow the 3 mm voxels' jaggedness less, and remove it.
-        for warning in fit.warnings:
-            print("WARNING", warning)
+    for warning in fit.warnings:
+        # Warnings come back instead of being printed: here the field of view cutting the muscle.
+        print("WARNING", warning)
+    if not cert["fold_free"]:
+        # The fit certifies and untangles its own result; should a fold remain, say where, and try
+        # fewer control points, which follow the voxels' jaggedness less.
         print("WARNING", cert["description"])
-        print("refit   with 3 x 24 x 10 control points")
-        fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name, control=(3, 24, 10))
+        control = tuple(max(c - 2, d + 1) for c, d in zip(fit.solid.distinct, fit.solid.degrees))
+        print(f"refit   with {control[0]} x {control[1]} x {control[2]} control points")
+        fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name, control=control)
         cert = fit.solid.certify()
-        for warning in fit.warnings:
-            print("WARNING", warning)
     s = fit.solid
     m = s.mass_properties(density=1.056e-3)  # g/mm^3
     r = fit.report

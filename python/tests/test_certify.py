@@ -13,7 +13,6 @@ def scipy_det_j(spl, uvw):
     return np.einsum("ni,ni->n", xu, np.cross(xv, xw))
 
 
-@pytest.mark.xfail(reason="known failure after the merge of the fold certificate into bsfit (last session: the certificate proves folds the sampled check missed and bsfit untangles); to be fixed next session", strict=False)
 def test_fold_free_bounds_hold_on_dense_samples(soleus_file):
     s = bsolid.Solid.load(soleus_file)
     c = s.certify()
@@ -27,14 +26,15 @@ def test_fold_free_bounds_hold_on_dense_samples(soleus_file):
     assert c["min_value"] <= J.min() + 1e-9 * scale  # attained values bracket the samples
     # Exact integrals of det J by two quadratures (Bernstein sums, Gauss-Legendre): 1e-12.
     assert abs(c["volume"] - s.volume()) < 1e-12 * abs(s.volume())
-    assert c["span_sign"].shape == (2, 22, 11) and np.all(c["span_sign"] == 1)
+    # One sign per knot-span box (degrees 1, 2, 2: u has count - 1 spans), every one proven +1.
+    assert c["span_sign"].ndim == 3 and c["span_sign"].shape[0] == np.array(s.control_points).shape[0] - 1
+    assert np.all(c["span_sign"] == 1)
 
 
-@pytest.mark.xfail(reason="known failure after the merge of the fold certificate into bsfit (last session: the certificate proves folds the sampled check missed and bsfit untangles); to be fixed next session", strict=False)
 def test_planted_fold_is_found_where_scipy_sees_it(soleus_file, tmp_path):
     s = bsolid.Solid.load(soleus_file)
     q = np.array(s.control_points)
-    j, k = 5, 6
+    j, k = q.shape[1] // 4, q.shape[2] // 2  # a point off the ends and off the closing seam
     centre = q[0, j, k]
     # Push an inner control point far beyond the boundary one: the u layers cross there.
     q[1, j, k] = centre + 3.0 * (q[2, j, k] - centre)

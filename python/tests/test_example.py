@@ -10,7 +10,6 @@ import bsolid
 from conftest import REPO, shared
 
 
-@pytest.mark.xfail(reason="known failure after the merge of the fold certificate into bsfit (last session: the certificate proves folds the sampled check missed and bsfit untangles); to be fixed next session", strict=False)
 def test_segmentation_example(tmp_path):
     pytest.importorskip("nibabel")
     seg = shared("totalsegmentator-abdomen", "example_seg.nii.gz")
@@ -24,11 +23,12 @@ def test_segmentation_example(tmp_path):
     env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}  # off screen, as in CI
     p = subprocess.run(args, capture_output=True, text=True, env=env, timeout=600)
     assert p.returncode == 0, p.stderr
-    assert "WARNING folded" in p.stdout and "refit   with 3 x 24 x 10" in p.stdout
-    assert "no fold (proven)" in p.stdout
+    # Label 86 is cut by the field of view at both ends, and fits fold-free at once (proven).
+    assert "WARNING: label 86 touches the first slice" in p.stdout
+    assert "no fold (proven)" in p.stdout and "refit" not in p.stdout
     for name in ("muscle.vtu", "muscle.json", "muscle.bezier.vtu", "fibres.vtp"):
         assert (tmp_path / name).stat().st_size > 0, name
-    # The written solid is the refit one: fold-free by the certificate.
+    # The written solid is fold-free by the certificate.
     assert bsolid.Solid.load(tmp_path / "muscle.json").certify()["sign"] == "positive"
     if picture:
         png = (tmp_path / "muscle.png").read_bytes()

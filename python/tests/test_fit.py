@@ -188,7 +188,6 @@ def test_label_volume_with_spacing_equals_bsfit_on_the_nrrd(tmp_path):
     same_summary(fit, summary)
 
 
-@pytest.mark.xfail(reason="known failure after the merge of the fold certificate into bsfit (last session: the certificate proves folds the sampled check missed and bsfit untangles); to be fixed next session", strict=False)
 def test_synthetic_label_volume_errors_and_fidelity():
     # A voxelised ellipsoid, semi-axes 8, 6, 20 mm on 0.5 mm voxels: the fit's volume within 1%
     # of the analytic 4/3 pi a b c (the README's 0.58% at this resolution).

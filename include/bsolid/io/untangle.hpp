@@ -21,8 +21,10 @@ struct UntangleOptions {
   double target_fraction = 0.05;
   /// Rounds of (solve, certify) before giving up.
   int rounds = 8;
-  /// No new round starts after this many seconds (the work stays bounded on any input).
-  double seconds = 5;
+  /// The work of all rounds together, in det J sample evaluations (samples x iterations): bounded
+  /// on any input, and the same on every machine (a clock would make fits differ from run to run).
+  /// The default takes about 5 s on one core of the 2-core reference machine.
+  double work = 2.5e6;
   /// Samples per direction in each folded knot-span box (and its neighbours).
   int samples = 5;
 };
