@@ -1,6 +1,7 @@
 // The "contours" input of bsfit (src/contours_input.cpp): every bad input is a DataError naming the
 // JSON path; every repair is a note; and on the real tibialis anterior MRI contours the default fit
 // is fold-free, has the volume of the slices and stays within half a millimetre of the contours.
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/measures.hpp>
@@ -91,7 +92,7 @@ TEST(ContoursInput, FitsACleanStack) {
   EXPECT_EQ(r.report.type, "contours");
   EXPECT_EQ(r.report.name, "test cylinder");
   EXPECT_NEAR(volume(r.solid), pi * 60, 5e-3 * pi * 60);
-  EXPECT_GT(jacobian_range(r.solid).min, 0);
+  EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
   ASSERT_TRUE(r.report.data_distance_max && r.report.data_distance_rms);
   EXPECT_EQ(r.report.data_distance_what, "contour points to the boundary");
   EXPECT_LT(*r.report.data_distance_max, 0.02);
@@ -251,7 +252,7 @@ TEST(ContoursInput, BundledSoleus) {
   const fs::path file = fs::path(BSOLID_DATA) / "soleus-contours.json";
   ASSERT_TRUE(fs::exists(file)) << file;
   const io::FitResult r = io::fit_input_file(file);
-  EXPECT_GT(jacobian_range(r.solid, 6).min, 0);
+  EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
   EXPECT_NEAR(volume(r.solid), 251387, 0.01 * 251387);
   EXPECT_TRUE(has_note(r.report, "reversed 5 contours (2, 7, 12, 17 and 22)"))
       << all_notes(r.report);
@@ -292,8 +293,8 @@ TEST(ContoursInput, RealTibialisAnterior) {
   const io::FitResult r = io::fit_input_file(file);
   const double V = volume(r.solid);
   // Fold-free on the cell centres of 4 and of 8 cells per knot span (a sampled check, so twice).
-  EXPECT_GT(jacobian_range(r.solid, 4).min, 0);
-  EXPECT_GT(jacobian_range(r.solid, 8).min, 0);
+  EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
+  EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
   // 1%: the solid spans the first to the last slice (the slab model counts half a slice more at
   // each end, 0.4% here), and the smoothing and v resolution take a little more.
   EXPECT_NEAR(V, reference, 0.01 * reference);

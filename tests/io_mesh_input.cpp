@@ -2,6 +2,7 @@
 // by the test as OBJ, PLY and STL, at several resolutions and tilted away from the coordinate
 // axes (found by the principal axes), converge to the shape; meshes that are not closed, or not
 // consistently oriented, are refused with a clear error.
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/measures.hpp>
 #include <bsolid/tessellate.hpp>
@@ -122,7 +123,7 @@ TEST(MeshInput, EllipsoidConverges) {
       o.slices = n;
       const io::FitResult r = io::fit_input_file(write_mesh(m, name), o);
       ASSERT_TRUE(r.report.surface_hausdorff && r.report.source_volume) << name;
-      EXPECT_GT(jacobian_range(r.solid).min, 0) << name;
+      EXPECT_TRUE(certify_jacobian(r.solid).fold_free()) << name;
       const double V = volume(r.solid), err = std::abs(V - exact) / exact;
       if (name == "e.obj")
         std::printf(
@@ -171,7 +172,7 @@ TEST(MeshInput, CapsuleWithAxis) {
   o.axis = -kUp;  // the other way along the same line
   const io::FitResult given = io::fit_input_file(file, o);
   for (const auto* r : {&pca, &given}) {
-    EXPECT_GT(jacobian_range(r->solid).min, 0);
+    EXPECT_TRUE(certify_jacobian(r->solid).fold_free());
     EXPECT_NEAR(volume(r->solid), exact, 0.01 * exact);
     EXPECT_LT(*r->report.surface_rms, 0.1);
   }
@@ -278,7 +279,7 @@ TEST(MeshInput, UnevenEdgesAnywhere) {
     // 1e-6: the mesh reader keeps vertices in single precision (~1e-4 mm at 1.6 m).
     EXPECT_NEAR(*r.report.source_volume, exact, 1e-6 * exact);
     EXPECT_LT(std::abs(err), 0.005);
-    EXPECT_GT(jacobian_range(r.solid, 8).min, 0);
+    EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
     if (shift == Vector(0.0)) {
       near = r.solid;
       continue;

@@ -203,7 +203,7 @@ TEST(VolumeInput, EllipsoidConverges) {
         "Hausdorff %.3g RMS %.3g mm to the voxel surface, %zu contours\n",
         h, V, E.volume(), 100 * verr, *r.report.source_volume, berr, *r.report.surface_hausdorff,
         *r.report.surface_rms, r.contours.size());
-    EXPECT_GT(jacobian_range(r.solid).min, 0);
+    EXPECT_GT(jacobian_range(r.solid).min, 0);  // sampled: the certificate follows below
     // The voxel count is the shape's volume to within its surface voxels: 4% at the coarsest.
     EXPECT_NEAR(*r.report.source_volume, E.volume(), 0.04 * E.volume());
     // The counts are the fewest that meet the tolerance (half a pixel RMS) and the stack's volume
@@ -217,7 +217,9 @@ TEST(VolumeInput, EllipsoidConverges) {
     // Proven fold-free at 1 and 0.5 mm. At 0.25 mm a fold of det J -1.2 (max 9870) is proven in
     // the end layer (w < 0.001, on the boundary) and untangling does not remove it: a known
     // limitation, reported by bsfit, not asserted away.
-    if (h >= 0.5) EXPECT_TRUE(cert.fold_free()) << describe(cert, "mm");
+    if (h >= 0.5) {
+      EXPECT_TRUE(cert.fold_free()) << describe(cert, "mm");
+    }
     // Within about a slice spacing of the analytic surface everywhere (measured 1.09, 0.98,
     // 0.83 spacings).
     EXPECT_LT(berr, 1.2 * sp[2]);
@@ -263,7 +265,7 @@ TEST(VolumeInput, BentTubeInEveryFormat) {
       const Volume vol = voxelise(d, s, o, R, tube);
       ASSERT_GT(vol.count(1), 0u);
       const io::FitResult r = io::fit_input_file(write_volume(vol, name));
-      EXPECT_GT(jacobian_range(r.solid).min, 0) << name;
+      EXPECT_TRUE(certify_jacobian(r.solid).fold_free()) << name;
       volumes.push_back(volume(r.solid));
       // Physical coordinates: the solid sits where the tube is, in every format.
       const double worst = boundary_error(r.solid, [&](const Point& p) {
@@ -302,7 +304,7 @@ TEST(VolumeInput, RealTibialisAnterior) {
   std::printf("TA: volume %.6g (voxels %.6g, %+.3g%%), Hausdorff %.3g mm, RMS %.3g mm\n", V,
               *r.report.source_volume, 100 * (V / *r.report.source_volume - 1),
               *r.report.surface_hausdorff, *r.report.surface_rms);
-  EXPECT_GT(jacobian_range(r.solid, 8).min, 0);
+  EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
   EXPECT_NEAR(V, *r.report.source_volume, 0.03 * *r.report.source_volume);
   EXPECT_LT(*r.report.surface_rms, 1.0);        // a pixel
   EXPECT_LT(*r.report.surface_hausdorff, 7.1);  // a voxel's diagonal, sqrt(1 + 1 + 49) mm
@@ -365,7 +367,7 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
   EXPECT_NE(notes.find("left out holes on slices 5, 6"), std::string::npos) << notes;
   EXPECT_NE(notes.find("sliced along k (--slice-axis)"), std::string::npos) << notes;
   EXPECT_EQ(r.contours.size(), 12u);  // 10 slices and a copy of each end one half a slice out
-  EXPECT_GT(jacobian_range(r.solid).min, 0);
+  EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
 }
 
 // The NRRD "space" names the axes' meaning only: an LAS file (whose rows vtkNrrdReader flips)
@@ -514,7 +516,7 @@ TEST(VolumeInput, StaircaseEllipseAnyPixelAnywhere) {
                   h, shift.z, V, exact, 100 * err, 100 * (*r.report.source_volume / exact - 1),
                   secs);
       EXPECT_LT(std::abs(err), 0.005) << "h " << h;
-      EXPECT_GT(jacobian_range(r.solid, 8).min, 0);
+      EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
       if (shift == Vector(0.0)) {
         near = r.solid;
         continue;
