@@ -379,8 +379,9 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
       for (std::size_t k = 0; k < done.size() && !pick; ++k)
         if (done[k].meets(tolerance)) pick = k;
       if (pick)
-        why = "the fewest that meet the tolerance fold (sampled det J <= 0): kept, for the fold "
-              "certificate and untangling that follow";
+        why =
+            "the fewest that meet the tolerance fold (sampled det J <= 0): kept, for the fold "
+            "certificate and untangling that follow";
     }
     if (!pick) {
       // No try meets the tolerance: the closest unfolded one, else the one closest to the
@@ -388,8 +389,9 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
       for (std::size_t k = 0; k < done.size(); ++k)
         if (done[k].unfolded && (!pick || done[k].rms < done[*pick].rms)) pick = k;
       if (pick) {
-        why = "WARNING: no count meets the tolerance (RMS and the stack's volume); kept the "
-              "closest unfolded one";
+        why =
+            "WARNING: no count meets the tolerance (RMS and the stack's volume); kept the "
+            "closest unfolded one";
       } else {
         pick = 0;
         for (std::size_t k = 0; k < done.size(); ++k)

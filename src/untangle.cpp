@@ -228,7 +228,8 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
             for (int z = 0; z <= solid.degree(2); ++z)
               for (int y = 0; y <= solid.degree(1); ++y)
                 for (int x = 0; x <= solid.degree(0); ++x)
-                  free_groups.insert(groups.of[solid.index(first[0] + x, first[1] + y, first[2] + z)]);
+                  free_groups.insert(
+                      groups.of[solid.index(first[0] + x, first[1] + y, first[2] + z)]);
           }
     }
   };

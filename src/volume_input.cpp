@@ -663,7 +663,6 @@ std::vector<Loop> marching_squares(const std::vector<unsigned char>& mask, int n
   return loops;
 }
 
-
 struct LargestPiece {
   std::size_t kept = 0;  ///< voxels of the largest piece
   int pieces = 0;
@@ -931,9 +930,9 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
     slice_voxels.push_back(std::count(sl.begin(), sl.end(), 1));
   }
   // A tip: an end slice whose section is under a quarter of the next one's and whose centroid lies
-  // outside it or far to its side (TotalSegmentator's label 88 ends in one voxel 17 mm to the side of the next
-  // slice's centroid, at the edge of its section). Following it bends the end of the solid
-  // sideways by more than the slice spacing, which folds it; it is left out and said so.
+  // outside it or far to its side (TotalSegmentator's label 88 ends in one voxel 17 mm to the side
+  // of the next slice's centroid, at the edge of its section). Following it bends the end of the
+  // solid sideways by more than the slice spacing, which folds it; it is left out and said so.
   std::vector<int> tips;
   std::size_t tip_voxels = 0;
   for (int end = 0; end < 2 && stack.contours.size() > 3; ++end) {
@@ -1035,9 +1034,11 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
     double mean = 0;
     for (double d : offsets) mean += d;
     mean /= static_cast<double>(offsets.size());
-    ours.push_back("moved each outline along its normals so that it encloses the pixel centres of "
-                   "its slice (marching squares cuts the corners): " + fixed(mean, 3) +
-                   " pixels out on average (" + fixed(*lo_d, 3) + " to " + fixed(*hi_d, 3) + ")");
+    ours.push_back(
+        "moved each outline along its normals so that it encloses the pixel centres of "
+        "its slice (marching squares cuts the corners): " +
+        fixed(mean, 3) + " pixels out on average (" + fixed(*lo_d, 3) + " to " + fixed(*hi_d, 3) +
+        ")");
   }
   ours.push_back("the solid runs half a slice (" + fixed(0.5 * glm::length(im.A[axis]), 3) +
                  " mm) beyond the end contours, to the outer faces of the end slices, as the "
@@ -1053,10 +1054,12 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
                    "and the reference volume are the part in view");
   }
   if (!tips.empty())
-    ours.push_back("WARNING: left out the tip on slice" + std::string(tips.size() > 1 ? "s " : " ") +
-                   join_numbers(tips) + " (" + std::to_string(tip_voxels) +
+    ours.push_back("WARNING: left out the tip on slice" +
+                   std::string(tips.size() > 1 ? "s " : " ") + join_numbers(tips) + " (" +
+                   std::to_string(tip_voxels) +
                    " voxels): under a quarter of the next slice's section and off or far to its "
-                   "side, it would bend the solid's end sideways and fold it; the reference volume is the rest");
+                   "side, it would bend the solid's end sideways and fold it; the reference volume "
+                   "is the rest");
   if (piece.pieces > 1)
     ours.push_back("WARNING: label " + std::to_string(label) + " is in " +
                    std::to_string(piece.pieces) + " pieces (26-connected); kept the largest (" +
