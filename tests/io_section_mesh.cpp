@@ -2,6 +2,7 @@
 // with mean-value section maps on stacks of sections that are not star-shaped about their
 // centroid, whose volumes are known in closed form (Cavalieri: every slice has the same area).
 #include <bsolid/contour_cvsf.hpp>
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/section_mesh.hpp>
 #include <bsolid/measures.hpp>
 
@@ -120,6 +121,7 @@ struct Fitted {
   Point argmin{0.0};
   int mean_value_slices = 0;
   std::array<int, 3> counts{};
+  bool certified_fold_free = false;  ///< by the fold certificate
 };
 
 Fitted fit(const std::vector<std::vector<Point>>& contours, SectionMapKind kind, int nu = 0,
@@ -136,6 +138,7 @@ Fitted fit(const std::vector<std::vector<Point>>& contours, SectionMapKind kind,
   f.volume = std::abs(volume(s));
   const JacobianRange jr = jacobian_range(s, 8);
   f.min_det = jr.min, f.argmin = jr.argmin;
+  f.certified_fold_free = certify_jacobian(s).fold_free();
   for (SectionMapKind k : cvsf.section_maps_used())
     f.mean_value_slices += k == SectionMapKind::MeanValue;
   return f;
@@ -216,8 +219,8 @@ TEST(ContourCvsfSectionMap, AutoKeepsRadialOnStarShapedSlices) {
 }
 
 // The paper's radial map and the mean-value map on stacks whose exact volume is area * height
-// (every slice is the same shape, rotated or sheared). Fold-free means det J > 0 on a dense
-// sample (jacobian_range, 8 per span; a sampled bound, not a certificate); the volume tolerance
+// (every slice is the same shape, rotated or sheared). Fold-free means proven by the fold
+// certificate (min det J is reported from a dense sample); the volume tolerance
 // 0.5% is the issue's target (the volumes found are within 0.1%: the v count is chosen for 0.1%
 // of the area).
 struct Case {
@@ -226,11 +229,11 @@ struct Case {
   double twist, shear;
   Point at{0.0};
 };
-// The same stacks 2 m from the origin are left out: the contour curves' arclength does not finish
-// there yet (issue 14 part 1, bounded arclength in a local frame).
 std::vector<Case> cases() {
   return {{"vastus crescent, twisting 60 degrees", vastus(), pi / 3, 0.0},
-          {"L, sheared", l_shape(), 0.0, 0.1}};
+          {"L, sheared", l_shape(), 0.0, 0.1},
+          {"vastus crescent, 2 m away", vastus(), pi / 3, 0.0, Point(1200, -900, 1600)},
+          {"L, 2 m away", l_shape(), 0.0, 0.1, Point(1200, -900, 1600)}};
 }
 
 TEST(ContourCvsfSectionMap, AutoFitsNonStarShapedStacksFoldFree) {
@@ -249,6 +252,7 @@ TEST(ContourCvsfSectionMap, AutoFitsNonStarShapedStacksFoldFree) {
     EXPECT_EQ(mapped.mean_value_slices, 21);
     EXPECT_EQ(mapped.counts[0], 5);
     EXPECT_GT(mapped.min_det, 0);
+    EXPECT_TRUE(mapped.certified_fold_free);
     EXPECT_NEAR(mapped.volume / exact, 1, 0.005);
     // The baseline: the radial map folds on every one of these.
     EXPECT_LT(radial.min_det, 0);
