@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <numbers>
 #include <set>
 #include <vector>
 
@@ -196,44 +197,119 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
   // growing round by round. Every box whose det J depends on a free point is sampled (densely in
   // the folded boxes and their neighbours, sparsely elsewhere), so that moving a point cannot open
   // a fold where nothing looks; the certificate's worst point of every fold found is a sample too.
-  const auto support_first = [&](const std::array<int, 3>& b, std::array<int, 3>& first) {
+  // Samples depend on the knots only, so they are kept from round to round.
+  using Box = std::array<int, 3>;
+  // Calls f(group) for each of the (p + 1)^3 control points whose basis functions cover box b.
+  const auto for_support = [&](const Box& b, auto&& f) {
+    int first[3];
     for (int d = 0; d < 3; ++d) {
       detail::BasisAt B;
       solid.basis(d, 0.5 * (br[d][b[d]] + br[d][b[d] + 1]), false, B);
       first[d] = B.first;
     }
+    for (int z = 0; z <= solid.degree(2); ++z)
+      for (int y = 0; y <= solid.degree(1); ++y)
+        for (int x = 0; x <= solid.degree(0); ++x)
+          if (f(groups.of[solid.index(first[0] + x, first[1] + y, first[2] + z)])) return;
   };
-  const auto wrap_box = [&](std::array<int, 3> b, bool& ok) {
-    ok = true;
-    for (int d = 0; d < 3; ++d) {
-      if (solid.closed(d)) b[d] = (b[d] + spans[d]) % spans[d];
-      ok = ok && b[d] >= 0 && b[d] < spans[d];
-    }
-    return b;
-  };
-  std::set<std::array<int, 3>> dense;  // folded boxes and their neighbours
+  std::set<Box> dense;  // folded boxes and their neighbours
   std::set<int> free_groups;
-  std::vector<std::pair<std::array<int, 3>, Point>> worst;  // (box, (u, v, w)) of each fold found
+  std::vector<std::pair<Box, Point>> worst;  // (box, (u, v, w)) of each fold found
   const auto add_folds = [&](const FoldCertificate& c) {
     for (const FoldBox& f : c.folds) {
       worst.emplace_back(f.span, f.point);
       for (int dk = -1; dk <= 1; ++dk)
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di) {
-            bool ok;
-            const auto b = wrap_box({f.span[0] + di, f.span[1] + dj, f.span[2] + dk}, ok);
-            if (!ok || !dense.insert(b).second) continue;
-            std::array<int, 3> first;
-            support_first(b, first);
-            for (int z = 0; z <= solid.degree(2); ++z)
-              for (int y = 0; y <= solid.degree(1); ++y)
-                for (int x = 0; x <= solid.degree(0); ++x)
-                  free_groups.insert(
-                      groups.of[solid.index(first[0] + x, first[1] + y, first[2] + z)]);
+            Box b{f.span[0] + di, f.span[1] + dj, f.span[2] + dk};
+            bool inside = true;
+            for (int d = 0; d < 3; ++d) {
+              if (solid.closed(d)) b[d] = (b[d] + spans[d]) % spans[d];
+              inside = inside && b[d] >= 0 && b[d] < spans[d];
+            }
+            if (inside && dense.insert(b).second)
+              for_support(b, [&](int g) { return free_groups.insert(g), false; });
           }
     }
   };
   add_folds(r.before);
+
+  std::vector<Sample> samples;
+  const auto add_sample = [&](const Box& b, double t[3], double target) {
+    // The side of a knot that belongs to this box: a hair inside it.
+    for (int d = 0; d < 3; ++d) {
+      const double mid = 0.5 * (br[d][b[d]] + br[d][b[d] + 1]);
+      t[d] += 1e-9 * (mid - t[d]);
+    }
+    Sample s;
+    s.target = target;
+    detail::BasisAt B[3];
+    for (int d = 0; d < 3; ++d) solid.basis(d, t[d], true, B[d]);
+    std::map<int, int> slot_of;
+    for (int z = 0; z <= solid.degree(2); ++z)
+      for (int y = 0; y <= solid.degree(1); ++y)
+        for (int x = 0; x <= solid.degree(0); ++x) {
+          const int g = groups.of[solid.index(B[0].first + x, B[1].first + y, B[2].first + z)];
+          auto [it, fresh] = slot_of.try_emplace(g, static_cast<int>(s.blocks.size()));
+          if (fresh) s.blocks.push_back(g);
+          s.slot.push_back(it->second);
+          s.dw.push_back({B[0].dN[x] * B[1].N[y] * B[2].N[z], B[0].N[x] * B[1].dN[y] * B[2].N[z],
+                          B[0].N[x] * B[1].N[y] * B[2].dN[z]});
+        }
+    samples.push_back(std::move(s));
+  };
+  // Off a collapsed face, where det J = 0 by construction, the target shrinks with the distance
+  // to it (f: the fraction of the box's span in direction d).
+  const auto scaled_target = [&](const Box& b, int d, double& f) {
+    double factor = 1;
+    for (const auto& face : r.before.collapsed) {
+      if (face.direction != d || b[d] != (face.end ? spans[d] - 1 : 0)) continue;
+      if ((face.end ? 1 - f : f) < 0.05) f = face.end ? 0.95 : 0.05;
+      factor *= face.end ? 1 - f : f;
+    }
+    return factor;
+  };
+  // det J of the fit as it was, at a sample.
+  const auto original_det = [&](const Sample& smp) {
+    Vector xu(0.0), xv(0.0), xw(0.0);
+    for (std::size_t l = 0; l < smp.slot.size(); ++l) {
+      const Point& p = q0[groups.members[smp.blocks[smp.slot[l]]][0]];
+      xu += smp.dw[l][0] * p, xv += smp.dw[l][1] * p, xw += smp.dw[l][2] * p;
+    }
+    return glm::dot(xu, glm::cross(xv, xw));
+  };
+  // The target is local: a fraction of the box's own mean |det J| (never above tau). A global
+  // target made the tips of a voxelised ellipsoid, where det J is naturally small, swell by 68 mm
+  // to reach it.
+  std::map<Box, double> box_tau;
+  std::map<Box, int> sampled;  // samples per direction each box has had
+  const auto sample_box = [&](const Box& b, int m) {
+    const std::size_t first = samples.size();
+    for (int c = 0; c < m; ++c)
+      for (int bb = 0; bb < m; ++bb)
+        for (int a = 0; a < m; ++a) {
+          const int abc[3] = {a, bb, c};
+          double t[3], factor = 1;
+          for (int d = 0; d < 3; ++d) {
+            // Graded towards the box's faces, where folds hide in thin layers (a voxelised
+            // ellipsoid's end layer folds within 4% of its first span).
+            const double g = double(abc[d]) / (m - 1);
+            double f = m > 3 ? g - std::sin(2 * std::numbers::pi * g) / (2 * std::numbers::pi) : g;
+            factor *= scaled_target(b, d, f);
+            t[d] = br[d][b[d]] + f * (br[d][b[d] + 1] - br[d][b[d]]);
+          }
+          add_sample(b, t, factor);
+        }
+    double mean = 0;
+    for (std::size_t i = first; i < samples.size(); ++i) mean += std::abs(original_det(samples[i]));
+    mean /= double(samples.size() - first);
+    const double local = std::min(tau, options.target_fraction * mean);
+    box_tau[b] = local;
+    for (std::size_t i = first; i < samples.size(); ++i) samples[i].target *= local;
+    sampled[b] = m;
+  };
+  const int m_dense = std::max(options.samples, 2);
+  std::size_t worst_sampled = 0;
 
   std::vector<std::array<double, 3>> params(groups.members.size());
   for (std::size_t g = 0; g < params.size(); ++g) {
@@ -251,101 +327,23 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
   double weight = 0.01;
   for (int round = 1; round <= options.rounds; ++round) {
     r.rounds = round;
-    std::vector<Sample> samples;
-    const auto add_sample = [&](const std::array<int, 3>& b, double t[3], double target) {
-      // The side of a knot that belongs to this box: a hair inside it.
-      for (int d = 0; d < 3; ++d) {
-        const double mid = 0.5 * (br[d][b[d]] + br[d][b[d] + 1]);
-        t[d] += 1e-9 * (mid - t[d]);
-      }
-      Sample s;
-      s.target = target;
-      detail::BasisAt B[3];
-      for (int d = 0; d < 3; ++d) current.basis(d, t[d], true, B[d]);
-      std::map<int, int> slot_of;
-      for (int z = 0; z <= current.degree(2); ++z)
-        for (int y = 0; y <= current.degree(1); ++y)
-          for (int x = 0; x <= current.degree(0); ++x) {
-            const std::size_t stored =
-                current.index(B[0].first + x, B[1].first + y, B[2].first + z);
-            const int g = groups.of[stored];
-            auto [it, fresh] = slot_of.try_emplace(g, static_cast<int>(s.blocks.size()));
-            if (fresh) s.blocks.push_back(g);
-            s.slot.push_back(it->second);
-            s.dw.push_back({B[0].dN[x] * B[1].N[y] * B[2].N[z], B[0].N[x] * B[1].dN[y] * B[2].N[z],
-                            B[0].N[x] * B[1].N[y] * B[2].dN[z]});
-          }
-      samples.push_back(std::move(s));
-    };
-    // Off a collapsed face, where det J = 0 by construction, the target shrinks with the distance
-    // to it (f: the fraction of the box's span in direction d).
-    const auto scaled_target = [&](const std::array<int, 3>& b, int d, double& f) {
-      double factor = 1;
-      for (const auto& face : r.before.collapsed) {
-        if (face.direction != d || b[d] != (face.end ? spans[d] - 1 : 0)) continue;
-        if ((face.end ? 1 - f : f) < 0.05) f = face.end ? 0.95 : 0.05;
-        factor *= face.end ? 1 - f : f;
-      }
-      return factor;
-    };
-    // det J of the fit as it was, at a sample.
-    const auto original_det = [&](const Sample& smp) {
-      Vector xu(0.0), xv(0.0), xw(0.0);
-      for (std::size_t l = 0; l < smp.slot.size(); ++l) {
-        const Point& p = q0[groups.members[smp.blocks[smp.slot[l]]][0]];
-        xu += smp.dw[l][0] * p, xv += smp.dw[l][1] * p, xw += smp.dw[l][2] * p;
-      }
-      return glm::dot(xu, glm::cross(xv, xw));
-    };
-    // The target is local: a fraction of the box's own mean |det J| (never above tau). A global
-    // target made the tips of a voxelised ellipsoid, where det J is naturally small, swell by
-    // 68 mm to reach it.
-    std::map<std::array<int, 3>, double> box_tau;
-    const auto sample_box = [&](const std::array<int, 3>& b, int m) {
-      const std::size_t first = samples.size();
-      for (int c = 0; c < m; ++c)
-        for (int bb = 0; bb < m; ++bb)
-          for (int a = 0; a < m; ++a) {
-            const int abc[3] = {a, bb, c};
-            double t[3], factor = 1;
-            for (int d = 0; d < 3; ++d) {
-              // Graded towards the box's faces, where folds hide in thin layers (a voxelised
-              // ellipsoid's end layer folds within 4% of its first span).
-              const double g = double(abc[d]) / (m - 1);
-              double f = m > 3 ? g - std::sin(2 * M_PI * g) / (2 * M_PI) : g;
-              factor *= scaled_target(b, d, f);
-              t[d] = br[d][b[d]] + f * (br[d][b[d] + 1] - br[d][b[d]]);
-            }
-            add_sample(b, t, factor);
-          }
-      double mean = 0;
-      for (std::size_t i = first; i < samples.size(); ++i)
-        mean += std::abs(original_det(samples[i]));
-      mean /= double(samples.size() - first);
-      const double local = std::min(tau, options.target_fraction * mean);
-      box_tau[b] = local;
-      for (std::size_t i = first; i < samples.size(); ++i) samples[i].target *= local;
-    };
-    const int m_dense = std::max(options.samples, 2);
+    // New samples: boxes that became dense or came to depend on a free point, new worst points.
     for (int k = 0; k < spans[2]; ++k)
       for (int j = 0; j < spans[1]; ++j)
         for (int i = 0; i < spans[0]; ++i) {
-          const std::array<int, 3> b{i, j, k};
+          const Box b{i, j, k};
+          const int had = sampled.count(b) ? sampled[b] : 0;
           if (dense.count(b)) {
-            sample_box(b, m_dense);
+            if (had < m_dense) sample_box(b, m_dense);
             continue;
           }
-          std::array<int, 3> first;
-          support_first(b, first);
+          if (had) continue;
           bool touches = false;
-          for (int z = 0; z <= solid.degree(2) && !touches; ++z)
-            for (int y = 0; y <= solid.degree(1) && !touches; ++y)
-              for (int x = 0; x <= solid.degree(0) && !touches; ++x)
-                touches = free_groups.count(
-                    groups.of[solid.index(first[0] + x, first[1] + y, first[2] + z)]);
+          for_support(b, [&](int g) { return touches = free_groups.count(g) > 0; });
           if (touches) sample_box(b, 3);
         }
-    for (const auto& [b, at] : worst) {
+    for (; worst_sampled < worst.size(); ++worst_sampled) {
+      const auto& [b, at] = worst[worst_sampled];
       double t[3] = {at.x, at.y, at.z}, target = box_tau.count(b) ? box_tau[b] : tau;
       for (int d = 0; d < 3; ++d) {
         double f = (t[d] - br[d][b[d]]) / (br[d][b[d] + 1] - br[d][b[d]]);

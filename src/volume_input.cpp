@@ -8,6 +8,8 @@
 #include "plugins.hpp"
 #include "vtk_util.hpp"
 
+#include <bsolid/section_map.hpp>
+
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkDiscreteMarchingCubes.h>
@@ -774,18 +776,12 @@ double match_pixel_area(Loop& loop) {
       Q[k] = {P[k][0] + d * normal[k][0], P[k][1] + d * normal[k][1]};
     return Q;
   };
-  const auto area_perimeter = [&](const std::vector<std::array<double, 2>>& Q) {
-    double A = 0, L = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto &a = Q[k], &b = Q[(k + 1) % n];
-      A += 0.5 * (a[0] * b[1] - b[0] * a[1]);
-      L += std::hypot(b[0] - a[0], b[1] - a[1]);
-    }
-    return std::array<double, 2>{A, L};
-  };
   double d = 0;
   for (int it = 0; it < 6; ++it) {
-    const auto [A, L] = area_perimeter(moved(d));
+    const auto Q = moved(d);
+    double L = 0;  // dA/dd: the perimeter
+    for (std::size_t k = 0; k < n; ++k) L += bsolid::detail::section::dist(Q[k], Q[(k + 1) % n]);
+    const double A = bsolid::detail::section::signed_area(Q);
     if (!(L > 0)) return 0;
     const double step = (target - A) / L;
     d += step;
@@ -793,7 +789,7 @@ double match_pixel_area(Loop& loop) {
   }
   if (!(std::abs(d) <= 0.5)) return 0;
   P = moved(d);
-  loop.area = area_perimeter(P)[0];
+  loop.area = bsolid::detail::section::signed_area(P);
   return d;
 }
 
@@ -937,31 +933,15 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   std::size_t tip_voxels = 0;
   for (int end = 0; end < 2 && stack.contours.size() > 3; ++end) {
     const std::size_t e = end ? stack.contours.size() - 1 : 0, next = end ? e - 1 : 1;
-    const auto& E = outlines[e];
-    double cx = 0, cy = 0, area = 0;
-    for (std::size_t k = 0; k < E.size(); ++k) {
-      const auto &p = E[k], &q = E[(k + 1) % E.size()];
-      const double cr = p[0] * q[1] - q[0] * p[1];
-      area += 0.5 * cr, cx += (p[0] + q[0]) * cr, cy += (p[1] + q[1]) * cr;
-    }
-    if (!(area > 0)) continue;
-    cx /= 6 * area, cy /= 6 * area;
-    const auto& N = outlines[next];
-    double next_area = 0, nx = 0, ny = 0;
-    bool inside = false;
-    for (std::size_t k = 0; k < N.size(); ++k) {
-      const auto &p = N[k], &q = N[(k + 1) % N.size()];
-      const double cr = p[0] * q[1] - q[0] * p[1];
-      next_area += 0.5 * cr, nx += (p[0] + q[0]) * cr, ny += (p[1] + q[1]) * cr;
-      if ((p[1] > cy) != (q[1] > cy) && cx < p[0] + (cy - p[1]) / (q[1] - p[1]) * (q[0] - p[0]))
-        inside = !inside;
-    }
-    if (!(next_area > 0)) continue;
-    nx /= 6 * next_area, ny /= 6 * next_area;
+    const auto tip = bsolid::detail::section::area_centroid(outlines[e]);
+    const auto next_section = bsolid::detail::section::area_centroid(outlines[next]);
+    if (!(tip.area > 0) || !(next_section.area > 0)) continue;
+    const bool inside = bsolid::detail::section::contains(outlines[next], tip.centroid);
     // Off the next section, or so far to its side that the axis would lean past 60 degrees.
-    const double shift = glm::length((cx - nx) * im.A[b] + (cy - ny) * im.A[c]);
+    const double shift = glm::length((tip.centroid[0] - next_section.centroid[0]) * im.A[b] +
+                                     (tip.centroid[1] - next_section.centroid[1]) * im.A[c]);
     const bool aside = !inside || shift > std::sqrt(3.0) * glm::length(im.A[axis]);
-    if (area >= 0.25 * next_area || !aside) continue;
+    if (tip.area >= 0.25 * next_section.area || !aside) continue;
     tips.push_back(slice_of[e]);
     tip_voxels += slice_voxels[e];
     for (int y = 0; y < nc; ++y)

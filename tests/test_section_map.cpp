@@ -291,3 +291,22 @@ TEST(SectionMap, BadInputIsRefused) {
 }
 
 }  // namespace
+
+// The polygon helpers against closed forms: an L of three unit squares (area 3, centroid
+// (5/6, 5/6) by the squares' centroids), clockwise giving the negated area, and the even-odd
+// test, in the arms and not in the notch. Tolerance 1e-15: sums of
+// a few exact products.
+TEST(SectionMap, PolygonAreaCentroidAndContains) {
+  const std::vector<Point2> L{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  const auto m = detail::section::area_centroid(L);
+  EXPECT_NEAR(m.area, 3, 1e-15);
+  EXPECT_NEAR(m.centroid[0], 5.0 / 6, 1e-15);
+  EXPECT_NEAR(m.centroid[1], 5.0 / 6, 1e-15);
+  const std::vector<Point2> reversed(L.rbegin(), L.rend());
+  EXPECT_NEAR(detail::section::area_centroid(reversed).area, -3, 1e-15);
+  EXPECT_TRUE(detail::section::contains(L, {0.5, 1.5}));
+  EXPECT_TRUE(detail::section::contains(L, {1.5, 0.5}));
+  EXPECT_FALSE(detail::section::contains(L, {1.5, 1.5}));  // the notch
+  EXPECT_FALSE(detail::section::contains(L, {-0.5, 0.5}));
+  EXPECT_TRUE(detail::section::contains(reversed, m.centroid));
+}

@@ -71,6 +71,32 @@ inline double signed_area(std::span<const Point2> p) {
   }
   return 0.5 * a2;
 }
+struct AreaCentroid {
+  double area = 0;        ///< signed: > 0 counter-clockwise
+  Point2 centroid{0, 0};  ///< of the enclosed area (undefined for area 0)
+};
+inline AreaCentroid area_centroid(std::span<const Point2> p) {
+  AreaCentroid r;
+  double cx = 0, cy = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Point2 &a = p[k], &b = p[(k + 1) % p.size()];
+    const double c = a[0] * b[1] - b[0] * a[1];
+    r.area += 0.5 * c, cx += (a[0] + b[0]) * c, cy += (a[1] + b[1]) * c;
+  }
+  if (r.area != 0) r.centroid = {cx / (6 * r.area), cy / (6 * r.area)};
+  return r;
+}
+/// Whether x lies inside the closed polygon (even-odd rule; a point on an edge either way).
+inline bool contains(std::span<const Point2> p, const Point2& x) {
+  bool inside = false;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Point2 &a = p[k], &b = p[(k + 1) % p.size()];
+    if ((a[1] > x[1]) != (b[1] > x[1]) &&
+        x[0] < a[0] + (x[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]))
+      inside = !inside;
+  }
+  return inside;
+}
 }  // namespace detail::section
 
 /// Whether every ray from c meets the counter-clockwise polygon exactly once, i.e. c lies strictly

@@ -23,7 +23,8 @@ struct UntangleOptions {
   int rounds = 8;
   /// The work of all rounds together, in det J sample evaluations (samples x iterations): bounded
   /// on any input, and the same on every machine (a clock would make fits differ from run to run).
-  /// The default takes about 5 s on one core of the 2-core reference machine.
+  /// The default is about 8 s on the 2-core reference machine when untangling fails (a voxelised
+  /// ellipsoid at 0.25 mm pixels); the shared real cases untangle in one round, within 1 s.
   double work = 2.5e6;
   /// Samples per direction in each folded knot-span box (and its neighbours).
   int samples = 5;
