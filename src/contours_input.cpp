@@ -354,6 +354,7 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     };
     std::vector<Try> done;
     std::optional<std::size_t> pick;
+    std::string why;
     int meets_but_folds = 0;
     for (int nw : tries) {
       BSplineSolid sol = fit({base[0], base[1], nw});
@@ -367,11 +368,25 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
         pick = done.size() - 1;
         break;
       }
+      // The RMS levels off above the tolerance (the outlines' own fit and the slices' spacing set
+      // its floor): more layers buy under 5%, so the previous count is kept. On the anconeus mesh
+      // 19 layers give RMS 0.150 mm and 40 give 0.143, both above a fifth of the mean edge.
+      if (done.size() >= 2) {
+        const Try &before = done[done.size() - 2], &now = done.back();
+        if (!now.meets(tolerance) && before.unfolded && std::abs(before.dv) <= 0.005 &&
+            now.rms > 0.95 * before.rms) {
+          pick = done.size() - 2;
+          why = std::string(options.tolerance ? "WARNING: " : "") + "the RMS levels off at " +
+                fixed(before.rms, 3) + " " + report.units + ", above the tolerance (" +
+                std::to_string(now.nw) + " layers give " + fixed(now.rms, 3) + "): kept " +
+                std::to_string(before.nw);
+          break;
+        }
+      }
       // More layers follow the slices more closely and fold more readily: two folded tries that
       // meet the tolerance end the search.
       if (done.back().meets(tolerance) && ++meets_but_folds >= 2) break;
     }
-    std::string why;
     if (!pick) {
       // The fewest that meet the tolerance, folded: the certificate and untangling follow, and
       // moving a few control points costs less fidelity than a count too coarse for the shape
