@@ -88,8 +88,9 @@ int main(int argc, char** argv) {
   app.add_option("--tolerance", tolerance,
                  "contours, label volumes, meshes: RMS distance (input units, e.g. mm) allowed "
                  "between the contour points and the solid's boundary; the fewest control points "
-                 "that meet it unfolded are chosen (default: half the in-plane pixel, a fifth of "
-                 "a mesh's mean edge, half the contours' median edge)")
+                 "that meet it are chosen, or those where more stop improving the RMS (default: "
+                 "half the in-plane pixel, a fifth of a mesh's mean edge, half the contours' "
+                 "median edge)")
       ->check(bsolid::tools::check_positive);
   app.add_option("--section-map", section_map,
                  "contour stacks: how u runs across each slice: radial (the paper), mean-value "
