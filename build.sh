@@ -30,8 +30,9 @@ case "$mode" in
     # tools just built.
     venv="$build_dir/pyenv"
     [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
-    # pyvista is optional for users; installed here so that the to_pyvista tests run.
-    "$venv/bin/pip" install -q numpy scipy pytest nibabel pyvista nanobind scikit-build-core
+    # pyvista and meshio are optional for users; installed here so that the to_pyvista tests and
+    # the meshio check of every VTK output run.
+    "$venv/bin/pip" install -q numpy scipy pytest nibabel pyvista meshio nanobind scikit-build-core
     launcher=()
     command -v ccache >/dev/null && launcher=(--config-settings=cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
     CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --no-build-isolation \

@@ -24,7 +24,6 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
-#include <vtkStringArray.h>
 #include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataWriter.h>
@@ -89,11 +88,7 @@ vtkSmartPointer<vtkIntArray> make_ints(const char* name, const std::vector<int>&
 // Units, name and source travel with the data set so a viewer can label it.
 void add_field_data(vtkDataObject* data, const OutputOptions& options) {
   const auto add = [&](const char* name, const std::string& value) {
-    if (value.empty()) return;
-    vtkNew<vtkStringArray> a;
-    a->SetName(name);
-    a->InsertNextValue(value);
-    data->GetFieldData()->AddArray(a);
+    if (!value.empty()) add_text_field(data, name, {value});
   };
   add("Units", options.units);
   add("Name", options.name);
@@ -414,22 +409,13 @@ void write_fibres_vtp(const std::filesystem::path& path, const MuscleFibres& fib
   cd->AddArray(make_ints("Region", region));
   cd->AddArray(seed);
   add_field_data(poly, OutputOptions{std::nullopt, options.units, options.name, options.source});
-  vtkDataObject* data = poly;
-  const auto add_string = [&](const char* name, const std::vector<std::string>& values) {
-    if (values.empty()) return;
-    vtkNew<vtkStringArray> a;
-    a->SetName(name);
-    for (const auto& v : values) a->InsertNextValue(v);
-    data->GetFieldData()->AddArray(a);
-  };
-  add_string("RegionNames", options.region_names);
-  add_string("Seeds", options.seeds.empty() ? std::vector<std::string>{}
-                                            : std::vector<std::string>{options.seeds});
+  add_text_field(poly, "RegionNames", options.region_names);
+  if (!options.seeds.empty()) add_text_field(poly, "Seeds", {options.seeds});
   vtkNew<vtkDoubleArray> axis;
   axis->SetName("LineOfAction");
   axis->SetNumberOfComponents(3);
   axis->InsertNextTuple3(fibres.line_of_action.x, fibres.line_of_action.y, fibres.line_of_action.z);
-  data->GetFieldData()->AddArray(axis);
+  poly->GetFieldData()->AddArray(axis);
   write_xml<vtkXMLPolyDataWriter>(path, poly, "fibres");
 }
 
@@ -481,12 +467,7 @@ void write_fibres_bezier_vtu(const std::filesystem::path& path, const MuscleFibr
   cd->AddArray(seed);
   cd->AddArray(length);
   add_field_data(grid, OutputOptions{std::nullopt, options.units, options.name, options.source});
-  if (!options.region_names.empty()) {
-    vtkNew<vtkStringArray> a;
-    a->SetName("RegionNames");
-    for (const auto& v : options.region_names) a->InsertNextValue(v);
-    grid->GetFieldData()->AddArray(a);
-  }
+  add_text_field(grid, "RegionNames", options.region_names);
   write_xml<vtkXMLUnstructuredGridWriter>(path, grid, "Bezier fibres");
 }
 

@@ -18,7 +18,7 @@
 #include <vtkObject.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
-#include <vtkStringArray.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <string>
@@ -100,14 +100,28 @@ inline vtkSmartPointer<vtkDoubleArray> make_vectors(const char* name,
   return a;
 }
 
+/// Text as field data that meshio reads too (it refuses VTK's String arrays with "Illegal data
+/// type 'String'"): one UInt8 array of the values' UTF-8 bytes, each value ended by a 0 byte
+/// (docs/formats/outputs.md). No values, no array.
+inline void add_text_field(vtkDataObject* data, const char* name,
+                           const std::vector<std::string>& values) {
+  if (values.empty()) return;
+  vtkNew<vtkUnsignedCharArray> a;
+  a->SetName(name);
+  for (const std::string& v : values) {
+    for (const char c : v) a->InsertNextValue(static_cast<unsigned char>(c));
+    a->InsertNextValue(0);
+  }
+  data->GetFieldData()->AddArray(a);
+}
+
 /// Field data RegionNames[i] naming Region i; left out for the one unnamed solid of a
 /// single-region input.
 inline void add_region_names(vtkDataObject* data, const Regions& regions) {
   if (regions.size() == 1 && regions[0].name.empty()) return;
-  vtkNew<vtkStringArray> a;
-  a->SetName("RegionNames");
-  for (const auto& r : regions) a->InsertNextValue(r.name);
-  data->GetFieldData()->AddArray(a);
+  std::vector<std::string> names;
+  for (const auto& r : regions) names.push_back(r.name);
+  add_text_field(data, "RegionNames", names);
 }
 
 }  // namespace bsolid::io::detail

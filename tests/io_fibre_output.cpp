@@ -5,6 +5,7 @@
 #include <bsolid/io/fibre_output.hpp>
 
 #include <gtest/gtest.h>
+
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -14,8 +15,8 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkStringArray.h>
 #include <vtkXMLPolyDataReader.h>
+#include "text_field.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -118,9 +119,9 @@ TEST(FibreOutput, PolylinesReadBackWithVtk) {
         EXPECT_EQ(material->GetComponent(ids->GetId(k), 2), f.w[k]);
       }
     }
-  auto* names = vtkStringArray::SafeDownCast(p->GetFieldData()->GetAbstractArray("RegionNames"));
-  ASSERT_NE(names, nullptr);
-  EXPECT_EQ(names->GetValue(1), "right side");
+  const auto names = text_field(p, "RegionNames");
+  ASSERT_EQ(names.size(), 2u);
+  EXPECT_EQ(names[1], "right side");
   vtkDataArray* axis = p->GetFieldData()->GetArray("LineOfAction");
   ASSERT_NE(axis, nullptr);
   EXPECT_EQ(axis->GetComponent(0, 2), fx.m.line_of_action.z);

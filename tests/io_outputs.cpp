@@ -9,6 +9,7 @@
 #include <bsolid/fold_certificate.hpp>
 
 #include <gtest/gtest.h>
+
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
@@ -18,7 +19,6 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkStringArray.h>
 #include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataReader.h>
@@ -26,6 +26,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include "text_field.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -84,8 +85,8 @@ std::string read_text(const fs::path& p) {
 }
 
 std::string field_string(vtkDataObject* data, const char* name) {
-  auto* a = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name));
-  return a && a->GetNumberOfValues() == 1 ? a->GetValue(0) : std::string("<missing>");
+  const auto v = text_field(data, name);
+  return v.size() == 1 ? v[0] : std::string("<missing>");
 }
 
 // Binary XML (inline base64 of the raw bytes), compressed with zlib: checked in the header text.
@@ -406,8 +407,8 @@ bsolid::io::Regions two_regions() {
 }
 
 std::string field_value(vtkDataObject* data, const char* name, vtkIdType i) {
-  auto* a = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name));
-  return a && a->GetNumberOfValues() > i ? a->GetValue(i) : std::string("<missing>");
+  const auto v = text_field(data, name);
+  return static_cast<vtkIdType>(v.size()) > i ? v[i] : std::string("<missing>");
 }
 
 TEST(Outputs, SeveralRegionsInOneVolumeMesh) {

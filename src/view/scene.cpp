@@ -25,7 +25,6 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
-#include <vtkStringArray.h>
 #include <fstream>
 
 namespace bsolid::view::detail {
