@@ -172,12 +172,17 @@ with open(big_solid, "w") as f:
             '"periodic": [false, false, false], "knots": [%s, %s, %s], "control_points": [' % ((json.dumps(kv),) * 3))
     f.write(",".join(f"[{10 * u!r},{20 * v!r},{30 * t!r}]" for t in g for v in g for u in g))
     f.write("]}")
-rc, out, err = run_limited("bsinfo", big_solid, "--json")
-ok = check(rc == 0, f"bsinfo on a 100^3 solid within 2 GB: exit {rc}\n{err[-500:]}")
-if ok:
-    vol = json.loads(out)["volume"]
-    check(abs(vol - 6000) < 6000 * 2e-8, f"100^3 solid volume {vol!r}, expected 6000")
-    print(f"bsinfo 100^3: exit 0, volume {vol!r}")
+if SANITIZED:
+    # A memory bound: under AddressSanitizer no address-space limit applies (see above), and the
+    # instrumented certificate of 10^6 knot-span boxes outlasts the 120 s limit.
+    print("bsinfo 100^3 within 2 GB: skipped under AddressSanitizer (no RLIMIT_AS there)")
+else:
+    rc, out, err = run_limited("bsinfo", big_solid, "--json")
+    ok = check(rc == 0, f"bsinfo on a 100^3 solid within 2 GB: exit {rc}\n{err[-500:]}")
+    if ok:
+        vol = json.loads(out)["volume"]
+        check(abs(vol - 6000) < 6000 * 2e-8, f"100^3 solid volume {vol!r}, expected 6000")
+        print(f"bsinfo 100^3: exit 0, volume {vol!r}")
 os.remove(big_solid)
 
 # ---- silent wrong answers ----
