@@ -38,7 +38,8 @@ case "$mode" in
     CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --no-build-isolation \
       --config-settings=build-dir="$build_dir/{wheel_tag}" "${launcher[@]}" .
     BSOLID_TOOLS="$build_dir/tools" "$venv/bin/python" -m pytest -q python/tests
-    # Opt-in until its time on the 2-core CI machine is measured (a second full build).
+    # Opt-in: measured on the 2-core machine at 40 min of build and 5 min of ctest, too much to add
+    # to the default run within CI's 90 minutes.
     if [ "${SANITIZE:-0}" = 1 ]; then
       # The same suite instrumented. Leak checking is off: VTK's and Mesa's singletons (the render
       # window, the X connection, the object factories) are never freed and would fail every test
