@@ -134,9 +134,11 @@ void check_voxels(const std::vector<double>& dims, const std::string& file) {
   check_limit(kVoxelLimit, saturating_product(n), file);
 }
 
-// Bytes a gzip (or zlib, `gzip` false) stream of `in` from `at` inflates to, stopping once
-// `enough` is reached; throws when the stream is cut short or corrupt: zlib's readers in VTK take
-// the bytes that did inflate and leave the rest of the voxels 0.
+// Bytes a gzip (or zlib, `gzip` false) stream of `in` from `at` inflates to. The stream is read
+// to its end so that zlib checks its checksum (adler-32, or gzip's CRC-32 and length), stopping
+// early only when it inflates to far more than `enough`. Throws when the stream is corrupt, fails
+// its checksum, or the file ends inside it: zlib's readers in VTK take the bytes that did inflate
+// and leave the rest of the voxels 0.
 std::uint64_t inflated_length(const std::filesystem::path& path, std::uint64_t at,
                               std::uint64_t enough, bool gzip) {
   const std::string file = path.string();
@@ -146,14 +148,20 @@ std::uint64_t inflated_length(const std::filesystem::path& path, std::uint64_t a
   // 15 + 32: zlib or gzip header, detected; 15: zlib only.
   if (inflateInit2(&z, gzip ? 15 + 32 : 15) != Z_OK) throw Error(file + ": zlib failed to start");
   std::vector<unsigned char> src(1 << 16), dst(1 << 18);
+  // Past this the data is more than the sizes need; what follows is not read by VTK either.
+  const std::uint64_t far_more = enough + 4 * dst.size();
   std::uint64_t out = 0;
   int rc = Z_OK;
-  while (out < enough && rc != Z_STREAM_END) {
+  bool file_ended = false;
+  while (out <= far_more && rc != Z_STREAM_END) {
     if (z.avail_in == 0) {
       in.read(reinterpret_cast<char*>(src.data()), static_cast<std::streamsize>(src.size()));
       z.avail_in = static_cast<uInt>(in.gcount());
       z.next_in = src.data();
-      if (z.avail_in == 0) break;  // the file ends inside the stream
+      if (z.avail_in == 0) {
+        file_ended = true;
+        break;
+      }
     }
     z.avail_out = static_cast<uInt>(dst.size());
     z.next_out = dst.data();
@@ -167,6 +175,10 @@ std::uint64_t inflated_length(const std::filesystem::path& path, std::uint64_t a
     }
   }
   inflateEnd(&z);
+  if (file_ended && out >= enough)
+    throw DataError(file, "",
+                    "the compressed data ends before its checksum (truncated?): " +
+                        std::to_string(out) + " bytes inflated");
   return out;
 }
 
@@ -466,7 +478,11 @@ LabelImage read_image(const std::filesystem::path& path) {
                   it->second == "3D-left-handed";
   } else if (ext == ".nii" || name.ends_with(".nii.gz")) {
     auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
-    if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a NIfTI file");
+    if (!r->CanReadFile(file.c_str())) {
+      // A gzip stream that is corrupt or fails its CRC reads as no header at all: say why.
+      if (ext != ".nii") (void)inflated_length(path, 0, std::uint64_t{1} << 32, true);
+      throw DataError(file, "", "not a NIfTI file");
+    }
     check_nifti_header(path);
     r->SetFileName(file.c_str());
     run_reader(r, file);
