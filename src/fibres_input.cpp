@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -152,6 +153,21 @@ FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
           " on the superficial side of layer " + std::to_string(i - 1) + ", more than " +
           fixed(100 * cvsf->options().crossing_tolerance, 0) + "% of the mean layer spacing (" +
           fixed(c->spacing, 3) + " " + report.units + "); layers run superficial to deep");
+    }
+    {
+      // Layers that are copies of one another, or fibres that coincide within their layers, span
+      // no volume: the mean layer spacing (0 when no layer has a width to take a normal from) is
+      // measured against the region's size.
+      glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+      for (int i = 0; i < cvsf->layer_count(); ++i)
+        for (int j = 0; j < cvsf->fibre_count(i); ++j)
+          for (const auto& q : cvsf->fibre(i, j).points) lo = glm::min(lo, q), hi = glm::max(hi, q);
+      const double size = glm::length(hi - lo);
+      if (!(cvsf->mean_layer_spacing() > 1e-6 * size))
+        layers_node.fail("the layers span no volume: their mean spacing is " +
+                         fixed(cvsf->mean_layer_spacing(), 6) + " " + report.units +
+                         " against the region's size " + fixed(size, 3) + " " + report.units +
+                         " (are the layers copies of one another, or do a layer's fibres coincide?)");
     }
     for (int i = 0; i < cvsf->layer_count(); ++i) {
       const auto& l = cvsf->layer(i);

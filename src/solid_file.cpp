@@ -1,10 +1,12 @@
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/limits.hpp>
 #include <bsolid/io/solid_file.hpp>
+#include <bsolid/measures.hpp>
 
 #include "json_util.hpp"
 #include "plugins.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -204,6 +206,40 @@ SolidFile read_solid_file(const std::filesystem::path& path) {
   SolidFile out{std::move(all.regions[0].solid), all.units, all.name, all.source};
   if (out.name.empty()) out.name = all.regions[0].name;
   return out;
+}
+
+namespace {
+std::string shortest(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return text;
+}
+}  // namespace
+
+void require_volume(const SolidsFile& solids, const std::filesystem::path& file,
+                    const std::string& purpose) {
+  for (std::size_t r = 0; r < solids.regions.size(); ++r) {
+    const BSplineSolid& s = solids.regions[r].solid;
+    Point lo = s.control_point(0, 0, 0), hi = lo;
+    for (const Point& q : s.control_points()) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    const double diagonal = glm::length(hi - lo);
+    const double v = volume(s);
+    if (std::abs(v) > 1e-9 * diagonal * diagonal * diagonal) continue;
+    const std::string& name = solids.regions[r].name;
+    throw DataError(file.string(), solids.regions.size() > 1 ? "/regions/" + std::to_string(r) : "",
+                    (name.empty() ? std::string("the solid") : "region \"" + name + "\"") +
+                        " encloses no volume (" + shortest(v) + " " + solids.units +
+                        "^3 for control points spanning " + shortest(diagonal) + " " +
+                        solids.units + "): " + purpose + " needs one");
+  }
+}
+
+void require_volume(const SolidFile& solid, const std::filesystem::path& file,
+                    const std::string& purpose) {
+  SolidsFile one;
+  one.units = solid.units;
+  one.regions.push_back({"", solid.solid});
+  require_volume(one, file, purpose);
 }
 
 SolidsFile read_solids(const std::filesystem::path& path) {

@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
     const std::vector<std::filesystem::path> paths(outputs.begin(), outputs.end());
     io::check_fibre_output_paths(paths);
     const io::SolidsFile f = io::read_solids(input);
+    io::require_volume(f, input, "tracing fibres");
     FibreSampling fs;
     fs.count = n;
     fs.seeds = seeds == "sobol"    ? SeedKind::Sobol

@@ -236,6 +236,7 @@ int main(int argc, char** argv) {
     std::vector<Architecture> archs;
     const ArchitectureUnits au{f.units, cm / 100, tension};
     if (arch) {
+      io::require_volume(f, input, "the architecture");
       FibreSampling fs;
       fs.count = fibres;
       fs.seeds = seeds == "sobol"    ? SeedKind::Sobol

@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
       if (new_name.empty()) new_name = std::filesystem::path(solid_file).stem().string();
       if (!into.empty()) io::check_writable(into);
       const io::SolidsFile f = io::read_solids(solid_file);
+      io::require_volume(f, solid_file, "a muscle's architecture");
       io::SolidMuscleOptions o;
       o.bodies = bodies;
       o.frame = solid_frame;

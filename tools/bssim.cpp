@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
     io::check_writable(out);
     io::check_writable(table);
     const io::SolidFile f = io::read_solid_file(solid);
+    io::require_volume(f, solid, "a contraction");
     io::SimulationInput in = io::read_simulation(sim, f.units);
     io::apply_region(in, f.solid);
     Contraction c(f.solid, in.setup);

@@ -40,6 +40,15 @@ SolidFile read_solid_file(const std::filesystem::path& path);
 /// Reads and validates a solid file of either form.
 SolidsFile read_solids(const std::filesystem::path& path);
 
+/// Throws DataError naming `file` (and the region) when a region encloses no volume: |V| at most
+/// 1e-9 of its control points' bounding-box diagonal cubed (all control points in one plane, on a
+/// line, or at one point). Fibres, architecture and contraction of such a solid are undefined
+/// (their lengths are 0 and their angles NaN); `purpose` says what needed the volume.
+void require_volume(const SolidsFile& solids, const std::filesystem::path& file,
+                    const std::string& purpose);
+void require_volume(const SolidFile& solid, const std::filesystem::path& file,
+                    const std::string& purpose);
+
 /// The solid file's text (pretty-printed JSON, control points one per line).
 std::string solid_file_text(const SolidFile& file);
 
