@@ -248,6 +248,46 @@ void check_stl_header(const std::filesystem::path& path, std::uint64_t size) {
   check_fits(50ull * n, size - 84, std::to_string(n) + " triangles", path.string());
 }
 
+// Every face line "f a b c ..." of an OBJ names at least three vertices, each corner starting with
+// its vertex index (v, v/t, v//n, v/t/n): Debian's OpenMesh asserts (and aborts the program) on a
+// corner without one such as "/71".
+void check_obj_faces(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  const auto is_index = [](const std::string& t, std::size_t from, std::size_t to) {
+    std::size_t i = from;
+    if (i < to && t[i] == '-') ++i;
+    if (i == to) return false;
+    for (; i < to; ++i)
+      if (t[i] < '0' || t[i] > '9') return false;
+    return true;
+  };
+  for (std::uint64_t number = 1; std::getline(in, line); ++number) {
+    std::size_t at = line.find_first_not_of(" \t");
+    if (at == std::string::npos || line[at] != 'f' || at + 1 >= line.size() ||
+        (line[at + 1] != ' ' && line[at + 1] != '\t'))
+      continue;
+    std::istringstream tokens(line.substr(at + 1));
+    std::string t;
+    int count = 0;
+    while (tokens >> t && t[0] != '#') {
+      // The vertex index first; what follows it (texture and normal indices) is OpenMesh's to read.
+      const std::size_t slash = t.find('/');
+      const bool ok = is_index(t, 0, slash == std::string::npos ? t.size() : slash) &&
+                      t.find_first_not_of("0123456789/-") == std::string::npos;
+      if (!ok)
+        throw DataError(path.string(), "",
+                        "line " + std::to_string(number) + ": face corner \"" + t.substr(0, 40) +
+                            "\" is not a vertex index (v, v/t, v//n or v/t/n)");
+      ++count;
+    }
+    if (count < 3)
+      throw DataError(path.string(), "",
+                      "line " + std::to_string(number) + ": a face needs at least 3 vertices, it has " +
+                          std::to_string(count));
+  }
+}
+
 // NumberOfPoints / NumberOfPolys... of every <Piece>: within the limit, and for uncompressed
 // data within what the file can hold (a compressed block can shrink ~1000-fold, so only the limit
 // applies there).
@@ -278,6 +318,7 @@ void check_mesh_header(const std::filesystem::path& path, const std::string& ext
   std::error_code ec;
   const std::uint64_t size = std::filesystem::file_size(path, ec);
   if (ec) return;  // the reader reports an unreadable file
+  if (ext == ".obj") check_obj_faces(path);
   if (ext == ".off") check_off_header(path, size);
   if (ext == ".ply") check_ply_header(path, size);
   if (ext == ".stl") check_stl_header(path, size);
