@@ -82,6 +82,13 @@ int main(int argc, char** argv) {
     std::printf("saved       %d time(s) to %s\n", s.saves, save.c_str());
     if (!shot.empty()) std::printf("screenshot  %s\n", shot.c_str());
     if (!solid.empty() && s.solid_fitted) std::printf("wrote       %s\n", solid.c_str());
+    if (!s.save_error.empty()) {
+      // The session went on after the failed save (a later save may have succeeded), but when
+      // the last one failed a replay or a script must not read exit 0 as "saved".
+      std::fprintf(stderr, "bssketch: error: the last save failed (%d of %d failed): %s\n",
+                   s.failed_saves, s.failed_saves + s.saves, s.save_error.c_str());
+      return 1;
+    }
     return 0;
   });
 }

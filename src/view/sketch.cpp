@@ -631,6 +631,7 @@ void Sketch::save() {
     if (!out.flush()) throw Error(tmp.string() + ": cannot write the profiles");
   });
   ++summary_.saves;
+  summary_.save_error.clear();
   say("saved " + options_.save.string());
 }
 
@@ -670,6 +671,8 @@ void Sketch::key(const std::string& sym, bool ctrl) {
     try {
       save();
     } catch (const Error& e) {
+      ++summary_.failed_saves;
+      summary_.save_error = e.what();
       say(std::string("cannot save: ") + e.what());
     }
     redraw();

@@ -51,6 +51,8 @@ struct SketchSummary {
   double worst_error = 0;     ///< largest distance of a depth pick from the exact ray pick
   int depth_bits = 0;         ///< of the window's depth buffer
   int saves = 0;              ///< profiles files written
+  int failed_saves = 0;       ///< saves that could not be written (the session goes on)
+  std::string save_error;     ///< why the last save failed; empty when it succeeded
   bool solid_fitted = false;  ///< the last state fitted a solid
 };
 
