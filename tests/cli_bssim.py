@@ -99,4 +99,19 @@ for name, sim, what in (("bad-mode", {"type": "simulation", "mode": "sideways"},
     check(code != 0 and what in err and name in err and not os.path.exists(target)
           and not os.path.exists(os.path.join(w, name + "-out_0000.vtu")), f"{name} refused at {what}:\n{err}")
 
+# The inputs docs/tools.md runs ship in data/: the same block, the isometric run reaches F_max within
+# 2% (59 N of 60 after 100 ms, activation still rising), the free one shortens below 30 mm (29.373)
+# with the volume held to 0.05% (printed 0.0092%).
+shipped = os.path.join(a.data, "block-muscle.json")
+code, out, _ = run(a, "bssim", shipped, "--sim", os.path.join(a.data, "simulation-isometric.json"),
+                   "-o", os.path.join(w, "data-iso.pvd"))
+r = rows(os.path.join(w, "data-iso.csv"))
+check(abs(float(r[-1]["tendon_force_N"]) - 60) < 1.2, f"data/ isometric run: {r[-1]}")
+code, out, _ = run(a, "bssim", shipped, "--sim", os.path.join(a.data, "simulation-free.json"),
+                   "-o", os.path.join(w, "data-free.pvd"))
+r = rows(os.path.join(w, "data-free.csv"))
+vol = [float(x["volume_mm3"]) for x in r]
+check(float(r[-1]["length_mm"]) < 30 and max(abs(v - 4000) for v in vol) < 2,
+      f"data/ free run: length {r[-1]['length_mm']}, volumes {min(vol)}..{max(vol)}")
+
 finish("cli_bssim")
