@@ -98,6 +98,11 @@ write_json(box, {"format": "bsolid", "version": 1, "units": "mm", "degree": [1, 
                  "control_points": [[40 * i - 15, 40 * j - 15, 40 * k - 15] for k in (0, 1) for j in (0, 1) for i in (0, 1)]})
 expect("vtp negative id, bsembed", "bsembed", [neg_vtp, "--in", box, "-o", os.path.join(w, "n.json")], 1,
        ["name point -1"])
+# An OBJ face corner without its vertex index ("/1", found by fuzz_mesh) failed an assertion in
+# Debian's OpenMesh and aborted bsfit; now the line is named.
+expect("obj face corner /1", "bsfit", [input_file("obj-face-without-vertex.obj"), "-o", out_json], 1,
+       ["line 6", "face corner \"/1\" is not a vertex index"])
+
 # A replayed click at pixel (1e9, -1e9) read the depth buffer outside the window.
 bones = os.path.join(a.data, "profile-example")
 if os.path.isdir(bones) and shutil.which("Xvfb") or os.environ.get("DISPLAY"):
@@ -192,6 +197,43 @@ expect("mha zlib truncated", "bsfit", [input_file("mha-zlib-truncated.mha"), "-o
        ["inflates to"])
 expect("nii.gz truncated", "bsfit", [input_file("nii-gz-truncated.nii.gz"), "-o", out_json], 1,
        ["inflates to"])
+# A stream whose checksum is wrong (adler-32 of zlib, CRC-32 of gzip) was read as if whole: the
+# readers stopped inflating once the sizes were met and never reached the checksum. Made here from a
+# valid 10 x 10 x 6 label (which must fit) by flipping the checksum's last byte.
+import gzip
+import struct
+import zlib
+labels = bytes(1 if 2 <= i <= 7 and 2 <= j <= 7 else 0 for k in range(6) for j in range(10) for i in range(10))
+def mha(payload):
+    return ("ObjectType = Image\nNDims = 3\nDimSize = 10 10 6\nElementSpacing = 1 1 1\n"
+            "ElementType = MET_UCHAR\nCompressedData = True\nCompressedDataSize = %d\n"
+            "ElementDataFile = LOCAL\n" % len(payload)).encode() + payload
+good_z = zlib.compress(labels)
+bad_z = good_z[:-1] + bytes([good_z[-1] ^ 0xFF])
+nii_header = bytearray(352)
+struct.pack_into("<i", nii_header, 0, 348)
+struct.pack_into("<8h", nii_header, 40, 3, 10, 10, 6, 1, 1, 1, 1)
+struct.pack_into("<hh", nii_header, 70, 2, 8)  # uint8
+struct.pack_into("<8f", nii_header, 76, 1, 1, 1, 1, 1, 1, 1, 1)
+struct.pack_into("<f", nii_header, 108, 352)
+struct.pack_into("<h", nii_header, 254, 1)  # sform_code
+struct.pack_into("<4f", nii_header, 280, 1, 0, 0, 0)
+struct.pack_into("<4f", nii_header, 296, 0, 1, 0, 0)
+struct.pack_into("<4f", nii_header, 312, 0, 0, 1, 0)
+nii_header[344:348] = b"n+1\0"
+good_gz = gzip.compress(bytes(nii_header) + labels)
+bad_gz = good_gz[:-5] + bytes([good_gz[-5] ^ 0xFF]) + good_gz[-4:]  # the CRC-32's last byte
+for name, data in (("good.mha", mha(good_z)), ("bad-adler.mha", mha(bad_z)),
+                   ("good.nii.gz", good_gz), ("bad-crc.nii.gz", bad_gz)):
+    with open(os.path.join(w, name), "wb") as f:
+        f.write(data)
+for name in ("good.mha", "good.nii.gz"):
+    rc, out, err = run_limited("bsfit", os.path.join(w, name), "-o", os.path.join(w, name + ".json"))
+    check(rc == 0, f"bsfit on a valid {name}: exit {rc}\n{err}")
+expect("mha adler-32 mismatch", "bsfit", [os.path.join(w, "bad-adler.mha"), "-o", out_json], 1,
+       ["bad-adler.mha", "corrupt", "incorrect data check"])
+expect("nii.gz crc-32 mismatch", "bsfit", [os.path.join(w, "bad-crc.nii.gz"), "-o", out_json], 1,
+       ["bad-crc.nii.gz", "corrupt", "incorrect data check"])
 expect("nrrd nan spacing", "bsfit", [input_file("nrrd-nan-spacing.nrrd"), "-o", out_json], 1,
        ["\"spacings\": \"nan\" is not a finite number"])
 expect("mha nan spacing", "bsfit", [input_file("mha-nan-spacing.mha"), "-o", out_json], 1,
@@ -207,6 +249,29 @@ sim = os.path.join(w, "sim.json")
 write_json(sim, {"type": "simulation", "duration": 0.002, "dt": 0.001, "material": {"bulk_modulus": 0}})
 expect("bulk_modulus 0", "bssim", [box, "--sim", sim, "-o", os.path.join(w, "s.pvd")], 1,
        ["/material/bulk_modulus"])
+
+# Identical fibres (every layer the same three copies of one fibre) were fitted to a solid of
+# volume 2e-31 mm^3, reported as such; now refused, naming the layers.
+fibre = [[0, 0, 0], [1, 2, 10], [2, 3, 20], [3, 3, 30]]
+same = write_json(os.path.join(w, "same-fibres.json"),
+                  {"type": "fibres", "units": "mm", "regions": [{"name": "r", "layers": [[fibre] * 3] * 3}]})
+expect("identical fibres", "bsfit", [same, "-o", out_json], 1,
+       ["/regions/0/layers", "the layers span no volume"])
+# A flat solid (every control point in z = 0) gave NaN pennation in bsfibres' summary and .vtp,
+# in bsinfo --architecture and OpenSim's XML line; bssim divided by its zero volume.
+flat = os.path.join(w, "flat.json")
+write_json(flat, {"format": "bsolid", "version": 1, "units": "mm", "degree": [1, 1, 1], "periodic": [False] * 3,
+                  "knots": [[0, 0, 1, 1]] * 3,
+                  "control_points": [[40 * i, 40 * j, 0] for k in (0, 1) for j in (0, 1) for i in (0, 1)]})
+expect("flat solid, bsfibres", "bsfibres", [flat, "-o", os.path.join(w, "flat.vtp")], 1,
+       ["encloses no volume", "tracing fibres needs one"])
+expect("flat solid, bsinfo --architecture", "bsinfo", [flat, "--architecture"], 1,
+       ["encloses no volume", "the architecture needs one"])
+expect("flat solid, bssim", "bssim", [flat, "--sim", os.path.join(a.data, "simulation-free.json"),
+                                      "-o", os.path.join(w, "flat.pvd")], 1, ["encloses no volume"])
+check(not os.path.exists(os.path.join(w, "flat.vtp")), "a refused bsfibres run wrote its output")
+rc, out, err = run_limited("bsinfo", flat)
+check(rc == 0 and "volume      0 mm^3" in out, f"bsinfo without --architecture still reports a flat solid:\n{out}{err}")
 
 # ---- valid input misread: an ASCII NRRD was taken for raw bytes (labels 48 '0', 49 '1', 32 ' ').
 # The same voxels raw and as text must give the same solid, bit for bit (same voxels, same code).

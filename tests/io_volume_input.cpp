@@ -370,6 +370,31 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
   EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
 }
 
+// One 26-connected piece whose slices hold two: a prong joined to the belly by a bridge on slice 6
+// stands apart on slices 7 to 10. Each of those keeps its largest outline and the rest is said
+// (the one-piece-per-slice CVSF cannot hold both).
+TEST(VolumeInput, SliceWithSeveralPiecesOfOneLabel) {
+  Volume vol = voxelise({30, 30, 12}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) {
+    if (x.z < 2 || x.z > 21) return 0;
+    if (std::hypot(x.x - 10, x.y - 15) < 6) return 1;                            // the belly
+    const bool band = x.y > 13 && x.y < 17;
+    if (band && x.z > 11 && x.z < 13 && x.x > 10 && x.x < 27) return 1;        // the bridge
+    if (band && x.z > 13 && x.x > 22 && x.x < 27) return 1;                    // the prong
+    return 0;
+  });
+  const fs::path file = write_volume(vol, "prong.nrrd");
+  io::FitOptions o;
+  o.slice_axis = 2;
+  const io::FitResult r = io::fit_input_file(file, o);
+  std::string notes;
+  for (const auto& n : r.report.notes) notes += n + "\n";
+  EXPECT_EQ(notes.find("26-connected"), std::string::npos) << notes;  // one piece in 3-D
+  EXPECT_NE(notes.find("WARNING: kept the largest piece of each slice; left out other pieces on "
+                       "slices 7, 8, 9, 10"),
+            std::string::npos)
+      << notes;
+}
+
 // The NRRD "space" names the axes' meaning only: an LAS file (whose rows vtkNrrdReader flips)
 // gives the same contours as the LPS file with the same numbers.
 TEST(VolumeInput, NrrdSpaceDoesNotMoveVoxels) {
