@@ -19,6 +19,7 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <span>
@@ -66,15 +67,18 @@ inline BSplineCurve smooth_curve(const std::vector<Point>& points, int degree, d
   validate_knots(kv);
   const std::span<const double> knots(kv.knots);
 
-  // Normal equations (B^T B + lambda D^T D) c = B^T P.
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n), rhs = Eigen::MatrixXd::Zero(n, 3);
+  // Normal equations (B^T B + lambda D^T D) c = B^T P: banded (half-bandwidth max(p, k)), so
+  // assembled sparse and factored in their natural order, O(n) for n points (a dense LDLT of 2,000
+  // contours' centroids took minutes).
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
   for (int i = 0; i < n; ++i) {
     const int s = find_span(knots, p, t[i]);
     double N[kMaxDegree + 1];
     basis_functions(s, t[i], p, knots, N);
     for (int a = 0; a <= p; ++a) {
       const int ia = s - p + a;
-      for (int b = 0; b <= p; ++b) A(ia, s - p + b) += N[a] * N[b];
+      for (int b = 0; b <= p; ++b) entries.emplace_back(ia, s - p + b, N[a] * N[b]);
       rhs(ia, 0) += N[a] * points[i].x;
       rhs(ia, 1) += N[a] * points[i].y;
       rhs(ia, 2) += N[a] * points[i].z;
@@ -88,18 +92,27 @@ inline BSplineCurve smooth_curve(const std::vector<Point>& points, int degree, d
       for (int q = 1; q <= p; ++q) acc += kv.knots[j + q];
       xi[j] = (n - 1) * acc / p;
     }
-    // Rows of k! times the k-th divided difference, built by the recurrence from the identity.
-    Eigen::MatrixXd D = Eigen::MatrixXd::Identity(n, n);
-    for (int order = 1; order <= k; ++order) {
-      Eigen::MatrixXd next(n - order, n);
-      for (int j = 0; j < n - order; ++j)
-        next.row(j) = order * (D.row(j + 1) - D.row(j)) / (xi[j + order] - xi[j]);
-      D = std::move(next);
-    }
-    A += lambda * D.transpose() * D;
+    // Row j of k! times the k-th divided difference has weights on columns j .. j + k, built by
+    // the recurrence D_o[j] = o (D_{o-1}[j + 1] - D_{o-1}[j]) / (xi[j + o] - xi[j]) from D_0 = I.
+    std::vector<std::array<double, 4>> rows(n, std::array<double, 4>{1, 0, 0, 0});
+    for (int order = 1; order <= k; ++order)
+      for (int j = 0; j < n - order; ++j) {
+        std::array<double, 4> next{};
+        const double scale = order / (xi[j + order] - xi[j]);
+        for (int m = 0; m <= order; ++m)
+          next[m] = scale * ((m > 0 ? rows[j + 1][m - 1] : 0.0) - (m < order ? rows[j][m] : 0.0));
+        rows[j] = next;
+      }
+    for (int j = 0; j < n - k; ++j)
+      for (int a = 0; a <= k; ++a)
+        for (int b = 0; b <= k; ++b) entries.emplace_back(j + a, j + b, lambda * rows[j][a] * rows[j][b]);
   }
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                              Eigen::NaturalOrdering<int>>
+      ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0))
     throw SingularSystem("smoothing curve: the normal equations of " + std::to_string(n) +
                          " points are singular");
   const Eigen::MatrixXd c = ldlt.solve(rhs);
