@@ -26,8 +26,15 @@ if(BSOLID_BUILD_FUZZ)
 endif()
 if(BSOLID_SANITIZE)
   # Every target, tests and tools alike; UB is an error (no recovery) so ctest sees it fail.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer)
+  # Two of UBSan's checks are left out: `null` and `alignment` instrument every pointer use in
+  # Eigen's and CGAL's templates and double the compile time (g++ 12: 47 s against 92 s for
+  # test_contour_cvsf.cpp at -O1), which CI's 90 minutes cannot hold. A null dereference still
+  # fails under ASan (SEGV), and x86 forgives misalignment.
+  # g++'s -Wmaybe-uninitialized is known to misfire on instrumented code (here inside OpenMesh's
+  # property vectors); the Release build keeps the warning.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=null,alignment
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

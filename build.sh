@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs what is missing, builds, and then
 #   ./build.sh demo   fits the bundled soleus contours to soleus.vtu (and soleus.json)
-#   ./build.sh test   runs the whole ctest suite, then the Python package's pytest suite; with
-#                     SANITIZE=1 the ctest suite again in a second build (BUILD_DIR-asan) with
-#                     AddressSanitizer + UndefinedBehaviorSanitizer
+#   ./build.sh test   runs the whole ctest suite, then the Python package's pytest suite, then the
+#                     ctest suite again built with AddressSanitizer + UndefinedBehaviorSanitizer
+#                     (BUILD_DIR-sanitize) and the libFuzzer targets (BUILD_DIR-fuzz, clang):
+#                     their kept corpus and a bounded run each; SANITIZE=0 skips these two
 #   ./build.sh build  only builds (into ./build)
 # Environment: BUILD_DIR (default ./build), JOBS (default: the number of cores).
 set -euo pipefail
@@ -38,19 +39,29 @@ case "$mode" in
     CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install -q --no-build-isolation \
       --config-settings=build-dir="$build_dir/{wheel_tag}" "${launcher[@]}" .
     BSOLID_TOOLS="$build_dir/tools" "$venv/bin/python" -m pytest -q python/tests
-    # Opt-in: measured on the 2-core machine at 40 min of build and 5 min of ctest, too much to add
-    # to the default run within CI's 90 minutes.
-    if [ "${SANITIZE:-0}" = 1 ]; then
-      # The same suite instrumented. Leak checking is off: VTK's and Mesa's singletons (the render
-      # window, the X connection, the object factories) are never freed and would fail every test
-      # that draws; use-after-free, overflows and undefined behaviour still fail the test. The
-      # consumer_* tests are left out: they build the examples against the installed static
-      # library, which would need the sanitizer runtime at their link.
-      asan_dir="${build_dir}-asan"
-      cmake -S . -B "$asan_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBSOLID_SANITIZE=ON
-      cmake --build "$asan_dir" -j "$jobs"
+    # The same suite again under AddressSanitizer + UndefinedBehaviorSanitizer, in a second build
+    # at -O1 with assertions on (a broken contract is an assert). SANITIZE=0 skips this and the
+    # fuzzing below (about half of this command's time on 2 cores).
+    if [ "${SANITIZE:-1}" = 1 ]; then
+      # Leak checking is off: VTK's and Mesa's singletons (the render window, the X connection, the
+      # object factories) are never freed and would fail every test that draws; use-after-free,
+      # overflows and undefined behaviour still fail the test. The consumer_* tests are left out:
+      # they build the examples against the installed static library, which would need the
+      # sanitizer runtime at their link.
+      san_dir="${build_dir}-sanitize"
+      cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
+        -DBSOLID_SANITIZE=ON
+      cmake --build "$san_dir" -j "$jobs"
       ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-        ctest --test-dir "$asan_dir" -j "$jobs" --output-on-failure -E '^consumer_'
+        ctest --test-dir "$san_dir" -j "$jobs" --output-on-failure -E '^consumer_'
+      # libFuzzer (clang): the readers' three targets over their seeds and kept corpus once, then a
+      # bounded run of each (BSOLID_FUZZ_SECONDS, 25 s; a fixed seed, so a run is repeatable).
+      fuzz_dir="${build_dir}-fuzz"
+      cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+        -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DBSOLID_BUILD_FUZZ=ON \
+        -DBSOLID_BUILD_TESTS=OFF
+      cmake --build "$fuzz_dir" -j "$jobs" --target fuzz_json fuzz_volume fuzz_mesh
+      ctest --test-dir "$fuzz_dir" -j "$jobs" --output-on-failure -L 'fuzz'
     fi
     ;;
 esac

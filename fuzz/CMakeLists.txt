@@ -1,7 +1,7 @@
 # libFuzzer targets, one per reader family (-DBSOLID_BUILD_FUZZ=ON, clang only: the top level adds
 # -fsanitize=fuzzer-no-link,address to everything so the readers are instrumented too).
 #   ctest -L fuzz           each target once over its seeds and kept corpus (the regressions)
-#   ctest -L fuzz-run       a bounded run of each (BSOLID_FUZZ_SECONDS, default 25 s)
+#   ctest -L fuzz-run       a bounded run of each (BSOLID_FUZZ_SECONDS, default 25 s; seed 1)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(BSOLID_FUZZ_SECONDS 25 CACHE STRING "Seconds of each bounded fuzz run (ctest -L fuzz-run)")
 set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
@@ -28,7 +28,7 @@ foreach(t json volume mesh)
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch/${t})
   file(MAKE_DIRECTORY ${scratch})
   add_test(NAME fuzz_${t}_run
-    COMMAND fuzz_${t} -max_total_time=${BSOLID_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=20
+    COMMAND fuzz_${t} -max_total_time=${BSOLID_FUZZ_SECONDS} -seed=1 -rss_limit_mb=2048 -timeout=20
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ -print_final_stats=1 ${scratch} ${seeds}/${t} ${kept})
   set_tests_properties(fuzz_${t}_run PROPERTIES LABELS fuzz-run TIMEOUT 300
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")

@@ -11,6 +11,7 @@ packages=(
   python3-venv                                  # osim_* tests: OpenSim from PyPI in a venv
   xvfb libgl1-mesa-dri                          # bsrender, bssketch: drawing without a display
   libgtest-dev libbenchmark-dev                 # tests and benchmarks
+  clang libclang-rt-14-dev                      # build.sh test: the libFuzzer targets in fuzz/
   python3-dev python3-venv                      # the Python package (pip install ., build.sh test)
 )
 missing=()
