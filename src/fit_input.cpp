@@ -64,6 +64,9 @@ void check_applicable(const std::string& file, const std::string& what, const Fi
                     std::string(option) + " applies to " + applies + ", not to " + what);
   };
   if (!o.bones.empty() && what != "\"profiles\"") refuse("--bone", "a profiles input");
+  if (!o.bone_meshes_m.empty() && what != "\"profiles\"")
+    refuse("bones from a model (--osim)", "a profiles input");
+  if (o.axial_m && what != "\"profiles\"") refuse("a muscle path (--path)", "a profiles input");
   if (kind != "volume") {
     if (o.label) refuse("--label", "a label volume");
     if (o.slice_axis) refuse("--slice-axis", "a label volume");

@@ -650,6 +650,51 @@ void write_osim_with_muscle(const OsimModel& model, const OsimMuscle& muscle,
   });
 }
 
+std::vector<BoneMesh> posed_bone_meshes(const OsimModel& model,
+                                        const std::vector<std::string>& bodies,
+                                        const OsimCoordinates& values, double units_per_metre) {
+  const std::string file = model.file().string();
+  const auto pose = model.pose(values);
+  std::vector<BoneMesh> out;
+  for (const std::string& name : bodies) {
+    const auto it = std::find_if(model.bodies().begin(), model.bodies().end(),
+                                 [&](const OsimBody& b) { return b.name == name; });
+    if (it == model.bodies().end()) {
+      std::string known;
+      for (const OsimBody& b : model.bodies())
+        if (b.name != "ground") known += (known.empty() ? "" : ", ") + b.name;
+      throw DataError(file, "", "no body \"" + name + "\" in the model (bodies: " + known + ")");
+    }
+    if (it->meshes.empty())
+      throw DataError(file, "", "body \"" + name + "\" has no mesh geometry to place");
+    const RigidTransform& to_ground = pose.at(name);
+    for (const OsimMesh& m : it->meshes) {
+      if (m.found.empty())
+        throw DataError(file, "",
+                        "body \"" + name + "\": mesh file \"" + m.file +
+                            "\" was found neither beside the model nor in its Geometry folder");
+      BoneMesh mesh = read_bone_mesh(m.found);
+      for (Point& p : mesh.vertices)
+        p = units_per_metre * to_ground.apply(Point(p.x * m.scale.x, p.y * m.scale.y,
+                                                    p.z * m.scale.z));
+      // A mirroring scale turns the triangles inside out; keep their outward order.
+      if (m.scale.x * m.scale.y * m.scale.z < 0)
+        for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+      mesh.name = name + "/" + m.file;
+      out.push_back(std::move(mesh));
+    }
+  }
+  return out;
+}
+
+std::vector<Point> path_points_in_ground(const OsimModel& model, const std::string& muscle,
+                                         const OsimCoordinates& values, double units_per_metre) {
+  std::vector<Point> out;
+  for (const OsimPosedPoint& p : model.path_in_ground(muscle, values))
+    if (p.active) out.push_back(units_per_metre * p.position);
+  return out;
+}
+
 OsimMuscle centroid_path(const OsimModel& model, const OsimCoordinates& reference,
                          const Regions& solid, const SolidMuscleOptions& o) {
   for (const auto& b : o.bodies) model.body(b);  // throws for an unknown body

@@ -69,6 +69,13 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
   FitReport report;
   if (root.has("units")) report.units = root["units"].string();
   const char* u = report.units.c_str();
+  // Curves and bones given in metres (an OpenSim model's) are converted to the file's units.
+  const double per_metre = report.units == "mm" ? 1e3 : report.units == "cm" ? 1e2 : 1.0;
+  if ((options.axial_m || !options.bone_meshes_m.empty()) && report.units != "mm" &&
+      report.units != "cm" && report.units != "m")
+    throw DataError(file, "/units",
+                    "units \"" + report.units +
+                        "\" cannot take bones or a path from a model in metres (use mm, cm or m)");
   for (const auto& [key, value] : options.settings)
     if (key != "end_tolerance")
       throw DataError(
@@ -107,11 +114,20 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
   ReadCurve insertion = read_loop(root["insertion"], "insertion");
   std::optional<ReadCurve> middle;
   if (root.has("middle")) middle = read_loop(root["middle"], "middle");
-  const Node axial_node = root["axial"];
-  const std::vector<Point> axial = axial_node.points();
-  if (axial.size() < 2)
-    axial_node.fail("the axial curve is open and needs at least 2 points, got " +
-                    std::to_string(axial.size()));
+  std::vector<Point> axial;
+  if (options.axial_m) {
+    for (const Point& p : *options.axial_m) axial.push_back(per_metre * p);
+    if (axial.size() < 2)
+      throw DataError(file, "", "the axial curve (" + options.axial_what +
+                                    ") needs at least 2 points, got " +
+                                    std::to_string(axial.size()));
+  } else {
+    const Node axial_node = root["axial"];
+    axial = axial_node.points();
+    if (axial.size() < 2)
+      axial_node.fail("the axial curve is open and needs at least 2 points, got " +
+                      std::to_string(axial.size()));
+  }
 
   // ---- the bones ----
   std::vector<BoneSource> sources;
@@ -148,6 +164,14 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
       throw DataError(file, s.json_path, e.file() + ": " + e.reason());
     }
   }
+  for (BoneMesh m : options.bone_meshes_m) {
+    for (Point& p : m.vertices) p *= per_metre;
+    meshes.push_back(std::move(m));
+  }
+  if (options.axial_m)
+    report.notes.push_back("the axial curve is " + options.axial_what + " (" +
+                           std::to_string(options.axial_m->size()) + " points)" +
+                           (root.has("axial") ? ", in place of the file's" : ""));
   const BoneSet bones(std::move(meshes));
 
   auto& notes = report.notes;
@@ -189,6 +213,10 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
                  middle ? std::optional<std::vector<Point>>(middle->points) : std::nullopt,
                  cvsf_options);
   } catch (const ProfileError& e) {
+    if (e.part() == ProfilePart::Axial && options.axial_m)
+      throw DataError(file, "",
+                      "the axial curve (" + options.axial_what + "): " + e.reason() +
+                          (e.point() >= 0 ? " (its point " + std::to_string(e.point()) + ")" : ""));
     std::string path = std::string("/") + profile_part_name(e.part());
     if (e.point() >= 0) path += "/" + std::to_string(e.point());
     const bool moved =

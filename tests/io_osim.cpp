@@ -205,6 +205,61 @@ TEST(IoOsim, PinWeldSliderAndAPathAboutThePin) {
   EXPECT_THROW(m.path_length("biceps"), Error);
 }
 
+// The arm's mesh (a tetrahedron, scale factors 1 2 3) placed in ground as OpenSim draws it: each
+// vertex scaled, turned by phi = q + 0.3 about z and moved to the arm's origin
+// (0.5 sin phi, 1 - 0.5 cos phi, 0), then in millimetres; the path's active points alike.
+TEST(IoOsim, PosedBoneMeshesAndPathPoints) {
+  const fs::path dir = fs::path(BSOLID_TEST_TMP) / "osim-meshes";
+  fs::create_directories(dir);
+  std::string text = kPinModel;
+  text.replace(text.find("arm.vtp"), 7, "arm.obj");
+  std::ofstream(dir / "pin.osim") << text;
+  // Coordinates exact in single precision (OpenMesh reads floats).
+  std::ofstream(dir / "arm.obj") << "v 0 0 0\nv 0.125 0 0\nv 0 0.125 0\nv 0 0 0.125\n"
+                                    "f 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+  const io::OsimModel m = io::read_osim(dir / "pin.osim");
+  const Point corners[4] = {Point(0.0), Point(0.125, 0, 0), Point(0, 0.25, 0), Point(0, 0, 0.375)};
+  for (double q : {-0.8, 0.4}) {
+    const auto meshes = io::posed_bone_meshes(m, {"arm"}, {{"q", q}}, 1000);
+    ASSERT_EQ(meshes.size(), 1u);
+    EXPECT_EQ(meshes[0].name, "arm/arm.obj");
+    ASSERT_EQ(meshes[0].vertices.size(), 4u);
+    const double phi = q + 0.3, c = std::cos(phi), sn = std::sin(phi);
+    for (int i = 0; i < 4; ++i) {
+      const Point& v = corners[i];
+      const Point expected = 1000.0 * Point(c * v.x - sn * v.y + 0.5 * sn,
+                                            sn * v.x + c * v.y + 1 - 0.5 * c, v.z);
+      // 1e-12 mm: a few roundings of millimetre-size products.
+      EXPECT_NEAR(glm::distance(meshes[0].vertices[i], expected), 0, 1e-12) << i;
+    }
+    // The inactive conditional point (q outside [0, 0.5]) is left out.
+    const auto points = io::path_points_in_ground(m, "odd", {{"q", q}, {"s", 0.6}}, 1000);
+    EXPECT_EQ(points.size(), q >= 0 && q <= 0.5 ? 3u : 2u);
+    EXPECT_NEAR(glm::distance(points.back(), 1000.0 * Point(0.6 + q, 0.1, 0)), 0, 1e-12);
+  }
+  const auto message = [&](const std::vector<std::string>& bodies) {
+    try {
+      io::posed_bone_meshes(m, bodies, {}, 1);
+    } catch (const DataError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({"leg"}).find("no body \"leg\" in the model (bodies: arm, hand, cart)"),
+            std::string::npos)
+      << message({"leg"});
+  EXPECT_NE(message({"hand"}).find("body \"hand\" has no mesh geometry"), std::string::npos);
+  fs::remove(dir / "arm.obj");
+  const io::OsimModel lost = io::read_osim(dir / "pin.osim");
+  try {
+    io::posed_bone_meshes(lost, {"arm"}, {}, 1);
+    ADD_FAILURE() << "a mesh not found was accepted";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("\"arm.obj\" was found neither"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(IoOsim, WritesAMuscleIntoACopyAndReadsItBack) {
   const fs::path file = write("pin-write.osim", kPinModel);
   const io::OsimModel m = io::read_osim(file);

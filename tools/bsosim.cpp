@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
                  "with --solid: write a copy of the model with the new muscle (in place of a "
                  "force of the same name) to this .osim");
   app.set_version_flag("--version", std::string("bsosim ") + BSOLID_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = tools::parse_command_line(app, argc, argv, "bsosim")) return *code;
 
   return tools::run_tool("bsosim", [&] {
     io::OsimModel model = io::read_osim(input);

@@ -2,6 +2,7 @@
 // Input files for bsfit: a JSON object whose "type" picks the plug-in that turns it into a solid
 // (docs/formats/): "grid" (spatial points for Eq. 2 directly), "contours" (Sect. 4), "fibres"
 // (Sect. 5, one solid per region), and the plug-ins that follow.
+#include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/fit.hpp>
 #include <bsolid/io/named_solid.hpp>
 #include <bsolid/section_map.hpp>
@@ -26,6 +27,14 @@ struct FitOptions {
   std::map<std::string, double> settings;
   /// Bone meshes to snap to, besides those the input names (profiles: --bone).
   std::vector<std::string> bones;
+  /// Bone meshes given in memory, in metres (profiles: the bones of an OpenSim model posed in
+  /// ground, --osim MODEL --bodies A,B; see io/osim.hpp); the reader converts them to the file's
+  /// units (mm, cm or m).
+  std::vector<BoneMesh> bone_meshes_m;
+  /// An axial curve in place of the file's, in metres (profiles: a muscle's path in an OpenSim
+  /// model, --path MUSCLE), with what it is for the notes. The file's "axial" is then optional.
+  std::optional<std::vector<Point>> axial_m;
+  std::string axial_what;
   /// Label volumes: the label to fit (--label; default the only nonzero one) and the image axis
   /// 0, 1, 2 (i, j, k) to slice along (--slice-axis; default the one the label spans longest in
   /// millimetres).
