@@ -146,13 +146,8 @@ int main(int argc, char** argv) {
       const io::OsimModel model = io::read_osim(osim);
       io::OsimCoordinates set;
       for (const auto& c : coordinates) set.insert(io::parse_coordinate_value(model, c));
-      std::vector<std::string> names;
-      for (std::size_t from = 0; from < osim_bodies.size();) {
-        const std::size_t comma = std::min(osim_bodies.find(',', from), osim_bodies.size());
-        if (comma > from) names.push_back(osim_bodies.substr(from, comma - from));
-        from = comma + 1;
-      }
-      options.bone_meshes_m = io::posed_bone_meshes(model, names, set, 1.0);
+      options.bone_meshes_m =
+          io::posed_bone_meshes(model, tools::split_names(osim_bodies), set, 1.0);
       if (!osim_path.empty()) {
         options.axial_m = io::path_points_in_ground(model, osim_path, set, 1.0);
         options.axial_what = "the path of " + osim_path + " in " +

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -111,6 +112,16 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t n, const 
   if (out.size() != n || text.empty() || text.back() == ',')
     throw std::invalid_argument(what + " takes " + form + ", got \"" + text + "\"");
   return out;
+}
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> names;
+  for (std::size_t from = 0; from < text.size();) {
+    const std::size_t comma = std::min(text.find(',', from), text.size());
+    if (comma > from) names.push_back(text.substr(from, comma - from));
+    from = comma + 1;
+  }
+  return names;
 }
 
 std::array<int, 2> parse_size(const std::string& text) {

@@ -40,6 +40,9 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t n, const 
 /// Parses "--size W,H" into whole pixel counts in 16..8192; throws std::invalid_argument.
 std::array<int, 2> parse_size(const std::string& text);
 
+/// "A,B,C" as names (empty parts skipped), e.g. --bodies tibia_r,calcn_r.
+std::vector<std::string> split_names(const std::string& text);
+
 /// Exit codes shared by the tools (README.md, docs/tools.md): 0 success, 1 bad data or a failed
 /// run, 2 a usage error (an unknown option, a missing argument, a malformed option value).
 inline constexpr int kExitData = 1;

@@ -238,9 +238,11 @@ void Sketch::load() {
                           "expected a file name or {\"file\": ..., \"scale\": ...}");
       }
   }
-  if (bone_files_.empty()) throw Error("no bones to sketch on: give bone meshes or --profiles");
+  if (bone_files_.empty() && options_.bone_meshes.empty())
+    throw Error("no bones to sketch on: give bone meshes, a model's bodies or --profiles");
   std::vector<io::BoneMesh> meshes;
   for (const auto& b : bone_files_) meshes.push_back(io::read_bone_mesh(b.path, b.scale));
+  for (const auto& m : options_.bone_meshes) meshes.push_back(m);
   bones_ = io::BoneSet(std::move(meshes));
   // Loaded origin and insertion points move onto the bones, as bsfit's snapping would.
   for (Part p : {Origin, Insertion}) {

@@ -13,6 +13,7 @@
 // control lattice and fibres, c resets the camera, h prints help, q quits. The solid is fitted
 // again after every change (the profiles input of bsfit, without snapping: the points are on the
 // bones already) and drawn shaded.
+#include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/types.hpp>
 #include <bsolid/view/render.hpp>
 
@@ -27,6 +28,9 @@ namespace bsolid::view {
 struct SketchOptions {
   std::vector<std::filesystem::path> bones;  ///< bone meshes besides the profiles file's
   double bone_scale = 1;                     ///< for `bones` (1000: OpenSim metres to mm)
+  /// Bone meshes given in memory, in the sketch's units (e.g. an OpenSim model's bodies posed in
+  /// ground, io::posed_bone_meshes); the saved profiles file does not list them.
+  std::vector<io::BoneMesh> bone_meshes;
   /// Start from these profiles (their bones are drawn too; their origin and insertion points are
   /// snapped onto the bones, as bsfit would).
   std::optional<std::filesystem::path> profiles;
