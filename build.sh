@@ -54,13 +54,13 @@ case "$mode" in
       cmake --build "$san_dir" -j "$jobs"
       ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
         ctest --test-dir "$san_dir" -j "$jobs" --output-on-failure -E '^consumer_'
-      # libFuzzer (clang): the readers' three targets over their seeds and kept corpus once, then a
+      # libFuzzer (clang): the readers' four targets over their seeds and kept corpus once, then a
       # bounded run of each (BSOLID_FUZZ_SECONDS, 25 s; a fixed seed, so a run is repeatable).
       fuzz_dir="${build_dir}-fuzz"
       cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
         -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DBSOLID_BUILD_FUZZ=ON \
         -DBSOLID_BUILD_TESTS=OFF
-      cmake --build "$fuzz_dir" -j "$jobs" --target fuzz_json fuzz_volume fuzz_mesh
+      cmake --build "$fuzz_dir" -j "$jobs" --target fuzz_json fuzz_volume fuzz_mesh fuzz_osim
       ctest --test-dir "$fuzz_dir" -j "$jobs" --output-on-failure -L 'fuzz'
     fi
     ;;

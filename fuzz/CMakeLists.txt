@@ -1,4 +1,4 @@
-# libFuzzer targets, one per reader family (-DBSOLID_BUILD_FUZZ=ON, clang only: the top level adds
+# libFuzzer targets, one per reader family (JSON inputs, label volumes, meshes, OpenSim models) (-DBSOLID_BUILD_FUZZ=ON, clang only: the top level adds
 # -fsanitize=fuzzer-no-link,address to everything so the readers are instrumented too).
 #   ctest -L fuzz           each target once over its seeds and kept corpus (the regressions)
 #   ctest -L fuzz-run       a bounded run of each (BSOLID_FUZZ_SECONDS, default 25 s; seed 1)
@@ -8,7 +8,7 @@ set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 add_custom_target(fuzz_seeds ALL
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py ${PROJECT_SOURCE_DIR} ${seeds}
   COMMENT "fuzz seeds from data/ and tests/data/fuzz-regressions/")
-foreach(t json volume mesh)
+foreach(t json volume mesh osim)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE bsolid::bsolid)
   target_compile_options(fuzz_${t} PRIVATE ${BSOLID_WARNINGS} -fsanitize=fuzzer)

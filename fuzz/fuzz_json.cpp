@@ -24,9 +24,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 0:
         (void)bsolid::io::read_solids(p);
         break;
-      case 1:
-        (void)bsolid::io::fit_input_file(p, {});
+      case 1: {
+        // Untangling a folded fit is bounded by its own work budget (about 8 s when it fails, far
+        // more at -O1 with ASan): not the reader's cost, and it would trip the per-input timeout.
+        bsolid::io::FitOptions options;
+        options.untangle = false;
+        (void)bsolid::io::fit_input_file(p, options);
         break;
+      }
       case 2:
         (void)bsolid::io::read_nested(p);
         break;

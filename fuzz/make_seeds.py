@@ -1,6 +1,7 @@
 """Seeds for the libFuzzer targets from the repository's data: each seed is the selector byte the
 target reads first (which reader) followed by a file that reader takes. Usage:
-make_seeds.py SOURCE_DIR OUT_DIR (writes OUT_DIR/json, OUT_DIR/volume, OUT_DIR/mesh)."""
+make_seeds.py SOURCE_DIR OUT_DIR (writes OUT_DIR/json, OUT_DIR/volume, OUT_DIR/mesh, OUT_DIR/osim;
+the osim target reads no selector byte)."""
 import glob
 import os
 import sys
@@ -34,3 +35,8 @@ for p in glob.glob(os.path.join(regressions, "*")) + glob.glob(os.path.join(src,
         put("volume", ext_volume[e], p)
     if e in ext_mesh:
         put("mesh", ext_mesh[e], p)
+# OpenSim models: the small hand-written ones in fuzz/osim-seeds/ (gait2392 is shared data, not here).
+os.makedirs(os.path.join(out, "osim"), exist_ok=True)
+for p in glob.glob(os.path.join(src, "fuzz", "osim-seeds", "*.osim")):
+    with open(p, "rb") as f, open(os.path.join(out, "osim", os.path.basename(p)), "wb") as g:
+        g.write(f.read())

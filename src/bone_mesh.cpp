@@ -127,8 +127,16 @@ void check_off_header(const std::filesystem::path& path, std::uint64_t size) {
       std::getline(in, word);
       continue;
     }
-    if (tokens.empty() && word.find("OFF") == std::string::npos)
-      header_fail(file, "not an OFF file: it must start with OFF");
+    if (tokens.empty()) {
+      // The magic word exactly: [ST][C][N][4][n]OFF. With more after it ("OFFolys=", found by
+      // fuzz_mesh) OpenMesh read its counts from elsewhere than this check and allocated 7 GB.
+      std::size_t at = 0;
+      for (const char* prefix : {"ST", "C", "N", "4", "n"})
+        if (word.compare(at, std::strlen(prefix), prefix) == 0) at += std::strlen(prefix);
+      if (word.compare(at, std::string::npos, "OFF") != 0)
+        header_fail(file, "not an OFF file: it must start with OFF (or COFF, NOFF, 4OFF, ...), "
+                          "not \"" + word.substr(0, 40) + "\"");
+    }
     if (tokens.size() == 1 && word == "BINARY") {
       binary = true;
       break;

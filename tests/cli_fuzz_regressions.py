@@ -103,6 +103,11 @@ expect("vtp negative id, bsembed", "bsembed", [neg_vtp, "--in", box, "-o", os.pa
 expect("obj face corner /1", "bsfit", [input_file("obj-face-without-vertex.obj"), "-o", out_json], 1,
        ["line 6", "face corner \"/1\" is not a vertex index"])
 
+# An OFF whose magic word runs on ("OFFolys=", found by fuzz_mesh): OpenMesh read its counts from
+# another line than the header check did and allocated past 7 GB.
+expect("off magic with junk", "bsfit", [input_file("off-magic-with-junk.off"), "-o", out_json], 1,
+       ["not an OFF file", "OFFolys="])
+
 # A replayed click at pixel (1e9, -1e9) read the depth buffer outside the window.
 bones = os.path.join(a.data, "profile-example")
 if os.path.isdir(bones) and shutil.which("Xvfb") or os.environ.get("DISPLAY"):
