@@ -27,8 +27,14 @@ foreach(t json volume mesh osim)
   # New inputs go to a scratch corpus in the build tree; a crash leaves crash-* there to keep.
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch/${t})
   file(MAKE_DIRECTORY ${scratch})
+  # fuzz/TARGET.dict: the words a reader looks for (keys, element names), so that byte mutations
+  # build inputs that get past the parser to the checks behind it.
+  set(dict)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.dict)
+    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${t}.dict)
+  endif()
   add_test(NAME fuzz_${t}_run
-    COMMAND fuzz_${t} -max_total_time=${BSOLID_FUZZ_SECONDS} -seed=1 -rss_limit_mb=2048 -timeout=20
+    COMMAND fuzz_${t} -max_total_time=${BSOLID_FUZZ_SECONDS} -seed=1 -rss_limit_mb=2048 -timeout=20 ${dict}
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ -print_final_stats=1 ${scratch} ${seeds}/${t} ${kept})
   set_tests_properties(fuzz_${t}_run PROPERTIES LABELS fuzz-run TIMEOUT 300
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
