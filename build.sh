@@ -55,7 +55,8 @@ case "$mode" in
       ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
         ctest --test-dir "$san_dir" -j "$jobs" --output-on-failure -E '^consumer_'
       # libFuzzer (clang): the readers' four targets over their seeds and kept corpus once, then a
-      # bounded run of each (BSOLID_FUZZ_SECONDS, 25 s; a fixed seed, so a run is repeatable).
+      # bounded run of each (a fixed number of inputs from seed 1, about 25 s each: CI runs
+      # exactly the inputs a local run of this commit does).
       fuzz_dir="${build_dir}-fuzz"
       cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
         -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DBSOLID_BUILD_FUZZ=ON \

@@ -1,9 +1,18 @@
-# libFuzzer targets, one per reader family (JSON inputs, label volumes, meshes, OpenSim models) (-DBSOLID_BUILD_FUZZ=ON, clang only: the top level adds
-# -fsanitize=fuzzer-no-link,address to everything so the readers are instrumented too).
+# libFuzzer targets, one per reader family: JSON inputs, label volumes, meshes, OpenSim models
+# (-DBSOLID_BUILD_FUZZ=ON, clang only: the top level adds -fsanitize=fuzzer-no-link,address to
+# everything so the readers are instrumented too).
 #   ctest -L fuzz           each target once over its seeds and kept corpus (the regressions)
-#   ctest -L fuzz-run       a bounded run of each (BSOLID_FUZZ_SECONDS, default 25 s; seed 1)
+#   ctest -L fuzz-run       a bounded run of each: a fixed number of inputs from seed 1, about 25 s
+#                           on a 2-core machine, so that CI's run is the one measured here
+#                           (BSOLID_FUZZ_SCALE multiplies the counts; -max_total_time caps a slow one)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(BSOLID_FUZZ_SECONDS 25 CACHE STRING "Seconds of each bounded fuzz run (ctest -L fuzz-run)")
+set(BSOLID_FUZZ_SCALE 1 CACHE STRING "Multiplies the inputs of each bounded fuzz run (ctest -L fuzz-run)")
+# Inputs per target in about 25 s at -O1 with ASan (measured: json 5,386, volume ~350, mesh
+# 5,254-9,012, osim ~37,000 in 25 s).
+set(fuzz_runs_json 4000)
+set(fuzz_runs_volume 300)
+set(fuzz_runs_mesh 4000)
+set(fuzz_runs_osim 30000)
 set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 add_custom_target(fuzz_seeds ALL
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py ${PROJECT_SOURCE_DIR} ${seeds}
@@ -33,8 +42,9 @@ foreach(t json volume mesh osim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.dict)
     set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${t}.dict)
   endif()
+  math(EXPR runs "${fuzz_runs_${t}} * ${BSOLID_FUZZ_SCALE}")
   add_test(NAME fuzz_${t}_run
-    COMMAND fuzz_${t} -max_total_time=${BSOLID_FUZZ_SECONDS} -seed=1 -rss_limit_mb=2048 -timeout=20 ${dict}
+    COMMAND fuzz_${t} -runs=${runs} -max_total_time=120 -seed=1 -rss_limit_mb=2048 -timeout=20 ${dict}
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ -print_final_stats=1 ${scratch} ${seeds}/${t} ${kept})
   set_tests_properties(fuzz_${t}_run PROPERTIES LABELS fuzz-run TIMEOUT 300
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")

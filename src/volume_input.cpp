@@ -33,6 +33,7 @@
 
 #include <zlib.h>
 
+#include <cstdio>
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -84,6 +85,16 @@ std::map<std::string, std::string> header_fields(const std::string& file, const 
   for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() && sep == ": ") break;  // NRRD: a blank line ends the header
+    // A header is text: vtkNrrdReader loops forever on a header line holding a NUL byte (found by
+    // fuzz_volume), so no control byte reaches VTK's readers.
+    for (unsigned char c : line)
+      if (c < 0x20 && c != '\t') {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", c);
+        throw DataError(file, "",
+                        "line " + std::to_string(n + 1) + " of the header holds a control byte (" +
+                            code + "): not a text header");
+      }
     const auto at = line.find(sep);
     if (at == std::string::npos) continue;
     std::string key = line.substr(0, at), value = line.substr(at + sep.size());

@@ -239,6 +239,10 @@ expect("mha adler-32 mismatch", "bsfit", [os.path.join(w, "bad-adler.mha"), "-o"
        ["bad-adler.mha", "corrupt", "incorrect data check"])
 expect("nii.gz crc-32 mismatch", "bsfit", [os.path.join(w, "bad-crc.nii.gz"), "-o", out_json], 1,
        ["bad-crc.nii.gz", "corrupt", "incorrect data check"])
+# A NUL byte in a NRRD header line (found by fuzz_volume in CI's 25 s): vtkNrrdReader::ReadHeader
+# looped forever. Header lines are now checked to be text before VTK reads them.
+expect("nrrd NUL in header", "bsfit", [input_file("nrrd-nul-in-header.nrrd"), "-o", out_json], 1,
+       ["line 3 of the header holds a control byte (0x00)"])
 expect("nrrd nan spacing", "bsfit", [input_file("nrrd-nan-spacing.nrrd"), "-o", out_json], 1,
        ["\"spacings\": \"nan\" is not a finite number"])
 expect("mha nan spacing", "bsfit", [input_file("mha-nan-spacing.mha"), "-o", out_json], 1,
