@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Compile cost of the header-only library as a downstream program meets it (issue 16): for each
+# public header of include/bsolid/ alone, and for the umbrella <bsolid/bsolid.hpp>, the wall time
+# and peak memory of compiling one file that includes only it (g++ -std=c++20 -O2, the flags a
+# user's Release build would pass; no precompiled headers, no ccache). A report, not a test:
+# the times depend on the machine and its load, so compare rows of one run, and run it on a quiet
+# machine. Usage: bench/compile_cost.sh [CXX] (default c++).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cxx="${1:-c++}"
+# Compiled to an object, not -fsyntax-only: code generation for the non-template functions in
+# headers is much of what a user pays. Without BSOLID_USE_TBB, as with include paths alone.
+flags=(-std=c++20 -O2 -DNDEBUG -Iinclude -isystem /usr/include/eigen3 -DGLM_ENABLE_EXPERIMENTAL
+       -DGLM_FORCE_XYZW_ONLY)
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+printf '%-28s %8s %9s\n' header seconds 'peak MB'
+for h in include/bsolid/*.hpp; do
+  name="${h#include/}"
+  printf '#include <%s>\nint main() { return 0; }\n' "$name" > "$tmp/unit.cpp"
+  /usr/bin/time -f '%e %M' -o "$tmp/time" "$cxx" "${flags[@]}" -c "$tmp/unit.cpp" -o "$tmp/unit.o"
+  read -r seconds kb < "$tmp/time"
+  printf '%-28s %8.2f %9.0f\n' "${name#bsolid/}" "$seconds" "$((kb / 1024))"
+done
