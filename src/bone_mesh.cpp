@@ -134,8 +134,10 @@ void check_off_header(const std::filesystem::path& path, std::uint64_t size) {
       for (const char* prefix : {"ST", "C", "N", "4", "n"})
         if (word.compare(at, std::strlen(prefix), prefix) == 0) at += std::strlen(prefix);
       if (word.compare(at, std::string::npos, "OFF") != 0)
-        header_fail(file, "not an OFF file: it must start with OFF (or COFF, NOFF, 4OFF, ...), "
-                          "not \"" + word.substr(0, 40) + "\"");
+        header_fail(file,
+                    "not an OFF file: it must start with OFF (or COFF, NOFF, 4OFF, ...), "
+                    "not \"" +
+                        word.substr(0, 40) + "\"");
     }
     if (tokens.size() == 1 && word == "BINARY") {
       binary = true;
@@ -291,8 +293,8 @@ void check_obj_faces(const std::filesystem::path& path) {
     }
     if (count < 3)
       throw DataError(path.string(), "",
-                      "line " + std::to_string(number) + ": a face needs at least 3 vertices, it has " +
-                          std::to_string(count));
+                      "line " + std::to_string(number) +
+                          ": a face needs at least 3 vertices, it has " + std::to_string(count));
   }
 }
 

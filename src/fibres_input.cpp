@@ -164,10 +164,11 @@ FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
           for (const auto& q : cvsf->fibre(i, j).points) lo = glm::min(lo, q), hi = glm::max(hi, q);
       const double size = glm::length(hi - lo);
       if (!(cvsf->mean_layer_spacing() > 1e-6 * size))
-        layers_node.fail("the layers span no volume: their mean spacing is " +
-                         fixed(cvsf->mean_layer_spacing(), 6) + " " + report.units +
-                         " against the region's size " + fixed(size, 3) + " " + report.units +
-                         " (are the layers copies of one another, or do a layer's fibres coincide?)");
+        layers_node.fail(
+            "the layers span no volume: their mean spacing is " +
+            fixed(cvsf->mean_layer_spacing(), 6) + " " + report.units +
+            " against the region's size " + fixed(size, 3) + " " + report.units +
+            " (are the layers copies of one another, or do a layer's fibres coincide?)");
     }
     for (int i = 0; i < cvsf->layer_count(); ++i) {
       const auto& l = cvsf->layer(i);

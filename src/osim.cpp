@@ -675,8 +675,8 @@ std::vector<BoneMesh> posed_bone_meshes(const OsimModel& model,
                             "\" was found neither beside the model nor in its Geometry folder");
       BoneMesh mesh = read_bone_mesh(m.found);
       for (Point& p : mesh.vertices)
-        p = units_per_metre * to_ground.apply(Point(p.x * m.scale.x, p.y * m.scale.y,
-                                                    p.z * m.scale.z));
+        p = units_per_metre *
+            to_ground.apply(Point(p.x * m.scale.x, p.y * m.scale.y, p.z * m.scale.z));
       // A mirroring scale turns the triangles inside out; keep their outward order.
       if (m.scale.x * m.scale.y * m.scale.z < 0)
         for (auto& t : mesh.triangles) std::swap(t[1], t[2]);

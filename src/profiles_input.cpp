@@ -118,9 +118,9 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
   if (options.axial_m) {
     for (const Point& p : *options.axial_m) axial.push_back(per_metre * p);
     if (axial.size() < 2)
-      throw DataError(file, "", "the axial curve (" + options.axial_what +
-                                    ") needs at least 2 points, got " +
-                                    std::to_string(axial.size()));
+      throw DataError(file, "",
+                      "the axial curve (" + options.axial_what + ") needs at least 2 points, got " +
+                          std::to_string(axial.size()));
   } else {
     const Node axial_node = root["axial"];
     axial = axial_node.points();

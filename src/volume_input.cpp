@@ -33,11 +33,11 @@
 
 #include <zlib.h>
 
-#include <cstdio>
 #include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>

@@ -105,7 +105,8 @@ inline BSplineCurve smooth_curve(const std::vector<Point>& points, int degree, d
       }
     for (int j = 0; j < n - k; ++j)
       for (int a = 0; a <= k; ++a)
-        for (int b = 0; b <= k; ++b) entries.emplace_back(j + a, j + b, lambda * rows[j][a] * rows[j][b]);
+        for (int b = 0; b <= k; ++b)
+          entries.emplace_back(j + a, j + b, lambda * rows[j][a] * rows[j][b]);
   }
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(entries.begin(), entries.end());

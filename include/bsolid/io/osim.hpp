@@ -3,8 +3,8 @@
 // them, their coordinates, and each muscle's GeometryPath; the bodies posed in ground at given
 // coordinate values, as OpenSim's Frame::getTransformInGround places them. Lengths are in the
 // model's metres and angles in radians throughout. This header includes no XML parser.
-#include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/architecture.hpp>
+#include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/io/named_solid.hpp>
 #include <bsolid/types.hpp>
 
@@ -145,8 +145,8 @@ class OsimModel {
 /// The meshes of `bodies` placed in ground at the coordinates `values` (defaults for the rest), in
 /// units of `units_per_metre` (1 for OpenSim's metres, 1000 for mm): each vertex scaled by its
 /// mesh's scale_factors, moved by its body's transform, then converted, as OpenSim draws them.
-/// Each is named "BODY/FILE". Throws DataError naming the model for an unknown body, a body without meshes
-/// or a mesh file that was not found, and the mesh file for one that cannot be read.
+/// Each is named "BODY/FILE". Throws DataError naming the model for an unknown body, a body without
+/// meshes or a mesh file that was not found, and the mesh file for one that cannot be read.
 std::vector<BoneMesh> posed_bone_meshes(const OsimModel& model,
                                         const std::vector<std::string>& bodies,
                                         const OsimCoordinates& values, double units_per_metre);
