@@ -16,3 +16,8 @@ foreach(tool bsrender bssketch)
   target_compile_definitions(${tool} PRIVATE BSOLID_VERSION="${PROJECT_VERSION}")
   install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+# bsfit and bssketch share the --osim --bodies --coordinate options.
+foreach(tool bsfit bssketch)
+  target_sources(${tool} PRIVATE osim_options.cpp)
+endforeach()

@@ -1,10 +1,10 @@
 // bsfit: fit a B-spline solid to an input file and write it in one or more formats.
 #include "common.hpp"
 #include "fold_report.hpp"
+#include "osim_options.hpp"
 
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fit_input.hpp>
-#include <bsolid/io/osim.hpp>
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/measures.hpp>
 
@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
   std::optional<int> slices;
   std::optional<double> tolerance;
   std::string section_map = "auto";
-  std::string osim, osim_bodies, osim_path;
-  std::vector<std::string> coordinates;
+  tools::OsimBonesOptions osim;
+  std::string osim_path;
   bool as_json = false;
   app.add_option("input", input, "input file: JSON with a \"type\", a label volume or a mesh")
       ->required()
@@ -74,22 +74,13 @@ int main(int argc, char** argv) {
                  "points to; repeat --bone for several")
       ->check(CLI::ExistingFile)
       ->allow_extra_args(false);
-  auto* osim_option =
-      app.add_option("--osim", osim,
-                     "profiles: an OpenSim model (.osim) whose bones (--bodies) are snapped to, "
-                     "posed in ground at its default coordinates or --coordinate")
-          ->check(CLI::ExistingFile);
-  app.add_option("--bodies", osim_bodies, "with --osim: the bodies whose meshes to use, A,B,...")
-      ->needs(osim_option);
-  app.add_option("--coordinate", coordinates,
-                 "with --osim: NAME=VALUE, degrees for a rotational coordinate, metres otherwise; "
-                 "repeatable")
-      ->needs(osim_option)
-      ->allow_extra_args(false);
+  osim.add(app,
+           "profiles: an OpenSim model (.osim) whose bones (--bodies) are snapped to, posed in "
+           "ground at its default coordinates or --coordinate");
   app.add_option("--path", osim_path,
                  "with --osim: the axial curve is this muscle's path (its active points at the "
                  "pose), in place of the file's")
-      ->needs(osim_option);
+      ->needs(osim.option);
   app.add_option("--end-tolerance", end_tolerance,
                  "profiles: how far the axial curve may start/end from the loops' centroids, in "
                  "loop radii (default 0.5)")
@@ -140,19 +131,17 @@ int main(int argc, char** argv) {
     if (smoothing >= 0) options.settings["smoothing"] = smoothing;
     if (end_tolerance >= 0) options.settings["end_tolerance"] = end_tolerance;
     options.bones = bones;
-    if (!osim.empty()) {
-      if (osim_bodies.empty() && osim_path.empty())
+    io::OsimCoordinates pose;
+    if (const auto model = osim.read(pose)) {
+      if (osim.bodies.empty() && osim_path.empty())
         throw Error("--osim needs --bodies A,B (bones to snap to) or --path MUSCLE, or both");
-      const io::OsimModel model = io::read_osim(osim);
-      io::OsimCoordinates set;
-      for (const auto& c : coordinates) set.insert(io::parse_coordinate_value(model, c));
       options.bone_meshes_m =
-          io::posed_bone_meshes(model, tools::split_names(osim_bodies), set, 1.0);
+          io::posed_bone_meshes(*model, tools::split_names(osim.bodies), pose, 1.0);
       if (!osim_path.empty()) {
-        options.axial_m = io::path_points_in_ground(model, osim_path, set, 1.0);
+        options.axial_m = io::path_points_in_ground(*model, osim_path, pose, 1.0);
         options.axial_what = "the path of " + osim_path + " in " +
-                             std::filesystem::path(osim).filename().string() +
-                             (set.empty() ? " at its default pose" : " at the pose given");
+                             std::filesystem::path(osim.model).filename().string() +
+                             (pose.empty() ? " at its default pose" : " at the pose given");
       }
     }
     options.label = label;

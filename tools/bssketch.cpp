@@ -1,9 +1,9 @@
 // bssketch: sketch origin, insertion, axial and middle curves on bones in a VTK window and see the
 // profile-curve solid follow (Sect. 6.2); saves a profiles file that bsfit fits.
 #include "common.hpp"
+#include "osim_options.hpp"
 
 #include <bsolid/errors.hpp>
-#include <bsolid/io/osim.hpp>
 #include <bsolid/view/display.hpp>
 #include <bsolid/view/sketch.hpp>
 
@@ -28,8 +28,7 @@ int main(int argc, char** argv) {
   std::string profiles, save = "profiles.json", view_name, camera, size = "1000,800", play, record,
                         shot, log, solid;
   double scale = 1, lift = 10;
-  std::string osim, osim_bodies;
-  std::vector<std::string> coordinates;
+  tools::OsimBonesOptions osim;
   app.add_option("bones", bones, "bone meshes (.obj .off .ply .stl .vtp)")
       ->check(CLI::ExistingFile);
   app.add_option("--profiles", profiles, "start from this profiles file (and its bones)")
@@ -42,19 +41,10 @@ int main(int argc, char** argv) {
   app.add_option("--lift", lift,
                  "axial and middle points stand this far off the bone (model units, default 10)")
       ->check(bsolid::tools::check_non_negative);
-  auto* osim_option =
-      app.add_option("--osim", osim,
-                     "sketch on an OpenSim model's bones: --bodies A,B posed in ground at the "
-                     "default coordinates or --coordinate, in mm")
-          ->check(CLI::ExistingFile);
-  app.add_option("--bodies", osim_bodies, "with --osim: the bodies to draw, A,B,...")
-      ->needs(osim_option);
-  osim_option->needs("--bodies");
-  app.add_option("--coordinate", coordinates,
-                 "with --osim: NAME=VALUE, degrees for a rotational coordinate, metres otherwise; "
-                 "repeatable")
-      ->needs(osim_option)
-      ->allow_extra_args(false);
+  osim.add(app,
+           "sketch on an OpenSim model's bones: --bodies A,B posed in ground at the default "
+           "coordinates or --coordinate, in mm");
+  osim.option->needs("--bodies");
   app.add_option("--view", view_name, "initial view: anterior (default), posterior, lateral, ...");
   app.add_option("--camera", camera, "initial camera px,py,pz,fx,fy,fz,ux,uy,uz")
       ->excludes("--view");
@@ -88,13 +78,10 @@ int main(int argc, char** argv) {
     if (!shot.empty()) o.screenshot = shot;
     if (!log.empty()) o.log = log;
     if (!solid.empty()) o.solid = solid;
-    if (!osim.empty()) {
-      const io::OsimModel model = io::read_osim(osim);
-      io::OsimCoordinates set;
-      for (const auto& c : coordinates) set.insert(io::parse_coordinate_value(model, c));
-      o.bone_meshes = io::posed_bone_meshes(model, tools::split_names(osim_bodies), set, 1000);
-    }
-    if (bones.empty() && profiles.empty() && osim.empty())
+    io::OsimCoordinates pose;
+    if (const auto model = osim.read(pose))
+      o.bone_meshes = io::posed_bone_meshes(*model, tools::split_names(osim.bodies), pose, 1000);
+    if (bones.empty() && profiles.empty() && osim.model.empty())
       throw Error("give bone meshes, --osim MODEL --bodies A,B or --profiles FILE");
     view::ensure_display();  // starts Xvfb when there is no display
     const view::SketchSummary s = view::run_sketch(o);
@@ -103,11 +90,12 @@ int main(int argc, char** argv) {
                 s.depth_bits, s.worst_error);
     std::printf("solid       %s\n", s.solid_fitted ? "fitted" : "not fitted (too few points)");
     std::printf("saved       %d time(s) to %s\n", s.saves, save.c_str());
-    if (!osim.empty() && s.saves > 0)
-      std::printf("fit it      bsfit %s --osim %s --bodies %s%s -o SOLID.vtu (the model's bones are "
-                  "not listed in the file)\n",
-                  save.c_str(), osim.c_str(), osim_bodies.c_str(),
-                  coordinates.empty() ? "" : " --coordinate ...");
+    if (!osim.model.empty() && s.saves > 0)
+      std::printf(
+          "fit it      bsfit %s --osim %s --bodies %s%s -o SOLID.vtu (the model's bones are "
+          "not listed in the file)\n",
+          save.c_str(), osim.model.c_str(), osim.bodies.c_str(),
+          osim.coordinates.empty() ? "" : " --coordinate ...");
     if (!shot.empty()) std::printf("screenshot  %s\n", shot.c_str());
     if (!solid.empty() && s.solid_fitted) std::printf("wrote       %s\n", solid.c_str());
     if (!s.save_error.empty()) {
