@@ -37,4 +37,18 @@ printf '# StreamVersion 1.1\nKeyPressEvent 0 0 0 108 1 l\n' > "$tmp/keys.txt"
 "$bin/bssketch" --profiles "$pe/profiles.json" --view lateral --size 480,560 --play "$tmp/keys.txt" \
   --save "$tmp/unused.json" --screenshot "$out/bssketch.png" 2> /dev/null
 
+# The fibre-set soleus placed along gait2392's soleus_r path (bsosim --path-from --placed), in
+# the tibia frame of the posed bones of ../shared/data/opensim-bones (drawn only where that exists).
+shared="$root/../shared/data"
+if [ -f "$shared/opensim-gait2392/gait2392_millard2012muscle.osim" ]; then
+  "$bin/bsosim" "$shared/opensim-gait2392/gait2392_millard2012muscle.osim" \
+    --solid "$tmp/soleus-fibres.json" --path-from soleus_r --name soleus_fs \
+    --placed "$tmp/soleus-fibres-placed.json" --solid-frame tibia_r > /dev/null
+  bones=("$shared"/opensim-bones/{tibia,fibula,talus,foot}.obj)
+  "$bin/bsrender" "$tmp/soleus-fibres-placed.json" "${bones[@]}" --view posterior --size 300,480 \
+    -q -o "$out/soleus-fibres-gait2392-posterior.png"
+  "$bin/bsrender" "$tmp/soleus-fibres-placed.json" "${bones[@]}" --view lateral --size 300,480 \
+    -q -o "$out/soleus-fibres-gait2392-lateral.png"
+fi
+
 ls -l "$out"

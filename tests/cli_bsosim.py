@@ -79,7 +79,9 @@ bad = [
     (["--coordinate", "q"], "expected NAME=VALUE"),
     (["--moment-arm", "q"], "--moment-arm needs a --muscle"),
     (["--muscle", "biceps"], "no muscle named 'biceps'"),
-    (["--into", into], "--bodies and --into need a --solid"),
+    (["--into", into], "--bodies, --path-from and --into need a --solid"),
+    (["--solid", block, "--path-from", "biceps"], "no muscle named 'biceps'"),
+    (["--solid", block, "--path-from", "flexor", "--solid-frame", "arm"], "--solid-frame is the frame of --placed"),
     (["--solid", block, "--bodies", "arm"], "--solid needs --bodies ORIGIN,INSERTION"),
     (["--solid", block, "--bodies", "ground,leg"], "no body named 'leg'"),
     (["--solid", block, "--bodies", "ground,arm", "--into", into], "no tendon"),
@@ -89,6 +91,44 @@ for extra, words in bad:
     code, out, err = run(a, "bsosim", model, *extra, expect_ok=False)
     check(code == 1 and words in err, f"bsosim {' '.join(extra)}: exit {code}, stderr {err!r}; expected {words!r}")
 check(not os.path.exists(into), "a refused --into wrote a file")
+for extra in (["--solid", block, "--path-from", "flexor", "--bodies", "ground,arm"],
+              ["--solid", block, "--path-from", "flexor", "--sections", "5"],
+              ["--solid", block, "--bodies", "ground,arm", "--placed", os.path.join(w, "p.json")]):
+    code, out, err = run(a, "bsosim", model, *extra, expect_ok=False)
+    check(code == 2 and "usage error" in err, f"bsosim {' '.join(extra)}: exit {code}, stderr {err!r}")
+
+# --path-from: the block's fibres (100 mm along w) with the flexor's own path, and the block
+# placed along it: its axis on the path's line, its near end at the origin (0.2, 1, 0) m.
+placed = os.path.join(w, "block-placed.json")
+code, out, _ = run(a, "bsosim", model, "--solid", block, "--path-from", "flexor", "--name", "flexor_bs",
+                   "--placed", placed, "--muscle", "flexor_bs", "--muscle", "flexor", "--moment-arm", "q", "--json")
+j = json.loads(out)
+new = j["new_muscle"]
+check([p["ground"] for p in j["muscles"]["flexor_bs"]["path"]] == [p["ground"] for p in j["muscles"]["flexor"]["path"]],
+      f"the copied path {j['muscles']['flexor_bs']['path']}")
+check(j["muscles"]["flexor_bs"]["moment_arm"] == j["muscles"]["flexor"]["moment_arm"], "moment arms differ")
+# 1e-12 m: roundings of 0.1 m; the pennation of straight fibres along the axis is 0 to the
+# eigensolver's precision.
+check(abs(new["optimal_fiber_length"] - 0.1) < 1e-12 and abs(new["pennation_angle_at_optimal"]) < 1e-6,
+      f"fibres {new}")
+check(abs(new["tendon_slack_length"] - (math.sqrt(0.53) - 0.1)) < 1e-12, f"tendon slack {new['tendon_slack_length']}")
+pl = json.loads(open(placed).read())
+cps = pl["control_points"]
+d = [-0.2 / math.sqrt(0.53), -0.7 / math.sqrt(0.53), 0.0]
+along = [sum((q[i] - [200, 1000, 0][i]) * d[i] for i in range(3)) for q in cps]
+check(abs(min(along)) < 1e-9 and abs(max(along) - 100) < 1e-9, f"placed block spans {min(along)}..{max(along)} mm")
+centre = [sum(q[i] for q in cps) / len(cps) for i in range(3)]
+off = [centre[i] - [200, 1000, 0][i] for i in range(3)]
+t = sum(off[i] * d[i] for i in range(3))
+check(math.dist(off, [t * x for x in d]) < 1e-9, f"placed block's centre {centre} is off the path's line")
+# In the arm's frame (its origin at (0, 0.5, 0) m, not turned at q = 0): 500 mm lower in y.
+in_arm = os.path.join(w, "block-placed-arm.json")
+run(a, "bsosim", model, "--solid", block, "--path-from", "flexor", "--placed", in_arm, "--solid-frame", "arm")
+arm_cps = json.loads(open(in_arm).read())["control_points"]
+check(max(abs(p[i] - q[i] - [0, 500, 0][i]) for p, q in zip(cps, arm_cps) for i in range(3)) < 1e-9,
+      "the block placed in the arm frame")
+code, out, _ = run(a, "bsosim", model, "--solid", block, "--path-from", "flexor", "--placed", placed)
+check("copied from flexor" in out and "solid placed on the path (100 of 728" in out, f"text:\n{out}")
 notxml = os.path.join(w, "broken.osim")
 with open(notxml, "w") as f:
     f.write("<OpenSimDocument><Model>")

@@ -8,6 +8,7 @@
 // compares the whole model with OpenSim itself).
 #include <bsolid/errors.hpp>
 #include <bsolid/io/osim.hpp>
+#include <bsolid/knots.hpp>
 
 #include <gtest/gtest.h>
 
@@ -227,8 +228,8 @@ TEST(IoOsim, PosedBoneMeshesAndPathPoints) {
     const double phi = q + 0.3, c = std::cos(phi), sn = std::sin(phi);
     for (int i = 0; i < 4; ++i) {
       const Point& v = corners[i];
-      const Point expected = 1000.0 * Point(c * v.x - sn * v.y + 0.5 * sn,
-                                            sn * v.x + c * v.y + 1 - 0.5 * c, v.z);
+      const Point expected =
+          1000.0 * Point(c * v.x - sn * v.y + 0.5 * sn, sn * v.x + c * v.y + 1 - 0.5 * c, v.z);
       // 1e-12 mm: a few roundings of millimetre-size products.
       EXPECT_NEAR(glm::distance(meshes[0].vertices[i], expected), 0, 1e-12) << i;
     }
@@ -347,6 +348,93 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
   const auto k = s.find(from);
   EXPECT_NE(k, std::string::npos) << from;
   return s.replace(k, from.size(), to);
+}
+
+// A trilinear box x = O + u A + v B + w E in mm: its fibres run straight along E (w), its longest
+// side.
+io::Regions box_muscle(const glm::dmat3& turn, const Point& at) {
+  const Vector A = turn * Vector(8, 0, 0), B = turn * Vector(0, 12, 0), E = turn * Vector(0, 0, 60);
+  std::array<KnotVector, 3> kv{clamped_uniform_knots(2, 1), clamped_uniform_knots(2, 1),
+                               clamped_uniform_knots(2, 1)};
+  std::vector<Point> q;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) q.push_back(at + double(i) * A + double(j) * B + double(k) * E);
+  return {{"", BSplineSolid(kv, q)}};
+}
+
+TEST(IoOsim, AFibreSetMuscleOnAModelsPath) {
+  const fs::path file = write("pin-path.osim", kPinModel);
+  const io::OsimModel m = io::read_osim(file);
+  const io::OsimCoordinates q = m.values();
+  // Turned about an oblique axis and far from the origin, as a digitised muscle comes.
+  const double c = std::cos(1.1), s = std::sin(1.1);
+  const glm::dmat3 turn =
+      glm::dmat3(c, s, 0, -s, c, 0, 0, 0, 1) * glm::dmat3(1, 0, 0, 0, 0.6, 0.8, 0, -0.8, 0.6);
+  const io::Regions solid = box_muscle(turn, Point(1200, -800, 450));
+
+  io::SolidMuscleOptions o;
+  o.path_from = "flexor";
+  o.name = "flexor_bs";
+  o.fibres = 40;
+  const io::SolidMuscle made = io::muscle_from_solid(m, q, solid, o);
+  const io::OsimMuscle& flexor = m.muscle("flexor");
+  ASSERT_EQ(made.muscle.path.size(), flexor.path.size());
+  for (std::size_t i = 0; i < flexor.path.size(); ++i) {
+    EXPECT_EQ(made.muscle.path[i].name, "flexor_bs-P" + std::to_string(i + 1));
+    EXPECT_EQ(made.muscle.path[i].body, flexor.path[i].body);
+    EXPECT_EQ(made.muscle.path[i].location, flexor.path[i].location);
+  }
+  EXPECT_TRUE(made.section_w.empty());
+  // Straight fibres along the box: 60 mm, pennation 0 (to the eigensolver's precision, ~1e-8).
+  EXPECT_NEAR(made.muscle.optimal_fiber_length, 0.06, 1e-12);
+  EXPECT_NEAR(made.muscle.pennation_angle_at_optimal, 0, 1e-6);
+  EXPECT_EQ(made.reference_length, m.path_length("flexor", q));
+  EXPECT_NEAR(made.muscle.tendon_slack_length, made.reference_length - 0.06, 1e-12);
+  const io::OsimModel with = m.with_muscle(made.muscle);
+  EXPECT_EQ(with.moment_arm("flexor_bs", "q", q), m.moment_arm("flexor", "q", q));  // same path
+
+  // Placed: the line of action (+E, with the fibres) along the path, from its first point.
+  const io::SolidPlacement pl = io::place_on_path(m, q, solid, "flexor", 1e-3, 40);
+  const auto ground = m.path_in_ground("flexor", q);
+  const Point origin = ground.front().position * 1e3, insertion = ground.back().position * 1e3;
+  const Vector d = glm::normalize(insertion - origin);
+  EXPECT_LT(glm::length(pl.path_direction - d), 1e-15);
+  EXPECT_NEAR(pl.path_span, glm::length(insertion - origin), 1e-9);
+  EXPECT_LT(glm::length(pl.line_of_action - turn * Vector(0, 0, 1)), 1e-8);
+  EXPECT_NEAR(pl.solid_extent, 60, 1e-9);
+  // The rotation is a rotation and takes the line of action onto the path (1e-14: roundings of
+  // unit vectors).
+  const glm::dmat3 R = pl.transform.rotation;
+  EXPECT_NEAR(glm::determinant(R), 1, 1e-14);
+  EXPECT_LT(glm::length(R * pl.line_of_action - d), 1e-14);
+  const io::Regions placed = io::transformed(solid, pl.transform);
+  double least = 1e300;
+  for (const Point& p : placed[0].solid.control_points())
+    least = std::min(least, glm::dot(p - origin, d));
+  EXPECT_NEAR(least, 0, 1e-9);  // mm: roundings of coordinates ~1e3 mm
+  // The box's axis (through its centroid) lies on the path's line.
+  const Point centre = placed[0].solid.evaluate(0.5, 0.5, 0.5);
+  const Vector off = centre - origin;
+  EXPECT_LT(glm::length(off - glm::dot(off, d) * d), 1e-9);
+  EXPECT_NEAR(glm::dot(off, d), 30, 1e-9);
+  // A rigid move keeps the architecture (the fibres are traced from the same seeds).
+  const io::SolidMuscle again = io::muscle_from_solid(m, q, placed, o);
+  EXPECT_NEAR(again.muscle.optimal_fiber_length, made.muscle.optimal_fiber_length, 1e-14);
+  EXPECT_NEAR(again.muscle.max_isometric_force, made.muscle.max_isometric_force,
+              1e-10 * made.muscle.max_isometric_force);
+
+  // A path with points that move or switch is not copied; an unknown muscle is named.
+  o.path_from = "odd";
+  try {
+    io::muscle_from_solid(m, q, solid, o);
+    ADD_FAILURE() << "a ConditionalPathPoint was copied";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ConditionalPathPoint"), std::string::npos) << e.what();
+  }
+  o.path_from = "extensor";
+  EXPECT_THROW(io::muscle_from_solid(m, q, solid, o), Error);
+  EXPECT_THROW(io::place_on_path(m, q, solid, "extensor", 1e-3), Error);
 }
 
 TEST(IoOsim, BadModelsNameTheFileAndTheElement) {

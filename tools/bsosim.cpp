@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   int sweep = 0;
   bool as_json = false;
   std::string solid_file, solid_frame, bodies_text, new_name, type = "Millard2012EquilibriumMuscle",
-                                                              into;
+                                                              into, path_from, placed_file;
   int sections = 11;
   double split = 1, tension = 60;
   std::optional<double> sarcomere;
@@ -65,16 +65,30 @@ int main(int argc, char** argv) {
   app.add_flag("--json", as_json, "print one JSON object instead of text");
   app.add_option("--solid", solid_file,
                  "a muscle solid (bsolid .json): its centroid curve becomes a new muscle's path");
-  app.add_option("--bodies", bodies_text, "with --solid: ORIGIN,INSERTION bodies");
+  auto* bodies_opt =
+      app.add_option("--bodies", bodies_text, "with --solid: ORIGIN,INSERTION bodies");
   app.add_option("--solid-frame", solid_frame,
-                 "with --solid: the body whose frame, at the pose of --coordinate, holds the "
-                 "solid's coordinates (default: the origin body)");
-  app.add_option("--sections", sections, "with --solid: cross-sections on the path (default 11)")
-      ->check(CLI::Range(2, 1000));
-  app.add_option("--split", split,
-                 "with --solid: sections at w >= SPLIT move with the insertion body (default 1: "
-                 "the insertion section only)")
-      ->check(CLI::Range(0.0, 1.0));
+                 "with --solid: the body whose frame, at the pose of "
+                 "--coordinate, holds the solid's coordinates (default: the "
+                 "origin body); with --placed, the frame it is written in "
+                 "(default: ground)");
+  auto* sections_opt = app.add_option("--sections", sections,
+                                      "with --solid: cross-sections on the path (default 11)")
+                           ->check(CLI::Range(2, 1000));
+  auto* split_opt = app.add_option("--split", split,
+                                   "with --solid: sections at w >= SPLIT move with the insertion "
+                                   "body (default 1: the insertion section only)")
+                        ->check(CLI::Range(0.0, 1.0));
+  auto* path_from_opt = app.add_option(
+      "--path-from", path_from,
+      "with --solid: the new muscle's path is a copy of this muscle's (for a fibre-set solid, "
+      "whose w cross-sections are not transverse), instead of the solid's centroid curve");
+  path_from_opt->excludes(bodies_opt, sections_opt, split_opt);
+  app.add_option("--placed", placed_file,
+                 "with --path-from: also write the solid moved onto that path at the pose of "
+                 "--coordinate (its line of action along the path, its origin end at the path's "
+                 "first point), in ground, in the solid's units")
+      ->needs(path_from_opt);
   app.add_option("--name", new_name, "with --solid: the new muscle's name (default: the file's)");
   app.add_option("--muscle-type", type,
                  "with --solid: Millard2012EquilibriumMuscle (default) or "
@@ -102,25 +116,35 @@ int main(int argc, char** argv) {
     const io::OsimCoordinates q = model.values(set);
     std::optional<io::SolidMuscle> made;
     double metres = 1;
-    if (solid_file.empty() && (!bodies_text.empty() || !into.empty()))
-      throw Error("--bodies and --into need a --solid");
+    std::string solid_units;
+    if (solid_file.empty() && (!bodies_text.empty() || !into.empty() || !path_from.empty()))
+      throw Error("--bodies, --path-from and --into need a --solid");
+    std::optional<io::SolidPlacement> placement;
     if (!solid_file.empty()) {
-      const auto comma = bodies_text.find(',');
-      if (comma == std::string::npos || bodies_text.find(',', comma + 1) != std::string::npos)
-        throw Error("--solid needs --bodies ORIGIN,INSERTION");
-      const std::array<std::string, 2> bodies{bodies_text.substr(0, comma),
-                                              bodies_text.substr(comma + 1)};
-      for (const auto& b : bodies) model.body(b);
-      if (solid_frame.empty()) solid_frame = bodies[0];
-      model.body(solid_frame);
+      io::SolidMuscleOptions o;
+      if (path_from.empty()) {
+        const auto comma = bodies_text.find(',');
+        if (comma == std::string::npos || bodies_text.find(',', comma + 1) != std::string::npos)
+          throw Error("--solid needs --bodies ORIGIN,INSERTION (or --path-from MUSCLE)");
+        o.bodies = {bodies_text.substr(0, comma), bodies_text.substr(comma + 1)};
+        for (const auto& b : o.bodies) model.body(b);
+        if (solid_frame.empty()) solid_frame = o.bodies[0];
+        model.body(solid_frame);
+        o.frame = solid_frame;
+      } else {
+        model.muscle(path_from);
+        if (!solid_frame.empty()) model.body(solid_frame);
+        if (!solid_frame.empty() && placed_file.empty())
+          throw Error("with --path-from, --solid-frame is the frame of --placed");
+        o.path_from = path_from;
+      }
       if (new_name.empty()) new_name = std::filesystem::path(solid_file).stem().string();
       if (!into.empty()) io::check_writable(into);
+      if (!placed_file.empty()) io::check_writable(placed_file);
       const io::SolidsFile f = io::read_solids(solid_file);
       io::require_volume(f, solid_file, "a muscle's architecture");
-      io::SolidMuscleOptions o;
-      o.bodies = bodies;
-      o.frame = solid_frame;
       o.metres_per_unit = metres = metres_per_unit(f.units);
+      solid_units = f.units;
       o.sections = sections;
       o.split = split;
       o.name = new_name;
@@ -129,6 +153,22 @@ int main(int argc, char** argv) {
       o.sarcomere_length = sarcomere;
       o.fibres = fibres;
       made = io::muscle_from_solid(model, q, f.regions, o);
+      for (const auto& note : made->notes) std::fprintf(stderr, "bsosim: note: %s\n", note.c_str());
+      if (!placed_file.empty()) {
+        placement = io::place_on_path(model, q, f.regions, path_from, metres, fibres);
+        io::SolidsFile moved = f;
+        io::RigidTransform to_frame = placement->transform;  // ground, in the solid's units
+        if (!solid_frame.empty()) {
+          io::RigidTransform frame = model.pose(q).at(solid_frame);
+          frame.translation /= metres;
+          to_frame = frame.inverse() * to_frame;
+        }
+        moved.regions = io::transformed(f.regions, to_frame);
+        moved.source = solid_file + ", placed on " + path_from + "'s path in " + model.name() +
+                       " (" + (solid_frame.empty() ? std::string("ground") : solid_frame) +
+                       " frame)";
+        io::write_solids(placed_file, moved);
+      }
       if (!into.empty()) io::write_osim_with_muscle(model, made->muscle, into);
       model = model.with_muscle(made->muscle);
     }
@@ -157,7 +197,18 @@ int main(int argc, char** argv) {
                            {"mean_pennation", a.pennation.mean},
                            {"volume_cm3", a.volume * std::pow(metres * 100, 3)},
                            {"section_w", made->section_w},
+                           {"path_from", path_from},
                            {"written", into}};
+      if (placement) {
+        const auto& pl = *placement;
+        out["placed"] = {
+            {"file", placed_file},
+            {"transform", transform_json(pl.transform)},
+            {"line_of_action", {pl.line_of_action.x, pl.line_of_action.y, pl.line_of_action.z}},
+            {"path_direction", {pl.path_direction.x, pl.path_direction.y, pl.path_direction.z}},
+            {"path_span", pl.path_span},
+            {"solid_extent", pl.solid_extent}};
+      }
     }
     out["coordinates"] = q;
     for (const auto& b : model.bodies()) {
@@ -225,20 +276,25 @@ int main(int argc, char** argv) {
     if (made) {
       const auto& j = out["new_muscle"];
       std::printf(
-          "new muscle   %s (%s) from %s: %zu path points on %s\n"
+          "new muscle   %s (%s) from %s: %zu path points %s\n"
           "  max_isometric_force %.6g N (PCSA %.4g cm^2 x %.4g N/cm^2)\n"
           "  optimal_fiber_length %.6g m, pennation_angle_at_optimal %.6g rad (%.4g deg)\n"
           "  tendon_slack_length %.6g m (path %.6g m at the reference pose - L_opt cos(pennation))"
           "\n",
           made->muscle.name.c_str(), made->muscle.type.c_str(), solid_file.c_str(),
-          made->muscle.path.size(), bodies_text.c_str(), j["max_isometric_force"].get<double>(),
-          j["pcsa_cm2"].get<double>(), tension, j["optimal_fiber_length"].get<double>(),
-          j["pennation_angle_at_optimal"].get<double>(),
+          made->muscle.path.size(),
+          (path_from.empty() ? "on " + bodies_text : "copied from " + path_from).c_str(),
+          j["max_isometric_force"].get<double>(), j["pcsa_cm2"].get<double>(), tension,
+          j["optimal_fiber_length"].get<double>(), j["pennation_angle_at_optimal"].get<double>(),
           j["pennation_angle_at_optimal"].get<double>() * kDeg,
           j["tendon_slack_length"].get<double>(), made->reference_length);
       if (made->muscle.ignore_tendon_compliance)
         std::printf("  rigid tendon (ignore_tendon_compliance): shorter than the fibres\n");
       if (!into.empty()) std::printf("  written into a copy of the model: %s\n", into.c_str());
+      if (placement)
+        std::printf("  solid placed on the path (%.4g of %.4g %s along it): %s\n",
+                    placement->solid_extent, placement->path_span, solid_units.c_str(),
+                    placed_file.c_str());
     }
     std::printf("bodies       %zu (ground included), joints %zu, coordinates %zu\n",
                 model.bodies().size(), model.joints().size(), model.coordinates().size());

@@ -7,7 +7,10 @@ relative: 17 digits), the path points where bsosim placed them (1e-9 m), the len
 computeMomentArm about ankle_angle_r agrees with bsosim's -dL/dq within 1% at 9 angles over the
 range (the issue's bound; measured ~1e-8); the muscle equilibrates at activation 0.5 (fibre force
 along the tendon = tendon force within 1e-6 F_max) and a 50 ms isometric run (coordinates locked,
-constant excitation 0.5) ends with finite, positive force. The model's own soleus_r stays as it was."""
+constant excitation 0.5) ends with finite, positive force. The model's own soleus_r stays as it was.
+Then the fibre-set soleus (data/soleus-fibres.json) with soleus_r's own path (--path-from) and placed
+along it (--placed): OpenSim reads back its parameters, its moment arms equal soleus_r's, it
+equilibrates and runs 50 ms isometrically; the placed solid starts at soleus_r's origin."""
 import argparse
 import json
 import math
@@ -83,11 +86,12 @@ import json, sys
 import opensim as osim
 path, geometry = sys.argv[1], sys.argv[2]
 sweep = json.loads(sys.argv[3])
+name = sys.argv[4]
 osim.ModelVisualizer.addDirToGeometrySearchPaths(geometry)
 out = {}
 m = osim.Model(path)
 s = m.initSystem()
-mu = osim.Millard2012EquilibriumMuscle.safeDownCast(m.getMuscles().get("soleus_bs"))
+mu = osim.Millard2012EquilibriumMuscle.safeDownCast(m.getMuscles().get(name))
 out["params"] = {"max_isometric_force": mu.get_max_isometric_force(),
                  "optimal_fiber_length": mu.getOptimalFiberLength(),
                  "tendon_slack_length": mu.getTendonSlackLength(),
@@ -109,14 +113,20 @@ for q in sweep:
     m.realizePosition(s)
     arms.append(mu.computeMomentArm(s, ankle))
 out["moment_arms"] = arms
+arms = []
+for q in sweep:
+    ankle.setValue(s, q, False)
+    m.realizePosition(s)
+    arms.append(sol.computeMomentArm(s, ankle))
+out["soleus_r_moment_arms"] = arms
 # Equilibrium and a short isometric run: every coordinate locked, excitation 0.5.
 m = osim.Model(path)
 for c in m.getCoordinateSet():
     c.setDefaultLocked(True)
-mu = osim.Millard2012EquilibriumMuscle.safeDownCast(m.getMuscles().get("soleus_bs"))
+mu = osim.Millard2012EquilibriumMuscle.safeDownCast(m.getMuscles().get(name))
 ctrl = osim.PrescribedController()
 ctrl.addActuator(mu)
-ctrl.prescribeControlForActuator("soleus_bs", osim.Constant(0.5))
+ctrl.prescribeControlForActuator(name, osim.Constant(0.5))
 m.addController(ctrl)
 s = m.initSystem()
 mu.setActivation(s, 0.5)
@@ -135,7 +145,7 @@ print(json.dumps(out))
 """
 sweep = ours["muscles"]["soleus_bs"]["sweep"]["ankle_angle_r"]
 ref = json.loads(osimenv.run(a.venv, OPENSIM, out_model, os.path.join(os.path.dirname(model), "Geometry"),
-                             json.dumps([row[0] for row in sweep])).splitlines()[-1])
+                             json.dumps([row[0] for row in sweep]), "soleus_bs").splitlines()[-1])
 print("OpenSim:", {k: v for k, v in ref.items() if k not in ("path", "moment_arms")})
 
 for key, theirs in ref["params"].items():
@@ -167,6 +177,63 @@ check(abs(run_["time"] - 0.05) < 1e-12 and math.isfinite(run_["tendon_force"]) a
       f"the isometric run: {run_}")
 print(f"moment arms at {len(sweep)} ankle angles: largest relative difference {worst_arm:.3g}; "
       f"path points within {worst_point:.3g} m; bsosim at the default pose {ours['muscles']['soleus_bs']['moment_arm']}")
+
+# The fibre-set soleus (data/soleus-fibres.json, three regions digitised as layers of fibres) on
+# the model's own soleus_r path: its w runs along the fibres, so the line of action is the model's
+# path, copied (--path-from), and the solid is placed along it (--placed) for pictures.
+fibres_input = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "soleus-fibres.json")
+fs_solid = os.path.join(a.work, "soleus-fibres.json")
+run(os.path.join(a.bin, "bsfit"), fibres_input, "-o", fs_solid)
+fs_model = os.path.join(a.work, "gait2392-soleus_fs.osim")
+placed = os.path.join(a.work, "soleus-fibres-placed.json")
+fs = json.loads(run(os.path.join(a.bin, "bsosim"), model, "--solid", fs_solid, "--path-from", "soleus_r",
+                    "--name", "soleus_fs", "--placed", placed, "--into", fs_model, "--muscle", "soleus_fs",
+                    "--muscle", "soleus_r", "--moment-arm", "ankle_angle_r", "--sweep", "9", "--json"))
+fnew = fs["new_muscle"]
+print("bsosim, fibre set:", {k: v for k, v in fnew.items() if k != "section_w"})
+fsweep = fs["muscles"]["soleus_fs"]["sweep"]["ankle_angle_r"]
+fref = json.loads(osimenv.run(a.venv, OPENSIM, fs_model, os.path.join(os.path.dirname(model), "Geometry"),
+                              json.dumps([row[0] for row in fsweep]), "soleus_fs").splitlines()[-1])
+print("OpenSim, fibre set:", {k: v for k, v in fref.items() if k not in ("path", "moment_arms", "soleus_r_moment_arms")})
+for key, theirs in fref["params"].items():
+    mine = fnew[key]
+    if isinstance(mine, bool):
+        check(mine == theirs, f"fibre set {key}: bsosim {mine}, OpenSim {theirs}")
+    else:
+        check(abs(mine - theirs) <= 1e-12 * abs(theirs), f"fibre set {key}: bsosim {mine}, OpenSim {theirs}")
+# The same path as soleus_r: OpenSim's moment arms of the two agree to rounding (1e-12 m), and
+# bsosim's -dL/dq within the issue's 1%.
+for (q, arm, _), theirs, sol in zip(fsweep, fref["moment_arms"], fref["soleus_r_moment_arms"]):
+    check(abs(theirs - sol) <= 1e-12, f"soleus_fs and soleus_r moment arms at {q}: {theirs}, {sol}")
+    check(abs(arm - theirs) <= 0.01 * max(abs(theirs), 1e-3), f"fibre set moment arm at {q}: {arm}, OpenSim {theirs}")
+sol_ground = [pt["ground"] for pt in fs["muscles"]["soleus_r"]["path"]]
+fs_ground = [pt["ground"] for pt in fs["muscles"]["soleus_fs"]["path"]]
+check(sol_ground == fs_ground, f"soleus_fs path {fs_ground} is not soleus_r's {sol_ground}")
+check(max(math.dist(g, t) for g, (_, t) in zip(fs_ground, fref["path"])) <= 1e-9, "fibre set path points off")
+feq = fref["equilibrium"]
+check(abs(feq["tendon_force"] - feq["fiber_force_along_tendon"]) <= 1e-6 * fnew["max_isometric_force"],
+      f"fibre set not in equilibrium: {feq}")
+check(feq["tendon_force"] > 0, f"fibre set: no force at activation 0.5: {feq}")
+frun = fref["run"]
+check(abs(frun["time"] - 0.05) < 1e-12 and math.isfinite(frun["tendon_force"]) and frun["tendon_force"] > 0,
+      f"the fibre set's isometric run: {frun}")
+# The placed solid: every control point at or beyond soleus_r's origin along the path (mm;
+# 1e-9 mm of rounding), one on it, and the tendon (path - fibres) what bsosim wrote.
+with open(placed) as f:
+    placed_solid = json.load(f)
+o_mm = [1000 * x for x in sol_ground[0]]
+d = [sol_ground[-1][i] - sol_ground[0][i] for i in range(3)]
+dl = math.sqrt(sum(x * x for x in d))
+d = [x / dl for x in d]
+along = [sum((q[i] - o_mm[i]) * d[i] for i in range(3)) for r in placed_solid["regions"] for q in r["control_points"]]
+check(abs(min(along)) <= 1e-9 * 1000, f"placed solid starts {min(along)} mm from the origin")
+check(abs(max(along) - fs["placed"]["solid_extent"]) <= 1e-6, f"placed extent {max(along)}, {fs['placed']['solid_extent']}")
+print(f"fibre-set soleus on soleus_r's path: fibre length {fnew['mean_fibre_length'] * 100:.3g} cm, pennation "
+      f"{math.degrees(fnew['mean_pennation']):.3g} deg, PCSA {fnew['pcsa_cm2']:.3g} cm^2, F_max "
+      f"{fnew['max_isometric_force']:.4g} N, tendon slack {fnew['tendon_slack_length']:.4g} m, "
+      f"isometric force at excitation 0.5 after 50 ms {frun['tendon_force']:.4g} N; belly "
+      f"{fs['placed']['solid_extent']:.3g} mm of the {fs['placed']['path_span']:.3g} mm path")
+
 if failures:
     print(f"osim_muscle: {len(failures)} check(s) failed")
     sys.exit(1)

@@ -182,13 +182,20 @@ struct SolidMuscleOptions {
   double specific_tension = 60;            ///< N/cm^2
   std::optional<double> sarcomere_length;  ///< um
   std::size_t fibres = 200;                ///< sampled for the architecture
+  /// When set, the line of action is this muscle of the model's path, copied point by point (its
+  /// points must be plain PathPoints; renamed NAME-P1, ...), instead of the solid's centroid
+  /// curve; `bodies`, `frame`, `sections` and `split` are then unused. This is the path for a
+  /// fibre-set solid: its w runs along the fibres, from one aponeurosis to the other, so its w
+  /// cross-sections are not transverse and their centroids do not trace the line of action.
+  std::string path_from;
 };
 
 struct SolidMuscle {
-  OsimMuscle muscle;              ///< PathPoints on the two bodies, metres
-  Architecture architecture;      ///< the whole muscle, in the solid's units
-  double reference_length = 0;    ///< the path's length at the reference pose, m
-  std::vector<double> section_w;  ///< w of each path point
+  OsimMuscle muscle;               ///< PathPoints on the two bodies, metres
+  Architecture architecture;       ///< the whole muscle, in the solid's units
+  double reference_length = 0;     ///< the path's length at the reference pose, m
+  std::vector<double> section_w;   ///< w of each path point (none with path_from)
+  std::vector<std::string> notes;  ///< what the caller should tell the user (e.g. dropped wraps)
 };
 
 /// The path alone of muscle_from_solid (no parameters): the centroids of `options.sections`
@@ -204,7 +211,8 @@ std::pair<std::string, double> parse_coordinate_value(const OsimModel& model,
 
 /// A muscle from a solid (one or several regions sharing w from origin to insertion), placed
 /// from the frame `options.frame` at the reference pose `reference`: its path the centroids of
-/// the cross-sections (centroid_curve.hpp, area-weighted over the regions at each w); its
+/// the cross-sections (centroid_curve.hpp, area-weighted over the regions at each w), or the path
+/// of the muscle `options.path_from` names, copied; its
 /// parameters the solid's architecture (architecture.hpp): max_isometric_force = PCSA x specific
 /// tension, optimal_fiber_length = the mean fibre length (x 2.7 / sarcomere length when given),
 /// pennation_angle_at_optimal, max_contraction_velocity 10 (OpenSim's default), and
@@ -215,5 +223,32 @@ std::pair<std::string, double> parse_coordinate_value(const OsimModel& model,
 /// in the model.
 SolidMuscle muscle_from_solid(const OsimModel& model, const OsimCoordinates& reference,
                               const Regions& solid, const SolidMuscleOptions& options);
+
+/// A solid moved rigidly onto a model muscle's path: its line of action (the principal long axis,
+/// signed to run with the fibres from the origin face w = 0 to the insertion face w = 1, as
+/// architecture.hpp measures pennation against it) turned onto the path's direction, from its
+/// first to its last active point at the reference pose, by the smallest rotation; then moved
+/// along that direction until no control point lies before the path's first point, one touching
+/// it (so, by the convex-hull property, the whole solid lies at or beyond the origin point: the
+/// belly starts at the origin and the tendon runs from its far end to the insertion), with the
+/// axis through that point. The roll about the axis is the smallest rotation's. Lengths in the
+/// solid's units, `metres_per_unit` converting them.
+struct SolidPlacement {
+  RigidTransform transform;    ///< solid coordinates to ground, in the solid's units
+  Vector line_of_action{0.0};  ///< the solid's, before the move (unit)
+  Vector path_direction{0.0};  ///< unit, in ground
+  double path_span = 0;        ///< first to last active path point, the solid's units
+  double solid_extent = 0;     ///< the control points' extent along the line of action
+};
+
+/// Throws bsolid::Error for an unknown muscle, a path with fewer than two active points at the
+/// reference pose, or points that coincide.
+SolidPlacement place_on_path(const OsimModel& model, const OsimCoordinates& reference,
+                             const Regions& solid, const std::string& muscle,
+                             double metres_per_unit, std::size_t fibres = 200);
+
+/// Every region's control points moved by `x` (a B-spline solid is affine invariant: the moved
+/// solid is exactly the solid moved).
+Regions transformed(const Regions& solid, const RigidTransform& x);
 
 }  // namespace bsolid::io
