@@ -179,7 +179,7 @@ FitResult fit_contours_input(const Node& root, const FitOptions& options) {
 double contour_smoothing(const FitOptions& options, const std::string& file) {
   if (auto it = options.settings.find("smoothing"); it != options.settings.end()) {
     if (!(it->second >= 0) || !std::isfinite(it->second))
-      throw DataError(file, "", "--smoothing must be a finite number >= 0");
+      throw DataError(file, "", options.option_name("smoothing") + " must be a finite number >= 0");
     return it->second;
   }
   return kDefaultContourSmoothing;
@@ -251,8 +251,8 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
   std::string tolerance_what = "half the contours' median edge";
   if (options.tolerance) {
     if (!(*options.tolerance > 0) || !std::isfinite(*options.tolerance))
-      throw DataError(file, "", "--tolerance must be a finite number > 0");
-    tolerance = *options.tolerance, tolerance_what = "--tolerance";
+      throw DataError(file, "", options.option_name("tolerance") + " must be a finite number > 0");
+    tolerance = *options.tolerance, tolerance_what = options.option_name("tolerance");
   } else if (stack.tolerance > 0) {
     tolerance = stack.tolerance, tolerance_what = stack.tolerance_what;
   }
@@ -425,12 +425,13 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     chosen_solid = std::move(done[*pick].solid);
     count_note = "control points " + std::to_string(base[0]) + " x " + std::to_string(base[1]) +
                  " x " + std::to_string((*counts)[2]) + " chosen for a tolerance of " +
-                 fixed(tolerance, 3) + " " + report.units + " RMS (" + tolerance_what +
-                 "; --tolerance): v the fewest whose resampled contours keep it, w the fewest "
+                 fixed(tolerance, 3) + " " + report.units + " RMS (" + tolerance_what + "; " +
+                 options.option_name("tolerance") +
+                 "): v the fewest whose resampled contours keep it, w the fewest "
                  "whose solid keeps it, keeps the stack's trapezoid volume within 0.5% and has no "
                  "sampled fold (det J at 8 points per span), of " +
-                 tried + (why.empty() ? "" : "; " + why) +
-                 "; override with --control or fit.control_points";
+                 tried + (why.empty() ? "" : "; " + why) + "; override with " +
+                 options.option_name("control") + " or fit.control_points";
   }
   for (int d = 0; d < 3; ++d) {
     const int c = (*counts)[d], p = degrees[d];
@@ -515,7 +516,7 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
                     (cvsf_options.section_map == SectionMapKind::Auto
                          ? "since they are not star-shaped about their centroid; the others the "
                            "radial map"
-                         : "as --section-map asked") +
+                         : "as " + options.option_name("section_map") + " asked") +
                     (raised_u ? "; degree 2 in u" : ""));
   else if (cvsf_options.section_map == SectionMapKind::Auto)
     notes.push_back("section map: radial (every contour is star-shaped about its centroid)");

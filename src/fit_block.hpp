@@ -28,7 +28,7 @@ inline std::string join_numbers(const std::vector<int>& v, std::size_t most = 12
 /// Where a value came from: a JSON path in the file, or a command-line option.
 struct ValueOrigin {
   std::string path;    ///< JSON path, or "" for the command line
-  std::string option;  ///< "--control" or "--degree" when from the command line
+  std::string option;  ///< what the caller calls the option (FitOptions::option_name)
   [[noreturn]] void fail(const std::string& file, int d, const std::string& why) const {
     if (path.empty()) throw DataError(file, "", option + ": " + why);
     throw DataError(file, path + "/" + std::to_string(d), why);
@@ -88,7 +88,7 @@ inline ShapeChoice choose_shape(const FitBlock& block, const FitOptions& options
   ShapeChoice s{default_degrees, {}, block.counts, block.count_origin};
   if (options.degree) {
     s.degrees = *options.degree;
-    s.degree_origin = {"", "--degree"};
+    s.degree_origin = {"", options.option_name("degree")};
   } else if (block.degrees) {
     s.degrees = *block.degrees;
     s.degree_origin = block.degree_origin;
@@ -101,7 +101,7 @@ inline ShapeChoice choose_shape(const FitBlock& block, const FitOptions& options
                                std::to_string(kMaxDegree) + ")");
   if (options.control) {
     s.counts = *options.control;
-    s.count_origin = {"", "--control"};
+    s.count_origin = {"", options.option_name("control")};
   }
   // Before the plug-in samples its CVSF at that many points.
   if (s.counts) {
@@ -111,7 +111,7 @@ inline ShapeChoice choose_shape(const FitBlock& block, const FitOptions& options
         check_limit(kControlPointLimit, n, file, s.count_origin.path);
       } catch (const DataError& e) {
         if (!s.count_origin.path.empty()) throw;
-        throw DataError(file, "", "--control: " + e.reason());
+        throw DataError(file, "", s.count_origin.option + ": " + e.reason());
       }
     }
   }

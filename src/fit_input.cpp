@@ -59,21 +59,23 @@ std::string input_kind(const std::filesystem::path& path) {
 // Options that only some inputs take are errors on the others, not silently ignored.
 void check_applicable(const std::string& file, const std::string& what, const FitOptions& o,
                       const std::string& kind) {
-  const auto refuse = [&](const char* option, const char* applies) {
+  const auto refuse = [&](const std::string& option, const char* applies) {
     throw DataError(file, kind == "json" ? "/type" : "",
-                    std::string(option) + " applies to " + applies + ", not to " + what);
+                    option + " applies to " + applies + ", not to " + what);
   };
-  if (!o.bones.empty() && what != "\"profiles\"") refuse("--bone", "a profiles input");
+  const auto name = [&](const char* field) { return o.option_name(field); };
+  if (!o.bones.empty() && what != "\"profiles\"") refuse(name("bones"), "a profiles input");
   if (!o.bone_meshes_m.empty() && what != "\"profiles\"")
-    refuse("bones from a model (--osim)", "a profiles input");
-  if (o.axial_m && what != "\"profiles\"") refuse("a muscle path (--path)", "a profiles input");
+    refuse("bones from a model (" + name("bone_meshes_m") + ")", "a profiles input");
+  if (o.axial_m && what != "\"profiles\"")
+    refuse("a muscle path (" + name("axial_m") + ")", "a profiles input");
   if (kind != "volume") {
-    if (o.label) refuse("--label", "a label volume");
-    if (o.slice_axis) refuse("--slice-axis", "a label volume");
+    if (o.label) refuse(name("label"), "a label volume");
+    if (o.slice_axis) refuse(name("slice_axis"), "a label volume");
   }
   if (kind != "mesh") {
-    if (o.axis) refuse("--axis", "a surface mesh");
-    if (o.slices) refuse("--slices", "a surface mesh");
+    if (o.axis) refuse(name("axis"), "a surface mesh");
+    if (o.slices) refuse(name("slices"), "a surface mesh");
   }
 }
 

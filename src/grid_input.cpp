@@ -22,7 +22,8 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options) {
     return c;
   });
   if (options.control && *options.control != spec.counts)
-    root["counts"].fail("a grid input fixes its control counts; --control does not apply");
+    root["counts"].fail("a grid input fixes its control counts; " + options.option_name("control") +
+                        " does not apply");
   if (options.degree) spec.degrees = *options.degree;
   for (int d = 0; d < 3; ++d)
     if (spec.counts[d] < spec.degrees[d] + 1)

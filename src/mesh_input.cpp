@@ -181,8 +181,9 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
   Vector axis;
   std::string axis_from;
   if (options.axis) {
-    if (!(glm::length(*options.axis) > 0)) throw DataError(file, "", "--axis must not be zero");
-    axis = glm::normalize(*options.axis), axis_from = "--axis";
+    if (!(glm::length(*options.axis) > 0))
+      throw DataError(file, "", options.option_name("axis") + " must not be zero");
+    axis = glm::normalize(*options.axis), axis_from = options.option_name("axis");
   } else {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
     const Eigen::Vector3d e = es.eigenvectors().col(2);  // the largest spread
@@ -200,7 +201,7 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
     t0 = std::min(t0, t), t1 = std::max(t1, t);
   }
   const int N = options.slices.value_or(40);
-  if (N < 3) throw DataError(file, "", "--slices must be at least 3");
+  if (N < 3) throw DataError(file, "", options.option_name("slices") + " must be at least 3");
 
   // ---- slicing: planes half a spacing in from the ends, as voxel centres sit in their slabs ----
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -305,7 +306,8 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
                  fixed(axis.x, 4) + ", " + fixed(axis.y, 4) + ", " + fixed(axis.z, 4) + ") from " +
                  axis_from + ", " + fixed(t1 - t0, 2) + " mm long");
   ours.push_back("sliced by " + std::to_string(N) + " planes " + fixed(h, 3) +
-                 " mm apart, the outer ones half a spacing in from the ends (--slices)");
+                 " mm apart, the outer ones half a spacing in from the ends (" +
+                 options.option_name("slices") + ")");
   if (m.dropped_degenerate)
     ours.push_back("left out " + std::to_string(m.dropped_degenerate) + " triangles without area");
   if (V < 0) ours.push_back("the mesh's triangles face inwards; its volume is taken unsigned");

@@ -59,7 +59,7 @@ ReadCurve read_loop(const Node& n, const char* what) {
 struct BoneSource {
   std::filesystem::path path;
   double scale = 1;
-  std::string json_path;  // "" for --bone
+  std::string json_path;  // "" for FitOptions::bones
 };
 
 }  // namespace
@@ -94,7 +94,8 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
   ProfileCvsfOptions cvsf_options;
   if (auto it = options.settings.find("end_tolerance"); it != options.settings.end()) {
     if (!(it->second > 0) || !std::isfinite(it->second))
-      throw DataError(file, "", "--end-tolerance must be a finite number > 0");
+      throw DataError(file, "",
+                      options.option_name("end_tolerance") + " must be a finite number > 0");
     cvsf_options.end_tolerance = it->second;
   } else if (has_fit && fit.has("end_tolerance")) {
     cvsf_options.end_tolerance = fit["end_tolerance"].number();
@@ -160,7 +161,8 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
       meshes.push_back(read_bone_mesh(s.path, s.scale));
     } catch (const DataError& e) {
       // Name both the bone file and where the profile file (or the command line) named it.
-      if (s.json_path.empty()) throw DataError(e.file(), "", "--bone: " + e.reason());
+      if (s.json_path.empty())
+        throw DataError(e.file(), "", options.option_name("bones") + ": " + e.reason());
       throw DataError(file, s.json_path, e.file() + ": " + e.reason());
     }
   }
@@ -281,7 +283,8 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
     notes.push_back("control points " + std::to_string((*counts)[0]) + " x " +
                     std::to_string((*counts)[1]) + " x " + std::to_string((*counts)[2]) +
                     " chosen from the data (v from the loops' point counts, w from the axial "
-                    "curve's); override with --control or fit.control_points");
+                    "curve's); override with " +
+                    options.option_name("control") + " or fit.control_points");
 
   // ---- fidelity: the loop points (as snapped) to the solid's boundary at their sections ----
   double worst = 0, sum2 = 0;

@@ -858,7 +858,8 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   long long label = 0;
   if (options.label) {
     label = *options.label;
-    if (label == 0) throw DataError(file, "", "--label 0 is the background");
+    if (label == 0)
+      throw DataError(file, "", options.option_name("label") + " 0 is the background");
     if (!counts.count(label))
       throw DataError(file, "",
                       "label " + std::to_string(label) +
@@ -867,7 +868,8 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
     label = counts.begin()->first;
   } else {
     throw DataError(file, "",
-                    "the volume holds several labels; choose one with --label: " + present);
+                    "the volume holds several labels; choose one with " +
+                        options.option_name("label") + ": " + present);
   }
 
   // ---- the mask, its extent, the slicing axis ----
@@ -892,7 +894,8 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   int axis = static_cast<int>(std::max_element(span.begin(), span.end()) - span.begin());
   if (options.slice_axis) {
     if (*options.slice_axis < 0 || *options.slice_axis > 2)
-      throw DataError(file, "", "--slice-axis must be i, j or k (0, 1 or 2)");
+      throw DataError(file, "",
+                      options.option_name("slice_axis") + " must be i, j or k (0, 1 or 2)");
     axis = *options.slice_axis;
   }
   for (int a = 0; a < 3; ++a)
@@ -1023,7 +1026,7 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
       "label " + std::to_string(label) + ": " + std::to_string(voxels) + " of " + size +
       " voxels of " + fixed(glm::length(im.A[0]), 3) + " x " + fixed(glm::length(im.A[1]), 3) +
       " x " + fixed(glm::length(im.A[2]), 3) + " mm; sliced along " + ax + " (" +
-      (options.slice_axis ? "--slice-axis"
+      (options.slice_axis ? options.option_name("slice_axis")
                           : "the axis it spans longest, " + fixed(span[axis], 1) + " mm") +
       "): " + std::to_string(slice_of.size() - 2) + " contours, slices " +
       std::to_string(slice_of.front()) + " to " + std::to_string(slice_of.back()) +

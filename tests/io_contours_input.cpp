@@ -215,13 +215,18 @@ TEST(ContoursInput, CountsAndDegreesOutOfRange) {
   expect_error(j, "/fit/degree/2", "out of range");
   j["fit"] = {{"smoothing", -1}};
   expect_error(j, "/fit/smoothing", ">= 0");
-  // From the command line the error has no JSON path and names the option.
+  // From the caller's options the error has no JSON path and names the option: by its field
+  // (as the Python keywords are), or by what the caller calls it (bsfit: its flags).
   io::FitOptions o;
   o.control = std::array<int, 3>{3, 16, 40};
-  expect_error(cylinder(), "", "--control", o);
+  expect_error(cylinder(), "", "control: ", o);
+  o.option_names = {{"control", "--control"}};
+  expect_error(cylinder(), "", "--control: ", o);
   o = {};
   o.degree = std::array<int, 3>{1, 2, 0};
-  expect_error(cylinder(), "", "--degree", o);
+  expect_error(cylinder(), "", "degree: ", o);
+  o.option_names = {{"degree", "--degree"}};
+  expect_error(cylinder(), "", "--degree: ", o);
   o = {};
   o.settings["smoothness"] = 1;
   expect_error(cylinder(), "", "unknown setting \"smoothness\"", o);

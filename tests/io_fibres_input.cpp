@@ -295,9 +295,9 @@ TEST(FibresInput, BadFilesNameTheJsonPath) {
   o.control = std::array<int, 3>{2, 4, 4};
   try {
     io::fit_input_file(write(good), o);
-    ADD_FAILURE() << "--control 2,4,4 with degree 2 was taken";
+    ADD_FAILURE() << "control 2,4,4 with degree 2 was taken";
   } catch (const DataError& e) {
-    EXPECT_NE(e.reason().find("--control"), std::string::npos) << e.what();
+    EXPECT_NE(e.reason().find("control: "), std::string::npos) << e.what();
   }
   o = {};
   o.settings["smoothing"] = 1;

@@ -220,7 +220,7 @@ TEST(MeshInput, BadMeshes) {
   EXPECT_THROW(io::fit_input_file(junk), DataError);
   io::FitOptions o;
   o.label = 1;
-  expect_data_error(ok, "--label applies to a label volume", o);
+  expect_data_error(ok, "label applies to a label volume", o);
   o = {};
   o.slices = 3;
   o.degree = std::array<int, 3>{1, 2, 3};

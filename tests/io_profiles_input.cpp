@@ -288,7 +288,7 @@ TEST(ProfilesInput, BadInput) {
     ADD_FAILURE() << "no error for --bone book.obj";
   } catch (const DataError& e) {
     EXPECT_NE(e.file().find("book.obj"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--bone: not a manifold"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bones: not a manifold"), std::string::npos) << e.what();
   }
   // Snapping that merges two points (both onto the one nearest vertex region) is an error there.
   doc = spindle();

@@ -340,7 +340,7 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
     return r < 8 ? 1 : x.x < 2 && x.y < 2 ? 2 : 0;               // label 2: a small block
   });
   const fs::path file = write_volume(vol, "pieces.nrrd");
-  expect_data_error(file, "several labels; choose one with --label: 1 (");
+  expect_data_error(file, "several labels; choose one with label: 1 (");
   io::FitOptions o;
   o.label = 7;
   expect_data_error(file, "label 7 is not in the volume (labels present: 1 (", o);
@@ -365,7 +365,7 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
   const io::FitResult r = io::fit_input_file(file, o);
   const std::string notes = notes_of(r);
   EXPECT_NE(notes.find("left out holes on slices 5, 6"), std::string::npos) << notes;
-  EXPECT_NE(notes.find("sliced along k (--slice-axis)"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("sliced along k (slice_axis)"), std::string::npos) << notes;
   EXPECT_EQ(r.contours.size(), 12u);  // 10 slices and a copy of each end one half a slice out
   EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
 }
@@ -508,6 +508,8 @@ TEST(VolumeInput, BadVolumes) {
       write_volume(voxelise({16, 16, 8}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), blob), "ok.nrrd");
   io::FitOptions o;
   o.slices = 12;
+  expect_data_error(ok, "slices applies to a surface mesh", o);
+  o.option_names = {{"slices", "--slices"}};
   expect_data_error(ok, "--slices applies to a surface mesh", o);
 }
 

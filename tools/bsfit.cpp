@@ -21,6 +21,21 @@
 
 namespace {
 
+// The flags that set each FitOptions field, for the library's messages.
+const std::map<std::string, std::string> kFlagOfOption = {{"label", "--label"},
+                                                          {"slice_axis", "--slice-axis"},
+                                                          {"axis", "--axis"},
+                                                          {"slices", "--slices"},
+                                                          {"tolerance", "--tolerance"},
+                                                          {"control", "--control"},
+                                                          {"degree", "--degree"},
+                                                          {"section_map", "--section-map"},
+                                                          {"bones", "--bone"},
+                                                          {"bone_meshes_m", "--osim"},
+                                                          {"axial_m", "--path"},
+                                                          {"smoothing", "--smoothing"},
+                                                          {"end_tolerance", "--end-tolerance"}};
+
 std::string join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
@@ -126,6 +141,7 @@ int main(int argc, char** argv) {
     io::check_output_paths(paths);  // before any work: a bad output path costs nothing
     if (!save_contours.empty()) io::check_writable(save_contours);
     io::FitOptions options;
+    options.option_names = kFlagOfOption;
     if (!control.empty()) options.control = tools::parse_triple(control, "--control");
     if (!degree.empty()) options.degree = tools::parse_triple(degree, "--degree");
     if (smoothing >= 0) options.settings["smoothing"] = smoothing;

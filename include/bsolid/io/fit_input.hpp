@@ -59,6 +59,16 @@ struct FitOptions {
   /// Auto by default: on the shared real cases it proved fold-free (directly or after
   /// untangling) where the radial map folded slices that wrap (TotalSegmentator's label 87).
   SectionMapKind section_map = SectionMapKind::Auto;
+  /// What the caller calls each option, for messages, by the name of its field here (or of its
+  /// `settings` key): "label", "slice_axis", "axis", "slices", "tolerance", "control", "degree",
+  /// "section_map", "bones", "bone_meshes_m", "axial_m", "smoothing", "end_tolerance". A name not
+  /// in the map is the field's own (as the Python keywords are); bsfit maps them to its flags
+  /// (--label ...), so the library's messages name the data and the tools add their flag names.
+  std::map<std::string, std::string> option_names{};
+  std::string option_name(const std::string& field) const {
+    const auto it = option_names.find(field);
+    return it == option_names.end() ? field : it->second;
+  }
 };
 
 /// What the fit did and how faithful it is, for the summary.
