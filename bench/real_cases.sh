@@ -9,7 +9,9 @@
 #   bench/real_cases.sh [BUILD_DIR] [DATA_DIR]
 #
 # BUILD_DIR defaults to ./build (bsfit in BUILD_DIR/tools), DATA_DIR to ../shared/data beside the
-# repository. Needs python3 for the JSON summary; prints nothing but the table.
+# repository. BSFIT_ARGS adds arguments to every fit (e.g. BSFIT_ARGS=--sample-at-maxima, the
+# README's comparison of Stage 3 samplings). Needs python3 for the JSON summary; prints nothing but
+# the table.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -36,7 +38,7 @@ for c in "${cases[@]}"; do
   IFS='|' read -r name input extra pixel <<<"$c"
   [ -f "$data/$input" ] || { printf "| %s | missing | | | | | |\n" "$name"; continue; }
   # shellcheck disable=SC2086
-  if ! /usr/bin/time -v -o "$tmp/time" "$bsfit" "$data/$input" $extra --json \
+  if ! /usr/bin/time -v -o "$tmp/time" "$bsfit" "$data/$input" $extra ${BSFIT_ARGS:-} --json \
       -o "$tmp/out.json" >"$tmp/summary.json" 2>"$tmp/err"; then
     printf "| %s | FAILED: %s | | | | | |\n" "$name" "$(tail -1 "$tmp/err")"
     continue
