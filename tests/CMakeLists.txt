@@ -101,13 +101,17 @@ foreach(example ${consumer_examples})
     FIXTURES_REQUIRED bsolid_installed)
 endforeach()
 
-# Every public core header compiles on its own: one generated translation unit per header.
-file(GLOB core_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/bsolid/*.hpp)
+# Every public core header compiles on its own: one generated translation unit per header (the
+# parts of contraction.hpp in contraction/ too, as contraction_<part>.cpp).
+file(GLOB core_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/bsolid/*.hpp
+  ${PROJECT_SOURCE_DIR}/include/bsolid/contraction/*.hpp)
 set(header_units)
 foreach(h ${core_headers})
-  get_filename_component(name ${h} NAME_WE)
+  file(RELATIVE_PATH header ${PROJECT_SOURCE_DIR}/include/bsolid ${h})
+  string(REGEX REPLACE "\\.hpp$" "" header ${header})
+  string(REPLACE "/" "_" name ${header})
   set(unit ${CMAKE_CURRENT_BINARY_DIR}/headers/${name}.cpp)
-  file(CONFIGURE OUTPUT ${unit} CONTENT "#include <bsolid/${name}.hpp>\n")
+  file(CONFIGURE OUTPUT ${unit} CONTENT "#include <bsolid/${header}.hpp>\n")
   list(APPEND header_units ${unit})
 endforeach()
 add_library(core_headers_compile_alone OBJECT ${header_units})
