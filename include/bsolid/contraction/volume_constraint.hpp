@@ -1,0 +1,146 @@
+#pragma once
+// The volume constraint of a contraction (contraction.hpp): the solid's exact volume and its
+// gradient with respect to the nodes, and a stiff penalty on it in the implicit step (its rank-one
+// stiffness solved by Sherman-Morrison). A projection of the positions onto V = V0 after each
+// step, tried first, held the volume to 1e-13 but made free contractions unstable: the light
+// interior control points took the projection's displacements as velocities.
+#include <bsolid/contraction/integrator.hpp>
+#include <bsolid/contraction/lattice.hpp>
+#include <bsolid/measures.hpp>
+#include <bsolid/solid.hpp>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+namespace bsolid::contraction {
+
+/// One knot-span cell's volume V (m^3, signed as det J) and its gradient with respect to the nodes
+/// it depends on (m^2; by node, ascending).
+struct CellVolume {
+  double V = 0;
+  std::vector<std::pair<std::size_t, Vector>> grad;
+};
+
+/// The volume of every knot-span cell of `solid` (model units; `unit` metres each) and its exact
+/// gradient with respect to the nodes of `lattice`, cells u fastest. V is a polynomial in the
+/// control points, and (3p + 1) / 2 Gauss-Legendre points per span integrate it and its gradient
+/// exactly.
+inline std::vector<CellVolume> cell_volumes(const BSplineSolid& solid, const Lattice& lattice,
+                                            double unit) {
+  std::array<std::vector<double>, 3> t, w;
+  std::array<std::vector<int>, 3> span;  // each node's cell index in direction d
+  std::array<int, 3> cells{};
+  std::array<std::vector<detail::BasisAt>, 3> B;
+  for (int d = 0; d < 3; ++d) {
+    const KnotVector& kv = solid.knots(d);
+    const int q = (3 * solid.degree(d) + 1) / 2;
+    detail::span_rule(kv, q, t[d], w[d]);
+    cells[d] = static_cast<int>(t[d].size()) / q;
+    for (std::size_t n = 0; n < t[d].size(); ++n) span[d].push_back(static_cast<int>(n) / q);
+    B[d].resize(t[d].size());
+    for (std::size_t n = 0; n < t[d].size(); ++n) solid.basis(d, t[d][n], true, B[d][n]);
+  }
+  const GridSamples g = evaluate_grid(solid, t[0], t[1], t[2], true);
+  std::vector<CellVolume> out(static_cast<std::size_t>(cells[0]) * cells[1] * cells[2]);
+  std::vector<std::vector<Vector>> dense(out.size());
+  std::vector<std::vector<std::size_t>> touched(out.size());
+  const double s2 = unit * unit, s3 = s2 * unit;
+  for (std::size_t c = 0; c < t[2].size(); ++c)
+    for (std::size_t b = 0; b < t[1].size(); ++b)
+      for (std::size_t a = 0; a < t[0].size(); ++a) {
+        const std::size_t cell =
+            (static_cast<std::size_t>(span[2][c]) * cells[1] + span[1][b]) * cells[0] + span[0][a];
+        CellVolume& cv = out[cell];
+        std::vector<Vector>& dg = dense[cell];
+        if (dg.empty()) dg.assign(lattice.size(), Vector(0.0));
+        const std::size_t n = g.index(a, b, c);
+        const double wt = w[0][a] * w[1][b] * w[2][c];
+        cv.V += wt * g.jacobian(n) * s3;
+        const Vector vw = glm::cross(g.xv[n], g.xw[n]), wu = glm::cross(g.xw[n], g.xu[n]),
+                     uv = glm::cross(g.xu[n], g.xv[n]);
+        const auto &bu = B[0][a], &bv = B[1][b], &bw = B[2][c];
+        for (int r = 0; r <= solid.degree(2); ++r)
+          for (int q = 0; q <= solid.degree(1); ++q)
+            for (int p = 0; p <= solid.degree(0); ++p) {
+              const Vector dV = bu.dN[p] * bv.N[q] * bw.N[r] * vw +
+                                bu.N[p] * bv.dN[q] * bw.N[r] * wu +
+                                bu.N[p] * bv.N[q] * bw.dN[r] * uv;
+              const std::size_t I = lattice.stored_node(bu.first + p, bv.first + q, bw.first + r);
+              if (dg[I] == Vector(0.0)) touched[cell].push_back(I);
+              dg[I] += wt * s2 * dV;
+            }
+      }
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    std::sort(touched[k].begin(), touched[k].end());
+    touched[k].erase(std::unique(touched[k].begin(), touched[k].end()), touched[k].end());
+    for (std::size_t I : touched[k]) out[k].grad.push_back({I, dense[k][I]});
+  }
+  return out;
+}
+
+/// The exact volume V (m^3, signed) and its gradient dV/dx_I (m^2, one per node).
+struct VolumeGradient {
+  double V = 0;
+  std::vector<Vector> grad;
+};
+
+/// The cells' volumes and gradients (cell_volumes) summed, cell by cell.
+inline VolumeGradient volume_gradient(const BSplineSolid& solid, const Lattice& lattice,
+                                      double unit) {
+  VolumeGradient out{0, std::vector<Vector>(lattice.size(), Vector(0.0))};
+  for (const CellVolume& c : cell_volumes(solid, lattice, unit)) {
+    out.V += c.V;
+    for (const auto& [I, d] : c.grad) out.grad[I] += d;
+  }
+  return out;
+}
+
+/// The penalty K (V - V0)^2 / (2 |V0|) on the volume (J): K the bulk modulus (Pa), V0 the rest
+/// volume (m^3, signed as det J). Its force -K (V - V0) / |V0| grad V; its stiffness
+/// (K / |V0|) grad V grad V^T (the Hessian term, proportional to V - V0, left out) enters the
+/// implicit step as a rank-one update u u^T of its matrix.
+class VolumePenalty {
+ public:
+  VolumePenalty() = default;
+  VolumePenalty(double bulk_modulus, double rest_volume) : K_(bulk_modulus), V0_(rest_volume) {}
+  double rest_volume() const { return V0_; }
+
+  /// Adds the penalty to the step's system (implicit_euler_system, the same step dt (s) and
+  /// coordinates `rc`) at the volume and gradient `vg` and velocities `v` (m/s): to b its force
+  /// dt f - dt^2 K v, and u = dt sqrt(K / |V0|) grad V.
+  void add_to(ImplicitSystem& s, const ReducedCoordinates& rc, const VolumeGradient& vg,
+              const std::vector<Vector>& v, double dt) const {
+    const std::vector<Vector>& g = vg.grad;
+    const double K = K_, p = K * (vg.V - V0_) / std::abs(V0_);
+    double gv = 0;
+    for (std::size_t I = 0; I < g.size(); ++I) gv += glm::dot(g[I], v[I]);
+    const double su = dt * std::sqrt(K / std::abs(V0_));
+    for (std::size_t I = 0; I < g.size(); ++I)
+      for (int c = 0; c < 3; ++c) {
+        const auto [r, cr] = rc(I, c);
+        if (r < 0) continue;
+        s.b[r] -= cr * dt * (p * g[I][c] + dt * K / std::abs(V0_) * gv * g[I][c]);
+        s.u[r] += cr * su * g[I][c];
+      }
+  }
+
+ private:
+  double K_ = 0, V0_ = 0;
+};
+
+/// The solution of (A + u u^T) dv = b by Sherman-Morrison with one factorisation of A (sparse
+/// LDL^T): dv = y - z (u.y) / (1 + u.z), A y = b, A z = u.
+inline Eigen::VectorXd sherman_morrison_solve(const ImplicitSystem& s) {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(s.A);
+  const Eigen::VectorXd y = solver.solve(s.b), z = solver.solve(s.u);
+  return y - z * (s.u.dot(y) / (1 + s.u.dot(z)));
+}
+
+}  // namespace bsolid::contraction
