@@ -2,6 +2,8 @@
 // assembled and solved by Eigen's SparseLU (fit_scattered), the baseline run alongside.
 #include "bench_common.hpp"
 
+#include <bsolid/fit_scattered.hpp>
+
 #include <benchmark/benchmark.h>
 
 using namespace bsolid;

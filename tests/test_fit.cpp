@@ -1,8 +1,9 @@
 // Eq. 2 fitting (fit.hpp): TensorFit interpolates its samples at u_max for clamped and closed
-// directions of degrees 1-4; it agrees with the sparse general path fit_scattered on the same
-// square system; least squares reproduces a solid of the spline space; fit_solid reproduces CVSFs
-// that the spline space contains; errors for impossible shapes.
+// directions of degrees 1-4; it agrees with the sparse general path fit_scattered
+// (fit_scattered.hpp) on the same square system; least squares reproduces a solid of the spline
+// space; fit_solid reproduces CVSFs that the spline space contains; errors for impossible shapes.
 #include <bsolid/fit.hpp>
+#include <bsolid/fit_scattered.hpp>
 
 #include <gtest/gtest.h>
 

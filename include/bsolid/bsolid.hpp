@@ -1,6 +1,7 @@
 #pragma once
 // bsolid: B-spline solids for anatomical muscle models (Ng-Thow-Hing & Fiume 2002).
 // The umbrella header of bsolid::core, in the order of the paper's mathematics.
+// Not included: fit_scattered.hpp (the sparse reference fit; include it where it is used).
 // Kept in the order of the paper, not sorted:
 // clang-format off
 #include <bsolid/types.hpp>
