@@ -2,6 +2,7 @@
 // with mean-value section maps on stacks of sections that are not star-shaped about their
 // centroid, whose volumes are known in closed form (Cavalieri: every slice has the same area).
 #include <bsolid/contour_cvsf.hpp>
+#include <bsolid/fit.hpp>
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/section_mesh.hpp>
 #include <bsolid/measures.hpp>

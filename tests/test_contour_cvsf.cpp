@@ -2,7 +2,9 @@
 // is known in closed form: volumes at default and growing counts, invariance to rotated sample
 // order and to orientation, oblique slices, the boundary properties of the construction, det J.
 #include <bsolid/contour_cvsf.hpp>
+#include <bsolid/fit.hpp>
 #include <bsolid/measures.hpp>
+#include <bsolid/planar_contour.hpp>
 
 #include <gtest/gtest.h>
 

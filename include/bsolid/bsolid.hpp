@@ -20,6 +20,7 @@
 #include <bsolid/tessellate.hpp>
 #include <bsolid/bezier.hpp>
 #include <bsolid/approximate.hpp>
+#include <bsolid/planar_contour.hpp>
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/fibre_cvsf.hpp>
 #include <bsolid/seeds.hpp>

@@ -27,13 +27,11 @@
 #include <bsolid/arclength.hpp>
 #include <bsolid/cvsf.hpp>
 #include <bsolid/detail/parallel.hpp>
-#include <bsolid/fit.hpp>
+#include <bsolid/detail/reindex.hpp>
 #include <bsolid/interpolate.hpp>
+#include <bsolid/planar_contour.hpp>
 #include <bsolid/section_map.hpp>
 #include <bsolid/solid.hpp>
-
-#include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <array>
@@ -42,65 +40,10 @@
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <span>
 #include <string>
 #include <vector>
 
 namespace bsolid {
-
-/// A closed polygon seen in its least-squares plane.
-struct PlanarContour {
-  Point mean{0.0};     ///< vertex mean, a point of the plane
-  Vector normal{0.0};  ///< unit normal; the polygon runs counter-clockwise about it (Newell's sign)
-  Vector e1{0.0}, e2{0.0};  ///< in-plane frame, e1 x e2 = normal
-  double area = 0;          ///< enclosed area in the plane (>= 0; 0 for a degenerate polygon)
-  Point centroid{
-      0.0};  ///< area centroid in the plane (the vertex mean is biased by uneven spacing)
-  double perimeter = 0;
-  double off_plane = 0;  ///< largest distance of a vertex from the plane
-  /// In-plane coordinates of a point.
-  std::array<double, 2> project(const Point& x) const {
-    return {glm::dot(x - mean, e1), glm::dot(x - mean, e2)};
-  }
-};
-
-/// Plane (least squares: the covariance's smallest eigenvector), area and area centroid of a
-/// closed polygon given by its vertices in order (not repeating the first).
-inline PlanarContour analyse_contour(std::span<const Point> pts) {
-  PlanarContour c;
-  const std::size_t n = pts.size();
-  if (n == 0) return c;
-  for (const Point& p : pts) c.mean += p;
-  c.mean /= static_cast<double>(n);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  Vector newell(0.0);
-  for (std::size_t j = 0; j < n; ++j) {
-    const Vector d = pts[j] - c.mean, e = pts[(j + 1) % n] - c.mean;
-    const Eigen::Vector3d x(d.x, d.y, d.z);
-    cov += x * x.transpose();
-    newell += glm::cross(d, e);
-    c.perimeter += glm::length(e - d);
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  const Eigen::Vector3d ev = es.eigenvectors().col(0);
-  c.normal = glm::normalize(Vector(ev.x(), ev.y(), ev.z()));
-  if (glm::dot(c.normal, newell) < 0) c.normal = -c.normal;
-  const Eigen::Vector3d e1 = es.eigenvectors().col(2);
-  c.e1 = glm::normalize(Vector(e1.x(), e1.y(), e1.z()));
-  c.e2 = glm::cross(c.normal, c.e1);
-  double A2 = 0, cx = 0, cy = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    const auto a = c.project(pts[j]), b = c.project(pts[(j + 1) % n]);
-    const double cr = a[0] * b[1] - b[0] * a[1];
-    A2 += cr;
-    cx += (a[0] + b[0]) * cr;
-    cy += (a[1] + b[1]) * cr;
-    c.off_plane = std::max(c.off_plane, std::abs(glm::dot(pts[j] - c.mean, c.normal)));
-  }
-  c.area = 0.5 * A2;
-  c.centroid = A2 != 0 ? c.mean + (cx / (3 * A2)) * c.e1 + (cy / (3 * A2)) * c.e2 : c.mean;
-  return c;
-}
 
 /// Triangulates a counter-clockwise section polygon for its mean-value map (the io layer's
 /// bsolid::io::triangulate_section; the core has no triangulator).
@@ -202,60 +145,6 @@ inline BoundaryPoint closest_boundary_point(const BSplineSolid& s, const Point& 
   out.distance = std::sqrt(f);
   return out;
 }
-
-namespace detail {
-// Brent's minimiser (golden section with parabolic steps) of f on [a, b], to absolute tolerance
-// tol.
-template <class F>
-double brent_minimize(const F& f, double a, double b, double tol) {
-  constexpr double cg = 0.3819660112501051;
-  double x = a + cg * (b - a), w = x, v = x;
-  double fx = f(x), fw = fx, fv = fx, d = 0, e = 0;
-  for (int it = 0; it < 200; ++it) {
-    const double m = 0.5 * (a + b), tol1 = tol + 1e-12 * std::abs(x), tol2 = 2 * tol1;
-    if (std::abs(x - m) <= tol2 - 0.5 * (b - a)) break;
-    bool golden = true;
-    if (std::abs(e) > tol1) {
-      const double r = (x - w) * (fx - fv);
-      double q = (x - v) * (fx - fw), pp = (x - v) * q - (x - w) * r;
-      q = 2 * (q - r);
-      if (q > 0) pp = -pp;
-      q = std::abs(q);
-      const double etemp = e;
-      e = d;
-      if (std::abs(pp) < std::abs(0.5 * q * etemp) && pp > q * (a - x) && pp < q * (b - x)) {
-        d = pp / q;
-        const double u = x + d;
-        if (u - a < tol2 || b - u < tol2) d = m - x >= 0 ? tol1 : -tol1;
-        golden = false;
-      }
-    }
-    if (golden) {
-      e = x >= m ? a - x : b - x;
-      d = cg * e;
-    }
-    const double u = std::abs(d) >= tol1 ? x + d : x + (d >= 0 ? tol1 : -tol1);
-    const double fu = f(u);
-    if (fu <= fx) {
-      (u >= x ? a : b) = x;
-      v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
-    } else {
-      (u < x ? a : b) = u;
-      if (fu <= fw || w == x) {
-        v = w, fv = fw, w = u, fw = fu;
-      } else if (fu <= fv || v == x || v == w) {
-        v = u, fv = fu;
-      }
-    }
-  }
-  return x;
-}
-
-inline double wrap01(double x) {
-  x -= std::floor(x);
-  return x >= 1 ? 0.0 : x;
-}
-}  // namespace detail
 
 /// The contour CVSF. Construction orients, re-indexes and interpolates the contours and builds the
 /// axis; each profile curve is built on demand (once per v sample by sample_grid).

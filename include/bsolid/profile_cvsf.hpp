@@ -32,11 +32,12 @@
 // is moved (continuously) to line up with the origin's in the local frames, which removes the
 // twist a different choice of first points would put in the solid; the shift is recorded.
 #include <bsolid/arclength.hpp>
-#include <bsolid/contour_cvsf.hpp>
 #include <bsolid/cvsf.hpp>
 #include <bsolid/detail/parallel.hpp>
+#include <bsolid/detail/reindex.hpp>
 #include <bsolid/frames.hpp>
 #include <bsolid/interpolate.hpp>
+#include <bsolid/planar_contour.hpp>
 
 #include <algorithm>
 #include <array>
