@@ -11,6 +11,8 @@
 #include <bsolid/fold_certificate.hpp>
 
 #include <gtest/gtest.h>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include <cmath>
 #include <numbers>

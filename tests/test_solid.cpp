@@ -5,6 +5,8 @@
 #include <bsolid/solid.hpp>
 
 #include <gtest/gtest.h>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include <algorithm>
 #include <cmath>

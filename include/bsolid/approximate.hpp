@@ -13,7 +13,6 @@
 // penalty is well posed for any closed polygon with some length.
 #include <bsolid/interpolate.hpp>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>

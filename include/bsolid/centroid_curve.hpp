@@ -14,7 +14,6 @@
 #include <bsolid/types.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <vector>
 
 namespace bsolid {

@@ -33,8 +33,8 @@
 #include <bsolid/quadrature.hpp>
 #include <bsolid/solid.hpp>
 
-#include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <array>

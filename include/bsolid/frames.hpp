@@ -18,7 +18,6 @@
 #include <glm/mat3x3.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <span>
 #include <vector>
 

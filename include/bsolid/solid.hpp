@@ -10,11 +10,8 @@
 #include <bsolid/knots.hpp>
 #include <bsolid/types.hpp>
 
-#include <glm/mat3x3.hpp>
-#include <glm/matrix.hpp>
-
+#include <algorithm>
 #include <array>
-#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <span>

@@ -12,7 +12,6 @@
 #include <bsolid/seeds.hpp>
 #include <bsolid/solid.hpp>
 
-#include <cmath>
 #include <vector>
 
 namespace bsolid {
