@@ -1,6 +1,7 @@
 #pragma once
 // bsolid: B-spline solids for anatomical muscle models (Ng-Thow-Hing & Fiume 2002).
 // The umbrella header of bsolid::core, in the order of the paper's mathematics.
+// Not included: fit_scattered.hpp (the sparse reference fit; include it where it is used).
 // Kept in the order of the paper, not sorted:
 // clang-format off
 #include <bsolid/types.hpp>
@@ -19,6 +20,7 @@
 #include <bsolid/tessellate.hpp>
 #include <bsolid/bezier.hpp>
 #include <bsolid/approximate.hpp>
+#include <bsolid/planar_contour.hpp>
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/fibre_cvsf.hpp>
 #include <bsolid/seeds.hpp>

@@ -7,7 +7,7 @@
 #include <bsolid/contraction/links.hpp>
 #include <bsolid/types.hpp>
 
-#include <Eigen/Sparse>
+#include <Eigen/SparseCore>
 
 #include <cstddef>
 #include <utility>

@@ -9,7 +9,7 @@
 #include <bsolid/measures.hpp>
 #include <bsolid/solid.hpp>
 
-#include <Eigen/Sparse>
+#include <Eigen/SparseCore>
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
