@@ -371,3 +371,43 @@ TEST(Fit, FitSolidReproducesSplineCvsf) {
 }
 
 }  // namespace
+
+namespace {
+
+// A tube about z (closed in v): radius 1 + u, height w; `hole` returns NaN at one material point,
+// `slip` opens the seam by turning v = 1 a little past v = 0.
+struct Tube {
+  enum Fault { None, Hole, Slip } fault = None;
+  Point operator()(double u, double v, double w) const {
+    if (fault == Hole && u == 1 && w == 0) return Point(std::nan(""), 0, 0);
+    const double t = 2 * 3.141592653589793 * v * (fault == Slip ? 1.01 : 1.0);
+    return Point((1 + u) * std::cos(t), (1 + u) * std::sin(t), 3 * w);
+  }
+  bsolid::Axes3 closed() const { return {false, true, false}; }
+};
+
+TEST(Fit, FitSolidRefusesBrokenCvsfs) {
+  const bsolid::SolidShape shape{{3, 8, 4}, {1, 2, 2}};
+  const BSplineSolid ok = bsolid::fit_solid(Tube{}, shape);  // closes to rounding (~1e-16)
+  EXPECT_GT(ok.model_size(), 0);
+  try {
+    bsolid::fit_solid(Tube{Tube::Hole}, shape);
+    ADD_FAILURE() << "a NaN sample was fitted";
+  } catch (const bsolid::Error& e) {
+    // The first non-finite sample: u = 1 (the last of 3), v = 0, w = 0.
+    EXPECT_NE(std::string(e.what()).find("non-finite point at (u, v, w) = (1, 0, 0)"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    bsolid::fit_solid(Tube{Tube::Slip}, shape);
+    ADD_FAILURE() << "a seam that does not close was fitted";
+  } catch (const bsolid::Error& e) {
+    // The seam opens by 2 pi 0.01 (1 + u), widest at u = 1: 0.126.
+    EXPECT_NE(std::string(e.what()).find("closed in v but does not close"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("(u, v, w) = (1, 0,"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

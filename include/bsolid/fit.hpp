@@ -7,13 +7,18 @@
 // Arbitrary material coordinates go through a sparse B instead: fit_scattered.hpp (kept apart so
 // that this header includes no Eigen).
 #include <bsolid/cvsf.hpp>
+#include <bsolid/errors.hpp>
 #include <bsolid/detail/parallel.hpp>
 #include <bsolid/envelope_lu.hpp>
 #include <bsolid/solid.hpp>
 
+#include <glm/common.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -187,6 +192,10 @@ class TensorFit {
 };
 
 /// Which CVSF parameters the fit pairs with the u_max material coordinates (Stage 3 of Sect. 3.1).
+/// What Uniform costs (README, "Stage 3 sampling"): on a smooth analytic CVSF it converges at
+/// second order against AtMaxima's fourth (a torus segment at 3 x 32 x 16: boundary error 1.7e-3
+/// against 2.0e-5 of the tube radius); on the shared real muscles, whose data noise dominates, the
+/// two are within 10% of RMS of each other. Uniform stays the default, as the paper has it.
 enum class CvsfSampling {
   Uniform,   ///< the paper: a uniform grid on [0,1]^3 (closed directions: j / count)
   AtMaxima,  ///< the CVSF sampled at u_max itself
@@ -208,15 +217,66 @@ inline std::vector<double> cvsf_parameters(const TensorFit& fit, int d, CvsfSamp
   return s;
 }
 
+namespace detail {
+
+inline std::string material_point_text(double u, double v, double w) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(u, v, w) = (%.6g, %.6g, %.6g)", u, v, w);
+  return text;
+}
+
+// A closed direction must close: the CVSF at 0 and at 1 in it the same point (to 1e-6 of the
+// samples' extent: a periodic CVSF closes to rounding, a slip of a sample spacing is far above).
+// Sampled as a grid with {0, 1} in that direction, so a GridCvsf builds its curves once.
+template <Cvsf F>
+void check_cvsf_closes(const F& cvsf, std::array<std::vector<double>, 3> p, int d, double extent) {
+  p[d] = {0.0, 1.0};
+  const std::vector<Point> x = sample_cvsf(cvsf, p[0], p[1], p[2]);
+  const std::size_t n0 = p[0].size(), n1 = p[1].size();
+  double worst = 0;
+  std::size_t at = 0;
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    const std::size_t idx[3] = {n % n0, n / n0 % n1, n / n0 / n1};
+    if (idx[d] != 0) continue;
+    const std::size_t stride = d == 0 ? 1 : d == 1 ? n0 : n0 * n1;
+    const double gap = glm::length(x[n + stride] - x[n]);
+    if (!(gap <= worst)) worst = gap, at = n;
+  }
+  if (!(worst <= 1e-6 * extent)) {
+    const char* name[3] = {"u", "v", "w"};
+    throw Error(std::string("fit: the CVSF is closed in ") + name[d] + " but does not close: " +
+                name[d] + " = 0 and 1 are " + std::to_string(worst) + " apart at " +
+                material_point_text(p[0][at % n0], p[1][at / n0 % n1], p[2][at / n0 / n1]) +
+                " (the samples span " + std::to_string(extent) + ")");
+  }
+}
+
+}  // namespace detail
+
 /// Stages 3 and 4 of the pipeline: sample the CVSF on a grid, assign the samples to u_max, solve.
+/// Throws Error, naming the material point, for a CVSF that returns a non-finite point or whose
+/// closed direction does not close (its points at 0 and 1 in that direction apart by more than
+/// 1e-6 of the samples' extent): the solid of such samples would be NaN or tear along the seam.
 template <Cvsf F>
 BSplineSolid fit_solid(const F& cvsf, const SolidShape& shape,
                        CvsfSampling sampling = CvsfSampling::Uniform) {
   const Axes3 closed = cvsf.closed();
   const TensorFit fit(FitSpec{shape.counts, shape.degrees, closed});
-  std::vector<Point> x =
-      sample_cvsf(cvsf, cvsf_parameters(fit, 0, sampling), cvsf_parameters(fit, 1, sampling),
-                  cvsf_parameters(fit, 2, sampling));
+  const std::array<std::vector<double>, 3> p{cvsf_parameters(fit, 0, sampling),
+                                             cvsf_parameters(fit, 1, sampling),
+                                             cvsf_parameters(fit, 2, sampling)};
+  std::vector<Point> x = sample_cvsf(cvsf, p[0], p[1], p[2]);
+  Point lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    if (!std::isfinite(x[n].x) || !std::isfinite(x[n].y) || !std::isfinite(x[n].z)) {
+      const std::size_t nu = p[0].size(), nv = p[1].size();
+      throw Error("fit: the CVSF returned a non-finite point at " +
+                  detail::material_point_text(p[0][n % nu], p[1][n / nu % nv], p[2][n / nu / nv]));
+    }
+    lo = glm::min(lo, x[n]), hi = glm::max(hi, x[n]);
+  }
+  for (int d = 0; d < 3; ++d)
+    if (closed[d]) detail::check_cvsf_closes(cvsf, p, d, glm::length(hi - lo));
   return fit.solve(std::move(x));
 }
 
