@@ -14,13 +14,10 @@
 
 namespace bsolid::io {
 
-using detail::lower_format_extension;
-
 namespace {
 
 void check_extension(const std::filesystem::path& p) {
-  const std::string e = lower_format_extension(p);
-  if (e != ".vtp" && e != ".obj" && e != ".bezier.vtu")
+  if (detail::pick_extension(p, fibre_output_extensions()).empty())
     throw Error(p.string() + ": unknown fibre output extension \"" + p.extension().string() +
                 "\" (use .vtp, .obj or .bezier.vtu)");
 }
@@ -88,7 +85,7 @@ void write_fibre_outputs(const std::vector<std::filesystem::path>& paths,
                          const MuscleFibres& fibres, const FibreOutputOptions& options) {
   check_fibre_output_paths(paths);
   write_all_atomically(paths, [&](std::size_t i, const std::filesystem::path& tmp) {
-    const std::string e = lower_format_extension(paths[i]);
+    const std::string e = detail::pick_extension(paths[i], fibre_output_extensions());
     if (e == ".vtp")
       detail::write_fibres_vtp(tmp, fibres, options);
     else if (e == ".bezier.vtu")

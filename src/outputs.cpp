@@ -1,37 +1,99 @@
+// The output formats (include/bsolid/io/outputs.hpp): one table, each format's extensions, what it
+// holds, how many regions it takes and its writer; the writers live with their adapters
+// (vtk_output.cpp, obj_output.cpp, solid_file.cpp) and write the path they are given directly.
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/outputs.hpp>
-#include <bsolid/io/solid_file.hpp>
 #include "path_util.hpp"
 
 #include "plugins.hpp"
 
 #include <algorithm>
-#include <cctype>
-#include <cstdio>
+#include <functional>
 
 namespace bsolid::io {
 
-using detail::lower_format_extension;
+namespace {
 
-std::vector<std::string> output_extensions() {
-  return {".vtu", ".bezier.vtu", ".vtp", ".obj", ".vts", ".json"};
+using Writer =
+    std::function<void(const std::filesystem::path&, const Regions&, const OutputOptions&)>;
+
+struct OutputPlugin {
+  OutputFormat format;
+  Writer write;
+  /// For a format with max_regions: what it holds, and where the other regions go instead, for
+  /// the message refusing a muscle of more regions.
+  std::string holds = {}, instead = {};
+};
+
+// Adding a format: one entry here and its writer (declared in plugins.hpp); docs/api.md.
+const std::vector<OutputPlugin>& plugins() {
+  static const std::vector<OutputPlugin> table = {
+      {.format = {.extensions = {".vtu"},
+                  .description = "volume mesh of hexahedra, sampled (MaterialCoordinates, "
+                                 "FibreDirection, JacobianDeterminant)",
+                  .sampled = true},
+       .write = detail::write_vtu},
+      {.format = {.extensions = {".bezier.vtu"},
+                  .description = "the solid exactly: one Bezier hexahedron per knot-span box"},
+       .write = detail::write_bezier_vtu},
+      {.format = {.extensions = {".vtp"},
+                  .description = "the boundary surface, sampled: triangles with normals",
+                  .sampled = true},
+       .write = detail::write_vtp},
+      {.format = {.extensions = {".obj"},
+                  .description = "the same boundary surface as OBJ text (single precision)",
+                  .sampled = true},
+       .write = detail::write_obj},
+      {.format = {.extensions = {".vts"},
+                  .description = "the control lattice as a structured grid (one region only)",
+                  .max_regions = 1},
+       .write = detail::write_vts,
+       .holds = "a .vts holds one control lattice",
+       .instead = "their lattices are in the .json; the meshes take them all"},
+      {.format = {.extensions = {".json"},
+                  .description = "the solid file: the exact solid, every region"},
+       .write = detail::write_solids_output},
+  };
+  return table;
 }
 
-OutputKind output_kind(const std::filesystem::path& path) {
-  const std::string e = lower_format_extension(path);
-  if (e == ".vtu") return OutputKind::VolumeMesh;
-  if (e == ".bezier.vtu") return OutputKind::BezierVolume;
-  if (e == ".vtp") return OutputKind::Surface;
-  if (e == ".obj") return OutputKind::SurfaceObj;
-  if (e == ".vts") return OutputKind::Lattice;
-  if (e == ".json") return OutputKind::SolidFile;
+// The table's entry for this path's extension; throws Error naming the path for an unknown one.
+const OutputPlugin& plugin_for(const std::filesystem::path& path) {
+  const std::string e = detail::pick_extension(path, output_extensions());
+  for (const auto& p : plugins())
+    if (std::find(p.format.extensions.begin(), p.format.extensions.end(), e) !=
+        p.format.extensions.end())
+      return p;
+  const std::vector<std::string> known = output_extensions();
+  std::string list;
+  for (std::size_t i = 0; i < known.size(); ++i)
+    list += (i == 0 ? "" : i + 1 < known.size() ? ", " : " or ") + known[i];
   throw Error(path.string() + ": unknown output extension \"" + path.extension().string() +
-              "\" (use .vtu, .bezier.vtu, .vtp, .obj, .vts or .json)");
+              "\" (use " + list + ")");
+}
+
+}  // namespace
+
+std::vector<OutputFormat> output_formats() {
+  std::vector<OutputFormat> formats;
+  for (const auto& p : plugins()) formats.push_back(p.format);
+  return formats;
+}
+
+std::vector<std::string> output_extensions() {
+  std::vector<std::string> all;
+  for (const auto& p : plugins())
+    all.insert(all.end(), p.format.extensions.begin(), p.format.extensions.end());
+  return all;
+}
+
+std::string output_kind(const std::filesystem::path& path) {
+  return plugin_for(path).format.extensions.front();
 }
 
 void check_output_paths(const std::vector<std::filesystem::path>& paths) {
   for (const auto& p : paths) {
-    output_kind(p);
+    plugin_for(p);
     check_writable(p);
   }
 }
@@ -39,11 +101,12 @@ void check_output_paths(const std::vector<std::filesystem::path>& paths) {
 void check_output_paths(const std::vector<std::filesystem::path>& paths, std::size_t regions) {
   check_output_paths(paths);
   if (regions == 0) throw Error("no solid to write");
-  for (const auto& p : paths)
-    if (regions > 1 && output_kind(p) == OutputKind::Lattice)
-      throw Error(p.string() + ": a .vts holds one control lattice, and this muscle has " +
-                  std::to_string(regions) +
-                  " regions (their lattices are in the .json; the meshes take them all)");
+  for (const auto& p : paths) {
+    const OutputPlugin& out = plugin_for(p);
+    if (out.format.max_regions != 0 && regions > out.format.max_regions)
+      throw Error(p.string() + ": " + out.holds + ", and this muscle has " +
+                  std::to_string(regions) + " regions (" + out.instead + ")");
+  }
 }
 
 std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOptions& options) {
@@ -57,42 +120,17 @@ std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOpti
 }
 
 namespace {
-// Writes `path`'s kind of output to `tmp`.
-void write_kind(const std::filesystem::path& path, const std::filesystem::path& tmp,
-                const Regions& regions, const OutputOptions& options) {
-  const OutputKind kind = output_kind(path);
+// Writes `path`'s format to `tmp`.
+void write_one(const std::filesystem::path& path, const std::filesystem::path& tmp,
+               const Regions& regions, const OutputOptions& options) {
+  const OutputPlugin& out = plugin_for(path);
   for (const auto& r : regions) {
     const auto res = output_resolution(r.solid, options);
     for (int d = 0; d < 3; ++d)
       if (res[d] < 2)
         throw Error(path.string() + ": resolution must be at least 2 in every direction");
   }
-  switch (kind) {
-    case OutputKind::VolumeMesh:
-      detail::write_vtu(tmp, regions, options);
-      break;
-    case OutputKind::BezierVolume:
-      detail::write_bezier_vtu(tmp, regions, options);
-      break;
-    case OutputKind::Surface:
-      detail::write_vtp(tmp, regions, options);
-      break;
-    case OutputKind::SurfaceObj:
-      detail::write_obj(tmp, regions, options);
-      break;
-    case OutputKind::Lattice:
-      detail::write_vts(tmp, regions.front().solid, options);
-      break;
-    case OutputKind::SolidFile: {
-      const std::string text =
-          solids_file_text(SolidsFile{options.units, options.name, options.source, regions});
-      std::FILE* fp = std::fopen(tmp.c_str(), "wb");
-      bool ok = fp && std::fwrite(text.data(), 1, text.size(), fp) == text.size();
-      if (fp && std::fclose(fp) != 0) ok = false;
-      if (!ok) throw Error(path.string() + ": cannot write the file");
-      break;
-    }
-  }
+  out.write(tmp, regions, options);
 }
 }  // namespace
 
@@ -110,7 +148,7 @@ void write_outputs(const std::vector<std::filesystem::path>& paths, const Region
                    const OutputOptions& options) {
   check_output_paths(paths, regions.size());
   write_all_atomically(paths, [&](std::size_t i, const std::filesystem::path& tmp) {
-    write_kind(paths[i], tmp, regions, options);
+    write_one(paths[i], tmp, regions, options);
   });
 }
 

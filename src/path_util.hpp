@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace bsolid::io::detail {
 
@@ -14,13 +15,26 @@ inline std::string lower_extension(const std::filesystem::path& p) {
   return e;
 }
 
-/// The extension that picks a format, in lower case: the last one, or the last two for a name of
-/// the exact Bezier kind ("soleus.bezier.vtu" -> ".bezier.vtu", against ".vtu" for a sampled mesh).
-inline std::string lower_format_extension(const std::filesystem::path& p) {
+/// The entry of `known` (extensions in lower case, some compound such as ".bezier.vtu") that a file
+/// name picks, any case: its last two extensions when they are one of `known`, else its last one.
+/// A name whose next-to-last extension starts a compound entry must match one in full, so that
+/// "a.bezier.vtp" is refused rather than taken for a ".vtp" ("soleus.v2.vtu" is a ".vtu").
+/// "" when none.
+inline std::string pick_extension(const std::filesystem::path& p,
+                                  const std::vector<std::string>& known) {
   std::string inner = p.stem().extension().string();
   std::transform(inner.begin(), inner.end(), inner.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  return inner == ".bezier" ? inner + lower_extension(p) : lower_extension(p);
+  const std::string last = lower_extension(p);
+  const auto is_known = [&](const std::string& e) {
+    return std::find(known.begin(), known.end(), e) != known.end();
+  };
+  if (!inner.empty() && is_known(inner + last)) return inner + last;
+  for (const auto& k : known)
+    if (!inner.empty() && k.size() > inner.size() && k.compare(0, inner.size(), inner) == 0 &&
+        k[inner.size()] == '.')
+      return "";
+  return !last.empty() && is_known(last) ? last : "";
 }
 
 }  // namespace bsolid::io::detail

@@ -1,5 +1,6 @@
 #pragma once
-// Private: the input plug-ins and output writers that fit_input.cpp and outputs.cpp dispatch to.
+// Private: the input plug-ins and output writers that fit_input.cpp and outputs.cpp dispatch to
+// (their tables).
 #include <bsolid/io/fibre_output.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/io/outputs.hpp>
@@ -27,8 +28,8 @@ void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& verti
 // a nested file's "inner"); `regions_path`, when given, receives the JSON path of "regions".
 SolidsFile read_solids_node(const Node& root, std::string* regions_path = nullptr);
 
-// Output writers: each writes `path` directly (the caller makes it atomic). The meshes take every
-// region, each sampled at output_resolution(its solid, options).
+// Output writers, the table of outputs.cpp: each writes `path` directly (the caller makes it
+// atomic). The meshes take every region, each sampled at output_resolution(its solid, options).
 void write_vtu(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options);
 // Exact: VTK_BEZIER_HEXAHEDRON cells, one per knot-span box of each region (bezier.hpp).
@@ -38,8 +39,12 @@ void write_vtp(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options);
 void write_obj(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options);
-void write_vts(const std::filesystem::path& path, const BSplineSolid& solid,
+// The first region's control lattice (the table gives .vts one region).
+void write_vts(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options);
+// The solid file (solid_file.cpp) of every region, with options' units, name and source.
+void write_solids_output(const std::filesystem::path& path, const Regions& regions,
+                         const OutputOptions& options);
 void write_fibres_vtp(const std::filesystem::path& path, const MuscleFibres& fibres,
                       const FibreOutputOptions& options);
 // Exact: VTK_BEZIER_CURVE cells, one per knot span of each fibre.

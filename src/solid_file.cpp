@@ -284,4 +284,14 @@ void write_solids(const std::filesystem::path& path, const SolidsFile& file) {
   write_text(path, solids_file_text(file));
 }
 
+void detail::write_solids_output(const std::filesystem::path& path, const Regions& regions,
+                                 const OutputOptions& options) {
+  const std::string text =
+      solids_file_text(SolidsFile{options.units, options.name, options.source, regions});
+  std::FILE* fp = std::fopen(path.c_str(), "wb");
+  bool ok = fp && std::fwrite(text.data(), 1, text.size(), fp) == text.size();
+  if (fp && std::fclose(fp) != 0) ok = false;
+  if (!ok) throw Error(path.string() + ": cannot write the file");
+}
+
 }  // namespace bsolid::io

@@ -334,10 +334,11 @@ void write_vtp(const std::filesystem::path& path, const Regions& regions,
   write_xml<vtkXMLPolyDataWriter>(path, poly, "surface");
 }
 
-void write_vts(const std::filesystem::path& path, const BSplineSolid& solid,
+void write_vts(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options) {
-  // The distinct control points only: a closed direction's wrapped copies would draw the lattice
-  // twice over the seam.
+  // One region (the format's max_regions); the distinct control points only: a closed direction's
+  // wrapped copies would draw the lattice twice over the seam.
+  const BSplineSolid& solid = regions.front().solid;
   const int m[3] = {solid.distinct(0), solid.distinct(1), solid.distinct(2)};
   std::vector<Point> q;
   vtkNew<vtkIntArray> index;

@@ -101,9 +101,10 @@ std::string head(const fs::path& p) {
 }  // namespace
 
 TEST(BezierOutput, ExtensionPicksTheKind) {
-  EXPECT_EQ(io::output_kind("a.vtu"), io::OutputKind::VolumeMesh);
-  EXPECT_EQ(io::output_kind("a.bezier.vtu"), io::OutputKind::BezierVolume);
-  EXPECT_EQ(io::output_kind("dir.bezier/A.Bezier.VTU"), io::OutputKind::BezierVolume);
+  EXPECT_EQ(io::output_kind("a.vtu"), ".vtu");
+  EXPECT_EQ(io::output_kind("soleus.v2.vtu"), ".vtu");
+  EXPECT_EQ(io::output_kind("a.bezier.vtu"), ".bezier.vtu");
+  EXPECT_EQ(io::output_kind("dir.bezier/A.Bezier.VTU"), ".bezier.vtu");
   // Only an unstructured grid holds Bezier cells: any other ".bezier.*" is refused, not taken as
   // the plain format.
   EXPECT_THROW(io::output_kind("a.bezier.vtp"), Error);

@@ -35,6 +35,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -362,6 +363,37 @@ TEST(Outputs, UnknownExtensionThrowsAndCreatesNothing) {
   EXPECT_THROW(bsolid::io::write_output(dir / "mesh.stl", spindle(), options()), bsolid::Error);
   EXPECT_THROW(bsolid::io::write_output(dir / "mesh", spindle(), options()), bsolid::Error);
   EXPECT_TRUE(listing(dir).empty());
+}
+
+// The table of formats is what --help, output_kind and the checks see: every extension listed
+// once, each format described, and the refusal of an unknown one naming them all.
+TEST(Outputs, TheTableOfFormatsIsWhatTheChecksKnow) {
+  const auto formats = bsolid::io::output_formats();
+  const auto extensions = bsolid::io::output_extensions();
+  EXPECT_EQ(extensions,
+            (std::vector<std::string>{".vtu", ".bezier.vtu", ".vtp", ".obj", ".vts", ".json"}));
+  std::vector<std::string> listed;
+  for (const auto& f : formats) {
+    ASSERT_FALSE(f.extensions.empty());
+    EXPECT_FALSE(f.description.empty()) << f.extensions.front();
+    for (const auto& e : f.extensions) {
+      listed.push_back(e);
+      EXPECT_EQ(bsolid::io::output_kind("x" + e), f.extensions.front());
+    }
+    // The sampled formats are the meshes of --resolution; a .vts holds one region.
+    const std::string name = f.extensions.front();
+    EXPECT_EQ(f.sampled, name == ".vtu" || name == ".vtp" || name == ".obj") << name;
+    EXPECT_EQ(f.max_regions, name == ".vts" ? 1u : 0u) << name;
+  }
+  EXPECT_EQ(listed, extensions);
+  try {
+    bsolid::io::output_kind("mesh.stl");
+    ADD_FAILURE() << "a .stl output was accepted";
+  } catch (const bsolid::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "mesh.stl: unknown output extension \".stl\" (use .vtu, .bezier.vtu, .vtp, .obj, "
+              ".vts or .json)");
+  }
 }
 
 TEST(Outputs, FailedWriteLeavesNoFileAndNoTemporary) {

@@ -28,7 +28,12 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("-o,--output", outputs,
-                 "outputs: a solid to .json .vtu .vtp .obj .vts; a mesh or fibres to .vtp .obj")
+                 "outputs: a solid to " +
+                     bsolid::tools::join(
+                         bsolid::io::deformed_extensions(bsolid::io::EmbeddedKind::Solid), " ") +
+                     "; a mesh or fibres to " +
+                     bsolid::tools::join(
+                         bsolid::io::deformed_extensions(bsolid::io::EmbeddedKind::Mesh), " "))
       ->required()
       ->allow_extra_args(false);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");

@@ -21,10 +21,25 @@
 
 namespace {
 
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
+using bsolid::tools::join;
+
+// The output formats, one line each, from the library's table (after the options in --help).
+std::string output_formats_footer() {
+  std::string text = "Output formats (-o), by extension:";
+  for (const auto& f : bsolid::io::output_formats()) {
+    std::string name = join(f.extensions, " ");
+    name.resize(std::max<std::size_t>(name.size(), 12), ' ');
+    text += "\n  " + name + " " + f.description;
+  }
+  return text;
+}
+
+// The extensions --resolution applies to, from the table (".vtu/.vtp/.obj").
+std::string sampled_extensions() {
+  std::vector<std::string> sampled;
+  for (const auto& f : bsolid::io::output_formats())
+    if (f.sampled) sampled.insert(sampled.end(), f.extensions.begin(), f.extensions.end());
+  return join(sampled, "/");
 }
 
 }  // namespace
@@ -64,8 +79,9 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_option("--control", control, "distinct control points per direction nu,nv,nw");
   app.add_option("--degree", degree, "degree per direction pu,pv,pw");
-  app.add_option("--resolution", resolution,
-                 "mesh samples per direction for .vtu/.vtp/.obj (default: 4 per knot span)");
+  app.add_option(
+      "--resolution", resolution,
+      "mesh samples per direction for " + sampled_extensions() + " (default: 4 per knot span)");
   app.add_option("--smoothing", smoothing,
                  "contours: smoothing of the profile curves along w, 0 = interpolate (see docs)")
       ->check(bsolid::tools::check_non_negative);
@@ -117,6 +133,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-untangle", no_untangle,
                "keep a fit whose fold certificate finds a fold as it is (by default control points "
                "move as little as possible until no fold is proven; the notes say how far)");
+  app.footer(output_formats_footer());
   app.set_version_flag("--version", std::string("bsfit ") + BSOLID_VERSION);
   if (const auto code = tools::parse_command_line(app, argc, argv, "bsfit")) return *code;
 

@@ -4,6 +4,7 @@
 #include "osim_options.hpp"
 
 #include <bsolid/errors.hpp>
+#include <bsolid/io/outputs.hpp>
 #include <bsolid/view/display.hpp>
 #include <bsolid/view/sketch.hpp>
 
@@ -54,8 +55,9 @@ int main(int argc, char** argv) {
   app.add_option("--record", record, "record the session's events to this file");
   app.add_option("--screenshot", shot, "PNG of the window at the end");
   app.add_option("--log", log, "write the pick log (also on stderr) to this file");
-  app.add_option("--solid", solid,
-                 "write the last fitted solid at the end (.json .vtu .vtp .obj .vts)");
+  app.add_option(
+      "--solid", solid,
+      "write the last fitted solid at the end (" + tools::join(io::output_extensions(), " ") + ")");
   app.set_version_flag("--version", std::string("bssketch ") + BSOLID_VERSION);
   if (const auto code = tools::parse_command_line(app, argc, argv, "bssketch")) return *code;
 

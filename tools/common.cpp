@@ -124,6 +124,12 @@ std::vector<std::string> split_names(const std::string& text) {
   return names;
 }
 
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size(); ++i) s += (i ? separator : "") + items[i];
+  return s;
+}
+
 std::array<int, 2> parse_size(const std::string& text) {
   const std::vector<double> wh = parse_numbers(text, 2, "--size", "W,H in pixels");
   for (double x : wh)

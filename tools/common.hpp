@@ -43,6 +43,9 @@ std::array<int, 2> parse_size(const std::string& text);
 /// "A,B,C" as names (empty parts skipped), e.g. --bodies tibia_r,calcn_r.
 std::vector<std::string> split_names(const std::string& text);
 
+/// `items` joined by `separator` (for --help lists: join(io::output_extensions(), " ")).
+std::string join(const std::vector<std::string>& items, const std::string& separator);
+
 /// Exit codes shared by the tools (README.md, docs/tools.md): 0 success, 1 bad data or a failed
 /// run, 2 a usage error (an unknown option, a missing argument, a malformed option value).
 inline constexpr int kExitData = 1;

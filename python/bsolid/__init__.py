@@ -79,8 +79,9 @@ def _solid_init(self, knots, degrees, closed, control_points, units: str = "mm")
 
 
 def _solid_write(self, *paths: str | os.PathLike, resolution: Sequence[int] | None = None) -> None:
-    """Writes the solid to every path by extension (.vtu .bezier.vtu .vtp .obj .vts .json), all of
-    them or none (docs/formats/outputs.md). ``resolution``: samples per direction of the meshes."""
+    """Writes the solid to every path by extension (``output_extensions()``: .vtu .bezier.vtu .vtp
+    .obj .vts .json), all of them or none (docs/formats/outputs.md). ``resolution``: samples per
+    direction of the meshes."""
     write(paths, [self], resolution=resolution, units=self.units, name=self.name,
           source=self.source)
 

@@ -679,7 +679,7 @@ default).)")
       },
       "paths"_a, "solids"_a, "resolution"_a, "units"_a, "name"_a, "source"_a);
   m.def("output_extensions", &io::output_extensions,
-        "The extensions Solid.write understands (.vtu .bezier.vtu .vtp .obj .vts .json).");
+        "The extensions Solid.write understands, from the library's table of output formats.");
   m.def("input_types", &io::input_types, "The JSON input types bsolid.fit understands.");
   m.def("volume_extensions", &io::volume_extensions);
   m.def("mesh_extensions", &io::mesh_extensions);

@@ -1,16 +1,12 @@
 #pragma once
-// Outputs of a fitted solid, chosen by file extension (docs/formats/outputs.md):
-//   .vtu   hexahedral volume mesh sampled at a resolution, with point data MaterialCoordinates,
-//          FibreDirection (unit dx/dw) and JacobianDeterminant; binary, compressed
-//   .bezier.vtu  the solid exactly, as VTK_BEZIER_HEXAHEDRON cells (one per knot-span box) with
-//          cell data HigherOrderDegrees and Region, point data MaterialCoordinates
-//   .vtp   boundary surface with normals (faces that are neither closed nor collapsed)
-//   .obj   the same surface through OpenMesh
-//   .vts   the control lattice as a structured grid
-//   .json  the solid file
+// Outputs of a fitted solid, chosen by file extension. The formats are the table in
+// src/outputs.cpp: output_formats() lists them with what each holds (e.g. .vtu sampled volume mesh,
+// .bezier.vtu the exact Bezier cells, .vtp and .obj the boundary surface, .vts the control lattice,
+// .json the solid file); docs/formats/outputs.md describes the files.
 // A muscle of several regions (several solids) goes into each output whole: the meshes hold every
 // region's cells with a cell array Region (the region's index) and field data RegionNames; the
-// solid file takes its multi-region form. A .vts holds one structured grid, so it takes one region.
+// solid file takes its multi-region form. A format may hold fewer (OutputFormat::max_regions: a
+// .vts is one structured grid, so it takes one region).
 #include <bsolid/activation.hpp>
 #include <bsolid/io/named_solid.hpp>
 #include <bsolid/solid.hpp>
@@ -24,7 +20,19 @@
 
 namespace bsolid::io {
 
-enum class OutputKind { VolumeMesh, BezierVolume, Surface, SurfaceObj, Lattice, SolidFile };
+/// One output format as the table in src/outputs.cpp lists it: what --help and the checks before
+/// any work know of it.
+struct OutputFormat {
+  /// In lower case, the first naming the format (".bezier.vtu"); a file name ending in one of them
+  /// (any case) picks it.
+  std::vector<std::string> extensions;
+  std::string description;      ///< what the file holds, one line for --help
+  std::size_t max_regions = 0;  ///< the most regions one file holds; 0: any number
+  bool sampled = false;         ///< sampled at OutputOptions::resolution (the others are exact)
+};
+
+/// The formats write_outputs writes, in the table's order.
+std::vector<OutputFormat> output_formats();
 
 /// Extra point data of the .vtu volume mesh: a named scalar at (region index, material point).
 struct PointField {
@@ -39,20 +47,23 @@ inline PointField activation_point_field(std::vector<ScalarField> per_region) {
 }
 
 struct OutputOptions {
-  /// Samples per direction for meshes; by default 4 per knot span (+1 on open directions).
+  /// Samples per direction for the sampled formats (OutputFormat::sampled); by default 4 per knot
+  /// span (+1 on open directions).
   std::optional<std::array<int, 3>> resolution;
   std::string units = "mm";
   std::string name;
   std::string source;
-  /// Extra point data of the .vtu (e.g. activation_point_field); none by default.
+  /// Extra point data of the .vtu (e.g. activation_point_field); none by default. The other
+  /// formats have no use for it.
   std::vector<PointField> point_fields{};
 };
 
-/// The kind written for this path's extension; throws Error naming the path for an unknown one.
-OutputKind output_kind(const std::filesystem::path& path);
+/// The format written for this path's extension, by its name (its first extension: ".vtu",
+/// ".bezier.vtu", ...); throws Error naming the path for an unknown one.
+std::string output_kind(const std::filesystem::path& path);
 
 /// Checks before any work that every output has a known extension and a writable folder, and,
-/// when the region count is known, that it fits every output (a .vts takes one region).
+/// when the region count is known, that it fits every output (OutputFormat::max_regions).
 void check_output_paths(const std::vector<std::filesystem::path>& paths);
 void check_output_paths(const std::vector<std::filesystem::path>& paths, std::size_t regions);
 
@@ -74,7 +85,7 @@ void write_outputs(const std::vector<std::filesystem::path>& paths, const BSplin
 void write_outputs(const std::vector<std::filesystem::path>& paths, const Regions& regions,
                    const OutputOptions& options = {});
 
-/// The extensions write_output understands, for --help.
+/// The extensions write_output understands (every format's), for --help.
 std::vector<std::string> output_extensions();
 
 }  // namespace bsolid::io
