@@ -1,5 +1,6 @@
-// Fibre polylines (include/bsolid/io/fibre_output.hpp): .vtp through VTK (vtk_output.cpp), .obj
-// written here as text, since OpenMesh keeps surfaces and has no polylines.
+// Fibre polylines (include/bsolid/io/fibre_output.hpp), a table of formats as for the solid's
+// outputs: .vtp and .bezier.vtu through VTK (vtk_output.cpp), .obj written here as text, since
+// OpenMesh keeps surfaces and has no polylines.
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fibre_output.hpp>
 #include "path_util.hpp"
@@ -9,18 +10,15 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace bsolid::io {
 
 namespace {
-
-void check_extension(const std::filesystem::path& p) {
-  if (detail::pick_extension(p, fibre_output_extensions()).empty())
-    throw Error(p.string() + ": unknown fibre output extension \"" + p.extension().string() +
-                "\" (use .vtp, .obj or .bezier.vtu)");
-}
 
 // One group per region; "v" lines then the fibre's "l" line, with its data in a comment before it.
 void write_obj_lines(const std::filesystem::path& path, const MuscleFibres& fibres,
@@ -68,15 +66,44 @@ void write_obj_lines(const std::filesystem::path& path, const MuscleFibres& fibr
   if (!ok) throw Error(path.string() + ": cannot write the fibres");
 }
 
+using Writer = std::function<void(const std::filesystem::path&, const MuscleFibres&,
+                                  const FibreOutputOptions&)>;
+
+// The fibre formats, as outputs.cpp's table is for the solid: adding one is an entry here and its
+// writer.
+const std::vector<std::pair<std::string, Writer>>& plugins() {
+  static const std::vector<std::pair<std::string, Writer>> table = {
+      {".vtp", detail::write_fibres_vtp},
+      {".obj", write_obj_lines},
+      {".bezier.vtu", detail::write_fibres_bezier_vtu},
+  };
+  return table;
+}
+
+// The writer of this path's extension; throws Error naming the path for an unknown one.
+const Writer& writer_for(const std::filesystem::path& p) {
+  const std::string e = detail::pick_extension(p, fibre_output_extensions());
+  for (const auto& [extension, write] : plugins())
+    if (extension == e) return write;
+  const std::vector<std::string> known = fibre_output_extensions();
+  std::string list;
+  for (std::size_t i = 0; i < known.size(); ++i)
+    list += (i == 0 ? "" : i + 1 < known.size() ? ", " : " or ") + known[i];
+  throw Error(p.string() + ": unknown fibre output extension \"" + p.extension().string() +
+              "\" (use " + list + ")");
+}
+
 }  // namespace
 
 std::vector<std::string> fibre_output_extensions() {
-  return {".vtp", ".obj", ".bezier.vtu"};
+  std::vector<std::string> all;
+  for (const auto& [extension, write] : plugins()) all.push_back(extension);
+  return all;
 }
 
 void check_fibre_output_paths(const std::vector<std::filesystem::path>& paths) {
   for (const auto& p : paths) {
-    check_extension(p);
+    writer_for(p);
     check_writable(p);
   }
 }
@@ -85,13 +112,7 @@ void write_fibre_outputs(const std::vector<std::filesystem::path>& paths,
                          const MuscleFibres& fibres, const FibreOutputOptions& options) {
   check_fibre_output_paths(paths);
   write_all_atomically(paths, [&](std::size_t i, const std::filesystem::path& tmp) {
-    const std::string e = detail::pick_extension(paths[i], fibre_output_extensions());
-    if (e == ".vtp")
-      detail::write_fibres_vtp(tmp, fibres, options);
-    else if (e == ".bezier.vtu")
-      detail::write_fibres_bezier_vtu(tmp, fibres, options);
-    else
-      write_obj_lines(tmp, fibres, options);
+    writer_for(paths[i])(tmp, fibres, options);
   });
 }
 

@@ -23,6 +23,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using namespace bsolid;
@@ -152,6 +153,25 @@ TEST(FibreOutput, ObjPolylinesByRegion) {
   EXPECT_EQ(vertices, 37u * 9);
   EXPECT_TRUE(consecutive);
   EXPECT_EQ(groups, (std::vector<std::string>{"left", "right_side"}));  // one name, no spaces
+}
+
+// The table of fibre formats is what the check knows: its extensions, and the refusal naming them.
+TEST(FibreOutput, TheTableOfFormatsIsWhatTheCheckKnows) {
+  EXPECT_EQ(io::fibre_output_extensions(),
+            (std::vector<std::string>{".vtp", ".obj", ".bezier.vtu"}));
+  const fs::path dir = folder();
+  EXPECT_NO_THROW(
+      io::check_fibre_output_paths({dir / "a.VTP", dir / "a.obj", dir / "A.Bezier.vtu"}));
+  for (const char* bad : {"a.vtu", "a.bezier.vtp", "a"}) {
+    try {
+      io::check_fibre_output_paths({bad});
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), std::string(bad) + ": unknown fibre output extension \"" +
+                                           fs::path(bad).extension().string() +
+                                           "\" (use .vtp, .obj or .bezier.vtu)");
+    }
+  }
 }
 
 TEST(FibreOutput, RefusalsLeaveNothing) {
