@@ -98,15 +98,21 @@ void check_output_paths(const std::vector<std::filesystem::path>& paths) {
   }
 }
 
+namespace {
+// The region count against the format's limit.
+void check_regions(const std::filesystem::path& path, std::size_t regions) {
+  if (regions == 0) throw Error("no solid to write");
+  const OutputPlugin& out = plugin_for(path);
+  if (out.format.max_regions != 0 && regions > out.format.max_regions)
+    throw Error(path.string() + ": " + out.holds + ", and this muscle has " +
+                std::to_string(regions) + " regions (" + out.instead + ")");
+}
+}  // namespace
+
 void check_output_paths(const std::vector<std::filesystem::path>& paths, std::size_t regions) {
   check_output_paths(paths);
   if (regions == 0) throw Error("no solid to write");
-  for (const auto& p : paths) {
-    const OutputPlugin& out = plugin_for(p);
-    if (out.format.max_regions != 0 && regions > out.format.max_regions)
-      throw Error(p.string() + ": " + out.holds + ", and this muscle has " +
-                  std::to_string(regions) + " regions (" + out.instead + ")");
-  }
+  for (const auto& p : paths) check_regions(p, regions);
 }
 
 std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOptions& options) {
@@ -133,6 +139,12 @@ void write_one(const std::filesystem::path& path, const std::filesystem::path& t
   out.write(tmp, regions, options);
 }
 }  // namespace
+
+void write_output_to(const std::filesystem::path& to, const std::filesystem::path& path,
+                     const Regions& regions, const OutputOptions& options) {
+  check_regions(path, regions.size());
+  write_one(path, to, regions, options);
+}
 
 void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
                   const OutputOptions& options) {

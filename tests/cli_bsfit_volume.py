@@ -85,6 +85,15 @@ check(abs(again.get("volume", 0) - s.get("volume", 1)) < 1e-2 * s.get("volume", 
       f"refit of the saved contours: {again.get('volume')} vs {s.get('volume')}")
 leftovers = [f for f in os.listdir(w) if ".tmp" in f]
 check(not leftovers, f"no temporaries left: {leftovers}")
+# With --save-contours the outputs are staged with the contours file: a .bezier.vtu is still the
+# exact Bezier cells (XML version 2.2, HigherOrderDegrees), not a sampled mesh (it was, when its
+# temporary's name "x.bezier.tmpN.vtu" picked the format).
+exact_vtu = os.path.join(w, "leg.bezier.vtu")
+run(a, "bsfit", vol, "--label", "1", "-o", exact_vtu, "--save-contours", os.path.join(w, "c2.json"), "-q")
+with open(exact_vtu, "rb") as f:
+    whole = f.read()
+check(b'version="2.2"' in whole[:300] and b'Name="HigherOrderDegrees"' in whole,
+      f"a .bezier.vtu staged with --save-contours holds Bezier cells: {whole[:300]!r}")
 
 # The text summary has the fidelity and source lines.
 code, out, _ = run(a, "bsfit", vol, "--label", "1", "-o", os.path.join(w, "t.json"), "--slice-axis", "k")

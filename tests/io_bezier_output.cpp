@@ -302,3 +302,26 @@ TEST(BezierOutput, BadPathsWriteNothing) {
     EXPECT_NE(std::string(e.what()).find(".bezier.vtu"), std::string::npos) << e.what();
   }
 }
+
+// A caller staging its own files (bsfit --save-contours) writes each output into a temporary whose
+// name keeps only the last extension: write_output_to takes the format from the target's name.
+TEST(BezierOutput, WriteOutputToTakesTheFormatFromTheTarget) {
+  const fs::path dir = folder();
+  const io::Regions regions{{"", wobbly()}};
+  const fs::path tmp = dir / "m.bezier.tmp42.vtu";
+  io::write_output_to(tmp, dir / "m.bezier.vtu", regions);
+  EXPECT_NE(head(tmp).find("version=\"2.2\""), std::string::npos) << head(tmp);
+  const auto grid = read(tmp);
+  ASSERT_TRUE(grid);
+  EXPECT_EQ(grid->GetCellType(0), VTK_BEZIER_HEXAHEDRON);
+  // The target's limits hold: a .vts takes one region, whatever the temporary is called.
+  try {
+    io::write_output_to(dir / "l.tmp1.vts", dir / "l.vts", {{"a", wobbly()}, {"b", wobbly()}});
+    ADD_FAILURE() << "a .vts of two regions was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("l.vts: a .vts holds one control lattice"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "l.tmp1.vts"));
+}

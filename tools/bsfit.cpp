@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
       targets.push_back(save_contours);
       io::write_all_atomically(targets, [&](std::size_t i, const std::filesystem::path& tmp) {
         if (i < paths.size())
-          io::write_outputs({tmp}, fit.regions, out_options);
+          io::write_output_to(tmp, paths[i], fit.regions, out_options);
         else
           io::write_contours_file(tmp, fit.contours, fit.report.units, fit.report.name,
                                   "bsfit " + std::filesystem::path(input).filename().string());

@@ -70,6 +70,13 @@ void check_output_paths(const std::vector<std::filesystem::path>& paths, std::si
 /// The mesh resolution used for `solid` under `options`.
 std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOptions& options);
 
+/// Writes the format that `path`'s name picks into the file `to`, directly (not atomically), with
+/// the checks of write_outputs but for the folder: for a caller that stages files of its own with
+/// the outputs through write_all_atomically (bsfit's --save-contours), whose temporaries keep only
+/// the last extension ("a.bezier.tmp123.vtu" would be taken for a sampled .vtu).
+void write_output_to(const std::filesystem::path& to, const std::filesystem::path& path,
+                     const Regions& regions, const OutputOptions& options = {});
+
 /// Writes one output atomically (temporary file, then rename).
 void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
                   const OutputOptions& options = {});
