@@ -152,6 +152,250 @@ nlohmann::json moment_arms(const io::SolidsFile& f, const std::string& model_fil
   return j;
 }
 
+// The command line as CLI11 fills it.
+struct Arguments {
+  std::string input, seeds = "sobol", line;
+  double density = 1.056, tension = 60;
+  std::optional<double> sarcomere;
+  std::size_t fibres = 200;
+  std::uint64_t seed = 0;
+  bool as_json = false, arch = false;
+  std::string osim, osim_bodies, solid_frame;
+  std::vector<std::string> osim_coordinates, moment_arm;
+  int sweep = 0;
+};
+
+void add_options(CLI::App& app, Arguments& a) {
+  app.add_option("solid", a.input, "solid file (.json, format \"bsolid\")")
+      ->required()
+      ->check(CLI::ExistingFile);
+  // Upper bounds well above any tissue (bone ~2 g/cm^3) keep the mass and force finite.
+  app.add_option("--density", a.density,
+                 "density in g/cm^3 (default 1.056, skeletal muscle; at most 100)")
+      ->check(tools::check_positive_at_most(100));
+  app.add_flag("--json", a.as_json, "print one JSON object instead of text");
+  app.add_flag("--architecture", a.arch,
+               "measure fibre length, pennation, PCSA and force on fibres traced in the solid");
+  app.add_option("--fibres", a.fibres,
+                 "architecture: fibres to trace in the whole muscle (default 200)")
+      ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
+  app.add_option("--seeds", a.seeds, "architecture: seed points sobol (default), random or grid")
+      ->check(CLI::IsMember({"sobol", "random", "grid"}));
+  app.add_option("--seed", a.seed, "architecture: random generator seed; for sobol a digital shift")
+      ->check(tools::check_whole_non_negative);
+  app.add_option("--line-of-action", a.line,
+                 "architecture: direction X,Y,Z of the line of action (default: the principal "
+                 "long axis of inertia)");
+  app.add_option("--specific-tension", a.tension,
+                 "architecture: specific tension in N/cm^2 (default 60; at most 1000)")
+      ->check(tools::check_positive_at_most(1000));
+  app.add_option("--sarcomere-length", a.sarcomere,
+                 "architecture: measured sarcomere length in um; normalises fibre length to "
+                 "2.7 um (optimal fibre length)")
+      ->check(tools::check_positive);
+  app.add_option("--moment-arm", a.moment_arm,
+                 "moment arm -dL/dq (m) about this coordinate of --osim of the line of action "
+                 "through the cross-sections' centroids; repeatable");
+  app.add_option("--osim", a.osim, "moment arm: the OpenSim model (.osim)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--bodies", a.osim_bodies,
+                 "moment arm: ORIGIN,INSERTION bodies (the insertion section moves with the "
+                 "insertion body, the others with the origin body)");
+  app.add_option("--solid-frame", a.solid_frame,
+                 "moment arm: the body whose frame holds the solid (default: the origin body)");
+  app.add_option("--coordinate", a.osim_coordinates,
+                 "moment arm: NAME=VALUE (degrees or metres) of the pose the solid is in; "
+                 "repeatable");
+  app.add_option("--sweep", a.sweep, "moment arm: also at N values over the coordinate's range")
+      ->check(CLI::Range(2, 10000));
+  app.set_version_flag("--version", std::string("bsinfo ") + BSOLID_VERSION);
+}
+
+// The measures of every region and of the muscle whole.
+struct MuscleMeasures {
+  std::vector<Measures> parts;
+  Measures whole;
+  bool single = true;  ///< one unnamed region: no per-region lines
+};
+
+MuscleMeasures measure_muscle(const io::SolidsFile& f, double density_per_unit3) {
+  MuscleMeasures m;
+  for (const auto& r : f.regions) m.parts.push_back(measure(r.solid, density_per_unit3));
+  m.single = f.regions.size() == 1 && f.regions[0].name.empty();
+  m.whole = m.parts[0];
+  if (m.parts.size() > 1) {
+    std::vector<MassProperties> mp;
+    for (const auto& p : m.parts) {
+      mp.push_back(p.mass);
+      m.whole.lo = glm::min(m.whole.lo, p.lo), m.whole.hi = glm::max(m.whole.hi, p.hi);
+    }
+    m.whole.mass = combine_mass_properties(mp);
+    std::vector<FoldCertificate> certs;
+    for (const auto& p : m.parts) certs.push_back(p.J);
+    m.whole.J = tools::combine_certificates(certs);
+  }
+  return m;
+}
+
+// --architecture: fibres traced in every region and the architecture of each (the last entry the
+// whole muscle's).
+struct MuscleArchitecture {
+  MuscleFibres sampled;
+  std::vector<Architecture> archs;
+};
+
+MuscleArchitecture trace_architecture(const io::SolidsFile& f, const Arguments& a, double cm) {
+  io::require_volume(f, a.input, "the architecture");
+  FibreSampling fs;
+  fs.count = a.fibres;
+  fs.seeds = a.seeds == "sobol"    ? SeedKind::Sobol
+             : a.seeds == "random" ? SeedKind::Random
+                                   : SeedKind::Grid;
+  fs.seed = a.seed;
+  fs.samples = 16;  // the measures use the exact curves; the samples are only for display
+  if (!a.line.empty()) fs.line_of_action = tools::parse_direction(a.line);
+  std::vector<const BSplineSolid*> solids;
+  for (const auto& r : f.regions) solids.push_back(&r.solid);
+  MuscleArchitecture m{sample_muscle_fibres(solids, fs), {}};
+  ArchitectureParameters ap;
+  ap.specific_tension = a.tension * cm * cm;  // N per unit^2
+  ap.sarcomere_length = a.sarcomere;
+  m.archs = architectures(m.sampled, ap);
+  return m;
+}
+
+// --moment-arm with the options it needs; nothing without it.
+std::optional<nlohmann::json> line_of_action(const io::SolidsFile& f, const Arguments& a) {
+  if (!a.moment_arm.empty()) {
+    if (a.osim.empty()) throw Error("--moment-arm needs --osim MODEL and --bodies");
+    return moment_arms(f, a.osim, a.osim_bodies, a.solid_frame, a.osim_coordinates, a.moment_arm,
+                       a.sweep);
+  }
+  if (!a.osim.empty() || !a.osim_bodies.empty())
+    throw Error("--osim and --bodies go with --moment-arm");
+  return std::nullopt;
+}
+
+// Everything bsinfo found, for the two reports.
+struct Findings {
+  const io::SolidsFile& file;
+  double cm;  ///< the file's length unit in cm
+  const MuscleMeasures& measures;
+  const std::optional<MuscleArchitecture>& architecture;
+  const std::optional<nlohmann::json>& arms;
+};
+
+// The report as one JSON object (--json).
+nlohmann::json info_json(const Arguments& a, const Findings& found) {
+  const io::SolidsFile& f = found.file;
+  const MuscleMeasures& m = found.measures;
+  nlohmann::json j = measures_json(m.whole);
+  if (found.arms) j["line_of_action"] = *found.arms;
+  j["units"] = f.units;
+  j["mass_units"] = "g";
+  j["density"] = a.density;
+  if (!f.name.empty()) j["name"] = f.name;
+  if (f.regions.size() == 1) {
+    const BSplineSolid& s = f.regions[0].solid;
+    j["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
+    j["degree"] = {s.degree(0), s.degree(1), s.degree(2)};
+  }
+  if (!m.single) {
+    j["regions"] = nlohmann::json::array();
+    for (std::size_t r = 0; r < f.regions.size(); ++r) {
+      nlohmann::json rj = measures_json(m.parts[r]);
+      const BSplineSolid& s = f.regions[r].solid;
+      rj["name"] = f.regions[r].name;
+      rj["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
+      rj["degree"] = {s.degree(0), s.degree(1), s.degree(2)};
+      j["regions"].push_back(rj);
+    }
+  }
+  if (found.architecture) {
+    const ArchitectureUnits au{f.units, found.cm / 100, a.tension};
+    const auto& [sampled, archs] = *found.architecture;
+    nlohmann::json arch = architecture_json(archs.back(), au);
+    const Vector& l = sampled.line_of_action;
+    arch["line_of_action"] = {l.x, l.y, l.z};
+    arch["line_of_action_from"] = sampled.principal_axis ? "principal long axis" : "given";
+    arch["seeds"] = a.seeds;
+    arch["specific_tension"] = a.tension;
+    arch["units"] = {
+        {"length", f.units}, {"area", f.units + "^2"},       {"volume", f.units + "^3"},
+        {"force", "N"},      {"specific_tension", "N/cm^2"}, {"opensim", "N, m, rad"}};
+    if (!m.single) {
+      arch["regions"] = nlohmann::json::array();
+      for (std::size_t r = 0; r < f.regions.size(); ++r) {
+        nlohmann::json rj = architecture_json(archs[r], au);
+        rj["name"] = f.regions[r].name;
+        arch["regions"].push_back(rj);
+      }
+    }
+    j["architecture"] = arch;
+  }
+  return j;
+}
+
+// The report as text.
+void print_info(const Arguments& a, const Findings& found) {
+  const io::SolidsFile& f = found.file;
+  const MuscleMeasures& m = found.measures;
+  const char* u = f.units.c_str();
+  const double V = std::abs(m.whole.mass.volume);
+  std::printf("solid       %s%s%s\n", a.input.c_str(), f.name.empty() ? "" : " ", f.name.c_str());
+  if (f.regions.size() == 1) {
+    const BSplineSolid& s = f.regions[0].solid;
+    std::printf("control     %d x %d x %d distinct, degree %d, %d, %d\n", s.distinct(0),
+                s.distinct(1), s.distinct(2), s.degree(0), s.degree(1), s.degree(2));
+  } else {
+    std::printf("regions     %zu (whole muscle below, then each region)\n", f.regions.size());
+  }
+  std::printf("volume      %.6g %s^3 (%.6g cm^3)\n", V, u, V * (found.cm * found.cm * found.cm));
+  std::printf("mass        %.6g g at %.4g g/cm^3\n", m.whole.mass.mass, a.density);
+  std::printf("centroid    %.6g %.6g %.6g %s\n", m.whole.mass.centroid.x, m.whole.mass.centroid.y,
+              m.whole.mass.centroid.z, u);
+  std::printf("bbox        %.6g %.6g %.6g .. %.6g %.6g %.6g %s\n", m.whole.lo.x, m.whole.lo.y,
+              m.whole.lo.z, m.whole.hi.x, m.whole.hi.y, m.whole.hi.z, u);
+  std::printf("det J       %s%s\n",
+              m.single ? "" : "all regions: ", tools::fold_line(m.whole.J, f.units).c_str());
+  if (!m.single)
+    for (std::size_t r = 0; r < f.regions.size(); ++r) {
+      const BSplineSolid& s = f.regions[r].solid;
+      std::printf(
+          "region      %s: control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3, "
+          "mass %.6g g\n              %s\n",
+          f.regions[r].name.c_str(), s.distinct(0), s.distinct(1), s.distinct(2), s.degree(0),
+          s.degree(1), s.degree(2), std::abs(m.parts[r].mass.volume), u, m.parts[r].mass.mass,
+          tools::fold_line(m.parts[r].J, f.units).c_str());
+    }
+  if (found.architecture) {
+    const ArchitectureUnits au{f.units, found.cm / 100, a.tension};
+    const auto& [sampled, archs] = *found.architecture;
+    const Vector& l = sampled.line_of_action;
+    std::printf("architecture %zu fibres (%s seeds); line of action %.4g %.4g %.4g (%s)\n",
+                archs.back().fibres, a.seeds.c_str(), l.x, l.y, l.z,
+                sampled.principal_axis ? "principal long axis" : "given");
+    print_architecture(archs.back(), au, "");
+    if (!m.single)
+      for (std::size_t r = 0; r < f.regions.size(); ++r) {
+        std::printf("region      %s: %zu fibres\n", f.regions[r].name.c_str(), archs[r].fibres);
+        print_architecture(archs[r], au, "  ");
+      }
+  }
+  if (const auto& arms = found.arms) {
+    std::printf("line of action %d cross-section centroids on %s (%s): %.6g m long\n",
+                (*arms)["sections"].get<int>(), a.osim_bodies.c_str(), a.osim.c_str(),
+                (*arms)["length"].get<double>());
+    for (const auto& c : a.moment_arm) {
+      std::printf("moment arm  about %s: %.6g m (-dL/dq)\n", c.c_str(),
+                  (*arms)["moment_arm"][c].get<double>());
+      if (arms->contains("sweep"))
+        for (const auto& row : (*arms)["sweep"][c])
+          std::printf("            at %.6g: %.6g m\n", row[0].get<double>(), row[1].get<double>());
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -159,209 +403,22 @@ int main(int argc, char** argv) {
       "bsinfo: measures of a B-spline solid file: volume, mass, centroid, bounding box,\n"
       "det J range (fold detection); with --architecture, fibre length, pennation angle,\n"
       "PCSA and maximum isometric force. Example: bsinfo soleus.json --architecture --json"};
-  std::string input, seeds = "sobol", line;
-  double density = 1.056, tension = 60;
-  std::optional<double> sarcomere;
-  std::size_t fibres = 200;
-  std::uint64_t seed = 0;
-  bool as_json = false, arch = false;
-  app.add_option("solid", input, "solid file (.json, format \"bsolid\")")
-      ->required()
-      ->check(CLI::ExistingFile);
-  // Upper bounds well above any tissue (bone ~2 g/cm^3) keep the mass and force finite.
-  app.add_option("--density", density,
-                 "density in g/cm^3 (default 1.056, skeletal muscle; at most 100)")
-      ->check(tools::check_positive_at_most(100));
-  app.add_flag("--json", as_json, "print one JSON object instead of text");
-  app.add_flag("--architecture", arch,
-               "measure fibre length, pennation, PCSA and force on fibres traced in the solid");
-  app.add_option("--fibres", fibres,
-                 "architecture: fibres to trace in the whole muscle (default 200)")
-      ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
-  app.add_option("--seeds", seeds, "architecture: seed points sobol (default), random or grid")
-      ->check(CLI::IsMember({"sobol", "random", "grid"}));
-  app.add_option("--seed", seed, "architecture: random generator seed; for sobol a digital shift")
-      ->check(tools::check_whole_non_negative);
-  app.add_option("--line-of-action", line,
-                 "architecture: direction X,Y,Z of the line of action (default: the principal "
-                 "long axis of inertia)");
-  app.add_option("--specific-tension", tension,
-                 "architecture: specific tension in N/cm^2 (default 60; at most 1000)")
-      ->check(tools::check_positive_at_most(1000));
-  app.add_option("--sarcomere-length", sarcomere,
-                 "architecture: measured sarcomere length in um; normalises fibre length to "
-                 "2.7 um (optimal fibre length)")
-      ->check(tools::check_positive);
-  std::string osim, osim_bodies, solid_frame;
-  std::vector<std::string> osim_coordinates, moment_arm;
-  int sweep = 0;
-  app.add_option("--moment-arm", moment_arm,
-                 "moment arm -dL/dq (m) about this coordinate of --osim of the line of action "
-                 "through the cross-sections' centroids; repeatable");
-  app.add_option("--osim", osim, "moment arm: the OpenSim model (.osim)")->check(CLI::ExistingFile);
-  app.add_option("--bodies", osim_bodies,
-                 "moment arm: ORIGIN,INSERTION bodies (the insertion section moves with the "
-                 "insertion body, the others with the origin body)");
-  app.add_option("--solid-frame", solid_frame,
-                 "moment arm: the body whose frame holds the solid (default: the origin body)");
-  app.add_option("--coordinate", osim_coordinates,
-                 "moment arm: NAME=VALUE (degrees or metres) of the pose the solid is in; "
-                 "repeatable");
-  app.add_option("--sweep", sweep, "moment arm: also at N values over the coordinate's range")
-      ->check(CLI::Range(2, 10000));
-  app.set_version_flag("--version", std::string("bsinfo ") + BSOLID_VERSION);
+  Arguments a;
+  add_options(app, a);
   if (const auto code = tools::parse_command_line(app, argc, argv, "bsinfo")) return *code;
 
   return tools::run_tool("bsinfo", [&] {
-    const io::SolidsFile f = io::read_solids(input);
+    const io::SolidsFile f = io::read_solids(a.input);
     const double cm = cm_per_unit(f.units);
-    const double unit3 = cm * cm * cm;
-    std::vector<Measures> parts;
-    for (const auto& r : f.regions) parts.push_back(measure(r.solid, density * unit3));
-    const bool single = f.regions.size() == 1 && f.regions[0].name.empty();
-    Measures whole = parts[0];
-    if (parts.size() > 1) {
-      std::vector<MassProperties> mp;
-      for (const auto& p : parts) {
-        mp.push_back(p.mass);
-        whole.lo = glm::min(whole.lo, p.lo), whole.hi = glm::max(whole.hi, p.hi);
-      }
-      whole.mass = combine_mass_properties(mp);
-      std::vector<FoldCertificate> certs;
-      for (const auto& p : parts) certs.push_back(p.J);
-      whole.J = tools::combine_certificates(certs);
-    }
-
-    std::optional<MuscleFibres> sampled;
-    std::vector<Architecture> archs;
-    const ArchitectureUnits au{f.units, cm / 100, tension};
-    if (arch) {
-      io::require_volume(f, input, "the architecture");
-      FibreSampling fs;
-      fs.count = fibres;
-      fs.seeds = seeds == "sobol"    ? SeedKind::Sobol
-                 : seeds == "random" ? SeedKind::Random
-                                     : SeedKind::Grid;
-      fs.seed = seed;
-      fs.samples = 16;  // the measures use the exact curves; the samples are only for display
-      if (!line.empty()) fs.line_of_action = tools::parse_direction(line);
-      std::vector<const BSplineSolid*> solids;
-      for (const auto& r : f.regions) solids.push_back(&r.solid);
-      sampled = sample_muscle_fibres(solids, fs);
-      ArchitectureParameters ap;
-      ap.specific_tension = tension * cm * cm;  // N per unit^2
-      ap.sarcomere_length = sarcomere;
-      archs = architectures(*sampled, ap);
-    }
-
-    std::optional<nlohmann::json> arms;
-    if (!moment_arm.empty()) {
-      if (osim.empty()) throw Error("--moment-arm needs --osim MODEL and --bodies");
-      arms = moment_arms(f, osim, osim_bodies, solid_frame, osim_coordinates, moment_arm, sweep);
-    } else if (!osim.empty() || !osim_bodies.empty()) {
-      throw Error("--osim and --bodies go with --moment-arm");
-    }
-
-    if (as_json) {
-      nlohmann::json j = measures_json(whole);
-      if (arms) j["line_of_action"] = *arms;
-      j["units"] = f.units;
-      j["mass_units"] = "g";
-      j["density"] = density;
-      if (!f.name.empty()) j["name"] = f.name;
-      if (f.regions.size() == 1) {
-        const BSplineSolid& s = f.regions[0].solid;
-        j["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
-        j["degree"] = {s.degree(0), s.degree(1), s.degree(2)};
-      }
-      if (!single) {
-        j["regions"] = nlohmann::json::array();
-        for (std::size_t r = 0; r < f.regions.size(); ++r) {
-          nlohmann::json rj = measures_json(parts[r]);
-          const BSplineSolid& s = f.regions[r].solid;
-          rj["name"] = f.regions[r].name;
-          rj["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
-          rj["degree"] = {s.degree(0), s.degree(1), s.degree(2)};
-          j["regions"].push_back(rj);
-        }
-      }
-      if (arch) {
-        nlohmann::json a = architecture_json(archs.back(), au);
-        const Vector& l = sampled->line_of_action;
-        a["line_of_action"] = {l.x, l.y, l.z};
-        a["line_of_action_from"] = sampled->principal_axis ? "principal long axis" : "given";
-        a["seeds"] = seeds;
-        a["specific_tension"] = tension;
-        a["units"] = {
-            {"length", f.units}, {"area", f.units + "^2"},       {"volume", f.units + "^3"},
-            {"force", "N"},      {"specific_tension", "N/cm^2"}, {"opensim", "N, m, rad"}};
-        if (!single) {
-          a["regions"] = nlohmann::json::array();
-          for (std::size_t r = 0; r < f.regions.size(); ++r) {
-            nlohmann::json rj = architecture_json(archs[r], au);
-            rj["name"] = f.regions[r].name;
-            a["regions"].push_back(rj);
-          }
-        }
-        j["architecture"] = a;
-      }
-      std::printf("%s\n", j.dump(2).c_str());
-      return 0;
-    }
-
-    const char* u = f.units.c_str();
-    const double V = std::abs(whole.mass.volume);
-    std::printf("solid       %s%s%s\n", input.c_str(), f.name.empty() ? "" : " ", f.name.c_str());
-    if (f.regions.size() == 1) {
-      const BSplineSolid& s = f.regions[0].solid;
-      std::printf("control     %d x %d x %d distinct, degree %d, %d, %d\n", s.distinct(0),
-                  s.distinct(1), s.distinct(2), s.degree(0), s.degree(1), s.degree(2));
-    } else {
-      std::printf("regions     %zu (whole muscle below, then each region)\n", f.regions.size());
-    }
-    std::printf("volume      %.6g %s^3 (%.6g cm^3)\n", V, u, V * unit3);
-    std::printf("mass        %.6g g at %.4g g/cm^3\n", whole.mass.mass, density);
-    std::printf("centroid    %.6g %.6g %.6g %s\n", whole.mass.centroid.x, whole.mass.centroid.y,
-                whole.mass.centroid.z, u);
-    std::printf("bbox        %.6g %.6g %.6g .. %.6g %.6g %.6g %s\n", whole.lo.x, whole.lo.y,
-                whole.lo.z, whole.hi.x, whole.hi.y, whole.hi.z, u);
-    std::printf("det J       %s%s\n",
-                single ? "" : "all regions: ", tools::fold_line(whole.J, f.units).c_str());
-    if (!single)
-      for (std::size_t r = 0; r < f.regions.size(); ++r) {
-        const BSplineSolid& s = f.regions[r].solid;
-        std::printf(
-            "region      %s: control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3, "
-            "mass %.6g g\n              %s\n",
-            f.regions[r].name.c_str(), s.distinct(0), s.distinct(1), s.distinct(2), s.degree(0),
-            s.degree(1), s.degree(2), std::abs(parts[r].mass.volume), u, parts[r].mass.mass,
-            tools::fold_line(parts[r].J, f.units).c_str());
-      }
-    if (arch) {
-      const Vector& l = sampled->line_of_action;
-      std::printf("architecture %zu fibres (%s seeds); line of action %.4g %.4g %.4g (%s)\n",
-                  archs.back().fibres, seeds.c_str(), l.x, l.y, l.z,
-                  sampled->principal_axis ? "principal long axis" : "given");
-      print_architecture(archs.back(), au, "");
-      if (!single)
-        for (std::size_t r = 0; r < f.regions.size(); ++r) {
-          std::printf("region      %s: %zu fibres\n", f.regions[r].name.c_str(), archs[r].fibres);
-          print_architecture(archs[r], au, "  ");
-        }
-    }
-    if (arms) {
-      std::printf("line of action %d cross-section centroids on %s (%s): %.6g m long\n",
-                  (*arms)["sections"].get<int>(), osim_bodies.c_str(), osim.c_str(),
-                  (*arms)["length"].get<double>());
-      for (const auto& c : moment_arm) {
-        std::printf("moment arm  about %s: %.6g m (-dL/dq)\n", c.c_str(),
-                    (*arms)["moment_arm"][c].get<double>());
-        if (arms->contains("sweep"))
-          for (const auto& row : (*arms)["sweep"][c])
-            std::printf("            at %.6g: %.6g m\n", row[0].get<double>(),
-                        row[1].get<double>());
-      }
-    }
+    const MuscleMeasures measures = measure_muscle(f, a.density * (cm * cm * cm));
+    std::optional<MuscleArchitecture> architecture;
+    if (a.arch) architecture = trace_architecture(f, a, cm);
+    const std::optional<nlohmann::json> arms = line_of_action(f, a);
+    const Findings found{f, cm, measures, architecture, arms};
+    if (a.as_json)
+      std::printf("%s\n", info_json(a, found).dump(2).c_str());
+    else
+      print_info(a, found);
     return 0;
   });
 }
