@@ -101,9 +101,10 @@ std::string head(const fs::path& p) {
 }  // namespace
 
 TEST(BezierOutput, ExtensionPicksTheKind) {
-  EXPECT_EQ(io::output_kind("a.vtu"), io::OutputKind::VolumeMesh);
-  EXPECT_EQ(io::output_kind("a.bezier.vtu"), io::OutputKind::BezierVolume);
-  EXPECT_EQ(io::output_kind("dir.bezier/A.Bezier.VTU"), io::OutputKind::BezierVolume);
+  EXPECT_EQ(io::output_kind("a.vtu"), ".vtu");
+  EXPECT_EQ(io::output_kind("soleus.v2.vtu"), ".vtu");
+  EXPECT_EQ(io::output_kind("a.bezier.vtu"), ".bezier.vtu");
+  EXPECT_EQ(io::output_kind("dir.bezier/A.Bezier.VTU"), ".bezier.vtu");
   // Only an unstructured grid holds Bezier cells: any other ".bezier.*" is refused, not taken as
   // the plain format.
   EXPECT_THROW(io::output_kind("a.bezier.vtp"), Error);
@@ -300,4 +301,27 @@ TEST(BezierOutput, BadPathsWriteNothing) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(".bezier.vtu"), std::string::npos) << e.what();
   }
+}
+
+// A caller staging its own files (bsfit --save-contours) writes each output into a temporary whose
+// name keeps only the last extension: write_output_to takes the format from the target's name.
+TEST(BezierOutput, WriteOutputToTakesTheFormatFromTheTarget) {
+  const fs::path dir = folder();
+  const io::Regions regions{{"", wobbly()}};
+  const fs::path tmp = dir / "m.bezier.tmp42.vtu";
+  io::write_output_to(tmp, dir / "m.bezier.vtu", regions);
+  EXPECT_NE(head(tmp).find("version=\"2.2\""), std::string::npos) << head(tmp);
+  const auto grid = read(tmp);
+  ASSERT_TRUE(grid);
+  EXPECT_EQ(grid->GetCellType(0), VTK_BEZIER_HEXAHEDRON);
+  // The target's limits hold: a .vts takes one region, whatever the temporary is called.
+  try {
+    io::write_output_to(dir / "l.tmp1.vts", dir / "l.vts", {{"a", wobbly()}, {"b", wobbly()}});
+    ADD_FAILURE() << "a .vts of two regions was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("l.vts: a .vts holds one control lattice"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "l.tmp1.vts"));
 }
