@@ -168,7 +168,10 @@ TEST(Cvsf, GridArchetypeUsesSampleGrid) {
   const GridCvsfArchetype f{&grid_calls, &point_calls};
   const bsolid::SolidShape shape{{3, 8, 4}, {1, 3, 2}};
   const bsolid::BSplineSolid s = bsolid::fit_solid(f, shape);
-  EXPECT_EQ(grid_calls, 1);
+  // Once for the samples, once more per closed direction (the seam check samples its two faces).
+  int closed = 0;
+  for (bool c : f.closed()) closed += c;
+  EXPECT_EQ(grid_calls, 1 + closed);
   EXPECT_EQ(point_calls, 0);
   expect_interpolates_uniform_samples(s, shape);
   // And the grid path gives the same solid as the pointwise one (same samples, same solve).
