@@ -74,15 +74,15 @@ endif()
 
 # The examples/ are the package tests: consumer_install installs the build tree once into a fresh
 # prefix (a fixture), then each consumer_<example> configures and builds an example against it with
-# find_package(bsolid) and runs it. core_fit uses bsolid::core alone; io_convert converts a solid
-# that the installed bsfit fits from the bundled contours.
+# find_package(bsolid) and runs it. core_fit and fibre_architecture use bsolid::core alone;
+# io_convert converts a solid that the installed bsfit fits from the bundled contours.
 set(consumer_prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix)
 set(consumer_driver ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 add_test(NAME consumer_install COMMAND ${CMAKE_COMMAND} -DMODE=install
   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${consumer_prefix} -P ${consumer_driver})
 set_tests_properties(consumer_install PROPERTIES TIMEOUT 600 RESOURCE_LOCK install_tree
   FIXTURES_SETUP bsolid_installed)
-set(consumer_examples core_fit)
+set(consumer_examples core_fit fibre_architecture)
 if(BSOLID_BUILD_IO)
   list(APPEND consumer_examples io_convert)
 endif()
