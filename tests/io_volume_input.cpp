@@ -376,10 +376,10 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
 TEST(VolumeInput, SliceWithSeveralPiecesOfOneLabel) {
   Volume vol = voxelise({30, 30, 12}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) {
     if (x.z < 2 || x.z > 21) return 0;
-    if (std::hypot(x.x - 10, x.y - 15) < 6) return 1;                            // the belly
+    if (std::hypot(x.x - 10, x.y - 15) < 6) return 1;  // the belly
     const bool band = x.y > 13 && x.y < 17;
-    if (band && x.z > 11 && x.z < 13 && x.x > 10 && x.x < 27) return 1;        // the bridge
-    if (band && x.z > 13 && x.x > 22 && x.x < 27) return 1;                    // the prong
+    if (band && x.z > 11 && x.z < 13 && x.x > 10 && x.x < 27) return 1;  // the bridge
+    if (band && x.z > 13 && x.x > 22 && x.x < 27) return 1;              // the prong
     return 0;
   });
   const fs::path file = write_volume(vol, "prong.nrrd");

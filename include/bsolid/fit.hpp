@@ -7,9 +7,9 @@
 // Arbitrary material coordinates go through a sparse B instead: fit_scattered.hpp (kept apart so
 // that this header includes no Eigen).
 #include <bsolid/cvsf.hpp>
-#include <bsolid/errors.hpp>
 #include <bsolid/detail/parallel.hpp>
 #include <bsolid/envelope_lu.hpp>
+#include <bsolid/errors.hpp>
 #include <bsolid/solid.hpp>
 
 #include <glm/common.hpp>

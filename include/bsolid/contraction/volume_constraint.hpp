@@ -9,8 +9,8 @@
 #include <bsolid/measures.hpp>
 #include <bsolid/solid.hpp>
 
-#include <Eigen/SparseCore>
 #include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <array>
