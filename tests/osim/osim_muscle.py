@@ -107,18 +107,15 @@ out["path"] = [[cp.get(i).getName(), [cp.get(i).getLocationInGround(s)[k] for k 
                for i in range(cp.getSize())]
 out["length"] = gp.getLength(s)
 ankle = m.getCoordinateSet().get("ankle_angle_r")
-arms = []
-for q in sweep:
-    ankle.setValue(s, q, False)
-    m.realizePosition(s)
-    arms.append(mu.computeMomentArm(s, ankle))
-out["moment_arms"] = arms
-arms = []
-for q in sweep:
-    ankle.setValue(s, q, False)
-    m.realizePosition(s)
-    arms.append(sol.computeMomentArm(s, ankle))
-out["soleus_r_moment_arms"] = arms
+def moment_arms(muscle):
+    arms = []
+    for q in sweep:
+        ankle.setValue(s, q, False)
+        m.realizePosition(s)
+        arms.append(muscle.computeMomentArm(s, ankle))
+    return arms
+out["moment_arms"] = moment_arms(mu)
+out["soleus_r_moment_arms"] = moment_arms(sol)
 # Equilibrium and a short isometric run: every coordinate locked, excitation 0.5.
 m = osim.Model(path)
 for c in m.getCoordinateSet():
