@@ -8,8 +8,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cxx="${1:-c++}"
-# Compiled to an object, not -fsyntax-only: code generation for the non-template functions in
-# headers is much of what a user pays. Without BSOLID_USE_TBB, as with include paths alone.
+# Compiled to an object, not -fsyntax-only, as a user's build does; code generation is little of it
+# (g++ -ftime-report: about 1% for the umbrella, which emits no unused inline function). What costs is
+# the front end: parsing, and the templates (Eigen's solvers above all) that the headers' non-template
+# inline functions instantiate in every file. Without BSOLID_USE_TBB, as with include paths alone
+# (TBB's headers add a little to every header that includes detail/parallel.hpp).
 flags=(-std=c++20 -O2 -DNDEBUG -Iinclude -isystem /usr/include/eigen3 -DGLM_ENABLE_EXPERIMENTAL
        -DGLM_FORCE_XYZW_ONLY)
 tmp="$(mktemp -d)"
