@@ -2,6 +2,8 @@
 arrays reach the same reader and plug-in), the same notes and figures, the same messages."""
 import json
 
+import re
+
 import numpy as np
 import pytest
 
@@ -26,11 +28,28 @@ def same_solids(ours, theirs):
         np.testing.assert_array_equal(a.control_points, b.control_points)  # bit for bit
 
 
+# bsfit names the options by its flags, the Python API by its keywords (FitOptions::option_names):
+# the same notes otherwise.
+FLAGS = {"--tolerance": "tolerance", "--control": "control", "--degree": "degree",
+         "--slice-axis": "slice_axis", "--slices": "slices", "--axis": "axis", "--label": "label",
+         "--section-map": "section_map", "--bone": "bones", "--smoothing": "smoothing",
+         "--end-tolerance": "end_tolerance"}
+
+
+def as_keywords(notes):
+    out = []
+    for note in notes:
+        for flag in sorted(FLAGS, key=len, reverse=True):
+            note = re.sub(re.escape(flag) + r"\b", FLAGS[flag], note)
+        out.append(note)
+    return out
+
+
 def same_summary(fit, summary, keys=("volume", "detJ_certified_min", "detJ_certified_max", "folded",
                                      "data_distance_max", "data_distance_rms", "surface_hausdorff",
                                      "surface_rms", "source_volume", "volume_error", "contours")):
     ours = fit.summary()
-    assert ours["notes"] == summary["notes"]
+    assert ours["notes"] == as_keywords(summary["notes"])
     assert ours["type"] == summary["type"] and ours["name"] == summary["name"]
     for k in keys:
         assert (k in ours) == (k in summary), k
@@ -121,7 +140,7 @@ def test_profiles_from_arrays_equal_bsfit(tmp_path):
                               name=f.get("name", ""), fit_block=f.get("fit"),
                               folder=src.parent)
     same_solids(fit.solids, theirs)
-    assert fit.notes == summary["notes"]
+    assert fit.notes == as_keywords(summary["notes"])
 
 
 def test_bad_contours_raise_bsfits_message(tmp_path):
