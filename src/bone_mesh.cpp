@@ -176,6 +176,7 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
     header_fail(file, "not a PLY file: its first line must be \"ply\"");
   bool ascii = false, ended = false;
+  int formats = 0, elements = 0;
   std::uint64_t need = 0, element_bytes = 0, count = 0, lines = 1;
   std::string counts;
   const auto close_element = [&] { need += count * element_bytes; };
@@ -202,10 +203,18 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
       break;
     }
     if (key == "format") {
-      std::string f;
-      ls >> f;
+      // One format line, exactly one of PLY's three (a second one, or "format asciient", made
+      // OpenMesh's can_u_read read past its state: found by fuzz_mesh).
+      std::string f, version, extra;
+      ls >> f >> version >> extra;
+      if (formats++ > 0 || version != "1.0" || !extra.empty() ||
+          (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian"))
+        header_fail(file, "line " + std::to_string(lines) +
+                              " of the PLY header: expected one \"format ascii 1.0\" (or "
+                              "binary_little_endian, binary_big_endian) line");
       ascii = f == "ascii";
     } else if (key == "element") {
+      ++elements;
       close_element();
       std::string name, n;
       ls >> name >> n;
@@ -213,6 +222,10 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
       counts += (counts.empty() ? "" : ", ") + n + " " + name;
       element_bytes = 0;
     } else if (key == "property") {
+      // OpenMesh's can_u_read indexes the current element: a property before any crashed it.
+      if (elements == 0)
+        header_fail(file, "line " + std::to_string(lines) +
+                              " of the PLY header: a property before any element");
       std::string type;
       ls >> type;
       std::string count_type_word, item_type;

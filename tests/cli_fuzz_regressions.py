@@ -137,6 +137,8 @@ expect("ply count beyond the file", "bsfit", [input_file("ply-huge-count.ply"), 
 # crashed OpenMesh's PLY header parser (SEGV in _PLYReader_::can_u_read).
 expect("ply mangled property", "bsfit", [input_file("ply-mangled-property.ply"), "-o", out_json], 1,
        ["of the PLY header"])
+expect("ply property before element", "bsfit", [input_file("ply-property-before-element.ply"), "-o", out_json],
+       1, ["of the PLY header: expected one \"format ascii 1.0\""])
 expect("off negative count", "bsfit", [input_file("off-negative-count.off"), "-o", out_json], 1,
        ["vertex count \"-1\" is not a whole number"])
 expect("off count beyond the file", "bsfit", [input_file("off-huge-count.off"), "-o", out_json], 1,
