@@ -768,27 +768,12 @@ OsimMuscle copied_path(const OsimModel& model, const SolidMuscleOptions& o,
   return m;
 }
 
-std::vector<const BSplineSolid*> solid_pointers(const Regions& solid) {
-  std::vector<const BSplineSolid*> out;
-  for (const auto& r : solid) out.push_back(&r.solid);
-  return out;
-}
-
 }  // namespace
-
-Regions transformed(const Regions& solid, const RigidTransform& x) {
-  Regions out;
-  for (const auto& r : solid) {
-    std::vector<Point> q = r.solid.control_points();
-    for (Point& p : q) p = x.apply(p);
-    out.push_back({r.name, BSplineSolid(r.solid.knot_vectors(), std::move(q))});
-  }
-  return out;
-}
 
 SolidPlacement place_on_path(const OsimModel& model, const OsimCoordinates& reference,
                              const Regions& solid, const std::string& muscle,
-                             double metres_per_unit, std::size_t fibres) {
+                             double metres_per_unit, const Vector& line_of_action,
+                             const Point& centroid) {
   if (solid.empty()) throw Error("placing a solid on a path: no solid");
   const auto posed = model.path_in_ground(muscle, reference);
   std::vector<Point> active;
@@ -802,11 +787,7 @@ SolidPlacement place_on_path(const OsimModel& model, const OsimCoordinates& refe
   if (!(out.path_span > 0))
     throw Error("placing a solid on " + muscle + "'s path: its first and last points coincide");
   out.path_direction = span / out.path_span;
-  FibreSampling fs;
-  fs.count = fibres;
-  fs.samples = 16;
-  const MuscleFibres sampled = sample_muscle_fibres(solid_pointers(solid), fs);
-  const Vector a = sampled.line_of_action, d = out.path_direction;
+  const Vector a = glm::normalize(line_of_action), d = out.path_direction;
   out.line_of_action = a;
   // The smallest rotation taking a to d (Rodrigues); half a turn about any normal when opposite.
   const Vector axis = glm::cross(a, d);
@@ -829,7 +810,6 @@ SolidPlacement place_on_path(const OsimModel& model, const OsimCoordinates& refe
       most = std::max(most, glm::dot(q, a));
     }
   out.solid_extent = most - least;
-  const Point centroid = sampled.whole.centroid;
   const Point moved = R * (centroid - a * (glm::dot(centroid, a) - least));  // on the least plane
   out.transform = {R, active.front() - moved};
   return out;
@@ -840,10 +820,14 @@ SolidMuscle muscle_from_solid(const OsimModel& model, const OsimCoordinates& ref
   SolidMuscle out;
   out.muscle = o.path_from.empty() ? centroid_path(model, reference, solid, o)
                                    : copied_path(model, o, out.notes);
+  std::vector<const BSplineSolid*> solids;
+  for (const auto& r : solid) solids.push_back(&r.solid);
   FibreSampling fs;
   fs.count = o.fibres;
   fs.samples = 16;  // the measures use the exact curves; the samples are only for display
-  const MuscleFibres sampled = sample_muscle_fibres(solid_pointers(solid), fs);
+  const MuscleFibres sampled = sample_muscle_fibres(solids, fs);
+  out.line_of_action = sampled.line_of_action;
+  out.centroid = sampled.whole.centroid;
   ArchitectureParameters ap;
   const double cm = o.metres_per_unit * 100;
   ap.specific_tension = o.specific_tension * cm * cm;  // N per unit^2

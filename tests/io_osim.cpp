@@ -9,6 +9,7 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/osim.hpp>
 #include <bsolid/knots.hpp>
+#include <bsolid/nesting.hpp>
 
 #include <gtest/gtest.h>
 
@@ -395,7 +396,8 @@ TEST(IoOsim, AFibreSetMuscleOnAModelsPath) {
   EXPECT_EQ(with.moment_arm("flexor_bs", "q", q), m.moment_arm("flexor", "q", q));  // same path
 
   // Placed: the line of action (+E, with the fibres) along the path, from its first point.
-  const io::SolidPlacement pl = io::place_on_path(m, q, solid, "flexor", 1e-3, 40);
+  const io::SolidPlacement pl =
+      io::place_on_path(m, q, solid, "flexor", 1e-3, made.line_of_action, made.centroid);
   const auto ground = m.path_in_ground("flexor", q);
   const Point origin = ground.front().position * 1e3, insertion = ground.back().position * 1e3;
   const Vector d = glm::normalize(insertion - origin);
@@ -408,7 +410,9 @@ TEST(IoOsim, AFibreSetMuscleOnAModelsPath) {
   const glm::dmat3 R = pl.transform.rotation;
   EXPECT_NEAR(glm::determinant(R), 1, 1e-14);
   EXPECT_LT(glm::length(R * pl.line_of_action - d), 1e-14);
-  const io::Regions placed = io::transformed(solid, pl.transform);
+  io::Regions placed = solid;
+  for (auto& r : placed)
+    r.solid = affine_image(r.solid, pl.transform.rotation, pl.transform.translation);
   double least = 1e300;
   for (const Point& p : placed[0].solid.control_points())
     least = std::min(least, glm::dot(p - origin, d));
@@ -434,7 +438,8 @@ TEST(IoOsim, AFibreSetMuscleOnAModelsPath) {
   }
   o.path_from = "extensor";
   EXPECT_THROW(io::muscle_from_solid(m, q, solid, o), Error);
-  EXPECT_THROW(io::place_on_path(m, q, solid, "extensor", 1e-3), Error);
+  EXPECT_THROW(io::place_on_path(m, q, solid, "extensor", 1e-3, made.line_of_action, made.centroid),
+               Error);
 }
 
 TEST(IoOsim, BadModelsNameTheFileAndTheElement) {

@@ -3,6 +3,7 @@
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/osim.hpp>
 #include <bsolid/io/solid_file.hpp>
+#include <bsolid/nesting.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -155,7 +156,8 @@ int main(int argc, char** argv) {
       made = io::muscle_from_solid(model, q, f.regions, o);
       for (const auto& note : made->notes) std::fprintf(stderr, "bsosim: note: %s\n", note.c_str());
       if (!placed_file.empty()) {
-        placement = io::place_on_path(model, q, f.regions, path_from, metres, fibres);
+        placement = io::place_on_path(model, q, f.regions, path_from, metres, made->line_of_action,
+                                      made->centroid);
         io::SolidsFile moved = f;
         io::RigidTransform to_frame = placement->transform;  // ground, in the solid's units
         if (!solid_frame.empty()) {
@@ -163,7 +165,8 @@ int main(int argc, char** argv) {
           frame.translation /= metres;
           to_frame = frame.inverse() * to_frame;
         }
-        moved.regions = io::transformed(f.regions, to_frame);
+        for (auto& r : moved.regions)
+          r.solid = affine_image(r.solid, to_frame.rotation, to_frame.translation);
         moved.source = solid_file + ", placed on " + path_from + "'s path in " + model.name() +
                        " (" + (solid_frame.empty() ? std::string("ground") : solid_frame) +
                        " frame)";

@@ -196,6 +196,10 @@ struct SolidMuscle {
   double reference_length = 0;     ///< the path's length at the reference pose, m
   std::vector<double> section_w;   ///< w of each path point (none with path_from)
   std::vector<std::string> notes;  ///< what the caller should tell the user (e.g. dropped wraps)
+  /// The fibres' line of action (unit; the principal long axis, signed to run with the fibres from
+  /// w = 0 to w = 1) and the centroid, in the solid's frame and units: what place_on_path turns.
+  Vector line_of_action{0.0};
+  Point centroid{0.0};
 };
 
 /// The path alone of muscle_from_solid (no parameters): the centroids of `options.sections`
@@ -224,15 +228,16 @@ std::pair<std::string, double> parse_coordinate_value(const OsimModel& model,
 SolidMuscle muscle_from_solid(const OsimModel& model, const OsimCoordinates& reference,
                               const Regions& solid, const SolidMuscleOptions& options);
 
-/// A solid moved rigidly onto a model muscle's path: its line of action (the principal long axis,
-/// signed to run with the fibres from the origin face w = 0 to the insertion face w = 1, as
-/// architecture.hpp measures pennation against it) turned onto the path's direction, from its
-/// first to its last active point at the reference pose, by the smallest rotation; then moved
-/// along that direction until no control point lies before the path's first point, one touching
-/// it (so, by the convex-hull property, the whole solid lies at or beyond the origin point: the
-/// belly starts at the origin and the tendon runs from its far end to the insertion), with the
-/// axis through that point. The roll about the axis is the smallest rotation's. Lengths in the
-/// solid's units, `metres_per_unit` converting them.
+/// A solid moved rigidly onto a model muscle's path: its line of action `line_of_action` (from
+/// muscle_from_solid: the principal long axis, signed to run with the fibres from the origin face
+/// w = 0 to the insertion face w = 1, as architecture.hpp measures pennation against it) turned
+/// onto the path's direction, from its first to its last active point at the reference pose, by
+/// the smallest rotation; then moved along that direction until no control point lies before the
+/// path's first point, one touching it (so, by the convex-hull property, the whole solid lies at or
+/// beyond the origin point: the belly starts at the origin and the tendon runs from its far end to
+/// the insertion), with the axis through `centroid`. The roll about the axis is the smallest
+/// rotation's. Lengths in the solid's units, `metres_per_unit` converting them. The moved solid is
+/// affine_image (nesting.hpp) of each region by the transform.
 struct SolidPlacement {
   RigidTransform transform;    ///< solid coordinates to ground, in the solid's units
   Vector line_of_action{0.0};  ///< the solid's, before the move (unit)
@@ -245,10 +250,7 @@ struct SolidPlacement {
 /// reference pose, or points that coincide.
 SolidPlacement place_on_path(const OsimModel& model, const OsimCoordinates& reference,
                              const Regions& solid, const std::string& muscle,
-                             double metres_per_unit, std::size_t fibres = 200);
-
-/// Every region's control points moved by `x` (a B-spline solid is affine invariant: the moved
-/// solid is exactly the solid moved).
-Regions transformed(const Regions& solid, const RigidTransform& x);
+                             double metres_per_unit, const Vector& line_of_action,
+                             const Point& centroid);
 
 }  // namespace bsolid::io
