@@ -145,12 +145,16 @@ ref = json.loads(osimenv.run(a.venv, OPENSIM, out_model, os.path.join(os.path.di
                              json.dumps([row[0] for row in sweep]), "soleus_bs").splitlines()[-1])
 print("OpenSim:", {k: v for k, v in ref.items() if k not in ("path", "moment_arms")})
 
-for key, theirs in ref["params"].items():
-    mine = new[key]
-    if isinstance(mine, bool):
-        check(mine == theirs, f"{key}: bsosim {mine}, OpenSim {theirs}")
-    else:
-        check(abs(mine - theirs) <= 1e-12 * abs(theirs), f"{key}: bsosim {mine}, OpenSim {theirs}")
+def same_params(mine, theirs, what):
+    """Every parameter OpenSim read back is what bsosim wrote (1e-12 relative: 17 digits)."""
+    for key, value in theirs.items():
+        if isinstance(mine[key], bool):
+            check(mine[key] == value, f"{what}{key}: bsosim {mine[key]}, OpenSim {value}")
+        else:
+            check(abs(mine[key] - value) <= 1e-12 * abs(value), f"{what}{key}: bsosim {mine[key]}, OpenSim {value}")
+
+
+same_params(new, ref["params"], "")
 # The model's soleus_r (3549 N, 0.05 m, 0.25 m in the file) is untouched.
 check(ref["soleus_r"] == [ours["muscles"]["soleus_r"]["max_isometric_force"],
                           ours["muscles"]["soleus_r"]["optimal_fiber_length"],
@@ -192,12 +196,7 @@ fsweep = fs["muscles"]["soleus_fs"]["sweep"]["ankle_angle_r"]
 fref = json.loads(osimenv.run(a.venv, OPENSIM, fs_model, os.path.join(os.path.dirname(model), "Geometry"),
                               json.dumps([row[0] for row in fsweep]), "soleus_fs").splitlines()[-1])
 print("OpenSim, fibre set:", {k: v for k, v in fref.items() if k not in ("path", "moment_arms", "soleus_r_moment_arms")})
-for key, theirs in fref["params"].items():
-    mine = fnew[key]
-    if isinstance(mine, bool):
-        check(mine == theirs, f"fibre set {key}: bsosim {mine}, OpenSim {theirs}")
-    else:
-        check(abs(mine - theirs) <= 1e-12 * abs(theirs), f"fibre set {key}: bsosim {mine}, OpenSim {theirs}")
+same_params(fnew, fref["params"], "fibre set ")
 # The same path as soleus_r: OpenSim's moment arms of the two agree to rounding (1e-12 m), and
 # bsosim's -dL/dq within the issue's 1%.
 for (q, arm, _), theirs, sol in zip(fsweep, fref["moment_arms"], fref["soleus_r_moment_arms"]):
