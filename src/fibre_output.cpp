@@ -85,12 +85,7 @@ const Writer& writer_for(const std::filesystem::path& p) {
   const std::string e = detail::pick_extension(p, fibre_output_extensions());
   for (const auto& [extension, write] : plugins())
     if (extension == e) return write;
-  const std::vector<std::string> known = fibre_output_extensions();
-  std::string list;
-  for (std::size_t i = 0; i < known.size(); ++i)
-    list += (i == 0 ? "" : i + 1 < known.size() ? ", " : " or ") + known[i];
-  throw Error(p.string() + ": unknown fibre output extension \"" + p.extension().string() +
-              "\" (use " + list + ")");
+  detail::unknown_extension(p, fibre_output_extensions(), "fibre output");
 }
 
 }  // namespace

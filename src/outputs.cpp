@@ -64,12 +64,7 @@ const OutputPlugin& plugin_for(const std::filesystem::path& path) {
     if (std::find(p.format.extensions.begin(), p.format.extensions.end(), e) !=
         p.format.extensions.end())
       return p;
-  const std::vector<std::string> known = output_extensions();
-  std::string list;
-  for (std::size_t i = 0; i < known.size(); ++i)
-    list += (i == 0 ? "" : i + 1 < known.size() ? ", " : " or ") + known[i];
-  throw Error(path.string() + ": unknown output extension \"" + path.extension().string() +
-              "\" (use " + list + ")");
+  detail::unknown_extension(path, output_extensions(), "output");
 }
 
 }  // namespace
@@ -111,7 +106,6 @@ void check_regions(const std::filesystem::path& path, std::size_t regions) {
 
 void check_output_paths(const std::vector<std::filesystem::path>& paths, std::size_t regions) {
   check_output_paths(paths);
-  if (regions == 0) throw Error("no solid to write");
   for (const auto& p : paths) check_regions(p, regions);
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 // Private: file-name helpers shared by the readers and writers.
+#include <bsolid/errors.hpp>
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -35,6 +37,18 @@ inline std::string pick_extension(const std::filesystem::path& p,
         k[inner.size()] == '.')
       return "";
   return !last.empty() && is_known(last) ? last : "";
+}
+
+/// Throws Error: `path`'s extension is none of `known` ("unknown WHAT extension ... (use A, B or
+/// C)").
+[[noreturn]] inline void unknown_extension(const std::filesystem::path& path,
+                                           const std::vector<std::string>& known,
+                                           const std::string& what) {
+  std::string list;
+  for (std::size_t i = 0; i < known.size(); ++i)
+    list += (i == 0 ? "" : i + 1 < known.size() ? ", " : " or ") + known[i];
+  throw Error(path.string() + ": unknown " + what + " extension \"" + path.extension().string() +
+              "\" (use " + list + ")");
 }
 
 }  // namespace bsolid::io::detail

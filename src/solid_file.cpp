@@ -183,13 +183,17 @@ void put_header(std::ostringstream& os, const std::string& units, const std::str
   if (!source.empty()) os << "  \"source\": " << quoted(source) << ",\n";
 }
 
+// `text` into `to` (a temporary of `path`, which messages name).
+void write_text_to(const std::filesystem::path& to, const std::string& text,
+                   const std::filesystem::path& path) {
+  std::FILE* fp = std::fopen(to.c_str(), "wb");
+  bool ok = fp && std::fwrite(text.data(), 1, text.size(), fp) == text.size();
+  if (fp && std::fclose(fp) != 0) ok = false;
+  if (!ok) throw Error(path.string() + ": cannot write the file");
+}
+
 void write_text(const std::filesystem::path& path, const std::string& text) {
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw Error(path.string() + ": cannot write the file");
-  });
+  write_atomically(path, [&](const std::filesystem::path& tmp) { write_text_to(tmp, text, path); });
 }
 
 }  // namespace
@@ -286,12 +290,9 @@ void write_solids(const std::filesystem::path& path, const SolidsFile& file) {
 
 void detail::write_solids_output(const std::filesystem::path& path, const Regions& regions,
                                  const OutputOptions& options) {
-  const std::string text =
-      solids_file_text(SolidsFile{options.units, options.name, options.source, regions});
-  std::FILE* fp = std::fopen(path.c_str(), "wb");
-  bool ok = fp && std::fwrite(text.data(), 1, text.size(), fp) == text.size();
-  if (fp && std::fclose(fp) != 0) ok = false;
-  if (!ok) throw Error(path.string() + ": cannot write the file");
+  write_text_to(path,
+                solids_file_text(SolidsFile{options.units, options.name, options.source, regions}),
+                path);
 }
 
 }  // namespace bsolid::io
