@@ -129,6 +129,17 @@ SolidsFile detail::read_solids_node(const Node& root, std::string* regions_path)
       name.fail("duplicate region name \"" + n + "\" (also at " + it->second + ")");
     seen[n] = name.path;
     out.regions.push_back({n, read_solid_keys(reg)});
+    if (reg.has("color")) {
+      const Node c = reg["color"];
+      if (!c.value.is_array() || c.size() != 3) c.fail("expected a colour [r, g, b] in [0, 1]");
+      std::array<double, 3> rgb{};
+      for (int i = 0; i < 3; ++i) {
+        rgb[i] = c[i].number();
+        if (!(rgb[i] >= 0 && rgb[i] <= 1))
+          c[i].fail("a colour component is in [0, 1], got " + std::to_string(rgb[i]));
+      }
+      out.regions.back().color = rgb;
+    }
   }
   return out;
 }
@@ -273,6 +284,14 @@ std::string solids_file_text(const SolidsFile& f) {
   os << "  \"regions\": [\n";
   for (std::size_t r = 0; r < f.regions.size(); ++r) {
     os << "    {\n      \"name\": " << quoted(f.regions[r].name) << ",\n";
+    if (const auto& c = f.regions[r].color) {
+      os << "      \"color\": [";
+      for (int i = 0; i < 3; ++i) {
+        if (i) os << ", ";
+        put_number(os, (*c)[i]);
+      }
+      os << "],\n";
+    }
     put_solid_keys(os, f.regions[r].solid, "      ");
     os << (r + 1 < f.regions.size() ? "    },\n" : "    }\n");
   }

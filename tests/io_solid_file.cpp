@@ -255,4 +255,23 @@ TEST(SolidFile, BadRegionsNameTheJsonPath) {
   EXPECT_THROW(io::solids_file_text({"mm", "", "", {{"a", tube()}, {"a", tube()}}}), Error);
   EXPECT_THROW(io::solids_file_text({"mm", "", "", {{"a", tube()}, {"", tube()}}}), Error);
   EXPECT_THROW(io::solids_file_text({"mm", "", "", {}}), Error);
+  j = good, j["regions"][0]["color"] = {0.5, 1.2, 0};
+  expect(j, "/regions/0/color/1", "in [0, 1], got 1.2");
+  j = good, j["regions"][0]["color"] = {0.5, 1};
+  expect(j, "/regions/0/color", "expected a colour [r, g, b]");
+  j = good, j["regions"][1]["color"] = {0.5, "red", 1};
+  expect(j, "/regions/1/color/1", "expected a number");
+}
+
+// A region's colour (a label table's, bsfit --labels) is kept bit for bit, and a region without
+// one stays without.
+TEST(SolidFile, RegionColoursRoundTrip) {
+  auto m = muscle();
+  m.regions[1].color = std::array<double, 3>{0.1, 2.0 / 3.0, 1.0};
+  const fs::path p = tmp_dir() / "coloured.json";
+  io::write_solids(p, m);
+  const auto back = io::read_solids(p);
+  EXPECT_FALSE(back.regions[0].color.has_value());
+  ASSERT_TRUE(back.regions[1].color.has_value());
+  EXPECT_EQ(*back.regions[1].color, *m.regions[1].color);
 }
