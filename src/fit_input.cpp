@@ -1,5 +1,6 @@
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>
+#include <bsolid/io/fit_labels.hpp>
 #include <bsolid/io/untangle.hpp>
 
 #include "path_util.hpp"
@@ -122,8 +123,9 @@ std::string number(double x) {
   return buf;
 }
 
-// The last stage of every fit: the fold certificate, and untangling where it finds a fold.
-FitResult untangled(FitResult r, const FitOptions& options) {
+}  // namespace
+
+FitResult detail::untangled(FitResult r, const FitOptions& options) {
   if (!options.untangle) return r;
   for (std::size_t k = 0; k < r.regions.size(); ++k) {
     const FoldCertificate before = certify_jacobian(r.regions[k].solid);
@@ -158,8 +160,6 @@ FitResult untangled(FitResult r, const FitOptions& options) {
   return r;
 }
 
-}  // namespace
-
 FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
   const std::string file = path.string();
   const std::string kind = input_kind(path);
@@ -169,7 +169,7 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
                                    : detail::fit_mesh_input(path, options);
     if (r.regions.empty()) r.regions.push_back({"", r.solid});
     r.report.input = file;
-    return untangled(std::move(r), options);
+    return detail::untangled(std::move(r), options);
   }
   if (kind.empty()) {
     std::string known = ".json";
@@ -179,12 +179,42 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
         file, "",
         "unknown input format \"" + detail::lower_extension(path) + "\" (known: " + known + ")");
   }
-  return untangled(fit_json(detail::parse_json_file(path), path, options), options);
+  return detail::untangled(fit_json(detail::parse_json_file(path), path, options), options);
+}
+
+LabelsFit fit_labels(const std::filesystem::path& path, const LabelSelection& selection,
+                     const FitOptions& options, const LabelProgress& progress) {
+  const std::string file = path.string();
+  if (input_kind(path) != "volume") {
+    std::string known;
+    for (const auto& e : volume_extensions()) known += (known.empty() ? "" : " ") + e;
+    throw DataError(
+        file, "",
+        "several labels are fitted from a label volume (" + known + "), not from this file");
+  }
+  check_applicable(file, "a label volume", options, "volume");
+  if (options.label)
+    throw DataError(file, "",
+                    options.option_name("label") + " and " + options.option_name("labels") +
+                        " do not go together: the labels are chosen by the selection");
+  return detail::fit_volume_labels(path, selection, options, progress);
+}
+
+Regions LabelsFit::regions() const {
+  Regions out;
+  for (const auto& o : outcomes)
+    if (o.status == LabelStatus::Fitted) out.push_back({o.name, o.fit->solid, o.color});
+  return out;
+}
+
+std::size_t LabelsFit::count(LabelStatus s) const {
+  return static_cast<std::size_t>(std::count_if(outcomes.begin(), outcomes.end(),
+                                                [&](const auto& o) { return o.status == s; }));
 }
 
 FitResult fit_input_text(const std::string& text, const std::filesystem::path& path,
                          const FitOptions& options) {
-  return untangled(fit_json(detail::parse_json_text(text, path), path, options), options);
+  return detail::untangled(fit_json(detail::parse_json_text(text, path), path, options), options);
 }
 
 }  // namespace bsolid::io

@@ -114,6 +114,7 @@ SolidsFile detail::read_solids_node(const Node& root, std::string* regions_path)
     if (root.has(key))
       root[key].fail("a multi-region file keeps its solids under \"regions\"; \"" +
                      std::string(key) + "\" does not belong at the top level");
+  if (root.has("separate_muscles")) out.separate_muscles = root["separate_muscles"].boolean();
   const Node regions = root["regions"];
   regions.array(1);
   if (regions_path) *regions_path = regions.path;
@@ -281,6 +282,7 @@ std::string solids_file_text(const SolidsFile& f) {
   }
   std::ostringstream os;
   put_header(os, f.units, f.name, f.source);
+  if (f.separate_muscles) os << "  \"separate_muscles\": true,\n";
   os << "  \"regions\": [\n";
   for (std::size_t r = 0; r < f.regions.size(); ++r) {
     os << "    {\n      \"name\": " << quoted(f.regions[r].name) << ",\n";
@@ -310,7 +312,8 @@ void write_solids(const std::filesystem::path& path, const SolidsFile& file) {
 void detail::write_solids_output(const std::filesystem::path& path, const Regions& regions,
                                  const OutputOptions& options) {
   write_text_to(path,
-                solids_file_text(SolidsFile{options.units, options.name, options.source, regions}),
+                solids_file_text(SolidsFile{options.units, options.name, options.source, regions,
+                                            options.separate_muscles}),
                 path);
 }
 

@@ -8,6 +8,8 @@
 #include "plugins.hpp"
 #include "vtk_util.hpp"
 
+#include <bsolid/detail/parallel.hpp>
+#include <bsolid/io/fit_labels.hpp>
 #include <bsolid/section_map.hpp>
 
 #include <vtkCellArray.h>
@@ -34,6 +36,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cassert>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -41,6 +44,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <unordered_map>
 
@@ -820,64 +824,83 @@ double match_pixel_area(Loop& loop) {
   return d;
 }
 
-}  // namespace
+// Each nonzero label's voxel count and index bounding box.
+struct LabelStats {
+  std::size_t voxels = 0;
+  std::array<int, 3> lo{INT_MAX, INT_MAX, INT_MAX}, hi{-1, -1, -1};
+};
 
-FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& options) {
-  const std::string file = path.string();
+// The volume's labels, with a DataError for a voxel that holds no whole number or for no label.
+std::map<long long, LabelStats> label_stats(const LabelImage& im, const std::string& file) {
+  const auto& dims = im.dims;
+  std::map<long long, LabelStats> stats;
+  long long last = 0;
+  LabelStats* at = nullptr;  // the last label's entry: runs of one label need no map look-up
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i) {
+        const std::size_t n = im.index(i, j, k);
+        const double x = im.value(n);
+        if (x == 0) continue;  // most of a segmentation
+        if (!(std::abs(x) < 9e15) || x != std::floor(x))
+          throw DataError(file, "",
+                          "voxel " + std::to_string(n) + " holds " + std::to_string(x) +
+                              ": a label volume holds whole numbers");
+        const auto l = static_cast<long long>(x);
+        if (!at || l != last) at = &stats[l], last = l;
+        ++at->voxels;
+        const int ijk[3] = {i, j, k};
+        for (int a = 0; a < 3; ++a)
+          at->lo[a] = std::min(at->lo[a], ijk[a]), at->hi[a] = std::max(at->hi[a], ijk[a]);
+      }
+  if (stats.empty()) throw DataError(file, "", "the volume has no labelled voxel (all are 0)");
+  return stats;
+}
+
+std::string labels_present(const std::map<long long, LabelStats>& stats) {
+  std::string present;
+  for (const auto& [l, st] : stats)
+    present += (present.empty() ? "" : ", ") + std::to_string(l) + " (" +
+               std::to_string(st.voxels) + " voxels)";
+  return present;
+}
+
+// The image must be 3-D for any label.
+void require_3d(const LabelImage& im, const std::string& file) {
+  const auto& dims = im.dims;
+  for (int a = 0; a < 3; ++a)
+    if (dims[a] < 2)
+      throw DataError(file, "",
+                      "the volume has one slice along " + std::string(kAxisName[a]) + " (" +
+                          std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
+                          std::to_string(dims[2]) + " voxels): a solid needs a 3-D label");
+}
+
+void check_settings(const FitOptions& options, const std::string& file) {
   for (const auto& [key, value] : options.settings)
     if (key != "smoothing")
       throw DataError(file, "",
                       "unknown setting \"" + key + "\" for a label volume (known: smoothing)");
-  const LabelImage im = read_image(path);
+}
+
+// One label of the image, fitted: the contour pipeline on its slices, with the notes and the
+// fidelity against its voxels' surface.
+FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, long long label,
+                    const LabelStats& stats, const FitOptions& options) {
+  const std::string file = path.string();
   const auto& dims = im.dims;
   const std::string size =
       std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]);
-  for (int a = 0; a < 3; ++a)
-    if (dims[a] < 2)
-      throw DataError(file, "",
-                      "the volume has one slice along " + std::string(kAxisName[a]) + " (" + size +
-                          " voxels): a solid needs a 3-D label");
-
-  // ---- the labels present, and the one to fit ----
-  std::map<long long, std::size_t> counts;
   const std::size_t nvox = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-  for (std::size_t n = 0; n < nvox; ++n) {
-    const double x = im.value(n);
-    if (x == 0) continue;  // most of a segmentation: no map look-up
-    if (!(std::abs(x) < 9e15) || x != std::floor(x))
-      throw DataError(file, "",
-                      "voxel " + std::to_string(n) + " holds " + std::to_string(x) +
-                          ": a label volume holds whole numbers");
-    ++counts[static_cast<long long>(x)];
-  }
-  std::string present;
-  for (const auto& [l, c] : counts)
-    present +=
-        (present.empty() ? "" : ", ") + std::to_string(l) + " (" + std::to_string(c) + " voxels)";
-  if (counts.empty()) throw DataError(file, "", "the volume has no labelled voxel (all are 0)");
-  long long label = 0;
-  if (options.label) {
-    label = *options.label;
-    if (label == 0)
-      throw DataError(file, "", options.option_name("label") + " 0 is the background");
-    if (!counts.count(label))
-      throw DataError(file, "",
-                      "label " + std::to_string(label) +
-                          " is not in the volume (labels present: " + present + ")");
-  } else if (counts.size() == 1) {
-    label = counts.begin()->first;
-  } else {
-    throw DataError(file, "",
-                    "the volume holds several labels; choose one with " +
-                        options.option_name("label") + ": " + present);
-  }
 
   // ---- the mask, its extent, the slicing axis ----
+  // Only the label's bounding box is visited: with tens of labels at fine voxels, a pass over
+  // the whole image per label would cost more than the fits.
   std::vector<unsigned char> mask(nvox);
   std::array<int, 3> lo{dims}, hi{-1, -1, -1};
-  for (int k = 0; k < dims[2]; ++k)
-    for (int j = 0; j < dims[1]; ++j)
-      for (int i = 0; i < dims[0]; ++i) {
+  for (int k = stats.lo[2]; k <= stats.hi[2]; ++k)
+    for (int j = stats.lo[1]; j <= stats.hi[1]; ++j)
+      for (int i = stats.lo[0]; i <= stats.hi[0]; ++i) {
         const std::size_t m = (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
         if (static_cast<long long>(im.value(im.index(i, j, k))) != label) continue;
         mask[m] = 1;
@@ -1057,6 +1080,7 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   for (int end = 0; end < 2; ++end) {
     const int at = end == 0 ? lo[axis] : hi[axis];
     if (at != (end == 0 ? 0 : dims[axis] - 1)) continue;
+    r.report.cut_by_field_of_view = true;
     ours.push_back("WARNING: label " + std::to_string(label) + " touches the " +
                    (end == 0 ? "first" : "last") + " slice of the image (" + ax + " = " +
                    std::to_string(at) +
@@ -1074,7 +1098,7 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
     ours.push_back("WARNING: label " + std::to_string(label) + " is in " +
                    std::to_string(piece.pieces) + " pieces (26-connected); kept the largest (" +
                    std::to_string(piece.kept) + " voxels) and left out " +
-                   std::to_string(counts[label] - piece.kept) +
+                   std::to_string(stats.voxels - piece.kept) +
                    " voxels; the reference volume is the piece kept");
   if (!gaps.empty())
     ours.push_back("WARNING: slices " + join_numbers(gaps) + " have no voxel of label " +
@@ -1126,6 +1150,121 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   surface_fidelity(r.solid, verts, tris, r.report);
   r.report.surface_what = "the label's surface (discrete marching cubes)";
   return r;
+}
+
+}  // namespace
+
+FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& options) {
+  const std::string file = path.string();
+  check_settings(options, file);
+  const LabelImage im = read_image(path);
+  require_3d(im, file);
+  const auto stats = label_stats(im, file);
+  long long label = 0;
+  if (options.label) {
+    label = *options.label;
+    if (label == 0)
+      throw DataError(file, "", options.option_name("label") + " 0 is the background");
+    if (!stats.count(label))
+      throw DataError(file, "",
+                      "label " + std::to_string(label) +
+                          " is not in the volume (labels present: " + labels_present(stats) + ")");
+  } else if (stats.size() == 1) {
+    label = stats.begin()->first;
+  } else {
+    throw DataError(file, "",
+                    "the volume holds several labels; choose one with " +
+                        options.option_name("label") + " (or fit them all with " +
+                        options.option_name("labels") + "): " + labels_present(stats));
+  }
+  return fit_label(im, path, label, stats.at(label), options);
+}
+
+LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelection& selection,
+                            const FitOptions& options, const LabelProgress& progress) {
+  const std::string file = path.string();
+  assert(!options.label && "fit_labels takes the labels from the selection");
+  check_settings(options, file);
+  const LabelImage im = read_image(path);
+  require_3d(im, file);
+  const auto stats = label_stats(im, file);
+  LabelsFit out;
+  out.input = file;
+  out.notes = im.notes;
+  out.labels_present = stats.size();
+  std::vector<long long> chosen = selection.labels;
+  if (chosen.empty())
+    for (const auto& [l, st] : stats) chosen.push_back(l);
+  std::map<long long, std::size_t> seen;
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    const long long l = chosen[i];
+    if (l == 0)
+      throw DataError(file, "", options.option_name("labels") + ": label 0 is the background");
+    if (const auto it = seen.find(l); it != seen.end())
+      throw DataError(file, "",
+                      options.option_name("labels") + ": label " + std::to_string(l) +
+                          " is chosen twice (entries " + std::to_string(it->second + 1) + " and " +
+                          std::to_string(i + 1) + ")");
+    seen[l] = i;
+  }
+  // Names: the table's, else "label N"; a name two labels share gets the label number after it.
+  std::map<std::string, int> uses;
+  for (long long l : chosen) {
+    const auto it = selection.table.find(l);
+    ++uses[it != selection.table.end() ? it->second.name : "label " + std::to_string(l)];
+  }
+  out.outcomes.resize(chosen.size());
+  std::vector<std::size_t> to_fit;
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    LabelOutcome& o = out.outcomes[i];
+    o.label = chosen[i];
+    const auto it = selection.table.find(o.label);
+    o.name = it != selection.table.end() ? it->second.name : "label " + std::to_string(o.label);
+    if (it != selection.table.end()) o.color = it->second.color;
+    if (uses[o.name] > 1) o.name += " (label " + std::to_string(o.label) + ")";
+    const auto st = stats.find(o.label);
+    o.voxels = st != stats.end() ? st->second.voxels : 0;
+    const auto skip = std::find_if(selection.skip.begin(), selection.skip.end(),
+                                   [&](const std::string& p) { return name_matches(o.name, p); });
+    if (skip != selection.skip.end()) {
+      o.status = LabelStatus::Skipped;
+      o.why = "its name matches \"" + *skip + "\"";
+    } else if (st == stats.end()) {
+      o.status = LabelStatus::Refused;
+      o.why = "not in the volume";
+    } else {
+      to_fit.push_back(i);
+    }
+  }
+  // Several labels at a time; each catches its own refusal so that the others go on.
+  std::mutex report;
+  std::size_t done = 0;
+  bsolid::detail::parallel_for(
+      static_cast<std::ptrdiff_t>(to_fit.size()), 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+        for (std::ptrdiff_t n = b; n < e; ++n) {
+          LabelOutcome& o = out.outcomes[to_fit[static_cast<std::size_t>(n)]];
+          try {
+            FitResult r = fit_label(im, path, o.label, stats.at(o.label), options);
+            if (r.regions.empty()) r.regions.push_back({"", r.solid});
+            r.report.input = file;
+            r = untangled(std::move(r), options);
+            o.cut_by_field_of_view = r.report.cut_by_field_of_view;
+            o.fit = std::move(r);
+            o.status = LabelStatus::Fitted;
+          } catch (const DataError& err) {
+            o.status = LabelStatus::Refused;
+            o.why = err.reason();
+          } catch (const Error& err) {
+            o.status = LabelStatus::Refused;
+            o.why = err.what();
+          }
+          if (progress) {
+            const std::lock_guard<std::mutex> lock(report);
+            progress(++done, to_fit.size(), o);
+          }
+        }
+      });
+  return out;
 }
 
 }  // namespace bsolid::io::detail

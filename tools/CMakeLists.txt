@@ -17,6 +17,9 @@ foreach(tool bsrender bssketch)
   install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
+# bsfit --labels: many labels of a segmentation at once.
+target_sources(bsfit PRIVATE bsfit_labels.cpp)
+
 # bsfit and bssketch share the --osim --bodies --coordinate options.
 foreach(tool bsfit bssketch)
   target_sources(${tool} PRIVATE osim_options.cpp)

@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
     fs.seed = seed;
     fs.samples = samples;
     if (!line.empty()) fs.line_of_action = tools::parse_direction(line);
+    fs.separate_muscles = f.separate_muscles;
     std::vector<const BSplineSolid*> solids;
     for (const auto& r : f.regions) solids.push_back(&r.solid);
     tools::progress("bsfibres: tracing");
@@ -132,8 +133,15 @@ int main(int argc, char** argv) {
       std::printf("\n");
     }
     const Vector& l = m.line_of_action;
-    std::printf("axis        line of action %.4g %.4g %.4g (%s)\n", l.x, l.y, l.z,
-                m.principal_axis ? "principal long axis" : "given");
+    const char* from = m.principal_axis ? "principal long axis" : "given";
+    if (f.separate_muscles)
+      for (std::size_t r = 0; r < f.regions.size(); ++r) {
+        const Vector& lr = m.region_line_of_action[r];
+        std::printf("axis        %s: line of action %.4g %.4g %.4g (%s; a muscle of its own)\n",
+                    f.regions[r].name.c_str(), lr.x, lr.y, lr.z, from);
+      }
+    else
+      std::printf("axis        line of action %.4g %.4g %.4g (%s)\n", l.x, l.y, l.z, from);
     const auto show = [&](const Architecture& x, const std::string& label) {
       std::printf("length      %smean %.5g %s, sd %.3g, %.5g .. %.5g\n", label.c_str(),
                   x.length.mean, u, x.length.sd, x.length.min, x.length.max);
@@ -141,7 +149,7 @@ int main(int argc, char** argv) {
                   label.c_str(), x.pennation.mean * deg, x.pennation_start.mean * deg,
                   x.pennation_end.mean * deg, x.pennation.sd * deg);
     };
-    show(a.back(), f.regions.size() > 1 ? "all: " : "");
+    if (!f.separate_muscles) show(a.back(), f.regions.size() > 1 ? "all: " : "");
     if (f.regions.size() > 1)
       for (std::size_t r = 0; r < f.regions.size(); ++r) show(a[r], f.regions[r].name + ": ");
     for (const auto& p : paths) std::printf("wrote       %s\n", p.string().c_str());

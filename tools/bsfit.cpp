@@ -1,10 +1,12 @@
 // bsfit: fit a B-spline solid to an input file and write it in one or more formats.
+#include "bsfit_labels.hpp"
 #include "common.hpp"
 #include "fold_report.hpp"
 #include "osim_options.hpp"
 
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fit_input.hpp>
+#include <bsolid/io/label_table.hpp>
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/measures.hpp>
 
@@ -27,6 +29,7 @@ using namespace bsolid;
 
 // The flags that set each FitOptions field, for the library's messages.
 const std::map<std::string, std::string> kFlagOfOption = {{"label", "--label"},
+                                                          {"labels", "--labels"},
                                                           {"slice_axis", "--slice-axis"},
                                                           {"axis", "--axis"},
                                                           {"slices", "--slices"},
@@ -50,6 +53,8 @@ struct Arguments {
   std::vector<std::string> bones;
   double end_tolerance = -1;
   std::optional<long long> label;
+  std::string labels, label_names;
+  std::vector<std::string> skip_labels;
   std::string slice_axis, axis, save_contours;
   std::optional<int> slices;
   std::optional<double> tolerance;
@@ -68,7 +73,8 @@ std::string description() {
          ") are sliced into contours. Each output's extension picks its format (" +
          tools::join(io::output_extensions(), " ") +
          ").\nExamples: bsfit data/soleus-contours.json -o soleus.vtu -o soleus.json\n"
-         "          bsfit leg.nrrd --label 1 -o ta.vtu --save-contours ta-contours.json";
+         "          bsfit leg.nrrd --label 1 -o ta.vtu --save-contours ta-contours.json\n"
+         "          bsfit seg.nii.gz --labels all --label-names names.csv -o muscles.json";
 }
 
 // The output formats, one line each, from the library's table (after the options in --help).
@@ -124,6 +130,22 @@ void add_options(CLI::App& app, Arguments& a) {
       ->check(tools::check_non_negative);
   app.add_option("--label", a.label,
                  "label volumes: the label to fit (default: the only nonzero one)");
+  auto* labels =
+      app.add_option("--labels", a.labels,
+                     "label volumes: fit several labels into one multi-region solid, one region "
+                     "per label: all, or a list such as 86,87,100-103; a label that cannot be "
+                     "fitted is reported and the others written (exit 3)")
+          ->excludes("--label");
+  app.add_option("--label-names", a.label_names,
+                 "with --labels (or --label): a label table naming the labels and giving their "
+                 "colours: 3D Slicer colour table, ITK-SNAP label description, CSV index,name or "
+                 "JSON (docs/formats/volumes.md)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--skip-labels", a.skip_labels,
+                 "with --labels: skip the labels whose name matches PATTERN ('*' any run, '?' one "
+                 "character, any case), e.g. '*vertebra*'; repeat or separate with commas")
+      ->needs(labels)
+      ->allow_extra_args(false);
   app.add_option("--slice-axis", a.slice_axis,
                  "label volumes: image axis i, j or k to slice along (default: the one the label "
                  "spans longest in mm)")
@@ -367,8 +389,26 @@ int main(int argc, char** argv) {
     if (!a.resolution.empty())
       out_options.resolution = tools::parse_triple(a.resolution, "--resolution");
 
+    io::LabelTable table;
+    if (!a.label_names.empty()) {
+      if (a.labels.empty() && !a.label)
+        throw std::invalid_argument("--label-names names the labels of --labels or --label");
+      table = io::read_label_table(a.label_names);
+    }
+    if (!a.labels.empty()) {
+      if (!a.save_contours.empty())
+        throw std::invalid_argument("--save-contours takes one label (--label), not --labels");
+      tools::LabelsRun run{a.input, paths, {}, options, out_options, a.as_json, a.quiet};
+      run.selection.labels = tools::parse_label_list(a.labels);
+      run.selection.table = std::move(table);
+      for (const auto& pattern : a.skip_labels)
+        for (const auto& p : tools::split_names(pattern)) run.selection.skip.push_back(p);
+      return tools::run_labels(run);
+    }
     tools::progress("bsfit: fitting " + a.input);
-    const io::FitResult fit = io::fit_input_file(a.input, options);
+    io::FitResult fit = io::fit_input_file(a.input, options);
+    if (const auto it = a.label ? table.find(*a.label) : table.end(); it != table.end())
+      fit.report.name = it->second.name;
     tools::progress("bsfit: measuring");
     const Measured measured = measure(fit);
     const auto written = write_results(a, fit, paths, out_options);

@@ -254,6 +254,7 @@ MuscleArchitecture trace_architecture(const io::SolidsFile& f, const Arguments& 
   fs.seed = a.seed;
   fs.samples = 16;  // the measures use the exact curves; the samples are only for display
   if (!a.line.empty()) fs.line_of_action = tools::parse_direction(a.line);
+  fs.separate_muscles = f.separate_muscles;
   std::vector<const BSplineSolid*> solids;
   for (const auto& r : f.regions) solids.push_back(&r.solid);
   MuscleArchitecture m{sample_muscle_fibres(solids, fs), {}};
@@ -314,9 +315,14 @@ nlohmann::json info_json(const Arguments& a, const Findings& found) {
   if (found.architecture) {
     const ArchitectureUnits au{f.units, found.cm / 100, a.tension};
     const auto& [sampled, archs] = *found.architecture;
-    nlohmann::json arch = architecture_json(archs.back(), au);
+    // Muscles of their own (bsfit --labels) have no whole muscle's architecture.
+    nlohmann::json arch =
+        f.separate_muscles ? nlohmann::json::object() : architecture_json(archs.back(), au);
     const Vector& l = sampled.line_of_action;
-    arch["line_of_action"] = {l.x, l.y, l.z};
+    if (f.separate_muscles)
+      arch["separate_muscles"] = true;
+    else
+      arch["line_of_action"] = {l.x, l.y, l.z};
     arch["line_of_action_from"] = sampled.principal_axis ? "principal long axis" : "given";
     arch["seeds"] = a.seeds;
     arch["specific_tension"] = a.tension;
@@ -328,6 +334,8 @@ nlohmann::json info_json(const Arguments& a, const Findings& found) {
       for (std::size_t r = 0; r < f.regions.size(); ++r) {
         nlohmann::json rj = architecture_json(archs[r], au);
         rj["name"] = f.regions[r].name;
+        const Vector& lr = sampled.region_line_of_action[r];
+        rj["line_of_action"] = {lr.x, lr.y, lr.z};
         arch["regions"].push_back(rj);
       }
     }
@@ -348,7 +356,9 @@ void print_info(const Arguments& a, const Findings& found) {
     std::printf("control     %d x %d x %d distinct, degree %d, %d, %d\n", s.distinct(0),
                 s.distinct(1), s.distinct(2), s.degree(0), s.degree(1), s.degree(2));
   } else {
-    std::printf("regions     %zu (whole muscle below, then each region)\n", f.regions.size());
+    std::printf("regions     %zu %s\n", f.regions.size(),
+                f.separate_muscles ? "muscles of their own (all of them below, then each)"
+                                   : "(whole muscle below, then each region)");
   }
   std::printf("volume      %.6g %s^3 (%.6g cm^3)\n", V, u, V * (found.cm * found.cm * found.cm));
   std::printf("mass        %.6g g at %.4g g/cm^3\n", m.whole.mass.mass, a.density);
@@ -372,13 +382,23 @@ void print_info(const Arguments& a, const Findings& found) {
     const ArchitectureUnits au{f.units, found.cm / 100, a.tension};
     const auto& [sampled, archs] = *found.architecture;
     const Vector& l = sampled.line_of_action;
-    std::printf("architecture %zu fibres (%s seeds); line of action %.4g %.4g %.4g (%s)\n",
-                archs.back().fibres, a.seeds.c_str(), l.x, l.y, l.z,
-                sampled.principal_axis ? "principal long axis" : "given");
-    print_architecture(archs.back(), au, "");
+    const char* from = sampled.principal_axis ? "principal long axis" : "given";
+    if (f.separate_muscles) {
+      std::printf(
+          "architecture %zu fibres (%s seeds); each muscle against its own line of action\n",
+          archs.back().fibres, a.seeds.c_str());
+    } else {
+      std::printf("architecture %zu fibres (%s seeds); line of action %.4g %.4g %.4g (%s)\n",
+                  archs.back().fibres, a.seeds.c_str(), l.x, l.y, l.z, from);
+      print_architecture(archs.back(), au, "");
+    }
     if (!m.single)
       for (std::size_t r = 0; r < f.regions.size(); ++r) {
-        std::printf("region      %s: %zu fibres\n", f.regions[r].name.c_str(), archs[r].fibres);
+        std::printf("region      %s: %zu fibres", f.regions[r].name.c_str(), archs[r].fibres);
+        const Vector& lr = sampled.region_line_of_action[r];
+        if (f.separate_muscles)
+          std::printf("; line of action %.4g %.4g %.4g (%s)", lr.x, lr.y, lr.z, from);
+        std::printf("\n");
         print_architecture(archs[r], au, "  ");
       }
   }

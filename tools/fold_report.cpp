@@ -76,7 +76,17 @@ FoldCertificate combine_certificates(const std::vector<FoldCertificate>& regions
     all.folds.insert(all.folds.end(), c.folds.begin(), c.folds.end());
     all.boxes_examined += c.boxes_examined;
     all.unresolved_boxes += c.unresolved_boxes;
-    for (const auto& f : c.collapsed) all.collapsed.push_back(f);
+    // The same face of several regions (u = 0 of each contour solid) is one line of the summary.
+    for (const auto& f : c.collapsed) {
+      const auto same =
+          std::find_if(all.collapsed.begin(), all.collapsed.end(), [&](const auto& g) {
+            return g.direction == f.direction && g.end == f.end && g.along == f.along;
+          });
+      if (same == all.collapsed.end())
+        all.collapsed.push_back(f);
+      else
+        same->spread = std::max(same->spread, f.spread);
+    }
   }
   std::sort(all.folds.begin(), all.folds.end(),
             [](const FoldBox& a, const FoldBox& b) { return a.det_j < b.det_j; });

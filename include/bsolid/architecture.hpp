@@ -265,6 +265,10 @@ struct FibreSampling {
   std::uint64_t seed = 0;  ///< random: generator seed (region r uses seed + r); sobol: shift
   int samples = 64;        ///< points per traced fibre
   std::optional<Vector> line_of_action;  ///< default: the principal long axis
+  /// The solids are muscles of their own (the labels of a segmentation, bsfit --labels), not the
+  /// regions of one: each is measured against its own line of action (its principal long axis,
+  /// or `line_of_action` when given), and the whole is no muscle's architecture.
+  bool separate_muscles = false;
 };
 
 /// One region's seeds, their evenness, the traced fibres and what was measured on them.
@@ -278,7 +282,10 @@ struct RegionFibres {
 struct MuscleFibres {
   /// Unit; signed to run with the fibres, from origin (w = 0) to insertion (w = 1), on average.
   Vector line_of_action{0.0};
-  bool principal_axis = true;        ///< the line of action is the principal long axis (not given)
+  bool principal_axis = true;  ///< the line of action is the principal long axis (not given)
+  /// Each region's line of action, signed like `line_of_action`: that one for the regions of one
+  /// muscle, each region's own with FibreSampling::separate_muscles.
+  std::vector<Vector> region_line_of_action;
   MassProperties whole;              ///< at density 1
   std::vector<MassProperties> mass;  ///< per region, density 1
   std::vector<RegionFibres> regions;
@@ -317,9 +324,16 @@ inline MuscleFibres sample_muscle_fibres(const std::vector<const BSplineSolid*>&
   if (glm::dot(along, out.line_of_action) < 0) out.line_of_action = -out.line_of_action;
   for (std::size_t r = 0; r < solids.size(); ++r) {
     RegionFibres& rf = out.regions[r];
+    Vector axis = out.line_of_action;
+    if (s.separate_muscles && out.principal_axis) {
+      axis = principal_long_axis(out.mass[r].inertia);
+      Vector own(0.0);
+      for (const auto& f : rf.fibres) own += f.points.back() - f.points.front();
+      if (glm::dot(own, axis) < 0) axis = -axis;
+    }
+    out.region_line_of_action.push_back(axis);
     rf.measures.reserve(rf.fibres.size());
-    for (const auto& f : rf.fibres)
-      rf.measures.push_back(measure_fibre(*solids[r], f, out.line_of_action));
+    for (const auto& f : rf.fibres) rf.measures.push_back(measure_fibre(*solids[r], f, axis));
   }
   return out;
 }

@@ -35,7 +35,8 @@ struct FitOptions {
   /// model, --path MUSCLE), with what it is for the notes. The file's "axial" is then optional.
   std::optional<std::vector<Point>> axial_m;
   std::string axial_what;
-  /// Label volumes: the label to fit (--label; default the only nonzero one) and the image axis
+  /// Label volumes: the label to fit (--label; default the only nonzero one; several at once:
+  /// io/fit_labels.hpp) and the image axis
   /// 0, 1, 2 (i, j, k) to slice along (--slice-axis; default the one the label spans longest in
   /// millimetres).
   std::optional<long long> label;
@@ -92,6 +93,9 @@ struct FitReport {
   /// The volume the source encloses (mesh volume; voxel count x voxel volume), in units^3.
   std::optional<double> source_volume;
   std::string source_volume_what;
+  /// Label volumes: the label touches the first or last slice of the image along its slicing
+  /// axis, so the field of view cuts the muscle (the notes say where).
+  bool cut_by_field_of_view = false;
 };
 
 struct FitResult {

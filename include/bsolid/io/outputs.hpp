@@ -56,6 +56,8 @@ struct OutputOptions {
   /// Extra point data of the .vtu (e.g. activation_point_field); none by default. The other
   /// formats have no use for it.
   std::vector<PointField> point_fields{};
+  /// The solid file: the regions are muscles of their own (SolidsFile::separate_muscles).
+  bool separate_muscles = false;
 };
 
 /// The format written for this path's extension, by its name (its first extension: ".vtu",

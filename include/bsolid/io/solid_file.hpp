@@ -30,6 +30,10 @@ struct SolidsFile {
   std::string name;    ///< the muscle's, optional
   std::string source;  ///< optional
   Regions regions;     ///< at least one; in the multi-region form named, names unique
+  /// The regions are muscles of their own (bsfit --labels: one per label), not the parts of one
+  /// muscle: fibres and architecture are measured per region, each against its own line of action
+  /// (file key "separate_muscles": true).
+  bool separate_muscles = false;
 };
 
 /// Reads and validates a solid file; throws DataError naming the file and JSON path. A
