@@ -83,18 +83,36 @@ std::vector<std::size_t> weld(const std::vector<Point>& p, double eps) {
   for (std::size_t i = 0; i < p.size(); ++i) rep[i] = std::min(rep[i], rep[rep[i]]);
   return rep;
 }
+
+// Gives face `fh`, made of vertices `corner`, the texture coordinates `st` of its corners (a
+// half-edge's texture coordinate belongs to the vertex it points to).
+void set_corner_texcoords(ObjMesh& mesh, ObjMesh::FaceHandle fh,
+                          const std::array<ObjMesh::VertexHandle, 3>& corner,
+                          const std::array<std::array<double, 2>, 3>& st) {
+  for (const auto heh : mesh.fh_range(fh)) {
+    const auto to = mesh.to_vertex_handle(heh);
+    for (int r = 0; r < 3; ++r)
+      if (corner[r] == to)
+        mesh.set_texcoord2D(
+            heh, ObjMesh::TexCoord2D(static_cast<float>(st[r][0]), static_cast<float>(st[r][1])));
+  }
+}
 }  // namespace
 
 void write_obj(const std::filesystem::path& path, const Regions& regions,
                const OutputOptions& options) {
   ObjMesh mesh;
   mesh.request_vertex_normals();
+  // Texture coordinates per face corner (vt in the f lines), since welded points on the closed v
+  // seam and at the collapsed axis carry several.
+  mesh.request_halfedge_texcoords2D();
   std::vector<std::size_t> first_face;  // of each region, in the mesh's (and the file's) face order
   std::optional<CapturedErrors> refusals(std::in_place);  // handled below, not worth a message
   for (const auto& region : regions) {
     SurfaceTessellation s;
     try {
-      s = tessellate_surface(region.solid, output_resolution(region.solid, options));
+      s = with_texture_coordinates(
+          region.solid, tessellate_surface(region.solid, output_resolution(region.solid, options)));
     } catch (const Error& e) {
       throw Error(path.string() + ": " + e.what());
     }
@@ -110,7 +128,12 @@ void write_obj(const std::filesystem::path& path, const Regions& regions,
     for (const auto& t : s.triangles) {
       // A triangle whose corners welded together has no area left.
       if (rep[t[0]] == rep[t[1]] || rep[t[1]] == rep[t[2]] || rep[t[0]] == rep[t[2]]) continue;
-      if (mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid()) continue;
+      const std::array<std::array<double, 2>, 3> st{s.texture[t[0]], s.texture[t[1]],
+                                                    s.texture[t[2]]};
+      if (const auto fh = mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]); fh.is_valid()) {
+        set_corner_texcoords(mesh, fh, {vh[t[0]], vh[t[1]], vh[t[2]]}, st);
+        continue;
+      }
       // The half-edge structure refuses a triangle that would make a vertex or edge non-manifold
       // (possible where slivers were dropped around a collapsed edge); OBJ itself has no such
       // limit, so the triangle gets corners of its own rather than a hole.
@@ -119,13 +142,16 @@ void write_obj(const std::filesystem::path& path, const Regions& regions,
         own[r] = mesh.add_vertex(vec(s.points[t[r]]));
         mesh.set_normal(own[r], vec(s.normals[t[r]]));
       }
-      if (!mesh.add_face(own[0], own[1], own[2]).is_valid())
+      const auto fh = mesh.add_face(own[0], own[1], own[2]);
+      if (!fh.is_valid())
         throw Error(path.string() + ": OpenMesh refused a surface triangle (" + refusals->text() +
                     ")");
+      set_corner_texcoords(mesh, fh, {own[0], own[1], own[2]}, st);
     }
   }
   refusals.reset();
-  const OpenMesh::IO::Options opt(OpenMesh::IO::Options::VertexNormal);
+  OpenMesh::IO::Options opt(OpenMesh::IO::Options::VertexNormal);
+  opt += OpenMesh::IO::Options::FaceTexCoord;
   // OpenMesh's OBJ writer goes through single precision whatever the mesh holds, in fixed-point
   // notation: 9 decimals are below float rounding for coordinates from 0.01 model units up.
   {

@@ -305,8 +305,10 @@ void write_vtp(const std::filesystem::path& path, const Regions& regions,
   std::vector<int> region_of_cell;
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const BSplineSolid& solid = regions[r].solid;
-    SurfaceTessellation s =
-        sampled(path, [&] { return tessellate_surface(solid, output_resolution(solid, options)); });
+    SurfaceTessellation s = sampled(path, [&] {
+      return with_texture_coordinates(solid,
+                                      tessellate_surface(solid, output_resolution(solid, options)));
+    });
     region_of_cell.insert(region_of_cell.end(), s.triangles.size(), static_cast<int>(r));
     if (r == 0) {
       all = std::move(s);
@@ -320,6 +322,7 @@ void write_vtp(const std::filesystem::path& path, const Regions& regions,
     all.points.insert(all.points.end(), s.points.begin(), s.points.end());
     all.normals.insert(all.normals.end(), s.normals.begin(), s.normals.end());
     all.material.insert(all.material.end(), s.material.begin(), s.material.end());
+    all.texture.insert(all.texture.end(), s.texture.begin(), s.texture.end());
   }
   const SurfaceTessellation& s = all;
   vtkNew<vtkPolyData> poly;
@@ -328,6 +331,14 @@ void write_vtp(const std::filesystem::path& path, const Regions& regions,
   vtkPointData* pd = poly->GetPointData();
   pd->SetNormals(make_vectors("Normals", s.normals));
   pd->AddArray(make_vectors("MaterialCoordinates", s.material));
+  // (v, w) scaled to [0, 1], for a striation texture along the muscle (with_texture_coordinates).
+  vtkNew<vtkDoubleArray> tcoords;
+  tcoords->SetName("TCoords");
+  tcoords->SetNumberOfComponents(2);
+  tcoords->SetNumberOfTuples(static_cast<vtkIdType>(s.texture.size()));
+  for (std::size_t n = 0; n < s.texture.size(); ++n)
+    tcoords->SetTypedTuple(static_cast<vtkIdType>(n), s.texture[n].data());
+  pd->SetTCoords(tcoords);
   poly->GetCellData()->AddArray(make_ints("Region", region_of_cell));
   add_field_data(poly, options);
   add_region_names(poly, regions);

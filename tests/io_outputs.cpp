@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -203,7 +204,8 @@ TEST(Outputs, SurfaceReadsBackWithVtk) {
   reader->SetFileName(path.c_str());
   reader->Update();
   vtkPolyData* p = reader->GetOutput();
-  const auto sf = bsolid::tessellate_surface(s, *o.resolution);
+  // With the copies of the closed v seam that texture coordinates need.
+  const auto sf = bsolid::with_texture_coordinates(s, bsolid::tessellate_surface(s, *o.resolution));
   ASSERT_EQ(p->GetNumberOfPoints(), static_cast<vtkIdType>(sf.points.size()));
   ASSERT_EQ(p->GetNumberOfPolys(), static_cast<vtkIdType>(sf.triangles.size()));
   EXPECT_EQ(p->GetNumberOfCells(), p->GetNumberOfPolys());  // no vertices, lines or strips
@@ -222,6 +224,93 @@ TEST(Outputs, SurfaceReadsBackWithVtk) {
   expect_array(pd->GetArray("MaterialCoordinates"), 3, sf.material);
   EXPECT_EQ(field_string(p, "Units"), "mm");
   EXPECT_EQ(field_string(p, "Name"), "spindle");
+}
+
+// Texture coordinates for a striation texture: (v, w) scaled to [0, 1] on every boundary point,
+// and no triangle that wraps backwards across the closed v seam.
+TEST(Outputs, SurfaceTextureCoordinatesFollowVW) {
+  const fs::path dir = folder(), vtp = dir / "striated.vtp", obj = dir / "striated.obj";
+  const BSplineSolid s = spindle();
+  const auto o = options();  // 12 samples around (v), 7 along (w)
+  bsolid::io::write_outputs({vtp, obj}, {{"", s}}, o);
+  const auto sf = bsolid::with_texture_coordinates(s, bsolid::tessellate_surface(s, *o.resolution));
+  const double v0 = s.knots(1).lower(), tv = s.knots(1).period(), w0 = s.knots(2).lower(),
+               tw = s.knots(2).period();
+  ASSERT_EQ(sf.texture.size(), sf.points.size());
+  std::size_t copies = 0;
+  for (std::size_t n = 0; n < sf.points.size(); ++n) {
+    const auto& m = sf.material[n];
+    const double want_s = (m.y - v0) / tv, want_t = (m.z - w0) / tw;
+    // Tolerance: 1e-15, the rounding of one division.
+    EXPECT_NEAR(sf.texture[n][1], want_t, 1e-15) << n;
+    if (std::abs(sf.texture[n][0] - want_s) > 1e-15) {
+      EXPECT_EQ(want_s, 0.0) << n;  // the seam's copy at s = 1
+      EXPECT_EQ(sf.texture[n][0], 1.0) << n;
+      ++copies;
+    }
+  }
+  // One copy per sample of the seam line that a wrapping triangle uses: the side's 7 along w,
+  // and each end cap's rim and inner ring (4 samples of u, the axis point counted: 3 each).
+  EXPECT_GT(copies, 7u);
+  // Neighbouring samples are 1/12 apart around and 1/6 along; a seam-wrapping triangle would span
+  // 11/12. Tolerance 1e-12 for rounding.
+  for (const auto& t : sf.triangles)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        EXPECT_LE(std::abs(sf.texture[t[a]][0] - sf.texture[t[b]][0]), 1.0 / 12 + 1e-12);
+        EXPECT_LE(std::abs(sf.texture[t[a]][1] - sf.texture[t[b]][1]), 1.0 / 6 + 1e-12);
+      }
+
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(vtp.c_str());
+  reader->Update();
+  vtkDataArray* tc = reader->GetOutput()->GetPointData()->GetTCoords();
+  ASSERT_NE(tc, nullptr);
+  EXPECT_STREQ(tc->GetName(), "TCoords");
+  ASSERT_EQ(tc->GetNumberOfComponents(), 2);
+  ASSERT_EQ(tc->GetNumberOfTuples(), static_cast<vtkIdType>(sf.texture.size()));
+  for (vtkIdType n = 0; n < tc->GetNumberOfTuples(); ++n)
+    for (int c = 0; c < 2; ++c) EXPECT_EQ(tc->GetComponent(n, c), sf.texture[n][c]) << n;
+
+  // The .obj: "vt" lines in [0, 1] and faces "f v/vt/vn"; each corner's vt is the texture
+  // coordinate of a tessellation point at that corner's position (positions and vt go through
+  // single precision: tolerances 1e-6 of the size and 1e-6).
+  std::ifstream in(obj);
+  std::vector<Point> v;
+  std::vector<std::array<double, 2>> vt;
+  std::size_t corners = 0, found = 0;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "v") {
+      Point p;
+      ls >> p.x >> p.y >> p.z;
+      v.push_back(p);
+    } else if (key == "vt") {
+      std::array<double, 2> t{};
+      ls >> t[0] >> t[1];
+      EXPECT_TRUE(t[0] >= 0 && t[0] <= 1 && t[1] >= 0 && t[1] <= 1) << line;
+      vt.push_back(t);
+    } else if (key == "f") {
+      for (std::string c; ls >> c;) {
+        int iv = 0, it = 0;
+        ASSERT_EQ(std::sscanf(c.c_str(), "%d/%d", &iv, &it), 2) << line;
+        ASSERT_TRUE(iv >= 1 && iv <= int(v.size()) && it >= 1 && it <= int(vt.size())) << line;
+        ++corners;
+        for (std::size_t n = 0; n < sf.points.size(); ++n)
+          if (glm::length(sf.points[n] - v[iv - 1]) <= 1e-6 * s.model_size() &&
+              std::abs(sf.texture[n][0] - vt[it - 1][0]) <= 1e-6 &&
+              std::abs(sf.texture[n][1] - vt[it - 1][1]) <= 1e-6) {
+            ++found;
+            break;
+          }
+      }
+    }
+  }
+  EXPECT_GT(vt.size(), 0u);
+  EXPECT_GT(corners, 0u);
+  EXPECT_EQ(found, corners);
 }
 
 struct ObjTraits : OpenMesh::DefaultTraits {
@@ -492,7 +581,8 @@ TEST(Outputs, SeveralRegionsInOneSurfaceAndObj) {
   std::size_t triangles = 0, points = 0;
   std::vector<std::size_t> per_region;
   for (const auto& r : regions) {
-    const auto sf = bsolid::tessellate_surface(r.solid, *o.resolution);
+    const auto sf = bsolid::with_texture_coordinates(
+        r.solid, bsolid::tessellate_surface(r.solid, *o.resolution));
     per_region.push_back(sf.triangles.size());
     triangles += sf.triangles.size();
     points += sf.points.size();

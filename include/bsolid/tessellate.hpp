@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -104,6 +105,8 @@ struct SurfaceTessellation {
   std::vector<std::array<std::size_t, 3>> triangles;
   /// In the order u lower, u upper, v lower, v upper, w lower, w upper.
   std::array<BoundaryFace, 6> faces;
+  /// Texture coordinates (s, t), one per point; empty unless with_texture_coordinates made them.
+  std::vector<std::array<double, 2>> texture;
 };
 
 /// Samples `solid` on a grid of `resolution` (N_u, N_v, N_w) samples (see display_parameters)
@@ -302,6 +305,46 @@ inline SurfaceTessellation tessellate_surface(const BSplineSolid& solid,
     face.triangle_count = out.triangles.size() - face.first_triangle;
   }
   return out;
+}
+
+/// `s` with texture coordinates for a striation texture: every point gets (s, t) = (v, w) scaled to
+/// [0, 1] over their domains, so t runs along the muscle (the fibre direction x_w) and s around it;
+/// a texture whose stripes run along t follows the fibres on the side u = 1. The end caps (w fixed)
+/// get t = 0 or 1 and s around, so the stripes meet their rim and run in as spokes. A closed v has
+/// no sample at v = 1: the points of a triangle that wraps from the last sample around to v = 0 are
+/// copied with s = 1 (same position, normal and material coordinates), so that no triangle spans
+/// the whole texture backwards. The copies follow all the other points: the faces' point ranges
+/// leave them out.
+inline SurfaceTessellation with_texture_coordinates(const BSplineSolid& solid,
+                                                    SurfaceTessellation s) {
+  const KnotVector &kv = solid.knots(1), &kw = solid.knots(2);
+  s.texture.resize(s.points.size());
+  for (std::size_t n = 0; n < s.points.size(); ++n)
+    s.texture[n] = {std::clamp((s.material[n].y - kv.lower()) / kv.period(), 0.0, 1.0),
+                    std::clamp((s.material[n].z - kw.lower()) / kw.period(), 0.0, 1.0)};
+  if (!solid.closed(1)) return s;
+  std::vector<std::size_t> copy_of(s.points.size(), SIZE_MAX);  // the s = 1 copy of a point
+  std::vector<std::array<std::size_t, 3>>& tris = s.triangles;
+  for (std::size_t n = 0; n < tris.size(); ++n) {
+    double lo = 1, hi = 0;
+    for (std::size_t c : tris[n])
+      lo = std::min(lo, s.texture[c][0]), hi = std::max(hi, s.texture[c][0]);
+    // Neighbouring samples differ by at most 1/3 in s (a closed direction has >= 3 samples).
+    if (hi - lo <= 0.5) continue;
+    for (std::size_t& c : tris[n]) {
+      if (s.texture[c][0] >= 0.5) continue;
+      if (copy_of[c] == SIZE_MAX) {
+        copy_of[c] = s.points.size();
+        s.points.push_back(s.points[c]);
+        s.normals.push_back(s.normals[c]);
+        s.material.push_back(s.material[c]);
+        s.texture.push_back({s.texture[c][0] + 1.0, s.texture[c][1]});
+        copy_of.push_back(SIZE_MAX);
+      }
+      c = copy_of[c];
+    }
+  }
+  return s;
 }
 
 }  // namespace bsolid
