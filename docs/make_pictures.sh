@@ -23,7 +23,7 @@ mkdir -p "$out"
 "$bin/bsfit" "$data/soleus-fibres.json" -o "$tmp/soleus-fibres.json" --quiet
 "$bin/bsfibres" "$tmp/soleus-fibres.json" -n 400 --seeds sobol -o "$tmp/fibres.vtp" > /dev/null
 "$bin/bsrender" "$tmp/soleus-fibres.json" "$tmp/fibres.vtp" --view posterior \
-  --color PennationAngle --size 640,400 -o "$out/soleus-fibres.png"
+  --color PennationAngle:0 --size 640,400 -o "$out/soleus-fibres.png"
 
 # The profile-curve muscle sketched on two bones (data/profile-example), seen from the side.
 pe="$data/profile-example"

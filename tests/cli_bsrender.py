@@ -32,6 +32,7 @@ def fraction(img):
 
 code, out, _ = run(a, "bsrender", "--help")
 check("Xvfb" in out and "superior" in out and "--color" in out and "anterior" in out, f"--help:\n{out}")
+check(all(o in out for o in ("--no-legend", "--striations", "--up", "viridis", "cool-warm")), f"--help:\n{out}")
 
 # The contour soleus: 80 mm wide (x), 28 thick (y), 240 long (z).
 solid = os.path.join(w, "soleus.json")
@@ -87,20 +88,59 @@ def reddish(p):
     return p[0] > p[2] + 60 and p[0] > p[1] + 60
 
 
-# Colour by a field: the lookup runs blue (low) to red (high) with a bar on the right. Without
-# --color the muscle is one reddish colour, shaded: no blue anywhere.
+def near(p, want, tol=12):
+    return all(abs(a - b) <= tol for a, b in zip(p, want))
+
+
+def bar_colours(img):
+    """The colour bar's pixels top to bottom: the longest run of non-white pixels down the column
+    through the middle of the bar (the bar strip is the right 16%, the bar 0.05..0.32 of it)."""
+    x = int(0.84 * img.width + 0.185 * 0.16 * img.width)
+    best, run = [], []
+    for y in range(img.height):
+        p = img.rows[y][x]
+        if p != WHITE:
+            run.append(p)
+            if len(run) > len(best):
+                best = list(run)
+        else:
+            run = []
+    return best
+
+
+# Colour by a field, with a bar on the right. Without --color the muscle is one reddish colour,
+# shaded: no blue anywhere.
 plain = pngimage.read(os.path.join(w, "solid-superior.png"))
 check(not any(bluish(p) for _, _, p in plain.pixels()), "no blue without --color")
+# det J: cool-warm centred on 0 (bar -max .. max), so an unfolded solid (det J >= 0) shows no blue,
+# and det J is exactly 0 on the collapsed axis u = 0 (the centres of the end caps), not noise.
 png = os.path.join(w, "jacobian.png")
 _, out, _ = render(png, solid, "--view", "superior", "--color", "JacobianDeterminant", "--size", "400,240")
-check("color       JacobianDeterminant" in out, f"the colour range is reported:\n{out}")
+check("color       JacobianDeterminant 0 .. " in out and "cool-warm -" in out,
+      f"det J from exactly 0, on a symmetric cool-warm bar:\n{out}")
 img = pngimage.read(png)
 model = [p for x, y, p in img.pixels() if x < 0.84 * img.width and p != WHITE]
-bar = [p for x, y, p in img.pixels() if x >= 0.84 * img.width and p != WHITE]
 check(len(set(model)) > 50, f"the field varies over the muscle: {len(set(model))} colours")
-check(any(bluish(p) for p in bar) and any(reddish(p) for p in bar), "the colour bar runs blue to red")
-check(any(bluish(p) for p in model), "det J near 0 at the axis ends shows blue")
-# A vector field's component: w of MaterialCoordinates runs from one end (0, blue) to the other.
+check(not any(bluish(p) for p in model), "det J >= 0: nothing below the map's white centre (blue)")
+check(any(near(p, (221, 221, 221), 30) for p in model), "det J near 0 at the axis ends shows the map's grey-white")
+# The bar is drawn unlit, so its pixels are the table's colours: Moreland's cool-warm ends and centre
+# (0.230, 0.299, 0.754), (0.865, 0.865, 0.865), (0.706, 0.016, 0.150); tolerance 12/255 per channel.
+bar = bar_colours(img)
+check(len(bar) > 100, f"the colour bar is {len(bar)} pixels tall")
+# The red end is VTK's Msh interpolation's (185, 22, 41), 18/255 from the published red: tolerance 20
+# there.
+check(near(bar[0], (180, 4, 38), 20) and near(bar[-1], (59, 76, 192)) and near(bar[len(bar) // 2], (221, 221, 221)),
+      f"cool-warm bar: top {bar[0]}, middle {bar[len(bar) // 2]}, bottom {bar[-1]}")
+# Other scalars: viridis. w of MaterialCoordinates runs from one end (0, purple) to the other (1,
+# yellow); the bar's ends and middle are viridis' published entries 255, 0 and 128 ((253, 231, 37),
+# (68, 1, 84), (33, 145, 140)), tolerance 12/255.
+png = os.path.join(w, "w-bar.png")
+_, out, _ = render(png, solid, "--view", "superior", "--color", "MaterialCoordinates:2", "--size", "400,240")
+check("MaterialCoordinates[2] 0 .. 1" in out and "viridis" in out, f"the bar names the component:\n{out}")
+bar = bar_colours(pngimage.read(png))
+check(len(bar) > 100 and near(bar[0], (253, 231, 37)) and near(bar[-1], (68, 1, 84))
+      and near(bar[len(bar) // 2], (33, 145, 140)),
+      f"viridis bar: top {bar[0]}, middle {bar[len(bar) // 2]}, bottom {bar[-1]}")
 png = os.path.join(w, "w.png")
 render(png, solid, "--view", "anterior", "--color", "MaterialCoordinates:2", "--no-color-bar",
        "--size", f"{SIZE},{SIZE}")
@@ -111,10 +151,21 @@ for x, y, p in img.pixels():
         cols.setdefault(x, []).append(p)
 xs = sorted(cols)
 left, right = cols[xs[2]], cols[xs[-3]]
+
+
+def yellowish(p):  # viridis' top, by hue (red about green, little blue): shading only darkens it
+    return p[1] > 40 and p[0] > 0.7 * p[1] and p[2] < 0.3 * p[1]
+
+
+def purplish(p):
+    return p[2] > p[1] + 25 and p[0] > p[1]
+
+
 # Anterior view: +z (w increases with z in this stack) points to the picture's left (right = -z).
 # (most: the silhouette's edge pixels are shaded almost black).
-check(sum(map(reddish, left)) > 0.8 * len(left) and sum(map(bluish, right)) > 0.8 * len(right),
-      f"w = 1 (red) on the left, w = 0 (blue) on the right in the anterior view: {left[:2]} {right[:2]}")
+print(f"w: {sum(map(yellowish, left))} of {len(left)} yellow on the left, {sum(map(purplish, right))} of {len(right)} purple on the right")
+check(sum(map(yellowish, left)) > 0.8 * len(left) and sum(map(purplish, right)) > 0.8 * len(right),
+      f"w = 1 (yellow) on the left, w = 0 (purple) on the right in the anterior view: {left[:2]} {right[:2]}")
 
 # Fibres (bsfibres' .vtp) as tubes, coloured by their pennation, inside the solid.
 fsolid = os.path.join(w, "uni.json")
@@ -127,8 +178,15 @@ check("(fibres)" in out, f"a .vtp of polylines is fibres:\n{out}")
 f = fraction(pngimage.read(png))
 check(0.02 < f < 0.8, f"fibres cover {f:.3f} of the picture")
 png = os.path.join(w, "fibres-pennation.png")
-_, out, _ = render(png, fsolid, fibres, "--view", "lateral", "--color", "PennationAngle")
-check("on 1 of 2 input(s)" in out, f"only the fibres have PennationAngle:\n{out}")
+_, out, _ = render(png, fsolid, fibres, "--view", "lateral", "--color", "PennationAngle:1")
+check("color       PennationAngle[1] " in out and "on 1 of 2 input(s)" in out,
+      f"only the fibres have PennationAngle; the bar names the component:\n{out}")
+# A vector field is coloured by one component, never by its norm: without :K it is an error that
+# lists the components by name.
+code, _, err = render(os.path.join(w, "norm.png"), fibres, "--color", "PennationAngle", expect_ok=False)
+check(code != 0 and "PennationAngle:0 (origin), PennationAngle:1 (insertion)" in err,
+      f"a vector field without a component:\n{err}")
+check(not os.path.exists(os.path.join(w, "norm.png")), "no picture for a vector field without :K")
 
 # Bones and a solid sketched on them (data/profile-example): the muscle lies posterior (-x) of the
 # bones, so on the picture's left in the lateral view (right = +x) and on its right in the medial.
@@ -149,7 +207,7 @@ def centre_x(img, keep):
 
 for view, muscle_left in (("lateral", True), ("medial", False)):
     png = os.path.join(w, f"bones-{view}.png")
-    _, out, _ = render(png, *bones, psolid, "--view", view, "--size", f"{SIZE},{SIZE}")
+    _, out, _ = render(png, *bones, psolid, "--view", view, "--size", f"{SIZE},{SIZE}", "--no-legend")
     check(out.count("(mesh)") == 2, f"the .obj files are meshes:\n{out}")
     img = pngimage.read(png)
     f = fraction(img)
@@ -174,6 +232,118 @@ if os.path.exists(tibia):
 else:
     print("no OpenSim bones in the shared data: that part skipped")
 
+# Region colours and the legend. A two-region solid file: the soleus and a copy 100 mm further
+# anterior (+x), coloured red and blue in the file ("color"). The superior view (x up) shows them
+# one above the other.
+with open(solid) as f:
+    single = json.load(f)
+keys = {k: v for k, v in single.items() if k not in ("format", "version", "units", "name", "source")}
+moved = dict(keys, control_points=[[p[0] + 100, p[1], p[2]] for p in keys["control_points"]])
+two = os.path.join(w, "two.json")
+with open(two, "w") as f:
+    json.dump({"format": "bsolid", "version": 1, "units": "mm",
+               "regions": [dict(keys, name="red_head", color=[1, 0, 0]),
+                           dict(moved, name="blue_head", color=[0, 0, 1])]}, f)
+
+
+def pure_red(p):
+    return p[0] > 120 and p[1] < 40 and p[2] < 40
+
+
+def pure_blue(p):
+    return p[2] > 120 and p[0] < 40 and p[1] < 40
+
+
+png = os.path.join(w, "regions.png")
+_, out, _ = render(png, two, "--view", "superior", "--size", "400,300")
+check("legend      red_head  1.000 0.000 0.000" in out and "legend      blue_head  0.000 0.000 1.000" in out,
+      f"the regions in their own colours, in the legend:\n{out}")
+img = pngimage.read(png)
+model = [p for x, y, p in img.pixels() if x < 0.8 * img.width]
+strip = [p for x, y, p in img.pixels() if x >= 0.8 * img.width]
+check(sum(map(pure_red, model)) > 500 and sum(map(pure_blue, model)) > 500,
+      f"red and blue regions: {sum(map(pure_red, model))} red, {sum(map(pure_blue, model))} blue pixels")
+# The legend strip (right 20%) holds the swatches, drawn unlit in the entries' colours (tolerance
+# 12/255), and the names' dark text.
+check(any(near(p, (255, 0, 0)) for p in strip) and any(near(p, (0, 0, 255)) for p in strip),
+      "the legend's red and blue swatches")
+check(sum(1 for p in strip if max(p) < 100) > 20, "the legend's text")
+b = pngimage.bbox(img, lambda x, y, p: x < 0.8 * img.width and (pure_red(p) or pure_blue(p)))
+png = os.path.join(w, "regions-no-legend.png")
+_, out, _ = render(png, two, "--view", "superior", "--size", "400,300", "--no-legend")
+check(not any(l.startswith("legend") for l in out.splitlines()) and "colour      red_head  1.000" in out,
+      f"--no-legend:\n{out}")
+img = pngimage.read(png)
+nb = pngimage.bbox(img, lambda x, y, p: pure_red(p) or pure_blue(p))
+# The scene is centred in the model's viewport: the left 80% with the legend, the whole width
+# without (tolerance 3 pixels).
+check(b[2] < 0.8 * img.width and abs((b[0] + b[2]) / 2 - 0.4 * img.width) <= 3
+      and abs((nb[0] + nb[2]) / 2 - 0.5 * img.width) <= 3,
+      f"--no-legend: no strip, the model centred on the whole width: with legend {b}, without {nb}")
+# Regions without a colour and separate inputs: distinct palette colours, none repeating a colour a
+# file gives (the first region's is the palette's first, the muscle red, which is then skipped).
+with open(two) as f:
+    two_plain = json.load(f)
+two_plain["regions"][0]["color"] = [0.8, 0.33, 0.3]
+del two_plain["regions"][1]["color"]
+mixed = os.path.join(w, "mixed.json")
+with open(mixed, "w") as f:
+    json.dump(two_plain, f)
+_, out, _ = render(os.path.join(w, "mixed.png"), mixed, solid, vtu, *bones, "--size", "200,200")
+cols = [tuple(map(float, line.split()[-3:])) for line in out.splitlines() if line.startswith("legend")]
+check(len(cols) == 6 and len(set(cols)) == 6, f"six things, six colours:\n{out}")
+check(all(max(abs(a - b) for a, b in zip(c, (0.8, 0.33, 0.3))) >= 0.12 for c in cols[1:]),
+      f"no palette colour repeats the file's own:\n{out}")
+# The camera frames every input: two solids 100 mm apart in x fill the superior view's height.
+_, out, _ = render(os.path.join(w, "frame.png"), solid, mixed, "--view", "superior", "--size", "300,300", "--no-legend")
+b = pngimage.bbox(pngimage.read(os.path.join(w, "frame.png")), lambda x, y, p: p != WHITE)
+check(abs(max(b[2] - b[0] + 1, b[3] - b[1] + 1) / 300 - 0.92) < 0.03, f"both inputs framed: {b}")
+
+# Striations: stripes along the fibres (w) on the solid, so down a column across the muscle (the
+# superior view: w across, x up) the brightness rises and falls once per stripe; smooth shading
+# alone rises and falls at most twice. 32 stripes around, about 15 across the visible half.
+
+
+def column_peaks(img):
+    x = img.width // 2
+    ys = [y for y in range(img.height) if img.rows[y][x] != WHITE]
+    g = [sum(img.rows[y][x]) for y in range(ys[0] + 2, ys[-1] - 1)]
+    # Peaks of at least 30 (of 765) above both neighbouring troughs: shading noise is smaller.
+    peaks, lo, hi, rising = 0, g[0], g[0], True
+    for v in g[1:]:
+        if rising:
+            hi = max(hi, v)
+            if hi - v > 30:
+                peaks, rising, lo = peaks + 1, False, v
+        else:
+            lo = min(lo, v)
+            if v - lo > 30:
+                rising, hi = True, v
+    return peaks
+
+
+png = os.path.join(w, "striations.png")
+_, out, _ = render(png, solid, "--view", "superior", "--size", "600,600", "--striations")
+check("striations  on 1 of 1 input(s)" in out, f"the solid is striated:\n{out}")
+striped = column_peaks(pngimage.read(png))
+render(os.path.join(w, "smooth.png"), solid, "--view", "superior", "--size", "600,600")
+smooth = column_peaks(pngimage.read(os.path.join(w, "smooth.png")))
+print(f"striations: {striped} brightness peaks across the muscle, {smooth} without")
+check(10 <= striped <= 20 and smooth <= 2, f"striations: {striped} peaks, {smooth} without")
+# bsfit's .vtp surface carries TCoords and is striated too; the fibres are not.
+surf = os.path.join(w, "soleus.vtp")
+run(a, "bsfit", os.path.join(a.data, "soleus-contours.json"), "-o", surf, "--quiet")
+_, out, _ = render(os.path.join(w, "striated-vtp.png"), surf, fibres, "--striations", "--size", "100,100")
+check("striations  on 1 of 2 input(s)" in out, f"the .vtp surface is striated, the fibres not:\n{out}")
+
+# --up: the anterior view with +z up shows the soleus standing (y across, z up).
+png = os.path.join(w, "up.png")
+render(png, solid, "--view", "anterior", "--up", "0,0,1", "--size", f"{SIZE},{SIZE}")
+x0, y0, x1, y1 = pngimage.bbox(pngimage.read(png), lambda x, y, p: p != WHITE)
+got, want = (x1 - x0 + 1) / (y1 - y0 + 1), ext[1] / ext[2]
+# Tolerance 10%: the silhouette is ~26 pixels wide (1 pixel is 4%).
+check(abs(got / want - 1) < 0.1, f"--up 0,0,1: width/height {got:.3f}, model {want:.3f}")
+
 # Bad input: a clear error, non-zero exit, no picture.
 junk = os.path.join(w, "junk.vtp")
 with open(junk, "w") as f:
@@ -191,6 +361,8 @@ bad = [
     ((solid, "--size", "0,600"), "in 16..8192"),
     ((solid, "--size", "1e12,600"), "in 16..8192"),
     ((solid, "--camera", "1,2,3,1,2,3,0,1,0"), "--camera: the position must differ"),
+    ((solid, "--view", "superior", "--up", "0,2,0"), "--up: zero or along the direction of the superior view"),
+    ((solid, "--up", "0,1"), "--up takes"),
     ((os.path.join(a.data, "soleus-contours.json"),), "soleus-contours.json"),
 ]
 for argv, message in bad:

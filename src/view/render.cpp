@@ -11,14 +11,19 @@
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkDataSetSurfaceFilter.h>
 #include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkLegendBoxActor.h>
 #include <vtkLookupTable.h>
 #include <vtkMath.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
@@ -26,6 +31,7 @@
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkTextProperty.h>
+#include <vtkTexture.h>
 #include <vtkTubeFilter.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
@@ -37,6 +43,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -112,6 +119,7 @@ struct Item {
   InputKind kind;
   std::string file;
   vtkSmartPointer<vtkPolyData> data;  // surfaces, or fibre polylines before the tube filter
+  io::Regions regions{};              // solid files: for the regions' names and colours
 };
 
 Item load(const std::filesystem::path& path, const RenderOptions& options) {
@@ -126,7 +134,8 @@ Item load(const std::filesystem::path& path, const RenderOptions& options) {
   }
   switch (it.kind) {
     case InputKind::Solid:
-      it.data = detail::solid_surface(io::read_solids(path).regions);
+      it.regions = io::read_solids(path).regions;
+      it.data = detail::solid_surface(it.regions);
       break;
     case InputKind::Volume: {
       auto grid = read_xml<vtkXMLUnstructuredGridReader>(path, "UnstructuredGrid");
@@ -171,6 +180,7 @@ struct Scalars {
   vtkSmartPointer<vtkDoubleArray> values;
   bool on_cells = false;
   bool integral = false;
+  int components = 1;  // of the field
 };
 
 Scalars field_scalars(vtkPolyData* pd, const FieldSpec& f, const std::string& file) {
@@ -182,6 +192,18 @@ Scalars field_scalars(vtkPolyData* pd, const FieldSpec& f, const std::string& fi
   }
   if (!a) return s;
   const int nc = a->GetNumberOfComponents();
+  // A vector's magnitude mixes quantities (PennationAngle: the origin's and the insertion's angle)
+  // into a number that is neither, so one component must be chosen.
+  if (nc > 1 && f.component < 0) {
+    std::string list;
+    for (int c = 0; c < nc; ++c) {
+      const char* cn = a->GetComponentName(c);
+      list += (c ? ", " : "") + f.name + ":" + std::to_string(c) +
+              (cn && *cn ? std::string(" (") + cn + ")" : "");
+    }
+    throw Error(file + ": --color " + f.name + ": a field of " + std::to_string(nc) +
+                " components; colour by one of them: " + list);
+  }
   if (f.component >= nc)
     throw Error(file + ": field " + f.name + " has " + std::to_string(nc) +
                 " component(s), no component " + std::to_string(f.component));
@@ -189,16 +211,9 @@ Scalars field_scalars(vtkPolyData* pd, const FieldSpec& f, const std::string& fi
   s.values = vtkSmartPointer<vtkDoubleArray>::New();
   s.values->SetName("bsrender colour");
   s.values->SetNumberOfTuples(a->GetNumberOfTuples());
-  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i) {
-    double v = 0;
-    if (nc == 1 || f.component >= 0) {
-      v = a->GetComponent(i, std::max(f.component, 0));
-    } else {
-      for (int c = 0; c < nc; ++c) v += a->GetComponent(i, c) * a->GetComponent(i, c);
-      v = std::sqrt(v);
-    }
-    s.values->SetValue(i, v);
-  }
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+    s.values->SetValue(i, a->GetComponent(i, std::max(f.component, 0)));
+  s.components = nc;
   return s;
 }
 
@@ -246,6 +261,154 @@ void frame_parallel(vtkCamera* cam, const double bounds[6], const double dir[3],
   cam->SetParallelScale(scale > 0 ? scale : 1);
 }
 
+using Rgb = std::array<double, 3>;
+
+// viridis (van der Walt and Smith; matplotlib's default map, CC0): entries round(i * 255 / 32),
+// i = 0..32, of its published 256-entry table. Interpolating linearly between them at i / 32 stays
+// within 1.7/255 of every entry of the table.
+constexpr Rgb kViridis[33] = {
+    {0.267004, 0.004874, 0.329415}, {0.277018, 0.050344, 0.375715}, {0.282327, 0.094955, 0.417331},
+    {0.282884, 0.135920, 0.453427}, {0.278826, 0.175490, 0.483397}, {0.270595, 0.214069, 0.507052},
+    {0.258965, 0.251537, 0.524736}, {0.244972, 0.287675, 0.537260}, {0.229739, 0.322361, 0.545706},
+    {0.214298, 0.355619, 0.551184}, {0.199430, 0.387607, 0.554642}, {0.185556, 0.418570, 0.556753},
+    {0.172719, 0.448791, 0.557885}, {0.160665, 0.478540, 0.558115}, {0.149039, 0.508051, 0.557250},
+    {0.137770, 0.537492, 0.554906}, {0.127568, 0.566949, 0.550556}, {0.121148, 0.592739, 0.544641},
+    {0.120081, 0.622161, 0.534946}, {0.130067, 0.651384, 0.521608}, {0.153894, 0.680203, 0.504172},
+    {0.191090, 0.708366, 0.482284}, {0.239374, 0.735588, 0.455688}, {0.296479, 0.761561, 0.424223},
+    {0.360741, 0.785964, 0.387814}, {0.430983, 0.808473, 0.346476}, {0.506271, 0.828786, 0.300362},
+    {0.585678, 0.846661, 0.249897}, {0.668054, 0.861999, 0.196293}, {0.751884, 0.874951, 0.143228},
+    {0.835270, 0.886029, 0.102646}, {0.916242, 0.896091, 0.100717}, {0.993248, 0.906157, 0.143936}};
+
+Rgb viridis(double t) {
+  t = std::clamp(t, 0.0, 1.0) * 32;
+  const int i = std::min(static_cast<int>(t), 31);
+  const double f = t - i;
+  Rgb c{};
+  for (int k = 0; k < 3; ++k) c[k] = kViridis[i][k] + f * (kViridis[i + 1][k] - kViridis[i][k]);
+  return c;
+}
+
+enum class ColorMap { Viridis, CoolWarm };
+
+// A lookup table of `n` entries over [lo, hi]. CoolWarm is Moreland's diverging map (2009: blue
+// (0.230, 0.299, 0.754) through grey-white (0.865, 0.865, 0.865) to red (0.706, 0.016, 0.150),
+// interpolated in his Msh space, VTK's "diverging" colour space).
+vtkSmartPointer<vtkLookupTable> make_lut(ColorMap map, double lo, double hi, int n) {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->SetNumberOfTableValues(n);
+  lut->SetTableRange(lo, hi > lo ? hi : lo + 1);
+  vtkNew<vtkColorTransferFunction> diverging;
+  diverging->SetColorSpaceToDiverging();
+  diverging->AddRGBPoint(0, 0.230, 0.299, 0.754);
+  diverging->AddRGBPoint(1, 0.706, 0.016, 0.150);
+  for (int i = 0; i < n; ++i) {
+    const double t = n > 1 ? double(i) / (n - 1) : 0.5;
+    Rgb c{};
+    if (map == ColorMap::Viridis)
+      c = viridis(t);
+    else
+      diverging->GetColor(t, c.data());
+    lut->SetTableValue(i, c[0], c[1], c[2], 1.0);
+  }
+  return lut;
+}
+
+// Fixed colours: Tableau 10's hues (without its grey, its red replaced by bsrender's muscle red,
+// so that one muscle looks as before), then the same hues darker and lighter by turns, so that the
+// first 81 things drawn differ. Bones take tones of ivory and grey the same way.
+constexpr Rgb kPalette[] = {{0.80, 0.33, 0.30}, {0.12, 0.47, 0.71}, {0.17, 0.63, 0.17},
+                            {1.00, 0.50, 0.05}, {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29},
+                            {0.89, 0.47, 0.76}, {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
+constexpr Rgb kBoneTones[] = {
+    {0.89, 0.85, 0.74}, {0.78, 0.78, 0.76}, {0.93, 0.78, 0.62}, {0.70, 0.67, 0.58}};
+
+template <std::size_t N>
+Rgb palette_color(const Rgb (&table)[N], std::size_t i) {
+  const Rgb& base = table[i % N];
+  const std::size_t round = std::min<std::size_t>(i / N, 8);
+  if (round == 0) return base;
+  // Rounds 1, 3, 5, 7 mix towards black, 2, 4, 6, 8 towards white, by 0.2 more every other round.
+  const double by = 0.2 * double((round + 1) / 2), toward = round % 2 ? 0.0 : 1.0;
+  return {base[0] + by * (toward - base[0]), base[1] + by * (toward - base[1]),
+          base[2] + by * (toward - base[2])};
+}
+
+// Hands out palette colours in order, skipping any within 0.12 (per component) of a colour a
+// solid file gives its regions, so that a palette colour never repeats one of theirs.
+class ColorSource {
+ public:
+  explicit ColorSource(std::vector<Rgb> taken) : taken_(std::move(taken)) {}
+  Rgb next(bool bone) {
+    for (;;) {
+      const Rgb c =
+          bone ? palette_color(kBoneTones, bones_++) : palette_color(kPalette, muscles_++);
+      const bool near = std::any_of(taken_.begin(), taken_.end(), [&](const Rgb& t) {
+        return std::abs(t[0] - c[0]) < 0.12 && std::abs(t[1] - c[1]) < 0.12 &&
+               std::abs(t[2] - c[2]) < 0.12;
+      });
+      if (!near || muscles_ + bones_ > 200) return c;
+    }
+  }
+
+ private:
+  std::vector<Rgb> taken_;
+  std::size_t muscles_ = 0, bones_ = 0;
+};
+
+// The legend's label of region r of a solid file: its name, else the file's name (and the region's
+// number when the file has several).
+std::string region_label(const Item& it, std::size_t r) {
+  if (!it.regions[r].name.empty()) return it.regions[r].name;
+  const std::string file = std::filesystem::path(it.file).filename().string();
+  return it.regions.size() == 1 ? file : file + " region " + std::to_string(r);
+}
+
+// A square in `color`, the legend's swatch. The colour is the square's own scalars: an entry's
+// colour would also colour its text, and light colours (yellow) do not read on white.
+vtkSmartPointer<vtkPolyData> swatch(const Rgb& color) {
+  vtkNew<vtkPoints> p;
+  p->InsertNextPoint(0, 0, 0);
+  p->InsertNextPoint(1, 0, 0);
+  p->InsertNextPoint(1, 1, 0);
+  p->InsertNextPoint(0, 1, 0);
+  vtkNew<vtkCellArray> quad;
+  const vtkIdType ids[4] = {0, 1, 2, 3};
+  quad->InsertNextCell(4, ids);
+  vtkNew<vtkUnsignedCharArray> rgb;
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(1);
+  for (int k = 0; k < 3; ++k)
+    rgb->SetComponent(0, k, std::clamp(std::lround(255 * color[k]), 0L, 255L));
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(p);
+  pd->SetPolys(quad);
+  pd->GetCellData()->SetScalars(rgb);
+  return pd;
+}
+
+// Striations: kStripes stripes across the texture's s (around the muscle), constant along t (along
+// it), as a raised cosine between 55% and 100% of the surface's colour (the texture modulates it).
+constexpr int kStripes = 32;
+vtkSmartPointer<vtkTexture> stripe_texture() {
+  constexpr int per = 16;  // texels per stripe
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(kStripes * per, 2, 1);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < kStripes * per; ++x) {
+      const double phase = 2 * vtkMath::Pi() * (x + 0.5) / per;
+      const auto g =
+          static_cast<unsigned char>(std::lround(255 * (0.775 + 0.225 * std::cos(phase))));
+      auto* px = static_cast<unsigned char*>(image->GetScalarPointer(x, y, 0));
+      px[0] = px[1] = px[2] = g;
+    }
+  auto tex = vtkSmartPointer<vtkTexture>::New();
+  tex->SetInputData(image);
+  tex->InterpolateOn();
+  tex->RepeatOn();
+  return tex;
+}
+
 }  // namespace
 
 std::vector<std::string> view_names() {
@@ -290,6 +453,16 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
           "--camera: the position must differ from the focal point, and up must not be "
           "along the view direction");
   }
+  if (options.up) {
+    if (options.camera) throw Error("--up: a --camera gives its own up");
+    double dir[3], up[3];
+    view_axes(options.view.value_or(View::Anterior), dir, up);
+    const Vector d(dir[0], dir[1], dir[2]), u = *options.up;
+    if (!(glm::length(glm::cross(d, u)) > 1e-6 * glm::length(u)))
+      throw Error(std::string("--up: zero or along the direction of the ") +
+                  kViewNames[static_cast<int>(options.view.value_or(View::Anterior))] +
+                  " view; up must point across it");
+  }
   std::vector<Item> items;
   for (const auto& p : inputs) items.push_back(load(p, options));
   RenderSummary summary;
@@ -299,14 +472,17 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
   std::vector<Scalars> scalars(items.size());
   double lo = INFINITY, hi = -INFINITY;
   bool integral = true;
+  ColorMap map = ColorMap::Viridis;
   if (!options.color.empty()) {
     const FieldSpec f = parse_field(options.color);
     std::set<std::string> fields;
+    int components = 1;
     for (std::size_t i = 0; i < items.size(); ++i) {
       scalars[i] = field_scalars(items[i].data, f, items[i].file);
       list_fields(items[i].data, fields);
       if (!scalars[i].values) continue;
       summary.colored.push_back(items[i].file);
+      components = std::max(components, scalars[i].components);
       double r[2];
       scalars[i].values->GetRange(r);
       lo = std::min(lo, r[0]), hi = std::max(hi, r[1]);
@@ -318,24 +494,59 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
       throw Error("--color " + options.color + ": no input has a field " + f.name +
                   " (their fields: " + (all.empty() ? "none" : all) + ")");
     }
+    summary.value_range = {lo, hi};
+    summary.color_title =
+        components > 1 ? f.name + "[" + std::to_string(f.component) + "]" : f.name;
+    // det J's sign is what matters (a fold is negative): a diverging map with 0 at its centre.
+    if (f.name == "JacobianDeterminant" && !integral) {
+      map = ColorMap::CoolWarm;
+      const double m = std::max(std::abs(lo), std::abs(hi));
+      lo = -m, hi = m;
+    }
+    summary.color_map = map == ColorMap::Viridis ? "viridis" : "cool-warm";
     summary.color_range = {lo, hi};
   }
+
+  // Fixed colours for what is not coloured by the field: a region's own, else the palette's next.
+  std::vector<Rgb> own;
+  for (const auto& it : items)
+    for (const auto& r : it.regions)
+      if (r.color) own.push_back(*r.color);
+  ColorSource palette(own);
+  std::vector<std::vector<Rgb>> fixed(items.size());  // per region of a solid, else one
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (scalars[i].values) continue;
+    const Item& it = items[i];
+    if (it.kind == InputKind::Solid) {
+      for (std::size_t r = 0; r < it.regions.size(); ++r) {
+        fixed[i].push_back(it.regions[r].color ? *it.regions[r].color : palette.next(false));
+        summary.entries.push_back({region_label(it, r), fixed[i].back()});
+      }
+    } else {
+      // A surface from bsfit (.vtp, with material coordinates) is a muscle, not a bone.
+      const bool bone =
+          it.kind == InputKind::Mesh && !it.data->GetPointData()->GetArray("MaterialCoordinates");
+      fixed[i].push_back(palette.next(bone));
+      summary.entries.push_back({std::filesystem::path(it.file).filename().string(), fixed[i][0]});
+    }
+  }
+  summary.legend = options.legend && summary.entries.size() >= 2;
 
   if (!display_available())
     throw Error("no X display to draw with (DISPLAY unset or unreachable): see ensure_display");
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(1, 1, 1);
-  vtkNew<vtkLookupTable> lut;
+  vtkSmartPointer<vtkLookupTable> lut;
   if (!summary.colored.empty()) {
     const int n = integral ? static_cast<int>(hi - lo) + 1 : 256;
-    lut->SetNumberOfTableValues(std::clamp(n, 1, 256));
-    lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
-    lut->SetTableRange(lo, hi > lo ? hi : lo + 1);
-    lut->Build();
+    lut = make_lut(map, lo, hi, std::clamp(n, 1, 256));
   }
+  vtkSmartPointer<vtkTexture> stripes;
+  if (options.striations) stripes = stripe_texture();
 
   bool any_fibres = false;
   for (const auto& it : items) any_fibres = any_fibres || it.kind == InputKind::Fibres;
+  // The camera frames the box of every input together.
   double scene[6];
   vtkMath::UninitializeBounds(scene);
   for (const auto& it : items) {
@@ -353,14 +564,31 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Item& it = items[i];
     vtkSmartPointer<vtkPolyData> pd = it.data;
-    if (scalars[i].values) {
-      // A shallow copy, so the field goes on this actor's data only.
+    // Several regions in one input: each cell's region colour, as direct RGB scalars.
+    const bool per_region = !scalars[i].values && fixed[i].size() > 1;
+    if (scalars[i].values || per_region) {
+      // A shallow copy, so the colours go on this actor's data only.
       auto copy = vtkSmartPointer<vtkPolyData>::New();
       copy->ShallowCopy(pd);
-      if (scalars[i].on_cells)
-        copy->GetCellData()->SetScalars(scalars[i].values);
-      else
-        copy->GetPointData()->SetScalars(scalars[i].values);
+      if (scalars[i].values) {
+        if (scalars[i].on_cells)
+          copy->GetCellData()->SetScalars(scalars[i].values);
+        else
+          copy->GetPointData()->SetScalars(scalars[i].values);
+      } else {
+        vtkDataArray* region = pd->GetCellData()->GetArray("Region");
+        vtkNew<vtkUnsignedCharArray> rgb;
+        rgb->SetName("bsrender region colours");
+        rgb->SetNumberOfComponents(3);
+        rgb->SetNumberOfTuples(pd->GetNumberOfCells());
+        for (vtkIdType c = 0; c < pd->GetNumberOfCells(); ++c) {
+          const auto r = static_cast<std::size_t>(region ? region->GetComponent(c, 0) : 0);
+          const Rgb& col = fixed[i][std::min(r, fixed[i].size() - 1)];
+          for (int k = 0; k < 3; ++k)
+            rgb->SetComponent(c, k, std::clamp(std::lround(255 * col[k]), 0L, 255L));
+        }
+        copy->GetCellData()->SetScalars(rgb);
+      }
       pd = copy;
     }
     vtkNew<vtkPolyDataMapper> mapper;
@@ -383,20 +611,17 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
       mapper->SetScalarModeToDefault();
       mapper->SetLookupTable(lut);
       mapper->UseLookupTableScalarRangeOn();
+    } else if (per_region) {
+      mapper->ScalarVisibilityOn();
+      mapper->SetScalarModeToUseCellData();
+      mapper->SetColorModeToDirectScalars();
     } else {
       mapper->ScalarVisibilityOff();
-      switch (it.kind) {
-        case InputKind::Solid:
-        case InputKind::Volume:
-          prop->SetColor(0.80, 0.33, 0.30);  // muscle
-          break;
-        case InputKind::Fibres:
-          prop->SetColor(0.55, 0.10, 0.12);
-          break;
-        case InputKind::Mesh:
-          prop->SetColor(0.89, 0.85, 0.74);  // bone
-          break;
-      }
+      prop->SetColor(fixed[i][0][0], fixed[i][0][1], fixed[i][0][2]);
+    }
+    if (stripes && it.kind != InputKind::Fibres && pd->GetPointData()->GetTCoords()) {
+      actor->SetTexture(stripes);
+      summary.striated.push_back(it.file);
     }
     // Fibres inside a solid show through it.
     if (any_fibres && (it.kind == InputKind::Solid || it.kind == InputKind::Volume))
@@ -412,17 +637,49 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
   window->SetMultiSamples(0);
   window->SetSize(options.size[0], options.size[1]);
   window->AddRenderer(renderer);
-  // With a colour bar the model keeps to the left 84% of the picture, the bar to the rest.
+  // Strips on the right, so that neither covers the model: the legend (20% of the width), then the
+  // colour bar (16%); the model keeps the rest.
   const bool bar = options.color_bar && !summary.colored.empty();
+  const double legend_w = summary.legend ? 0.2 : 0.0, bar_w = bar ? 0.16 : 0.0;
+  const double model_w = 1 - legend_w - bar_w;
+  renderer->SetViewport(0, 0, model_w, 1);
+  vtkNew<vtkRenderer> legend_renderer;
+  if (summary.legend) {
+    legend_renderer->SetViewport(model_w, 0, model_w + legend_w, 1);
+    legend_renderer->SetBackground(1, 1, 1);
+    window->AddRenderer(legend_renderer);
+    vtkNew<vtkLegendBoxActor> legend;
+    const auto n = static_cast<int>(summary.entries.size());
+    legend->SetNumberOfEntries(n);
+    double no_color[3] = {-1, -1, -1};  // text in the entry text property's colour
+    for (int e = 0; e < n; ++e)
+      legend->SetEntry(e, swatch(summary.entries[e].color).GetPointer(),
+                       summary.entries[e].label.c_str(), no_color);
+    legend->BorderOff();
+    legend->ScalarVisibilityOn();  // swatches in their own scalars' colours
+    vtkTextProperty* t = legend->GetEntryTextProperty();
+    t->SetColor(0, 0, 0);
+    t->ShadowOff();
+    t->BoldOff();
+    t->ItalicOff();
+    // An entry a fifteenth of the picture high (at least 14 pixels), from the top down; VTK fits
+    // the text into it.
+    const double entry = std::max(14.0, options.size[1] / 15.0) / options.size[1];
+    const double h = std::min(0.92, n * entry);
+    legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    legend->GetPositionCoordinate()->SetValue(0.04, 0.96 - h);
+    legend->GetPosition2Coordinate()->SetCoordinateSystemToNormalizedViewport();
+    legend->GetPosition2Coordinate()->SetValue(0.92, h);
+    legend_renderer->AddViewProp(legend);
+  }
   vtkNew<vtkRenderer> bar_renderer;
   if (bar) {
-    renderer->SetViewport(0, 0, 0.84, 1);
-    bar_renderer->SetViewport(0.84, 0, 1, 1);
+    bar_renderer->SetViewport(1 - bar_w, 0, 1, 1);
     bar_renderer->SetBackground(1, 1, 1);
     window->AddRenderer(bar_renderer);
     vtkNew<vtkScalarBarActor> sb;
     sb->SetLookupTable(lut);
-    sb->SetTitle(parse_field(options.color).name.c_str());
+    sb->SetTitle(summary.color_title.c_str());
     sb->SetNumberOfLabels(integral ? std::clamp(static_cast<int>(hi - lo) + 1, 2, 11) : 5);
     sb->SetLabelFormat(integral ? "%.0f" : "%-#6.3g");
     sb->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
@@ -433,10 +690,9 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
     // Text sized by the picture, not squeezed to the bar's width (which makes titles unreadable).
     sb->UnconstrainedFontSizeOn();
     const int font = std::max(8, options.size[1] / 30);
-    // A long field name (JacobianDeterminant) shrinks to the strip's width: ~0.6 font sizes a
-    // glyph.
-    const std::string title = parse_field(options.color).name;
-    const double strip = 0.16 * options.size[0];
+    // A long title (JacobianDeterminant) shrinks to the strip's width: ~0.6 font sizes a glyph.
+    const std::string& title = summary.color_title;
+    const double strip = bar_w * options.size[0];
     const int fits =
         static_cast<int>(0.95 * strip / (0.6 * std::max<std::size_t>(title.size(), 1)));
     sb->GetTitleTextProperty()->SetFontSize(std::max(6, std::min(font * 4 / 5, fits)));
@@ -449,7 +705,7 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
     }
     bar_renderer->AddViewProp(sb);
   }
-  const double aspect = (bar ? 0.84 : 1.0) * options.size[0] / options.size[1];
+  const double aspect = model_w * options.size[0] / options.size[1];
 
   vtkCamera* cam = renderer->GetActiveCamera();
   if (options.camera) {
@@ -462,6 +718,12 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
   } else {
     double dir[3], up[3];
     view_axes(options.view.value_or(View::Anterior), dir, up);
+    if (options.up) {
+      // Perpendicular to the view direction (checked non-parallel above).
+      const Vector d(dir[0], dir[1], dir[2]);
+      const Vector u = glm::normalize(*options.up - glm::dot(*options.up, d) * d);
+      for (int k = 0; k < 3; ++k) up[k] = u[k];
+    }
     frame_parallel(cam, scene, dir, up, aspect, 0.04);
   }
   renderer->ResetCameraClippingRange();

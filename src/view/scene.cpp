@@ -29,6 +29,21 @@
 
 namespace bsolid::view::detail {
 
+namespace {
+// On a collapsed face (the u = 0 axis of a muscle) the face's two tangents are parallel, so det J
+// is 0 by construction; evaluating it gives rounding noise of either sign instead (-2.2e-10
+// against 1.8e6 on the contour soleus), which would show as a fold. The .vtu output zeroes the
+// same points (vtk_output.cpp's mark_folds).
+bool on_collapsed_face(const BSplineSolid& solid, const SurfaceTessellation& s, const Point& m) {
+  for (const BoundaryFace& f : s.faces) {
+    if (f.status != FaceStatus::Collapsed) continue;
+    const KnotVector& kv = solid.knots(f.direction);
+    if (m[f.direction] == (f.upper ? kv.upper() : kv.lower())) return true;
+  }
+  return false;
+}
+}  // namespace
+
 vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -38,14 +53,20 @@ vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions) {
   jac->SetName("JacobianDeterminant");
   vtkNew<vtkIntArray> region;
   region->SetName("Region");
+  vtkNew<vtkDoubleArray> tcoords;
+  tcoords->SetName("TCoords");
+  tcoords->SetNumberOfComponents(2);
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const BSplineSolid& solid = regions[r].solid;
-    const SurfaceTessellation s = tessellate_surface(solid, io::output_resolution(solid, {}));
+    const SurfaceTessellation s = with_texture_coordinates(
+        solid, tessellate_surface(solid, io::output_resolution(solid, {})));
     const vtkIdType offset = points->GetNumberOfPoints();
     for (std::size_t n = 0; n < s.points.size(); ++n) {
       points->InsertNextPoint(s.points[n].x, s.points[n].y, s.points[n].z);
       const Point& m = s.material[n];
-      jac->InsertNextValue(solid.jacobian_determinant(m.x, m.y, m.z));
+      jac->InsertNextValue(
+          on_collapsed_face(solid, s, m) ? 0.0 : solid.jacobian_determinant(m.x, m.y, m.z));
+      tcoords->InsertNextTuple(s.texture[n].data());
     }
     normals.insert(normals.end(), s.normals.begin(), s.normals.end());
     material.insert(material.end(), s.material.begin(), s.material.end());
@@ -63,6 +84,7 @@ vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions) {
   poly->GetPointData()->SetNormals(io::detail::make_vectors("Normals", normals));
   poly->GetPointData()->AddArray(io::detail::make_vectors("MaterialCoordinates", material));
   poly->GetPointData()->AddArray(jac);
+  poly->GetPointData()->SetTCoords(tcoords);
   poly->GetCellData()->AddArray(region);
   io::detail::add_region_names(poly, regions);
   return poly;

@@ -16,8 +16,9 @@
 namespace bsolid::view::detail {
 
 /// The boundary surface of every region, 4 samples per knot span (io::output_resolution's default),
-/// with point data Normals, MaterialCoordinates and JacobianDeterminant (model units^3), cell data
-/// Region and field data RegionNames.
+/// with point data Normals, MaterialCoordinates, JacobianDeterminant (model units^3; exactly 0 on
+/// a collapsed face such as the axis u = 0) and TCoords ((v, w) in [0, 1]:
+/// with_texture_coordinates), cell data Region and field data RegionNames.
 vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions);
 
 /// A bone mesh's triangles with point normals.

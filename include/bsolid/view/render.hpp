@@ -45,26 +45,51 @@ enum class InputKind {
 struct RenderOptions {
   std::optional<View> view;  ///< default anterior when no camera is given either
   std::optional<CameraPose> camera;
+  /// Overrides a named view's up (model axes; made perpendicular to the view direction). Data in
+  /// an image frame (LPS/RAS: superior +z) needs it, since the named views assume OpenSim's +y.
+  std::optional<Vector> up;
   /// Colour by this point or cell field of the inputs that have it ("NAME", or "NAME:K" for
-  /// component K of a vector field; a vector field without K is coloured by its magnitude), with
-  /// a colour bar. Empty: fixed colours per kind. A solid file offers JacobianDeterminant
-  /// (model units^3), MaterialCoordinates and Region.
+  /// component K of a vector field: a vector field without K is an error that lists its
+  /// components, never its magnitude), with a colour bar. Maps: viridis, but cool-warm centred on
+  /// 0 (a range symmetric about 0) for JacobianDeterminant. Empty: fixed colours (region colours,
+  /// else a palette). A solid file offers JacobianDeterminant (model units^3), MaterialCoordinates
+  /// and Region.
   std::string color;
   std::array<int, 2> size{800, 600};  ///< picture width and height, pixels
   double mesh_scale = 1.0;            ///< multiplies mesh coordinates (1000: OpenSim metres to mm)
   double tube_radius = 0;             ///< fibre tube radius, model units; 0: 0.25% of the scene
   bool color_bar = true;              ///< with `color`
+  /// A legend naming every thing drawn in a fixed colour (region or input), when there are two or
+  /// more.
+  bool legend = true;
+  /// Stripes along the fibre direction (w) on the inputs with texture coordinates: solid files
+  /// and bsfit's .vtp surfaces (TCoords, from (v, w)).
+  bool striations = false;
 };
 
 /// The kind an input is drawn as; throws Error naming the file for an unknown extension. A .vtp
 /// is read to tell fibres (lines only) from surfaces.
 InputKind input_kind(const std::filesystem::path& path);
 
+/// One line of the legend: a region of a solid file or an input, and its colour (sRGB in [0, 1]).
+struct LegendEntry {
+  std::string label;
+  std::array<double, 3> color{};
+};
+
 /// What render_png drew: for the summary line and for tests.
 struct RenderSummary {
   std::vector<InputKind> kinds;                 ///< one per input
   std::array<double, 2> color_range{0.0, 0.0};  ///< the colour bar's range (with `color`)
+  std::array<double, 2> value_range{0.0, 0.0};  ///< the field's values (with `color`)
+  std::string color_title;                      ///< the bar's title: NAME, or NAME[K]
+  std::string color_map;                        ///< "viridis" or "cool-warm"
   std::vector<std::string> colored;             ///< inputs that had the field (with `color`)
+  /// Everything drawn in a fixed colour, in input order (shown as a legend when there are two or
+  /// more and RenderOptions::legend).
+  std::vector<LegendEntry> entries;
+  bool legend = false;                ///< a legend was drawn
+  std::vector<std::string> striated;  ///< inputs drawn with striations
 };
 
 /// Reads every input (all before any drawing; a bad one throws DataError or Error naming it),
