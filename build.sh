@@ -61,7 +61,7 @@ case "$mode" in
       cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
         -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DBSOLID_BUILD_FUZZ=ON \
         -DBSOLID_BUILD_TESTS=OFF
-      cmake --build "$fuzz_dir" -j "$jobs" --target fuzz_json fuzz_volume fuzz_mesh fuzz_osim
+      cmake --build "$fuzz_dir" -j "$jobs" --target fuzz_json fuzz_volume fuzz_mesh fuzz_osim fuzz_labels
       ctest --test-dir "$fuzz_dir" -j "$jobs" --output-on-failure -L 'fuzz'
     fi
     ;;

@@ -1,4 +1,5 @@
-# libFuzzer targets, one per reader family: JSON inputs, label volumes, meshes, OpenSim models
+# libFuzzer targets, one per reader family: JSON inputs, label volumes, meshes, OpenSim models,
+# label tables
 # (-DBSOLID_BUILD_FUZZ=ON, clang only: the top level adds -fsanitize=fuzzer-no-link,address to
 # everything so the readers are instrumented too).
 #   ctest -L fuzz           each target once over its seeds and kept corpus (the regressions)
@@ -13,11 +14,12 @@ set(fuzz_runs_json 4000)
 set(fuzz_runs_volume 300)
 set(fuzz_runs_mesh 4000)
 set(fuzz_runs_osim 30000)
+set(fuzz_runs_labels 30000)
 set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 add_custom_target(fuzz_seeds ALL
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py ${PROJECT_SOURCE_DIR} ${seeds}
   COMMENT "fuzz seeds from data/ and tests/data/fuzz-regressions/")
-foreach(t json volume mesh osim)
+foreach(t json volume mesh osim labels)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE bsolid::bsolid)
   target_compile_options(fuzz_${t} PRIVATE ${BSOLID_WARNINGS} -fsanitize=fuzzer)

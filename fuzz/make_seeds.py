@@ -1,7 +1,7 @@
 """Seeds for the libFuzzer targets from the repository's data: each seed is the selector byte the
 target reads first (which reader) followed by a file that reader takes. Usage:
-make_seeds.py SOURCE_DIR OUT_DIR (writes OUT_DIR/json, OUT_DIR/volume, OUT_DIR/mesh, OUT_DIR/osim;
-the osim target reads no selector byte)."""
+make_seeds.py SOURCE_DIR OUT_DIR (writes OUT_DIR/json, OUT_DIR/volume, OUT_DIR/mesh, OUT_DIR/osim,
+OUT_DIR/labels; the osim target reads no selector byte)."""
 import glob
 import os
 import sys
@@ -40,3 +40,7 @@ os.makedirs(os.path.join(out, "osim"), exist_ok=True)
 for p in glob.glob(os.path.join(src, "fuzz", "osim-seeds", "*.osim")):
     with open(p, "rb") as f, open(os.path.join(out, "osim", os.path.basename(p)), "wb") as g:
         g.write(f.read())
+# Label tables: the hand-written ones in fuzz/label-seeds/, each under its own form's selector.
+ext_labels = {".ctbl": 0, ".txt": 1, ".csv": 2, ".json": 3}
+for p in glob.glob(os.path.join(src, "fuzz", "label-seeds", "*")):
+    put("labels", ext_labels[os.path.splitext(p)[1].lower()], p)

@@ -1174,8 +1174,12 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   } else {
     throw DataError(file, "",
                     "the volume holds several labels; choose one with " +
-                        options.option_name("label") + " (or fit them all with " +
-                        options.option_name("labels") + "): " + labels_present(stats));
+                        options.option_name("label") +
+                        // Only a caller that offers several at once (bsfit --labels) says so.
+                        (options.option_names.count("labels")
+                             ? " (or fit them all with " + options.option_name("labels") + ")"
+                             : std::string()) +
+                        ": " + labels_present(stats));
   }
   return fit_label(im, path, label, stats.at(label), options);
 }
