@@ -73,6 +73,7 @@ void check_applicable(const std::string& file, const std::string& what, const Fi
   if (kind != "volume") {
     if (o.label) refuse(name("label"), "a label volume");
     if (o.slice_axis) refuse(name("slice_axis"), "a label volume");
+    if (!o.branches) refuse(name("branches"), "a label volume");
   }
   if (kind != "mesh") {
     if (o.axis) refuse(name("axis"), "a surface mesh");
@@ -203,7 +204,9 @@ LabelsFit fit_labels(const std::filesystem::path& path, const LabelSelection& se
 Regions LabelsFit::regions() const {
   Regions out;
   for (const auto& o : outcomes)
-    if (o.status == LabelStatus::Fitted) out.push_back({o.name, o.fit->solid, o.color});
+    if (o.status == LabelStatus::Fitted)
+      for (const auto& r : o.fit->regions)  // a branched label: "NAME branch 2"
+        out.push_back({r.name.empty() ? o.name : o.name + " " + r.name, r.solid, o.color});
   return out;
 }
 

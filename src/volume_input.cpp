@@ -885,47 +885,19 @@ void check_settings(const FitOptions& options, const std::string& file) {
 
 // One label of the image, fitted: the contour pipeline on its slices, with the notes and the
 // fidelity against its voxels' surface.
-FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, long long label,
-                    const LabelStats& stats, const FitOptions& options) {
+// The contour pipeline on one mask (a label, or one branch of it): a contour per slice along
+// `axis`, the stack fitted, the notes, and the fidelity against the mask's own surface. `kept` is
+// the mask's voxel count; the tip rule may clear end slices of `mask`.
+FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long long label,
+                   const std::string& branch, std::vector<unsigned char>& mask,
+                   std::array<int, 3> lo, std::array<int, 3> hi, std::size_t kept, int axis,
+                   const std::string& axis_why, const std::string& pieces_warning,
+                   const FitOptions& options) {
   const std::string file = path.string();
   const auto& dims = im.dims;
   const std::string size =
       std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]);
-  const std::size_t nvox = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-
-  // ---- the mask, its extent, the slicing axis ----
-  // Only the label's bounding box is visited: with tens of labels at fine voxels, a pass over
-  // the whole image per label would cost more than the fits.
-  std::vector<unsigned char> mask(nvox);
-  std::array<int, 3> lo{dims}, hi{-1, -1, -1};
-  for (int k = stats.lo[2]; k <= stats.hi[2]; ++k)
-    for (int j = stats.lo[1]; j <= stats.hi[1]; ++j)
-      for (int i = stats.lo[0]; i <= stats.hi[0]; ++i) {
-        const std::size_t m = (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
-        if (static_cast<long long>(im.value(im.index(i, j, k))) != label) continue;
-        mask[m] = 1;
-        const int ijk[3] = {i, j, k};
-        for (int a = 0; a < 3; ++a)
-          lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
-      }
-  // Only the largest 26-connected piece becomes the solid: a stray fragment (TotalSegmentator's
-  // label 88 ends in two voxels 17 mm to the side of the next slice's section) would bend the
-  // whole solid sideways and fold it.
-  const LargestPiece piece = keep_largest_piece(mask, dims, lo, hi);
-  std::array<double, 3> span{};
-  for (int a = 0; a < 3; ++a) span[a] = (hi[a] - lo[a] + 1) * glm::length(im.A[a]);
-  int axis = static_cast<int>(std::max_element(span.begin(), span.end()) - span.begin());
-  if (options.slice_axis) {
-    if (*options.slice_axis < 0 || *options.slice_axis > 2)
-      throw DataError(file, "",
-                      options.option_name("slice_axis") + " must be i, j or k (0, 1 or 2)");
-    axis = *options.slice_axis;
-  }
-  for (int a = 0; a < 3; ++a)
-    if (hi[a] == lo[a])
-      throw DataError(file, "",
-                      "label " + std::to_string(label) + " lies in a single slice along " +
-                          kAxisName[a] + ": no solid to fit");
+  const std::string what = "label " + std::to_string(label) + (branch.empty() ? "" : " " + branch);
   const int b = axis == 0 ? 1 : 0, c = axis == 2 ? 1 : 2;  // the slice's own axes, in order
   const int nb = dims[b], nc = dims[c];
 
@@ -1010,7 +982,7 @@ FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, lon
     offsets.erase(offsets.begin() + static_cast<std::ptrdiff_t>(e));
     slice_voxels.erase(slice_voxels.begin() + static_cast<std::ptrdiff_t>(e));
   }
-  const std::size_t voxels = piece.kept - tip_voxels;
+  const std::size_t voxels = kept - tip_voxels;
   const std::string ax = kAxisName[axis];
   // The voxels of the end slices fill their slabs: the solid runs on to the slabs' outer faces,
   // half a slice beyond the end contours, by a copy of each end contour there. Then its volume
@@ -1033,9 +1005,7 @@ FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, lon
   stack.fail_contour = [&](int i, const std::string& why) {
     throw DataError(file, "", "slice " + ax + " = " + std::to_string(slice_of[i]) + ": " + why);
   };
-  stack.fail_stack = [&](const std::string& why) {
-    throw DataError(file, "", "label " + std::to_string(label) + ": " + why);
-  };
+  stack.fail_stack = [&](const std::string& why) { throw DataError(file, "", what + ": " + why); };
   FitBlock block;
   stack.shape = choose_shape(block, options, {1, 2, 2}, file);
   stack.smoothing = contour_smoothing(options, file);
@@ -1045,15 +1015,12 @@ FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, lon
   const double voxel_volume = std::abs(glm::determinant(im.A));
   auto& notes = r.report.notes;
   std::vector<std::string> ours;
-  ours.push_back(
-      "label " + std::to_string(label) + ": " + std::to_string(voxels) + " of " + size +
-      " voxels of " + fixed(glm::length(im.A[0]), 3) + " x " + fixed(glm::length(im.A[1]), 3) +
-      " x " + fixed(glm::length(im.A[2]), 3) + " mm; sliced along " + ax + " (" +
-      (options.slice_axis ? options.option_name("slice_axis")
-                          : "the axis it spans longest, " + fixed(span[axis], 1) + " mm") +
-      "): " + std::to_string(slice_of.size() - 2) + " contours, slices " +
-      std::to_string(slice_of.front()) + " to " + std::to_string(slice_of.back()) +
-      " (marching squares at 0.5)");
+  ours.push_back(what + ": " + std::to_string(voxels) + " of " + size + " voxels of " +
+                 fixed(glm::length(im.A[0]), 3) + " x " + fixed(glm::length(im.A[1]), 3) + " x " +
+                 fixed(glm::length(im.A[2]), 3) + " mm; sliced along " + ax + " (" + axis_why +
+                 "): " + std::to_string(slice_of.size() - 2) + " contours, slices " +
+                 std::to_string(slice_of.front()) + " to " + std::to_string(slice_of.back()) +
+                 " (marching squares at 0.5)");
   if (!pieces_dropped.empty() || !holes_dropped.empty())
     ours.push_back("WARNING: kept the largest piece of each slice; left out " +
                    std::string(pieces_dropped.empty()
@@ -1094,16 +1061,11 @@ FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, lon
                    " voxels): under a quarter of the next slice's section and off or far to its "
                    "side, it would bend the solid's end sideways and fold it; the reference volume "
                    "is the rest");
-  if (piece.pieces > 1)
-    ours.push_back("WARNING: label " + std::to_string(label) + " is in " +
-                   std::to_string(piece.pieces) + " pieces (26-connected); kept the largest (" +
-                   std::to_string(piece.kept) + " voxels) and left out " +
-                   std::to_string(stats.voxels - piece.kept) +
-                   " voxels; the reference volume is the piece kept");
+  if (!pieces_warning.empty()) ours.push_back(pieces_warning);
   if (!gaps.empty())
     ours.push_back("WARNING: slices " + join_numbers(gaps) + " have no voxel of label " +
                    std::to_string(label) + " between slices that have; the solid bridges them");
-  ours.insert(ours.begin(), im.notes.begin(), im.notes.end());
+  if (branch.empty()) ours.insert(ours.begin(), im.notes.begin(), im.notes.end());
   notes.insert(notes.begin(), ours.begin(), ours.end());
   r.report.type = "label volume";
   r.report.name = path.filename().string() + " label " + std::to_string(label);
@@ -1150,6 +1112,352 @@ FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, lon
   surface_fidelity(r.solid, verts, tris, r.report);
   r.report.surface_what = "the label's surface (discrete marching cubes)";
   return r;
+}
+
+// ---- branching: a label whose slices hold several pieces ----
+// The pieces of each slice (4-connected, as marching squares separates them) are tracked from
+// slice to slice by overlap, 26-connected as keep_largest_piece joins voxels: a piece and a piece
+// of the next slice overlap when they come within one pixel of each other. A branch is a run of
+// pieces, one per slice, each overlapping only the next and that one only it; where two merge into
+// one, or one splits, the branches meet at the slab boundary between their slices, as the voxels
+// do (each solid runs half a slice beyond its end contours), so no voxel is counted twice.
+struct Branching {
+  struct Piece {
+    int slice = 0;  // image slice index along the slicing axis
+    std::size_t voxels = 0;
+    std::vector<int> below, above;  // overlapping pieces of the neighbouring slices
+    bool kept = true;
+  };
+  std::vector<Piece> pieces;
+  std::vector<std::vector<int>> branches;  // piece indices, slice ascending
+  // Per slice from lo[axis], the piece of each pixel of the in-plane bounding box (-1: none).
+  std::vector<std::vector<int>> piece_at;
+  std::array<int, 3> lo{}, hi{};
+  int axis = 2;
+};
+
+// A branch of fewer than this many slices, or under this fraction of the label's voxels, is a
+// stray piece rather than a head of the muscle: it is left out with a WARNING, as before branching.
+constexpr int kBranchMinSlices = 3;
+constexpr double kBranchMinFraction = 0.03;
+
+std::vector<int> kept_of(const Branching& br, const std::vector<int>& ids) {
+  std::vector<int> out;
+  for (int i : ids)
+    if (br.pieces[i].kept) out.push_back(i);
+  return out;
+}
+
+// The branches of the kept pieces (see Branching).
+void link_branches(Branching& br) {
+  br.branches.clear();
+  std::vector<int> branch_of(br.pieces.size(), -1);
+  for (std::size_t n = 0; n < br.pieces.size(); ++n) {  // pieces are in slice order
+    if (!br.pieces[n].kept) continue;
+    const auto below = kept_of(br, br.pieces[n].below);
+    if (below.size() == 1 && kept_of(br, br.pieces[below[0]].above).size() == 1) {
+      branch_of[n] = branch_of[below[0]];
+      br.branches[branch_of[n]].push_back(static_cast<int>(n));
+      continue;
+    }
+    branch_of[n] = static_cast<int>(br.branches.size());
+    br.branches.push_back({static_cast<int>(n)});
+  }
+}
+
+Branching find_branches(const std::vector<unsigned char>& mask, const std::array<int, 3>& dims,
+                        const std::array<int, 3>& lo, const std::array<int, 3>& hi, int axis,
+                        std::size_t voxels) {
+  Branching br;
+  br.lo = lo, br.hi = hi, br.axis = axis;
+  const int b = axis == 0 ? 1 : 0, c = axis == 2 ? 1 : 2;
+  const int w = hi[b] - lo[b] + 1, h = hi[c] - lo[c] + 1;
+  const auto voxel = [&](int s, int x, int y) {
+    int ijk[3];
+    ijk[axis] = s, ijk[b] = lo[b] + x, ijk[c] = lo[c] + y;
+    return mask[(static_cast<std::size_t>(ijk[2]) * dims[1] + ijk[1]) * dims[0] + ijk[0]];
+  };
+  std::vector<std::pair<int, int>> stack;
+  for (int s = lo[axis]; s <= hi[axis]; ++s) {
+    std::vector<int> at(static_cast<std::size_t>(w) * h, -1);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!voxel(s, x, y) || at[static_cast<std::size_t>(y) * w + x] >= 0) continue;
+        const int id = static_cast<int>(br.pieces.size());
+        br.pieces.push_back({s, 0, {}, {}, true});
+        stack.assign(1, {x, y});
+        at[static_cast<std::size_t>(y) * w + x] = id;
+        while (!stack.empty()) {
+          const auto [px, py] = stack.back();
+          stack.pop_back();
+          ++br.pieces[id].voxels;
+          const int nx[4] = {px - 1, px + 1, px, px}, ny[4] = {py, py, py - 1, py + 1};
+          for (int q = 0; q < 4; ++q) {
+            if (nx[q] < 0 || ny[q] < 0 || nx[q] >= w || ny[q] >= h) continue;
+            int& a = at[static_cast<std::size_t>(ny[q]) * w + nx[q]];
+            if (a >= 0 || !voxel(s, nx[q], ny[q])) continue;
+            a = id;
+            stack.push_back({nx[q], ny[q]});
+          }
+        }
+      }
+    // Overlaps with the slice below, within one pixel.
+    if (!br.piece_at.empty()) {
+      const auto& down = br.piece_at.back();
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const int a = at[static_cast<std::size_t>(y) * w + x];
+          if (a < 0) continue;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int X = x + dx, Y = y + dy;
+              if (X < 0 || Y < 0 || X >= w || Y >= h) continue;
+              const int d = down[static_cast<std::size_t>(Y) * w + X];
+              if (d < 0) continue;
+              auto& above = br.pieces[d].above;
+              if (std::find(above.begin(), above.end(), a) == above.end()) {
+                above.push_back(a);
+                br.pieces[a].below.push_back(d);
+              }
+            }
+        }
+    }
+    br.piece_at.push_back(std::move(at));
+  }
+  // Stray pieces out, until every branch but the largest is a real one.
+  const double least = kBranchMinFraction * static_cast<double>(voxels);
+  for (;;) {
+    link_branches(br);
+    if (br.branches.size() <= 1) break;
+    std::vector<std::size_t> size(br.branches.size(), 0);
+    for (std::size_t k = 0; k < br.branches.size(); ++k)
+      for (int n : br.branches[k]) size[k] += br.pieces[n].voxels;
+    const std::size_t largest =
+        static_cast<std::size_t>(std::max_element(size.begin(), size.end()) - size.begin());
+    bool dropped = false;
+    for (std::size_t k = 0; k < br.branches.size(); ++k) {
+      if (k == largest) continue;
+      if (static_cast<int>(br.branches[k].size()) >= kBranchMinSlices &&
+          static_cast<double>(size[k]) >= least)
+        continue;
+      for (int n : br.branches[k]) br.pieces[n].kept = false;
+      dropped = true;
+    }
+    if (!dropped) break;
+  }
+  return br;
+}
+
+std::string join_branches(const std::vector<int>& ks) {
+  std::string s;
+  for (std::size_t i = 0; i < ks.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == ks.size() ? " and " : ", ") + std::to_string(ks[i] + 1);
+  return (ks.size() > 1 ? "branches " : "branch ") + s;
+}
+
+// Moves the end layer of control points at w = `end` (0 or 1) of `solid` onto the plane through
+// `at` with unit normal `n`; returns the largest move. With clamped w knots the end face is that
+// layer's surface, so it then lies in the plane exactly (to rounding). Nothing for unclamped w.
+std::optional<double> snap_end_face(BSplineSolid& solid, int end, const Point& at,
+                                    const Vector& n) {
+  const KnotVector& kw = solid.knots(2);
+  const int p = kw.degree;
+  const auto& t = kw.knots;
+  const bool clamped = end == 0 ? t[0] == t[p] : t[t.size() - 1] == t[t.size() - 1 - p];
+  if (solid.closed(2) || !clamped) return std::nullopt;
+  const int k = end == 0 ? 0 : solid.count(2) - 1;
+  double most = 0;
+  for (int j = 0; j < solid.distinct(1); ++j)
+    for (int i = 0; i < solid.distinct(0); ++i) {
+      const Point q = solid.control_point(i, j, k);
+      const double d = glm::dot(q - at, n);
+      most = std::max(most, std::abs(d));
+      solid.set_control_point(i, j, k, q - d * n);
+    }
+  return most;
+}
+
+// A branched label: each branch fitted as a label of its own, the regions "branch 1", ...
+FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, long long label,
+                       const Branching& br, int axis, const std::string& axis_why,
+                       const std::string& pieces_warning, const FitOptions& options) {
+  const auto& dims = im.dims;
+  const int b = axis == 0 ? 1 : 0, c = axis == 2 ? 1 : 2;
+  const int w = br.hi[b] - br.lo[b] + 1;
+  const std::size_t nvox = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  std::vector<int> branch_of(br.pieces.size(), -1);
+  for (std::size_t k = 0; k < br.branches.size(); ++k)
+    for (int n : br.branches[k]) branch_of[n] = static_cast<int>(k);
+
+  FitResult all;
+  std::vector<std::string> notes = im.notes;
+  std::string layout;
+  std::size_t total = 0;
+  std::vector<std::string> branch_notes;
+  double snapped = 0;
+  bool unsnapped = false;
+  for (std::size_t k = 0; k < br.branches.size(); ++k) {
+    const auto& run = br.branches[k];
+    const std::string name = "branch " + std::to_string(k + 1);
+    std::vector<unsigned char> sub(nvox, 0);
+    std::array<int, 3> lo{dims}, hi{-1, -1, -1};
+    std::size_t voxels = 0;
+    for (int n : run) {
+      const auto& piece = br.pieces[n];
+      const auto& at = br.piece_at[piece.slice - br.lo[axis]];
+      for (std::size_t p = 0; p < at.size(); ++p) {
+        if (at[p] != n) continue;
+        int ijk[3];
+        ijk[axis] = piece.slice, ijk[b] = br.lo[b] + static_cast<int>(p % w),
+        ijk[c] = br.lo[c] + static_cast<int>(p / w);
+        sub[(static_cast<std::size_t>(ijk[2]) * dims[1] + ijk[1]) * dims[0] + ijk[0]] = 1;
+        for (int a = 0; a < 3; ++a)
+          lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
+      }
+      voxels += piece.voxels;
+    }
+    FitResult r = fit_mask(im, path, label, name, sub, lo, hi, voxels, axis, axis_why, "", options);
+    std::vector<int> from, into;
+    for (int d : kept_of(br, br.pieces[run.front()].below))
+      if (std::find(from.begin(), from.end(), branch_of[d]) == from.end())
+        from.push_back(branch_of[d]);
+    for (int u : kept_of(br, br.pieces[run.back()].above))
+      if (std::find(into.begin(), into.end(), branch_of[u]) == into.end())
+        into.push_back(branch_of[u]);
+    layout += (k ? "; " : "") + name + " slices " + std::to_string(br.pieces[run.front()].slice) +
+              " to " + std::to_string(br.pieces[run.back()].slice) +
+              (from.empty() ? "" : ", from " + join_branches(from)) +
+              (into.empty() ? "" : ", into " + join_branches(into));
+    const std::string own = "label " + std::to_string(label) + " " + name + ": ";
+    for (const auto& note : r.report.notes)
+      branch_notes.push_back(note.rfind(own, 0) == 0 ? note : name + ": " + note);
+    total += static_cast<std::size_t>(
+        std::llround(*r.report.source_volume / std::abs(glm::determinant(im.A))));
+    const auto worse = [](std::optional<double>& to, const std::optional<double>& x) {
+      if (x && (!to || *x > *to)) to = x;
+    };
+    worse(all.report.surface_hausdorff, r.report.surface_hausdorff);
+    worse(all.report.surface_rms, r.report.surface_rms);
+    worse(all.report.data_distance_max, r.report.data_distance_max);
+    worse(all.report.data_distance_rms, r.report.data_distance_rms);
+    if (k == 0) all.report.data_distance_what = r.report.data_distance_what;
+    all.report.cut_by_field_of_view |= r.report.cut_by_field_of_view;
+    // Where it meets other branches, its end face goes onto the slab boundary's plane, so that
+    // neighbours meet on one plane. The contours run bottom to top along the axis: w = 0 is the
+    // branch's first slice.
+    const Vector n = glm::normalize(glm::cross(im.A[b], im.A[c]));
+    for (int end = 0; end < 2; ++end) {
+      if ((end == 0 ? from : into).empty()) continue;
+      double ijk[3] = {0, 0, 0};
+      ijk[axis] = end == 0 ? br.pieces[run.front()].slice - 0.5 : br.pieces[run.back()].slice + 0.5;
+      const auto moved = snap_end_face(r.solid, end, im.physical(ijk[0], ijk[1], ijk[2]), n);
+      if (moved)
+        snapped = std::max(snapped, *moved);
+      else
+        unsnapped = true;
+    }
+    all.regions.push_back({name, std::move(r.solid)});
+  }
+  std::size_t dropped = 0;
+  std::vector<int> dropped_slices;
+  for (const auto& piece : br.pieces)
+    if (!piece.kept) {
+      dropped += piece.voxels;
+      if (dropped_slices.empty() || dropped_slices.back() != piece.slice)
+        dropped_slices.push_back(piece.slice);
+    }
+  notes.push_back("label " + std::to_string(label) + " branches: its slices hold several pieces, " +
+                  "tracked from slice to slice by overlap into " +
+                  std::to_string(br.branches.size()) + " branches, each a solid (" + layout +
+                  "); where branches meet they share the slab boundary between their slices, so "
+                  "the solids' union counts every voxel once");
+  notes.push_back(unsnapped
+                      ? std::string("WARNING: an end face where branches meet is not a "
+                                    "clamped layer; it lies near, not on, the slab boundary")
+                      : "where branches meet, each one's end layer of control points was "
+                        "moved onto the plane of the slab boundary (at most " +
+                            fixed(snapped, 4) + " mm), so their end faces lie in that one plane");
+  if (dropped)
+    notes.push_back("WARNING: left out " + std::to_string(dropped) +
+                    " voxels in pieces on slices " + join_numbers(dropped_slices) +
+                    " that form no branch (fewer than " + std::to_string(kBranchMinSlices) +
+                    " slices or under " + fixed(100 * kBranchMinFraction, 0) +
+                    "% of the label's voxels); the reference volume is the rest");
+  if (!pieces_warning.empty()) notes.push_back(pieces_warning);
+  notes.insert(notes.end(), branch_notes.begin(), branch_notes.end());
+  const double voxel_volume = std::abs(glm::determinant(im.A));
+  all.report.notes = std::move(notes);
+  all.report.type = "label volume";
+  all.report.name = path.filename().string() + " label " + std::to_string(label);
+  all.report.source_volume = static_cast<double>(total) * voxel_volume;
+  all.report.source_volume_what = std::to_string(total) + " voxels in " +
+                                  std::to_string(br.branches.size()) + " branches x " +
+                                  fixed(voxel_volume, 4) + " mm^3";
+  if (all.report.data_distance_max) all.report.data_distance_what += " (largest over the branches)";
+  all.report.surface_what =
+      "each branch's own voxels' surface (discrete marching cubes; largest over the branches)";
+  all.solid = all.regions.front().solid;
+  return all;
+}
+FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, long long label,
+                    const LabelStats& stats, const FitOptions& options) {
+  const std::string file = path.string();
+  const auto& dims = im.dims;
+  const std::string size =
+      std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]);
+  const std::size_t nvox = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+
+  // ---- the mask, its extent, the slicing axis ----
+  // Only the label's bounding box is visited: with tens of labels at fine voxels, a pass over
+  // the whole image per label would cost more than the fits.
+  std::vector<unsigned char> mask(nvox);
+  std::array<int, 3> lo{dims}, hi{-1, -1, -1};
+  for (int k = stats.lo[2]; k <= stats.hi[2]; ++k)
+    for (int j = stats.lo[1]; j <= stats.hi[1]; ++j)
+      for (int i = stats.lo[0]; i <= stats.hi[0]; ++i) {
+        const std::size_t m = (static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i;
+        if (static_cast<long long>(im.value(im.index(i, j, k))) != label) continue;
+        mask[m] = 1;
+        const int ijk[3] = {i, j, k};
+        for (int a = 0; a < 3; ++a)
+          lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
+      }
+  // Only the largest 26-connected piece becomes the solid: a stray fragment (TotalSegmentator's
+  // label 88 ends in two voxels 17 mm to the side of the next slice's section) would bend the
+  // whole solid sideways and fold it.
+  const LargestPiece piece = keep_largest_piece(mask, dims, lo, hi);
+  std::array<double, 3> span{};
+  for (int a = 0; a < 3; ++a) span[a] = (hi[a] - lo[a] + 1) * glm::length(im.A[a]);
+  int axis = static_cast<int>(std::max_element(span.begin(), span.end()) - span.begin());
+  if (options.slice_axis) {
+    if (*options.slice_axis < 0 || *options.slice_axis > 2)
+      throw DataError(file, "",
+                      options.option_name("slice_axis") + " must be i, j or k (0, 1 or 2)");
+    axis = *options.slice_axis;
+  }
+  for (int a = 0; a < 3; ++a)
+    if (hi[a] == lo[a])
+      throw DataError(file, "",
+                      "label " + std::to_string(label) + " lies in a single slice along " +
+                          kAxisName[a] + ": no solid to fit");
+  const std::string axis_why = options.slice_axis
+                                   ? options.option_name("slice_axis")
+                                   : "the axis it spans longest, " + fixed(span[axis], 1) + " mm";
+  const std::string pieces_warning =
+      piece.pieces > 1
+          ? "WARNING: label " + std::to_string(label) + " is in " + std::to_string(piece.pieces) +
+                " pieces (26-connected); kept the largest (" + std::to_string(piece.kept) +
+                " voxels) and left out " + std::to_string(stats.voxels - piece.kept) +
+                " voxels; the reference volume is the piece kept"
+          : std::string();
+  if (!options.branches)
+    return fit_mask(im, path, label, "", mask, lo, hi, piece.kept, axis, axis_why, pieces_warning,
+                    options);
+  const Branching br = find_branches(mask, dims, lo, hi, axis, piece.kept);
+  if (br.branches.size() <= 1)
+    return fit_mask(im, path, label, "", mask, lo, hi, piece.kept, axis, axis_why, pieces_warning,
+                    options);
+  return fit_branches(im, path, label, br, axis, axis_why, pieces_warning, options);
 }
 
 }  // namespace

@@ -136,6 +136,33 @@ for r in arch.get("regions", []):
 code, out, _ = run(a, "bsfibres", solid, "-o", os.path.join(w, "fibres.vtp"))
 check(out.count("a muscle of its own") == 2 and "all: " not in out, f"bsfibres per muscle:\n{out}")
 
+# A branched label (two heads merging into a trunk) is one region per branch, "NAME branch K",
+# all in the label's colour; --no-branches keeps the largest piece of each slice instead.
+def two_heads(x, y, z):
+    if z < 6 or z > 80:
+        return 0
+    d = 7 * min(1.0, (z - 6) / 34)
+    return 1 if any(((x - cx) / 6) ** 2 + ((y - 20) / 5) ** 2 <= 1 for cx in (22 - d, 22 + d)) else 0
+
+
+heads = nrrd(os.path.join(w, "heads.nrrd"), (44, 40, 44), (0.9, 1.0, 2.0), (-300, 120, 800), two_heads)
+heads_out = os.path.join(w, "heads.json")
+code, out, _ = run(a, "bsfit", heads, "--labels", "all", "--label-names", table, "-o", heads_out, "--json")
+s = json.loads(out) if code == 0 else {}
+o = s.get("labels", [{}])[0]
+check(o.get("branches") == 3 and abs(o.get("volume_error", 1)) < 0.01 and o.get("fold_free") is True,
+      f"three branches within 1% of the voxels, fold-free: {o.get('branches')} {o.get('volume_error')}")
+h = json.load(open(heads_out)) if os.path.exists(heads_out) else {}
+check([r["name"] for r in h.get("regions", [])] == ["lateral_head branch 1", "lateral_head branch 2",
+                                                    "lateral_head branch 3"]
+      and all(r.get("color") == [1, 0, 0] for r in h.get("regions", [])), "a region per branch, coloured")
+code, out, _ = run(a, "bsfit", heads, "--no-branches", "-o", os.path.join(w, "one.json"), "--json")
+s = json.loads(out) if code == 0 else {}
+check(len(s.get("regions", [])) == 1 and s.get("volume_error", 0) < -0.25,
+      f"--no-branches loses a head: {s.get('volume_error')}")
+refused("branches_on_json", [os.path.join(a.data, "soleus-contours.json"), "--no-branches"],
+        ["--no-branches applies to a label volume"], 1)
+
 # ---- bad lists, bad tables, options that do not go together ----
 refused("list_word", [seg, "--labels", "soleus"], ["--labels", "\"soleus\" is not a label"], 2)
 refused("list_range", [seg, "--labels", "5-2"], ["runs backwards"], 2)
@@ -151,7 +178,7 @@ with open(bad_table, "w") as f:
 refused("bad_table", [seg, "--labels", "all", "--label-names", bad_table],
         ["bad.txt", "line 3: label 1 is given twice (also on line 2)"], 1)
 refused("names_alone", [seg, "--label-names", table], ["--label-names names the labels"], 2)
-refused("mesh", [os.path.join(a.test_data, "..", "..", "data", "soleus-contours.json"), "--labels", "all"],
+refused("json_input", [os.path.join(a.data, "soleus-contours.json"), "--labels", "all"],
         ["label volume"], 1)
 # Nothing fitted: an error, nothing written.
 refused("none_fitted", [seg, "--labels", "3"], ["no label was fitted", "label 3"], 1)

@@ -385,6 +385,7 @@ TEST(VolumeInput, SliceWithSeveralPiecesOfOneLabel) {
   const fs::path file = write_volume(vol, "prong.nrrd");
   io::FitOptions o;
   o.slice_axis = 2;
+  o.branches = false;  // the largest piece of each slice only
   const io::FitResult r = io::fit_input_file(file, o);
   std::string notes;
   for (const auto& n : r.report.notes) notes += n + "\n";
@@ -393,6 +394,68 @@ TEST(VolumeInput, SliceWithSeveralPiecesOfOneLabel) {
                        "slices 7, 8, 9, 10"),
             std::string::npos)
       << notes;
+  // By default the prong (4 slices, 7% of the voxels) is a branch: the belly splits above the
+  // bridge into itself and the prong.
+  o.branches = true;
+  const io::FitResult b = io::fit_input_file(file, o);
+  ASSERT_EQ(b.regions.size(), 3u);
+  notes.clear();
+  for (const auto& n : b.report.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("branch 1 slices 1 to 6, into branches 2 and 3; branch 2 slices 7 to 10, "
+                       "from branch 1; branch 3 slices 7 to 10, from branch 1"),
+            std::string::npos)
+      << notes;
+  EXPECT_EQ(notes.find("kept the largest piece of each slice"), std::string::npos) << notes;
+}
+
+// A two-headed label like a gastrocnemius: two elliptic heads 14 mm apart that close in below
+// until they overlap into one trunk, in uneven voxels far from the origin. It splits into a trunk
+// and two heads, each a solid proven fold-free; where they meet their end faces lie in one plane
+// (the slab boundary) to rounding, and the union's volume is the label's voxels' within 1% (no
+// voxel counted twice). Keeping the largest piece of each slice instead loses a head: -31%.
+TEST(VolumeInput, TwoHeadedLabelBranches) {
+  const Point origin(-300, 120, 800);
+  Volume vol =
+      voxelise({44, 40, 44}, {0.9, 1.0, 2.0}, origin, glm::dmat3(1.0), [&](const Point& p) {
+        const Vector x = p - origin;
+        if (x.z < 6 || x.z > 80) return 0;
+        const double d = 7 * std::min(1.0, (x.z - 6) / 34);
+        for (const double cx : {22 - d, 22 + d})
+          if (std::pow((x.x - cx) / 6, 2) + std::pow((x.y - 20) / 5, 2) <= 1) return 1;
+        return 0;
+      });
+  const fs::path file = write_volume(vol, "two-heads.nrrd");
+  const io::FitResult r = io::fit_input_file(file);
+  ASSERT_EQ(r.regions.size(), 3u);
+  EXPECT_EQ(r.regions[0].name, "branch 1");
+  std::string notes;
+  for (const auto& n : r.report.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("into 3 branches, each a solid (branch 1 slices 3 to 18, into branches 2 "
+                       "and 3; branch 2 slices 19 to 40, from branch 1; branch 3 slices 19 to 40, "
+                       "from branch 1)"),
+            std::string::npos)
+      << notes;
+  // Every voxel is in a branch: nothing left out.
+  EXPECT_NEAR(*r.report.source_volume, static_cast<double>(vol.count(1)) * 0.9 * 2.0, 1e-6);
+  double total = 0;
+  for (const auto& reg : r.regions) {
+    total += std::abs(volume(reg.solid));
+    EXPECT_TRUE(certify_jacobian(reg.solid).fold_free()) << reg.name;
+  }
+  EXPECT_NEAR(total, *r.report.source_volume, 0.01 * total);
+  // The trunk's top face (w = 1) and the heads' bottom faces (w = 0) lie in the plane between
+  // slices 18 and 19, z = 800 + 18.5 x 2 mm, to rounding at 837 mm (1e-9 mm).
+  for (std::size_t k = 0; k < 3; ++k)
+    for (double u : {0.0, 0.3, 0.7, 1.0})
+      for (int j = 0; j < 12; ++j) {
+        const Point x = r.regions[k].solid.evaluate(u, j / 12.0, k == 0 ? 1.0 : 0.0);
+        EXPECT_NEAR(x.z, 837.0, 1e-9) << r.regions[k].name << " at u " << u;
+      }
+  io::FitOptions largest;
+  largest.branches = false;
+  const io::FitResult one = io::fit_input_file(file, largest);
+  EXPECT_EQ(one.regions.size(), 1u);
+  EXPECT_LT(std::abs(volume(one.solid)), 0.75 * total);
 }
 
 // The NRRD "space" names the axes' meaning only: an LAS file (whose rows vtkNrrdReader flips)

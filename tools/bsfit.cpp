@@ -30,6 +30,7 @@ using namespace bsolid;
 // The flags that set each FitOptions field, for the library's messages.
 const std::map<std::string, std::string> kFlagOfOption = {{"label", "--label"},
                                                           {"labels", "--labels"},
+                                                          {"branches", "--no-branches"},
                                                           {"slice_axis", "--slice-axis"},
                                                           {"axis", "--axis"},
                                                           {"slices", "--slices"},
@@ -48,7 +49,7 @@ struct Arguments {
   std::string input;
   std::vector<std::string> outputs;
   std::string control, degree, resolution;
-  bool at_maxima = false, quiet = false, no_untangle = false;
+  bool at_maxima = false, quiet = false, no_untangle = false, no_branches = false;
   double smoothing = -1;
   std::vector<std::string> bones;
   double end_tolerance = -1;
@@ -146,6 +147,9 @@ void add_options(CLI::App& app, Arguments& a) {
                  "character, any case), e.g. '*vertebra*'; repeat or separate with commas")
       ->needs(labels)
       ->allow_extra_args(false);
+  app.add_flag("--no-branches", a.no_branches,
+               "label volumes: keep only the largest piece of each slice (by default a label whose "
+               "slices hold several lasting pieces is split into branches, one solid each)");
   app.add_option("--slice-axis", a.slice_axis,
                  "label volumes: image axis i, j or k to slice along (default: the one the label "
                  "spans longest in mm)")
@@ -213,6 +217,7 @@ io::FitOptions fit_options(const Arguments& a) {
                                                         : SectionMapKind::Auto;
   options.sampling = a.at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
   options.untangle = !a.no_untangle;
+  options.branches = !a.no_branches;
   return options;
 }
 

@@ -29,10 +29,11 @@ const char* status_name(io::LabelStatus s) {
   return "?";
 }
 
-// A fitted label's measures: one solid each (volume inputs make one region per label).
+// A fitted label's measures, over its branches when it has several.
 struct Measured {
   double volume = 0;
   FoldCertificate fold;
+  std::size_t branches = 1;
 };
 
 long long parse_label(const std::string& text) {
@@ -66,6 +67,7 @@ nlohmann::json outcome_json(const io::LabelOutcome& o, const Measured* m) {
   j["notes"] = r.notes;
   j["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
   j["degree"] = {s.degree(0), s.degree(1), s.degree(2)};
+  j["branches"] = m->branches;
   j["volume"] = m->volume;
   if (r.source_volume) {
     j["source_volume"] = *r.source_volume;
@@ -93,9 +95,13 @@ void print_outcome(const io::LabelOutcome& o, const Measured* m, const std::stri
   const BSplineSolid& s = o.fit->solid;
   std::printf(", %zu voxels%s\n", o.voxels,
               o.cut_by_field_of_view ? ", cut by the field of view" : "");
-  std::printf("            control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3",
-              s.distinct(0), s.distinct(1), s.distinct(2), s.degree(0), s.degree(1), s.degree(2),
-              m->volume, u);
+  if (m->branches > 1)
+    std::printf("            %zu branches (notes below), volume %.6g %s^3", m->branches, m->volume,
+                u);
+  else
+    std::printf("            control %d x %d x %d, degree %d, %d, %d, volume %.6g %s^3",
+                s.distinct(0), s.distinct(1), s.distinct(2), s.degree(0), s.degree(1), s.degree(2),
+                m->volume, u);
   if (r.source_volume)
     std::printf(" (the voxels' %+.2f%%)", 100 * (m->volume - *r.source_volume) / *r.source_volume);
   std::printf("\n            %s\n", fold_line(m->fold, units).c_str());
@@ -138,8 +144,15 @@ int run_labels(const LabelsRun& run) {
                      });
   std::vector<Measured> measured(fit.outcomes.size());
   for (std::size_t i = 0; i < fit.outcomes.size(); ++i)
-    if (const auto& f = fit.outcomes[i].fit)
-      measured[i] = {std::abs(volume(f->solid)), certify_jacobian(f->solid)};
+    if (const auto& f = fit.outcomes[i].fit) {
+      std::vector<FoldCertificate> folds;
+      for (const auto& r : f->regions) {  // the branches of a branched label
+        measured[i].volume += std::abs(volume(r.solid));
+        folds.push_back(certify_jacobian(r.solid));
+      }
+      measured[i].fold = folds.size() == 1 ? folds[0] : combine_certificates(folds);
+      measured[i].branches = f->regions.size();
+    }
   const io::Regions regions = fit.regions();
   if (regions.empty()) {
     progress_done();

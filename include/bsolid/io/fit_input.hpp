@@ -41,6 +41,11 @@ struct FitOptions {
   /// millimetres).
   std::optional<long long> label;
   std::optional<int> slice_axis;
+  /// Label volumes: a label whose slices hold several pieces that run on for several slices (the
+  /// two heads of a gastrocnemius) is split into branches tracked from slice to slice by overlap,
+  /// each a solid, one region per branch, meeting where they merge (--no-branches: off, keeping
+  /// only the largest piece of each slice, with a WARNING).
+  bool branches = true;
   /// Surface meshes: the long axis to slice along (--axis; default the principal axis of the
   /// enclosed volume) and the number of slicing planes (--slices).
   std::optional<Vector> axis;

@@ -51,7 +51,8 @@ struct LabelsFit {
   std::vector<std::string> notes;      ///< about the volume as a whole (reader notes)
   std::size_t labels_present = 0;      ///< nonzero labels in the volume
   std::vector<LabelOutcome> outcomes;  ///< one per label chosen, in selection order
-  /// The fitted labels as regions (name, solid, colour), in outcome order.
+  /// The fitted labels as regions (name, solid, colour), in outcome order; a branched label gives
+  /// one region per branch, "NAME branch K".
   Regions regions() const;
   std::size_t count(LabelStatus s) const;
 };
