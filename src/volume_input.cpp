@@ -3,6 +3,7 @@
 // binary mask (our own, so that its vertices are exactly the edge midpoints), the largest piece
 // per slice, then the contour pipeline (contours_input.cpp). Coordinates are physical: index
 // (i, j, k) sits at origin + A (i, j, k), A's columns the axes' directions times their spacing.
+#include "branches.hpp"
 #include "fit_block.hpp"
 #include "path_util.hpp"
 #include "plugins.hpp"
@@ -1121,49 +1122,12 @@ FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long
 // pieces, one per slice, each overlapping only the next and that one only it; where two merge into
 // one, or one splits, the branches meet at the slab boundary between their slices, as the voxels
 // do (each solid runs half a slice beyond its end contours), so no voxel is counted twice.
-struct Branching {
-  struct Piece {
-    int slice = 0;  // image slice index along the slicing axis
-    std::size_t voxels = 0;
-    std::vector<int> below, above;  // overlapping pieces of the neighbouring slices
-    bool kept = true;
-  };
-  std::vector<Piece> pieces;
-  std::vector<std::vector<int>> branches;  // piece indices, slice ascending
+struct Branching : PieceGraph {
   // Per slice from lo[axis], the piece of each pixel of the in-plane bounding box (-1: none).
   std::vector<std::vector<int>> piece_at;
   std::array<int, 3> lo{}, hi{};
   int axis = 2;
 };
-
-// A branch of fewer than this many slices, or under this fraction of the label's voxels, is a
-// stray piece rather than a head of the muscle: it is left out with a WARNING, as before branching.
-constexpr int kBranchMinSlices = 3;
-constexpr double kBranchMinFraction = 0.03;
-
-std::vector<int> kept_of(const Branching& br, const std::vector<int>& ids) {
-  std::vector<int> out;
-  for (int i : ids)
-    if (br.pieces[i].kept) out.push_back(i);
-  return out;
-}
-
-// The branches of the kept pieces (see Branching).
-void link_branches(Branching& br) {
-  br.branches.clear();
-  std::vector<int> branch_of(br.pieces.size(), -1);
-  for (std::size_t n = 0; n < br.pieces.size(); ++n) {  // pieces are in slice order
-    if (!br.pieces[n].kept) continue;
-    const auto below = kept_of(br, br.pieces[n].below);
-    if (below.size() == 1 && kept_of(br, br.pieces[below[0]].above).size() == 1) {
-      branch_of[n] = branch_of[below[0]];
-      br.branches[branch_of[n]].push_back(static_cast<int>(n));
-      continue;
-    }
-    branch_of[n] = static_cast<int>(br.branches.size());
-    br.branches.push_back({static_cast<int>(n)});
-  }
-}
 
 Branching find_branches(const std::vector<unsigned char>& mask, const std::array<int, 3>& dims,
                         const std::array<int, 3>& lo, const std::array<int, 3>& hi, int axis,
@@ -1184,13 +1148,13 @@ Branching find_branches(const std::vector<unsigned char>& mask, const std::array
       for (int x = 0; x < w; ++x) {
         if (!voxel(s, x, y) || at[static_cast<std::size_t>(y) * w + x] >= 0) continue;
         const int id = static_cast<int>(br.pieces.size());
-        br.pieces.push_back({s, 0, {}, {}, true});
+        br.pieces.push_back({s, 0.0, {}, {}, true});
         stack.assign(1, {x, y});
         at[static_cast<std::size_t>(y) * w + x] = id;
         while (!stack.empty()) {
           const auto [px, py] = stack.back();
           stack.pop_back();
-          ++br.pieces[id].voxels;
+          br.pieces[id].size += 1;
           const int nx[4] = {px - 1, px + 1, px, px}, ny[4] = {py, py, py - 1, py + 1};
           for (int q = 0; q < 4; ++q) {
             if (nx[q] < 0 || ny[q] < 0 || nx[q] >= w || ny[q] >= h) continue;
@@ -1213,68 +1177,14 @@ Branching find_branches(const std::vector<unsigned char>& mask, const std::array
               const int X = x + dx, Y = y + dy;
               if (X < 0 || Y < 0 || X >= w || Y >= h) continue;
               const int d = down[static_cast<std::size_t>(Y) * w + X];
-              if (d < 0) continue;
-              auto& above = br.pieces[d].above;
-              if (std::find(above.begin(), above.end(), a) == above.end()) {
-                above.push_back(a);
-                br.pieces[a].below.push_back(d);
-              }
+              if (d >= 0) br.link(d, a);
             }
         }
     }
     br.piece_at.push_back(std::move(at));
   }
-  // Stray pieces out, until every branch but the largest is a real one.
-  const double least = kBranchMinFraction * static_cast<double>(voxels);
-  for (;;) {
-    link_branches(br);
-    if (br.branches.size() <= 1) break;
-    std::vector<std::size_t> size(br.branches.size(), 0);
-    for (std::size_t k = 0; k < br.branches.size(); ++k)
-      for (int n : br.branches[k]) size[k] += br.pieces[n].voxels;
-    const std::size_t largest =
-        static_cast<std::size_t>(std::max_element(size.begin(), size.end()) - size.begin());
-    bool dropped = false;
-    for (std::size_t k = 0; k < br.branches.size(); ++k) {
-      if (k == largest) continue;
-      if (static_cast<int>(br.branches[k].size()) >= kBranchMinSlices &&
-          static_cast<double>(size[k]) >= least)
-        continue;
-      for (int n : br.branches[k]) br.pieces[n].kept = false;
-      dropped = true;
-    }
-    if (!dropped) break;
-  }
+  br.prune(static_cast<double>(voxels));
   return br;
-}
-
-std::string join_branches(const std::vector<int>& ks) {
-  std::string s;
-  for (std::size_t i = 0; i < ks.size(); ++i)
-    s += (i == 0 ? "" : i + 1 == ks.size() ? " and " : ", ") + std::to_string(ks[i] + 1);
-  return (ks.size() > 1 ? "branches " : "branch ") + s;
-}
-
-// Moves the end layer of control points at w = `end` (0 or 1) of `solid` onto the plane through
-// `at` with unit normal `n`; returns the largest move. With clamped w knots the end face is that
-// layer's surface, so it then lies in the plane exactly (to rounding). Nothing for unclamped w.
-std::optional<double> snap_end_face(BSplineSolid& solid, int end, const Point& at,
-                                    const Vector& n) {
-  const KnotVector& kw = solid.knots(2);
-  const int p = kw.degree;
-  const auto& t = kw.knots;
-  const bool clamped = end == 0 ? t[0] == t[p] : t[t.size() - 1] == t[t.size() - 1 - p];
-  if (solid.closed(2) || !clamped) return std::nullopt;
-  const int k = end == 0 ? 0 : solid.count(2) - 1;
-  double most = 0;
-  for (int j = 0; j < solid.distinct(1); ++j)
-    for (int i = 0; i < solid.distinct(0); ++i) {
-      const Point q = solid.control_point(i, j, k);
-      const double d = glm::dot(q - at, n);
-      most = std::max(most, std::abs(d));
-      solid.set_control_point(i, j, k, q - d * n);
-    }
-  return most;
 }
 
 // A branched label: each branch fitted as a label of its own, the regions "branch 1", ...
@@ -1285,13 +1195,9 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
   const int b = axis == 0 ? 1 : 0, c = axis == 2 ? 1 : 2;
   const int w = br.hi[b] - br.lo[b] + 1;
   const std::size_t nvox = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-  std::vector<int> branch_of(br.pieces.size(), -1);
-  for (std::size_t k = 0; k < br.branches.size(); ++k)
-    for (int n : br.branches[k]) branch_of[n] = static_cast<int>(k);
 
   FitResult all;
   std::vector<std::string> notes = im.notes;
-  std::string layout;
   std::size_t total = 0;
   std::vector<std::string> branch_notes;
   double snapped = 0;
@@ -1314,20 +1220,10 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
         for (int a = 0; a < 3; ++a)
           lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
       }
-      voxels += piece.voxels;
+      voxels += static_cast<std::size_t>(piece.size);
     }
     FitResult r = fit_mask(im, path, label, name, sub, lo, hi, voxels, axis, axis_why, "", options);
-    std::vector<int> from, into;
-    for (int d : kept_of(br, br.pieces[run.front()].below))
-      if (std::find(from.begin(), from.end(), branch_of[d]) == from.end())
-        from.push_back(branch_of[d]);
-    for (int u : kept_of(br, br.pieces[run.back()].above))
-      if (std::find(into.begin(), into.end(), branch_of[u]) == into.end())
-        into.push_back(branch_of[u]);
-    layout += (k ? "; " : "") + name + " slices " + std::to_string(br.pieces[run.front()].slice) +
-              " to " + std::to_string(br.pieces[run.back()].slice) +
-              (from.empty() ? "" : ", from " + join_branches(from)) +
-              (into.empty() ? "" : ", into " + join_branches(into));
+    const auto [from, into] = br.neighbours(k);
     const std::string own = "label " + std::to_string(label) + " " + name + ": ";
     for (const auto& note : r.report.notes)
       branch_notes.push_back(note.rfind(own, 0) == 0 ? note : name + ": " + note);
@@ -1362,13 +1258,14 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
   std::vector<int> dropped_slices;
   for (const auto& piece : br.pieces)
     if (!piece.kept) {
-      dropped += piece.voxels;
+      dropped += static_cast<std::size_t>(piece.size);
       if (dropped_slices.empty() || dropped_slices.back() != piece.slice)
         dropped_slices.push_back(piece.slice);
     }
   notes.push_back("label " + std::to_string(label) + " branches: its slices hold several pieces, " +
                   "tracked from slice to slice by overlap into " +
-                  std::to_string(br.branches.size()) + " branches, each a solid (" + layout +
+                  std::to_string(br.branches.size()) + " branches, each a solid (" +
+                  br.layout("slices") +
                   "); where branches meet they share the slab boundary between their slices, so "
                   "the solids' union counts every voxel once");
   notes.push_back(unsnapped
