@@ -61,7 +61,10 @@ struct PieceGraph {
   }
 
   // Leaves stray pieces out (see kBranchMinSlices) until every branch but the largest is a real
-  // one, then links the branches of what is left; `whole` is the total size.
+  // one, then links the branches of what is left; `whole` is the total size. A stray branch at a
+  // loose end (nothing below or nothing above it) goes first, all such at once; a short one that
+  // joins others at both ends may be what connects them (a slice where a stray piece split the
+  // run), so only the smallest of those goes in a round, and the run is linked again.
   void prune(double whole) {
     const double least = kBranchMinFraction * whole;
     for (;;) {
@@ -72,14 +75,21 @@ struct PieceGraph {
         for (int n : branches[k]) size[k] += pieces[n].size;
       const std::size_t largest =
           static_cast<std::size_t>(std::max_element(size.begin(), size.end()) - size.begin());
-      bool dropped = false;
+      std::vector<std::size_t> loose;
+      std::size_t smallest_joined = branches.size();
       for (std::size_t k = 0; k < branches.size(); ++k) {
         if (k == largest) continue;
         if (static_cast<int>(branches[k].size()) >= kBranchMinSlices && size[k] >= least) continue;
-        for (int n : branches[k]) pieces[n].kept = false;
-        dropped = true;
+        const auto [from, into] = neighbours(k);
+        if (from.empty() || into.empty())
+          loose.push_back(k);
+        else if (smallest_joined == branches.size() || size[k] < size[smallest_joined])
+          smallest_joined = k;
       }
-      if (!dropped) return;
+      if (loose.empty() && smallest_joined < branches.size()) loose.push_back(smallest_joined);
+      if (loose.empty()) return;
+      for (std::size_t k : loose)
+        for (int n : branches[k]) pieces[n].kept = false;
     }
   }
 

@@ -73,8 +73,9 @@ void check_applicable(const std::string& file, const std::string& what, const Fi
   if (kind != "volume") {
     if (o.label) refuse(name("label"), "a label volume");
     if (o.slice_axis) refuse(name("slice_axis"), "a label volume");
-    if (!o.branches) refuse(name("branches"), "a label volume");
   }
+  if (kind != "volume" && kind != "mesh" && !o.branches)
+    refuse(name("branches"), "a label volume or a surface mesh");
   if (kind != "mesh") {
     if (o.axis) refuse(name("axis"), "a surface mesh");
     if (o.slices) refuse(name("slices"), "a surface mesh");

@@ -3,6 +3,7 @@
 // (CGAL Polygon_mesh_slicer), the largest closed curve per plane, then the contour pipeline. And
 // the fidelity measure shared with label volumes: the two-sided distance between the solid's
 // boundary and a source surface, through CGAL AABB trees.
+#include "branches.hpp"
 #include "cgal_triangles.hpp"
 #include "fit_block.hpp"
 #include "plugins.hpp"
@@ -64,25 +65,51 @@ Triangles cgal_triangles(const std::vector<Point>& v, const std::vector<std::arr
 
 void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& vertices,
                       const std::vector<std::array<int, 3>>& triangles, FitReport& report) {
-  // The boundary sampled at 4 samples per knot span along v and w (at least 32), 8 across the end
-  // caps: the chords then stay within ~1e-3 of a span's length of the surface.
-  std::array<int, 3> res{};
-  for (int d = 0; d < 3; ++d) {
-    const KnotVector& kv = solid.knots(d);
-    int spans = 0;
-    for (int i = kv.degree; i < kv.size(); ++i) spans += kv.knots[i + 1] > kv.knots[i];
-    res[d] = std::max(d == 0 ? 8 : 32, 4 * std::max(spans, 1) + (solid.closed(d) ? 0 : 1));
-  }
-  const SurfaceTessellation b = tessellate_surface(solid, res);
+  surface_fidelity({&solid}, {{false, false}}, vertices, triangles, report);
+}
+
+void surface_fidelity(const std::vector<const BSplineSolid*>& solids,
+                      const std::vector<std::array<bool, 2>>& inner_caps,
+                      const std::vector<Point>& vertices,
+                      const std::vector<std::array<int, 3>>& triangles, FitReport& report) {
+  std::vector<Point> points;
   std::vector<std::array<int, 3>> bt;
-  bt.reserve(b.triangles.size());
-  for (const auto& t : b.triangles)
-    bt.push_back({static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
-  const Triangles st = cgal_triangles(vertices, triangles), sb = cgal_triangles(b.points, bt);
+  for (std::size_t r = 0; r < solids.size(); ++r) {
+    const BSplineSolid& solid = *solids[r];
+    // The boundary sampled at 4 samples per knot span along v and w (at least 32), 8 across the
+    // end caps: the chords then stay within ~1e-3 of a span's length of the surface.
+    std::array<int, 3> res{};
+    for (int d = 0; d < 3; ++d) {
+      const KnotVector& kv = solid.knots(d);
+      int spans = 0;
+      for (int i = kv.degree; i < kv.size(); ++i) spans += kv.knots[i + 1] > kv.knots[i];
+      res[d] = std::max(d == 0 ? 8 : 32, 4 * std::max(spans, 1) + (solid.closed(d) ? 0 : 1));
+    }
+    const SurfaceTessellation b = tessellate_surface(solid, res);
+    // Only the points of the triangles kept: every point counts for the largest distance.
+    std::vector<int> index(b.points.size(), -1);
+    const auto point = [&](std::size_t i) {
+      if (index[i] < 0) index[i] = static_cast<int>(points.size()), points.push_back(b.points[i]);
+      return index[i];
+    };
+    for (std::size_t n = 0; n < b.triangles.size(); ++n) {
+      // A cap where branches meet (face w = 0 or w = 1) is inside their union: not part of its
+      // boundary.
+      bool inner = false;
+      for (int end = 0; end < 2; ++end) {
+        const BoundaryFace& cap = b.faces[4 + end];
+        inner = inner || (inner_caps[r][end] && n >= cap.first_triangle &&
+                          n < cap.first_triangle + cap.triangle_count);
+      }
+      const auto& t = b.triangles[n];
+      if (!inner) bt.push_back({point(t[0]), point(t[1]), point(t[2])});
+    }
+  }
+  const Triangles st = cgal_triangles(vertices, triangles), sb = cgal_triangles(points, bt);
   Tree source(st.cbegin(), st.cend()), boundary(sb.cbegin(), sb.cend());
   source.accelerate_distance_queries();
   boundary.accelerate_distance_queries();
-  const OneSide a = one_side(b.points, bt, source), c = one_side(vertices, triangles, boundary);
+  const OneSide a = one_side(points, bt, source), c = one_side(vertices, triangles, boundary);
   report.surface_hausdorff = std::max(a.largest, c.largest);
   // Each surface's own area-weighted mean square, then the mean of the two.
   report.surface_rms = std::sqrt(0.5 * (a.weighted_sq / a.area + c.weighted_sq / c.area));
@@ -225,15 +252,18 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
     std::vector<Point> kept;
     double area = -1;
     int closed = 0;
+    std::vector<std::vector<Point>> all;  // every closed curve, for branching
+    std::vector<double> areas;
   };
+  // The planes' own axes: curves are compared in (e1, e2).
+  const Vector e1 =
+      glm::normalize(glm::cross(axis, std::abs(axis.x) < 0.9 ? Vector(1, 0, 0) : Vector(0, 1, 0)));
+  const Vector e2 = glm::cross(axis, e1);
   const auto cut_at = [&](double t) {
     const Point o = ref + t * axis;
     std::vector<std::vector<K::Point_3>> polylines;
     slicer(K::Plane_3(K::Point_3(o.x, o.y, o.z), K::Vector_3(axis.x, axis.y, axis.z)),
            std::back_inserter(polylines));
-    const Vector e1 = glm::normalize(
-        glm::cross(axis, std::abs(axis.x) < 0.9 ? Vector(1, 0, 0) : Vector(0, 1, 0)));
-    const Vector e2 = glm::cross(axis, e1);
     Cut c;
     for (const auto& pl : polylines) {
       if (pl.size() < 4 || pl.front() != pl.back()) continue;
@@ -247,14 +277,18 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
         const Vector p = pts[j] - o, q = pts[(j + 1) % pts.size()] - o;
         area += 0.5 * (glm::dot(p, e1) * glm::dot(q, e2) - glm::dot(q, e1) * glm::dot(p, e2));
       }
+      c.all.push_back(pts);
+      c.areas.push_back(std::abs(area));
       if (std::abs(area) > c.area) c.area = std::abs(area), c.kept = std::move(pts);
     }
     return c;
   };
   std::vector<double> areas;
+  std::vector<Cut> cuts;  // every plane's curves, for branching
   for (int i = 0; i < N; ++i) {
     at[i] = t0 + (i + 0.5) * h;
     Cut c = cut_at(at[i]);
+    if (options.branches) cuts.push_back(c);
     if (c.kept.empty())
       throw DataError(file, "",
                       "plane " + std::to_string(i) + " (" + fixed(at[i] - t0, 2) +
@@ -263,6 +297,214 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
     areas.push_back(c.area);
     stack.contours.push_back(std::move(c.kept));
   }
+  const auto common_notes = [&] {
+    std::vector<std::string> ours;
+    ours.push_back("mesh: " + std::to_string(m.vertices.size()) + " vertices, " +
+                   std::to_string(m.triangles.size()) + " triangles, closed; long axis (" +
+                   fixed(axis.x, 4) + ", " + fixed(axis.y, 4) + ", " + fixed(axis.z, 4) +
+                   ") from " + axis_from + ", " + fixed(t1 - t0, 2) + " mm long");
+    ours.push_back("sliced by " + std::to_string(N) + " planes " + fixed(h, 3) +
+                   " mm apart, the outer ones half a spacing in from the ends (" +
+                   options.option_name("slices") + ")");
+    if (m.dropped_degenerate)
+      ours.push_back("left out " + std::to_string(m.dropped_degenerate) +
+                     " triangles without area");
+    if (V < 0) ours.push_back("the mesh's triangles face inwards; its volume is taken unsigned");
+    {
+      if (pieces > 1)
+        ours.push_back(
+            "WARNING: the mesh has " + std::to_string(pieces) +
+            " separate pieces; each plane keeps its largest curve, while the mesh volume "
+            "counts every piece");
+    }
+    return ours;
+  };
+
+  // ---- branching: several curves on a run of planes (a Y-shaped muscle) ----
+  if (options.branches && !extra.empty()) {
+    // 2-D coordinates of a curve in its plane, and whether two curves of neighbouring planes
+    // overlap (a vertex of either inside the other).
+    using P2 = std::array<double, 2>;
+    const auto flat = [&](const std::vector<Point>& c) {
+      std::vector<P2> out;
+      for (const Point& p : c) out.push_back({glm::dot(p - ref, e1), glm::dot(p - ref, e2)});
+      return out;
+    };
+    const auto inside = [](const std::vector<P2>& poly, const P2& q) {
+      bool in = false;
+      for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+        if ((poly[i][1] > q[1]) != (poly[j][1] > q[1]) &&
+            q[0] < (poly[j][0] - poly[i][0]) * (q[1] - poly[i][1]) / (poly[j][1] - poly[i][1]) +
+                       poly[i][0])
+          in = !in;
+      return in;
+    };
+    const auto overlap = [&](const std::vector<P2>& a, const std::vector<P2>& b) {
+      return std::any_of(a.begin(), a.end(), [&](const P2& q) { return inside(b, q); }) ||
+             std::any_of(b.begin(), b.end(), [&](const P2& q) { return inside(a, q); });
+    };
+    PieceGraph g;
+    std::vector<std::pair<int, int>> where;  // piece -> (plane, curve)
+    std::vector<std::vector<P2>> flats;
+    std::vector<int> first_of(N + 1, 0);
+    double whole = 0;
+    for (int i = 0; i < N; ++i) {
+      first_of[i] = static_cast<int>(g.pieces.size());
+      for (std::size_t q = 0; q < cuts[i].all.size(); ++q) {
+        g.pieces.push_back({i, cuts[i].areas[q] * h, {}, {}, true});
+        where.push_back({i, static_cast<int>(q)});
+        flats.push_back(flat(cuts[i].all[q]));
+        whole += cuts[i].areas[q] * h;
+        if (i > 0)
+          for (int d = first_of[i - 1]; d < first_of[i]; ++d)
+            if (overlap(flats[d], flats.back())) g.link(d, static_cast<int>(g.pieces.size()) - 1);
+      }
+    }
+    g.prune(whole);
+    if (g.branches.size() > 1) {
+      FitResult all;
+      std::vector<std::string> notes = common_notes();
+      std::vector<std::string> branch_notes;
+      std::vector<const BSplineSolid*> solids;
+      std::vector<std::array<bool, 2>> inner;
+      double snapped = 0;
+      bool unsnapped = false;
+      std::vector<std::string> blunt;
+      for (std::size_t k = 0; k < g.branches.size(); ++k) {
+        const auto& run = g.branches[k];
+        const std::string name = "branch " + std::to_string(k + 1);
+        const auto [from, into] = g.neighbours(k);
+        ContourStack st;
+        st.file = file;
+        for (int n : run) st.contours.push_back(cuts[where[n].first].all[where[n].second]);
+        // Where branches meet, each runs on to the plane halfway between its end plane and the
+        // next, by a copy of its end curve there: neighbours meet on that plane. A free end at
+        // the mesh's end is closed as the single-solid fit closes it (a blunt end's curve 2% of
+        // a spacing inside, when it overlaps the branch's).
+        for (int end = 0; end < 2; ++end) {
+          const int n = end == 0 ? run.front() : run.back();
+          const bool joined = !(end == 0 ? from : into).empty();
+          std::vector<Point> c = cuts[where[n].first].all[where[n].second];
+          if (joined) {
+            for (Point& p : c) p += (end == 0 ? -0.5 : 0.5) * h * axis;
+          } else {
+            if (where[n].first != (end == 0 ? 0 : N - 1)) continue;
+            const Cut cap = cut_at(end == 0 ? t0 + 0.02 * h : t1 - 0.02 * h);
+            std::vector<Point> best;
+            for (std::size_t q = 0; q < cap.all.size(); ++q)
+              if (cap.areas[q] >= 0.25 * cuts[where[n].first].areas[where[n].second] &&
+                  overlap(flat(cap.all[q]), flats[n]))
+                best = cap.all[q];
+            if (best.empty()) continue;
+            c = std::move(best);
+            blunt.push_back(name + (end == 0 ? " start" : " end"));
+          }
+          if (end == 0)
+            st.contours.insert(st.contours.begin(), std::move(c));
+          else
+            st.contours.push_back(std::move(c));
+        }
+        st.fail_contour = [&, name](int i, const std::string& why) {
+          throw DataError(file, "", name + ", contour " + std::to_string(i) + ": " + why);
+        };
+        st.fail_stack = [&, name](const std::string& why) {
+          throw DataError(file, "", name + ": " + why);
+        };
+        FitBlock block;
+        st.shape = choose_shape(block, options, {1, 2, 2}, file);
+        st.smoothing = contour_smoothing(options, file);
+        double edge = 0;
+        std::size_t edges = 0;
+        for (const auto& c : st.contours)
+          for (std::size_t j = 0; j < c.size(); ++j, ++edges)
+            edge += glm::length(c[(j + 1) % c.size()] - c[j]);
+        edge /= static_cast<double>(std::max<std::size_t>(edges, 1));
+        st.outline_scale = edge;
+        st.outline_what = "the slices' mean edge";
+        st.tolerance = 0.2 * edge;
+        st.tolerance_what = "a fifth of the slices' mean edge";
+        FitResult r = fit_contour_stack(st, options);
+        std::array<bool, 2> caps{false, false};
+        for (int end = 0; end < 2; ++end) {
+          if ((end == 0 ? from : into).empty()) continue;
+          const int plane = where[end == 0 ? run.front() : run.back()].first;
+          const Point o = ref + (at[plane] + (end == 0 ? -0.5 : 0.5) * h) * axis;
+          // The stack runs along +axis, but take the end nearer the plane rather than assume it.
+          const auto dist = [&](int w) {
+            double d = 0;
+            const int kk = w == 0 ? 0 : r.solid.count(2) - 1;
+            for (int j = 0; j < r.solid.distinct(1); ++j)
+              for (int i = 0; i < r.solid.distinct(0); ++i)
+                d += std::abs(glm::dot(r.solid.control_point(i, j, kk) - o, axis));
+            return d;
+          };
+          const int w = dist(0) <= dist(1) ? 0 : 1;
+          caps[w] = true;
+          const auto moved = snap_end_face(r.solid, w, o, axis);
+          if (moved)
+            snapped = std::max(snapped, *moved);
+          else
+            unsnapped = true;
+        }
+        for (const auto& note : r.report.notes) branch_notes.push_back(name + ": " + note);
+        const auto worse = [](std::optional<double>& to, const std::optional<double>& x) {
+          if (x && (!to || *x > *to)) to = x;
+        };
+        worse(all.report.data_distance_max, r.report.data_distance_max);
+        worse(all.report.data_distance_rms, r.report.data_distance_rms);
+        if (k == 0) all.report.data_distance_what = r.report.data_distance_what;
+        inner.push_back(caps);
+        all.regions.push_back({name, std::move(r.solid)});
+      }
+      std::size_t dropped = 0;
+      std::vector<int> dropped_planes;
+      for (const auto& piece : g.pieces)
+        if (!piece.kept) {
+          ++dropped;
+          if (dropped_planes.empty() || dropped_planes.back() != piece.slice)
+            dropped_planes.push_back(piece.slice);
+        }
+      notes.push_back("branches: planes " + join_numbers(extra) +
+                      " cut the mesh in several closed curves, tracked from plane to plane by "
+                      "overlap into " +
+                      std::to_string(g.branches.size()) + " branches, each a solid (" +
+                      g.layout("planes") +
+                      "); where branches meet they run on to the plane halfway between their "
+                      "planes, so the solids' union covers the mesh once");
+      notes.push_back(unsnapped ? std::string("WARNING: an end face where branches meet is not a "
+                                              "clamped layer; it lies near, not on, the plane")
+                                : "where branches meet, each one's end layer of control points "
+                                  "was moved onto that plane (at most " +
+                                      fixed(snapped, 4) +
+                                      " mm), so their end faces lie in that one plane");
+      if (dropped)
+        notes.push_back("WARNING: left out " + std::to_string(dropped) + " curves on planes " +
+                        join_numbers(dropped_planes) + " that form no branch (fewer than " +
+                        std::to_string(kBranchMinSlices) + " planes or under " +
+                        fixed(100 * kBranchMinFraction, 0) + "% of the volume)");
+      if (!blunt.empty()) {
+        std::string ends;
+        for (const auto& e : blunt) ends += (ends.empty() ? "" : ", ") + e;
+        notes.push_back("the mesh ends bluntly at " + ends +
+                        ": a plane 2% of a spacing inside closes the solid there");
+      }
+      notes.insert(notes.end(), branch_notes.begin(), branch_notes.end());
+      for (const auto& reg : all.regions) solids.push_back(&reg.solid);
+      surface_fidelity(solids, inner, m.vertices, m.triangles, all.report);
+      all.report.surface_what =
+          "the mesh (the caps where branches meet, inside the union, left out)";
+      if (all.report.data_distance_max)
+        all.report.data_distance_what += " (largest over the branches)";
+      all.report.notes = std::move(notes);
+      all.report.type = "surface mesh";
+      all.report.name = path.filename().string();
+      all.report.source_volume = std::abs(V);
+      all.report.source_volume_what = "the mesh's volume";
+      all.solid = all.regions.front().solid;
+      return all;
+    }
+  }
+
   // Where the mesh ends in a flat or blunt face, the half spacing beyond the outer planes holds
   // real volume: a plane just inside each end (2% of a spacing) closes the solid there when its
   // curve is still a quarter of the next plane's area or more. A tapering tip has no such curve
@@ -300,23 +542,7 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
   stack.tolerance_what = "a fifth of the slices' mean edge";
   FitResult r = fit_contour_stack(stack, options);
 
-  std::vector<std::string> ours;
-  ours.push_back("mesh: " + std::to_string(m.vertices.size()) + " vertices, " +
-                 std::to_string(m.triangles.size()) + " triangles, closed; long axis (" +
-                 fixed(axis.x, 4) + ", " + fixed(axis.y, 4) + ", " + fixed(axis.z, 4) + ") from " +
-                 axis_from + ", " + fixed(t1 - t0, 2) + " mm long");
-  ours.push_back("sliced by " + std::to_string(N) + " planes " + fixed(h, 3) +
-                 " mm apart, the outer ones half a spacing in from the ends (" +
-                 options.option_name("slices") + ")");
-  if (m.dropped_degenerate)
-    ours.push_back("left out " + std::to_string(m.dropped_degenerate) + " triangles without area");
-  if (V < 0) ours.push_back("the mesh's triangles face inwards; its volume is taken unsigned");
-  {
-    if (pieces > 1)
-      ours.push_back("WARNING: the mesh has " + std::to_string(pieces) +
-                     " separate pieces; each plane keeps its largest curve, while the mesh volume "
-                     "counts every piece");
-  }
+  std::vector<std::string> ours = common_notes();
   if (!end_notes.empty())
     ours.push_back("the mesh ends bluntly at its " + end_notes.front() +
                    (end_notes.size() > 1 ? " and " + end_notes.back() : std::string()) +

@@ -30,6 +30,12 @@ FitResult untangled(FitResult r, const FitOptions& options);
 /// the triangle mesh (vertices, triangles) `source` (mesh_input.cpp, CGAL AABB tree).
 void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& vertices,
                       const std::vector<std::array<int, 3>>& triangles, FitReport& report);
+/// The same for the union of several solids (a branched muscle), leaving out the end caps that
+/// lie inside it: inner_caps[r] = {w = 0 cap, w = 1 cap} of solids[r] where branches meet.
+void surface_fidelity(const std::vector<const BSplineSolid*>& solids,
+                      const std::vector<std::array<bool, 2>>& inner_caps,
+                      const std::vector<Point>& vertices,
+                      const std::vector<std::array<int, 3>>& triangles, FitReport& report);
 
 // A solid file's object of either form (the file's root, or one embedded in another file, such as
 // a nested file's "inner"); `regions_path`, when given, receives the JSON path of "regions".

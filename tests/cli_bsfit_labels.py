@@ -161,7 +161,7 @@ s = json.loads(out) if code == 0 else {}
 check(len(s.get("regions", [])) == 1 and s.get("volume_error", 0) < -0.25,
       f"--no-branches loses a head: {s.get('volume_error')}")
 refused("branches_on_json", [os.path.join(a.data, "soleus-contours.json"), "--no-branches"],
-        ["--no-branches applies to a label volume"], 1)
+        ["--no-branches applies to a label volume or a surface mesh"], 1)
 
 # ---- bad lists, bad tables, options that do not go together ----
 refused("list_word", [seg, "--labels", "soleus"], ["--labels", "\"soleus\" is not a label"], 2)

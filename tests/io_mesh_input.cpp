@@ -311,3 +311,121 @@ TEST(MeshInput, GenusRefused) {
     }
   expect_data_error(write_mesh(t, "torus.obj"), "genus 1");
 }
+
+namespace {
+
+// A Y-shaped closed surface, a muscle with two heads: an elliptic trunk (semi-axes 10, 5 mm) from
+// z = 0 to 30 splits into two heads that part over z = 30..40 into circles of radius 5 mm, 3 mm
+// apart, up to z = 70; flat ends. Built as a "pair of pants": the junction ring's two halves,
+// closed by a shared chord across the middle, start the two heads, so every edge has two
+// triangles, consistently oriented (outward).
+Mesh pants(const Point& at) {
+  const int n = 16, k = 7, m = n + 1 + k;  // half ring, chord points, points per head ring
+  const double r = 5, zj = 30, top = 70, gap = 1.5;
+  Mesh me;
+  const auto add = [&](double x, double y, double z) {
+    me.v.push_back(at + Vector(x, y, z));
+    return static_cast<int>(me.v.size()) - 1;
+  };
+  const auto strip = [&](const std::vector<int>& a, const std::vector<int>& b) {
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::size_t j = (i + 1) % a.size();
+      me.t.push_back({a[i], a[j], b[j]});
+      me.t.push_back({a[i], b[j], b[i]});
+    }
+  };
+  const auto ellipse = [&](int i) {  // junction ring point i of 2n, from (0, r) anticlockwise
+    const double t = pi / 2 + pi * i / n;
+    return std::array<double, 2>{2 * r * std::cos(t), r * std::sin(t)};
+  };
+  // Trunk rings, bottom cap first.
+  std::vector<int> ring, below;
+  const int centre = add(0, 0, 0);
+  for (int level = 0; level <= 15; ++level) {
+    ring.clear();
+    for (int i = 0; i < 2 * n; ++i) {
+      const auto p = ellipse(i);
+      ring.push_back(add(p[0], p[1], zj * level / 15));
+    }
+    if (level == 0)
+      for (int i = 0; i < 2 * n; ++i) me.t.push_back({centre, ring[(i + 1) % (2 * n)], ring[i]});
+    else
+      strip(below, ring);
+    below = ring;
+  }
+  const std::vector<int> junction = ring;
+  std::vector<int> chord;  // from (0, -r) up to (0, r)
+  for (int j = 1; j <= k; ++j) chord.push_back(add(0, -r + 2 * r * j / (k + 1), zj));
+  for (int side = 0; side < 2; ++side) {
+    // The head's junction ring: its half of the ellipse, then the chord back.
+    std::vector<int> first;
+    for (int i = 0; i <= n; ++i) first.push_back(junction[(side * n + i) % (2 * n)]);
+    for (int j = 0; j < k; ++j) first.push_back(side == 0 ? chord[j] : chord[k - 1 - j]);
+    // Each ring point's place on the head's circle: the half ellipse onto the outer half circle,
+    // the chord onto the inner half.
+    std::vector<std::array<double, 2>> start, circle;
+    for (int q = 0; q < m; ++q) {
+      const Vector p = me.v[first[q]] - at;
+      start.push_back({p.x, p.y});
+      const double phi = q <= n ? pi / 2 + side * pi + pi * q / n
+                                : pi / 2 + side * pi + pi + pi * (q - n) / (k + 1);
+      const double cx = (side == 0 ? -1 : 1) * (r + gap);
+      circle.push_back({cx + r * std::cos(phi), r * std::sin(phi)});
+    }
+    below = first;
+    std::vector<int> last;
+    for (int level = 1; level <= 20; ++level) {
+      const double z = zj + (top - zj) * level / 20;
+      const double s = std::min(1.0, (z - zj) / 10), blend = s * s * (3 - 2 * s);
+      last.clear();
+      for (int q = 0; q < m; ++q)
+        last.push_back(add((1 - blend) * start[q][0] + blend * circle[q][0],
+                           (1 - blend) * start[q][1] + blend * circle[q][1], z));
+      strip(below, last);
+      below = last;
+    }
+    const int c = add(side == 0 ? -(r + gap) : r + gap, 0, top);
+    for (int q = 0; q < m; ++q) me.t.push_back({c, last[q], last[(q + 1) % m]});
+  }
+  return me;
+}
+
+}  // namespace
+
+// A Y-shaped mesh splits into a trunk and two heads, each a solid proven fold-free; where they
+// meet their end faces lie in one plane to rounding; the union's volume is the mesh's within 1%
+// (no part counted twice), against -29% for the largest curve of each plane alone.
+TEST(MeshInput, YShapedMeshBranches) {
+  const Point at(400, -250, 1200);  // far from the origin
+  const fs::path file = write_mesh(pants(at), "pants.obj");
+  const io::FitResult r = io::fit_input_file(file);
+  ASSERT_EQ(r.regions.size(), 3u);
+  std::string notes;
+  for (const auto& n : r.report.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("into 3 branches, each a solid (branch 1 planes 0 to 16, into branches 2 "
+                       "and 3; branch 2 planes 17 to 39, from branch 1; branch 3 planes 17 to 39, "
+                       "from branch 1)"),
+            std::string::npos)
+      << notes;
+  double total = 0;
+  for (const auto& reg : r.regions) {
+    total += std::abs(volume(reg.solid));
+    EXPECT_TRUE(certify_jacobian(reg.solid).fold_free()) << reg.name;
+  }
+  EXPECT_NEAR(total, *r.report.source_volume, 0.01 * total);
+  // The junction plane: halfway between planes 16 and 17, 70 / 40 mm apart along z.
+  const double plane = at.z + 17 * 70.0 / 40;
+  for (std::size_t k = 0; k < 3; ++k)
+    for (double u : {0.0, 0.5, 1.0})
+      for (int j = 0; j < 12; ++j) {
+        const Point x = r.regions[k].solid.evaluate(u, j / 12.0, k == 0 ? 1.0 : 0.0);
+        EXPECT_NEAR(x.z, plane, 1e-9) << r.regions[k].name;
+      }
+  // The union's boundary against the mesh, the inner caps left out: within a plane spacing.
+  EXPECT_LT(*r.report.surface_hausdorff, 70.0 / 40) << *r.report.surface_hausdorff;
+  io::FitOptions largest;
+  largest.branches = false;
+  const io::FitResult one = io::fit_input_file(file, largest);
+  EXPECT_EQ(one.regions.size(), 1u);
+  EXPECT_LT(std::abs(volume(one.solid)), 0.8 * total);
+}
