@@ -61,11 +61,13 @@ struct PieceGraph {
   }
 
   // Leaves stray pieces out (see kBranchMinSlices) until every branch but the largest is a real
-  // one, then links the branches of what is left; `whole` is the total size. A stray branch at a
+  // one, then links the branches of what is left; `whole` is the total size, and a branch's
+  // pieces must also average `least_piece` (a label's: 9 pixels, a 3 x 3 section; a few pixels
+  // carry no outline worth a solid). A stray branch at a
   // loose end (nothing below or nothing above it) goes first, all such at once; a short one that
   // joins others at both ends may be what connects them (a slice where a stray piece split the
   // run), so only the smallest of those goes in a round, and the run is linked again.
-  void prune(double whole) {
+  void prune(double whole, double least_piece = 0) {
     const double least = kBranchMinFraction * whole;
     for (;;) {
       link_branches();
@@ -79,7 +81,8 @@ struct PieceGraph {
       std::size_t smallest_joined = branches.size();
       for (std::size_t k = 0; k < branches.size(); ++k) {
         if (k == largest) continue;
-        if (static_cast<int>(branches[k].size()) >= kBranchMinSlices && size[k] >= least) continue;
+        const double n = static_cast<double>(branches[k].size());
+        if (n >= kBranchMinSlices && size[k] >= least && size[k] >= least_piece * n) continue;
         const auto [from, into] = neighbours(k);
         if (from.empty() || into.empty())
           loose.push_back(k);

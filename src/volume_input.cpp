@@ -1183,7 +1183,7 @@ Branching find_branches(const std::vector<unsigned char>& mask, const std::array
     }
     br.piece_at.push_back(std::move(at));
   }
-  br.prune(static_cast<double>(voxels));
+  br.prune(static_cast<double>(voxels), 9);
   return br;
 }
 
@@ -1278,8 +1278,9 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
     notes.push_back("WARNING: left out " + std::to_string(dropped) +
                     " voxels in pieces on slices " + join_numbers(dropped_slices) +
                     " that form no branch (fewer than " + std::to_string(kBranchMinSlices) +
-                    " slices or under " + fixed(100 * kBranchMinFraction, 0) +
-                    "% of the label's voxels); the reference volume is the rest");
+                    " slices, under " + fixed(100 * kBranchMinFraction, 0) +
+                    "% of the label's voxels, or under 9 pixels a slice); the reference volume is "
+                    "the rest");
   if (!pieces_warning.empty()) notes.push_back(pieces_warning);
   notes.insert(notes.end(), branch_notes.begin(), branch_notes.end());
   const double voxel_volume = std::abs(glm::determinant(im.A));
