@@ -105,6 +105,12 @@ SolidsFile detail::read_solids_node(const Node& root, std::string* regions_path)
   if (root.has("units")) out.units = root["units"].string();
   if (root.has("name")) out.name = root["name"].string();
   if (root.has("source") && root["source"].value.is_string()) out.source = root["source"].string();
+  if (root.has("frame")) {
+    out.frame = root["frame"].string();
+    if (out.frame != "LPS" && out.frame != "RAS")
+      root["frame"].fail("unknown frame \"" + out.frame +
+                         "\" (known: LPS, RAS; leave it out for OpenSim's, +y superior)");
+  }
   if (!root.has("regions")) {
     out.regions.push_back({"", read_solid_keys(root)});
     return out;
@@ -189,10 +195,11 @@ void put_solid_keys(std::ostringstream& os, const BSplineSolid& s, const std::st
 }
 
 void put_header(std::ostringstream& os, const std::string& units, const std::string& name,
-                const std::string& source) {
+                const std::string& source, const std::string& frame) {
   os << "{\n  \"format\": \"bsolid\",\n  \"version\": 1,\n  \"units\": " << quoted(units) << ",\n";
   if (!name.empty()) os << "  \"name\": " << quoted(name) << ",\n";
   if (!source.empty()) os << "  \"source\": " << quoted(source) << ",\n";
+  if (!frame.empty()) os << "  \"frame\": " << quoted(frame) << ",\n";
 }
 
 // `text` into `to` (a temporary of `path`, which messages name).
@@ -219,7 +226,7 @@ SolidFile read_solid_file(const std::filesystem::path& path) {
         "the file holds " + std::to_string(all.regions.size()) +
             " regions, and a single solid is expected here (bsinfo, bsfibres and bsrender "
             "take every region; in code, io::read_solids)");
-  SolidFile out{std::move(all.regions[0].solid), all.units, all.name, all.source};
+  SolidFile out{std::move(all.regions[0].solid), all.units, all.name, all.source, all.frame};
   if (out.name.empty()) out.name = all.regions[0].name;
   return out;
 }
@@ -264,7 +271,7 @@ SolidsFile read_solids(const std::filesystem::path& path) {
 
 std::string solid_file_text(const SolidFile& f) {
   std::ostringstream os;
-  put_header(os, f.units, f.name, f.source);
+  put_header(os, f.units, f.name, f.source, f.frame);
   put_solid_keys(os, f.solid, "  ");
   os << "}\n";
   return os.str();
@@ -273,7 +280,7 @@ std::string solid_file_text(const SolidFile& f) {
 std::string solids_file_text(const SolidsFile& f) {
   if (f.regions.empty()) throw Error("solid file: no solid to write");
   if (f.regions.size() == 1 && f.regions[0].name.empty())
-    return solid_file_text({f.regions[0].solid, f.units, f.name, f.source});
+    return solid_file_text({f.regions[0].solid, f.units, f.name, f.source, f.frame});
   std::set<std::string> names;
   for (const auto& r : f.regions) {
     if (r.name.empty()) throw Error("solid file: every region of a multi-region file needs a name");
@@ -281,7 +288,7 @@ std::string solids_file_text(const SolidsFile& f) {
       throw Error("solid file: duplicate region name \"" + r.name + "\"");
   }
   std::ostringstream os;
-  put_header(os, f.units, f.name, f.source);
+  put_header(os, f.units, f.name, f.source, f.frame);
   if (f.separate_muscles) os << "  \"separate_muscles\": true,\n";
   os << "  \"regions\": [\n";
   for (std::size_t r = 0; r < f.regions.size(); ++r) {
@@ -313,7 +320,7 @@ void detail::write_solids_output(const std::filesystem::path& path, const Region
                                  const OutputOptions& options) {
   write_text_to(path,
                 solids_file_text(SolidsFile{options.units, options.name, options.source, regions,
-                                            options.separate_muscles}),
+                                            options.separate_muscles, options.frame}),
                 path);
 }
 

@@ -64,6 +64,7 @@ struct LabelImage {
   int components = 1;   // > 1 only where a reader split a short first axis into components
   bool flip_j = false;  // the reader stored rows bottom-up (vtkNrrdReader for LAS spaces)
   double to_mm = 1;     // NIfTI in metres or microns
+  std::string frame;    // "LPS" or "RAS" when the file says (FitReport::frame)
   std::vector<std::string> notes;  // what reading the file did
   std::size_t index(int i, int j, int k) const {
     if (flip_j) j = dims[1] - 1 - j;
@@ -489,11 +490,15 @@ LabelImage read_image(const std::filesystem::path& path) {
       if (v.size() != 3) throw DataError(file, "", "\"space origin\" must give three numbers");
       nrrd->origin = Point(v[0], v[1], v[2]);
     }
-    if (auto it = h.find("space"); it != h.end())
+    if (auto it = h.find("space"); it != h.end()) {
       im.flip_j = it->second == "left-anterior-superior" || it->second == "LAS" ||
                   it->second == "3D-left-handed";
+      if (it->second == "left-posterior-superior" || it->second == "LPS") im.frame = "LPS";
+      if (it->second == "right-anterior-superior" || it->second == "RAS") im.frame = "RAS";
+    }
   } else if (ext == ".nii" || name.ends_with(".nii.gz")) {
     auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
+    im.frame = "RAS";  // NIfTI's world coordinates (qform, sform) are RAS
     if (!r->CanReadFile(file.c_str())) {
       // A gzip stream that is corrupt or fails its CRC reads as no header at all: say why.
       if (ext != ".nii") (void)inflated_length(path, 0, std::uint64_t{1} << 32, true);
@@ -542,6 +547,7 @@ LabelImage read_image(const std::filesystem::path& path) {
     }
   } else if (ext == ".mha" || ext == ".mhd") {
     auto r = vtkSmartPointer<vtkMetaImageReader>::New();
+    im.frame = "LPS";  // MetaImage's physical space is ITK's, LPS
     if (!r->CanReadFile(file.c_str())) throw DataError(file, "", "not a MetaImage file");
     const auto h = header_fields(file, " = ", "ElementDataFile");
     check_metaimage_header(path, h);
@@ -1069,6 +1075,7 @@ FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long
   if (branch.empty()) ours.insert(ours.begin(), im.notes.begin(), im.notes.end());
   notes.insert(notes.begin(), ours.begin(), ours.end());
   r.report.type = "label volume";
+  r.report.frame = im.frame;
   r.report.name = path.filename().string() + " label " + std::to_string(label);
   r.report.source_volume = static_cast<double>(voxels) * voxel_volume;
   r.report.source_volume_what =
@@ -1286,6 +1293,7 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
   const double voxel_volume = std::abs(glm::determinant(im.A));
   all.report.notes = std::move(notes);
   all.report.type = "label volume";
+  all.report.frame = im.frame;
   all.report.name = path.filename().string() + " label " + std::to_string(label);
   all.report.source_volume = static_cast<double>(total) * voxel_volume;
   all.report.source_volume_what = std::to_string(total) + " voxels in " +
@@ -1401,6 +1409,7 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
   LabelsFit out;
   out.input = file;
   out.notes = im.notes;
+  out.frame = im.frame;
   out.labels_present = stats.size();
   std::vector<long long> chosen = selection.labels;
   if (chosen.empty())

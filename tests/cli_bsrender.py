@@ -344,6 +344,32 @@ got, want = (x1 - x0 + 1) / (y1 - y0 + 1), ext[1] / ext[2]
 # Tolerance 10%: the silhouette is ~26 pixels wide (1 pixel is 4%).
 check(abs(got / want - 1) < 0.1, f"--up 0,0,1: width/height {got:.3f}, model {want:.3f}")
 
+# A solid file that declares an image frame (bsfit from a label volume: "frame": "RAS", +z
+# superior, +y anterior): the named views follow it. The soleus lies along z, so seen from the
+# front (camera at +y, up +z) it stands: x across, z up; from the right (camera at +x) y across.
+# Far from the origin too (the box once kept 1 in every range, framing the model off centre).
+ras = json.load(open(solid))
+ras["frame"] = "RAS"
+shift = [300.0, -200.0, 900.0]
+ras["control_points"] = [[c + d for c, d in zip(q, shift)] for q in ras["control_points"]]
+ras_file = os.path.join(w, "soleus-ras.json")
+with open(ras_file, "w") as f:
+    json.dump(ras, f)
+for view, (across, up) in {"anterior": (0, 2), "right": (1, 2), "superior": (0, 1)}.items():
+    png = os.path.join(w, f"ras-{view}.png")
+    _, out, _ = render(png, ras_file, "--view", view, "--size", f"{SIZE},{SIZE}")
+    check("frame       RAS (declared by the solid files)" in out, f"{view}: the frame is said:\n{out}")
+    x0, y0, x1, y1 = pngimage.bbox(pngimage.read(png), lambda x, y, p: p != WHITE)
+    got, want = (x1 - x0 + 1) / (y1 - y0 + 1), ext[across] / ext[up]
+    # Tolerance 10%, as for --up above; and centred within 3 pixels both ways.
+    check(abs(got / want - 1) < 0.1, f"RAS {view}: width/height {got:.3f}, model {want:.3f}")
+    check(abs((x0 + x1) / 2 - SIZE / 2) <= 3 and abs((y0 + y1) / 2 - SIZE / 2) <= 3,
+          f"RAS {view}: centred: {(x0, y0, x1, y1)}")
+code, _, err = render(os.path.join(w, "ras-lateral.png"), ras_file, "--view", "lateral", expect_ok=False)
+check(code == 1 and "use --view left or --view right" in err, f"lateral refused in an image frame: {err}")
+code, _, err = render(os.path.join(w, "mixed.png"), ras_file, solid, expect_ok=False)
+check(code == 1 and "declare different frames" in err, f"mixed frames refused: {err}")
+
 # Bad input: a clear error, non-zero exit, no picture.
 junk = os.path.join(w, "junk.vtp")
 with open(junk, "w") as f:

@@ -263,6 +263,28 @@ TEST(SolidFile, BadRegionsNameTheJsonPath) {
   expect(j, "/regions/1/color/1", "expected a number");
 }
 
+// The frame a label volume declares (LPS, RAS) is kept in either form; another is refused.
+TEST(SolidFile, FrameRoundTrips) {
+  auto m = muscle();
+  m.frame = "RAS";
+  const fs::path p = tmp_dir() / "framed.json";
+  io::write_solids(p, m);
+  EXPECT_EQ(io::read_solids(p).frame, "RAS");
+  io::write_solid_file(p, {tube(), "mm", "tube", "", "LPS"});
+  EXPECT_EQ(io::read_solid_file(p).frame, "LPS");
+  auto j = nlohmann::json::parse(io::solids_file_text(m));
+  j["frame"] = "RAI";
+  const fs::path bad = write("bad_frame.json", j);
+  try {
+    io::read_solids(bad);
+    ADD_FAILURE() << "an unknown frame read";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.json_path(), "/frame");
+    EXPECT_NE(e.reason().find("unknown frame \"RAI\" (known: LPS, RAS"), std::string::npos)
+        << e.what();
+  }
+}
+
 // A region's colour (a label table's, bsfit --labels) is kept bit for bit, and a region without
 // one stays without.
 TEST(SolidFile, RegionColoursRoundTrip) {

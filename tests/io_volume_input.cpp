@@ -428,6 +428,7 @@ TEST(VolumeInput, TwoHeadedLabelBranches) {
   const io::FitResult r = io::fit_input_file(file);
   ASSERT_EQ(r.regions.size(), 3u);
   EXPECT_EQ(r.regions[0].name, "branch 1");
+  EXPECT_EQ(r.report.frame, "LPS");  // the NRRD's space, for pictures' named views
   std::string notes;
   for (const auto& n : r.report.notes) notes += n + "\n";
   EXPECT_NE(notes.find("into 3 branches, each a solid (branch 1 slices 3 to 18, into branches 2 "
@@ -490,6 +491,7 @@ TEST(VolumeInput, NiftiInMetres) {
   w->SetFileName(p.string().c_str());
   w->Write();
   const io::FitResult r = io::fit_input_file(p);
+  EXPECT_EQ(r.report.frame, "RAS");  // NIfTI's world coordinates
   // 2 mm^3 voxels, to NIfTI's float pixdim (1e-7 relative).
   EXPECT_NEAR(*r.report.source_volume, 2.0 * vol.count(1), 1e-6 * vol.count(1));
   bool noted = false;

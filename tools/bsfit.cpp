@@ -244,6 +244,7 @@ std::vector<std::filesystem::path> write_results(const Arguments& a, const io::F
                 "\" input has no contours (contours, label volumes and meshes do)");
   const std::string source = std::filesystem::path(a.input).filename().string();
   out_options.units = fit.report.units;
+  out_options.frame = fit.report.frame;
   out_options.name = fit.report.name;
   out_options.source = source;
   tools::progress("bsfit: writing " + std::to_string(paths.size()) + " output(s)");

@@ -164,6 +164,7 @@ int run_labels(const LabelsRun& run) {
   }
   io::OutputOptions out_options = run.out_options;
   out_options.units = fit.units;
+  out_options.frame = fit.frame;
   out_options.name = std::filesystem::path(run.input).filename().string();
   out_options.source =
       "bsfit " + std::filesystem::path(run.input).filename().string() + " --labels";

@@ -37,7 +37,9 @@ int main(int argc, char** argv) {
       "Inputs: .json solid files (bsfit -o x.json), .vtu volume meshes, .vtp fibres (bsfibres) or\n"
       "surfaces, .obj .off .ply .stl meshes (bones). Views in OpenSim's frame (right leg): +x\n"
       "anterior, +y superior, +z lateral; a named view looks from that side with a parallel\n"
-      "projection, superior and inferior with anterior up. Without an X display bsrender starts\n"
+      "projection, superior and inferior with anterior up. Solid files fitted from a label volume\n"
+      "declare its frame (LPS or RAS, +z superior) and the views follow it; there lateral and\n"
+      "medial are refused (use left or right). Without an X display bsrender starts\n"
       "its own virtual one (Xvfb, Debian package xvfb).\n"
       "Colours: each region of a solid file in its \"color\", the other regions and inputs from a\n"
       "palette (bones in ivory and grey tones), named in a legend when there are two or more.\n"
@@ -48,8 +50,9 @@ int main(int argc, char** argv) {
   bool no_bar = false, no_legend = false, striations = false, quiet = false;
   app.add_option("inputs", inputs, "files to draw")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--output", output, "the picture (.png)")->required();
-  app.add_option("--view", view_name,
-                 "anterior (default), posterior, lateral, medial, superior or inferior");
+  app.add_option(
+      "--view", view_name,
+      "anterior (default), posterior, lateral, medial, superior, inferior, left or right");
   app.add_option("--camera", camera,
                  "perspective camera px,py,pz,fx,fy,fz,ux,uy,uz: position, focal point, up "
                  "(model units; instead of --view)")
@@ -108,6 +111,9 @@ int main(int argc, char** argv) {
     if (quiet) return 0;
     for (std::size_t i = 0; i < inputs.size(); ++i)
       std::printf("input       %s (%s)\n", inputs[i].c_str(), kind_name(s.kinds[i]));
+    if (!s.frame.empty() && camera.empty())
+      std::printf("frame       %s (declared by the solid files): the named views follow it\n",
+                  s.frame.c_str());
     if (!color.empty())
       std::printf("color       %s %.6g .. %.6g on %zu of %zu input(s), %s %.6g .. %.6g\n",
                   s.color_title.c_str(), s.value_range[0], s.value_range[1], s.colored.size(),

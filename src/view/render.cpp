@@ -51,8 +51,9 @@ namespace bsolid::view {
 
 namespace {
 
-const char* const kViewNames[] = {"anterior", "posterior", "lateral",
-                                  "medial",   "superior",  "inferior"};
+const char* const kViewNames[] = {"anterior", "posterior", "lateral", "medial",
+                                  "superior", "inferior",  "left",    "right"};
+constexpr int kViews = 8;
 
 using io::detail::lower_extension;
 
@@ -120,6 +121,7 @@ struct Item {
   std::string file;
   vtkSmartPointer<vtkPolyData> data;  // surfaces, or fibre polylines before the tube filter
   io::Regions regions{};              // solid files: for the regions' names and colours
+  std::string frame{};                // solid files: the declared frame (SolidFile::frame)
 };
 
 Item load(const std::filesystem::path& path, const RenderOptions& options) {
@@ -133,10 +135,13 @@ Item load(const std::filesystem::path& path, const RenderOptions& options) {
     return it;
   }
   switch (it.kind) {
-    case InputKind::Solid:
-      it.regions = io::read_solids(path).regions;
+    case InputKind::Solid: {
+      io::SolidsFile f = io::read_solids(path);
+      it.regions = std::move(f.regions);
+      it.frame = f.frame;
       it.data = detail::solid_surface(it.regions);
       break;
+    }
     case InputKind::Volume: {
       auto grid = read_xml<vtkXMLUnstructuredGridReader>(path, "UnstructuredGrid");
       vtkNew<vtkDataSetSurfaceFilter> surface;
@@ -225,12 +230,26 @@ void list_fields(vtkPolyData* pd, std::set<std::string>& names) {
       if (const char* n = fd->GetArrayName(i); n && std::string(n) != "Normals") names.insert(n);
 }
 
-// Direction from the focal point to the camera, and the camera's up, of a named view.
-void view_axes(View v, double dir[3], double up[3]) {
-  const double axes[6][6] = {{1, 0, 0, 0, 1, 0},  {-1, 0, 0, 0, 1, 0}, {0, 0, 1, 0, 1, 0},
-                             {0, 0, -1, 0, 1, 0}, {0, 1, 0, 1, 0, 0},  {0, -1, 0, 1, 0, 0}};
-  const auto& a = axes[static_cast<int>(v)];
-  for (int i = 0; i < 3; ++i) dir[i] = a[i], up[i] = a[3 + i];
+// Direction from the focal point to the camera, and the camera's up, of a named view in `frame`
+// ("" OpenSim's, "LPS", "RAS"; render.hpp); throws Error for lateral or medial in an image frame.
+void view_axes(View v, double dir[3], double up[3], const std::string& frame = "") {
+  // Rows: anterior, posterior, lateral, medial, superior, inferior, left, right.
+  static const double opensim[kViews][6] = {
+      {1, 0, 0, 0, 1, 0}, {-1, 0, 0, 0, 1, 0}, {0, 0, 1, 0, 1, 0},  {0, 0, -1, 0, 1, 0},
+      {0, 1, 0, 1, 0, 0}, {0, -1, 0, 1, 0, 0}, {0, 0, -1, 0, 1, 0}, {0, 0, 1, 0, 1, 0}};
+  static const double lps[kViews][6] = {
+      {0, -1, 0, 0, 0, 1}, {0, 1, 0, 0, 0, 1},   {0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0},
+      {0, 0, 1, 0, -1, 0}, {0, 0, -1, 0, -1, 0}, {1, 0, 0, 0, 0, 1}, {-1, 0, 0, 0, 0, 1}};
+  static const double ras[kViews][6] = {
+      {0, 1, 0, 0, 0, 1}, {0, -1, 0, 0, 0, 1}, {0, 0, 0, 0, 0, 0},  {0, 0, 0, 0, 0, 0},
+      {0, 0, 1, 0, 1, 0}, {0, 0, -1, 0, 1, 0}, {-1, 0, 0, 0, 0, 1}, {1, 0, 0, 0, 0, 1}};
+  const int i = static_cast<int>(v);
+  if (!frame.empty() && (v == View::Lateral || v == View::Medial))
+    throw Error(std::string("the ") + kViewNames[i] + " view is ambiguous in the " + frame +
+                " frame the solid files declare (which side is lateral depends on the muscle): "
+                "use --view left or --view right");
+  const auto& a = frame == "LPS" ? lps[i] : frame == "RAS" ? ras[i] : opensim[i];
+  for (int k = 0; k < 3; ++k) dir[k] = a[k], up[k] = a[3 + k];
 }
 
 // A parallel camera looking along -dir at the centre of `bounds`, scaled so that the bounds'
@@ -416,7 +435,7 @@ std::vector<std::string> view_names() {
 }
 
 View parse_view(const std::string& name) {
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < kViews; ++i)
     if (name == kViewNames[i]) return static_cast<View>(i);
   std::string all;
   for (const auto& n : view_names()) all += (all.empty() ? "" : ", ") + n;
@@ -453,20 +472,38 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
           "--camera: the position must differ from the focal point, and up must not be "
           "along the view direction");
   }
-  if (options.up) {
-    if (options.camera) throw Error("--up: a --camera gives its own up");
+  if (options.up && options.camera) throw Error("--up: a --camera gives its own up");
+  std::vector<Item> items;
+  for (const auto& p : inputs) items.push_back(load(p, options));
+  RenderSummary summary;
+  for (const auto& it : items) summary.kinds.push_back(it.kind);
+  // The frame the named views follow: the one the solid files declare, all the same.
+  {
+    const Item* first = nullptr;
+    for (const auto& it : items) {
+      if (it.kind != InputKind::Solid) continue;
+      if (first && it.frame != first->frame)
+        throw Error("the solid files declare different frames (" + first->file + ": " +
+                    (first->frame.empty() ? "none, OpenSim's" : first->frame) + ", " + it.file +
+                    ": " + (it.frame.empty() ? "none, OpenSim's" : it.frame) +
+                    "): draw them apart, or give --camera");
+      first = first ? first : &it;
+    }
+    if (first) summary.frame = first->frame;
+  }
+  if (!options.camera) {
     double dir[3], up[3];
-    view_axes(options.view.value_or(View::Anterior), dir, up);
+    view_axes(options.view.value_or(View::Anterior), dir, up, summary.frame);
+  }
+  if (options.up) {
+    double dir[3], up[3];
+    view_axes(options.view.value_or(View::Anterior), dir, up, summary.frame);
     const Vector d(dir[0], dir[1], dir[2]), u = *options.up;
     if (!(glm::length(glm::cross(d, u)) > 1e-6 * glm::length(u)))
       throw Error(std::string("--up: zero or along the direction of the ") +
                   kViewNames[static_cast<int>(options.view.value_or(View::Anterior))] +
                   " view; up must point across it");
   }
-  std::vector<Item> items;
-  for (const auto& p : inputs) items.push_back(load(p, options));
-  RenderSummary summary;
-  for (const auto& it : items) summary.kinds.push_back(it.kind);
 
   // Colours: the field's values on the items that have it, one range over all of them.
   std::vector<Scalars> scalars(items.size());
@@ -547,8 +584,9 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
   bool any_fibres = false;
   for (const auto& it : items) any_fibres = any_fibres || it.kind == InputKind::Fibres;
   // The camera frames the box of every input together.
-  double scene[6];
-  vtkMath::UninitializeBounds(scene);
+  // Empty bounds that any point widens (vtkMath::UninitializeBounds' (1, -1) would keep 1 in
+  // every range: a model far from the origin was framed as if it reached to 1).
+  double scene[6] = {INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY, -INFINITY};
   for (const auto& it : items) {
     double b[6];
     it.data->GetBounds(b);
@@ -717,7 +755,7 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
     cam->SetViewAngle(30);
   } else {
     double dir[3], up[3];
-    view_axes(options.view.value_or(View::Anterior), dir, up);
+    view_axes(options.view.value_or(View::Anterior), dir, up, summary.frame);
     if (options.up) {
       // Perpendicular to the view direction (checked non-parallel above).
       const Vector d(dir[0], dir[1], dir[2]);

@@ -101,6 +101,9 @@ struct FitReport {
   /// Label volumes: the label touches the first or last slice of the image along its slicing
   /// axis, so the field of view cuts the muscle (the notes say where).
   bool cut_by_field_of_view = false;
+  /// The coordinates' anatomical frame when the input declares one: "LPS" or "RAS" (label
+  /// volumes: a NRRD's space, NIfTI's RAS, MetaImage's LPS); empty otherwise.
+  std::string frame{};
 };
 
 struct FitResult {

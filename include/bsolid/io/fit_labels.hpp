@@ -48,6 +48,7 @@ struct LabelOutcome {
 struct LabelsFit {
   std::string input;  ///< the file
   std::string units = "mm";
+  std::string frame;                   ///< FitReport::frame
   std::vector<std::string> notes;      ///< about the volume as a whole (reader notes)
   std::size_t labels_present = 0;      ///< nonzero labels in the volume
   std::vector<LabelOutcome> outcomes;  ///< one per label chosen, in selection order

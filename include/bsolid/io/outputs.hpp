@@ -58,6 +58,8 @@ struct OutputOptions {
   std::vector<PointField> point_fields{};
   /// The solid file: the regions are muscles of their own (SolidsFile::separate_muscles).
   bool separate_muscles = false;
+  /// The solid file: the coordinates' anatomical frame (SolidFile::frame), e.g. "LPS".
+  std::string frame{};
 };
 
 /// The format written for this path's extension, by its name (its first extension: ".vtu",

@@ -22,6 +22,9 @@ struct SolidFile {
   std::string units = "mm";
   std::string name;    ///< optional
   std::string source;  ///< optional: what the solid was fitted from
+  /// The anatomical frame of the coordinates, when known: "LPS" or "RAS" (fitted from a label
+  /// volume: +z superior), for pictures' named views; empty: OpenSim's (+y superior).
+  std::string frame{};
 };
 
 /// A solid file of either form: a single-solid file reads as one region with an empty name.
@@ -34,6 +37,7 @@ struct SolidsFile {
   /// muscle: fibres and architecture are measured per region, each against its own line of action
   /// (file key "separate_muscles": true).
   bool separate_muscles = false;
+  std::string frame{};  ///< as SolidFile::frame
 };
 
 /// Reads and validates a solid file; throws DataError naming the file and JSON path. A

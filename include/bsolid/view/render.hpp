@@ -9,7 +9,13 @@
 //   anterior  camera at +x, up +y        posterior camera at -x, up +y
 //   lateral   camera at +z, up +y        medial    camera at -z, up +y
 //   superior  camera at +y, up +x        inferior  camera at -y, up +x
-// (so anterior is at the top of the superior and inferior views).
+// (so anterior is at the top of the superior and inferior views); right and left are the
+// lateral and medial views of that right leg.
+//
+// Solid files fitted from a label volume declare the image's frame ("frame": "LPS" or "RAS",
+// +z superior); the named views then follow it (LPS: +x left, +y posterior; RAS: +x right, +y
+// anterior): anterior, posterior, left and right with up +z, superior and inferior with anterior
+// up. Lateral and medial depend on the muscle's side there, so they are refused: use left or right.
 #include <bsolid/types.hpp>
 
 #include <array>
@@ -20,7 +26,7 @@
 
 namespace bsolid::view {
 
-enum class View { Anterior, Posterior, Lateral, Medial, Superior, Inferior };
+enum class View { Anterior, Posterior, Lateral, Medial, Superior, Inferior, Left, Right };
 
 /// The names of the views, in enum order ("anterior", ..., "inferior").
 std::vector<std::string> view_names();
@@ -84,7 +90,10 @@ struct RenderSummary {
   std::array<double, 2> value_range{0.0, 0.0};  ///< the field's values (with `color`)
   std::string color_title;                      ///< the bar's title: NAME, or NAME[K]
   std::string color_map;                        ///< "viridis" or "cool-warm"
-  std::vector<std::string> colored;             ///< inputs that had the field (with `color`)
+  /// The frame the named view followed: "LPS" or "RAS" (declared by the solid files), or "" for
+  /// OpenSim's.
+  std::string frame;
+  std::vector<std::string> colored;  ///< inputs that had the field (with `color`)
   /// Everything drawn in a fixed colour, in input order (shown as a legend when there are two or
   /// more and RenderOptions::legend).
   std::vector<LegendEntry> entries;
