@@ -51,4 +51,17 @@ if [ -f "$shared/opensim-gait2392/gait2392_millard2012muscle.osim" ]; then
     -q -o "$out/soleus-fibres-gait2392-lateral.png"
 fi
 
+# The four muscles of the shared TotalSegmentator segmentation at once (bsfit --labels, names from
+# TotalSegmentator's class map), seen from behind and from above in the image's RAS frame.
+seg="$shared/totalsegmentator-abdomen/example_seg.nii.gz"
+if [ -f "$seg" ]; then
+  printf 'index,name,r,g,b\n86,autochthon_left,230,120,60\n87,autochthon_right,60,120,230\n88,iliopsoas_left,200,60,200\n89,iliopsoas_right,60,200,120\n' \
+    > "$tmp/total.csv"
+  "$bin/bsfit" "$seg" --labels 86-89 --label-names "$tmp/total.csv" -o "$tmp/trunk.json" -q
+  "$bin/bsrender" "$tmp/trunk.json" --view posterior --size 560,320 -q \
+    -o "$out/totalsegmentator-muscles-posterior.png"
+  "$bin/bsrender" "$tmp/trunk.json" --view superior --size 560,320 -q \
+    -o "$out/totalsegmentator-muscles-superior.png"
+fi
+
 ls -l "$out"
