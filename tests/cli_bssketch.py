@@ -320,4 +320,21 @@ for extra, words in ((["--play", not_events], "not a vtkInteractorEventRecorder 
 check(not os.path.exists(os.path.join(w, "bad.json")) and not os.path.exists(os.path.join(w, "bad.jpg")),
       "nothing written on error")
 
+# The overlay's text wraps inside a narrow window: its white glyphs stay off the right edge, on
+# more rows than in a wide window (the same lines, broken at spaces).
+keys = os.path.join(w, "keys.txt")
+with open(keys, "w") as f:
+    f.write("# StreamVersion 1.1\nKeyPressEvent 0 0 0 108 1 l\n")
+rows = {}
+for width in (260, 700):
+    narrow = os.path.join(w, f"overlay-{width}.png")
+    run(a, "bssketch", "--profiles", os.path.join(pe, "profiles.json"), "--view", "lateral", "--size",
+        f"{width},480", "--play", keys, "--save", os.path.join(w, "unused.json"), "--screenshot", narrow)
+    shot = pngimage.read(narrow)
+    white = [(x, y) for x, y, p in shot.pixels() if tuple(p[:3]) == (255, 255, 255)]
+    check(white and max(x for x, _ in white) < width - 4,
+          f"{width} px: the text stays inside (rightmost glyph pixel {max(x for x, _ in white) if white else None})")
+    rows[width] = len({y for _, y in white})
+check(rows[260] > 1.3 * rows[700], f"the narrow window's text wraps onto more rows: {rows}")
+
 finish("cli_bssketch")

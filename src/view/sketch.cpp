@@ -147,6 +147,7 @@ vtkStandardNewMacro(SketchStyle)
   vtkNew<vtkActor> solid_actor_, lattice_actor_, fibres_actor_;
   std::array<vtkSmartPointer<vtkActor>, 4> point_actors_, line_actors_;
   vtkNew<vtkTextActor> overlay_;
+  void set_overlay(const std::string& text);
 };
 
 void SketchStyle::OnLeftButtonDown() {
@@ -620,9 +621,39 @@ void Sketch::redraw() {
        << status_ << "\n"
        << "click adds, drag a point moves it, x delete, n clear, u undo, r redo\n"
        << "s save, l lattice, f fibres, c camera, h help, q quit";
-  overlay_->SetInput(text.str().c_str());
+  set_overlay(text.str());
   renderer_->ResetCameraClippingRange();
   window_->Render();
+}
+
+// The overlay's lines, each broken at spaces so that it fits the window's width as VTK measures
+// it (a long status line on a narrow window would run off its edge).
+void Sketch::set_overlay(const std::string& text) {
+  const double room = std::max(40, window_->GetSize()[0] - 20);
+  const auto width = [&](const std::string& line) {
+    overlay_->SetInput(line.empty() ? " " : line.c_str());
+    double box[4];
+    overlay_->GetBoundingBox(renderer_, box);
+    return box[1] - box[0];
+  };
+  std::string out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::string current;
+    std::istringstream words(line);
+    for (std::string word; words >> word;) {
+      const std::string longer = current.empty() ? word : current + " " + word;
+      if (!current.empty() && width(longer) > room) {
+        out += current + "\n";
+        current = word;
+      } else {
+        current = longer;
+      }
+    }
+    out += current + "\n";
+  }
+  if (!out.empty()) out.pop_back();
+  overlay_->SetInput(out.c_str());
 }
 
 void Sketch::save() {
