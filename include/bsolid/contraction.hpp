@@ -26,8 +26,9 @@
 //   (K / V0) grad V grad V^T a rank-one update solved by Sherman-Morrison.
 // - Integration (integrator.hpp, implicit_euler_system, advance): linearly implicit (backward)
 //   Euler, (M + dt C + dt^2 K) dv = dt (f - dt K v), with K and C the links' stiffness and damping
-//   matrices (their non-negative parts, so the system is symmetric positive definite and the step
-//   stable at any dt), in the coordinates the tendons leave free (ReducedCoordinates).
+//   matrices (their non-negative parts, so the system is symmetric positive definite at any dt;
+//   the step is not unconditionally stable: see integrator.hpp for the steps measured), in the
+//   coordinates the tendons leave free (ReducedCoordinates).
 // Units: the solid's units times `unit` metres (1e-3 for mm); forces in N, time in s.
 #include <bsolid/activation.hpp>
 #include <bsolid/contraction/fibres.hpp>

@@ -2,7 +2,10 @@
 // The integrator of a contraction (contraction.hpp): one linearly implicit (backward) Euler step,
 // (M + dt C + dt^2 K) dv = dt (f - dt K v), in the reduced coordinates the tendons leave free.
 // With K and C the links' stiffness and damping (their non-negative parts) the matrix is symmetric
-// positive definite and the step stable at any dt.
+// positive definite at any dt. The step itself is not unconditionally stable: the negative
+// stiffness dropped from K acts explicitly. Measured: the bundled simulations hold at 1-10 ms; a
+// finely fitted noisy fibre solid (10 x 9 x 8 control points, examples/fibre_architecture)
+// diverged at 1 ms on 6 of 8 noise seeds, at 0.5 ms on 3, at 0.25 ms on none.
 #include <bsolid/contraction/lattice.hpp>
 #include <bsolid/contraction/links.hpp>
 #include <bsolid/types.hpp>
