@@ -297,6 +297,25 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
     areas.push_back(c.area);
     stack.contours.push_back(std::move(c.kept));
   }
+  // A stack of the mesh's curves (the whole mesh's, or one branch's) through the contour
+  // pipeline. The outlines' resolution is the slices' own mean edge: the mesh's edges along the
+  // axis (a long prism side, say) say nothing of the detail around a section.
+  const auto fit_stack = [&](ContourStack& st) {
+    FitBlock block;
+    st.shape = choose_shape(block, options, {1, 2, 2}, file);
+    st.smoothing = contour_smoothing(options, file);
+    double edge = 0;
+    std::size_t edges = 0;
+    for (const auto& c : st.contours)
+      for (std::size_t j = 0; j < c.size(); ++j, ++edges)
+        edge += glm::length(c[(j + 1) % c.size()] - c[j]);
+    edge /= static_cast<double>(std::max<std::size_t>(edges, 1));
+    st.outline_scale = edge;
+    st.outline_what = "the slices' mean edge";
+    st.tolerance = 0.2 * edge;
+    st.tolerance_what = "a fifth of the slices' mean edge";
+    return fit_contour_stack(st, options);
+  };
   const auto common_notes = [&] {
     std::vector<std::string> ours;
     ours.push_back("mesh: " + std::to_string(m.vertices.size()) + " vertices, " +
@@ -410,20 +429,7 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
         st.fail_stack = [&, name](const std::string& why) {
           throw DataError(file, "", name + ": " + why);
         };
-        FitBlock block;
-        st.shape = choose_shape(block, options, {1, 2, 2}, file);
-        st.smoothing = contour_smoothing(options, file);
-        double edge = 0;
-        std::size_t edges = 0;
-        for (const auto& c : st.contours)
-          for (std::size_t j = 0; j < c.size(); ++j, ++edges)
-            edge += glm::length(c[(j + 1) % c.size()] - c[j]);
-        edge /= static_cast<double>(std::max<std::size_t>(edges, 1));
-        st.outline_scale = edge;
-        st.outline_what = "the slices' mean edge";
-        st.tolerance = 0.2 * edge;
-        st.tolerance_what = "a fifth of the slices' mean edge";
-        FitResult r = fit_contour_stack(st, options);
+        FitResult r = fit_stack(st);
         std::array<bool, 2> caps{false, false};
         for (int end = 0; end < 2; ++end) {
           if ((end == 0 ? from : into).empty()) continue;
@@ -525,22 +531,7 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
     throw DataError(file, "", "plane " + std::to_string(i) + ": " + why);
   };
   stack.fail_stack = [&](const std::string& why) { throw DataError(file, "", why); };
-  FitBlock block;
-  stack.shape = choose_shape(block, options, {1, 2, 2}, file);
-  stack.smoothing = contour_smoothing(options, file);
-  // The outlines' resolution is the slices' own mean edge: the mesh's edges along the axis (a
-  // long prism side, say) say nothing of the detail around a section.
-  double slice_edge = 0;
-  std::size_t slice_edges = 0;
-  for (const auto& c : stack.contours)
-    for (std::size_t j = 0; j < c.size(); ++j, ++slice_edges)
-      slice_edge += glm::length(c[(j + 1) % c.size()] - c[j]);
-  slice_edge /= static_cast<double>(std::max<std::size_t>(slice_edges, 1));
-  stack.outline_scale = slice_edge;
-  stack.outline_what = "the slices' mean edge";
-  stack.tolerance = 0.2 * slice_edge;
-  stack.tolerance_what = "a fifth of the slices' mean edge";
-  FitResult r = fit_contour_stack(stack, options);
+  FitResult r = fit_stack(stack);
 
   std::vector<std::string> ours = common_notes();
   if (!end_notes.empty())

@@ -4,27 +4,14 @@ import json
 import math
 import os
 
-from clitest import args, check, det_j, finish, run, write_json
+from clitest import write_nrrd, args, check, det_j, finish, run, write_json
 
 a = args()
 w = a.work
 
 
 def nrrd(path, dims, spacing, label_at):
-    """A raw uint8 NRRD; label_at(x, y, z) in mm gives each voxel's label."""
-    nx, ny, nz = dims
-    data = bytearray()
-    for k in range(nz):
-        for j in range(ny):
-            for i in range(nx):
-                data.append(label_at(i * spacing[0], j * spacing[1], k * spacing[2]))
-    header = (f"NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\n"
-              f"sizes: {nx} {ny} {nz}\nspace directions: ({spacing[0]},0,0) (0,{spacing[1]},0) "
-              f"(0,0,{spacing[2]})\nkinds: domain domain domain\nendian: little\nencoding: raw\n"
-              f"space origin: (0,0,0)\n\n")
-    with open(path, "wb") as f:
-        f.write(header.encode() + bytes(data))
-    return path
+    return write_nrrd(path, dims, spacing, label_at)
 
 
 def two_labels(x, y, z):
