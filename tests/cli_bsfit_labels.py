@@ -147,6 +147,9 @@ code, out, _ = run(a, "bsfit", heads, "--no-branches", "-o", os.path.join(w, "on
 s = json.loads(out) if code == 0 else {}
 check(len(s.get("regions", [])) == 1 and s.get("volume_error", 0) < -0.25,
       f"--no-branches loses a head: {s.get('volume_error')}")
+refused("save_contours_branched", [heads, "--save-contours", os.path.join(w, "hc.json")],
+        ["fitted as 3 branches", "--no-branches"], 1)
+check(not os.path.exists(os.path.join(w, "hc.json")), "no contours file from a branched fit")
 refused("branches_on_json", [os.path.join(a.data, "soleus-contours.json"), "--no-branches"],
         ["--no-branches applies to a label volume or a surface mesh"], 1)
 

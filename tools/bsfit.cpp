@@ -239,6 +239,11 @@ Measured measure(const io::FitResult& fit) {
 std::vector<std::filesystem::path> write_results(const Arguments& a, const io::FitResult& fit,
                                                  const std::vector<std::filesystem::path>& paths,
                                                  io::OutputOptions out_options) {
+  if (!a.save_contours.empty() && fit.contours.empty() && fit.regions.size() > 1 &&
+      (fit.report.type == "label volume" || fit.report.type == "surface mesh"))
+    throw Error("--save-contours: this " + fit.report.type + " was fitted as " +
+                std::to_string(fit.regions.size()) +
+                " branches, and a contours file holds one stack (--no-branches fits one)");
   if (!a.save_contours.empty() && fit.contours.empty())
     throw Error("--save-contours: a \"" + fit.report.type +
                 "\" input has no contours (contours, label volumes and meshes do)");
