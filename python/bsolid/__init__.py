@@ -292,9 +292,11 @@ class FitResult:
 
 def _options(control=None, degree=None, smoothing=None, end_tolerance=None, bones=None,
              label=None, slice_axis=None, axis=None, slices=None,
-             sample_at_maxima=False, untangle=True) -> dict:
-    """bsfit's options, checked as bsfit checks them (untangle=False: bsfit --no-untangle)."""
-    o: dict[str, Any] = {"sample_at_maxima": bool(sample_at_maxima), "untangle": bool(untangle)}
+             sample_at_maxima=False, untangle=True, branches=True) -> dict:
+    """bsfit's options, checked as bsfit checks them (untangle=False: bsfit --no-untangle;
+    branches=False: bsfit --no-branches)."""
+    o: dict[str, Any] = {"sample_at_maxima": bool(sample_at_maxima), "untangle": bool(untangle),
+                         "branches": bool(branches)}
     for key, value in (("control", control), ("degree", degree)):
         if value is not None:
             v = tuple(int(x) for x in value)
@@ -338,7 +340,8 @@ def fit(path: str | os.PathLike, **options) -> FitResult:
     """Fits an input file as ``bsfit`` does: JSON inputs by their "type", label volumes
     (.nrrd .nii .nii.gz .mha .mhd .vti) and surface meshes (.stl .obj .ply .off .vtp). Options
     are bsfit's: control=(nu, nv, nw), degree=(pu, pv, pw), smoothing, end_tolerance, bones,
-    label, slice_axis ('i', 'j', 'k'), axis=(x, y, z), slices, sample_at_maxima, untangle."""
+    label, slice_axis ('i', 'j', 'k'), axis=(x, y, z), slices, sample_at_maxima, untangle,
+    branches (False: keep the largest piece of each slice instead of one solid per branch)."""
     return _result(_bsolid._fit_file(os.fspath(path), _options(**options)))
 
 

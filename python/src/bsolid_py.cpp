@@ -164,6 +164,8 @@ io::FitOptions fit_options(const nb::dict& o) {
       f.sampling = nb::cast<bool>(value) ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
     else if (k == "untangle")
       f.untangle = nb::cast<bool>(value);
+    else if (k == "branches")
+      f.branches = nb::cast<bool>(value);
     else if (k == "smoothing" || k == "end_tolerance")
       f.settings[k] = nb::cast<double>(value);
     else if (k == "bones")

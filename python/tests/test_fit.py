@@ -226,6 +226,26 @@ def test_synthetic_label_volume_errors_and_fidelity():
         bsolid.fit_labels(lab, affine=np.diag([1.0, 0.0, 1.0, 1.0]))
 
 
+def test_two_headed_label_branches():
+    # Two elliptic heads 14 mm apart that close in below into one trunk (as the C++ test's): a
+    # trunk and two heads, one solid each, the union within 1% of the voxels' volume; with
+    # branches=False the largest piece of each slice loses a head (-31% there, so under 80%).
+    sp = np.array([0.9, 1.0, 2.0])
+    i, j, k = np.meshgrid(np.arange(44), np.arange(40), np.arange(44), indexing="ij")
+    x, y, z = i * sp[0], j * sp[1], k * sp[2]
+    d = 7 * np.minimum(1.0, (z - 6) / 34)
+    heads = (((x - 22 + d) / 6) ** 2 + ((y - 20) / 5) ** 2 <= 1) | \
+            (((x - 22 - d) / 6) ** 2 + ((y - 20) / 5) ** 2 <= 1)
+    lab = (heads & (z >= 6) & (z <= 80)).astype(np.uint8)
+    fit = bsolid.fit_labels(lab, spacing=sp, origin=(-300, 120, 800), name="heads")
+    assert [s.region for s in fit.solids] == ["branch 1", "branch 2", "branch 3"]
+    total = sum(abs(s.volume()) for s in fit.solids)
+    assert total == pytest.approx(lab.sum() * sp.prod(), rel=0.01)
+    assert fit.warnings == []
+    one = bsolid.fit_labels(lab, spacing=sp, origin=(-300, 120, 800), branches=False)
+    assert len(one.solids) == 1 and abs(one.solid.volume()) < 0.8 * total
+
+
 def ellipsoid_mesh(a=8.0, b=6.0, c=20.0, rings=24, around=32):
     """A closed triangulated ellipsoid, outward-oriented: poles and rings of `around` points."""
     th = np.pi * np.arange(1, rings) / rings
