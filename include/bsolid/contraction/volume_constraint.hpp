@@ -35,53 +35,54 @@ struct CellVolume {
 inline std::vector<CellVolume> cell_volumes(const BSplineSolid& solid, const Lattice& lattice,
                                             double unit) {
   std::array<std::vector<double>, 3> t, w;
-  std::array<std::vector<int>, 3> span;  // each node's cell index in direction d
-  std::array<int, 3> cells{};
+  std::array<int, 3> cells{}, per{};  // cells, and Gauss points per cell, in direction d
   std::array<std::vector<detail::BasisAt>, 3> B;
   for (int d = 0; d < 3; ++d) {
     const KnotVector& kv = solid.knots(d);
-    const int q = (3 * solid.degree(d) + 1) / 2;
-    detail::span_rule(kv, q, t[d], w[d]);
-    cells[d] = static_cast<int>(t[d].size()) / q;
-    for (std::size_t n = 0; n < t[d].size(); ++n) span[d].push_back(static_cast<int>(n) / q);
+    per[d] = (3 * solid.degree(d) + 1) / 2;
+    detail::span_rule(kv, per[d], t[d], w[d]);
+    cells[d] = static_cast<int>(t[d].size()) / per[d];
     B[d].resize(t[d].size());
     for (std::size_t n = 0; n < t[d].size(); ++n) solid.basis(d, t[d][n], true, B[d][n]);
   }
   const GridSamples g = evaluate_grid(solid, t[0], t[1], t[2], true);
   std::vector<CellVolume> out(static_cast<std::size_t>(cells[0]) * cells[1] * cells[2]);
-  std::vector<std::vector<Vector>> dense(out.size());
-  std::vector<std::vector<std::size_t>> touched(out.size());
+  // One cell at a time, through one scratch gradient over the lattice: a scratch per cell would
+  // hold cells x nodes vectors at once (1.3 GB for a 12 x 24 x 30 lattice). A cell's Gauss points
+  // are visited in the same order as before, so the sums are the same to the bit.
+  std::vector<Vector> dg(lattice.size(), Vector(0.0));
+  std::vector<std::size_t> touched;
   const double s2 = unit * unit, s3 = s2 * unit;
-  for (std::size_t c = 0; c < t[2].size(); ++c)
-    for (std::size_t b = 0; b < t[1].size(); ++b)
-      for (std::size_t a = 0; a < t[0].size(); ++a) {
-        const std::size_t cell =
-            (static_cast<std::size_t>(span[2][c]) * cells[1] + span[1][b]) * cells[0] + span[0][a];
-        CellVolume& cv = out[cell];
-        std::vector<Vector>& dg = dense[cell];
-        if (dg.empty()) dg.assign(lattice.size(), Vector(0.0));
-        const std::size_t n = g.index(a, b, c);
-        const double wt = w[0][a] * w[1][b] * w[2][c];
-        cv.V += wt * g.jacobian(n) * s3;
-        const Vector vw = glm::cross(g.xv[n], g.xw[n]), wu = glm::cross(g.xw[n], g.xu[n]),
-                     uv = glm::cross(g.xu[n], g.xv[n]);
-        const auto &bu = B[0][a], &bv = B[1][b], &bw = B[2][c];
-        for (int r = 0; r <= solid.degree(2); ++r)
-          for (int q = 0; q <= solid.degree(1); ++q)
-            for (int p = 0; p <= solid.degree(0); ++p) {
-              const Vector dV = bu.dN[p] * bv.N[q] * bw.N[r] * vw +
-                                bu.N[p] * bv.dN[q] * bw.N[r] * wu +
-                                bu.N[p] * bv.N[q] * bw.dN[r] * uv;
-              const std::size_t I = lattice.stored_node(bu.first + p, bv.first + q, bw.first + r);
-              if (dg[I] == Vector(0.0)) touched[cell].push_back(I);
-              dg[I] += wt * s2 * dV;
+  for (int kc = 0; kc < cells[2]; ++kc)
+    for (int kb = 0; kb < cells[1]; ++kb)
+      for (int ka = 0; ka < cells[0]; ++ka) {
+        CellVolume& cv = out[(static_cast<std::size_t>(kc) * cells[1] + kb) * cells[0] + ka];
+        touched.clear();
+        for (int c = kc * per[2]; c < (kc + 1) * per[2]; ++c)
+          for (int b = kb * per[1]; b < (kb + 1) * per[1]; ++b)
+            for (int a = ka * per[0]; a < (ka + 1) * per[0]; ++a) {
+              const std::size_t n = g.index(a, b, c);
+              const double wt = w[0][a] * w[1][b] * w[2][c];
+              cv.V += wt * g.jacobian(n) * s3;
+              const Vector vw = glm::cross(g.xv[n], g.xw[n]), wu = glm::cross(g.xw[n], g.xu[n]),
+                           uv = glm::cross(g.xu[n], g.xv[n]);
+              const auto &bu = B[0][a], &bv = B[1][b], &bw = B[2][c];
+              for (int r = 0; r <= solid.degree(2); ++r)
+                for (int q = 0; q <= solid.degree(1); ++q)
+                  for (int p = 0; p <= solid.degree(0); ++p) {
+                    const Vector dV = bu.dN[p] * bv.N[q] * bw.N[r] * vw +
+                                      bu.N[p] * bv.dN[q] * bw.N[r] * wu +
+                                      bu.N[p] * bv.N[q] * bw.dN[r] * uv;
+                    const std::size_t I =
+                        lattice.stored_node(bu.first + p, bv.first + q, bw.first + r);
+                    if (dg[I] == Vector(0.0)) touched.push_back(I);
+                    dg[I] += wt * s2 * dV;
+                  }
             }
+        std::sort(touched.begin(), touched.end());
+        touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+        for (std::size_t I : touched) cv.grad.push_back({I, dg[I]}), dg[I] = Vector(0.0);
       }
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    std::sort(touched[k].begin(), touched[k].end());
-    touched[k].erase(std::unique(touched[k].begin(), touched[k].end()), touched[k].end());
-    for (std::size_t I : touched[k]) out[k].grad.push_back({I, dense[k][I]});
-  }
   return out;
 }
 
