@@ -19,10 +19,13 @@ std::string lower(std::string s) {
   return s;
 }
 
+// The same white space as std::isspace, which splits the tokens: a line of a form feed alone
+// once passed as text and gave no token (found by fuzz_labels).
 std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
+  const char* const space = " \t\r\n\v\f";
+  const auto b = s.find_first_not_of(space);
   if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
+  return s.substr(b, s.find_last_not_of(space) - b + 1);
 }
 
 // A whole number written as one ("86", "+3"), or none.
@@ -109,6 +112,7 @@ void read_text_table(std::istream& in, const std::string& file, LabelTable& tabl
     const At at{file, n};
     bool quoted = false;
     const auto tok = tokens(t, at, quoted);
+    if (tok.empty()) continue;
     const auto index = as_index(tok[0]);
     if (!index) at.fail("expected a label index (a whole number) first, got \"" + tok[0] + "\"");
     LabelInfo info;

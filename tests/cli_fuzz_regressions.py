@@ -137,6 +137,11 @@ expect("ply count beyond the file", "bsfit", [input_file("ply-huge-count.ply"), 
 # crashed OpenMesh's PLY header parser (SEGV in _PLYReader_::can_u_read).
 expect("ply mangled property", "bsfit", [input_file("ply-mangled-property.ply"), "-o", out_json], 1,
        ["of the PLY header"])
+# A label table of one form feed: the lines were trimmed of fewer kinds of space than split them
+# into tokens, and the first token of none was read (SEGV under ASan; fuzz_labels found it).
+expect("label table of a form feed", "bsfit",
+       [input_file("nrrd-gzip-truncated.nrrd"), "--labels", "all", "--label-names",
+        input_file("labels-form-feed.ctbl"), "-o", out_json], 1, ["no label in the table"])
 expect("ply property before element", "bsfit", [input_file("ply-property-before-element.ply"), "-o", out_json],
        1, ["of the PLY header: expected one \"format ascii 1.0\""])
 expect("off negative count", "bsfit", [input_file("off-negative-count.off"), "-o", out_json], 1,

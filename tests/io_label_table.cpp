@@ -93,6 +93,9 @@ TEST(LabelTable, Json) {
 
 TEST(LabelTable, BadEntriesNameTheLine) {
   expect_error(write("empty.txt", "# only comments\n\n"), "no label in the table");
+  // White space of any kind is no entry (a form feed alone once crashed the reader: fuzz_labels).
+  expect_error(write("formfeed.ctbl", "\f"), "no label in the table");
+  expect_error(write("vtab.txt", "\v\n \f \n"), "no label in the table");
   expect_error(write("index.txt", "0 Background 0 0 0 0\nmuscle 3 0 0 0 255\n"),
                "line 2: expected a label index (a whole number) first, got \"muscle\"");
   expect_error(write("twice.txt", "1 a 0 0 0 255\n2 b 0 0 0 255\n1 c 0 0 0 255\n"),
