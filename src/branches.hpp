@@ -4,6 +4,7 @@
 // per slice, each linked only to the next and that one only to it; where two merge into one, or
 // one splits, one branch ends and the others begin, and each branch becomes a solid. Shared by
 // volume_input.cpp and mesh_input.cpp.
+#include <bsolid/io/fit_input.hpp>
 #include <bsolid/solid.hpp>
 
 #include <algorithm>
@@ -152,6 +153,39 @@ inline std::optional<double> snap_end_face(BSplineSolid& solid, int end, const P
       solid.set_control_point(i, j, k, q - d * n);
     }
   return most;
+}
+
+// Where a branch meets others: the end of `solid` nearer the plane through `at` (unit normal `n`)
+// is snapped onto it. Returns that end (0: w = 0, 1: w = 1) and the largest move (none when that
+// end is not a clamped layer). The nearer end, rather than an assumed direction of the stack.
+struct JunctionSnap {
+  int end = 0;
+  std::optional<double> moved;
+};
+inline JunctionSnap snap_junction(BSplineSolid& solid, const Point& at, const Vector& n) {
+  const auto distance = [&](int k) {
+    double d = 0;
+    for (int j = 0; j < solid.distinct(1); ++j)
+      for (int i = 0; i < solid.distinct(0); ++i)
+        d += std::abs(glm::dot(solid.control_point(i, j, k) - at, n));
+    return d;
+  };
+  const int end = distance(0) <= distance(solid.count(2) - 1) ? 0 : 1;
+  return {end, snap_end_face(solid, end, at, n)};
+}
+
+// A branch's figures into the union's report: the largest distances over the branches, the
+// first branch's description of them, and whether the field of view cuts any.
+inline void merge_branch_report(FitReport& all, const FitReport& branch, bool first) {
+  const auto worse = [](std::optional<double>& to, const std::optional<double>& x) {
+    if (x && (!to || *x > *to)) to = x;
+  };
+  worse(all.surface_hausdorff, branch.surface_hausdorff);
+  worse(all.surface_rms, branch.surface_rms);
+  worse(all.data_distance_max, branch.data_distance_max);
+  worse(all.data_distance_rms, branch.data_distance_rms);
+  if (first) all.data_distance_what = branch.data_distance_what;
+  all.cut_by_field_of_view = all.cut_by_field_of_view || branch.cut_by_field_of_view;
 }
 
 }  // namespace bsolid::io::detail

@@ -435,30 +435,15 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
           if ((end == 0 ? from : into).empty()) continue;
           const int plane = where[end == 0 ? run.front() : run.back()].first;
           const Point o = ref + (at[plane] + (end == 0 ? -0.5 : 0.5) * h) * axis;
-          // The stack runs along +axis, but take the end nearer the plane rather than assume it.
-          const auto dist = [&](int w) {
-            double d = 0;
-            const int kk = w == 0 ? 0 : r.solid.count(2) - 1;
-            for (int j = 0; j < r.solid.distinct(1); ++j)
-              for (int i = 0; i < r.solid.distinct(0); ++i)
-                d += std::abs(glm::dot(r.solid.control_point(i, j, kk) - o, axis));
-            return d;
-          };
-          const int w = dist(0) <= dist(1) ? 0 : 1;
+          const auto [w, moved] = snap_junction(r.solid, o, axis);
           caps[w] = true;
-          const auto moved = snap_end_face(r.solid, w, o, axis);
           if (moved)
             snapped = std::max(snapped, *moved);
           else
             unsnapped = true;
         }
         for (const auto& note : r.report.notes) branch_notes.push_back(name + ": " + note);
-        const auto worse = [](std::optional<double>& to, const std::optional<double>& x) {
-          if (x && (!to || *x > *to)) to = x;
-        };
-        worse(all.report.data_distance_max, r.report.data_distance_max);
-        worse(all.report.data_distance_rms, r.report.data_distance_rms);
-        if (k == 0) all.report.data_distance_what = r.report.data_distance_what;
+        merge_branch_report(all.report, r.report, k == 0);
         inner.push_back(caps);
         all.regions.push_back({name, std::move(r.solid)});
       }

@@ -1236,24 +1236,15 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
       branch_notes.push_back(note.rfind(own, 0) == 0 ? note : name + ": " + note);
     total += static_cast<std::size_t>(
         std::llround(*r.report.source_volume / std::abs(glm::determinant(im.A))));
-    const auto worse = [](std::optional<double>& to, const std::optional<double>& x) {
-      if (x && (!to || *x > *to)) to = x;
-    };
-    worse(all.report.surface_hausdorff, r.report.surface_hausdorff);
-    worse(all.report.surface_rms, r.report.surface_rms);
-    worse(all.report.data_distance_max, r.report.data_distance_max);
-    worse(all.report.data_distance_rms, r.report.data_distance_rms);
-    if (k == 0) all.report.data_distance_what = r.report.data_distance_what;
-    all.report.cut_by_field_of_view |= r.report.cut_by_field_of_view;
+    merge_branch_report(all.report, r.report, k == 0);
     // Where it meets other branches, its end face goes onto the slab boundary's plane, so that
-    // neighbours meet on one plane. The contours run bottom to top along the axis: w = 0 is the
-    // branch's first slice.
+    // neighbours meet on one plane.
     const Vector n = glm::normalize(glm::cross(im.A[b], im.A[c]));
     for (int end = 0; end < 2; ++end) {
       if ((end == 0 ? from : into).empty()) continue;
       double ijk[3] = {0, 0, 0};
       ijk[axis] = end == 0 ? br.pieces[run.front()].slice - 0.5 : br.pieces[run.back()].slice + 0.5;
-      const auto moved = snap_end_face(r.solid, end, im.physical(ijk[0], ijk[1], ijk[2]), n);
+      const auto moved = snap_junction(r.solid, im.physical(ijk[0], ijk[1], ijk[2]), n).moved;
       if (moved)
         snapped = std::max(snapped, *moved);
       else
