@@ -148,8 +148,9 @@ void add_options(CLI::App& app, Arguments& a) {
       ->needs(labels)
       ->allow_extra_args(false);
   app.add_flag("--no-branches", a.no_branches,
-               "label volumes: keep only the largest piece of each slice (by default a label whose "
-               "slices hold several lasting pieces is split into branches, one solid each)");
+               "label volumes, meshes: keep only the largest piece of each slice (by default a "
+               "label or mesh whose slices hold several lasting pieces is split into branches, one "
+               "solid each)");
   app.add_option("--slice-axis", a.slice_axis,
                  "label volumes: image axis i, j or k to slice along (default: the one the label "
                  "spans longest in mm)")
