@@ -66,7 +66,21 @@ endif()
 
 set(BSOLID_WARNINGS -Wall -Wextra -Wpedantic)
 
-install(TARGETS bsolid_core EXPORT bsolidCoreTargets)
+# ---- bsolid::core_compiled: the same headers, their heavy linear algebra compiled once ----
+# Eigen's sparse and eigenvalue solvers (include/bsolid/detail/solvers.hpp) and the evaluation
+# kernels are defined in this static library instead of in every file that includes the headers
+# (as fmt offers fmt::fmt beside fmt::fmt-header-only): BSOLID_COMPILED_CORE makes the headers
+# declare them only. The results are the same; the compile time of a file is about half.
+add_library(bsolid_core_compiled STATIC src/core/solvers.cpp)
+add_library(bsolid::core_compiled ALIAS bsolid_core_compiled)
+set_target_properties(bsolid_core_compiled PROPERTIES EXPORT_NAME core_compiled
+  POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(bsolid_core_compiled PUBLIC bsolid_core)
+target_compile_definitions(bsolid_core_compiled PUBLIC BSOLID_COMPILED_CORE)
+target_compile_options(bsolid_core_compiled PRIVATE ${BSOLID_WARNINGS})
+
+install(TARGETS bsolid_core bsolid_core_compiled EXPORT bsolidCoreTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # include/bsolid/view/ belongs to bsolid_view, which the tools link and the package does not ship.
 install(DIRECTORY include/bsolid DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN view EXCLUDE)
 

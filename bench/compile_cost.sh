@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Compile cost of the header-only library as a downstream program meets it (issue 16): for each
+# Compile cost of the library as a downstream program meets it (issue 16): for each
 # public header of include/bsolid/ alone, and for the umbrella <bsolid/bsolid.hpp>, the wall time
 # and peak memory of compiling one file that includes only it (g++ -std=c++20 -O2, the flags a
 # user's Release build would pass; no precompiled headers, no ccache). A report, not a test:
@@ -17,11 +17,25 @@ flags=(-std=c++20 -O2 -DNDEBUG -Iinclude -isystem /usr/include/eigen3 -DGLM_ENAB
        -DGLM_FORCE_XYZW_ONLY)
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-printf '%-28s %8s %9s\n' header seconds 'peak MB'
+# One compile of a file including only <$1>, with the extra flags $2...; prints "seconds MB".
+measure() {
+  local header="$1"
+  shift
+  printf '#include <%s>\nint main() { return 0; }\n' "$header" > "$tmp/unit.cpp"
+  /usr/bin/time -f '%e %M' -o "$tmp/time" "$cxx" "${flags[@]}" "$@" -c "$tmp/unit.cpp" \
+    -o "$tmp/unit.o"
+  read -r seconds kb < "$tmp/time"
+  printf '%8.2f %9.0f' "$seconds" "$((kb / 1024))"
+}
+# Two forms: header-only (bsolid::core) and with the compiled core (bsolid::core_compiled defines
+# BSOLID_COMPILED_CORE, so the headers declare the solvers and kernels it defines).
+printf '%-28s %21s   %21s\n' '' 'bsolid::core' 'bsolid::core_compiled'
+printf '%-28s %8s %9s     %8s %9s\n' header seconds 'peak MB' seconds 'peak MB'
 for h in include/bsolid/*.hpp; do
   name="${h#include/}"
-  printf '#include <%s>\nint main() { return 0; }\n' "$name" > "$tmp/unit.cpp"
-  /usr/bin/time -f '%e %M' -o "$tmp/time" "$cxx" "${flags[@]}" -c "$tmp/unit.cpp" -o "$tmp/unit.o"
-  read -r seconds kb < "$tmp/time"
-  printf '%-28s %8.2f %9.0f\n' "${name#bsolid/}" "$seconds" "$((kb / 1024))"
+  printf '%-28s ' "${name#bsolid/}"
+  measure "$name"
+  printf '     '
+  measure "$name" -DBSOLID_COMPILED_CORE
+  printf '\n'
 done

@@ -22,7 +22,7 @@ add_library(bsolid_io ${BSOLID_IO_SOURCES})
 add_library(bsolid::io ALIAS bsolid_io)
 set_target_properties(bsolid_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_compile_options(bsolid_io PRIVATE ${BSOLID_WARNINGS})
-target_link_libraries(bsolid_io PUBLIC bsolid_core
+target_link_libraries(bsolid_io PUBLIC bsolid_core_compiled
   PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL OpenMeshCore Ceres::ceres tinyxml2::tinyxml2
           ZLIB::ZLIB ${VTK_LIBRARIES})
 target_compile_definitions(bsolid_io PRIVATE _USE_MATH_DEFINES)
@@ -33,7 +33,7 @@ install(TARGETS bsolid_io EXPORT bsolidIoTargets
 add_library(bsolid_all INTERFACE)
 add_library(bsolid::bsolid ALIAS bsolid_all)
 set_target_properties(bsolid_all PROPERTIES EXPORT_NAME bsolid)
-target_link_libraries(bsolid_all INTERFACE bsolid_core bsolid_io)
+target_link_libraries(bsolid_all INTERFACE bsolid_core_compiled bsolid_io)
 install(TARGETS bsolid_all EXPORT bsolidIoTargets)
 
 add_subdirectory(view)

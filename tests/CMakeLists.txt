@@ -25,6 +25,14 @@ foreach(src ${core_tests})
   bsolid_add_gtest(${name})
 endforeach()
 
+# test_solvers also calls the compiled form of detail/solvers.hpp, from a file built as a user of
+# bsolid::core_compiled is (BSOLID_COMPILED_CORE), in one program with the header-only form.
+target_sources(test_solvers PRIVATE solvers/compiled_form.cpp)
+set_source_files_properties(solvers/compiled_form.cpp PROPERTIES
+  COMPILE_DEFINITIONS BSOLID_COMPILED_CORE)
+target_link_libraries(test_solvers PRIVATE $<TARGET_FILE:bsolid_core_compiled>)
+add_dependencies(test_solvers bsolid_core_compiled)
+
 if(BSOLID_BUILD_IO)
   file(GLOB io_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io_*.cpp)
   find_package(VTK 9 REQUIRED COMPONENTS ${BSOLID_VTK_COMPONENTS})
@@ -117,3 +125,7 @@ endforeach()
 add_library(core_headers_compile_alone OBJECT ${header_units})
 target_link_libraries(core_headers_compile_alone PRIVATE bsolid::core)
 target_compile_options(core_headers_compile_alone PRIVATE ${BSOLID_WARNINGS})
+# And against the compiled core, where the headers see only the solvers' declarations.
+add_library(core_headers_compile_alone_compiled OBJECT ${header_units})
+target_link_libraries(core_headers_compile_alone_compiled PRIVATE bsolid::core_compiled)
+target_compile_options(core_headers_compile_alone_compiled PRIVATE ${BSOLID_WARNINGS})

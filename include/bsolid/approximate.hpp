@@ -11,11 +11,8 @@
 // length, and interpolating its vertices is ill-conditioned (near-coincident vertices) and follows
 // every pixel step. A least-squares spline on evenly spaced periodic knots with a second-difference
 // penalty is well posed for any closed polygon with some length.
+#include <bsolid/detail/solvers.hpp>
 #include <bsolid/interpolate.hpp>
-
-#include <Eigen/Core>
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <array>
@@ -69,8 +66,8 @@ inline BSplineCurve smooth_curve(const std::vector<Point>& points, int degree, d
   // Normal equations (B^T B + lambda D^T D) c = B^T P: banded (half-bandwidth max(p, k)), so
   // assembled sparse and factored in their natural order, O(n) for n points (a dense LDLT of 2,000
   // contours' centroids took minutes).
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
+  std::vector<detail::SparseEntry> entries;
+  detail::DenseColumns rhs(n, 3);
   for (int i = 0; i < n; ++i) {
     const int s = find_span(knots, p, t[i]);
     double N[kMaxDegree + 1];
@@ -107,15 +104,11 @@ inline BSplineCurve smooth_curve(const std::vector<Point>& points, int degree, d
         for (int b = 0; b <= k; ++b)
           entries.emplace_back(j + a, j + b, lambda * rows[j][a] * rows[j][b]);
   }
-  Eigen::SparseMatrix<double> A(n, n);
-  A.setFromTriplets(entries.begin(), entries.end());
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
-                              Eigen::NaturalOrdering<int>>
-      ldlt(A);
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0))
+  detail::DenseColumns c;
+  if (!detail::sparse_ldlt_solve(n, entries, rhs, c, detail::Ordering::Natural,
+                                 /*positive_pivots=*/true))
     throw SingularSystem("smoothing curve: the normal equations of " + std::to_string(n) +
                          " points are singular");
-  const Eigen::MatrixXd c = ldlt.solve(rhs);
   std::vector<Point> ctrl(n);
   for (int i = 0; i < n; ++i) ctrl[i] = Point(c(i, 0), c(i, 1), c(i, 2));
   return BSplineCurve(std::move(kv), std::move(ctrl));
@@ -205,9 +198,9 @@ inline ClosedCurveFit fit_closed_curve(const std::vector<Point>& polygon, int de
   // Normal equations (B^T W B + lambda D^T D) c = B^T W X, cyclic and sparse.
   KnotVector kv = periodic_uniform_knots(m, p);
   const std::span<const double> knots(kv.knots);
-  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<detail::SparseEntry> entries;
   entries.reserve(data.size() * (p + 1) * (p + 1) + 9 * static_cast<std::size_t>(m));
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
+  detail::DenseColumns rhs(m, 3);
   for (const Datum& d : data) {
     const double t = std::min(d.t, std::nextafter(1.0, 0.0));
     const int sp = find_span(knots, p, t);
@@ -232,13 +225,10 @@ inline ClosedCurveFit fit_closed_curve(const std::vector<Point>& polygon, int de
     for (int x = 0; x < 3; ++x)
       for (int y = 0; y < 3; ++y) entries.emplace_back(idx[x], idx[y], lam * coef[x] * coef[y]);
   }
-  Eigen::SparseMatrix<double> A(m, m);
-  A.setFromTriplets(entries.begin(), entries.end());
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
-  if (ldlt.info() != Eigen::Success)
+  detail::DenseColumns c;
+  if (!detail::sparse_ldlt_solve(m, entries, rhs, c, detail::Ordering::Amd))
     throw SingularSystem("closed curve fit: the normal equations of " + std::to_string(n) +
                          " points and " + std::to_string(m) + " control points are singular");
-  const Eigen::MatrixXd c = ldlt.solve(rhs);
   std::vector<Point> ctrl(m);
   for (int j = 0; j < m; ++j) ctrl[j] = centre + Vector(c(j, 0), c(j, 1), c(j, 2));
   out.curve = BSplineCurve::from_distinct(std::move(kv), std::move(ctrl));

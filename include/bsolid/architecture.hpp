@@ -20,13 +20,13 @@
 // force are the sums over its regions; its length and angle statistics pool every region's fibres,
 // and fibres are shared out between regions in proportion to their volumes, so that each fibre
 // stands for about the same volume.
+#include <bsolid/detail/solvers.hpp>
 #include <bsolid/measures.hpp>
 #include <bsolid/seeds.hpp>
 #include <bsolid/solid.hpp>
 #include <bsolid/streamlines.hpp>
 
-#include <Eigen/Core>
-#include <Eigen/Eigenvalues>
+#include <glm/mat3x3.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -72,12 +72,13 @@ inline MassProperties combine_mass_properties(const std::vector<MassProperties>&
 /// The principal axis of an inertia tensor with the smallest moment: the body's longest axis
 /// (unit; its sign is arbitrary).
 inline Vector principal_long_axis(const glm::dmat3& inertia) {
-  Eigen::Matrix3d I;
+  glm::dmat3 I;
   for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) I(a, b) = 0.5 * (inertia[a][b] + inertia[b][a]);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
-  const Eigen::Vector3d e = es.eigenvectors().col(0);  // eigenvalues ascending
-  return glm::normalize(Vector(e.x(), e.y(), e.z()));
+    for (int b = 0; b < 3; ++b) I[b][a] = 0.5 * (inertia[a][b] + inertia[b][a]);
+  glm::dvec3 moments;
+  glm::dmat3 axes;
+  detail::symmetric_eigen3(I, moments, axes);
+  return glm::normalize(axes[0]);  // eigenvalues ascending: the smallest moment
 }
 
 /// Angle between two lines (directions up to sign), radians in [0, pi/2]; NaN for a zero vector.

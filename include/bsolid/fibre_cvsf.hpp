@@ -34,10 +34,11 @@
 #include <bsolid/arclength.hpp>
 #include <bsolid/cvsf.hpp>
 #include <bsolid/detail/parallel.hpp>
+#include <bsolid/detail/solvers.hpp>
 #include <bsolid/interpolate.hpp>
 
-#include <Eigen/Core>
-#include <Eigen/Eigenvalues>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include <algorithm>
 #include <array>
@@ -243,17 +244,18 @@ class FibreCvsf {
 
   // The principal axis of the unit chords of `fibres` (sign-free), and how many point along it.
   static Vector chord_axis(const std::vector<const Fibre*>& fibres, int* along = nullptr) {
-    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    glm::dmat3 M(0.0);
     for (const Fibre* f : fibres) {
       const Vector c = f->points.back() - f->points.front();
       const double n = glm::length(c);
       if (!(n > 0)) continue;
-      const Eigen::Vector3d e(c.x / n, c.y / n, c.z / n);
-      M += e * e.transpose();
+      const Vector e(c.x / n, c.y / n, c.z / n);
+      M += glm::outerProduct(e, e);
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M);
-    const Eigen::Vector3d e = es.eigenvectors().col(2);
-    Vector axis(e.x(), e.y(), e.z());
+    glm::dvec3 moments;
+    glm::dmat3 axes;
+    detail::symmetric_eigen3(M, moments, axes);
+    Vector axis = axes[2];
     if (along) {
       int votes = 0;
       for (const Fibre* f : fibres) {

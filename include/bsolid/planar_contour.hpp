@@ -2,10 +2,11 @@
 // A closed polygon in space seen in its least-squares plane: normal (oriented by Newell's sign),
 // in-plane frame, area, area centroid, perimeter and flatness. What the contour CVSF (Sect. 4.1)
 // and the profile CVSF (Sect. 6.3) know of each input loop.
+#include <bsolid/detail/solvers.hpp>
 #include <bsolid/types.hpp>
 
-#include <Eigen/Core>
-#include <Eigen/Eigenvalues>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include <algorithm>
 #include <array>
@@ -39,21 +40,20 @@ inline PlanarContour analyse_contour(std::span<const Point> pts) {
   if (n == 0) return c;
   for (const Point& p : pts) c.mean += p;
   c.mean /= static_cast<double>(n);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  glm::dmat3 cov(0.0);
   Vector newell(0.0);
   for (std::size_t j = 0; j < n; ++j) {
     const Vector d = pts[j] - c.mean, e = pts[(j + 1) % n] - c.mean;
-    const Eigen::Vector3d x(d.x, d.y, d.z);
-    cov += x * x.transpose();
+    cov += glm::outerProduct(d, d);
     newell += glm::cross(d, e);
     c.perimeter += glm::length(e - d);
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  const Eigen::Vector3d ev = es.eigenvectors().col(0);
-  c.normal = glm::normalize(Vector(ev.x(), ev.y(), ev.z()));
+  glm::dvec3 moments;
+  glm::dmat3 axes;
+  detail::symmetric_eigen3(cov, moments, axes);
+  c.normal = glm::normalize(axes[0]);
   if (glm::dot(c.normal, newell) < 0) c.normal = -c.normal;
-  const Eigen::Vector3d e1 = es.eigenvectors().col(2);
-  c.e1 = glm::normalize(Vector(e1.x(), e1.y(), e1.z()));
+  c.e1 = glm::normalize(axes[2]);
   c.e2 = glm::cross(c.normal, c.e1);
   double A2 = 0, cx = 0, cy = 0;
   for (std::size_t j = 0; j < n; ++j) {

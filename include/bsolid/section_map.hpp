@@ -22,11 +22,8 @@
 // singular), and a B-spline solid interpolating samples of it at a few u overshoots there and
 // folds. Arclength along each ray spaces those samples as the radial map does on a star-shaped
 // section; a monotone change of u on each ray keeps the map one-to-one.
+#include <bsolid/detail/solvers.hpp>
 #include <bsolid/errors.hpp>
-
-#include <Eigen/Core>
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 
 #include <algorithm>
 #include <array>
@@ -372,8 +369,8 @@ class SectionMap {
       // Mean-value weight of edge (i, j): (tan(alpha / 2) + tan(beta / 2)) / |x_j - x_i|, alpha
       // and beta the angles at i of the two triangles on the edge; tan(a / 2) = sin a /
       // (1 + cos a) = cross / (|e1| |e2| + dot) stays accurate for thin triangles.
-      std::vector<Eigen::Triplet<double>> trip;
-      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 2);
+      std::vector<detail::SparseEntry> trip;
+      detail::DenseColumns rhs(m, 2);
       const auto& X = mesh_.vertices;
       for (const auto& tr : mesh_.triangles)
         for (int c = 0; c < 3; ++c) {
@@ -394,15 +391,9 @@ class SectionMap {
             }
           }
         }
-      Eigen::SparseMatrix<double> A(m, m);
-      A.setFromTriplets(trip.begin(), trip.end());
-      Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-      lu.compute(A);
-      if (lu.info() != Eigen::Success)
+      detail::DenseColumns x;
+      if (!detail::sparse_lu_solve(m, trip, rhs, x))
         throw SingularSystem("section map: the mean-value system is singular");
-      const Eigen::MatrixXd x = lu.solve(rhs);
-      if (lu.info() != Eigen::Success || !x.allFinite())
-        throw SingularSystem("section map: the mean-value system could not be solved");
       for (int v = 0; v < nv; ++v)
         if (index[v] >= 0) disk_[v] = {x(index[v], 0), x(index[v], 1)};
     }

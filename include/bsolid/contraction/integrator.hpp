@@ -8,11 +8,11 @@
 // diverged at 1 ms on 6 of 8 noise seeds, at 0.5 ms on 3, at 0.25 ms on none.
 #include <bsolid/contraction/lattice.hpp>
 #include <bsolid/contraction/links.hpp>
+#include <bsolid/detail/solvers.hpp>
 #include <bsolid/types.hpp>
 
-#include <Eigen/SparseCore>
-
 #include <cstddef>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -80,7 +80,7 @@ class ReducedCoordinates {
 /// (`stiffness`, for the right-hand side's dt^2 K v).
 struct StepMatrices {
   double dt = 0;  ///< s
-  std::vector<Eigen::Triplet<double>> system, stiffness;
+  std::vector<detail::SparseEntry> system, stiffness;
 
   void add_link(std::size_t a, std::size_t b, const LinkJacobian& J) {
     for (int r = 0; r < 3; ++r)
@@ -103,8 +103,9 @@ struct StepMatrices {
 /// (a rank-one term: the volume penalty's, volume_constraint.hpp). A in kg, b in kg m/s (N s),
 /// u in kg^(1/2); dv, the velocity change, in m/s.
 struct ImplicitSystem {
-  Eigen::SparseMatrix<double> A;
-  Eigen::VectorXd b, u;
+  int n = 0;                           ///< reduced coordinates
+  std::vector<detail::SparseEntry> A;  ///< n x n, entries summed
+  std::vector<double> b, u;            ///< n each
 };
 
 /// A = M + dt C + dt^2 K and b = dt f - dt^2 K v in the reduced coordinates `rc`, u = 0: `mass`
@@ -116,7 +117,7 @@ inline ImplicitSystem implicit_euler_system(const ReducedCoordinates& rc,
   const std::size_t N = rc.nodes();
   const int n = rc.size();
   const double dt = M.dt;
-  std::vector<Eigen::Triplet<double>> TA;
+  std::vector<detail::SparseEntry> TA;
   TA.reserve(M.system.size() + N * 3);
   for (const auto& t : M.system) {
     const auto [r, cr] = rc(t.row() / 3, t.row() % 3);
@@ -128,9 +129,8 @@ inline ImplicitSystem implicit_euler_system(const ReducedCoordinates& rc,
       const auto [r, cr] = rc(I, c);
       if (r >= 0) TA.emplace_back(r, r, cr * cr * mass[I]);
     }
-  ImplicitSystem s{Eigen::SparseMatrix<double>(n, n), Eigen::VectorXd::Zero(n),
-                   Eigen::VectorXd::Zero(n)};
-  s.A.setFromTriplets(TA.begin(), TA.end());
+  ImplicitSystem s{n, std::move(TA), std::vector<double>(static_cast<std::size_t>(n), 0.0),
+                   std::vector<double>(static_cast<std::size_t>(n), 0.0)};
   for (std::size_t I = 0; I < N; ++I)
     for (int c = 0; c < 3; ++c) {
       const auto [r, cr] = rc(I, c);
@@ -146,7 +146,7 @@ inline ImplicitSystem implicit_euler_system(const ReducedCoordinates& rc,
 /// Applies the velocity change `dv` (reduced, m/s) and moves the nodes by dt v (x in m, v in m/s):
 /// held nodes stay; moving ones take `moving` (m/s); the plate's take dv[plate] along the axis;
 /// the coincident copies take their representative's position and velocity.
-inline void advance(std::vector<Point>& x, std::vector<Vector>& v, const Eigen::VectorXd& dv,
+inline void advance(std::vector<Point>& x, std::vector<Vector>& v, std::span<const double> dv,
                     const ReducedCoordinates& rc, const std::vector<std::size_t>& rep,
                     const Vector& moving, double dt) {
   for (std::size_t I = 0; I < x.size(); ++I) {

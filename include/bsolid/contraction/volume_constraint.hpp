@@ -6,11 +6,9 @@
 // interior control points took the projection's displacements as velocities.
 #include <bsolid/contraction/integrator.hpp>
 #include <bsolid/contraction/lattice.hpp>
+#include <bsolid/detail/solvers.hpp>
 #include <bsolid/measures.hpp>
 #include <bsolid/solid.hpp>
-
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <array>
@@ -138,10 +136,11 @@ class VolumePenalty {
 
 /// The solution of (A + u u^T) dv = b by Sherman-Morrison with one factorisation of A (sparse
 /// LDL^T): dv = y - z (u.y) / (1 + u.z), A y = b, A z = u.
-inline Eigen::VectorXd sherman_morrison_solve(const ImplicitSystem& s) {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(s.A);
-  const Eigen::VectorXd y = solver.solve(s.b), z = solver.solve(s.u);
-  return y - z * (s.u.dot(y) / (1 + s.u.dot(z)));
+inline std::vector<double> sherman_morrison_solve(const ImplicitSystem& s) {
+  std::vector<double> dv;
+  if (!detail::sparse_ldlt_solve_rank_one(s.n, s.A, s.b, s.u, dv))
+    throw SingularSystem("contraction: the implicit step's matrix is singular");
+  return dv;
 }
 
 }  // namespace bsolid::contraction
