@@ -71,7 +71,7 @@ set(BSOLID_WARNINGS -Wall -Wextra -Wpedantic)
 # kernels are defined in this static library instead of in every file that includes the headers
 # (as fmt offers fmt::fmt beside fmt::fmt-header-only): BSOLID_COMPILED_CORE makes the headers
 # declare them only. The results are the same; the compile time of a file is about half.
-add_library(bsolid_core_compiled STATIC src/core/solvers.cpp)
+add_library(bsolid_core_compiled STATIC src/core/solvers.cpp src/core/solid_kernels.cpp)
 add_library(bsolid::core_compiled ALIAS bsolid_core_compiled)
 set_target_properties(bsolid_core_compiled PROPERTIES EXPORT_NAME core_compiled
   POSITION_INDEPENDENT_CODE ON)

@@ -4,6 +4,7 @@
 // from a chosen rotation. The header-only form (this file) and the compiled form (solvers/
 // compiled_form.cpp, bsolid::core_compiled) run in one program and must agree bit for bit.
 #include <bsolid/detail/solvers.hpp>
+#include <bsolid/fit.hpp>
 
 #include "solvers/compiled_form.hpp"
 
@@ -11,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace {
@@ -180,6 +182,28 @@ TEST(Solvers, HeaderOnlyAndCompiledFormsAgreeBitForBit) {
   solvers_test::compiled_eigen3(M, vc, Ec);
   EXPECT_EQ(vh, vc);
   EXPECT_EQ(Eh, Ec);
+}
+
+// evaluate_points is the other function the compiled core defines: its kernels (degrees 1-3 and
+// the general path, here degrees 2, 3 and 4) give the same bits in both forms.
+TEST(Solvers, HeaderOnlyAndCompiledEvaluatePointsAgreeBitForBit) {
+  struct Tube {  // closed in v, far from the origin
+    bsolid::Axes3 closed() const { return {false, true, false}; }
+    bsolid::Point operator()(double u, double v, double w) const {
+      const double t = 2 * std::numbers::pi * v;
+      return {300 + (1 + u) * std::cos(t), -120 + (2 + u) * std::sin(t), 800 + 40 * w + u * w};
+    }
+  };
+  const bsolid::BSplineSolid solid =
+      bsolid::fit_solid(Tube{}, bsolid::SolidShape{{5, 8, 6}, {2, 3, 4}});
+  std::vector<bsolid::Point> params;
+  for (int i = 0; i < 1000; ++i)
+    params.emplace_back(std::fmod(0.618 * i, 1.0), std::fmod(0.414 * i, 1.0),
+                        std::fmod(0.732 * i, 1.0));
+  const auto h = bsolid::evaluate_points(solid, params);
+  const auto c = solvers_test::compiled_evaluate_points(solid, params);
+  ASSERT_EQ(h.size(), c.size());
+  for (std::size_t i = 0; i < h.size(); ++i) ASSERT_EQ(h[i], c[i]) << i;
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 #pragma once
 // bsolid: B-spline solids for anatomical muscle models (Ng-Thow-Hing & Fiume 2002).
 // The umbrella header of bsolid::core, in the order of the paper's mathematics.
-// Not included: fit_scattered.hpp (the sparse reference fit; include it where it is used).
+// Every public header but fit_scattered.hpp (the sparse reference fit, which parses Eigen's
+// SparseQR: include it where it is used).
 // Kept in the order of the paper, not sorted:
 // clang-format off
 #include <bsolid/types.hpp>
@@ -17,10 +18,13 @@
 #include <bsolid/cvsf.hpp>
 #include <bsolid/fit.hpp>
 #include <bsolid/measures.hpp>
+#include <bsolid/centroid_curve.hpp>
 #include <bsolid/tessellate.hpp>
 #include <bsolid/bezier.hpp>
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/approximate.hpp>
 #include <bsolid/planar_contour.hpp>
+#include <bsolid/section_map.hpp>
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/fibre_cvsf.hpp>
 #include <bsolid/seeds.hpp>

@@ -6,6 +6,7 @@
 // control points written out (the last p equal the first p), as the solid file does. The domain is
 // the product of the knot vectors' domains ([0, 1]^3 for every solid bsolid makes).
 #include <bsolid/basis.hpp>
+#include <bsolid/detail/form.hpp>
 #include <bsolid/detail/parallel.hpp>
 #include <bsolid/knots.hpp>
 #include <bsolid/types.hpp>
@@ -212,14 +213,21 @@ enum class PointsKernel {
   avx2,       ///< one point per AVX2 register (falls back to baseline without AVX2)
 };
 
+// Defined in detail/solid_kernels.ipp: in this header when header-only, once in
+// bsolid::core_compiled otherwise (detail/form.hpp).
+inline namespace BSOLID_CORE_FORM {
+
 /// Whether this build and CPU run the AVX2 kernels (checked once).
-inline bool points_avx2_available();
+BSOLID_CORE_INLINE bool points_avx2_available();
 
 /// x at many material points (params[i] = (u, v, w)), in parallel; the same values as evaluate(),
 /// whichever `kernel_choice`. Points are summed in blocks grouped by coarse (w, v) cells, so that
 /// each cell's control points stay in cache (detail/solid_kernels.ipp).
-inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<const Point> params,
-                                          PointsKernel kernel_choice = PointsKernel::automatic);
+BSOLID_CORE_INLINE std::vector<Point> evaluate_points(
+    const BSplineSolid& solid, std::span<const Point> params,
+    PointsKernel kernel_choice = PointsKernel::automatic);
+
+}  // namespace BSOLID_CORE_FORM
 
 /// Samples of a solid on a tensor grid of parameters, u fastest. Derivatives are filled only when
 /// asked for.
@@ -321,4 +329,6 @@ inline std::vector<double> uniform_parameters(const KnotVector& kv, int n,
 }  // namespace bsolid
 
 // The point kernels behind evaluate_points (SSE2, AVX2, any degree) and its definition.
+#if !defined(BSOLID_COMPILED_CORE)
 #include <bsolid/detail/solid_kernels.ipp>
+#endif

@@ -1,6 +1,6 @@
-// The compiled form of detail/solvers.hpp seen from a program whose other files use the
-// header-only form (test_solvers.cpp): this file is built with BSOLID_COMPILED_CORE and its calls
-// reach bsolid::core_compiled's definitions.
+// The compiled form of detail/solvers.hpp and evaluate_points seen from a program whose other files
+// use the header-only form (test_solvers.cpp): this file is built with BSOLID_COMPILED_CORE and its
+// calls reach bsolid::core_compiled's definitions.
 #include "compiled_form.hpp"
 
 #include <bsolid/detail/solvers.hpp>
@@ -25,6 +25,11 @@ bool compiled_ldlt(int n, std::span<const bsolid::detail::SparseEntry> A,
 
 void compiled_eigen3(const glm::dmat3& A, glm::dvec3& values, glm::dmat3& vectors) {
   bsolid::detail::symmetric_eigen3(A, values, vectors);
+}
+
+std::vector<bsolid::Point> compiled_evaluate_points(const bsolid::BSplineSolid& solid,
+                                                    std::span<const bsolid::Point> params) {
+  return bsolid::evaluate_points(solid, params);
 }
 
 }  // namespace solvers_test

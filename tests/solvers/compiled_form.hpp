@@ -1,6 +1,8 @@
 #pragma once
-// Calls into the compiled form of detail/solvers.hpp, for test_solvers.cpp (header-only form).
+// Calls into the compiled form of detail/solvers.hpp and of evaluate_points, for test_solvers.cpp
+// (header-only form).
 #include <bsolid/detail/solvers.hpp>
+#include <bsolid/solid.hpp>
 
 #include <span>
 
@@ -12,5 +14,7 @@ bool compiled_ldlt(int n, std::span<const bsolid::detail::SparseEntry> A,
                    const bsolid::detail::DenseColumns& B, bsolid::detail::DenseColumns& X,
                    bool natural);
 void compiled_eigen3(const glm::dmat3& A, glm::dvec3& values, glm::dmat3& vectors);
+std::vector<bsolid::Point> compiled_evaluate_points(const bsolid::BSplineSolid& solid,
+                                                    std::span<const bsolid::Point> params);
 
 }  // namespace solvers_test

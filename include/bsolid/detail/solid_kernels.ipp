@@ -2,7 +2,8 @@
 // for the degrees at compile time, two points per SSE2 register on x86-64 (scalar elsewhere) or
 // one point per AVX2 register (function versions chosen at run time); any other degree through
 // BSplineSolid::basis. Every kernel performs the operations of BSplineSolid::evaluate in the same
-// order, so all give the same values. Included at the end of solid.hpp, not on its own.
+// order, so all give the same values. Included at the end of solid.hpp when header-only, and
+// compiled once into bsolid::core_compiled (src/core/solid_kernels.cpp) otherwise.
 #pragma once
 
 #include <bsolid/detail/parallel.hpp>
@@ -429,7 +430,9 @@ PointsBlockFn points_kernel(int pu, int pv, int pw, [[maybe_unused]] bool avx2) 
 
 }  // namespace detail
 
-inline bool points_avx2_available() {
+inline namespace BSOLID_CORE_FORM {
+
+BSOLID_CORE_INLINE bool points_avx2_available() {
 #ifdef BSOLID_POINTS_AVX2
   static const bool yes = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
   return yes;
@@ -438,8 +441,9 @@ inline bool points_avx2_available() {
 #endif
 }
 
-inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<const Point> params,
-                                          PointsKernel kernel_choice) {
+BSOLID_CORE_INLINE std::vector<Point> evaluate_points(const BSplineSolid& solid,
+                                                      std::span<const Point> params,
+                                                      PointsKernel kernel_choice) {
   std::vector<Point> out(params.size());
   const std::ptrdiff_t N = static_cast<std::ptrdiff_t>(params.size());
   if (N == 0) return out;
@@ -519,5 +523,7 @@ inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<c
   });
   return out;
 }
+
+}  // namespace BSOLID_CORE_FORM
 
 }  // namespace bsolid

@@ -10,23 +10,16 @@
 // With the compiled core (bsolid::core_compiled, which defines BSOLID_COMPILED_CORE for the files
 // that link it), they are compiled once in that library and this header only declares them: a file
 // that includes <bsolid/bsolid.hpp> then parses no Eigen at all.
-//
-// The functions of the two forms have different names (one inline namespace each), so a program
-// whose files mix the forms still links, each call reaching its own definition.
+// The forms' functions have different names (detail/form.hpp), so files of one program may mix
+// them.
+#include <bsolid/detail/form.hpp>
+
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstddef>
 #include <span>
 #include <vector>
-
-#if defined(BSOLID_COMPILED_CORE)
-#define BSOLID_SOLVER_FORM compiled
-#define BSOLID_SOLVER_INLINE
-#else
-#define BSOLID_SOLVER_FORM header_only
-#define BSOLID_SOLVER_INLINE inline
-#endif
 
 namespace bsolid::detail {
 
@@ -68,35 +61,35 @@ enum class Ordering {
   Amd       ///< approximate minimum degree: general sparsity patterns
 };
 
-inline namespace BSOLID_SOLVER_FORM {
+inline namespace BSOLID_CORE_FORM {
 
 /// X solving A X = B, A the n x n matrix of `entries`, by sparse LU with COLAMD ordering. False
 /// when A is singular or X is not finite (X is then unspecified).
-BSOLID_SOLVER_INLINE bool sparse_lu_solve(int n, std::span<const SparseEntry> entries,
-                                          const DenseColumns& B, DenseColumns& X);
+BSOLID_CORE_INLINE bool sparse_lu_solve(int n, std::span<const SparseEntry> entries,
+                                        const DenseColumns& B, DenseColumns& X);
 
 /// X solving A X = B for the symmetric n x n matrix of `entries` (only its lower triangle is read)
 /// by sparse LDL^T. False when the factorisation fails, or when `positive_pivots` and a pivot is
 /// not > 0 (A not positive definite to rounding).
-BSOLID_SOLVER_INLINE bool sparse_ldlt_solve(int n, std::span<const SparseEntry> entries,
-                                            const DenseColumns& B, DenseColumns& X,
-                                            Ordering ordering, bool positive_pivots = false);
+BSOLID_CORE_INLINE bool sparse_ldlt_solve(int n, std::span<const SparseEntry> entries,
+                                          const DenseColumns& B, DenseColumns& X, Ordering ordering,
+                                          bool positive_pivots = false);
 
 /// x solving (A + u u^T) x = b, A the symmetric n x n matrix of `entries` (lower triangle read), by
 /// one sparse LDL^T of A (AMD ordering) and Sherman-Morrison: x = y - z (u.y) / (1 + u.z) with
 /// A y = b, A z = u. False when the factorisation fails.
-BSOLID_SOLVER_INLINE bool sparse_ldlt_solve_rank_one(int n, std::span<const SparseEntry> entries,
-                                                     std::span<const double> b,
-                                                     std::span<const double> u,
-                                                     std::vector<double>& x);
+BSOLID_CORE_INLINE bool sparse_ldlt_solve_rank_one(int n, std::span<const SparseEntry> entries,
+                                                   std::span<const double> b,
+                                                   std::span<const double> u,
+                                                   std::vector<double>& x);
 
 /// Eigen decomposition of a symmetric 3 x 3 matrix (A[c][r], GLM's column-major order; read as
 /// symmetric from its lower triangle): eigenvalues ascending, and the unit eigenvectors as the
 /// columns of `vectors` in the same order (vectors[i] belongs to values[i]).
-BSOLID_SOLVER_INLINE void symmetric_eigen3(const glm::dmat3& A, glm::dvec3& values,
-                                           glm::dmat3& vectors);
+BSOLID_CORE_INLINE void symmetric_eigen3(const glm::dmat3& A, glm::dvec3& values,
+                                         glm::dmat3& vectors);
 
-}  // namespace BSOLID_SOLVER_FORM
+}  // namespace BSOLID_CORE_FORM
 }  // namespace bsolid::detail
 
 #if !defined(BSOLID_COMPILED_CORE)

@@ -11,7 +11,7 @@
 #include <Eigen/SparseLU>
 
 namespace bsolid::detail {
-inline namespace BSOLID_SOLVER_FORM {
+inline namespace BSOLID_CORE_FORM {
 
 namespace solvers {
 
@@ -44,8 +44,8 @@ bool ldlt_solve(const Eigen::SparseMatrix<double>& A, const DenseColumns& B, Den
 
 }  // namespace solvers
 
-BSOLID_SOLVER_INLINE bool sparse_lu_solve(int n, std::span<const SparseEntry> entries,
-                                          const DenseColumns& B, DenseColumns& X) {
+BSOLID_CORE_INLINE bool sparse_lu_solve(int n, std::span<const SparseEntry> entries,
+                                        const DenseColumns& B, DenseColumns& X) {
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(solvers::assemble(n, entries));
   if (lu.info() != Eigen::Success) return false;
@@ -55,9 +55,9 @@ BSOLID_SOLVER_INLINE bool sparse_lu_solve(int n, std::span<const SparseEntry> en
   return true;
 }
 
-BSOLID_SOLVER_INLINE bool sparse_ldlt_solve(int n, std::span<const SparseEntry> entries,
-                                            const DenseColumns& B, DenseColumns& X,
-                                            Ordering ordering, bool positive_pivots) {
+BSOLID_CORE_INLINE bool sparse_ldlt_solve(int n, std::span<const SparseEntry> entries,
+                                          const DenseColumns& B, DenseColumns& X, Ordering ordering,
+                                          bool positive_pivots) {
   using Sparse = Eigen::SparseMatrix<double>;
   const Sparse A = solvers::assemble(n, entries);
   if (ordering == Ordering::Natural)
@@ -67,10 +67,10 @@ BSOLID_SOLVER_INLINE bool sparse_ldlt_solve(int n, std::span<const SparseEntry> 
   return solvers::ldlt_solve<Eigen::SimplicialLDLT<Sparse>>(A, B, X, positive_pivots);
 }
 
-BSOLID_SOLVER_INLINE bool sparse_ldlt_solve_rank_one(int n, std::span<const SparseEntry> entries,
-                                                     std::span<const double> b,
-                                                     std::span<const double> u,
-                                                     std::vector<double>& x) {
+BSOLID_CORE_INLINE bool sparse_ldlt_solve_rank_one(int n, std::span<const SparseEntry> entries,
+                                                   std::span<const double> b,
+                                                   std::span<const double> u,
+                                                   std::vector<double>& x) {
   const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(solvers::assemble(n, entries));
   if (ldlt.info() != Eigen::Success) return false;
   const Eigen::Map<const Eigen::VectorXd> B(b.data(), n), U(u.data(), n);
@@ -80,8 +80,8 @@ BSOLID_SOLVER_INLINE bool sparse_ldlt_solve_rank_one(int n, std::span<const Spar
   return true;
 }
 
-BSOLID_SOLVER_INLINE void symmetric_eigen3(const glm::dmat3& A, glm::dvec3& values,
-                                           glm::dmat3& vectors) {
+BSOLID_CORE_INLINE void symmetric_eigen3(const glm::dmat3& A, glm::dvec3& values,
+                                         glm::dmat3& vectors) {
   Eigen::Matrix3d M;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) M(r, c) = A[c][r];
@@ -92,5 +92,5 @@ BSOLID_SOLVER_INLINE void symmetric_eigen3(const glm::dmat3& A, glm::dvec3& valu
   }
 }
 
-}  // namespace BSOLID_SOLVER_FORM
+}  // namespace BSOLID_CORE_FORM
 }  // namespace bsolid::detail
