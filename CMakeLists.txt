@@ -67,7 +67,8 @@ endif()
 set(BSOLID_WARNINGS -Wall -Wextra -Wpedantic)
 
 # ---- bsolid::core_compiled: the same headers, their heavy linear algebra compiled once ----
-# Eigen's sparse and eigenvalue solvers (include/bsolid/detail/solvers.hpp) and the evaluation
+# Eigen's sparse and eigenvalue solvers (include/bsolid/detail/sparse_lu.hpp, sparse_ldlt.hpp,
+# symmetric_eigen3.hpp) and the evaluation
 # kernels are defined in this static library instead of in every file that includes the headers
 # (as fmt offers fmt::fmt beside fmt::fmt-header-only): BSOLID_COMPILED_CORE makes the headers
 # declare them only. The results are the same; the compile time of a file is about half.

@@ -25,7 +25,7 @@ foreach(src ${core_tests})
   bsolid_add_gtest(${name})
 endforeach()
 
-# test_solvers also calls the compiled form of detail/solvers.hpp, from a file built as a user of
+# test_solvers also calls the compiled form of the solvers and evaluate_points, from a file built as a user of
 # bsolid::core_compiled is (BSOLID_COMPILED_CORE), in one program with the header-only form.
 target_sources(test_solvers PRIVATE solvers/compiled_form.cpp)
 set_source_files_properties(solvers/compiled_form.cpp PROPERTIES

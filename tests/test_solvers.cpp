@@ -1,9 +1,12 @@
-// detail/solvers.hpp: the sparse LU, sparse LDL^T (with and without a rank-one term) and 3 x 3
-// symmetric eigen decomposition behind which the headers keep Eigen's solvers. References: systems
-// built from a chosen solution (B = A X, so X is known exactly) and an eigen decomposition built
-// from a chosen rotation. The header-only form (this file) and the compiled form (solvers/
-// compiled_form.cpp, bsolid::core_compiled) run in one program and must agree bit for bit.
-#include <bsolid/detail/solvers.hpp>
+// The core's solvers (detail/sparse_lu.hpp, sparse_ldlt.hpp, symmetric_eigen3.hpp): the sparse LU,
+// the sparse LDL^T (with and without a rank-one term) and the 3 x 3 symmetric eigen decomposition
+// behind which the headers keep Eigen's solvers. References: systems built from a chosen solution
+// (B = A X, so X is known exactly) and an eigen decomposition built from a chosen rotation. The
+// header-only form (this file) and the compiled form (solvers/compiled_form.cpp,
+// bsolid::core_compiled) run in one program and must agree bit for bit, evaluate_points too.
+#include <bsolid/detail/sparse_ldlt.hpp>
+#include <bsolid/detail/sparse_lu.hpp>
+#include <bsolid/detail/symmetric_eigen3.hpp>
 #include <bsolid/fit.hpp>
 
 #include "solvers/compiled_form.hpp"

@@ -11,7 +11,7 @@
 // length, and interpolating its vertices is ill-conditioned (near-coincident vertices) and follows
 // every pixel step. A least-squares spline on evenly spaced periodic knots with a second-difference
 // penalty is well posed for any closed polygon with some length.
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/sparse_ldlt.hpp>
 #include <bsolid/interpolate.hpp>
 
 #include <algorithm>

@@ -20,7 +20,7 @@
 // force are the sums over its regions; its length and angle statistics pool every region's fibres,
 // and fibres are shared out between regions in proportion to their volumes, so that each fibre
 // stands for about the same volume.
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/symmetric_eigen3.hpp>
 #include <bsolid/measures.hpp>
 #include <bsolid/seeds.hpp>
 #include <bsolid/solid.hpp>

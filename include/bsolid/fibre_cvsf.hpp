@@ -34,7 +34,7 @@
 #include <bsolid/arclength.hpp>
 #include <bsolid/cvsf.hpp>
 #include <bsolid/detail/parallel.hpp>
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/symmetric_eigen3.hpp>
 #include <bsolid/interpolate.hpp>
 
 #include <glm/mat3x3.hpp>

@@ -2,7 +2,7 @@
 // A closed polygon in space seen in its least-squares plane: normal (oriented by Newell's sign),
 // in-plane frame, area, area centroid, perimeter and flatness. What the contour CVSF (Sect. 4.1)
 // and the profile CVSF (Sect. 6.3) know of each input loop.
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/symmetric_eigen3.hpp>
 #include <bsolid/types.hpp>
 
 #include <glm/mat3x3.hpp>

@@ -22,7 +22,7 @@
 // singular), and a B-spline solid interpolating samples of it at a few u overshoots there and
 // folds. Arclength along each ray spaces those samples as the radial map does on a star-shaped
 // section; a monotone change of u on each ray keeps the map one-to-one.
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/sparse_lu.hpp>
 #include <bsolid/errors.hpp>
 
 #include <algorithm>

@@ -1,9 +1,11 @@
-// The compiled form of detail/solvers.hpp and evaluate_points seen from a program whose other files
+// The compiled form of the core's solvers and evaluate_points seen from a program whose other files
 // use the header-only form (test_solvers.cpp): this file is built with BSOLID_COMPILED_CORE and its
 // calls reach bsolid::core_compiled's definitions.
 #include "compiled_form.hpp"
 
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/sparse_ldlt.hpp>
+#include <bsolid/detail/sparse_lu.hpp>
+#include <bsolid/detail/symmetric_eigen3.hpp>
 
 #ifndef BSOLID_COMPILED_CORE
 #error "compiled_form.cpp must be built with BSOLID_COMPILED_CORE"

@@ -1,7 +1,9 @@
 #pragma once
-// Calls into the compiled form of detail/solvers.hpp and of evaluate_points, for test_solvers.cpp
+// Calls into the compiled form of the core's solvers and of evaluate_points, for test_solvers.cpp
 // (header-only form).
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/sparse_ldlt.hpp>
+#include <bsolid/detail/sparse_lu.hpp>
+#include <bsolid/detail/symmetric_eigen3.hpp>
 #include <bsolid/solid.hpp>
 
 #include <span>

@@ -8,7 +8,7 @@
 // diverged at 1 ms on 6 of 8 noise seeds, at 0.5 ms on 3, at 0.25 ms on none.
 #include <bsolid/contraction/lattice.hpp>
 #include <bsolid/contraction/links.hpp>
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/linear_algebra.hpp>
 #include <bsolid/types.hpp>
 
 #include <cstddef>

@@ -6,7 +6,7 @@
 // interior control points took the projection's displacements as velocities.
 #include <bsolid/contraction/integrator.hpp>
 #include <bsolid/contraction/lattice.hpp>
-#include <bsolid/detail/solvers.hpp>
+#include <bsolid/detail/sparse_ldlt.hpp>
 #include <bsolid/measures.hpp>
 #include <bsolid/solid.hpp>
 
