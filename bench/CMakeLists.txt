@@ -1,7 +1,8 @@
 # Google Benchmark suite (not part of ctest): cmake -DBSOLID_BUILD_BENCH=ON, then
 #   build/bench/bsolid_bench --benchmark_counters_tabular=true
 find_package(benchmark REQUIRED)
-add_executable(bsolid_bench bench_fit.cpp bench_evaluate.cpp bench_certificate.cpp alloc_counter.cpp)
+add_executable(bsolid_bench bench_fit.cpp bench_evaluate.cpp bench_certificate.cpp bench_nearest.cpp
+               alloc_counter.cpp)
 target_link_libraries(bsolid_bench PRIVATE bsolid::core benchmark::benchmark benchmark::benchmark_main)
 target_compile_options(bsolid_bench PRIVATE ${BSOLID_WARNINGS})
 

@@ -4,6 +4,7 @@
 #include <bsolid/activation.hpp>
 #include <bsolid/contraction/lattice.hpp>
 #include <bsolid/contraction/links.hpp>
+#include <bsolid/detail/nearest_point.hpp>
 #include <bsolid/hill.hpp>
 #include <bsolid/solid.hpp>
 
@@ -68,11 +69,13 @@ class FibreLinks {
     // Each fibre link's excitation pattern at its midpoint (Greville abscissae).
     std::array<std::vector<double>, 3> g;
     for (int d = 0; d < 3; ++d) g[d] = greville_abscissae(rest, d);
+    std::vector<Point> midpoints;
     for (const WLink& w : links.along_w) {
       const Point mid(g[0][w.i], g[1][w.j], 0.5 * (g[2][w.k] + g[2][w.k + 1]));
-      material_.push_back(mid);
+      midpoints.push_back(mid);
       pattern_.push_back(p.pattern.empty() ? 1.0 : std::clamp(p.pattern(mid), 0.0, 1.0));
     }
+    nearest_ = detail::NearestPoint(midpoints);
     activation_.assign(link_.size(), 0.0);
     of_link_.assign(links.links.size(), -1);
     for (std::size_t f = 0; f < link_.size(); ++f) of_link_[link_[f]] = static_cast<int>(f);
@@ -130,22 +133,14 @@ class FibreLinks {
   double optimal_ratio() const { return lopt_ratio_; }
 
   /// The fibre whose link's midpoint (material coordinates) is nearest the material point m.
-  std::size_t nearest(const Point& m) const {
-    std::size_t best = 0;
-    double bd = INFINITY;
-    for (std::size_t f = 0; f < material_.size(); ++f) {
-      const Vector d = material_[f] - m;
-      const double dd = glm::dot(d, d);
-      if (dd < bd) bd = dd, best = f;
-    }
-    return best;
-  }
+  /// The lowest-numbered of equally near ones.
+  std::size_t nearest(const Point& m) const { return nearest_.nearest(m); }
 
  private:
   HillParameters hill_;
   std::vector<std::size_t> link_;  // link index of each fibre
   std::vector<int> layer_, of_link_;
-  std::vector<Point> material_;  // each fibre link's midpoint, material coordinates
+  detail::NearestPoint nearest_;  // over each fibre link's midpoint, material coordinates
   std::vector<double> pattern_, activation_;
   std::vector<double> share_, fmax_;  // each fibre's column's share of F_max, and its F_max
   double lopt_ratio_ = 1, fmax_total_ = 0;
