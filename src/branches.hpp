@@ -143,7 +143,7 @@ inline std::optional<double> snap_end_face(BSplineSolid& solid, int end, const P
   const auto& t = kw.knots;
   const bool clamped = end == 0 ? t[0] == t[p] : t[t.size() - 1] == t[t.size() - 1 - p];
   if (solid.closed(2) || !clamped) return std::nullopt;
-  const int k = end == 0 ? 0 : solid.count(2) - 1;
+  const int k = end == 0 ? 0 : solid.stored_count(2) - 1;
   double most = 0;
   for (int j = 0; j < solid.distinct(1); ++j)
     for (int i = 0; i < solid.distinct(0); ++i) {
@@ -170,7 +170,7 @@ inline JunctionSnap snap_junction(BSplineSolid& solid, const Point& at, const Ve
         d += std::abs(glm::dot(solid.control_point(i, j, k) - at, n));
     return d;
   };
-  const int end = distance(0) <= distance(solid.count(2) - 1) ? 0 : 1;
+  const int end = distance(0) <= distance(solid.stored_count(2) - 1) ? 0 : 1;
   return {end, snap_end_face(solid, end, at, n)};
 }
 

@@ -113,7 +113,7 @@ std::array<int, 3> output_resolution(const BSplineSolid& solid, const OutputOpti
   if (options.resolution) return *options.resolution;
   std::array<int, 3> r{};
   for (int d = 0; d < 3; ++d) {
-    const int spans = solid.count(d) - solid.degree(d);
+    const int spans = solid.stored_count(d) - solid.degree(d);
     r[d] = std::max(2, 4 * spans + (solid.closed(d) ? 0 : 1));
   }
   return r;

@@ -169,7 +169,8 @@ void put_solid_keys(std::ostringstream& os, const BSplineSolid& s, const std::st
   os << in << "\"periodic\": [";
   for (int d = 0; d < 3; ++d) os << (d ? ", " : "") << (s.closed(d) ? "true" : "false");
   os << "],\n"
-     << in << "\"counts\": [" << s.count(0) << ", " << s.count(1) << ", " << s.count(2) << "],\n";
+     << in << "\"counts\": [" << s.stored_count(0) << ", " << s.stored_count(1) << ", "
+     << s.stored_count(2) << "],\n";
   os << in << "\"knots\": [\n";
   for (int d = 0; d < 3; ++d) {
     os << in << "  [";

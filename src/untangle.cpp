@@ -32,7 +32,7 @@ struct Groups {
 };
 
 Groups make_groups(const BSplineSolid& s) {
-  const int n[3] = {s.count(0), s.count(1), s.count(2)};
+  const int n[3] = {s.stored_count(0), s.stored_count(1), s.stored_count(2)};
   const auto& q = s.control_points();
   Point lo(INFINITY), hi(-INFINITY);
   for (const Point& p : q) lo = glm::min(lo, p), hi = glm::max(hi, p);

@@ -60,7 +60,7 @@ TEST(GridInput, InterpolatesEveryPointAtUmax) {
   const io::FitResult r = io::fit_input_file(write(j));
   EXPECT_EQ(r.report.type, "grid");
   EXPECT_EQ(r.solid.distinct(1), 8);
-  EXPECT_EQ(r.solid.count(1), 10);  // wrapped: 8 + p
+  EXPECT_EQ(r.solid.stored_count(1), 10);  // wrapped: 8 + p
   ASSERT_TRUE(r.report.data_distance_max.has_value());
   // The report's own measure, and an independent check of one point through u_max: 1e-10 of the
   // model size (~20 mm) is far above the rounding of a cyclic solve of this size.

@@ -29,9 +29,9 @@ TEST(Activation, ConstantsAndLinearFunctionsAreExact) {
   EXPECT_NEAR(c(0.3, 0.2, 0.9), 0.7, 1e-15);
   const auto g = greville_abscissae(s, 2);
   std::vector<double> vals;
-  for (int k = 0; k < s.count(2); ++k)
-    for (int j = 0; j < s.count(1); ++j)
-      for (int i = 0; i < s.count(0); ++i) vals.push_back(g[k]);
+  for (int k = 0; k < s.stored_count(2); ++k)
+    for (int j = 0; j < s.stored_count(1); ++j)
+      for (int i = 0; i < s.stored_count(0); ++i) vals.push_back(g[k]);
   const ScalarField w(s, vals);
   for (double t : {0.0, 0.13, 0.5, 0.77, 1.0}) EXPECT_NEAR(w(0.4, 0.6, t), t, 1e-14);
 }

@@ -157,14 +157,14 @@ TEST(Bezier, SolidBoxesEqualTheSpline) {
     std::vector<Point> q = random_points(kv[0].size() * kv[1].size() * kv[2].size(), rng);
     BSplineSolid s(kv, q);
     // Write out the wrap of the closed direction (set_control_point moves the copies too).
-    for (int k = 0; k < s.count(2); ++k)
+    for (int k = 0; k < s.stored_count(2); ++k)
       for (int j = 0; j < s.distinct(1); ++j)
         for (int i = 0; i < s.distinct(0); ++i)
           s.set_control_point(i, j, k, s.control_point(i, j, k));
     const BezierSolid b = bezier_solid(s);
     for (int d = 0; d < 3; ++d) {
       EXPECT_EQ(b.degree[d], s.degree(d));
-      EXPECT_EQ(b.spans(d), s.count(d) - s.degree(d) - (d == 2 ? 1 : 0)) << d;
+      EXPECT_EQ(b.spans(d), s.stored_count(d) - s.degree(d) - (d == 2 ? 1 : 0)) << d;
     }
     const double L = s.model_size();
     for (int i = 0; i < 500; ++i) {

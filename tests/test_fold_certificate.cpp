@@ -186,9 +186,9 @@ TEST(FoldCertificate, RandomSolidsAgreeWithDenseSampling) {
     const glm::dmat3 A(glm::dvec3(8, 0, 0), glm::dvec3(0, 8, 0), glm::dvec3(0, 0, 8));
     BSplineSolid s = affine_solid(A, Point(0.0), {p, p, p}, {p + 2, p + 2, p + 2});
     const double amp = 0.3 + 0.1 * (trial % 10);  // from gentle to folding
-    for (int k = 0; k < s.count(2); ++k)
-      for (int j = 0; j < s.count(1); ++j)
-        for (int i = 0; i < s.count(0); ++i)
+    for (int k = 0; k < s.stored_count(2); ++k)
+      for (int j = 0; j < s.stored_count(1); ++j)
+        for (int i = 0; i < s.stored_count(0); ++i)
           s.set_control_point(
               i, j, k,
               s.control_point(i, j, k) +

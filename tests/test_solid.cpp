@@ -1,7 +1,8 @@
 // BSplineSolid (solid.hpp), Eq. 1: evaluate against a naive triple sum over every basis function
 // (Cox-de Boor recursion written out here), derivatives and the Jacobian determinant against
 // central differences, evaluate_grid and evaluate_points against pointwise evaluation, closed
-// directions across the seam, set_control_point with wrapped copies, uniform_parameters.
+// directions across the seam, set_control_point with wrapped copies, stored_count against
+// distinct, uniform_parameters.
 #include <bsolid/solid.hpp>
 
 #include <gtest/gtest.h>
@@ -74,9 +75,9 @@ Point naive_eval(const BSplineSolid& s, double u, double v, double w, int which 
     N[d] = all_basis(s.knots(d), x, which == d, from_left);
   }
   Point x(0.0);
-  for (int k = 0; k < s.count(2); ++k)
-    for (int j = 0; j < s.count(1); ++j)
-      for (int i = 0; i < s.count(0); ++i)
+  for (int k = 0; k < s.stored_count(2); ++k)
+    for (int j = 0; j < s.stored_count(1); ++j)
+      for (int i = 0; i < s.stored_count(0); ++i)
         x += N[0][i] * N[1][j] * N[2][k] * s.control_point(i, j, k);
   return x;
 }
@@ -466,7 +467,7 @@ TEST(Solid, EvaluatePointsAvx2MatchesBaseline) {
         for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
         for (int c = 0; c < 8; ++c) params.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
         for (int d = 0; d < 3; ++d)  // every knot, where the span lookup corrects its guess
-          for (int i = s.degree(d); i <= s.count(d); ++i) {
+          for (int i = s.degree(d); i <= s.stored_count(d); ++i) {
             Point q(U(rng), U(rng), U(rng));
             q[d] = s.knots(d).knots[i];
             params.push_back(q);
@@ -530,9 +531,9 @@ TEST(Solid, SetControlPointMovesWrappedCopies) {
   const std::vector<Point> before = s.control_points();
   s.set_control_point(1, 0, 2, q);
   int changed = 0;
-  for (int k = 0; k < s.count(2); ++k)
-    for (int j = 0; j < s.count(1); ++j)
-      for (int i = 0; i < s.count(0); ++i) {
+  for (int k = 0; k < s.stored_count(2); ++k)
+    for (int j = 0; j < s.stored_count(1); ++j)
+      for (int i = 0; i < s.stored_count(0); ++i) {
         const bool target = i == 1 && (j == 0 || j == 5) && (k == 2 || k == 8);
         const Point expected = target ? q : before[s.index(i, j, k)];
         EXPECT_EQ(s.control_point(i, j, k), expected) << i << " " << j << " " << k;
@@ -549,6 +550,26 @@ TEST(Solid, SetControlPointMovesWrappedCopies) {
     const Point b = naive_eval(s, u, 0.6, s.knots(2).upper(), -1, {false, false, true});
     expect_near(b, s.evaluate(u, 0.6, 0.0), 1e-13);
   }
+}
+
+TEST(Solid, StoredCountAndDistinct) {
+  // A closed direction stores its p wrapped copies after the distinct control points; an open one
+  // stores exactly its distinct ones.
+  std::mt19937_64 rng(61);
+  const BSplineSolid s =
+      make_solid({Dir{2, 4, false, true}, Dir{2, 5, true, true}, Dir{3, 6, true, false}}, rng);
+  const int distinct[3] = {4, 5, 6};
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_EQ(s.distinct(d), distinct[d]) << d;
+    EXPECT_EQ(s.stored_count(d) - s.distinct(d), s.closed(d) ? s.degree(d) : 0) << d;
+    EXPECT_EQ(s.stored_count(d), s.knots(d).size()) << d;
+  }
+  EXPECT_EQ(s.control_points().size(), std::size_t(4) * 7 * 9);
+  // The deprecated count(d) is stored_count(d), not distinct(d).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(s.count(d), s.stored_count(d)) << d;
+#pragma GCC diagnostic pop
 }
 
 TEST(Solid, UniformParameters) {

@@ -43,8 +43,8 @@ int main(int argc, char** argv) {
   // The volume is signed by the parameterisation's handedness; the torus' is positive.
   const double V = std::abs(m.volume), rel = (V - torus.volume()) / torus.volume();
 
-  std::printf("control     %d x %d x %d, degrees 1, 2, 2\n", solid.count(0), solid.count(1),
-              solid.count(2));
+  std::printf("control     %d x %d x %d distinct, degrees 1, 2, 2\n", solid.distinct(0),
+              solid.distinct(1), solid.distinct(2));
   std::printf("volume      %.4f (closed form %.4f, %+.2e relative)\n", V, torus.volume(), rel);
   std::printf("centroid    %.4f %.4f %.4f\n", m.centroid.x, m.centroid.y, m.centroid.z);
   std::printf("det J       %.4g .. %.4g (one sign: no fold)\n", j.min, j.max);

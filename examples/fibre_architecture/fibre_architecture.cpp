@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   std::printf("fibre set   %d layers of 7 to 9 fibres, noise %.3g mm; %d fibre reversed\n",
               cvsf.layer_count(), noise_mm, cvsf.reversed_fibres());
   std::printf("solid       %d x %d x %d control points, degrees 2, 2, 2; det J %.4g .. %.4g\n",
-              solid.count(0), solid.count(1), solid.count(2), j.min, j.max);
+              solid.distinct(0), solid.distinct(1), solid.distinct(2), j.min, j.max);
   std::printf("traced      %zu fibres, measured against the tendon (z)\n", a.fibres);
   std::printf("length      %.3f mm (sd %.3f; closed form %.3f, %+.2f%%)\n", a.length.mean,
               a.length.sd, muscle.L, 100 * length_err);

@@ -64,9 +64,9 @@ inline ScalarField box_field(const BSplineSolid& solid, const Point& lo, const P
   std::array<std::vector<double>, 3> g;
   for (int d = 0; d < 3; ++d) g[d] = greville_abscissae(solid, d);
   std::vector<double> a(solid.control_points().size(), 0.0);
-  for (int k = 0; k < solid.count(2); ++k)
-    for (int j = 0; j < solid.count(1); ++j)
-      for (int i = 0; i < solid.count(0); ++i) {
+  for (int k = 0; k < solid.stored_count(2); ++k)
+    for (int j = 0; j < solid.stored_count(1); ++j)
+      for (int i = 0; i < solid.stored_count(0); ++i) {
         const double t[3] = {g[0][i], g[1][j], g[2][k]};
         bool in = true;
         for (int d = 0; d < 3; ++d) in = in && t[d] >= lo[d] && t[d] <= hi[d];

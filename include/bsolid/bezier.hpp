@@ -233,7 +233,7 @@ inline BezierSolid bezier_solid(const BSplineSolid& s) {
     b.closed[d] = s.closed(d);
     b.breaks[d] = x[d].breaks;
   }
-  const int n0 = s.count(0), n1 = s.count(1), n2 = s.count(2);
+  const int n0 = s.stored_count(0), n1 = s.stored_count(1), n2 = s.stored_count(2);
   const int m0 = b.dim(0), m1 = b.dim(1), m2 = b.dim(2);
   const auto& q = s.control_points();
   // u: n0 x n1 x n2 -> m0 x n1 x n2

@@ -75,23 +75,33 @@ class BSplineSolid {
       finder_[d].init(knots_[d]);
       poly_[d] = SpanPolynomials(knots_[d]);
     }
-    const std::size_t expected = static_cast<std::size_t>(count(0)) * count(1) * count(2);
+    const std::size_t expected =
+        static_cast<std::size_t>(stored_count(0)) * stored_count(1) * stored_count(2);
     if (control_.size() != expected)
       throw Error("solid: " + std::to_string(control_.size()) + " control points, expected " +
-                  std::to_string(count(0)) + " x " + std::to_string(count(1)) + " x " +
-                  std::to_string(count(2)) + " = " + std::to_string(expected));
+                  std::to_string(stored_count(0)) + " x " + std::to_string(stored_count(1)) +
+                  " x " + std::to_string(stored_count(2)) + " = " + std::to_string(expected));
   }
 
   const KnotVector& knots(int d) const { return knots_[d]; }
   const std::array<KnotVector, 3>& knot_vectors() const { return knots_; }
   int degree(int d) const { return knots_[d].degree; }
   bool closed(int d) const { return knots_[d].periodic; }
-  /// Stored control points in direction d (wrapped ones included).
-  int count(int d) const { return knots_[d].size(); }
-  /// Distinct control points in direction d.
+  /// Stored control points in direction d: the distinct ones plus, in a closed direction, the
+  /// degree(d) wrapped copies written out after them (the lattice's extent, the solid file's
+  /// "counts"). Index control points with this.
+  int stored_count(int d) const { return knots_[d].size(); }
+  /// Distinct control points in direction d: stored_count(d) - degree(d) when closed, else
+  /// stored_count(d). What FitSpec::counts, SolidShape::counts and bsfit's --control mean.
   int distinct(int d) const { return knots_[d].distinct(); }
+  [[deprecated(
+      "count(d) is stored_count(d) (wrapped copies included); for the distinct control "
+      "points, as FitSpec::counts and --control mean, call distinct(d)")]] int
+  count(int d) const {
+    return stored_count(d);
+  }
   std::size_t index(int i, int j, int k) const {
-    return (static_cast<std::size_t>(k) * count(1) + j) * count(0) + i;
+    return (static_cast<std::size_t>(k) * stored_count(1) + j) * stored_count(0) + i;
   }
   const Point& control_point(int i, int j, int k) const { return control_[index(i, j, k)]; }
   const std::vector<Point>& control_points() const { return control_; }
@@ -102,11 +112,11 @@ class BSplineSolid {
     int lo[3], step[3];
     for (int d = 0; d < 3; ++d) {
       lo[d] = closed(d) ? ijk[d] % distinct(d) : ijk[d];
-      step[d] = closed(d) ? distinct(d) : count(d);  // one pass when open
+      step[d] = closed(d) ? distinct(d) : stored_count(d);  // one pass when open
     }
-    for (int kk = lo[2]; kk < count(2); kk += step[2])
-      for (int jj = lo[1]; jj < count(1); jj += step[1])
-        for (int ii = lo[0]; ii < count(0); ii += step[0]) control_[index(ii, jj, kk)] = q;
+    for (int kk = lo[2]; kk < stored_count(2); kk += step[2])
+      for (int jj = lo[1]; jj < stored_count(1); jj += step[1])
+        for (int ii = lo[0]; ii < stored_count(0); ii += step[0]) control_[index(ii, jj, kk)] = q;
   }
 
   /// Parameter mapped into direction d's domain: wrapped when closed, clamped otherwise.
@@ -251,7 +261,7 @@ inline GridSamples evaluate_grid(const BSplineSolid& solid, std::vector<double> 
   g.x.resize(total);
   if (derivs) g.xu.resize(total), g.xv.resize(total), g.xw.resize(total);
   const int pu = solid.degree(0), pv = solid.degree(1), pw = solid.degree(2);
-  const int nu = solid.count(0), nv = solid.count(1);
+  const int nu = solid.stored_count(0), nv = solid.stored_count(1);
   const auto& q = solid.control_points();
   const std::size_t plane = static_cast<std::size_t>(nu) * nv;
   detail::parallel_for(static_cast<std::ptrdiff_t>(Nw), 1,

@@ -21,7 +21,7 @@ inline BSplineCurve w_isocurve(const BSplineSolid& solid, double u, double v) {
   detail::BasisAt bu, bv;
   solid.basis(0, u, false, bu);
   solid.basis(1, v, false, bv);
-  const int nw = solid.count(2);
+  const int nw = solid.stored_count(2);
   std::vector<Point> c(static_cast<std::size_t>(nw), Point(0.0));
   for (int k = 0; k < nw; ++k)
     for (int b = 0; b <= solid.degree(1); ++b)

@@ -385,17 +385,20 @@ default).)")
       .def_prop_ro(
           "shape",
           [](const Solid& s) {
-            return std::array<int, 3>{s.solid.count(0), s.solid.count(1), s.solid.count(2)};
+            return std::array<int, 3>{s.solid.stored_count(0), s.solid.stored_count(1),
+                                      s.solid.stored_count(2)};
           },
-          "Stored control points per direction (nu, nv, nw), wrapped ones of a closed direction "
-          "included.")
+          "Stored control points per direction (nu, nv, nw): the distinct ones plus, in a closed "
+          "direction, its p wrapped copies; the first three axes of control_points. The solid "
+          "file's \"counts\".")
       .def_prop_ro(
           "distinct",
           [](const Solid& s) {
             return std::array<int, 3>{s.solid.distinct(0), s.solid.distinct(1),
                                       s.solid.distinct(2)};
           },
-          "Distinct control points per direction (what bsfit's --control sets).")
+          "Distinct control points per direction: shape minus the degree in a closed direction, "
+          "shape itself in an open one (what bsfit's --control sets).")
       .def_prop_ro(
           "knots",
           [](const Solid& s) {
@@ -417,8 +420,9 @@ default).)")
           "control_points",
           [](nb::handle self) {
             const Solid& s = nb::cast<const Solid&>(self);
-            const auto n0 = std::size_t(s.solid.count(0)), n1 = std::size_t(s.solid.count(1)),
-                       n2 = std::size_t(s.solid.count(2));
+            const auto n0 = std::size_t(s.solid.stored_count(0)),
+                       n1 = std::size_t(s.solid.stored_count(1)),
+                       n2 = std::size_t(s.solid.stored_count(2));
             const std::size_t shape[4] = {n0, n1, n2, 3};
             const std::int64_t strides[4] = {3, std::int64_t(3 * n0), std::int64_t(3 * n0 * n1), 1};
             return ReadOnly(reinterpret_cast<const double*>(s.solid.control_points().data()), 4,

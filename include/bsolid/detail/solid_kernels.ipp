@@ -455,8 +455,8 @@ inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<c
                 detail::SolidInternals::poly(solid, d).view()};
   }
   S.q = solid.control_points().data();
-  S.nu = solid.count(0);
-  S.plane = S.nu * solid.count(1);
+  S.nu = solid.stored_count(0);
+  S.plane = S.nu * solid.stored_count(1);
   const int pu = solid.degree(0), pv = solid.degree(1), pw = solid.degree(2);
   detail::PointsBlockFn kernel = nullptr;
   bool usable = true;
@@ -473,7 +473,7 @@ inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<c
   // so params and out are still read and written forwards.
   constexpr double kSlab = 512.0 * 1024;
   const double row_bytes = static_cast<double>(S.nu) * sizeof(Point);
-  const int spans_v = solid.count(1) - pv, spans_w = solid.count(2) - pw;
+  const int spans_v = solid.stored_count(1) - pv, spans_w = solid.stored_count(2) - pw;
   const auto slab = [&](int kw, int kv) {
     return (std::ceil(double(spans_w) / kw) + pw) * (std::ceil(double(spans_v) / kv) + pv) *
            row_bytes;
