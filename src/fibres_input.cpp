@@ -194,15 +194,16 @@ FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
                               " cannot carry degree " + std::to_string(degrees[d]) +
                               " (need at least " + std::to_string(degrees[d] + 1) + ")");
 
+    const SolidShape solid_shape{counts, degrees};
     BSplineSolid solid;
     try {
-      solid = fit_solid(*cvsf, SolidShape{counts, degrees}, options.sampling);
+      solid = fit_solid(*cvsf, solid_shape, options.sampling);
     } catch (const Error& e) {
       layers_node.fail(std::string("the fit failed: ") + e.what());
     }
 
     // ---- fidelity: each digitised point against the solid at its material coordinates ----
-    const TensorFit shape(FitSpec{counts, degrees, cvsf->closed()});
+    const TensorFit shape(fit_spec(solid_shape, cvsf->closed()));
     std::array<std::vector<double>, 3> cv, um;
     for (int d = 0; d < 3; ++d) {
       cv[d] = cvsf_parameters(shape, d, options.sampling);

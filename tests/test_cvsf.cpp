@@ -139,7 +139,7 @@ TEST(Cvsf, SampleOrderIsUFastest) {
 // 1e-10 of the size, as in test_fit.
 void expect_interpolates_uniform_samples(const bsolid::BSplineSolid& s,
                                          const bsolid::SolidShape& shape) {
-  const bsolid::TensorFit fit(bsolid::FitSpec{shape.counts, shape.degrees, {false, true, false}});
+  const bsolid::TensorFit fit(bsolid::fit_spec(shape, CvsfArchetype{}.closed()));
   const double tol = 1e-10 * s.model_size();
   for (int k = 0; k < shape.counts[2]; ++k)
     for (int j = 0; j < shape.counts[1]; ++j)

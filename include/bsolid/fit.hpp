@@ -25,12 +25,27 @@
 
 namespace bsolid {
 
-/// Shape of a solid to fit: distinct control points, degree and closed flag per direction.
+/// The complete description of a tensor fit (TensorFit, fit_knots, fit_scattered): distinct
+/// control points, degree and closed flag per direction. fit_solid takes a SolidShape instead,
+/// because there closedness is a property of the data (the CVSF's closed()), which a FitSpec
+/// given alongside could contradict; fit_spec(shape, closed) joins the two.
 struct FitSpec {
-  std::array<int, 3> counts{4, 8, 4};
+  std::array<int, 3> counts{4, 8, 4};  ///< distinct control points (BSplineSolid::distinct)
   std::array<int, 3> degrees{1, 2, 2};
   Axes3 closed{false, true, false};
 };
+
+/// Counts and degrees of the solid to fit to a CVSF: a FitSpec without `closed`, which fit_solid
+/// reads from the CVSF (closedness is a property of the data, so the call cannot contradict it).
+struct SolidShape {
+  std::array<int, 3> counts{4, 8, 4};  ///< distinct control points (BSplineSolid::distinct)
+  std::array<int, 3> degrees{1, 2, 2};
+};
+
+/// The FitSpec of fitting `shape` to data closed in the directions `closed` (a CVSF's closed()).
+inline FitSpec fit_spec(const SolidShape& shape, const Axes3& closed) {
+  return FitSpec{shape.counts, shape.degrees, closed};
+}
 
 inline const char* direction_name(int d) {
   return d == 0 ? "u" : d == 1 ? "v" : "w";
@@ -201,12 +216,6 @@ enum class CvsfSampling {
   AtMaxima,  ///< the CVSF sampled at u_max itself
 };
 
-/// Counts and degrees of the solid to fit to a CVSF (its closed directions come from the CVSF).
-struct SolidShape {
-  std::array<int, 3> counts{4, 8, 4};
-  std::array<int, 3> degrees{1, 2, 2};
-};
-
 /// CVSF parameters for `count` samples in one direction.
 inline std::vector<double> cvsf_parameters(const TensorFit& fit, int d, CvsfSampling sampling) {
   const int m = fit.spec().counts[d];
@@ -261,7 +270,7 @@ template <Cvsf F>
 BSplineSolid fit_solid(const F& cvsf, const SolidShape& shape,
                        CvsfSampling sampling = CvsfSampling::Uniform) {
   const Axes3 closed = cvsf.closed();
-  const TensorFit fit(FitSpec{shape.counts, shape.degrees, closed});
+  const TensorFit fit(fit_spec(shape, closed));
   const std::array<std::vector<double>, 3> p{cvsf_parameters(fit, 0, sampling),
                                              cvsf_parameters(fit, 1, sampling),
                                              cvsf_parameters(fit, 2, sampling)};
