@@ -20,8 +20,8 @@ static void evaluate_random_points(benchmark::State& state, PointsKernel kernel)
   const BSplineSolid& s = solid64();
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  std::vector<Point> params(1000000);
-  for (auto& p : params) p = Point(U(rng), U(rng), U(rng));
+  std::vector<MaterialCoords> params(1000000);
+  for (auto& p : params) p = MaterialCoords(U(rng), U(rng), U(rng));
   for (auto _ : state) {
     std::vector<Point> x = evaluate_points(s, params, kernel);
     benchmark::DoNotOptimize(x.data());
@@ -56,12 +56,12 @@ static void BM_EvaluatePointsSerial(benchmark::State& state) {
   const BSplineSolid& s = solid64();
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  std::vector<Point> params(1000000);
-  for (auto& p : params) p = Point(U(rng), U(rng), U(rng));
+  std::vector<MaterialCoords> params(1000000);
+  for (auto& p : params) p = MaterialCoords(U(rng), U(rng), U(rng));
   std::vector<Point> x(params.size());
   for (auto _ : state) {
     for (std::size_t i = 0; i < params.size(); ++i)
-      x[i] = s.evaluate(params[i].x, params[i].y, params[i].z);
+      x[i] = s.evaluate(params[i].u, params[i].v, params[i].w);
     benchmark::DoNotOptimize(x.data());
   }
 }
@@ -83,7 +83,7 @@ BENCHMARK(BM_EvaluateGrid)->Unit(benchmark::kMillisecond)->UseRealTime();
 static void BM_EvaluateGridPointwise(benchmark::State& state) {
   const BSplineSolid& s = solid64();
   const auto u = uniform_parameters(s.knots(0), 100);
-  std::vector<Point> params;
+  std::vector<MaterialCoords> params;
   for (double w : u)
     for (double v : u)
       for (double x : u) params.emplace_back(x, v, w);

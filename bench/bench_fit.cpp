@@ -50,7 +50,7 @@ static void BM_FitSparseLU(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const std::vector<Point> x = bench::tube_samples(n);
   const TensorFit fit(bench::tube_spec(n));  // only for the u_max parameters of each sample
-  std::vector<Point> params;
+  std::vector<MaterialCoords> params;
   params.reserve(x.size());
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)

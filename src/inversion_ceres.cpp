@@ -32,9 +32,9 @@ class InversionCost final : public ceres::SizedCostFunction<3, 3> {
   Point target_;
 };
 
-MaterialPoint solve_from(const BSplineSolid& solid, const Point& target, const Point& start,
-                         int max_iterations) {
-  double u[3] = {start.x, start.y, start.z};
+MaterialPoint solve_from(const BSplineSolid& solid, const Point& target,
+                         const MaterialCoords& start, int max_iterations) {
+  double u[3] = {start.u, start.v, start.w};
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
@@ -58,7 +58,7 @@ MaterialPoint solve_from(const BSplineSolid& solid, const Point& target, const P
   ceres::Solve(so, &problem, &summary);
   MaterialPoint m;
   for (int d = 0; d < 3; ++d) m.material[d] = solid.to_domain(d, u[d]);
-  m.residual = glm::length(solid.evaluate(m.material.x, m.material.y, m.material.z) - target);
+  m.residual = glm::length(solid.evaluate(m.material.u, m.material.v, m.material.w) - target);
   m.iterations = static_cast<int>(summary.iterations.size());
   return m;
 }
@@ -68,7 +68,7 @@ MaterialPoint solve_from(const BSplineSolid& solid, const Point& target, const P
 MaterialPoint invert_point_ceres(const BSplineSolid& solid, const InversionGrid& grid,
                                  const Point& x, const InversionOptions& options) {
   // The core solver's starts, round by round while the point is not found inside.
-  return invert_point_using(solid, grid, x, options, [&](const Point& start) {
+  return invert_point_using(solid, grid, x, options, [&](const MaterialCoords& start) {
     return solve_from(solid, x, start, options.max_iterations);
   });
 }

@@ -123,6 +123,12 @@ json point_array(const std::vector<Point>& pts) {
   return a;
 }
 
+json point_array(const std::vector<MaterialCoords>& material) {
+  json a = json::array();
+  for (const MaterialCoords& m : material) a.push_back({m.u, m.v, m.w});
+  return a;
+}
+
 vtkSmartPointer<vtkPoints> vtk_points(const std::vector<Point>& x) {
   auto pts = vtkSmartPointer<vtkPoints>::New();
   pts->SetDataTypeToDouble();
@@ -151,7 +157,7 @@ void write_poly_vtp(const std::filesystem::path& path, const NestedFile& f,
   vtkNew<vtkDoubleArray> mc;
   mc->SetName("MaterialCoordinates");
   mc->SetNumberOfComponents(3);
-  for (const Point& u : f.embedding.material) mc->InsertNextTuple3(u.x, u.y, u.z);
+  for (const MaterialCoords& m : f.embedding.material) mc->InsertNextTuple3(m.u, m.v, m.w);
   poly->GetPointData()->AddArray(mc);
   vtkNew<vtkXMLPolyDataWriter> w;
   // In memory first: VTK 9.1's XML writer crashes when a file write fails (disk full).
@@ -297,7 +303,8 @@ NestedFile read_nested(const std::filesystem::path& path) {
   f.outer_control = outer["control"].fixed<3>([](Node n) { return n.integer(); });
   f.outer_periodic = outer["periodic"].fixed<3>([](Node n) { return n.boolean(); });
   f.inner.points = root["points"].points(1);
-  f.embedding.material = root["material_coordinates"].points(1);
+  for (const Point& m : root["material_coordinates"].points(1))
+    f.embedding.material.emplace_back(m);  // three numbers each, read as a point
   const std::size_t n = f.inner.points.size();
   if (f.embedding.material.size() != n)
     root["material_coordinates"].fail("expected " + std::to_string(n) +
@@ -306,7 +313,7 @@ NestedFile read_nested(const std::filesystem::path& path) {
   // Material coordinates are parameters of the envelope: outside [0, 1] they would be evaluated
   // off its knot vectors (bsembed writes them inside; a hand-edited file may not).
   for (std::size_t i = 0; i < n; ++i) {
-    const Point& m = f.embedding.material[i];
+    const MaterialCoords& m = f.embedding.material[i];
     for (int d = 0; d < 3; ++d)
       if (!(m[d] >= 0.0 && m[d] <= 1.0))
         root["material_coordinates"][i][static_cast<std::size_t>(d)].fail(

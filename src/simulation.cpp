@@ -202,10 +202,12 @@ void write_simulation(const std::filesystem::path& pvd, const std::filesystem::p
       o.units = units;
       o.name = name;
       o.source = "bssim, t = " + std::to_string(c.time()) + " s";
+      // Contraction's *_at take (u, v, w) as a Point (contraction/fibres.hpp keeps them so).
+      using M = MaterialCoords;
       o.point_fields = {
-          {"Activation", [&c](std::size_t, const Point& m) { return c.activation_at(m); }},
-          {"FibreStretch", [&c](std::size_t, const Point& m) { return c.stretch_at(m); }},
-          {"FibreForce", [&c](std::size_t, const Point& m) { return c.fibre_force_at(m); }}};
+          {"Activation", [&c](std::size_t, const M& m) { return c.activation_at(m.as_vec()); }},
+          {"FibreStretch", [&c](std::size_t, const M& m) { return c.stretch_at(m.as_vec()); }},
+          {"FibreForce", [&c](std::size_t, const M& m) { return c.fibre_force_at(m.as_vec()); }}};
       // tmp has the .vtu extension (write_all_atomically keeps it): write_output picks the mesh.
       write_output(tmp, c.solid(), o);
       return;

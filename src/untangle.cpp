@@ -214,7 +214,7 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
   };
   std::set<Box> dense;  // folded boxes and their neighbours
   std::set<int> free_groups;
-  std::vector<std::pair<Box, Point>> worst;  // (box, (u, v, w)) of each fold found
+  std::vector<std::pair<Box, MaterialCoords>> worst;  // (box, (u, v, w)) of each fold found
   const auto add_folds = [&](const FoldCertificate& c) {
     for (const FoldBox& f : c.folds) {
       worst.emplace_back(f.span, f.point);
@@ -344,7 +344,7 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
         }
     for (; worst_sampled < worst.size(); ++worst_sampled) {
       const auto& [b, at] = worst[worst_sampled];
-      double t[3] = {at.x, at.y, at.z}, target = box_tau.count(b) ? box_tau[b] : tau;
+      double t[3] = {at.u, at.v, at.w}, target = box_tau.count(b) ? box_tau[b] : tau;
       for (int d = 0; d < 3; ++d) {
         double f = (t[d] - br[d][b[d]]) / (br[d][b[d] + 1] - br[d][b[d]]);
         target *= scaled_target(b, d, f);

@@ -191,7 +191,8 @@ void write_vtu(const std::filesystem::path& path, const Regions& regions,
     region_of_cell.insert(region_of_cell.end(), m.cells.size(), static_cast<int>(r));
     mark_folds(solid, m, fold_sign);
     for (std::size_t f = 0; f < extra.size(); ++f)
-      for (const Point& u : m.material) extra[f].push_back(options.point_fields[f].value(r, u));
+      for (const MaterialCoords& u : m.material)
+        extra[f].push_back(options.point_fields[f].value(r, u));
     if (r == 0) {  // the common single-region case: no copy
       all = std::move(m);
       continue;
@@ -250,7 +251,8 @@ void write_bezier_vtu(const std::filesystem::path& path, const Regions& regions,
                       const OutputOptions& options) {
   // One lattice of Bezier points per region, each point stored once (neighbouring boxes share their
   // face; a closed direction's seam is stored on both sides, as MaterialCoordinates differ there).
-  std::vector<Point> x, material;
+  std::vector<Point> x;
+  std::vector<MaterialCoords> material;
   std::vector<int> region;
   vtkNew<vtkCellArray> cells;
   vtkNew<vtkIntArray> degrees;
@@ -264,9 +266,9 @@ void write_bezier_vtu(const std::filesystem::path& path, const Regions& regions,
       for (int j = 0; j < b.dim(1); ++j)
         for (int i = 0; i < b.dim(0); ++i) {
           x.push_back(b.points[b.index(i, j, k)]);
-          material.push_back(Point(bezier_material(b.breaks[0], b.degree[0], i),
-                                   bezier_material(b.breaks[1], b.degree[1], j),
-                                   bezier_material(b.breaks[2], b.degree[2], k)));
+          material.push_back(MaterialCoords(bezier_material(b.breaks[0], b.degree[0], i),
+                                            bezier_material(b.breaks[1], b.degree[1], j),
+                                            bezier_material(b.breaks[2], b.degree[2], k)));
         }
     const int* order = b.degree.data();
     ids.resize(static_cast<std::size_t>(order[0] + 1) * (order[1] + 1) * (order[2] + 1));
@@ -373,7 +375,8 @@ void write_vts(const std::filesystem::path& path, const Regions& regions,
 
 void write_fibres_vtp(const std::filesystem::path& path, const MuscleFibres& fibres,
                       const FibreOutputOptions& options) {
-  std::vector<Point> x, material;
+  std::vector<Point> x;
+  std::vector<MaterialCoords> material;
   std::vector<int> region;
   vtkNew<vtkCellArray> lines;
   vtkNew<vtkDoubleArray> length, pennation, attachment, seed;
@@ -400,7 +403,7 @@ void write_fibres_vtp(const std::filesystem::path& path, const MuscleFibres& fib
       for (std::size_t k = 0; k < f.points.size(); ++k) {
         ids.push_back(static_cast<vtkIdType>(x.size()));
         x.push_back(f.points[k]);
-        material.push_back(Point(f.u, f.v, f.w[k]));
+        material.push_back(MaterialCoords(f.u, f.v, f.w[k]));
       }
       lines->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
       length->InsertNextValue(f.length);
@@ -433,7 +436,8 @@ void write_fibres_vtp(const std::filesystem::path& path, const MuscleFibres& fib
 
 void write_fibres_bezier_vtu(const std::filesystem::path& path, const MuscleFibres& fibres,
                              const FibreOutputOptions& options) {
-  std::vector<Point> x, material;
+  std::vector<Point> x;
+  std::vector<MaterialCoords> material;
   std::vector<int> region, fibre;
   vtkNew<vtkCellArray> cells;
   vtkNew<vtkDoubleArray> length, seed;
@@ -452,7 +456,8 @@ void write_fibres_bezier_vtu(const std::filesystem::path& path, const MuscleFibr
       const int p = b.degree;
       for (std::size_t i = 0; i < b.points.size(); ++i) {
         x.push_back(b.points[i]);
-        material.push_back(Point(f.u, f.v, bezier_material(b.breaks, p, static_cast<int>(i))));
+        material.push_back(
+            MaterialCoords(f.u, f.v, bezier_material(b.breaks, p, static_cast<int>(i))));
       }
       ids.resize(p + 1);
       for (int e = 0; e < b.spans(); ++e) {

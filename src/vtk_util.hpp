@@ -100,6 +100,18 @@ inline vtkSmartPointer<vtkDoubleArray> make_vectors(const char* name,
   return a;
 }
 
+/// The same for material coordinates: (u, v, w) as the three components.
+inline vtkSmartPointer<vtkDoubleArray> make_vectors(const char* name,
+                                                    const std::vector<MaterialCoords>& m) {
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(m.size()));
+  for (std::size_t n = 0; n < m.size(); ++n)
+    a->SetTuple3(static_cast<vtkIdType>(n), m[n].u, m[n].v, m[n].w);
+  return a;
+}
+
 /// Text as field data that meshio reads too (it refuses VTK's String arrays with "Illegal data
 /// type 'String'"): one UInt8 array of the values' UTF-8 bytes, each value ended by a 0 byte
 /// (docs/formats/outputs.md). No values, no array.

@@ -38,10 +38,10 @@ TEST(InvertCeres, AgreesWithTheCoreSolver) {
     if (i < params.size()) {
       EXPECT_TRUE(ceres[i].inside);
       // 1e-10 in the parameters: both solve to rounding on a well-conditioned tube.
-      const double dv = std::abs(ceres[i].material.y - params[i].y);
-      EXPECT_LT(std::abs(ceres[i].material.x - params[i].x), 1e-10) << i;
+      const double dv = std::abs(ceres[i].material.v - params[i].y);
+      EXPECT_LT(std::abs(ceres[i].material.u - params[i].x), 1e-10) << i;
       EXPECT_LT(std::min(dv, 1 - dv), 1e-10) << i;
-      EXPECT_LT(std::abs(ceres[i].material.z - params[i].z), 1e-10) << i;
+      EXPECT_LT(std::abs(ceres[i].material.w - params[i].z), 1e-10) << i;
     } else if (!core[i].inside) {
       ++outside;
       // Outside, both end on the boundary near a local minimum of the distance. Which one, and

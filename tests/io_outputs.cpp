@@ -100,8 +100,10 @@ void expect_binary_compressed(const fs::path& p) {
   EXPECT_EQ(text.find("format=\"appended\""), std::string::npos);
 }
 
-// Float64 arrays in binary XML round-trip bit for bit: values are compared exactly.
-void expect_array(vtkDataArray* a, int components, const std::vector<Point>& expected) {
+// Float64 arrays in binary XML round-trip bit for bit: values are compared exactly. T: Point or
+// MaterialCoords (component c is expected[n][c]).
+template <class T>
+void expect_array(vtkDataArray* a, int components, const std::vector<T>& expected) {
   ASSERT_NE(a, nullptr);
   EXPECT_EQ(a->GetDataType(), VTK_DOUBLE);
   ASSERT_EQ(a->GetNumberOfComponents(), components);
@@ -157,7 +159,7 @@ TEST(Outputs, VolumeMeshReadsBackWithVtk) {
   // det J as tessellated, but exactly 0 on the collapsed axis u = 0 (the fold certificate's face).
   std::vector<Point> jac;
   for (std::size_t n = 0; n < m.jacobian.size(); ++n)
-    jac.push_back(Point(m.material[n].x == 0 ? 0.0 : m.jacobian[n], 0, 0));
+    jac.push_back(Point(m.material[n].u == 0 ? 0.0 : m.jacobian[n], 0, 0));
   expect_array(pd->GetArray("JacobianDeterminant"), 1, jac);
   // The proven sign per cell: this spindle is fold-free, so +1 in every cell.
   vtkDataArray* sign = g->GetCellData()->GetArray("FoldSign");
@@ -240,7 +242,7 @@ TEST(Outputs, SurfaceTextureCoordinatesFollowVW) {
   std::size_t copies = 0;
   for (std::size_t n = 0; n < sf.points.size(); ++n) {
     const auto& m = sf.material[n];
-    const double want_s = (m.y - v0) / tv, want_t = (m.z - w0) / tw;
+    const double want_s = (m.v - v0) / tv, want_t = (m.w - w0) / tw;
     // Tolerance: 1e-15, the rounding of one division.
     EXPECT_NEAR(sf.texture[n][1], want_t, 1e-15) << n;
     if (std::abs(sf.texture[n][0] - want_s) > 1e-15) {
@@ -543,7 +545,8 @@ TEST(Outputs, SeveralRegionsInOneVolumeMesh) {
   reader->Update();
   vtkUnstructuredGrid* g = reader->GetOutput();
   // Region after region: each one's tessellation, its cells offset by the points before it.
-  std::vector<Point> points, material;
+  std::vector<Point> points;
+  std::vector<bsolid::MaterialCoords> material;
   std::vector<std::array<std::size_t, 8>> cells;
   std::vector<int> region;
   for (std::size_t r = 0; r < regions.size(); ++r) {

@@ -119,7 +119,7 @@ std::vector<std::vector<Point>> stack(const Shape& s, int n, double H, double tw
 
 struct Fitted {
   double volume = 0, min_det = 0;
-  Point argmin{0.0};
+  bsolid::MaterialCoords argmin;
   int mean_value_slices = 0;
   std::array<int, 3> counts{};
   bool certified_fold_free = false;  ///< by the fold certificate

@@ -37,7 +37,7 @@ std::filesystem::path tmp(const std::string& name) {
 
 TEST(IoSimulation, ActivationPointDataIsTheField) {
   const BSplineSolid s = box();
-  const ScalarField f = box_field(s, Point(0, 0, 0), Point(1, 0.5, 0.6), 0.8);
+  const ScalarField f = box_field(s, {0, 0, 0}, {1, 0.5, 0.6}, 0.8);
   io::OutputOptions o;
   o.point_fields = {io::activation_point_field({f})};
   const auto path = tmp("activation.vtu");

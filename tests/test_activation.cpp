@@ -38,7 +38,7 @@ TEST(Activation, ConstantsAndLinearFunctionsAreExact) {
 
 TEST(Activation, BoxFieldIsRegional) {
   const BSplineSolid s = lattice(true);
-  const ScalarField f = box_field(s, Point(0, 0, 0), Point(1, 1, 0.5), 1.0);
+  const ScalarField f = box_field(s, {0, 0, 0}, {1, 1, 0.5}, 1.0);
   EXPECT_NEAR(f(0.5, 0.3, 0.1), 1.0, 1e-14);   // deep inside the box (w < 0.5 by > one span)
   EXPECT_NEAR(f(0.5, 0.3, 0.95), 0.0, 1e-14);  // far outside
   const double mid = f(0.5, 0.3, 0.5);

@@ -145,7 +145,7 @@ TEST(Contraction, RegionalActivationMovesItsRegionFirst) {
   ContractionSetup s;
   s.ends = EndCondition::Free;
   const BSplineSolid b = block(40);
-  s.pattern = box_field(b, Point(0, 0, 0), Point(1, 1, 0.45));
+  s.pattern = box_field(b, {0, 0, 0}, {1, 1, 0.45});
   Contraction c(b, s);
   for (int i = 0; i < 10; ++i) c.step(1e-3);
   const double on = 1 - c.stretch_at(Point(0.5, 0.5, 0.2)),

@@ -19,6 +19,7 @@ namespace {
 using bsolid::BSplineSolid;
 using bsolid::FitSpec;
 using bsolid::KnotVector;
+using bsolid::MaterialCoords;
 using bsolid::Point;
 using bsolid::TensorFit;
 
@@ -170,10 +171,10 @@ TEST(Fit, TensorFitAgreesWithScattered) {
     SCOPED_TRACE(describe(spec));
     const TensorFit fit(spec);
     const std::vector<Point> x = random_points(fit.sample_count(), rng);
-    std::vector<Point> params;
+    std::vector<MaterialCoords> params;
     for (double w : fit.parameters(2))
       for (double v : fit.parameters(1))
-        for (double u : fit.parameters(0)) params.push_back(Point(u, v, w));
+        for (double u : fit.parameters(0)) params.emplace_back(u, v, w);
     const BSplineSolid a = fit.solve(x);
     const BSplineSolid b = bsolid::fit_scattered(spec, params, x);
     ASSERT_EQ(a.control_points().size(), b.control_points().size());
@@ -190,12 +191,12 @@ TEST(Fit, ScatteredClosedParametersWrap) {
   const FitSpec spec{{3, 6, 4}, {2, 3, 2}, {false, true, true}};
   const TensorFit fit(spec);
   const std::vector<Point> x = random_points(fit.sample_count(), rng);
-  std::vector<Point> params, shifted;
+  std::vector<MaterialCoords> params, shifted;
   for (double w : fit.parameters(2))
     for (double v : fit.parameters(1))
       for (double u : fit.parameters(0)) {
-        params.push_back(Point(u, v, w));
-        shifted.push_back(Point(u, v < 0.5 ? v + 1.0 : v - 2.0, w + 3.0));
+        params.emplace_back(u, v, w);
+        shifted.emplace_back(u, v < 0.5 ? v + 1.0 : v - 2.0, w + 3.0);
       }
   const BSplineSolid a = bsolid::fit_scattered(spec, params, x);
   const BSplineSolid b = bsolid::fit_scattered(spec, shifted, x);
@@ -205,7 +206,7 @@ TEST(Fit, ScatteredClosedParametersWrap) {
         << i;
   // And the fitted solid passes through the points at the shifted coordinates too.
   for (std::size_t i = 0; i < x.size(); ++i)
-    EXPECT_NEAR(glm::length(b.evaluate(shifted[i].x, shifted[i].y, shifted[i].z) - x[i]), 0.0,
+    EXPECT_NEAR(glm::length(b.evaluate(shifted[i].u, shifted[i].v, shifted[i].w) - x[i]), 0.0,
                 1e-10 * size_of(x));
 }
 
@@ -224,16 +225,17 @@ TEST(Fit, LeastSquaresReproducesSplineSpace) {
     const BSplineSolid S = solid_from_distinct(spec, q);
     // A jittered grid of 2m + 1 coordinates per direction: every basis function is sampled.
     std::uniform_real_distribution<double> J(-0.2, 0.2);
-    std::vector<Point> params, x;
+    std::vector<MaterialCoords> params;
+    std::vector<Point> x;
     const int n0 = 2 * spec.counts[0] + 1, n1 = 2 * spec.counts[1] + 1, n2 = 2 * spec.counts[2] + 1;
     for (int k = 0; k < n2; ++k)
       for (int j = 0; j < n1; ++j)
         for (int i = 0; i < n0; ++i) {
-          const Point p(std::clamp((i + J(rng)) / (n0 - 1), 0.0, 1.0),
-                        std::clamp((j + J(rng)) / (n1 - 1), 0.0, 1.0),
-                        std::clamp((k + J(rng)) / (n2 - 1), 0.0, 1.0));
+          const MaterialCoords p(std::clamp((i + J(rng)) / (n0 - 1), 0.0, 1.0),
+                                 std::clamp((j + J(rng)) / (n1 - 1), 0.0, 1.0),
+                                 std::clamp((k + J(rng)) / (n2 - 1), 0.0, 1.0));
           params.push_back(p);
-          x.push_back(S.evaluate(p.x, p.y, p.z));
+          x.push_back(S.evaluate(p.u, p.v, p.w));
         }
     ASSERT_GT(params.size(), cols);
     const BSplineSolid F = bsolid::fit_scattered(spec, params, x);
@@ -271,13 +273,14 @@ TEST(Fit, TooFewControlPointsThrow) {
   // Fewer samples than control points, mismatched sizes, a wrong sample count for TensorFit.
   const FitSpec spec{{3, 3, 3}, {1, 1, 1}, {false, false, false}};
   const std::vector<Point> few(20, Point(0.0)), many(27, Point(0.0)), more(28, Point(0.0));
-  EXPECT_THROW(bsolid::fit_scattered(spec, few, few), bsolid::Error);
-  EXPECT_THROW(bsolid::fit_scattered(spec, many, more), bsolid::Error);
+  const std::vector<MaterialCoords> at_few(20), at_many(27), at_more(28);  // all (0, 0, 0)
+  EXPECT_THROW(bsolid::fit_scattered(spec, at_few, few), bsolid::Error);
+  EXPECT_THROW(bsolid::fit_scattered(spec, at_many, more), bsolid::Error);
   std::vector<Point> wrong(26);
   EXPECT_THROW(TensorFit(spec).solve(wrong), bsolid::Error);
   // A rank-deficient scattered system (every sample at one material point) is singular.
-  EXPECT_THROW(bsolid::fit_scattered(spec, many, many), bsolid::SingularSystem);
-  EXPECT_THROW(bsolid::fit_scattered(spec, more, more), bsolid::SingularSystem);
+  EXPECT_THROW(bsolid::fit_scattered(spec, at_many, many), bsolid::SingularSystem);
+  EXPECT_THROW(bsolid::fit_scattered(spec, at_more, more), bsolid::SingularSystem);
 }
 
 // ---- fit_solid on CVSFs the spline space contains ----

@@ -56,7 +56,7 @@ BSplineSolid affine_solid(const glm::dmat3& A, const Point& b, std::array<int, 3
 // Dense samples of det J: min and max, and the minimum's material coordinates.
 struct Sampled {
   double min = INFINITY, max = -INFINITY;
-  Point argmin{0.0};
+  bsolid::MaterialCoords argmin;
 };
 Sampled sample(const BSplineSolid& s, int n) {
   Sampled r;
@@ -67,7 +67,7 @@ Sampled sample(const BSplineSolid& s, int n) {
         const double v = s.knots(1).lower() + (s.knots(1).upper() - s.knots(1).lower()) * j / n;
         const double w = s.knots(2).lower() + (s.knots(2).upper() - s.knots(2).lower()) * k / n;
         const double J = s.jacobian_determinant(u, v, w);
-        if (J < r.min) r.min = J, r.argmin = Point(u, v, w);
+        if (J < r.min) r.min = J, r.argmin = bsolid::MaterialCoords(u, v, w);
         r.max = std::max(r.max, J);
       }
   return r;
@@ -125,7 +125,7 @@ TEST(FoldCertificate, PlantedFoldIsFoundWhereItIs) {
     EXPECT_LT(c.folded_volume_fraction, 0.5);
     // The reported worst point really folds, and its value is det J there.
     const FoldBox& w = c.folds.front();
-    const double J = s.jacobian_determinant(w.point.x, w.point.y, w.point.z);
+    const double J = s.jacobian_determinant(w.point.u, w.point.v, w.point.w);
     EXPECT_LT(J, 0);
     EXPECT_NEAR(J, w.det_j, 1e-9 * std::abs(c.max_value));
     EXPECT_DOUBLE_EQ(c.min_value, w.det_j);
@@ -170,7 +170,7 @@ TEST(FoldCertificate, CollapsedAxisIsExactlyZeroAndNeverAFold) {
     EXPECT_FALSE(c.collapsed[0].along[2]);
     EXPECT_EQ(c.lower, 0.0);
     EXPECT_EQ(c.min_value, 0.0);  // attained on the axis, exactly
-    EXPECT_EQ(c.argmin.x, 0.0);
+    EXPECT_EQ(c.argmin.u, 0.0);
     const Sampled sm = sample(s, 20);
     EXPECT_GE(c.upper, sm.max);
     EXPECT_GT(c.upper, 0);
@@ -205,10 +205,10 @@ TEST(FoldCertificate, RandomSolidsAgreeWithDenseSampling) {
       // det J jumps across a knot of a degree-1 direction: evaluate the box's own side, a hair
       // inside it from the reported corner.
       const FoldBox& w = c.folds.front();
-      Point inside = w.point;
+      bsolid::MaterialCoords inside = w.point;
       for (int d = 0; d < 3; ++d)
         inside[d] += 1e-9 * (0.5 * (w.range[d][0] + w.range[d][1]) - w.point[d]);
-      EXPECT_LT(s.jacobian_determinant(inside.x, inside.y, inside.z) * c.volume, 0) << trial;
+      EXPECT_LT(s.jacobian_determinant(inside.u, inside.v, inside.w) * c.volume, 0) << trial;
     } else {
       ++clean;
       EXPECT_TRUE(c.fold_free()) << trial << " " << describe(c);

@@ -58,8 +58,8 @@ TEST(Inversion, RoundTripRecoversMaterialCoordinates) {
   double worst = 0;
   for (std::size_t i = 0; i < params.size(); ++i) {
     EXPECT_TRUE(m[i].inside) << i;
-    worst = std::max({worst, std::abs(m[i].material.x - params[i].x),
-                      dv(m[i].material.y, params[i].y), std::abs(m[i].material.z - params[i].z)});
+    worst = std::max({worst, std::abs(m[i].material.u - params[i].x),
+                      dv(m[i].material.v, params[i].y), std::abs(m[i].material.w - params[i].z)});
   }
   // 1e-10: Newton converges quadratically to rounding (~1e-15 of a unit domain); the solid's
   // Jacobian is well conditioned (thick tube), so the parameters are as accurate as the points.
@@ -76,13 +76,13 @@ TEST(Inversion, PointsOutsideAreFlaggedWithTheirDistance) {
   const auto m = bsolid::invert_point(s, beyond, o);
   EXPECT_FALSE(m.inside);
   EXPECT_NEAR(m.residual, 1.0, 0.05);  // 0.05: the fitted wall differs from r = 3 by the fit error
-  EXPECT_NEAR(m.material.x, 1.0, 1e-12);  // held on the bound u = 1
+  EXPECT_NEAR(m.material.u, 1.0, 1e-12);  // held on the bound u = 1
   const Point hole(20 * std::cos(a), 0, 20 * std::sin(a));
   EXPECT_FALSE(bsolid::invert_point(s, hole, o).inside);
   const Point past_end = s.evaluate(0.5, 0.25, 0) + Point(0, 0, -2);
   const auto e = bsolid::invert_point(s, past_end, o);
   EXPECT_FALSE(e.inside);
-  EXPECT_NEAR(e.material.z, 0.0, 1e-12);
+  EXPECT_NEAR(e.material.w, 0.0, 1e-12);
   EXPECT_NEAR(e.residual, 2.0, 1e-6);  // the end face is the plane z = 0 (w = 0 of a plane arc)
 }
 
@@ -95,13 +95,13 @@ TEST(Inversion, CollapsedAxisStillInverts) {
     const auto m = bsolid::invert_point(s, on_axis);
     EXPECT_TRUE(m.inside) << w;
     EXPECT_LT(m.residual, 1e-9 * s.model_size());
-    EXPECT_NEAR(m.material.z, w, 1e-8);
+    EXPECT_NEAR(m.material.w, w, 1e-8);
   }
   const Point near_axis = s.evaluate(1e-3, 0.7, 0.5);
   const auto m = bsolid::invert_point(s, near_axis);
   EXPECT_TRUE(m.inside);
-  EXPECT_NEAR(m.material.x, 1e-3, 1e-10);
-  EXPECT_NEAR(dv(m.material.y, 0.7), 0.0, 1e-7);  // 1e-7: v is ill-conditioned by 1/u near the axis
+  EXPECT_NEAR(m.material.u, 1e-3, 1e-10);
+  EXPECT_NEAR(dv(m.material.v, 0.7), 0.0, 1e-7);  // 1e-7: v is ill-conditioned by 1/u near the axis
 }
 
 TEST(Inversion, PointsNearACollapsedAxisAreAllFound) {
@@ -125,11 +125,11 @@ TEST(Inversion, GridNearestIsTheClosestSample) {
   const auto near = g.nearest(p, 4);
   ASSERT_EQ(near.size(), 4u);
   // (0.5, 0.5, 0.5) is a sample of this grid (2 per span, even spans): the nearest is exact.
-  const Point q = s.evaluate(near[0].x, near[0].y, near[0].z);
+  const Point q = s.evaluate(near[0].u, near[0].v, near[0].w);
   EXPECT_LT(glm::length(q - p), 1e-12);
   for (std::size_t i = 1; i < near.size(); ++i) {
-    const double a = glm::length(s.evaluate(near[i - 1].x, near[i - 1].y, near[i - 1].z) - p);
-    const double b = glm::length(s.evaluate(near[i].x, near[i].y, near[i].z) - p);
+    const double a = glm::length(s.evaluate(near[i - 1].u, near[i - 1].v, near[i - 1].w) - p);
+    const double b = glm::length(s.evaluate(near[i].u, near[i].v, near[i].w) - p);
     EXPECT_LE(a, b + 1e-12);
   }
 }

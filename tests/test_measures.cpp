@@ -234,7 +234,7 @@ TEST(Measures, JacobianRangeFoldedAndClean) {
   EXPECT_LE(r.min, 0.0);
   EXPECT_NEAR(r.min, -13.0 / 8, 1e-14);
   EXPECT_NEAR(r.max, 5.0 / 8, 1e-14);
-  EXPECT_NEAR(r.argmin.x, 7.0 / 8, 1e-15);
+  EXPECT_NEAR(r.argmin.u, 7.0 / 8, 1e-15);
   // One cell per span: the centre u = 1/2 alone, det J = -1/2.
   const bsolid::JacobianRange r1 = bsolid::jacobian_range(folded, 1);
   EXPECT_NEAR(r1.min, -0.5, 1e-14);

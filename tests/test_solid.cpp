@@ -12,13 +12,16 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace {
 
 using bsolid::BSplineSolid;
 using bsolid::KnotVector;
+using bsolid::MaterialCoords;
 using bsolid::Point;
 using bsolid::Vector;
 
@@ -329,13 +332,52 @@ TEST(Solid, EvaluatePoints) {
   std::mt19937_64 rng(55);
   const BSplineSolid s = make_solid(solid_family()[1], rng);
   std::uniform_real_distribution<double> U(0, 1);
-  std::vector<Point> params(10000);
-  for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
+  std::vector<MaterialCoords> params(10000);
+  for (auto& q : params) q = MaterialCoords(U(rng), U(rng), U(rng));
   const std::vector<Point> x = bsolid::evaluate_points(s, params);
   ASSERT_EQ(x.size(), params.size());
   for (std::size_t i = 0; i < params.size(); ++i)
-    ASSERT_EQ(x[i], s.evaluate(params[i].x, params[i].y, params[i].z)) << i;
-  EXPECT_TRUE(bsolid::evaluate_points(s, {}).empty());
+    ASSERT_EQ(x[i], s.evaluate(params[i].u, params[i].v, params[i].w)) << i;
+  EXPECT_TRUE(bsolid::evaluate_points(s, std::span<const MaterialCoords>()).empty());
+}
+
+TEST(Solid, MaterialCoords) {
+  MaterialCoords m(0.25, 0.5, 0.75);
+  EXPECT_EQ(m[0], 0.25);
+  EXPECT_EQ(m[1], 0.5);
+  EXPECT_EQ(m[2], 0.75);
+  m[1] = 0.125;
+  EXPECT_EQ(m.v, 0.125);
+  EXPECT_EQ(MaterialCoords(m.as_vec()), m);
+  EXPECT_EQ(m.as_vec(), glm::dvec3(0.25, 0.125, 0.75));
+  EXPECT_FALSE(m == MaterialCoords());
+  EXPECT_EQ(MaterialCoords(), MaterialCoords(0, 0, 0));
+  // An array of them is n x 3 doubles, as the point kernels and the Python bindings read it.
+  const std::vector<MaterialCoords> a{{1, 2, 3}, {4, 5, 6}};
+  const double* d = reinterpret_cast<const double*>(a.data());
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(d[i], i + 1.0);
+  // No implicit conversion either way.
+  static_assert(!std::is_convertible_v<glm::dvec3, MaterialCoords>);
+  static_assert(!std::is_convertible_v<MaterialCoords, glm::dvec3>);
+  static_assert(std::is_constructible_v<MaterialCoords, glm::dvec3>);
+}
+
+TEST(Solid, EvaluatePointsDeprecatedPointOverload) {
+  // The former overload (material coordinates in Points) still gives the same values.
+  std::mt19937_64 rng(62);
+  const BSplineSolid s = make_solid(solid_family()[0], rng);
+  std::uniform_real_distribution<double> U(-0.25, 1.25);
+  std::vector<Point> old(5000);
+  std::vector<MaterialCoords> params;
+  for (auto& q : old) {
+    q = Point(U(rng), U(rng), U(rng));
+    params.emplace_back(q);
+  }
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  const std::vector<Point> a = bsolid::evaluate_points(s, old);
+#pragma GCC diagnostic pop
+  EXPECT_EQ(a, bsolid::evaluate_points(s, params));
 }
 
 // The point kernels to test: the baseline, and the AVX2 ones when this CPU runs them.
@@ -370,19 +412,19 @@ TEST(Solid, EvaluatePointsKernelsMatchNaiveSum) {
           }
           const BSplineSolid s = make_solid(dirs, rng);
           SCOPED_TRACE(describe(s));
-          std::vector<Point> params;
+          std::vector<MaterialCoords> params;
           for (int i = 0; i < 40; ++i) params.emplace_back(U(rng), U(rng), U(rng));
           for (int d = 0; d < 3; ++d) {
             // Every knot of the domain (and 0 and 1, its ends), the other coordinates random.
             const KnotVector& kv = s.knots(d);
             for (int i = kv.degree; i <= kv.size(); ++i) {
-              Point q(U(rng), U(rng), U(rng));
+              MaterialCoords q(U(rng), U(rng), U(rng));
               q[d] = kv.knots[i];
               params.push_back(q);
             }
             // Outside the domain: wrapped when closed, clamped when open.
             for (double u : outside) {
-              Point q(U(rng), U(rng), U(rng));
+              MaterialCoords q(U(rng), U(rng), U(rng));
               q[d] = u;
               params.push_back(q);
             }
@@ -396,11 +438,11 @@ TEST(Solid, EvaluatePointsKernelsMatchNaiveSum) {
             const std::vector<Point> x = bsolid::evaluate_points(s, params, kernel);
             ASSERT_EQ(x.size(), params.size());
             for (std::size_t i = 0; i < params.size(); ++i) {
-              const Point& q = params[i];
-              const std::string at = "at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
-                                     ", " + std::to_string(q.z) + ")";
-              ASSERT_EQ(x[i], s.evaluate(q.x, q.y, q.z)) << at;
-              expect_near(x[i], naive_eval(s, q.x, q.y, q.z), tol, at);
+              const MaterialCoords& q = params[i];
+              const std::string at = "at (" + std::to_string(q.u) + ", " + std::to_string(q.v) +
+                                     ", " + std::to_string(q.w) + ")";
+              ASSERT_EQ(x[i], s.evaluate(q.u, q.v, q.w)) << at;
+              expect_near(x[i], naive_eval(s, q.u, q.v, q.w), tol, at);
             }
           }
         }
@@ -421,14 +463,14 @@ TEST(Solid, EvaluatePointsLargeLatticeMatchesEvaluate) {
     const BSplineSolid s = make_solid(dirs, rng);
     SCOPED_TRACE(describe(s));
     std::uniform_real_distribution<double> U(-0.25, 1.25);
-    std::vector<Point> params(30001);
-    for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
+    std::vector<MaterialCoords> params(30001);
+    for (auto& q : params) q = MaterialCoords(U(rng), U(rng), U(rng));
     for (int d = 0; d < 3; ++d) {
       const KnotVector& kv = s.knots(d);
       for (int i = kv.degree; i <= kv.size(); ++i)
         for (double shift : {0.0, -1.0, 2.0}) {
           if (shift != 0 && !kv.periodic) continue;
-          Point q(U(rng), U(rng), U(rng));
+          MaterialCoords q(U(rng), U(rng), U(rng));
           q[d] = kv.knots[i] + shift;
           params.push_back(q);
         }
@@ -439,7 +481,7 @@ TEST(Solid, EvaluatePointsLargeLatticeMatchesEvaluate) {
       const std::vector<Point> x = bsolid::evaluate_points(s, params, kernel);
       ASSERT_EQ(x.size(), params.size());
       for (std::size_t i = 0; i < params.size(); ++i)
-        ASSERT_EQ(x[i], s.evaluate(params[i].x, params[i].y, params[i].z)) << i;
+        ASSERT_EQ(x[i], s.evaluate(params[i].u, params[i].v, params[i].w)) << i;
     }
   }
 }
@@ -463,12 +505,12 @@ TEST(Solid, EvaluatePointsAvx2MatchesBaseline) {
                         ((combo + d) % 4) != 0};
         const BSplineSolid s = make_solid(dirs, rng);
         SCOPED_TRACE(describe(s));
-        std::vector<Point> params(200 + combo % 4);
-        for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
+        std::vector<MaterialCoords> params(200 + combo % 4);
+        for (auto& q : params) q = MaterialCoords(U(rng), U(rng), U(rng));
         for (int c = 0; c < 8; ++c) params.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
         for (int d = 0; d < 3; ++d)  // every knot, where the span lookup corrects its guess
           for (int i = s.degree(d); i <= s.stored_count(d); ++i) {
-            Point q(U(rng), U(rng), U(rng));
+            MaterialCoords q(U(rng), U(rng), U(rng));
             q[d] = s.knots(d).knots[i];
             params.push_back(q);
           }

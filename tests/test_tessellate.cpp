@@ -137,7 +137,7 @@ TEST(TessellateVolume, CountsForOpenAndClosedDirections) {
       for (std::size_t n : c) EXPECT_LT(n, m.points.size());
   }
   // The seam is not repeated: no sample at v = 1, and the last cell around closes onto v = 0.
-  for (const auto& uvw : closed.material) EXPECT_LT(uvw.y, 1.0);
+  for (const auto& uvw : closed.material) EXPECT_LT(uvw.v, 1.0);
   const auto& wrap = closed.cells[(0 * 8 + 7) * 2 + 0];  // cell (0, 7, 0); 2 cells in u, u fastest
   EXPECT_EQ(wrap[0], closed.index(0, 7, 0));
   EXPECT_EQ(wrap[3], closed.index(0, 0, 0));
@@ -149,9 +149,9 @@ TEST(TessellateVolume, SamplesMatchDirectEvaluation) {
     // Sum factorisation and direct de Boor differ only in rounding order: 1e-12 model sizes.
     const double tol = 1e-12 * s.model_size();
     for (std::size_t n = 0; n < m.points.size(); ++n) {
-      const Point& uvw = m.material[n];
-      const auto D = s.derivatives(uvw.x, uvw.y, uvw.z);
-      EXPECT_LE(glm::length(m.points[n] - s.evaluate(uvw.x, uvw.y, uvw.z)), tol);
+      const bsolid::MaterialCoords& uvw = m.material[n];
+      const auto D = s.derivatives(uvw.u, uvw.v, uvw.w);
+      EXPECT_LE(glm::length(m.points[n] - s.evaluate(uvw.u, uvw.v, uvw.w)), tol);
       // det J is a triple product of derivatives: relative to |x_u| |x_v| |x_w| it keeps ~1e-13.
       const double scale = glm::length(D.xu) * glm::length(D.xv) * glm::length(D.xw);
       EXPECT_LE(std::abs(m.jacobian[n] - D.jacobian()), 1e-12 * scale);
@@ -251,9 +251,9 @@ TEST(TessellateSurface, MaterialCoordinatesLieOnTheirFace) {
   const double tol = 1e-12 * s.model_size();  // as SamplesMatchDirectEvaluation
   for (const auto& f : sp.faces)
     for (std::size_t n = f.first_point; n < f.first_point + f.point_count; ++n) {
-      const Point& uvw = sp.material[n];
+      const bsolid::MaterialCoords& uvw = sp.material[n];
       EXPECT_EQ(uvw[f.direction], f.upper ? 1.0 : 0.0);  // exact: the domain end itself
-      EXPECT_LE(glm::length(sp.points[n] - s.evaluate(uvw.x, uvw.y, uvw.z)), tol);
+      EXPECT_LE(glm::length(sp.points[n] - s.evaluate(uvw.u, uvw.v, uvw.w)), tol);
     }
 }
 
@@ -283,7 +283,7 @@ TEST(TessellateSurface, NormalsAreUnitAndOutward) {
   const auto& cap = sp.faces[4];
   int centre = 0;
   for (std::size_t n = cap.first_point; n < cap.first_point + cap.point_count; ++n) {
-    if (sp.material[n].x != 0.0) continue;
+    if (sp.material[n].u != 0.0) continue;
     ++centre;
     EXPECT_LE(glm::length(sp.normals[n] - Vector(0, 0, -1)), 1e-12);
   }

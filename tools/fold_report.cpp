@@ -20,7 +20,7 @@ nlohmann::json fold_json(const FoldCertificate& c, std::size_t max_boxes) {
   j["detJ_certified_max"] = c.upper;
   j["detJ_min"] = c.min_value;
   j["detJ_max"] = c.max_value;
-  j["detJ_argmin"] = {c.argmin.x, c.argmin.y, c.argmin.z};
+  j["detJ_argmin"] = {c.argmin.u, c.argmin.v, c.argmin.w};
   j["sign"] = to_string(c.sign);
   j["fold_free"] = c.fold_free();
   j["folded"] = !c.fold_free();
@@ -37,7 +37,7 @@ nlohmann::json fold_json(const FoldCertificate& c, std::size_t max_boxes) {
     nlohmann::json fold;
     fold["folded_volume_fraction"] = c.folded_volume_fraction;
     const FoldBox& w = c.folds.front();
-    fold["worst_point"] = {w.point.x, w.point.y, w.point.z};
+    fold["worst_point"] = {w.point.u, w.point.v, w.point.w};
     fold["worst_detJ"] = w.det_j;
     fold["box_count"] = c.folds.size();
     fold["boxes"] = nlohmann::json::array();
@@ -47,7 +47,7 @@ nlohmann::json fold_json(const FoldCertificate& c, std::size_t max_boxes) {
                                {"u", {b.range[0][0], b.range[0][1]}},
                                {"v", {b.range[1][0], b.range[1][1]}},
                                {"w", {b.range[2][0], b.range[2][1]}},
-                               {"point", {b.point.x, b.point.y, b.point.z}},
+                               {"point", {b.point.u, b.point.v, b.point.w}},
                                {"detJ", b.det_j},
                                {"volume", b.volume}});
     }

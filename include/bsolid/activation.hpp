@@ -42,6 +42,8 @@ class ScalarField {
   }
 
   double operator()(double u, double v, double w) const { return field_.evaluate(u, v, w).x; }
+  double operator()(const MaterialCoords& m) const { return (*this)(m.u, m.v, m.w); }
+  /// (u, v, w) held in a Point: kept while contraction/fibres.hpp holds its link midpoints so.
   double operator()(const Point& m) const { return (*this)(m.x, m.y, m.z); }
   double value(std::size_t n) const { return field_.control_points()[n].x; }
   std::size_t size() const { return field_.control_points().size(); }
@@ -59,8 +61,8 @@ inline ScalarField uniform_field(const BSplineSolid& solid, double level) {
 /// `level` at the control points whose Greville abscissae lie in the material box [lo, hi], 0
 /// elsewhere: a regional activation (the field falls off over about one knot span at the box's
 /// edges).
-inline ScalarField box_field(const BSplineSolid& solid, const Point& lo, const Point& hi,
-                             double level = 1) {
+inline ScalarField box_field(const BSplineSolid& solid, const MaterialCoords& lo,
+                             const MaterialCoords& hi, double level = 1) {
   std::array<std::vector<double>, 3> g;
   for (int d = 0; d < 3; ++d) g[d] = greville_abscissae(solid, d);
   std::vector<double> a(solid.control_points().size(), 0.0);

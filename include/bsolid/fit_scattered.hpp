@@ -41,7 +41,7 @@ inline std::vector<Point> expand_wrapped(const std::vector<Point>& q, const std:
 /// Eq. 2 for arbitrary material coordinates: assembles the sparse B (rows: samples; columns:
 /// distinct control points) and solves it by SparseLU when square, by sparse QR in the
 /// least-squares sense when there are more samples than control points.
-inline BSplineSolid fit_scattered(const FitSpec& spec, std::span<const Point> params,
+inline BSplineSolid fit_scattered(const FitSpec& spec, std::span<const MaterialCoords> params,
                                   std::span<const Point> points) {
   std::array<KnotVector, 3> kv{fit_knots(spec, 0), fit_knots(spec, 1), fit_knots(spec, 2)};
   const int mu = kv[0].distinct(), mv = kv[1].distinct(), mw = kv[2].distinct();
@@ -60,7 +60,7 @@ inline BSplineSolid fit_scattered(const FitSpec& spec, std::span<const Point> pa
   for (Eigen::Index r = 0; r < rows; ++r) {
     double N[3][kMaxDegree + 1];
     int first[3];
-    const double uvw[3] = {params[r].x, params[r].y, params[r].z};
+    const double uvw[3] = {params[r].u, params[r].v, params[r].w};
     for (int d = 0; d < 3; ++d) {
       const std::span<const double> t(kv[d].knots);
       // Into the domain as BSplineSolid::to_domain does: a closed direction wraps (clamping

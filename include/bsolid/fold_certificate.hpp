@@ -80,9 +80,9 @@ struct FoldBox {
   /// box where the opposite sign is proven over the whole sub-box (the knot-span box when only
   /// points were proven).
   std::array<std::array<double, 2>, 3> range{};
-  Point point{0.0};   ///< (u, v, w) of the most folded value found in the box
-  double det_j = 0;   ///< det J there (exact value at that point, to rounding)
-  double volume = 0;  ///< integral of |det J| where det J has the opposite sign, model units^3
+  MaterialCoords point;  ///< (u, v, w) of the most folded value found in the box
+  double det_j = 0;      ///< det J there (exact value at that point, to rounding)
+  double volume = 0;     ///< integral of |det J| where det J has the opposite sign, model units^3
 };
 
 struct FoldCertificate {
@@ -92,8 +92,8 @@ struct FoldCertificate {
   /// Values of det J attained (at corners of the boxes examined): lower <= min_value and
   /// max_value <= upper; with the gap they say how tight the bounds are.
   double min_value = 0, max_value = 0;
-  Point argmin{0.0}, argmax{0.0};  ///< their material coordinates
-  double volume = 0;               ///< signed integral of det J, model units^3 (exact to rounding)
+  MaterialCoords argmin, argmax;  ///< their material coordinates
+  double volume = 0;              ///< signed integral of det J, model units^3 (exact to rounding)
   /// Folded fraction: integral of |det J| where det J has the sign opposite to the orientation,
   /// over the integral of |det J|. 0 for a fold-free solid.
   double folded_volume_fraction = 0;
@@ -719,7 +719,7 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
   const auto material = [&](std::size_t index, const std::array<double, 3>& t) {
     const int box[3] = {int(index % cert.spans[0]), int(index / cert.spans[0] % cert.spans[1]),
                         int(index / cert.spans[0] / cert.spans[1])};
-    Point x;
+    MaterialCoords x;
     for (int d = 0; d < 3; ++d) {
       const double a = b.breaks[d][box[d]], c = b.breaks[d][box[d] + 1];
       x[d] = a + t[d] * (c - a);
@@ -772,8 +772,8 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
       const auto& lo = left_handed ? r.pos_lo : r.neg_lo;
       const auto& hi = left_handed ? r.pos_hi : r.neg_hi;
       const bool have = lo[0] <= hi[0];
-      const Point a = material(i, have ? lo : std::array<double, 3>{0, 0, 0});
-      const Point c = material(i, have ? hi : std::array<double, 3>{1, 1, 1});
+      const MaterialCoords a = material(i, have ? lo : std::array<double, 3>{0, 0, 0});
+      const MaterialCoords c = material(i, have ? hi : std::array<double, 3>{1, 1, 1});
       for (int d = 0; d < 3; ++d) fb.range[d] = {a[d], c[d]};
       fb.point = material(i, left_handed ? r.argmax : r.argmin);
       fb.det_j = (left_handed ? r.max_value : r.min_value) * s;
@@ -814,7 +814,7 @@ inline std::string describe(const FoldCertificate& c, const std::string& units =
       const FoldBox& w = c.folds.front();
       s += ": WARNING: FOLDED (proven) in " + std::to_string(c.folds.size()) + " knot-span box" +
            (c.folds.size() == 1 ? "" : "es") + "; worst det J " + num(w.det_j) +
-           " at (u, v, w) = (" + num(w.point.x) + ", " + num(w.point.y) + ", " + num(w.point.z) +
+           " at (u, v, w) = (" + num(w.point.u) + ", " + num(w.point.v) + ", " + num(w.point.w) +
            "); folded volume " + num(100 * c.folded_volume_fraction) + "%";
       break;
     }

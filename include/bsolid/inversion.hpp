@@ -36,10 +36,10 @@ struct InversionOptions {
 
 /// The result of inverting one spatial point.
 struct MaterialPoint {
-  Point material{0.0};  ///< (u, v, w) in the solid's domain (parameter units)
-  double residual = 0;  ///< |x(material) - target|, model units
-  bool inside = false;  ///< residual <= the tolerance
-  int iterations = 0;   ///< Gauss-Newton steps of the winning start
+  MaterialCoords material;  ///< (u, v, w) in the solid's domain (parameter units)
+  double residual = 0;      ///< |x(material) - target|, model units
+  bool inside = false;      ///< residual <= the tolerance
+  int iterations = 0;       ///< Gauss-Newton steps of the winning start
 };
 
 /// The coarse grid of samples that seeds the iteration, built once per solid.
@@ -62,7 +62,7 @@ class InversionGrid {
   }
 
   /// The material coordinates of the `k` samples nearest to p, nearest first.
-  std::vector<Point> nearest(const Point& p, int k) const {
+  std::vector<MaterialCoords> nearest(const Point& p, int k) const {
     const std::size_t kk = static_cast<std::size_t>(std::max(k, 1));
     std::vector<std::pair<double, std::size_t>> best;  // (distance^2, sample), sorted, size <= kk
     for (std::size_t n = 0; n < x_.size(); ++n) {
@@ -78,11 +78,11 @@ class InversionGrid {
       best.insert(it, {d2, n});
       if (best.size() > kk) best.pop_back();
     }
-    std::vector<Point> out;
+    std::vector<MaterialCoords> out;
     const std::size_t nu = params_[0].size(), nv = params_[1].size();
     for (const auto& [d2, n] : best)
       out.push_back(
-          Point(params_[0][n % nu], params_[1][(n / nu) % nv], params_[2][n / (nu * nv)]));
+          MaterialCoords(params_[0][n % nu], params_[1][(n / nu) % nv], params_[2][n / (nu * nv)]));
     return out;
   }
 
@@ -100,14 +100,15 @@ inline double inversion_tolerance(const BSplineSolid& solid, const InversionOpti
 }
 
 /// Refines one start by bounded Gauss-Newton with Levenberg damping (see the file comment).
-inline MaterialPoint refine_material_point(const BSplineSolid& solid, const Point& target, Point u,
-                                           int max_iterations) {
+inline MaterialPoint refine_material_point(const BSplineSolid& solid, const Point& target,
+                                           const MaterialCoords& start, int max_iterations) {
   const double size = std::max(solid.model_size(), std::numeric_limits<double>::min());
+  glm::dvec3 u = start.as_vec();  // (u, v, w) as a vector: the steps are vector arithmetic
   for (int d = 0; d < 3; ++d) u[d] = solid.to_domain(d, u[d]);
   SolidDerivatives D = solid.derivatives(u.x, u.y, u.z);
   double r2 = glm::dot(D.x - target, D.x - target);
   double lambda = 1e-12;  // relative to the largest diagonal of J^T J
-  MaterialPoint out{u, std::sqrt(r2), false, 0};
+  MaterialPoint out{MaterialCoords(u), std::sqrt(r2), false, 0};
   for (int it = 0; it < max_iterations; ++it) {
     out.iterations = it + 1;
     if (std::sqrt(r2) <= 1e-15 * size) break;
@@ -141,7 +142,7 @@ inline MaterialPoint refine_material_point(const BSplineSolid& solid, const Poin
         continue;
       }
       const Vector step = glm::inverse(A) * b;
-      Point trial = u + step;
+      glm::dvec3 trial = u + step;
       for (int d = 0; d < 3; ++d) trial[d] = solid.to_domain(d, trial[d]);
       const SolidDerivatives T = solid.derivatives(trial.x, trial.y, trial.z);
       const double t2 = glm::dot(T.x - target, T.x - target);
@@ -161,7 +162,7 @@ inline MaterialPoint refine_material_point(const BSplineSolid& solid, const Poin
     }
     if (!improved) break;
   }
-  out.material = u;
+  out.material = MaterialCoords(u);
   out.residual = std::sqrt(r2);
   return out;
 }
@@ -170,11 +171,12 @@ inline MaterialPoint refine_material_point(const BSplineSolid& solid, const Poin
 /// next 3 `starts`; then, for the nearest `starts` samples, the same u and w a quarter of the way
 /// into the domain's first span in u, at 8 values of v: a point near a collapsed axis (u = 0 of
 /// a contour solid, where x_v = 0 and no step can turn v) is reached from the side it lies on.
-inline std::vector<Point> inversion_starts(const BSplineSolid& solid, const InversionGrid& grid,
-                                           const Point& x, int starts, int round) {
+inline std::vector<MaterialCoords> inversion_starts(const BSplineSolid& solid,
+                                                    const InversionGrid& grid, const Point& x,
+                                                    int starts, int round) {
   if (round == 0) return grid.nearest(x, starts);
   if (round == 1) {
-    std::vector<Point> s = grid.nearest(x, 4 * starts);
+    std::vector<MaterialCoords> s = grid.nearest(x, 4 * starts);
     s.erase(s.begin(),
             s.begin() + std::min<std::ptrdiff_t>(starts, static_cast<std::ptrdiff_t>(s.size())));
     return s;
@@ -187,11 +189,11 @@ inline std::vector<Point> inversion_starts(const BSplineSolid& solid, const Inve
       first = ku.knots[i + 1];
       break;
     }
-  std::vector<Point> s;
-  for (const Point& p : grid.nearest(x, starts))
+  std::vector<MaterialCoords> s;
+  for (const MaterialCoords& p : grid.nearest(x, starts))
     for (int j = 0; j < 8; ++j) {
-      const double u = p.x <= ku.lower() ? ku.lower() + 0.25 * (first - ku.lower()) : p.x;
-      s.push_back(Point(u, kv.lower() + kv.period() * j / 8, p.z));
+      const double u = p.u <= ku.lower() ? ku.lower() + 0.25 * (first - ku.lower()) : p.u;
+      s.push_back(MaterialCoords(u, kv.lower() + kv.period() * j / 8, p.w));
     }
   return s;
 }
@@ -206,7 +208,7 @@ MaterialPoint invert_point_using(const BSplineSolid& solid, const InversionGrid&
   best.residual = INFINITY;
   const double tol = inversion_tolerance(solid, options);
   for (int round = 0; round < 3 && !(best.residual <= tol); ++round)
-    for (const Point& start : inversion_starts(solid, grid, x, options.starts, round)) {
+    for (const MaterialCoords& start : inversion_starts(solid, grid, x, options.starts, round)) {
       const MaterialPoint m = refine(start);
       if (m.residual < best.residual) best = m;
       if (best.residual <= 1e-15 * solid.model_size()) break;
@@ -219,7 +221,7 @@ MaterialPoint invert_point_using(const BSplineSolid& solid, const InversionGrid&
 /// not found inside, from more: inversion_starts).
 inline MaterialPoint invert_point(const BSplineSolid& solid, const InversionGrid& grid,
                                   const Point& x, const InversionOptions& options = {}) {
-  return invert_point_using(solid, grid, x, options, [&](const Point& start) {
+  return invert_point_using(solid, grid, x, options, [&](const MaterialCoords& start) {
     return refine_material_point(solid, x, start, options.max_iterations);
   });
 }

@@ -116,7 +116,7 @@ inline double volume(const BSplineSolid& solid) {
 
 struct JacobianRange {
   double min = 0, max = 0;
-  Point argmin{0.0};  ///< material coordinates (u, v, w) of the smallest value
+  MaterialCoords argmin;  ///< material coordinates (u, v, w) of the smallest value
 };
 
 /// Smallest and largest det J at the centres of a grid of `per_span` cells per knot span in every
@@ -133,13 +133,13 @@ inline JacobianRange jacobian_range(const BSplineSolid& solid, int per_span = 4)
       for (int i = 0; i < per_span; ++i) t[d].push_back(a + (b - a) * (i + 0.5) / per_span);
     }
   }
-  JacobianRange r{INFINITY, -INFINITY, Point(0.0)};
+  JacobianRange r{INFINITY, -INFINITY, MaterialCoords()};
   detail::for_grid_slabs(solid, t[0], t[1], t[2], [&](const GridSamples& g, std::size_t k0) {
     for (std::size_t k = 0; k < g.params[2].size(); ++k)
       for (std::size_t j = 0; j < t[1].size(); ++j)
         for (std::size_t i = 0; i < t[0].size(); ++i) {
           const double J = g.jacobian(g.index(i, j, k));
-          if (J < r.min) r.min = J, r.argmin = Point(t[0][i], t[1][j], t[2][k0 + k]);
+          if (J < r.min) r.min = J, r.argmin = MaterialCoords(t[0][i], t[1][j], t[2][k0 + k]);
           r.max = std::max(r.max, J);
         }
   });

@@ -22,11 +22,11 @@ namespace bsolid {
 
 /// Material coordinates of embedded points in an enveloping solid.
 struct Embedding {
-  std::vector<Point> material;       ///< (u, v, w) per point, in the envelope's domain
-  std::vector<double> residual;      ///< |x(material) - point| per point, model units
-  std::vector<std::size_t> outside;  ///< indices of the points farther than `tolerance` from it
-  double max_residual = 0;           ///< model units
-  double tolerance = 0;              ///< model units
+  std::vector<MaterialCoords> material;  ///< (u, v, w) per point, in the envelope's domain
+  std::vector<double> residual;          ///< |x(material) - point| per point, model units
+  std::vector<std::size_t> outside;      ///< indices of the points farther than `tolerance` from it
+  double max_residual = 0;               ///< model units
+  double tolerance = 0;                  ///< model units
 };
 
 /// Inverts every point in `outer` (inversion.hpp). A point outside keeps the material coordinates
@@ -49,13 +49,14 @@ inline Embedding embed_points(const BSplineSolid& outer, std::span<const Point> 
 
 /// The embedded points in the (changed) envelope: x'(material_i).
 inline std::vector<Point> deform_points(const BSplineSolid& outer,
-                                        std::span<const Point> material) {
+                                        std::span<const MaterialCoords> material) {
   return evaluate_points(outer, material);
 }
 
 /// An embedded solid in the (changed) envelope: `inner`'s knots, control points at x'(material_i)
 /// (`material` holds one entry per stored control point of `inner`, wrapped copies included).
-inline BSplineSolid deform_solid(const BSplineSolid& inner, std::span<const Point> material,
+inline BSplineSolid deform_solid(const BSplineSolid& inner,
+                                 std::span<const MaterialCoords> material,
                                  const BSplineSolid& outer) {
   return BSplineSolid(inner.knot_vectors(), evaluate_points(outer, material));
 }

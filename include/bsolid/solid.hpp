@@ -228,8 +228,20 @@ inline bool points_avx2_available();
 /// x at many material points (params[i] = (u, v, w)), in parallel; the same values as evaluate(),
 /// whichever `kernel_choice`. Points are summed in blocks grouped by coarse (w, v) cells, so that
 /// each cell's control points stay in cache (detail/solid_kernels.ipp).
-inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<const Point> params,
+inline std::vector<Point> evaluate_points(const BSplineSolid& solid,
+                                          std::span<const MaterialCoords> params,
                                           PointsKernel kernel_choice = PointsKernel::automatic);
+
+/// The former signature, material coordinates held in Points: copies them into MaterialCoords.
+[[deprecated(
+    "pass the material coordinates as MaterialCoords (types.hpp)")]] inline std::vector<Point>
+evaluate_points(const BSplineSolid& solid, std::span<const Point> params,
+                PointsKernel kernel_choice = PointsKernel::automatic) {
+  std::vector<MaterialCoords> m;
+  m.reserve(params.size());
+  for (const Point& p : params) m.emplace_back(p);
+  return evaluate_points(solid, std::span<const MaterialCoords>(m), kernel_choice);
+}
 
 /// Samples of a solid on a tensor grid of parameters, u fastest. Derivatives are filled only when
 /// asked for.

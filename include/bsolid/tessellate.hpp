@@ -53,7 +53,7 @@ struct VolumeTessellation {
   /// x at sample (i, j, k), stored at index(i, j, k) (u fastest); model units.
   std::vector<Point> points;
   /// (u, v, w) of each point; parameter units (dimensionless for the [0, 1] domains bsolid makes).
-  std::vector<Point> material;
+  std::vector<MaterialCoords> material;
   /// dx/dw / |dx/dw|: the muscle's fibre direction, dimensionless unit vectors; the zero vector
   /// where |dx/dw| is below 1e-12 model sizes per unit of w (no direction to speak of).
   std::vector<Vector> fibre;
@@ -96,9 +96,9 @@ struct BoundaryFace {
 /// stay sharp at those edges. Along a collapsed edge (the centre of an end cap) the coincident
 /// samples stay separate vertices, since their material coordinates differ, and share one normal.
 struct SurfaceTessellation {
-  std::vector<Point> points;    ///< model units
-  std::vector<Vector> normals;  ///< outward unit normals, one per point (dimensionless)
-  std::vector<Point> material;  ///< (u, v, w) of each point, parameter units
+  std::vector<Point> points;             ///< model units
+  std::vector<Vector> normals;           ///< outward unit normals, one per point (dimensionless)
+  std::vector<MaterialCoords> material;  ///< (u, v, w) of each point, parameter units
   /// Point indices, counter-clockwise seen from outside (right-hand normal points out). Triangles
   /// of zero area (where a face edge collapses, such as the centre of an end cap) are left out,
   /// and so are the vertices that only they used.
@@ -129,7 +129,7 @@ inline VolumeTessellation tessellate_volume(const BSplineSolid& solid,
     for (std::size_t j = 0; j < Nv; ++j)
       for (std::size_t i = 0; i < Nu; ++i) {
         const std::size_t n = m.index(i, j, k);
-        m.material[n] = Point(m.parameters[0][i], m.parameters[1][j], m.parameters[2][k]);
+        m.material[n] = MaterialCoords(m.parameters[0][i], m.parameters[1][j], m.parameters[2][k]);
         const double len = glm::length(g.xw[n]);
         m.fibre[n] = len > tiny_w ? g.xw[n] / len : Vector(0.0);
         m.jacobian[n] = glm::dot(g.xu[n], glm::cross(g.xv[n], g.xw[n]));
@@ -295,7 +295,7 @@ inline SurfaceTessellation tessellate_surface(const BSplineSolid& solid,
         renumber[v] = out.points.size();
         out.points.push_back(x[v]);
         out.normals.push_back(len > 0 ? n / len : Vector(0.0));
-        Point uvw(0.0);
+        MaterialCoords uvw;
         uvw[d] = p[d][0], uvw[a] = t[a][ia], uvw[b] = t[b][ib];
         out.material.push_back(uvw);
       }
@@ -320,8 +320,8 @@ inline SurfaceTessellation with_texture_coordinates(const BSplineSolid& solid,
   const KnotVector &kv = solid.knots(1), &kw = solid.knots(2);
   s.texture.resize(s.points.size());
   for (std::size_t n = 0; n < s.points.size(); ++n)
-    s.texture[n] = {std::clamp((s.material[n].y - kv.lower()) / kv.period(), 0.0, 1.0),
-                    std::clamp((s.material[n].z - kw.lower()) / kw.period(), 0.0, 1.0)};
+    s.texture[n] = {std::clamp((s.material[n].v - kv.lower()) / kv.period(), 0.0, 1.0),
+                    std::clamp((s.material[n].w - kw.lower()) / kw.period(), 0.0, 1.0)};
   if (!solid.closed(1)) return s;
   std::vector<std::size_t> copy_of(s.points.size(), SIZE_MAX);  // the s = 1 copy of a point
   std::vector<std::array<std::size_t, 3>>& tris = s.triangles;

@@ -83,8 +83,18 @@ std::span<const Point> as_points(const InPoints& a) {
   return {reinterpret_cast<const Point*>(a.data()), a.shape(0)};
 }
 
+// An (n, 3) array of (u, v, w) viewed as material coordinates, no copy (MaterialCoords is three
+// contiguous doubles: types.hpp's static_asserts).
+std::span<const MaterialCoords> as_material(const InPoints& a) {
+  return {reinterpret_cast<const MaterialCoords*>(a.data()), a.shape(0)};
+}
+
 nb::tuple vec3(const Vector& x) {
   return nb::make_tuple(x.x, x.y, x.z);
+}
+
+nb::tuple vec3(const MaterialCoords& m) {
+  return nb::make_tuple(m.u, m.v, m.w);
 }
 
 Array mat3(const glm::dmat3& m) {
@@ -436,7 +446,7 @@ default).)")
       .def(
           "evaluate",
           [](const Solid& s, InPoints uvw) {
-            const auto p = as_points(uvw);
+            const auto p = as_material(uvw);
             std::vector<Point> x;
             {
               nb::gil_scoped_release release;
@@ -473,7 +483,7 @@ default).)")
       .def(
           "derivatives",
           [](const Solid& s, InPoints uvw) {
-            const auto p = as_points(uvw);
+            const auto p = as_material(uvw);
             const std::size_t n = p.size();
             std::vector<Point> x(n), xu(n), xv(n), xw(n);
             {
@@ -481,7 +491,7 @@ default).)")
               detail::parallel_for(
                   std::ptrdiff_t(n), 1024, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
                     for (std::ptrdiff_t i = b; i < e; ++i) {
-                      const SolidDerivatives d = s.solid.derivatives(p[i].x, p[i].y, p[i].z);
+                      const SolidDerivatives d = s.solid.derivatives(p[i].u, p[i].v, p[i].w);
                       x[i] = d.x, xu[i] = d.xu, xv[i] = d.xv, xw[i] = d.xw;
                     }
                   });
@@ -499,14 +509,14 @@ default).)")
       .def(
           "jacobian_determinant",
           [](const Solid& s, InPoints uvw) {
-            const auto p = as_points(uvw);
+            const auto p = as_material(uvw);
             std::vector<double> J(p.size());
             {
               nb::gil_scoped_release release;
               detail::parallel_for(std::ptrdiff_t(p.size()), 1024,
                                    [&](std::ptrdiff_t b, std::ptrdiff_t e) {
                                      for (std::ptrdiff_t i = b; i < e; ++i)
-                                       J[i] = s.solid.jacobian_determinant(p[i].x, p[i].y, p[i].z);
+                                       J[i] = s.solid.jacobian_determinant(p[i].u, p[i].v, p[i].w);
                                    });
             }
             return scalars_array(std::move(J));

@@ -34,7 +34,8 @@ namespace {
 // is 0 by construction; evaluating it gives rounding noise of either sign instead (-2.2e-10
 // against 1.8e6 on the contour soleus), which would show as a fold. The .vtu output zeroes the
 // same points (vtk_output.cpp's mark_folds).
-bool on_collapsed_face(const BSplineSolid& solid, const SurfaceTessellation& s, const Point& m) {
+bool on_collapsed_face(const BSplineSolid& solid, const SurfaceTessellation& s,
+                       const MaterialCoords& m) {
   for (const BoundaryFace& f : s.faces) {
     if (f.status != FaceStatus::Collapsed) continue;
     const KnotVector& kv = solid.knots(f.direction);
@@ -48,7 +49,8 @@ vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   vtkNew<vtkCellArray> tris;
-  std::vector<Vector> normals, material;
+  std::vector<Vector> normals;
+  std::vector<MaterialCoords> material;
   vtkNew<vtkDoubleArray> jac;
   jac->SetName("JacobianDeterminant");
   vtkNew<vtkIntArray> region;
@@ -63,9 +65,9 @@ vtkSmartPointer<vtkPolyData> solid_surface(const io::Regions& regions) {
     const vtkIdType offset = points->GetNumberOfPoints();
     for (std::size_t n = 0; n < s.points.size(); ++n) {
       points->InsertNextPoint(s.points[n].x, s.points[n].y, s.points[n].z);
-      const Point& m = s.material[n];
+      const MaterialCoords& m = s.material[n];
       jac->InsertNextValue(
-          on_collapsed_face(solid, s, m) ? 0.0 : solid.jacobian_determinant(m.x, m.y, m.z));
+          on_collapsed_face(solid, s, m) ? 0.0 : solid.jacobian_determinant(m.u, m.v, m.w));
       tcoords->InsertNextTuple(s.texture[n].data());
     }
     normals.insert(normals.end(), s.normals.begin(), s.normals.end());

@@ -82,10 +82,10 @@ struct PointsSetup {
   int kw = 1, kv = 1;
   double sw = 0, sv = 0;  // cells per parameter unit
   int buckets() const { return kw * kv; }
-  int bucket(const Point& t) const {
-    const int gw = std::clamp(static_cast<int>((dir[2].to_domain(t.z) - dir[2].a) * sw), 0, kw - 1);
+  int bucket(const MaterialCoords& t) const {
+    const int gw = std::clamp(static_cast<int>((dir[2].to_domain(t.w) - dir[2].a) * sw), 0, kw - 1);
     if (kv == 1) return gw;
-    const int gv = std::clamp(static_cast<int>((dir[1].to_domain(t.y) - dir[1].a) * sv), 0, kv - 1);
+    const int gv = std::clamp(static_cast<int>((dir[1].to_domain(t.v) - dir[1].a) * sv), 0, kv - 1);
     return gw * kv + gv;
   }
 };
@@ -96,14 +96,15 @@ inline constexpr int kPointsBlock = 64;  // even
 // Direction d's basis of degree P for the block params[idx[0..n)], N[r][i] = value r of point i,
 // and the first control index times `stride` added to off[i].
 template <int P>
-void points_basis(const PointsDirection& d, int comp, const Point* params, const std::uint32_t* idx,
-                  int n, std::ptrdiff_t stride, double (*N)[kPointsBlock], std::ptrdiff_t* off) {
+void points_basis(const PointsDirection& d, int comp, const MaterialCoords* params,
+                  const std::uint32_t* idx, int n, std::ptrdiff_t stride, double (*N)[kPointsBlock],
+                  std::ptrdiff_t* off) {
   // Locals, so that the stores below need not reload them.
   const PointsDirection dir = d;
   const SpanFinder& f = dir.finder;
   const double* t = dir.t.data();
-  static_assert(sizeof(Point) == 3 * sizeof(double), "Point is three contiguous doubles");
-  const double* param = &params[0][comp];  // coordinate comp of point j: param[3 * j]
+  // Coordinate comp of point j: param[3 * j] (MaterialCoords is three doubles, types.hpp).
+  const double* param = reinterpret_cast<const double*>(params) + comp;
   if (!f.uniform) {
     for (int i = 0; i < n; ++i) {
       const double u = dir.to_domain(param[3 * static_cast<std::size_t>(idx[i])]);
@@ -149,8 +150,8 @@ template <int PU, int PV, int PW>
 // that each sum starts from its first term instead of 0 + it, which can only change the sign of a
 // zero), hence the same values. With SSE2 two points run side by side in the two lanes.
 template <int PU, int PV, int PW>
-void points_block_fixed(const PointsSetup& S, const Point* params, const std::uint32_t* idx, int n,
-                        int next_n, Point* out) {
+void points_block_fixed(const PointsSetup& S, const MaterialCoords* params,
+                        const std::uint32_t* idx, int n, int next_n, Point* out) {
   alignas(16) double Nu[PU + 1][kPointsBlock], Nv[PV + 1][kPointsBlock], Nw[PW + 1][kPointsBlock];
   std::ptrdiff_t off[kPointsBlock] = {};
   const std::ptrdiff_t nu = S.nu, plane = S.plane;
@@ -250,9 +251,10 @@ void points_block_fixed(const PointsSetup& S, const Point* params, const std::ui
 // the scalar version (to_domain, span guess and correction, Horner sums), hence the same values.
 // idx[0..n) is padded to a multiple of 4 (within kPointsBlock) by repeating its last entry.
 template <int P>
-BSOLID_TARGET_AVX2 void points_basis_avx2(const PointsDirection& d, int comp, const Point* params,
-                                          const std::uint32_t* idx, int n, std::ptrdiff_t stride,
-                                          double (*N)[kPointsBlock], std::ptrdiff_t* off) {
+BSOLID_TARGET_AVX2 void points_basis_avx2(const PointsDirection& d, int comp,
+                                          const MaterialCoords* params, const std::uint32_t* idx,
+                                          int n, std::ptrdiff_t stride, double (*N)[kPointsBlock],
+                                          std::ptrdiff_t* off) {
   if (!d.finder.uniform) {
     points_basis<P>(d, comp, params, idx, n, stride, N, off);
     return;
@@ -261,7 +263,7 @@ BSOLID_TARGET_AVX2 void points_basis_avx2(const PointsDirection& d, int comp, co
   const PointsDirection dir = d;
   const SpanFinder& f = dir.finder;
   const double* t = dir.t.data();
-  const double* param = &params[0][comp];
+  const double* param = reinterpret_cast<const double*>(params) + comp;
   const __m256d a = _mm256_set1_pd(dir.a), b = _mm256_set1_pd(dir.b), T = _mm256_sub_pd(b, a);
   const __m256d fa = _mm256_set1_pd(f.a), inv_h = _mm256_set1_pd(f.inv_h);
   const __m128i vp = _mm_set1_epi32(P), top = _mm_set1_epi32(f.spans - 1);
@@ -324,7 +326,7 @@ BSOLID_TARGET_AVX2 void points_basis_avx2(const PointsDirection& d, int comp, co
 // register: one load serves a whole control point, and the sums are those of
 // BSplineSolid::evaluate, term for term (lane 3 carries a neighbouring coordinate, discarded).
 template <int PU, int PV, int PW>
-BSOLID_TARGET_AVX2 void points_block_avx2(const PointsSetup& S, const Point* params,
+BSOLID_TARGET_AVX2 void points_block_avx2(const PointsSetup& S, const MaterialCoords* params,
                                           const std::uint32_t* idx, int n, int next_n, Point* out) {
   static_assert(sizeof(std::ptrdiff_t) == 8 && kPointsBlock % 4 == 0);
   alignas(32) double Nu[PU + 1][kPointsBlock], Nv[PV + 1][kPointsBlock], Nw[PW + 1][kPointsBlock];
@@ -380,15 +382,15 @@ BSOLID_TARGET_AVX2 void points_block_avx2(const PointsSetup& S, const Point* par
 #endif
 
 // Any degree and knots: BSplineSolid::basis and the sums of evaluate().
-inline void points_block_general(const PointsSetup& S, const Point* params,
+inline void points_block_general(const PointsSetup& S, const MaterialCoords* params,
                                  const std::uint32_t* idx, int n, int, Point* out) {
   BasisAt B[3 * kPointsBlock];
   const BSplineSolid& s = *S.solid;
   for (int i = 0; i < n; ++i) {
-    const Point& t = params[idx[i]];
-    s.basis(0, t.x, false, B[3 * i]);
-    s.basis(1, t.y, false, B[3 * i + 1]);
-    s.basis(2, t.z, false, B[3 * i + 2]);
+    const MaterialCoords& t = params[idx[i]];
+    s.basis(0, t.u, false, B[3 * i]);
+    s.basis(1, t.v, false, B[3 * i + 1]);
+    s.basis(2, t.w, false, B[3 * i + 2]);
   }
   const int pu = s.degree(0), pv = s.degree(1), pw = s.degree(2);
   for (int i = 0; i < n; ++i) {
@@ -408,8 +410,8 @@ inline void points_block_general(const PointsSetup& S, const Point* params,
   }
 }
 
-using PointsBlockFn = void (*)(const PointsSetup&, const Point*, const std::uint32_t*, int, int,
-                               Point*);
+using PointsBlockFn = void (*)(const PointsSetup&, const MaterialCoords*, const std::uint32_t*, int,
+                               int, Point*);
 
 // The kernel for degrees (pu, pv, pw), or null when they are not specialised (1..3 each).
 // The AVX2 versions when `avx2` (the caller checked the CPU).
@@ -438,7 +440,8 @@ inline bool points_avx2_available() {
 #endif
 }
 
-inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<const Point> params,
+inline std::vector<Point> evaluate_points(const BSplineSolid& solid,
+                                          std::span<const MaterialCoords> params,
                                           PointsKernel kernel_choice) {
   std::vector<Point> out(params.size());
   const std::ptrdiff_t N = static_cast<std::ptrdiff_t>(params.size());
@@ -494,7 +497,7 @@ inline std::vector<Point> evaluate_points(const BSplineSolid& solid, std::span<c
   constexpr std::ptrdiff_t kChunk = 65536;
   const std::ptrdiff_t chunk = std::clamp<std::ptrdiff_t>(N / 8, 4096, kChunk);
   const std::ptrdiff_t chunks = (N + chunk - 1) / chunk;
-  const Point* P = params.data();
+  const MaterialCoords* P = params.data();
   Point* X = out.data();
   detail::parallel_for(chunks, 1, [&](std::ptrdiff_t cb, std::ptrdiff_t ce) {
     std::vector<std::uint32_t> idx(static_cast<std::size_t>(std::min(chunk, N)));

@@ -37,13 +37,13 @@ std::vector<OutputFormat> output_formats();
 /// Extra point data of the .vtu volume mesh: a named scalar at (region index, material point).
 struct PointField {
   std::string name;
-  std::function<double(std::size_t region, const Point& material)> value;
+  std::function<double(std::size_t region, const MaterialCoords& material)> value;
 };
 
 /// An activation field per region (activation.hpp) as the point data "Activation".
 inline PointField activation_point_field(std::vector<ScalarField> per_region) {
   return {"Activation",
-          [f = std::move(per_region)](std::size_t r, const Point& m) { return f[r](m); }};
+          [f = std::move(per_region)](std::size_t r, const MaterialCoords& m) { return f[r](m); }};
 }
 
 struct OutputOptions {

@@ -31,8 +31,8 @@ struct SimulationInput {
 inline void apply_region(SimulationInput& in, const BSplineSolid& solid) {
   if (!in.region) return;
   const auto& r = *in.region;
-  in.setup.pattern =
-      box_field(solid, Point(r[0][0], r[1][0], r[2][0]), Point(r[0][1], r[1][1], r[2][1]));
+  in.setup.pattern = box_field(solid, MaterialCoords(r[0][0], r[1][0], r[2][0]),
+                               MaterialCoords(r[0][1], r[1][1], r[2][1]));
 }
 
 /// Reads a simulation file; `units` are the solid's (mm, cm, m), which set setup.unit. Throws
