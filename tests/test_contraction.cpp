@@ -145,15 +145,15 @@ TEST(Contraction, RegionalActivationMovesItsRegionFirst) {
   ContractionSetup s;
   s.ends = EndCondition::Free;
   const BSplineSolid b = block(40);
-  s.pattern = box_field(b, Point(0, 0, 0), Point(1, 1, 0.45));
+  s.pattern = box_field(b, {0, 0, 0}, {1, 1, 0.45});
   Contraction c(b, s);
   for (int i = 0; i < 10; ++i) c.step(1e-3);
-  const double on = 1 - c.stretch_at(Point(0.5, 0.5, 0.2)),
-               off = 1 - c.stretch_at(Point(0.5, 0.5, 0.8));
+  const double on = 1 - c.stretch_at(bsolid::MaterialCoords(0.5, 0.5, 0.2)),
+               off = 1 - c.stretch_at(bsolid::MaterialCoords(0.5, 0.5, 0.8));
   EXPECT_GT(on, 0.01);
   EXPECT_GT(on, 5 * std::abs(off));
-  EXPECT_GT(c.activation_at(Point(0.5, 0.5, 0.2)), 0.5);
-  EXPECT_EQ(c.activation_at(Point(0.5, 0.5, 0.8)), 0.0);
+  EXPECT_GT(c.activation_at(bsolid::MaterialCoords(0.5, 0.5, 0.2)), 0.5);
+  EXPECT_EQ(c.activation_at(bsolid::MaterialCoords(0.5, 0.5, 0.8)), 0.0);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // BSplineSolid (solid.hpp), Eq. 1: evaluate against a naive triple sum over every basis function
 // (Cox-de Boor recursion written out here), derivatives and the Jacobian determinant against
 // central differences, evaluate_grid and evaluate_points against pointwise evaluation, closed
-// directions across the seam, set_control_point with wrapped copies, uniform_parameters.
+// directions across the seam, set_control_point with wrapped copies, stored_count against
+// distinct, uniform_parameters.
 #include <bsolid/solid.hpp>
 
 #include <gtest/gtest.h>
@@ -11,13 +12,16 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace {
 
 using bsolid::BSplineSolid;
 using bsolid::KnotVector;
+using bsolid::MaterialCoords;
 using bsolid::Point;
 using bsolid::Vector;
 
@@ -74,9 +78,9 @@ Point naive_eval(const BSplineSolid& s, double u, double v, double w, int which 
     N[d] = all_basis(s.knots(d), x, which == d, from_left);
   }
   Point x(0.0);
-  for (int k = 0; k < s.count(2); ++k)
-    for (int j = 0; j < s.count(1); ++j)
-      for (int i = 0; i < s.count(0); ++i)
+  for (int k = 0; k < s.stored_count(2); ++k)
+    for (int j = 0; j < s.stored_count(1); ++j)
+      for (int i = 0; i < s.stored_count(0); ++i)
         x += N[0][i] * N[1][j] * N[2][k] * s.control_point(i, j, k);
   return x;
 }
@@ -328,13 +332,52 @@ TEST(Solid, EvaluatePoints) {
   std::mt19937_64 rng(55);
   const BSplineSolid s = make_solid(solid_family()[1], rng);
   std::uniform_real_distribution<double> U(0, 1);
-  std::vector<Point> params(10000);
-  for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
+  std::vector<MaterialCoords> params(10000);
+  for (auto& q : params) q = MaterialCoords(U(rng), U(rng), U(rng));
   const std::vector<Point> x = bsolid::evaluate_points(s, params);
   ASSERT_EQ(x.size(), params.size());
   for (std::size_t i = 0; i < params.size(); ++i)
-    ASSERT_EQ(x[i], s.evaluate(params[i].x, params[i].y, params[i].z)) << i;
-  EXPECT_TRUE(bsolid::evaluate_points(s, {}).empty());
+    ASSERT_EQ(x[i], s.evaluate(params[i].u, params[i].v, params[i].w)) << i;
+  EXPECT_TRUE(bsolid::evaluate_points(s, std::span<const MaterialCoords>()).empty());
+}
+
+TEST(Solid, MaterialCoords) {
+  MaterialCoords m(0.25, 0.5, 0.75);
+  EXPECT_EQ(m[0], 0.25);
+  EXPECT_EQ(m[1], 0.5);
+  EXPECT_EQ(m[2], 0.75);
+  m[1] = 0.125;
+  EXPECT_EQ(m.v, 0.125);
+  EXPECT_EQ(MaterialCoords(m.as_vec()), m);
+  EXPECT_EQ(m.as_vec(), glm::dvec3(0.25, 0.125, 0.75));
+  EXPECT_FALSE(m == MaterialCoords());
+  EXPECT_EQ(MaterialCoords(), MaterialCoords(0, 0, 0));
+  // An array of them is n x 3 doubles, as the point kernels and the Python bindings read it.
+  const std::vector<MaterialCoords> a{{1, 2, 3}, {4, 5, 6}};
+  const double* d = reinterpret_cast<const double*>(a.data());
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(d[i], i + 1.0);
+  // No implicit conversion either way.
+  static_assert(!std::is_convertible_v<glm::dvec3, MaterialCoords>);
+  static_assert(!std::is_convertible_v<MaterialCoords, glm::dvec3>);
+  static_assert(std::is_constructible_v<MaterialCoords, glm::dvec3>);
+}
+
+TEST(Solid, EvaluatePointsDeprecatedPointOverload) {
+  // The former overload (material coordinates in Points) still gives the same values.
+  std::mt19937_64 rng(62);
+  const BSplineSolid s = make_solid(solid_family()[0], rng);
+  std::uniform_real_distribution<double> U(-0.25, 1.25);
+  std::vector<Point> old(5000);
+  std::vector<MaterialCoords> params;
+  for (auto& q : old) {
+    q = Point(U(rng), U(rng), U(rng));
+    params.emplace_back(q);
+  }
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  const std::vector<Point> a = bsolid::evaluate_points(s, old);
+#pragma GCC diagnostic pop
+  EXPECT_EQ(a, bsolid::evaluate_points(s, params));
 }
 
 // The point kernels to test: the baseline, and the AVX2 ones when this CPU runs them.
@@ -369,19 +412,19 @@ TEST(Solid, EvaluatePointsKernelsMatchNaiveSum) {
           }
           const BSplineSolid s = make_solid(dirs, rng);
           SCOPED_TRACE(describe(s));
-          std::vector<Point> params;
+          std::vector<MaterialCoords> params;
           for (int i = 0; i < 40; ++i) params.emplace_back(U(rng), U(rng), U(rng));
           for (int d = 0; d < 3; ++d) {
             // Every knot of the domain (and 0 and 1, its ends), the other coordinates random.
             const KnotVector& kv = s.knots(d);
             for (int i = kv.degree; i <= kv.size(); ++i) {
-              Point q(U(rng), U(rng), U(rng));
+              MaterialCoords q(U(rng), U(rng), U(rng));
               q[d] = kv.knots[i];
               params.push_back(q);
             }
             // Outside the domain: wrapped when closed, clamped when open.
             for (double u : outside) {
-              Point q(U(rng), U(rng), U(rng));
+              MaterialCoords q(U(rng), U(rng), U(rng));
               q[d] = u;
               params.push_back(q);
             }
@@ -395,11 +438,11 @@ TEST(Solid, EvaluatePointsKernelsMatchNaiveSum) {
             const std::vector<Point> x = bsolid::evaluate_points(s, params, kernel);
             ASSERT_EQ(x.size(), params.size());
             for (std::size_t i = 0; i < params.size(); ++i) {
-              const Point& q = params[i];
-              const std::string at = "at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
-                                     ", " + std::to_string(q.z) + ")";
-              ASSERT_EQ(x[i], s.evaluate(q.x, q.y, q.z)) << at;
-              expect_near(x[i], naive_eval(s, q.x, q.y, q.z), tol, at);
+              const MaterialCoords& q = params[i];
+              const std::string at = "at (" + std::to_string(q.u) + ", " + std::to_string(q.v) +
+                                     ", " + std::to_string(q.w) + ")";
+              ASSERT_EQ(x[i], s.evaluate(q.u, q.v, q.w)) << at;
+              expect_near(x[i], naive_eval(s, q.u, q.v, q.w), tol, at);
             }
           }
         }
@@ -420,14 +463,14 @@ TEST(Solid, EvaluatePointsLargeLatticeMatchesEvaluate) {
     const BSplineSolid s = make_solid(dirs, rng);
     SCOPED_TRACE(describe(s));
     std::uniform_real_distribution<double> U(-0.25, 1.25);
-    std::vector<Point> params(30001);
-    for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
+    std::vector<MaterialCoords> params(30001);
+    for (auto& q : params) q = MaterialCoords(U(rng), U(rng), U(rng));
     for (int d = 0; d < 3; ++d) {
       const KnotVector& kv = s.knots(d);
       for (int i = kv.degree; i <= kv.size(); ++i)
         for (double shift : {0.0, -1.0, 2.0}) {
           if (shift != 0 && !kv.periodic) continue;
-          Point q(U(rng), U(rng), U(rng));
+          MaterialCoords q(U(rng), U(rng), U(rng));
           q[d] = kv.knots[i] + shift;
           params.push_back(q);
         }
@@ -438,7 +481,7 @@ TEST(Solid, EvaluatePointsLargeLatticeMatchesEvaluate) {
       const std::vector<Point> x = bsolid::evaluate_points(s, params, kernel);
       ASSERT_EQ(x.size(), params.size());
       for (std::size_t i = 0; i < params.size(); ++i)
-        ASSERT_EQ(x[i], s.evaluate(params[i].x, params[i].y, params[i].z)) << i;
+        ASSERT_EQ(x[i], s.evaluate(params[i].u, params[i].v, params[i].w)) << i;
     }
   }
 }
@@ -462,12 +505,12 @@ TEST(Solid, EvaluatePointsAvx2MatchesBaseline) {
                         ((combo + d) % 4) != 0};
         const BSplineSolid s = make_solid(dirs, rng);
         SCOPED_TRACE(describe(s));
-        std::vector<Point> params(200 + combo % 4);
-        for (auto& q : params) q = Point(U(rng), U(rng), U(rng));
+        std::vector<MaterialCoords> params(200 + combo % 4);
+        for (auto& q : params) q = MaterialCoords(U(rng), U(rng), U(rng));
         for (int c = 0; c < 8; ++c) params.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
         for (int d = 0; d < 3; ++d)  // every knot, where the span lookup corrects its guess
-          for (int i = s.degree(d); i <= s.count(d); ++i) {
-            Point q(U(rng), U(rng), U(rng));
+          for (int i = s.degree(d); i <= s.stored_count(d); ++i) {
+            MaterialCoords q(U(rng), U(rng), U(rng));
             q[d] = s.knots(d).knots[i];
             params.push_back(q);
           }
@@ -530,9 +573,9 @@ TEST(Solid, SetControlPointMovesWrappedCopies) {
   const std::vector<Point> before = s.control_points();
   s.set_control_point(1, 0, 2, q);
   int changed = 0;
-  for (int k = 0; k < s.count(2); ++k)
-    for (int j = 0; j < s.count(1); ++j)
-      for (int i = 0; i < s.count(0); ++i) {
+  for (int k = 0; k < s.stored_count(2); ++k)
+    for (int j = 0; j < s.stored_count(1); ++j)
+      for (int i = 0; i < s.stored_count(0); ++i) {
         const bool target = i == 1 && (j == 0 || j == 5) && (k == 2 || k == 8);
         const Point expected = target ? q : before[s.index(i, j, k)];
         EXPECT_EQ(s.control_point(i, j, k), expected) << i << " " << j << " " << k;
@@ -549,6 +592,26 @@ TEST(Solid, SetControlPointMovesWrappedCopies) {
     const Point b = naive_eval(s, u, 0.6, s.knots(2).upper(), -1, {false, false, true});
     expect_near(b, s.evaluate(u, 0.6, 0.0), 1e-13);
   }
+}
+
+TEST(Solid, StoredCountAndDistinct) {
+  // A closed direction stores its p wrapped copies after the distinct control points; an open one
+  // stores exactly its distinct ones.
+  std::mt19937_64 rng(61);
+  const BSplineSolid s =
+      make_solid({Dir{2, 4, false, true}, Dir{2, 5, true, true}, Dir{3, 6, true, false}}, rng);
+  const int distinct[3] = {4, 5, 6};
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_EQ(s.distinct(d), distinct[d]) << d;
+    EXPECT_EQ(s.stored_count(d) - s.distinct(d), s.closed(d) ? s.degree(d) : 0) << d;
+    EXPECT_EQ(s.stored_count(d), s.knots(d).size()) << d;
+  }
+  EXPECT_EQ(s.control_points().size(), std::size_t(4) * 7 * 9);
+  // The deprecated count(d) is stored_count(d), not distinct(d).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(s.count(d), s.stored_count(d)) << d;
+#pragma GCC diagnostic pop
 }
 
 TEST(Solid, UniformParameters) {

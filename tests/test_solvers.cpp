@@ -199,7 +199,7 @@ TEST(Solvers, HeaderOnlyAndCompiledEvaluatePointsAgreeBitForBit) {
   };
   const bsolid::BSplineSolid solid =
       bsolid::fit_solid(Tube{}, bsolid::SolidShape{{5, 8, 6}, {2, 3, 4}});
-  std::vector<bsolid::Point> params;
+  std::vector<bsolid::MaterialCoords> params;
   for (int i = 0; i < 1000; ++i)
     params.emplace_back(std::fmod(0.618 * i, 1.0), std::fmod(0.414 * i, 1.0),
                         std::fmod(0.732 * i, 1.0));

@@ -179,12 +179,14 @@ class Contraction {
   double optimal_ratio() const { return fibres_.optimal_ratio(); }
   /// Activation, stretch (length / rest length) and normalised fibre force (a f_L f_V + f_PE) of
   /// the fibre link nearest a material point.
-  double activation_at(const Point& m) const { return fibres_.activation(fibres_.nearest(m)); }
-  double stretch_at(const Point& m) const {
+  double activation_at(const MaterialCoords& m) const {
+    return fibres_.activation(fibres_.nearest(m));
+  }
+  double stretch_at(const MaterialCoords& m) const {
     const contraction::Link& L = links_.links[fibres_.link(fibres_.nearest(m))];
     return glm::length(x_[L.b] - x_[L.a]) / L.rest;
   }
-  double fibre_force_at(const Point& m) const {
+  double fibre_force_at(const MaterialCoords& m) const {
     const std::size_t f = fibres_.nearest(m);
     const contraction::Link& L = links_.links[fibres_.link(f)];
     return fibres_.tension(f, L, contraction::link_state(L, x_, v_)) / fibres_.max_force(f);

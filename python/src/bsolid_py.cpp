@@ -83,8 +83,18 @@ std::span<const Point> as_points(const InPoints& a) {
   return {reinterpret_cast<const Point*>(a.data()), a.shape(0)};
 }
 
+// An (n, 3) array of (u, v, w) viewed as material coordinates, no copy (MaterialCoords is three
+// contiguous doubles: types.hpp's static_asserts).
+std::span<const MaterialCoords> as_material(const InPoints& a) {
+  return {reinterpret_cast<const MaterialCoords*>(a.data()), a.shape(0)};
+}
+
 nb::tuple vec3(const Vector& x) {
   return nb::make_tuple(x.x, x.y, x.z);
+}
+
+nb::tuple vec3(const MaterialCoords& m) {
+  return nb::make_tuple(m.u, m.v, m.w);
 }
 
 Array mat3(const glm::dmat3& m) {
@@ -385,17 +395,20 @@ default).)")
       .def_prop_ro(
           "shape",
           [](const Solid& s) {
-            return std::array<int, 3>{s.solid.count(0), s.solid.count(1), s.solid.count(2)};
+            return std::array<int, 3>{s.solid.stored_count(0), s.solid.stored_count(1),
+                                      s.solid.stored_count(2)};
           },
-          "Stored control points per direction (nu, nv, nw), wrapped ones of a closed direction "
-          "included.")
+          "Stored control points per direction (nu, nv, nw): the distinct ones plus, in a closed "
+          "direction, its p wrapped copies; the first three axes of control_points. The solid "
+          "file's \"counts\".")
       .def_prop_ro(
           "distinct",
           [](const Solid& s) {
             return std::array<int, 3>{s.solid.distinct(0), s.solid.distinct(1),
                                       s.solid.distinct(2)};
           },
-          "Distinct control points per direction (what bsfit's --control sets).")
+          "Distinct control points per direction: shape minus the degree in a closed direction, "
+          "shape itself in an open one (what bsfit's --control sets).")
       .def_prop_ro(
           "knots",
           [](const Solid& s) {
@@ -417,8 +430,9 @@ default).)")
           "control_points",
           [](nb::handle self) {
             const Solid& s = nb::cast<const Solid&>(self);
-            const auto n0 = std::size_t(s.solid.count(0)), n1 = std::size_t(s.solid.count(1)),
-                       n2 = std::size_t(s.solid.count(2));
+            const auto n0 = std::size_t(s.solid.stored_count(0)),
+                       n1 = std::size_t(s.solid.stored_count(1)),
+                       n2 = std::size_t(s.solid.stored_count(2));
             const std::size_t shape[4] = {n0, n1, n2, 3};
             const std::int64_t strides[4] = {3, std::int64_t(3 * n0), std::int64_t(3 * n0 * n1), 1};
             return ReadOnly(reinterpret_cast<const double*>(s.solid.control_points().data()), 4,
@@ -432,7 +446,7 @@ default).)")
       .def(
           "evaluate",
           [](const Solid& s, InPoints uvw) {
-            const auto p = as_points(uvw);
+            const auto p = as_material(uvw);
             std::vector<Point> x;
             {
               nb::gil_scoped_release release;
@@ -469,7 +483,7 @@ default).)")
       .def(
           "derivatives",
           [](const Solid& s, InPoints uvw) {
-            const auto p = as_points(uvw);
+            const auto p = as_material(uvw);
             const std::size_t n = p.size();
             std::vector<Point> x(n), xu(n), xv(n), xw(n);
             {
@@ -477,7 +491,7 @@ default).)")
               detail::parallel_for(
                   std::ptrdiff_t(n), 1024, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
                     for (std::ptrdiff_t i = b; i < e; ++i) {
-                      const SolidDerivatives d = s.solid.derivatives(p[i].x, p[i].y, p[i].z);
+                      const SolidDerivatives d = s.solid.derivatives(p[i].u, p[i].v, p[i].w);
                       x[i] = d.x, xu[i] = d.xu, xv[i] = d.xv, xw[i] = d.xw;
                     }
                   });
@@ -495,14 +509,14 @@ default).)")
       .def(
           "jacobian_determinant",
           [](const Solid& s, InPoints uvw) {
-            const auto p = as_points(uvw);
+            const auto p = as_material(uvw);
             std::vector<double> J(p.size());
             {
               nb::gil_scoped_release release;
               detail::parallel_for(std::ptrdiff_t(p.size()), 1024,
                                    [&](std::ptrdiff_t b, std::ptrdiff_t e) {
                                      for (std::ptrdiff_t i = b; i < e; ++i)
-                                       J[i] = s.solid.jacobian_determinant(p[i].x, p[i].y, p[i].z);
+                                       J[i] = s.solid.jacobian_determinant(p[i].u, p[i].v, p[i].w);
                                    });
             }
             return scalars_array(std::move(J));

@@ -29,8 +29,8 @@ void compiled_eigen3(const glm::dmat3& A, glm::dvec3& values, glm::dmat3& vector
   bsolid::detail::symmetric_eigen3(A, values, vectors);
 }
 
-std::vector<bsolid::Point> compiled_evaluate_points(const bsolid::BSplineSolid& solid,
-                                                    std::span<const bsolid::Point> params) {
+std::vector<bsolid::Point> compiled_evaluate_points(
+    const bsolid::BSplineSolid& solid, std::span<const bsolid::MaterialCoords> params) {
   return bsolid::evaluate_points(solid, params);
 }
 

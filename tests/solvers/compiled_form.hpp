@@ -17,6 +17,6 @@ bool compiled_ldlt(int n, std::span<const bsolid::detail::SparseEntry> A,
                    bool natural);
 void compiled_eigen3(const glm::dmat3& A, glm::dvec3& values, glm::dmat3& vectors);
 std::vector<bsolid::Point> compiled_evaluate_points(const bsolid::BSplineSolid& solid,
-                                                    std::span<const bsolid::Point> params);
+                                                    std::span<const bsolid::MaterialCoords> params);
 
 }  // namespace solvers_test

@@ -134,7 +134,7 @@ class FibreLinks {
 
   /// The fibre whose link's midpoint (material coordinates) is nearest the material point m.
   /// The lowest-numbered of equally near ones.
-  std::size_t nearest(const Point& m) const { return nearest_.nearest(m); }
+  std::size_t nearest(const MaterialCoords& m) const { return nearest_.nearest(m.as_vec()); }
 
  private:
   HillParameters hill_;
