@@ -12,6 +12,7 @@
 
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/fold_certificate.hpp>
+#include <bsolid/inversion.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/section_mesh.hpp>
 #include <bsolid/measures.hpp>

@@ -12,6 +12,7 @@
 #include "plugins.hpp"
 
 #include <bsolid/contour_cvsf.hpp>
+#include <bsolid/inversion.hpp>
 #include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/profile_cvsf.hpp>
 

@@ -47,7 +47,9 @@ unsigned char label_at(const Point& x) {
 fs::path segmentation() {
   const fs::path d = fs::path(BSOLID_TEST_TMP) / "fit_labels";
   fs::create_directories(d);
-  const fs::path p = d / "seg.nrrd";
+  // One file per test: ctest runs this file's tests as parallel processes.
+  const fs::path p =
+      d / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".nrrd");
   std::vector<unsigned char> v;
   for (int k = 0; k < kDims[2]; ++k)
     for (int j = 0; j < kDims[1]; ++j)

@@ -373,21 +373,3 @@ TEST(ContourCvsf, RejectsStacksItCannotUse) {
   EXPECT_THROW(ContourCvsf{flat}, Error);
   EXPECT_THROW(ContourCvsf(elliptic_cylinder(2, 2, 10, 4, 16), {.smoothing = -1}), Error);
 }
-
-// The closest-point search the io plug-in measures fidelity with: on a fitted cylinder of radius
-// 2, a point at radius 2.5 is 0.5 from the side (to the fit's own accuracy, 1e-3 at these counts).
-TEST(ContourCvsf, ClosestBoundaryPoint) {
-  const ContourCvsf f(elliptic_cylinder(2, 2, 10, 11, 64));
-  const BSplineSolid s = fit_solid(f, SolidShape{{3, 32, 6}, {1, 2, 2}});
-  for (double t : {0.3, 2.0, 4.5}) {
-    const Point p(2.5 * std::cos(t), 2.5 * std::sin(t), 4.0);
-    // Start a quarter turn and a fifth of the length away: the search must still get there.
-    const BoundaryPoint bp = closest_boundary_point(s, p, t / (2 * pi) + 0.1, 0.2);
-    EXPECT_NEAR(bp.distance, 0.5, 1e-3) << t;
-    EXPECT_NEAR(bp.x.z, 4.0, 1e-3);
-  }
-  // Beyond the top: the closest point of the side is on its top edge (w clamped to 1).
-  const BoundaryPoint top = closest_boundary_point(s, Point(2, 0, 11), 0, 0.9);
-  EXPECT_NEAR(top.w, 1.0, 1e-12);
-  EXPECT_NEAR(top.distance, 1.0, 1e-3);
-}

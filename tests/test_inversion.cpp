@@ -134,4 +134,30 @@ TEST(Inversion, GridNearestIsTheClosestSample) {
   }
 }
 
+// The closest point on the side u = 1, which the contour and profile plug-ins measure fidelity
+// with: on a fitted cylinder of radius 2 and height 10, a point at radius 2.5 is 0.5 from the side
+// (to the fit's own accuracy, 1e-3 at these counts: a circle by 32 quadratic pieces).
+TEST(ClosestBoundaryPoint, CylinderSideAndTopEdge) {
+  struct Cylinder {
+    bsolid::Axes3 closed() const { return {false, true, false}; }
+    Point operator()(double u, double v, double w) const {
+      const double t = 2 * std::numbers::pi * v;
+      return {2 * u * std::cos(t), 2 * u * std::sin(t), 10 * w};
+    }
+  };
+  const BSplineSolid s = bsolid::fit_solid(Cylinder{}, bsolid::SolidShape{{3, 32, 6}, {1, 2, 2}});
+  for (double t : {0.3, 2.0, 4.5}) {
+    const Point p(2.5 * std::cos(t), 2.5 * std::sin(t), 4.0);
+    // Start a quarter turn and a fifth of the length away: the search must still get there.
+    const bsolid::BoundaryPoint bp =
+        bsolid::closest_boundary_point(s, p, t / (2 * std::numbers::pi) + 0.1, 0.2);
+    EXPECT_NEAR(bp.distance, 0.5, 1e-3) << t;
+    EXPECT_NEAR(bp.x.z, 4.0, 1e-3);
+  }
+  // Beyond the top: the closest point of the side is on its top edge (w clamped to 1).
+  const bsolid::BoundaryPoint top = bsolid::closest_boundary_point(s, Point(2, 0, 11), 0, 0.9);
+  EXPECT_NEAR(top.w, 1.0, 1e-12);
+  EXPECT_NEAR(top.distance, 1.0, 1e-3);
+}
+
 }  // namespace

@@ -96,56 +96,6 @@ struct ContourCvsfOptions {
   int section_samples = 256;
 };
 
-/// Closest point on the face u = 1 of a solid (v closed, w clamped to [0, 1]) to p: damped
-/// Gauss-Newton (Levenberg-Marquardt) on (v, w) from (v0, w0), so the local minimum near that
-/// start.
-struct BoundaryPoint {
-  double v = 0, w = 0;
-  Point x{0.0};
-  double distance = 0;
-};
-
-inline BoundaryPoint closest_boundary_point(const BSplineSolid& s, const Point& p, double v0,
-                                            double w0) {
-  double v = v0, w = std::clamp(w0, 0.0, 1.0);
-  SolidDerivatives d = s.derivatives(1.0, v, w);
-  double f = glm::dot(d.x - p, d.x - p), mu = 1e-3;
-  for (int it = 0; it < 100; ++it) {
-    const Vector r = d.x - p;
-    const double a = glm::dot(d.xv, d.xv), b = glm::dot(d.xv, d.xw), c = glm::dot(d.xw, d.xw);
-    const double gv = glm::dot(d.xv, r), gw = glm::dot(d.xw, r);
-    bool moved = false;
-    for (int tries = 0; tries < 30; ++tries) {
-      const double A = a * (1 + mu), C = c * (1 + mu), det = A * C - b * b;
-      if (!(det > 0)) {
-        mu *= 4;
-        continue;
-      }
-      double dv = -(C * gv - b * gw) / det, dw = -(A * gw - b * gv) / det;
-      // At a bound of w, a step that pushes out moves along v alone.
-      if ((w <= 0 && dw < 0) || (w >= 1 && dw > 0)) dw = 0, dv = -gv / A;
-      const double nv = v + dv, nw = std::clamp(w + dw, 0.0, 1.0);
-      const SolidDerivatives e = s.derivatives(1.0, nv, nw);
-      const double g = glm::dot(e.x - p, e.x - p);
-      if (g <= f) {
-        const double step = std::abs(nv - v) + std::abs(nw - w);
-        v = nv, w = nw, d = e, mu = std::max(mu / 3, 1e-12);
-        moved = step > 1e-13;
-        f = g;
-        break;
-      }
-      mu *= 4;
-    }
-    if (!moved) break;
-  }
-  BoundaryPoint out;
-  out.v = v - std::floor(v);
-  out.w = w;
-  out.x = d.x;
-  out.distance = std::sqrt(f);
-  return out;
-}
-
 /// The contour CVSF. Construction orients, re-indexes and interpolates the contours and builds the
 /// axis; each profile curve is built on demand (once per v sample by sample_grid).
 class ContourCvsf {

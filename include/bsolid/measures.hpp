@@ -24,19 +24,6 @@ struct MassProperties {
 };
 
 namespace detail {
-// Quadrature nodes and weights over direction d: `q` Gauss points on every non-empty knot span.
-inline void span_rule(const KnotVector& kv, int q, std::vector<double>& x, std::vector<double>& w) {
-  const GaussRule g = gauss_legendre(q);
-  const int p = kv.degree, n = kv.size();
-  for (int s = p; s < n; ++s) {
-    const double a = kv.knots[s], b = kv.knots[s + 1];
-    if (!(b > a)) continue;
-    for (int i = 0; i < q; ++i) {
-      x.push_back(0.5 * (a + b) + 0.5 * (b - a) * g.nodes[i]);
-      w.push_back(0.5 * (b - a) * g.weights[i]);
-    }
-  }
-}
 /// Calls f(g, k0) on the grid us x vs x ws evaluated a slab of w values at a time (g's k indexes
 /// ws[k0 + k]), so that at most ~2^21 points with derivatives (~200 MB) are held at once: a
 /// 100^3-control-point solid's quadrature grid (490^3 points) needed 11 GB in one piece. Each
@@ -65,7 +52,7 @@ inline MassProperties mass_properties(const BSplineSolid& solid, double density 
   std::array<std::vector<double>, 3> x, w;
   for (int d = 0; d < 3; ++d)
     // ceil(5p / 2): exact for x x^T det J (degree 5p - 1). (4p + 1) / 2 + 1 fell short for p >= 3.
-    detail::span_rule(solid.knots(d), (5 * solid.degree(d) + 1) / 2, x[d], w[d]);
+    span_rule(solid.knots(d), (5 * solid.degree(d) + 1) / 2, x[d], w[d]);
   double V = 0;
   Point first(0.0);
   glm::dmat3 second(0.0);  // integral of x x^T det J
@@ -102,8 +89,7 @@ inline MassProperties mass_properties(const BSplineSolid& solid, double density 
 /// Volume alone (signed), exact to rounding.
 inline double volume(const BSplineSolid& solid) {
   std::array<std::vector<double>, 3> x, w;
-  for (int d = 0; d < 3; ++d)
-    detail::span_rule(solid.knots(d), (3 * solid.degree(d) + 1) / 2, x[d], w[d]);
+  for (int d = 0; d < 3; ++d) span_rule(solid.knots(d), (3 * solid.degree(d) + 1) / 2, x[d], w[d]);
   double V = 0;
   detail::for_grid_slabs(solid, x[0], x[1], x[2], [&](const GridSamples& g, std::size_t k0) {
     for (std::size_t k = 0; k < g.params[2].size(); ++k)

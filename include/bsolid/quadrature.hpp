@@ -1,6 +1,9 @@
 #pragma once
-// Gauss-Legendre rules on [-1, 1]: n points integrate polynomials of degree 2n - 1 exactly.
+// Gauss-Legendre rules on [-1, 1]: n points integrate polynomials of degree 2n - 1 exactly; and
+// span_rule, such a rule on every knot span of a direction (measures, masses, cell volumes).
 // Nodes come from Newton's method on the Legendre recurrence, to rounding.
+#include <bsolid/knots.hpp>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -34,6 +37,22 @@ inline GaussRule gauss_legendre(int n) {
   }
   if (n % 2 == 1) g.nodes[n / 2] = 0.0;
   return g;
+}
+
+/// A Gauss rule over a knot vector's domain: `q` Gauss-Legendre points on every non-empty knot
+/// span, their nodes appended to `x` and weights to `w` (exact for piecewise polynomials of degree
+/// 2q - 1 between the knots).
+inline void span_rule(const KnotVector& kv, int q, std::vector<double>& x, std::vector<double>& w) {
+  const GaussRule g = gauss_legendre(q);
+  const int p = kv.degree, n = kv.size();
+  for (int s = p; s < n; ++s) {
+    const double a = kv.knots[s], b = kv.knots[s + 1];
+    if (!(b > a)) continue;
+    for (int i = 0; i < q; ++i) {
+      x.push_back(0.5 * (a + b) + 0.5 * (b - a) * g.nodes[i]);
+      w.push_back(0.5 * (b - a) * g.weights[i]);
+    }
+  }
 }
 
 }  // namespace bsolid

@@ -2,6 +2,7 @@
 // The lumped masses of a contraction (contraction.hpp): one point mass per distinct control point.
 #include <bsolid/contraction/lattice.hpp>
 #include <bsolid/measures.hpp>
+#include <bsolid/quadrature.hpp>
 #include <bsolid/solid.hpp>
 
 #include <array>
@@ -22,7 +23,7 @@ inline std::vector<double> lumped_masses(const BSplineSolid& rest, const Lattice
   std::array<std::vector<double>, 3> t, w;
   std::array<std::vector<detail::BasisAt>, 3> B;
   for (int d = 0; d < 3; ++d) {
-    detail::span_rule(rest.knots(d), 2 * rest.degree(d), t[d], w[d]);
+    span_rule(rest.knots(d), 2 * rest.degree(d), t[d], w[d]);
     B[d].resize(t[d].size());
     for (std::size_t n = 0; n < t[d].size(); ++n) rest.basis(d, t[d][n], false, B[d][n]);
   }

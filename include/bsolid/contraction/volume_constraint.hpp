@@ -8,6 +8,7 @@
 #include <bsolid/contraction/lattice.hpp>
 #include <bsolid/detail/sparse_ldlt.hpp>
 #include <bsolid/measures.hpp>
+#include <bsolid/quadrature.hpp>
 #include <bsolid/solid.hpp>
 
 #include <algorithm>
@@ -38,7 +39,7 @@ inline std::vector<CellVolume> cell_volumes(const BSplineSolid& solid, const Lat
   for (int d = 0; d < 3; ++d) {
     const KnotVector& kv = solid.knots(d);
     per[d] = (3 * solid.degree(d) + 1) / 2;
-    detail::span_rule(kv, per[d], t[d], w[d]);
+    span_rule(kv, per[d], t[d], w[d]);
     cells[d] = static_cast<int>(t[d].size()) / per[d];
     B[d].resize(t[d].size());
     for (std::size_t n = 0; n < t[d].size(); ++n) solid.basis(d, t[d][n], true, B[d][n]);
