@@ -31,6 +31,37 @@ TEST(SmoothCurve, ZeroLambdaIsInterpolation) {
     EXPECT_EQ(a.control_points()[i], b.control_points()[i]);
 }
 
+// Given parameters: the curve is a linear map of its points, the same map for every point set
+// with those parameters (what the contour CVSF's shared slice parameters rely on), and with
+// lambda = 0 it interpolates them at those parameters. 1e-12 of the size: one banded solve.
+TEST(SmoothCurve, GivenParametersMakeOneLinearMap) {
+  const auto p = noisy_arc(11);
+  std::vector<Point> q;
+  for (int i = 0; i < 11; ++i) q.push_back(Point(std::sin(i), 0.3 * i * i, -2.0 * i));
+  std::vector<double> t{0, 0.05, 0.15, 0.2, 0.3, 0.45, 0.5, 0.7, 0.8, 0.95, 1};
+  std::vector<Point> mix(11);
+  for (int i = 0; i < 11; ++i) mix[i] = 2.0 * p[i] - 0.5 * q[i];
+  for (double lambda : {0.0, 3.0}) {
+    const BSplineCurve a = smooth_curve(p, 2, lambda, nullptr, Parameterization::ChordLength, &t),
+                       b = smooth_curve(q, 2, lambda, nullptr, Parameterization::ChordLength, &t),
+                       c = smooth_curve(mix, 2, lambda, nullptr, Parameterization::ChordLength, &t);
+    for (std::size_t i = 0; i < c.control_points().size(); ++i)
+      EXPECT_LT(glm::length(c.control_points()[i] -
+                            (2.0 * a.control_points()[i] - 0.5 * b.control_points()[i])),
+                1e-12 * 20)
+          << "lambda " << lambda << " control point " << i;
+    if (lambda == 0)
+      for (int i = 0; i < 11; ++i) EXPECT_LT(glm::length(a.evaluate(t[i]) - p[i]), 1e-12 * 20);
+  }
+  // Chord-length parameters of p itself give interpolate_curve's curve (to rounding: a different
+  // solve of the same system).
+  const std::vector<double> own = detail::curve_parameters(p, false, Parameterization::ChordLength);
+  const BSplineCurve d = smooth_curve(p, 2, 0.0, nullptr, Parameterization::ChordLength, &own),
+                     e = interpolate_curve(p, 2, false);
+  for (std::size_t i = 0; i < d.control_points().size(); ++i)
+    EXPECT_LT(glm::length(d.control_points()[i] - e.control_points()[i]), 1e-12 * 20);
+}
+
 // The penalty on C'' vanishes on a line, and the line interpolates its points: the minimiser.
 // 1e-12: the normal equations square a well-conditioned collocation matrix.
 TEST(SmoothCurve, KeepsStraightLines) {

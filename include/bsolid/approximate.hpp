@@ -15,6 +15,7 @@
 #include <bsolid/interpolate.hpp>
 
 #include <algorithm>
+#include <cassert>
 #include <array>
 #include <cmath>
 #include <numeric>
@@ -35,20 +36,24 @@ namespace bsolid {
 /// lines (exactly) and nearly so on quadratics, so tapers, arcs and bends keep their shape while
 /// the point-to-point zig-zag of noise (the highest frequency, where a k-th difference is 2^k times
 /// the amplitude) is damped as 1 / (1 + 4^k lambda) roughly. lambda = 0 is interpolate_curve
-/// itself. `params`, when given, receives the t_i in [0, 1]. Throws Error for fewer than p + 1
-/// points or coincident consecutive points.
+/// itself. `params`, when given, receives the t_i in [0, 1]. `given`, when not null, are the t_i
+/// to use instead of the chord-length ones (increasing, from 0 to 1): curves through different
+/// points with the same `given` are the same linear combination of their points. Throws Error for
+/// fewer than p + 1 points or coincident consecutive points.
 inline BSplineCurve smooth_curve(const std::vector<Point>& points, int degree, double lambda,
                                  std::vector<double>* params = nullptr,
-                                 Parameterization kind = Parameterization::ChordLength) {
+                                 Parameterization kind = Parameterization::ChordLength,
+                                 const std::vector<double>* given = nullptr) {
   const int n = static_cast<int>(points.size()), p = degree;
   if (p < 1 || p > kMaxDegree || n < p + 1)
     throw Error("smoothing curve: degree " + std::to_string(p) + " needs at least " +
                 std::to_string(p + 1) + " points, got " + std::to_string(n));
   if (!(lambda >= 0) || !std::isfinite(lambda))
     throw Error("smoothing curve: the smoothing weight must be finite and >= 0");
-  const std::vector<double> t = detail::curve_parameters(points, false, kind);
+  const std::vector<double> t = given ? *given : detail::curve_parameters(points, false, kind);
+  assert(t.size() == points.size() && t.front() == 0 && t.back() == 1);
   if (params) *params = t;
-  if (lambda == 0) return interpolate_curve(points, degree, false, kind);
+  if (lambda == 0 && !given) return interpolate_curve(points, degree, false, kind);
 
   // The knots interpolate_curve builds (The NURBS Book Eq. 9.8), so lambda -> 0 tends to it.
   KnotVector kv;
@@ -81,7 +86,7 @@ inline BSplineCurve smooth_curve(const std::vector<Point>& points, int degree, d
     }
   }
   const int k = std::min(p + 1, 3);
-  if (n > k) {
+  if (n > k && lambda > 0) {
     std::vector<double> xi(n);  // Greville abscissae in mean point spacings
     for (int j = 0; j < n; ++j) {
       double acc = 0;
