@@ -287,6 +287,90 @@ TEST(ContourCvsf, BoundaryProperties) {
               f.contour(4).fit_max * (1 + 1e-6) + 1e-9 * size);
 }
 
+// Shared slice parameters on parallel slices: every curve along w is the same blend of its points
+// on the contours, so every point at one w has the same height, and the fitted solid (a tensor
+// interpolation, linear in the samples the same way for every (u, v)) too. Then det J = z'(w) x
+// the in-plane Jacobian. With the paper's arclength along each profile the heights differ (by
+// over 1e-3 of the size here), so this test fails without the shared parameters. Tolerance 1e-11
+// of the size: a banded solve per curve, and the solid's tensor solve.
+TEST(ContourCvsf, SharedSliceParametersKeepIsoWSurfacesInPlanes) {
+  const Stack st = lopsided(11, 33);
+  const double size = 10;
+  const auto spread = [&](const auto& f, double w) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (double u : {0.0, 0.4, 1.0})
+      for (double v : {0.0, 0.2, 0.45, 0.7, 0.9}) {
+        const double z = f(u, v, w).z;
+        lo = std::min(lo, z), hi = std::max(hi, z);
+      }
+    return hi - lo;
+  };
+  const ContourCvsf shared(st), paper(st, {.shared_slice_parameters = false});
+  const BSplineSolid solid = fit_solid(shared, SolidShape{{3, 16, 8}, {1, 2, 2}});
+  const auto at = [&](double u, double v, double w) { return solid.evaluate(u, v, w); };
+  double paper_most = 0;
+  for (double w : {0.0, 0.13, 0.5, 0.81, 1.0}) {
+    EXPECT_LT(spread(shared, w), 1e-11 * size) << "w " << w;
+    EXPECT_LT(spread(at, w), 1e-11 * size) << "solid, w " << w;
+    paper_most = std::max(paper_most, spread(paper, w));
+  }
+  EXPECT_GT(paper_most, 1e-3 * size);
+  // Each contour lies at one w for every v.
+  const std::vector<double> w0 = shared.slice_positions(0.1), w1 = shared.slice_positions(0.6);
+  for (std::size_t i = 0; i < w0.size(); ++i) EXPECT_DOUBLE_EQ(w0[i], w1[i]);
+}
+
+// A lobe that grows and travels round a section, slice by slice: equal arclength fractions pair
+// the lobe's crest on one contour with its flank on the next, so the profile curves run slantwise
+// (slide); the matching follows the crest. Its warp keeps the contract (monotone, slope 1/4 to 4
+// of the arclength), and the slide it leaves is at most 0.6 of the shift's (measured: 2.5 against
+// 4.8 degrees median over the contours).
+TEST(ContourCvsf, MatchingFollowsATravellingLobe) {
+  Stack st(12);
+  for (int i = 0; i < 12; ++i) {
+    const double centre = 0.25 * i, height = 0.5 + 0.25 * i;
+    for (int j = 0; j < 90; ++j) {
+      const double t = 2 * pi * j / 90;
+      double d = std::remainder(t - centre, 2 * pi);
+      const double r = 3 + height * std::exp(-d * d / 0.08);
+      st[i].push_back(Point(r * std::cos(t), r * std::sin(t), 1.0 * i));
+    }
+  }
+  const ContourCvsf matched(st),
+      shift(st, {.correspondence = ContourCorrespondence::Shift});
+  std::vector<double> med_matched, med_shift;
+  for (std::size_t i = 1; i < matched.size(); ++i) {
+    const auto& c = matched.contour(i);
+    ASSERT_FALSE(c.warp.empty()) << i;
+    EXPECT_EQ(c.warp.front(), 0.0);
+    for (std::size_t k = 0; k < c.warp.size(); ++k) {
+      const double next = k + 1 < c.warp.size() ? c.warp[k + 1] : 1.0;
+      const double slope = (next - c.warp[k]) * static_cast<double>(c.warp.size());
+      EXPECT_GE(slope, 0.25 - 1e-12) << i << " " << k;
+      EXPECT_LE(slope, 4 + 1e-12) << i << " " << k;
+    }
+    // point_parameters inverts the warp: each point's v maps back onto it.
+    const std::vector<double> vs = matched.point_parameters(i);
+    for (std::size_t j = 0; j < vs.size(); j += 7)
+      EXPECT_LE(glm::length(matched.contour_point(i, vs[j]) - c.points[j]),
+                c.fit_max * (1 + 1e-6) + 1e-9);
+    med_matched.push_back(c.slide_median);
+    med_shift.push_back(shift.contour(i).slide_median);
+    EXPECT_TRUE(shift.contour(i).warp.empty());
+  }
+  std::sort(med_matched.begin(), med_matched.end());
+  std::sort(med_shift.begin(), med_shift.end());
+  const double a = med_matched[med_matched.size() / 2], b = med_shift[med_shift.size() / 2];
+  std::printf("median slide: matched %.2f, shift %.2f degrees\n", a, b);
+  EXPECT_LT(a, 0.6 * b);
+  // Both fit fold-free solids of nearly the same volume (the matching moves points along the
+  // surface, not off it): within 0.5%.
+  const SolidShape shape{{3, 24, 8}, {1, 2, 2}};
+  const BSplineSolid sm = fit_solid(matched, shape), ss = fit_solid(shift, shape);
+  EXPECT_GT(jacobian_range(sm).min, 0);
+  EXPECT_NEAR(volume(sm) / volume(ss), 1.0, 0.005);
+}
+
 // A straight profile is a polynomial the smoothing penalty leaves alone, so with smoothing on the
 // boundary of a frustum still passes through its contours.
 TEST(ContourCvsf, SmoothingKeepsStraightProfiles) {

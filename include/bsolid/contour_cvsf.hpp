@@ -15,6 +15,13 @@
 // - v = 0 sits on the first contour's first point; on each contour above, v is shifted by the
 //   continuous cyclic shift that minimises the sum of distances between corresponding samples on it
 //   and the contour below (the paper's re-indexing, which removes rotational twist);
+// - then each contour's v is warped (monotone, periodic) so that C_i(v) corresponds to C_{i-1}(v):
+//   the least-cost monotone matching of the two closed curves, by dynamic programming over their
+//   samples (an optimal tiling in the sense of Fuchs, Kedem & Uselton 1977), the cost being the
+//   distance between matched points plus a term for their normals disagreeing. A crescent whose
+//   tips move, a sheet that narrows, a fan that widens: equal arclength fractions would pair a tip
+//   with a point on the flank, and the profile curves would run slantwise along the surface
+//   (shear), which is where such stacks folded; see ContourCvsfOptions::correspondence;
 // - axis(w) runs through the contours' area centroids, profile_v(w) through C_i(v), i = 0 .. n-1,
 //   both traversed by arclength (w in [0, 1]), both smoothing splines (approximate.hpp) of the
 //   w degree with weight `smoothing` (0 = interpolate).
@@ -25,6 +32,7 @@
 // with a w control count near the contour count follows them and folds (det J < 0).
 #include <bsolid/approximate.hpp>
 #include <bsolid/arclength.hpp>
+#include <bsolid/contour_correspondence.hpp>
 #include <bsolid/cvsf.hpp>
 #include <bsolid/detail/parallel.hpp>
 #include <bsolid/detail/reindex.hpp>
@@ -82,6 +90,27 @@ struct ContourCvsfOptions {
   /// clamped to [64, 128]. The shift is then refined continuously, so the result does not depend
   /// on where the input's samples start.
   int resolution = 0;
+  /// How contour i's v corresponds to contour i - 1's. Shift: the paper's re-indexing alone (v is
+  /// the arclength fraction from the shifted v = 0). Matched (the default): the shift, then the
+  /// least-cost monotone matching of each contour to the one below (see the file comment), its
+  /// slope between 1/4 and 4 of the arclength's, smoothed over a few samples.
+  ContourCorrespondence correspondence = ContourCorrespondence::Matched;
+  /// Matched: the cost of stretching v along a contour, per sample, as a multiple of the mean
+  /// distance between the contours: a step of slope r against the arclength costs
+  /// stretch * l * log2(r)^2. Without it the matching drifts from contour to contour (samples
+  /// crowd where the least distances pull them, 16 to 1 by the middle of the lumbar quadratus
+  /// lumborum), and resampling such a contour is ill-conditioned.
+  double correspondence_stretch = 1.0;
+  /// How w runs along the curves through the contours (profiles, the axis, with a mean-value map
+  /// every curve through M_i(u, v)). True (the default): every such curve passes contour i at the
+  /// same w_i, the chord-length parameter of the contours' centroids. Each curve is then the same
+  /// linear combination of its points on the contours, so CVSF(., ., w) is the same blend of the
+  /// slices' maps for every (u, v): iso-w surfaces run through the slices, and for parallel slices
+  /// det J = z'(w) x the in-plane Jacobian of that blend (the solid's tensor fit keeps this), so a
+  /// fold can only come from the sections, not from the curves' lengths differing. False: the
+  /// paper's arclength along each curve (iso-w lines evenly spaced along every profile, surfaces
+  /// that leave the slices wherever profiles differ in length: sheets and fans folded there).
+  bool shared_slice_parameters = true;
   /// The map from u to each slice. Radial is the paper's CVSF (axis(w) + u (profile_v(w) -
   /// axis(w))), which folds wherever a section is not star-shaped about its centroid. With a
   /// mean-value map on any slice, CVSF(u, v, w) is the smoothing spline along w through the
@@ -94,6 +123,30 @@ struct ContourCvsfOptions {
   /// is that polygon; the gap to the curve, a sagitta of O(1 / samples^2), is added back in
   /// proportion to u).
   int section_samples = 256;
+};
+
+/// A curve along w through the contours: evaluated at w in [0, 1] either by arclength fraction (the
+/// paper) or at its own parameter, which is then shared by every curve through the same slices
+/// (ContourCvsfOptions::shared_slice_parameters).
+class CurveAlongW {
+ public:
+  CurveAlongW() = default;
+  CurveAlongW(BSplineCurve curve, bool by_arclength) {
+    if (by_arclength)
+      arc_.emplace(std::move(curve));
+    else
+      curve_ = std::move(curve);
+  }
+  Point at(double w) const {
+    w = std::clamp(w, 0.0, 1.0);
+    return arc_ ? arc_->at_fraction(w) : curve_.evaluate(w);
+  }
+  /// w at the curve's own parameter t (its data parameters map to where it meets the contours).
+  double w_of(double t) const { return arc_ ? arc_->arclength_at(t) / arc_->length() : t; }
+
+ private:
+  std::optional<ArclengthCurve> arc_;
+  BSplineCurve curve_;
 };
 
 /// The contour CVSF. Construction orients, re-indexes and interpolates the contours and builds the
@@ -115,6 +168,15 @@ class ContourCvsf {
     double fit_rms = 0, fit_max = 0, fit_scale = 0, fit_tolerance = 0;
     double offset = 0;                    ///< arclength fraction of v = 0 on `curve`
     std::vector<double> point_fractions;  ///< arclength fraction of each point on `curve`
+    /// The correspondence's warp: the arclength fraction from v = 0 (i.e. from `offset`) at
+    /// v = k / warp.size(), increasing from warp[0] = 0 to below 1, linear in between; empty: v is
+    /// the arclength fraction itself (the first contour, Correspondence::Shift).
+    std::vector<double> warp;
+    /// How far corresponding points slide along the surface between this contour and the one
+    /// below: the angle of the segment joining them from the normal between the two planes,
+    /// counted in its component along the contour (degrees), median and largest over the samples;
+    /// and the same for the shift alone (what the matching removed). 0 on the first contour.
+    double slide_median = 0, slide_max = 0, shift_slide_median = 0, shift_slide_max = 0;
   };
 
   /// `contours` in order along the muscle, bottom to top; each a closed loop of distinct
@@ -148,18 +210,22 @@ class ContourCvsf {
     orient();
     for (int i = 0; i < n; ++i) build_curve(contours_[i]);
     reindex();
+    if (options.correspondence == ContourCorrespondence::Matched) match();
+    measure_slide();
     std::vector<Point> centroids(n);
     for (int i = 0; i < n; ++i) centroids[i] = contours_[i].plane.centroid;
-    axis_ = ArclengthCurve(smooth_curve(centroids, options.profile_degree, options.smoothing));
+    if (options.shared_slice_parameters)
+      slice_w_ = detail::curve_parameters(centroids, false, Parameterization::ChordLength);
+    axis_ = along_w(centroids);
     build_section_maps();
   }
 
   Axes3 closed() const { return {false, true, false}; }
 
   Point operator()(double u, double v, double w) const {
-    if (mapped_) return mapped_curve(u, v).at_fraction(std::clamp(w, 0.0, 1.0));
+    if (mapped_) return mapped_curve(u, v).at(w);
     const Point a = axis(w);
-    return a + u * (profile_curve(v).at_fraction(std::clamp(w, 0.0, 1.0)) - a);
+    return a + u * (profile_curve(v).at(w) - a);
   }
 
   /// The grid us x vs x ws, u fastest, building each profile curve once.
@@ -174,9 +240,8 @@ class ContourCvsf {
                      for (std::ptrdiff_t ij = b; ij < e; ++ij) {
                        const std::size_t i = static_cast<std::size_t>(ij) % nu,
                                          j = static_cast<std::size_t>(ij) / nu;
-                       const ArclengthCurve c = mapped_curve(us[i], vs[j]);
-                       for (std::size_t k = 0; k < nw; ++k)
-                         out[(k * nv + j) * nu + i] = c.at_fraction(std::clamp(ws[k], 0.0, 1.0));
+                       const CurveAlongW c = mapped_curve(us[i], vs[j]);
+                       for (std::size_t k = 0; k < nw; ++k) out[(k * nv + j) * nu + i] = c.at(ws[k]);
                      }
                    });
       return out;
@@ -184,9 +249,9 @@ class ContourCvsf {
     for (std::size_t k = 0; k < nw; ++k) a[k] = axis(ws[k]);
     parallel_for(static_cast<std::ptrdiff_t>(nv), 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
       for (std::ptrdiff_t j = b; j < e; ++j) {
-        const ArclengthCurve prof = profile_curve(vs[j]);
+        const CurveAlongW prof = profile_curve(vs[j]);
         for (std::size_t k = 0; k < nw; ++k) {
-          const Point q = prof.at_fraction(std::clamp(ws[k], 0.0, 1.0));
+          const Point q = prof.at(ws[k]);
           for (std::size_t i = 0; i < nu; ++i)
             out[(k * nv + j) * nu + i] = a[k] + us[i] * (q - a[k]);
         }
@@ -213,10 +278,10 @@ class ContourCvsf {
   }
   /// The curve along w through M_i(u, v), i = 0 .. n - 1, as profile_curve builds it (with a
   /// mean-value map, CVSF(u, v, w) is this curve at arclength fraction w).
-  ArclengthCurve mapped_curve(double u, double v) const {
+  CurveAlongW mapped_curve(double u, double v) const {
     std::vector<Point> p(contours_.size());
     for (std::size_t i = 0; i < p.size(); ++i) p[i] = slice_point(i, u, v);
-    return ArclengthCurve(smooth_curve(p, options_.profile_degree, options_.smoothing));
+    return along_w(p);
   }
 
   std::size_t size() const { return contours_.size(); }
@@ -228,33 +293,34 @@ class ContourCvsf {
   /// C_i(v): contour i at v (arclength fraction from its v = 0).
   Point contour_point(std::size_t i, double v) const {
     const Contour& c = contours_[i];
-    return c.curve.at_fraction(detail::wrap01(c.offset + v));
+    return c.curve.at_fraction(detail::wrap01(c.offset + warped(c, detail::wrap01(v))));
   }
   /// v of each of contour i's points.
   std::vector<double> point_parameters(std::size_t i) const {
     const Contour& c = contours_[i];
     std::vector<double> v(c.point_fractions.size());
     for (std::size_t j = 0; j < v.size(); ++j)
-      v[j] = detail::wrap01(c.point_fractions[j] - c.offset);
+      v[j] = unwarped(c, detail::wrap01(c.point_fractions[j] - c.offset));
     return v;
   }
 
-  Point axis(double w) const { return axis_.at_fraction(std::clamp(w, 0.0, 1.0)); }
-  const ArclengthCurve& axis_curve() const { return axis_; }
+  Point axis(double w) const { return axis_.at(w); }
+  const CurveAlongW& axis_curve() const { return axis_; }
 
-  /// profile_v as an arclength curve (parameter 0 .. length; at_fraction(w) is profile_v(w)).
-  ArclengthCurve profile_curve(double v, std::vector<double>* params = nullptr) const {
+  /// profile_v along w (at(w) is profile_v(w)); `params` receives the data parameters t_i of its
+  /// points on the contours (slice_positions maps them to w).
+  CurveAlongW profile_curve(double v, std::vector<double>* params = nullptr) const {
     std::vector<Point> p(contours_.size());
     for (std::size_t i = 0; i < p.size(); ++i) p[i] = contour_point(i, v);
-    return ArclengthCurve(smooth_curve(p, options_.profile_degree, options_.smoothing, params));
+    return along_w(p, params);
   }
 
   /// w_i(v): where profile_v meets contour i (its data parameter as an arclength fraction); with no
   /// smoothing CVSF(1, v, w_i(v)) = C_i(v) exactly.
   std::vector<double> slice_positions(double v) const {
     std::vector<double> t;
-    const ArclengthCurve prof = profile_curve(v, &t);
-    for (double& x : t) x = prof.arclength_at(x) / prof.length();
+    const CurveAlongW prof = profile_curve(v, &t);
+    for (double& x : t) x = prof.w_of(x);
     return t;
   }
 
@@ -457,6 +523,173 @@ class ContourCvsf {
     }
   }
 
+  // The curve along w through one point per contour.
+  CurveAlongW along_w(const std::vector<Point>& p, std::vector<double>* params = nullptr) const {
+    const bool shared = options_.shared_slice_parameters;
+    return CurveAlongW(smooth_curve(p, options_.profile_degree, options_.smoothing, params,
+                                    Parameterization::ChordLength, shared ? &slice_w_ : nullptr),
+                       !shared);
+  }
+
+  // The warp of v on one contour: arclength fraction from v = 0 at v (both in [0, 1)), and back.
+  static double warped(const Contour& c, double v) {
+    if (c.warp.empty()) return v;
+    const std::size_t K = c.warp.size();
+    const double x = v * static_cast<double>(K);
+    const std::size_t k = std::min(static_cast<std::size_t>(x), K - 1);
+    const double a = c.warp[k], b = k + 1 < K ? c.warp[k + 1] : 1.0;
+    return a + (x - static_cast<double>(k)) * (b - a);
+  }
+  static double unwarped(const Contour& c, double f) {
+    if (c.warp.empty()) return f;
+    const std::size_t K = c.warp.size();
+    const std::size_t k = static_cast<std::size_t>(
+        std::upper_bound(c.warp.begin(), c.warp.end(), f) - c.warp.begin() - 1);
+    const double a = c.warp[k], b = k + 1 < K ? c.warp[k + 1] : 1.0;
+    return detail::wrap01((static_cast<double>(k) + (f - a) / (b - a)) / static_cast<double>(K));
+  }
+
+  // Outward unit normals of a closed loop of samples, in its plane (the loops run counter-clockwise
+  // about `up`).
+  static std::vector<Vector> outward_normals(const std::vector<Point>& p, const Vector& up) {
+    const std::size_t n = p.size();
+    std::vector<Vector> out(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vector t = p[(k + 1) % n] - p[(k + n - 1) % n];
+      const Vector o = glm::cross(t, up);
+      const double len = glm::length(o);
+      out[k] = len > 0 ? o / len : Vector(0.0);
+    }
+    return out;
+  }
+
+  // The correspondence (see the file comment), from the first contour up: contour i's samples Q_m
+  // (M = 4N of them, from its shifted v = 0) are matched to contour i - 1's R_k = C_{i-1}(k / N)
+  // by the monotone assignment k -> m(k) of least total cost |R_k - Q_m| + l (1 - n_R . n_Q), l the
+  // mean distance under the shift alone (so pairing a sheet's front with its back costs twice the
+  // typical step between slices). m(0) may move by up to half a reference sample; each step
+  // m(k + 1) - m(k) is 1 to 16 (slope 1/4 to 4 of the uniform 4), and m(k) stays within a quarter
+  // of the perimeter of the uniform diagonal. The assignment is smoothed (a binomial filter on its
+  // departure from the diagonal, which keeps it monotone) and becomes the contour's warp.
+  void match() {
+    const int N = resolution_, M = 4 * N, B = M / 4, S = 16, W = 2;
+    const int width = 2 * B + 1;
+    std::array<double, S + 1> stretch{};
+    for (int st = 1; st <= S; ++st) stretch[st] = std::pow(std::log2(st / 4.0), 2);
+    std::vector<Point> R(N), Q(M);
+    std::vector<double> cost(static_cast<std::size_t>(N) * width), D(cost.size()),
+        Dprev(width);
+    std::vector<unsigned char> step(cost.size());
+    for (std::size_t i = 1; i < contours_.size(); ++i) {
+      Contour& c = contours_[i];
+      for (int k = 0; k < N; ++k) R[k] = contour_point(i - 1, double(k) / N);
+      for (int m = 0; m < M; ++m) Q[m] = c.curve.at_fraction(detail::wrap01(c.offset + double(m) / M));
+      const std::vector<Vector> nR = outward_normals(R, contours_[i - 1].plane.normal),
+                                nQ = outward_normals(Q, c.plane.normal);
+      double ell = 0;
+      for (int k = 0; k < N; ++k) ell += glm::length(R[k] - Q[4 * k]);
+      ell /= N;
+      const double pull = options_.correspondence_stretch * ell;
+      const auto q_at = [&](int m) { return ((m % M) + M) % M; };
+      double best_total = INFINITY;
+      std::vector<int> best_path(N), path(N);
+      for (int m0 = -W; m0 <= W; ++m0) {
+        // D[k][d]: least cost of matching R_0 .. R_k with m(k) = m0 + 4k + (d - B).
+        for (int k = 0; k < N; ++k)
+          for (int d = 0; d < width; ++d) {
+            const int m = q_at(m0 + 4 * k + d - B);
+            cost[static_cast<std::size_t>(k) * width + d] =
+                glm::length(R[k] - Q[m]) + ell * (1 - glm::dot(nR[k], nQ[m]));
+          }
+        std::fill(D.begin(), D.end(), INFINITY);
+        D[B] = cost[B];
+        for (int k = 1; k < N; ++k)
+          for (int d = 0; d < width; ++d) {
+            double low = INFINITY;
+            int arg = 0;
+            for (int st = 1; st <= S; ++st) {
+              const int dp = d + 4 - st;  // m(k - 1) = m(k) - st
+              if (dp < 0 || dp >= width) continue;
+              const double v =
+                  D[static_cast<std::size_t>(k - 1) * width + dp] + pull * stretch[st];
+              if (v < low) low = v, arg = st;
+            }
+            const std::size_t at = static_cast<std::size_t>(k) * width + d;
+            D[at] = low + cost[at];
+            step[at] = static_cast<unsigned char>(arg);
+          }
+        // The closing step, m0 + M - m(N - 1) = 4 - (d - B), is 1 to S as well.
+        double total = INFINITY;
+        int end = -1;
+        for (int d = 0; d < width; ++d) {
+          const int close = 4 - (d - B);
+          if (close < 1 || close > S) continue;
+          const double v = D[static_cast<std::size_t>(N - 1) * width + d] + pull * stretch[close];
+          if (v < total) total = v, end = d;
+        }
+        if (end < 0 || !(total < best_total)) continue;
+        best_total = total;
+        for (int k = N - 1, d = end; k >= 0; --k) {
+          best_path[k] = m0 + 4 * k + d - B;
+          if (k > 0) d = d + 4 - step[static_cast<std::size_t>(k) * width + d];
+        }
+      }
+      if (!(best_total < INFINITY)) continue;  // no admissible matching: the shift alone
+      // Departure from the diagonal, smoothed twice by [1 4 6 4 1] / 16 around the loop.
+      std::vector<double> dev(N), tmp(N);
+      for (int k = 0; k < N; ++k) dev[k] = double(best_path[k]) / M - double(k) / N;
+      for (int pass = 0; pass < 2; ++pass) {
+        for (int k = 0; k < N; ++k) {
+          const auto at = [&](int j) { return dev[((k + j) % N + N) % N]; };
+          tmp[k] = (at(-2) + 4 * at(-1) + 6 * at(0) + 4 * at(1) + at(2)) / 16;
+        }
+        dev.swap(tmp);
+      }
+      shift_slides_.resize(contours_.size());
+      shift_slides_[i] = slide(i);  // before the warp changes v
+      const double f0 = dev[0];
+      c.warp.resize(N);
+      for (int k = 0; k < N; ++k) c.warp[k] = double(k) / N + dev[k] - f0;
+      c.offset = detail::wrap01(c.offset + f0);
+      const double sh = detail::wrap01(c.shift + f0);
+      c.shift = sh >= 0.5 ? sh - 1 : sh;
+    }
+  }
+
+  // Median and largest slide (degrees; see Contour::slide_median) between contours i - 1 and i at
+  // the resolution's samples of v.
+  std::array<double, 2> slide(std::size_t i) const {
+    const int N = resolution_;
+    const Contour &a = contours_[i - 1], &b = contours_[i];
+    Vector e = a.plane.normal + b.plane.normal;
+    e = glm::length(e) > 0 ? glm::normalize(e) : a.plane.normal;
+    std::vector<double> angle(N);
+    for (int k = 0; k < N; ++k) {
+      const double v = double(k) / N, h = 0.25 / N;
+      const Point p = contour_point(i - 1, v), q = contour_point(i, v);
+      Vector t = contour_point(i - 1, v + h) - contour_point(i - 1, v - h);
+      t = glm::length(t) > 0 ? glm::normalize(t) : Vector(0.0);
+      const Vector d = q - p;
+      angle[k] = std::atan2(std::abs(glm::dot(d, t)), std::abs(glm::dot(d, e))) * 180 /
+                 std::numbers::pi;
+    }
+    std::sort(angle.begin(), angle.end());
+    return {angle[N / 2], angle.back()};
+  }
+
+  void measure_slide() {
+    shift_slides_.resize(contours_.size());
+    for (std::size_t i = 1; i < contours_.size(); ++i) {
+      Contour& c = contours_[i];
+      const auto [med, most] = slide(i);
+      c.slide_median = med, c.slide_max = most;
+      const bool matched = !c.warp.empty();
+      c.shift_slide_median = matched ? shift_slides_[i][0] : med;
+      c.shift_slide_max = matched ? shift_slides_[i][1] : most;
+    }
+    shift_slides_.clear();
+  }
+
   // Each slice's map (after the re-indexing, so the polygon's first vertex is v = 0 and vertex k
   // sits at v = k / samples, at angle 2 pi k / samples on the disk).
   void build_section_maps() {
@@ -495,8 +728,10 @@ class ContourCvsf {
   std::vector<std::optional<SectionMap>> maps_;
   std::vector<SectionMapKind> used_;
   bool mapped_ = false;  ///< some slice has a mean-value map
-  ArclengthCurve axis_;
+  CurveAlongW axis_;
+  std::vector<double> slice_w_;  // shared_slice_parameters: w_i of every curve along w
   int resolution_ = 64;
+  std::vector<std::array<double, 2>> shift_slides_;  // during construction: slide under the shift
 };
 
 }  // namespace bsolid
