@@ -197,6 +197,7 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
   cvsf_options.profile_degree = degrees[2];
   cvsf_options.smoothing = stack.smoothing;
   cvsf_options.section_map = options.section_map;
+  cvsf_options.correspondence = options.correspondence;
   cvsf_options.triangulate = [](const std::vector<Point2>& p) { return triangulate_section(p); };
   const auto fail_stack = [&](const std::string& why) {
     stack.fail_stack(why);
@@ -509,6 +510,34 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
           fixed(100 * largest, 1) + "% of the perimeter (contour " + std::to_string(largest_at) +
           ", " + fixed(largest_mm, 2) + " " + report.units + ")");
     }
+  }
+  if (n > 1) {
+    // The slide of corresponding points along the surface between neighbouring contours: what
+    // shears the boundary (and folded crescents and sheets where it was large).
+    std::vector<double> med, med_shift;
+    double most = 0, most_shift = 0;
+    int most_at = 1;
+    for (int i = 1; i < n; ++i) {
+      const auto& c = cvsf->contour(i);
+      med.push_back(c.slide_median), med_shift.push_back(c.shift_slide_median);
+      if (c.slide_max > most) most = c.slide_max, most_at = i;
+      most_shift = std::max(most_shift, c.shift_slide_max);
+    }
+    std::sort(med.begin(), med.end());
+    std::sort(med_shift.begin(), med_shift.end());
+    const bool matched =
+        cvsf_options.correspondence == ContourCorrespondence::Matched;
+    notes.push_back(
+        std::string("correspondence: ") +
+        (matched ? "each contour's points matched to the one below's by the least-cost monotone "
+                   "matching (distance and normals; "
+                 : "equal arclength from the shifted v = 0 (") +
+        options.option_name("correspondence") + "): corresponding points slide along the "
+        "surface by " + fixed(med[med.size() / 2], 1) + " degrees (median over the contours), " +
+        fixed(most, 1) + " at most (contour " + std::to_string(most_at) + ")" +
+        (matched ? "; the shift alone: " + fixed(med_shift[med_shift.size() / 2], 1) + " and " +
+                       fixed(most_shift, 1)
+                 : std::string()));
   }
   if (!mapped.empty())
     notes.push_back("section map: " + std::to_string(mapped.size()) + " of " + std::to_string(n) +

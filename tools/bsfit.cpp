@@ -38,6 +38,7 @@ const std::map<std::string, std::string> kFlagOfOption = {{"label", "--label"},
                                                           {"control", "--control"},
                                                           {"degree", "--degree"},
                                                           {"section_map", "--section-map"},
+                                                          {"correspondence", "--correspondence"},
                                                           {"bones", "--bone"},
                                                           {"bone_meshes_m", "--osim"},
                                                           {"axial_m", "--path"},
@@ -60,6 +61,7 @@ struct Arguments {
   std::optional<int> slices;
   std::optional<double> tolerance;
   std::string section_map = "auto";
+  std::string correspondence = "matched";
   tools::OsimBonesOptions osim;
   std::string osim_path;
   bool as_json = false;
@@ -171,6 +173,12 @@ void add_options(CLI::App& app, Arguments& a) {
                  "(one-to-one on any section) or auto (radial where a slice is star-shaped about "
                  "its centroid); default auto")
       ->check(CLI::IsMember({"radial", "mean-value", "auto"}));
+  app.add_option("--correspondence", a.correspondence,
+                 "contour stacks: how each contour's points correspond to the one below's: "
+                 "matched (least-cost monotone matching: tips to tips, fronts to fronts; the "
+                 "default) or shift (the paper's re-indexing alone: equal arclength from a "
+                 "shifted start)")
+      ->check(CLI::IsMember({"matched", "shift"}));
   app.add_option("--save-contours", a.save_contours,
                  "write the contours fitted (e.g. those extracted from a volume or mesh) as a "
                  "contours JSON file");
@@ -216,6 +224,8 @@ io::FitOptions fit_options(const Arguments& a) {
   options.section_map = a.section_map == "radial"       ? SectionMapKind::Radial
                         : a.section_map == "mean-value" ? SectionMapKind::MeanValue
                                                         : SectionMapKind::Auto;
+  options.correspondence = a.correspondence == "shift" ? ContourCorrespondence::Shift
+                                                       : ContourCorrespondence::Matched;
   options.sampling = a.at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
   options.untangle = !a.no_untangle;
   options.branches = !a.no_branches;

@@ -5,6 +5,7 @@
 #include <bsolid/fit.hpp>
 #include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/io/named_solid.hpp>
+#include <bsolid/contour_correspondence.hpp>
 #include <bsolid/section_map.hpp>
 #include <bsolid/solid.hpp>
 
@@ -65,6 +66,10 @@ struct FitOptions {
   /// Auto by default: on the shared real cases it proved fold-free (directly or after
   /// untangling) where the radial map folded slices that wrap (TotalSegmentator's label 87).
   SectionMapKind section_map = SectionMapKind::Auto;
+  /// Contour stacks: how each contour's v corresponds to the one below's (--correspondence; see
+  /// ContourCvsfOptions::correspondence): Matched by default; Shift is the paper's re-indexing
+  /// alone.
+  ContourCorrespondence correspondence = ContourCorrespondence::Matched;
   /// What the caller calls each option, for messages, by the name of its field here (or of its
   /// `settings` key): "label", "slice_axis", "axis", "slices", "tolerance", "control", "degree",
   /// "section_map", "bones", "bone_meshes_m", "axial_m", "smoothing", "end_tolerance". A name not
