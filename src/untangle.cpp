@@ -325,6 +325,7 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
   // Levenberg-Marquardt far from the optimum; starting soft moved TotalSegmentator's label 87 by
   // 0.33 mm where a weight of 1 moved it by 3.2 mm.
   double weight = 0.01;
+  double least_folded = r.before.folded() ? r.before.folded_volume_fraction : INFINITY;
   for (int round = 1; round <= options.rounds; ++round) {
     r.rounds = round;
     // New samples: boxes that became dense or came to depend on a free point, new worst points.
@@ -351,34 +352,69 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
       }
       add_sample(b, t, target);
     }
-    ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    std::set<int> used;
-    const double penalty = weight / tau;
-    for (const Sample& s : samples) {
-      std::vector<double*> blocks;
-      for (int g : s.blocks) blocks.push_back(params[g].data()), used.insert(g);
-      problem.AddResidualBlock(new DetPenalty(&s, sign, penalty), nullptr, blocks);
-    }
-    for (int g : used) {
-      if (!free_groups.count(g)) {
-        problem.SetParameterBlockConstant(params[g].data());
-        continue;
+    // Active set: the problem holds the samples near or past their target (det J below
+    // kActive times it where the round starts); the others are checked after each solve and join
+    // it if they fell below their target. Far from a fold most samples are inactive, and a sample
+    // that costs nothing still cost its share of J^T J (81 x 81 products) in every iteration:
+    // on the lumbar latissimus dorsi 33,000 samples took the whole budget in one round.
+    constexpr double kActive = 3.0;
+    const auto det_now = [&](const Sample& smp) {
+      Vector xu(0.0), xv(0.0), xw(0.0);
+      for (std::size_t l = 0; l < smp.slot.size(); ++l) {
+        const auto& q = params[smp.blocks[smp.slot[l]]];
+        const Vector p(q[0], q[1], q[2]);
+        xu += smp.dw[l][0] * p, xv += smp.dw[l][1] * p, xw += smp.dw[l][2] * p;
       }
-      const Point& p = q0[groups.members[g][0]];
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<Displacement, 3, 3>(new Displacement{p, 1.0 / size}),
-          nullptr, params[g].data());
-    }
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = static_cast<int>(
-        std::clamp(work_left / std::max<double>(1, double(samples.size())), 1.0, 100.0));
-    so.logging_type = ceres::SILENT;
-    so.num_threads = 2;
+      return sign * glm::dot(xu, glm::cross(xv, xw));
+    };
+    std::vector<char> active(samples.size(), 0);
+    std::size_t n_active = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (det_now(samples[i]) < kActive * samples[i].target) active[i] = 1, ++n_active;
+    const double penalty = weight / tau;
+    // Iterations this round: the work left shared over the rounds left.
+    const int rounds_left = options.rounds - round + 1;
+    int iterations = 0;
+    std::size_t set_size = 0;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    for (int pass = 0; pass < 4 && n_active > 0; ++pass) {
+      ceres::Problem::Options po;
+      po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+      ceres::Problem problem(po);
+      std::set<int> used;
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        if (!active[i]) continue;
+        std::vector<double*> blocks;
+        for (int g : samples[i].blocks) blocks.push_back(params[g].data()), used.insert(g);
+        problem.AddResidualBlock(new DetPenalty(&samples[i], sign, penalty), nullptr, blocks);
+      }
+      for (int g : used) {
+        if (!free_groups.count(g)) {
+          problem.SetParameterBlockConstant(params[g].data());
+          continue;
+        }
+        const Point& p = q0[groups.members[g][0]];
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<Displacement, 3, 3>(new Displacement{p, 1.0 / size}),
+            nullptr, params[g].data());
+      }
+      ceres::Solver::Options so;
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so.max_num_iterations = static_cast<int>(std::clamp(
+          work_left / (std::max<double>(1, double(n_active)) * rounds_left), 5.0, 100.0));
+      so.logging_type = ceres::SILENT;
+      so.num_threads = 2;
+      ceres::Solve(so, &problem, &summary);
+      iterations += static_cast<int>(summary.iterations.size());
+      work_left -= double(n_active) * double(summary.iterations.size());
+      set_size = n_active;
+      // Samples left out that the moves pushed below their target join, and the solve goes on.
+      std::size_t joined = 0;
+      for (std::size_t i = 0; i < samples.size(); ++i)
+        if (!active[i] && det_now(samples[i]) < samples[i].target) active[i] = 1, ++joined;
+      n_active += joined;
+      if (!joined) break;
+    }
 
     std::vector<Point> q = q0;
     for (std::size_t g = 0; g < params.size(); ++g)
@@ -388,13 +424,17 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     r.after = certify_jacobian(current);
     if (std::getenv("BSOLID_DEBUG_UNTANGLE"))
       std::fprintf(stderr,
-                   "untangle round %d (weight %g): %zu dense boxes, %zu samples, %zu free of %zu "
-                   "blocks: %s; certified min %.4g, %zu folds\n",
-                   round, weight, dense.size(), samples.size(), free_groups.size(), used.size(),
-                   summary.BriefReport().c_str(), r.after.lower, r.after.folds.size());
+                   "untangle round %d (weight %g): %zu dense boxes, %zu samples (%zu active), "
+                   "%zu free blocks: %d iterations, last: %s; certified min %.4g, %zu folds\n",
+                   round, weight, dense.size(), samples.size(), set_size, free_groups.size(),
+                   iterations, summary.BriefReport().c_str(), r.after.lower, r.after.folds.size());
     if (r.after.fold_free()) break;
-    work_left -= double(samples.size()) * double(summary.iterations.size());
     if (work_left <= 0) break;
+    // No progress, no further round: the folds then lie between the samples (thin layers at a
+    // face) and stiffer penalties only pull harder on the samples around them (the lumbar
+    // latissimus dorsi and a side-cut sheet went from -1.5e3 to -4e4 in the next round).
+    if (!(r.after.folded_volume_fraction < 0.9 * least_folded)) break;
+    least_folded = r.after.folded_volume_fraction;
     add_folds(r.after);
     weight = std::min(weight * 10, 1e4);
   }
