@@ -989,6 +989,26 @@ FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long
     offsets.erase(offsets.begin() + static_cast<std::ptrdiff_t>(e));
     slice_voxels.erase(slice_voxels.begin() + static_cast<std::ptrdiff_t>(e));
   }
+  // A dropout: a slice inside the stack whose section is under a tenth of both neighbours' (the
+  // lumbar quadratus lumborum has a slice of 2 voxels between sections of 190 and 160). A solid
+  // through it pinches to a waist, loses volume and folds; it is left out and bridged, as a slice
+  // with no voxel is, and said so. Its voxels stay in the reference volume.
+  std::vector<int> dropouts;
+  for (std::size_t e = 1; e + 1 < stack.contours.size(); ++e) {
+    const auto at = [&](std::size_t k) {
+      return std::abs(bsolid::detail::section::area_centroid(outlines[k]).area);
+    };
+    const double here = at(e);
+    if (!(here < 0.1 * at(e - 1) && here < 0.1 * at(e + 1))) continue;
+    dropouts.push_back(slice_of[e]);
+    const auto cut = static_cast<std::ptrdiff_t>(e);
+    stack.contours.erase(stack.contours.begin() + cut);
+    slice_of.erase(slice_of.begin() + cut);
+    outlines.erase(outlines.begin() + cut);
+    offsets.erase(offsets.begin() + cut);
+    slice_voxels.erase(slice_voxels.begin() + cut);
+    --e;
+  }
   const std::size_t voxels = kept - tip_voxels;
   const std::string ax = kAxisName[axis];
   // The voxels of the end slices fill their slabs: the solid runs on to the slabs' outer faces,
@@ -1069,6 +1089,13 @@ FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long
                    "side, it would bend the solid's end sideways and fold it; the reference volume "
                    "is the rest");
   if (!pieces_warning.empty()) ours.push_back(pieces_warning);
+  if (!dropouts.empty())
+    ours.push_back("WARNING: left out the contour" + std::string(dropouts.size() > 1 ? "s" : "") +
+                   " of slice" + (dropouts.size() > 1 ? "s " : " ") + join_numbers(dropouts) +
+                   ": under a tenth of both neighbouring slices' sections (a dropout of the "
+                   "segmentation, or a waist thinner than the slices resolve); the solid bridges "
+                   "it as it bridges a slice with no voxel, and its voxels stay in the reference "
+                   "volume");
   if (!gaps.empty())
     ours.push_back("WARNING: slices " + join_numbers(gaps) + " have no voxel of label " +
                    std::to_string(label) + " between slices that have; the solid bridges them");
