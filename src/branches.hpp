@@ -186,6 +186,16 @@ inline void merge_branch_report(FitReport& all, const FitReport& branch, bool fi
   worse(all.data_distance_rms, branch.data_distance_rms);
   if (first) all.data_distance_what = branch.data_distance_what;
   all.cut_by_field_of_view = all.cut_by_field_of_view || branch.cut_by_field_of_view;
+  // The union of the branches' faces, kept in their i = 0, i = max, ... order.
+  for (const auto& face : branch.cut_faces)
+    if (std::find(all.cut_faces.begin(), all.cut_faces.end(), face) == all.cut_faces.end())
+      all.cut_faces.push_back(face);
+  std::sort(all.cut_faces.begin(), all.cut_faces.end(),
+            [](const std::string& a, const std::string& b) {
+              // "i=0" before "i=N", axis by axis: the axis letter, then 0 before any other index.
+              if (a[0] != b[0]) return a[0] < b[0];
+              return a.substr(2) == "0" && b.substr(2) != "0";
+            });
 }
 
 }  // namespace bsolid::io::detail

@@ -890,6 +890,33 @@ void check_settings(const FitOptions& options, const std::string& file) {
                       "unknown setting \"" + key + "\" for a label volume (known: smoothing)");
 }
 
+// The voxels of `mask` on each face of the image: [axis][0] on index 0, [axis][1] on the last
+// index. Only the faces the bounding box [lo, hi] reaches can hold any, so only those are visited.
+using FaceVoxels = std::array<std::array<std::size_t, 2>, 3>;
+FaceVoxels face_voxels(const std::vector<unsigned char>& mask, const std::array<int, 3>& dims,
+                       const std::array<int, 3>& lo, const std::array<int, 3>& hi) {
+  FaceVoxels n{};
+  for (int a = 0; a < 3; ++a)
+    for (int end = 0; end < 2; ++end) {
+      const int plane = end == 0 ? 0 : dims[a] - 1;
+      if (plane != (end == 0 ? lo[a] : hi[a])) continue;
+      const int b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+      for (int y = lo[c]; y <= hi[c]; ++y)
+        for (int x = lo[b]; x <= hi[b]; ++x) {
+          int ijk[3];
+          ijk[a] = plane, ijk[b] = x, ijk[c] = y;
+          n[a][end] +=
+              mask[(static_cast<std::size_t>(ijk[2]) * dims[1] + ijk[1]) * dims[0] + ijk[0]];
+        }
+    }
+  return n;
+}
+
+// "k = 25" in notes, "k=25" in the outputs.
+std::string face_name(int axis, int end, const std::array<int, 3>& dims, const char* eq = " = ") {
+  return kAxisName[axis] + std::string(eq) + std::to_string(end == 0 ? 0 : dims[axis] - 1);
+}
+
 // One label of the image, fitted: the contour pipeline on its slices, with the notes and the
 // fidelity against its voxels' surface.
 // The contour pipeline on one mask (a label, or one branch of it): a contour per slice along
@@ -1050,17 +1077,19 @@ FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long
   ours.push_back("the solid runs half a slice (" + fixed(0.5 * glm::length(im.A[axis]), 3) +
                  " mm) beyond the end contours, to the outer faces of the end slices, as the "
                  "voxels do");
-  // A label in the first or last slice of the image runs on beyond it: the field of view cut it.
-  for (int end = 0; end < 2; ++end) {
-    const int at = end == 0 ? lo[axis] : hi[axis];
-    if (at != (end == 0 ? 0 : dims[axis] - 1)) continue;
-    r.report.cut_by_field_of_view = true;
-    ours.push_back("WARNING: label " + std::to_string(label) + " touches the " +
-                   (end == 0 ? "first" : "last") + " slice of the image (" + ax + " = " +
-                   std::to_string(at) +
-                   "): the field of view cuts the muscle there; the solid "
-                   "and the reference volume are the part in view");
-  }
+  // A label on a face of the image (any of the six, not only the slicing axis's ends) runs on
+  // beyond it: the field of view cut it there.
+  const FaceVoxels on_face = face_voxels(mask, dims, lo, hi);
+  for (int a = 0; a < 3; ++a)
+    for (int end = 0; end < 2; ++end) {
+      if (on_face[a][end] == 0) continue;
+      r.report.cut_by_field_of_view = true;
+      r.report.cut_faces.push_back(face_name(a, end, dims, "="));
+      ours.push_back("WARNING: label " + std::to_string(label) + " touches the image's face " +
+                     face_name(a, end, dims) + " (" + std::to_string(on_face[a][end]) +
+                     " voxels on it): the field of view cuts the muscle there; the solid and the "
+                     "reference volume are the part in view");
+    }
   if (!tips.empty())
     ours.push_back("WARNING: left out the tip on slice" +
                    std::string(tips.size() > 1 ? "s " : " ") + join_numbers(tips) + " (" +
@@ -1459,6 +1488,7 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
             r.report.input = file;
             r = untangled(std::move(r), options);
             o.cut_by_field_of_view = r.report.cut_by_field_of_view;
+            o.cut_faces = r.report.cut_faces;
             o.fit = std::move(r);
             o.status = LabelStatus::Fitted;
           } catch (const DataError& err) {

@@ -68,7 +68,8 @@ for l, name in ((1, "lateral_head"), (2, "medial_head")):
     check(o.get("fold_free") is True, f"label {l} fold-free: {o.get('fold_free')}")
     # Within 2% of its voxels (the single-label tests hold the fit to the shape).
     check(abs(o.get("volume_error", 1)) < 0.02, f"label {l} volume against the voxels: {o.get('volume_error')}")
-    check(o.get("cut_by_field_of_view") is False, f"label {l} not cut")
+    check(o.get("cut_by_field_of_view") is False and o.get("cut_faces") == [],
+          f"label {l} not cut: {o.get('cut_faces')}")
 check(outcomes.get(1, {}).get("color") == [1, 0, 0], f"colour from the table: {outcomes.get(1, {}).get('color')}")
 check(outcomes.get(3, {}).get("status") == "refused" and "single slice" in outcomes[3].get("why", ""),
       f"label 3 refused with why: {outcomes.get(3)}")
@@ -191,8 +192,9 @@ if os.path.exists(shared):
     check(s.get("fitted") == 4 and s.get("fold_free") is True, f"all four fitted fold-free: {err}")
     for o in s.get("labels", []):
         check(abs(o.get("volume_error", 1)) < 0.01, f"{o.get('name')}: volume within 1% of the voxels: {o.get('volume_error')}")
-    cut = [o["label"] for o in s.get("labels", []) if o.get("cut_by_field_of_view")]
-    check(cut == [86, 87, 89], f"the field of view cuts 86, 87 and 89: {cut}")
+    cut = {o["label"]: o.get("cut_faces") for o in s.get("labels", []) if o.get("cut_by_field_of_view")}
+    want = {86: ["k=0", "k=29"], 87: ["k=0", "k=29"], 88: ["k=0"], 89: ["k=0"]}
+    check(cut == want, f"the field of view cuts all four, 86 and 87 at both ends: {cut}")
 else:
     print(f"skipped the shared segmentation: no {shared}")
 

@@ -58,6 +58,9 @@ check(0 < s.get("surface_hausdorff", 0) < 2 * 2.0, f"Hausdorff within two slices
 check(0 < s.get("surface_rms", 0) < 1.0, f"RMS within a pixel: {s.get('surface_rms')}")
 check(s.get("source_volume", 0) > 0 and "voxels" in s.get("source_volume_what", ""), "source volume")
 check(any("sliced along k" in n for n in s.get("notes", [])), f"notes say how it was sliced: {s.get('notes')}")
+# The ellipsoid (z 4 to 32 mm of 0 to 36) is inside the image: no face of it is cut.
+check(s.get("cut_by_field_of_view") is False and s.get("cut_faces") == [],
+      f"not cut by the field of view: {s.get('cut_by_field_of_view')} {s.get('cut_faces')}")
 for o in outs + [contours]:
     check(os.path.exists(o) and os.path.getsize(o) > 0, f"{o} written")
 check(contours in s.get("outputs", []), "the contours file is listed among the outputs")

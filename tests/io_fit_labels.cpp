@@ -111,6 +111,8 @@ TEST(FitLabels, EveryLabelHasItsOutcome) {
   EXPECT_EQ(o[4].name, "lateral (label 11)");
   EXPECT_EQ(o[4].status, io::LabelStatus::Fitted);
   EXPECT_TRUE(o[4].cut_by_field_of_view);
+  EXPECT_EQ(o[4].cut_faces, std::vector<std::string>{"k=0"});
+  EXPECT_TRUE(o[1].cut_faces.empty());
   EXPECT_EQ(done, (std::vector<std::size_t>{1, 2, 3, 4}));
   EXPECT_EQ(fit.count(io::LabelStatus::Fitted), 3u);
   EXPECT_EQ(fit.count(io::LabelStatus::Refused), 1u);
@@ -178,7 +180,8 @@ TEST(FitLabels, WholeFileProblemsThrow) {
 }
 
 // TotalSegmentator's four muscles (labels 86-89; names from its class map "total"), all cut by
-// the field of view but 88: each within 1% of its voxels' volume and fold-free (proven).
+// the field of view (the voxels they keep touch k = 0, and 86's and 87's k = 29 too), each
+// within 1% of its voxels' volume and fold-free (proven).
 TEST(FitLabels, TotalSegmentatorMuscles) {
   const fs::path seg =
       fs::path(BSOLID_SHARED_DATA) / "totalsegmentator-abdomen" / "example_seg.nii.gz";
@@ -197,7 +200,10 @@ TEST(FitLabels, TotalSegmentatorMuscles) {
     const auto& o = fit.outcomes[i];
     ASSERT_EQ(o.status, io::LabelStatus::Fitted) << o.label << ": " << o.why;
     EXPECT_EQ(o.voxels, voxels[i]);
-    EXPECT_EQ(o.cut_by_field_of_view, o.label != 88) << o.label;
+    EXPECT_TRUE(o.cut_by_field_of_view) << o.label;
+    const std::vector<std::string> faces =
+        o.label <= 87 ? std::vector<std::string>{"k=0", "k=29"} : std::vector<std::string>{"k=0"};
+    EXPECT_EQ(o.cut_faces, faces) << o.label;
     const double v = std::abs(volume(o.fit->solid));
     EXPECT_NEAR(v, *o.fit->report.source_volume, 0.01 * v) << o.name;
     EXPECT_TRUE(certify_jacobian(o.fit->solid).fold_free()) << o.name;

@@ -20,6 +20,7 @@
 #include <vtkNew.h>
 #include <vtkXMLImageDataWriter.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,6 +29,7 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using namespace bsolid;
@@ -623,19 +625,25 @@ TEST(VolumeInput, StaircaseEllipseAnyPixelAnywhere) {
   }
 }
 
-// A label in the first slice of the image is cut by the field of view: a warning names that end.
+// A label in the first slice of the image is cut by the field of view: a warning names that face
+// and its voxels, and the report lists it.
 TEST(VolumeInput, FieldOfViewCutIsWarned) {
   const Volume vol =
       voxelise({30, 30, 20}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) {
         const double dx = x.x - 14.5, dy = x.y - 14.5;
         return x.z < 36.5 && dx * dx + dy * dy <= 100 ? 1 : 0;  // slices 0 to 18 of 0 to 19
       });
+  const std::size_t on_k0 = vol.count(1) / 19;  // a cylinder: every slice holds the same pixels
   const io::FitResult r = io::fit_input_file(write_volume(vol, "cut.nrrd"));
-  int first = 0, last = 0;
-  for (const auto& n : r.report.notes) {
-    first += n.find("WARNING") != std::string::npos && n.find("first slice") != std::string::npos;
-    last += n.find("last slice") != std::string::npos;
-  }
-  EXPECT_EQ(first, 1);
-  EXPECT_EQ(last, 0);  // slice 19 is empty: the label ends inside the image there
+  int faces = 0;
+  for (const auto& n : r.report.notes)
+    faces += n.find("WARNING") != std::string::npos && n.find("face") != std::string::npos;
+  EXPECT_EQ(faces, 1);  // slice 19 is empty and the sides are in view: one face only
+  const std::string want = "WARNING: label 1 touches the image's face k = 0 (" +
+                           std::to_string(on_k0) + " voxels on it): the field of view cuts";
+  EXPECT_TRUE(std::any_of(r.report.notes.begin(), r.report.notes.end(), [&](const std::string& n) {
+    return n.find(want) == 0;
+  })) << want;
+  EXPECT_TRUE(r.report.cut_by_field_of_view);
+  EXPECT_EQ(r.report.cut_faces, std::vector<std::string>{"k=0"});
 }

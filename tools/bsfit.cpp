@@ -321,6 +321,10 @@ nlohmann::json summary_json(const io::FitResult& fit, const Measured& m,
     j["source_volume_what"] = r.source_volume_what;
     j["volume_error"] = (total - *r.source_volume) / *r.source_volume;
   }
+  if (r.type == "label volume") {  // the only input with a field of view
+    j["cut_by_field_of_view"] = r.cut_by_field_of_view;
+    j["cut_faces"] = r.cut_faces;
+  }
   if (!fit.contours.empty()) j["contours"] = fit.contours.size();
   j["outputs"] = nlohmann::json::array();
   for (const auto& p : written) j["outputs"].push_back(p.string());

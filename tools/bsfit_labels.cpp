@@ -64,6 +64,7 @@ nlohmann::json outcome_json(const io::LabelOutcome& o, const Measured* m) {
   const BSplineSolid& s = o.fit->solid;
   j.update(fold_json(m->fold));
   j["cut_by_field_of_view"] = o.cut_by_field_of_view;
+  j["cut_faces"] = o.cut_faces;
   j["notes"] = r.notes;
   j["control_points"] = {s.distinct(0), s.distinct(1), s.distinct(2)};
   j["degree"] = {s.degree(0), s.degree(1), s.degree(2)};

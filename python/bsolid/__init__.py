@@ -267,7 +267,8 @@ class FitResult:
         if len(regions) == 1:
             out.update(detJ_min=regions[0]["detJ_min"], detJ_max=regions[0]["detJ_max"])
         for k in ("data_distance_what", "data_distance_max", "data_distance_rms", "surface_what",
-                  "surface_hausdorff", "surface_rms", "source_volume", "source_volume_what"):
+                  "surface_hausdorff", "surface_rms", "source_volume", "source_volume_what",
+                  "cut_by_field_of_view", "cut_faces"):
             if k in r:
                 out[k] = r[k]
         if "source_volume" in r:

@@ -223,6 +223,10 @@ nb::dict fit_result(io::FitResult&& r) {
     rep["source_volume"] = *p.source_volume;
     rep["source_volume_what"] = p.source_volume_what;
   }
+  if (p.type == "label volume") {  // the only input with a field of view
+    rep["cut_by_field_of_view"] = p.cut_by_field_of_view;
+    rep["cut_faces"] = p.cut_faces;
+  }
   out["report"] = rep;
   nb::list contours;
   for (auto& c : r.contours) contours.append(points_array(std::move(c)));

@@ -24,7 +24,7 @@ def test_segmentation_example(tmp_path):
     p = subprocess.run(args, capture_output=True, text=True, env=env, timeout=600)
     assert p.returncode == 0, p.stderr
     # Label 86 is cut by the field of view at both ends, and fits fold-free at once (proven).
-    assert "WARNING: label 86 touches the first slice" in p.stdout
+    assert "WARNING: label 86 touches the image's face k = 0" in p.stdout
     assert "no fold (proven)" in p.stdout and "refit" not in p.stdout
     for name in ("muscle.vtu", "muscle.json", "muscle.bezier.vtu", "fibres.vtp"):
         assert (tmp_path / name).stat().st_size > 0, name

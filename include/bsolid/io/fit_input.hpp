@@ -98,9 +98,11 @@ struct FitReport {
   /// The volume the source encloses (mesh volume; voxel count x voxel volume), in units^3.
   std::optional<double> source_volume;
   std::string source_volume_what;
-  /// Label volumes: the label touches the first or last slice of the image along its slicing
-  /// axis, so the field of view cuts the muscle (the notes say where).
+  /// Label volumes: the label's voxels kept touch a face of the image (any of the six), so the
+  /// field of view cuts the muscle there (the notes say where and how many voxels).
   bool cut_by_field_of_view = false;
+  /// Those faces, in the order i = 0, i = max, j = 0, ..., k = max: "i=0", "k=25" (index values).
+  std::vector<std::string> cut_faces{};
   /// The coordinates' anatomical frame when the input declares one: "LPS" or "RAS" (label
   /// volumes: a NRRD's space, NIfTI's RAS, MetaImage's LPS); empty otherwise.
   std::string frame{};

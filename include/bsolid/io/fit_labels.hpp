@@ -39,9 +39,10 @@ struct LabelOutcome {
   std::size_t voxels = 0;                      ///< the label's voxels in the whole volume
   LabelStatus status = LabelStatus::Refused;
   std::string why;
-  /// The label touches the first or last slice of the image along its slicing axis, so the
-  /// field of view cuts the muscle (only for a fitted label).
+  /// The label touches a face of the image, so the field of view cuts the muscle (only for a
+  /// fitted label); `cut_faces` names those faces (FitReport::cut_faces).
   bool cut_by_field_of_view = false;
+  std::vector<std::string> cut_faces{};
   std::optional<FitResult> fit;  ///< for a fitted label
 };
 
