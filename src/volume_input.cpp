@@ -10,6 +10,7 @@
 #include "vtk_util.hpp"
 
 #include <bsolid/detail/parallel.hpp>
+#include <bsolid/detail/symmetric_eigen3.hpp>
 #include <bsolid/io/fit_labels.hpp>
 #include <bsolid/section_map.hpp>
 
@@ -46,6 +47,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <numbers>
 #include <sstream>
 #include <unordered_map>
 
@@ -925,8 +927,8 @@ std::string face_name(int axis, int end, const std::array<int, 3>& dims, const c
 FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long long label,
                    const std::string& branch, std::vector<unsigned char>& mask,
                    std::array<int, 3> lo, std::array<int, 3> hi, std::size_t kept, int axis,
-                   const std::string& axis_why, const std::string& pieces_warning,
-                   const FitOptions& options) {
+                   const std::string& axis_why, const std::string& axis_warning,
+                   const std::string& pieces_warning, const FitOptions& options) {
   const std::string file = path.string();
   const auto& dims = im.dims;
   const std::string size =
@@ -1055,6 +1057,7 @@ FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long
                  "): " + std::to_string(slice_of.size() - 2) + " contours, slices " +
                  std::to_string(slice_of.front()) + " to " + std::to_string(slice_of.back()) +
                  " (marching squares at 0.5)");
+  if (!axis_warning.empty()) ours.push_back(axis_warning);
   if (!pieces_dropped.empty() || !holes_dropped.empty())
     ours.push_back("WARNING: kept the largest piece of each slice; left out " +
                    std::string(pieces_dropped.empty()
@@ -1226,7 +1229,8 @@ Branching find_branches(const std::vector<unsigned char>& mask, const std::array
 // A branched label: each branch fitted as a label of its own, the regions "branch 1", ...
 FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, long long label,
                        const Branching& br, int axis, const std::string& axis_why,
-                       const std::string& pieces_warning, const FitOptions& options) {
+                       const std::string& axis_warning, const std::string& pieces_warning,
+                       const FitOptions& options) {
   const auto& dims = im.dims;
   const int b = axis == 0 ? 1 : 0, c = axis == 2 ? 1 : 2;
   const int w = br.hi[b] - br.lo[b] + 1;
@@ -1258,7 +1262,8 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
       }
       voxels += static_cast<std::size_t>(piece.size);
     }
-    FitResult r = fit_mask(im, path, label, name, sub, lo, hi, voxels, axis, axis_why, "", options);
+    FitResult r =
+        fit_mask(im, path, label, name, sub, lo, hi, voxels, axis, axis_why, "", "", options);
     const auto [from, into] = br.neighbours(k);
     const std::string own = "label " + std::to_string(label) + " " + name + ": ";
     for (const auto& note : r.report.notes)
@@ -1308,6 +1313,7 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
                     " slices, under " + fixed(100 * kBranchMinFraction, 0) +
                     "% of the label's voxels, or under 9 pixels a slice); the reference volume is "
                     "the rest");
+  if (!axis_warning.empty()) notes.push_back(axis_warning);
   if (!pieces_warning.empty()) notes.push_back(pieces_warning);
   notes.insert(notes.end(), branch_notes.begin(), branch_notes.end());
   const double voxel_volume = std::abs(glm::determinant(im.A));
@@ -1325,6 +1331,91 @@ FitResult fit_branches(const LabelImage& im, const std::filesystem::path& path, 
   all.solid = all.regions.front().solid;
   return all;
 }
+
+// A face section of at least this fraction of the label's mean section across that axis is a cut
+// across the muscle (slice along that axis); below it, a graze of its side or of a tapering end.
+// Measured (docs/formats/volumes.md): the shared real muscles cut by the view have 0.52 to 2.07 on
+// those faces, the real grazes 0.01 to 0.09, a long label poking one pixel column out 0.18.
+constexpr double kCutSection = 0.25;
+// A principal axis farther than this from every image axis makes the slices oblique sections.
+constexpr double kObliqueDegrees = 30;
+
+struct SlicingAxis {
+  int axis = 2;
+  std::string why;      // for the "sliced along" note
+  std::string warning;  // the muscle is oblique to the image, or empty
+};
+
+// The image axis to slice a label along (its largest piece `mask` in [lo, hi], `kept` voxels):
+// --slice-axis; else the axis the field of view cuts it across (its voxels on a face across that
+// axis are a sizeable section, kCutSection: the muscle runs on beyond the face, so it runs along
+// that axis, whatever its part in view looks like); else the image axis nearest its principal
+// axis (the largest-eigenvalue eigenvector of its voxel centres' covariance in millimetres).
+SlicingAxis slicing_axis(const LabelImage& im, const std::vector<unsigned char>& mask,
+                         const std::array<int, 3>& lo, const std::array<int, 3>& hi,
+                         std::size_t kept, long long label, const FitOptions& options) {
+  const auto& dims = im.dims;
+  // The principal axis; index offsets from lo keep the sums small.
+  glm::dvec3 sum(0.0);
+  glm::dmat3 outer(0.0);
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        if (!mask[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i]) continue;
+        const glm::dvec3 d(i - lo[0], j - lo[1], k - lo[2]);
+        sum += d;
+        outer += glm::outerProduct(d, d);
+      }
+  const double n = static_cast<double>(kept);
+  const glm::dvec3 mean = sum / n;
+  const glm::dmat3 covariance =
+      im.A * (outer / n - glm::outerProduct(mean, mean)) * glm::transpose(im.A);
+  glm::dvec3 values;
+  glm::dmat3 vectors;
+  bsolid::detail::symmetric_eigen3(covariance, values, vectors);
+  std::array<double, 3> degrees{};
+  for (int a = 0; a < 3; ++a)
+    degrees[a] = std::acos(std::min(1.0, std::abs(glm::dot(vectors[2], glm::normalize(im.A[a]))))) *
+                 180 / std::numbers::pi;
+  const int nearest =
+      static_cast<int>(std::min_element(degrees.begin(), degrees.end()) - degrees.begin());
+  const std::string oblique =
+      degrees[nearest] > kObliqueDegrees
+          ? "WARNING: label " + std::to_string(label) +
+                " is oblique to the image: its principal axis is " + fixed(degrees[nearest], 1) +
+                " degrees from the nearest image axis (" + kAxisName[nearest] +
+                "), so the contours are oblique sections of the muscle"
+          : std::string();
+  if (options.slice_axis) return {*options.slice_axis, options.option_name("slice_axis"), oblique};
+
+  // Each face's voxels against the label's mean section across its axis (a 26-connected piece
+  // has voxels on every slice of its box, so that mean is kept / slices). Of the axes cut across,
+  // the one nearest the principal axis: a broad sheet leaving the view at its side as well as at
+  // its end (MuscleMap's latissimus dorsi, 5141: i = 511 at 1.52, k = 0 at 1.45) runs along k.
+  const FaceVoxels on_face = face_voxels(mask, dims, lo, hi);
+  int cut_axis = -1, cut_end = 0;
+  double cut_fraction = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int end = 0; end < 2; ++end) {
+      const double fraction =
+          static_cast<double>(on_face[a][end]) * (hi[a] - lo[a] + 1) / static_cast<double>(kept);
+      if (fraction < kCutSection) continue;
+      const bool nearer = cut_axis < 0 || degrees[a] < degrees[cut_axis];
+      if (nearer || (a == cut_axis && fraction > cut_fraction))
+        cut_axis = a, cut_end = end, cut_fraction = fraction;
+    }
+  if (cut_axis >= 0)
+    return {cut_axis,
+            "cut by the field of view across it at " + face_name(cut_axis, cut_end, dims) + ", " +
+                std::to_string(on_face[cut_axis][cut_end]) + " voxels there, " +
+                fixed(cut_fraction, 2) + " of its mean section across " + kAxisName[cut_axis],
+            ""};
+  return {nearest,
+          "the image axis nearest the label's principal axis, " + fixed(degrees[nearest], 1) +
+              " degrees from it",
+          oblique};
+}
+
 FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, long long label,
                     const LabelStats& stats, const FitOptions& options) {
   const std::string file = path.string();
@@ -1352,23 +1443,17 @@ FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, lon
   // label 88 ends in two voxels 17 mm to the side of the next slice's section) would bend the
   // whole solid sideways and fold it.
   const LargestPiece piece = keep_largest_piece(mask, dims, lo, hi);
-  std::array<double, 3> span{};
-  for (int a = 0; a < 3; ++a) span[a] = (hi[a] - lo[a] + 1) * glm::length(im.A[a]);
-  int axis = static_cast<int>(std::max_element(span.begin(), span.end()) - span.begin());
-  if (options.slice_axis) {
-    if (*options.slice_axis < 0 || *options.slice_axis > 2)
-      throw DataError(file, "",
-                      options.option_name("slice_axis") + " must be i, j or k (0, 1 or 2)");
-    axis = *options.slice_axis;
-  }
+  if (options.slice_axis && (*options.slice_axis < 0 || *options.slice_axis > 2))
+    throw DataError(file, "", options.option_name("slice_axis") + " must be i, j or k (0, 1 or 2)");
   for (int a = 0; a < 3; ++a)
     if (hi[a] == lo[a])
       throw DataError(file, "",
                       "label " + std::to_string(label) + " lies in a single slice along " +
                           kAxisName[a] + ": no solid to fit");
-  const std::string axis_why = options.slice_axis
-                                   ? options.option_name("slice_axis")
-                                   : "the axis it spans longest, " + fixed(span[axis], 1) + " mm";
+  const SlicingAxis choice = slicing_axis(im, mask, lo, hi, piece.kept, label, options);
+  const int axis = choice.axis;
+  const std::string& axis_why = choice.why;
+  const std::string& axis_warning = choice.warning;
   const std::string pieces_warning =
       piece.pieces > 1
           ? "WARNING: label " + std::to_string(label) + " is in " + std::to_string(piece.pieces) +
@@ -1377,13 +1462,13 @@ FitResult fit_label(const LabelImage& im, const std::filesystem::path& path, lon
                 " voxels; the reference volume is the piece kept"
           : std::string();
   if (!options.branches)
-    return fit_mask(im, path, label, "", mask, lo, hi, piece.kept, axis, axis_why, pieces_warning,
-                    options);
+    return fit_mask(im, path, label, "", mask, lo, hi, piece.kept, axis, axis_why, axis_warning,
+                    pieces_warning, options);
   const Branching br = find_branches(mask, dims, lo, hi, axis, piece.kept);
   if (br.branches.size() <= 1)
-    return fit_mask(im, path, label, "", mask, lo, hi, piece.kept, axis, axis_why, pieces_warning,
-                    options);
-  return fit_branches(im, path, label, br, axis, axis_why, pieces_warning, options);
+    return fit_mask(im, path, label, "", mask, lo, hi, piece.kept, axis, axis_why, axis_warning,
+                    pieces_warning, options);
+  return fit_branches(im, path, label, br, axis, axis_why, axis_warning, pieces_warning, options);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -356,7 +357,9 @@ TEST(VolumeInput, PiecesHolesAndLabels) {
   // label spans 20 mm in k and 16 in i and j.
   const io::FitResult whole = io::fit_input_file(file, o);
   const std::string across = notes_of(whole);
-  EXPECT_NE(across.find("sliced along k (the axis it spans longest, 20.0 mm)"), std::string::npos)
+  EXPECT_NE(across.find("sliced along k (the image axis nearest the label's principal axis, 0.0 "
+                        "degrees from it)"),
+            std::string::npos)
       << across;
   EXPECT_NE(across.find("in 2 pieces (26-connected); kept the largest (1888 voxels) and left out "
                         "50 voxels"),
@@ -646,4 +649,113 @@ TEST(VolumeInput, FieldOfViewCutIsWarned) {
   })) << want;
   EXPECT_TRUE(r.report.cut_by_field_of_view);
   EXPECT_EQ(r.report.cut_faces, std::vector<std::string>{"k=0"});
+}
+
+namespace {
+
+std::string joined(const std::vector<std::string>& notes) {
+  std::string all;
+  for (const auto& n : notes) all += n + "\n";
+  return all;
+}
+
+// The number after `before` in `text` (NaN when `before` is not there).
+double number_after(const std::string& text, const std::string& before) {
+  const auto at = text.find(before);
+  return at == std::string::npos ? NAN : std::strtod(text.c_str() + at + before.size(), nullptr);
+}
+
+}  // namespace
+
+// A gastrocnemius cut by the bottom of the field of view (issue 27): the muscle runs along k, but
+// only its lower 68 mm are in view, under its two heads' 90 mm width, so its bounding box and its
+// principal axis (measured: 0.0 degrees from i, sd 20.6 mm against 17.2 along k) lie along i. It
+// is sliced along k, across the cut, because the muscle runs on beyond that face (1.36 times its
+// mean section across k lies on it); the report names the face. MRI-like voxels, 0.8 x 0.8 x 5 mm.
+TEST(VolumeInput, CutAcrossTheFieldOfViewSetsTheSlicingAxis) {
+  // Semi-axes 45 (i), 25 (j), 60 (k) mm about z = 8 mm: cut at z = 0, its top 68 mm inside.
+  const Point c(50, 35, 8);
+  const auto gastrocnemius = [&](const Point& x) {
+    const Vector d = x - c;
+    return d.x * d.x / (45.0 * 45) + d.y * d.y / (25.0 * 25) + d.z * d.z / (60.0 * 60) <= 1 ? 1 : 0;
+  };
+  const Volume vol =
+      voxelise({126, 89, 15}, {0.8, 0.8, 5}, Point(0.0), glm::dmat3(1.0), gastrocnemius);
+  const fs::path file = write_volume(vol, "gastrocnemius.nrrd");
+  const io::FitResult r = io::fit_input_file(file);
+  const std::string notes = joined(r.report.notes);
+  EXPECT_NE(notes.find("sliced along k (cut by the field of view across it at k = 0, "),
+            std::string::npos)
+      << notes;
+  EXPECT_NE(notes.find("WARNING: label 1 touches the image's face k = 0 ("), std::string::npos)
+      << notes;
+  EXPECT_EQ(r.report.cut_faces, std::vector<std::string>{"k=0"});
+  EXPECT_TRUE(r.report.cut_by_field_of_view);
+  // The premise: the bounding box is longest along i (the old rule's choice).
+  int ilo = vol.dims[0], ihi = -1, klo = vol.dims[2], khi = -1;
+  for (int k = 0; k < vol.dims[2]; ++k)
+    for (int j = 0; j < vol.dims[1]; ++j)
+      for (int i = 0; i < vol.dims[0]; ++i)
+        if (vol.v[(static_cast<std::size_t>(k) * vol.dims[1] + j) * vol.dims[0] + i])
+          ilo = std::min(ilo, i), ihi = std::max(ihi, i), klo = std::min(klo, k),
+          khi = std::max(khi, k);
+  EXPECT_GT((ihi - ilo + 1) * 0.8, (khi - klo + 1) * 5.0);
+  // Volume within 1% of the voxels (twice the contour pipeline's 0.5% target; measured +0.14%,
+  // and +0.50% when sliced along i), proven fold-free.
+  const double err = std::abs(volume(r.solid)) / *r.report.source_volume - 1;
+  std::printf("along k: volume %+.3f%% of the voxels\n", 100 * err);
+  EXPECT_LT(std::abs(err), 0.01);
+  EXPECT_TRUE(certify_jacobian(r.solid).fold_free());
+}
+
+// A label grazing a side face of the image (i = 0) is cut there too: the face is reported (the
+// slicing axis's ends are not the only faces), while a graze too small to be a cut across the
+// muscle (measured: 46 voxels, 0.18 of its mean section across i, under the 0.25 of a cut) leaves
+// the slicing axis to its principal axis (k).
+TEST(VolumeInput, SideFaceCutIsReported) {
+  // Semi-axes 8, 8, 30 mm along k, centred 7.5 mm from the face i = 0: one pixel column out.
+  const Volume vol =
+      voxelise({24, 24, 34}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0), [](const Point& x) {
+        const Vector d = x - Point(7.5, 12, 33);
+        return d.x * d.x / 64 + d.y * d.y / 64 + d.z * d.z / 900 <= 1 ? 1 : 0;
+      });
+  std::size_t on_i0 = 0;
+  for (int k = 0; k < vol.dims[2]; ++k)
+    for (int j = 0; j < vol.dims[1]; ++j)
+      on_i0 += vol.v[(static_cast<std::size_t>(k) * vol.dims[1] + j) * vol.dims[0]];
+  ASSERT_GT(on_i0, 0u);
+  const io::FitResult r = io::fit_input_file(write_volume(vol, "side.nrrd"));
+  const std::string notes = joined(r.report.notes);
+  EXPECT_EQ(r.report.cut_faces, std::vector<std::string>{"i=0"});
+  EXPECT_TRUE(r.report.cut_by_field_of_view);
+  EXPECT_NE(
+      notes.find("touches the image's face i = 0 (" + std::to_string(on_i0) + " voxels on it)"),
+      std::string::npos)
+      << notes;
+  EXPECT_NE(notes.find("sliced along k (the image axis nearest the label's principal axis"),
+            std::string::npos)
+      << notes;
+}
+
+// An elongated label tilted 20 degrees from k (in the i-k plane) is sliced along k, and the note
+// gives the angle (within 1 degree: the voxels move the principal axis by a fraction of a degree);
+// at 40 degrees from k it is still nearest k, and a warning says the muscle is oblique.
+TEST(VolumeInput, TiltedLabelSlicedAlongNearestAxis) {
+  for (const double tilt : {20.0, 40.0}) {
+    const double t = tilt * pi / 180;
+    const Vector along(std::sin(t), 0, std::cos(t)), across(std::cos(t), 0, -std::sin(t));
+    const Point c(20, 15, 30);
+    const Volume vol =
+        voxelise({41, 31, 61}, {1, 1, 1}, Point(0.0), glm::dmat3(1.0), [&](const Point& x) {
+          const Vector d = x - c;
+          const double u = glm::dot(d, along) / 25, v = glm::dot(d, across) / 6, w = d.y / 6;
+          return u * u + v * v + w * w <= 1 ? 1 : 0;
+        });
+    const io::FitResult r = io::fit_input_file(write_volume(vol, "tilted.nrrd"));
+    const std::string notes = joined(r.report.notes);
+    const std::string why = "sliced along k (the image axis nearest the label's principal axis, ";
+    EXPECT_NEAR(number_after(notes, why), tilt, 1.0) << notes;
+    EXPECT_EQ(notes.find("oblique") != std::string::npos, tilt > 30) << notes;
+    EXPECT_TRUE(r.report.cut_faces.empty());
+  }
 }

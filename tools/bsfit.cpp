@@ -152,8 +152,8 @@ void add_options(CLI::App& app, Arguments& a) {
                "label or mesh whose slices hold several lasting pieces is split into branches, one "
                "solid each)");
   app.add_option("--slice-axis", a.slice_axis,
-                 "label volumes: image axis i, j or k to slice along (default: the one the label "
-                 "spans longest in mm)")
+                 "label volumes: image axis i, j or k to slice along (default: the one the field "
+                 "of view cuts the label across, else the one nearest its principal axis)")
       ->check(CLI::IsMember({"i", "j", "k"}));
   app.add_option("--axis", a.axis,
                  "surface meshes: long axis X,Y,Z to slice across (default: principal axis)");

@@ -37,8 +37,8 @@ struct FitOptions {
   std::string axial_what;
   /// Label volumes: the label to fit (--label; default the only nonzero one; several at once:
   /// io/fit_labels.hpp) and the image axis
-  /// 0, 1, 2 (i, j, k) to slice along (--slice-axis; default the one the label spans longest in
-  /// millimetres).
+  /// 0, 1, 2 (i, j, k) to slice along (--slice-axis; default the one the field of view cuts the
+  /// label across, else the one nearest its principal axis: docs/formats/volumes.md).
   std::optional<long long> label;
   std::optional<int> slice_axis;
   /// Label volumes: a label whose slices hold several pieces that run on for several slices (the
