@@ -154,8 +154,8 @@ void add_options(CLI::App& app, Arguments& a) {
                "label or mesh whose slices hold several lasting pieces is split into branches, one "
                "solid each)");
   app.add_option("--slice-axis", a.slice_axis,
-                 "label volumes: image axis i, j or k to slice along (default: the one the label "
-                 "spans longest in mm)")
+                 "label volumes: image axis i, j or k to slice along (default: the one the field "
+                 "of view cuts the label across, else the one nearest its principal axis)")
       ->check(CLI::IsMember({"i", "j", "k"}));
   app.add_option("--axis", a.axis,
                  "surface meshes: long axis X,Y,Z to slice across (default: principal axis)");
@@ -330,6 +330,10 @@ nlohmann::json summary_json(const io::FitResult& fit, const Measured& m,
     j["source_volume"] = *r.source_volume;
     j["source_volume_what"] = r.source_volume_what;
     j["volume_error"] = (total - *r.source_volume) / *r.source_volume;
+  }
+  if (r.type == "label volume") {  // the only input with a field of view
+    j["cut_by_field_of_view"] = r.cut_by_field_of_view;
+    j["cut_faces"] = r.cut_faces;
   }
   if (!fit.contours.empty()) j["contours"] = fit.contours.size();
   j["outputs"] = nlohmann::json::array();
