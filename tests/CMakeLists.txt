@@ -56,6 +56,12 @@ if(BSOLID_BUILD_IO)
   endforeach()
   # Issue 15's regression corpus: `ctest -L fuzz` runs it (and the fuzz targets' corpora, fuzz/).
   set_tests_properties(cli_fuzz_regressions PROPERTIES LABELS fuzz)
+  # Issue 27's hard shapes (`ctest -L hard`): two fits at a time, so two processors; the sanitizer
+  # builds, several times slower, fit them at 5 mm slices only (BSOLID_SANITIZED).
+  set_tests_properties(cli_hard_shapes PROPERTIES LABELS hard PROCESSORS 2)
+  if(BSOLID_SANITIZE)
+    set_tests_properties(cli_hard_shapes PROPERTIES ENVIRONMENT BSOLID_SANITIZED=1)
+  endif()
 endif()
 
 # OpenSim round trip (tests/osim): OpenSim 4.6 from PyPI, installed by the first test that needs
