@@ -1419,11 +1419,19 @@ SlicingAxis slicing_axis(const LabelImage& im, const std::vector<unsigned char>&
   // has voxels on every slice of its box, so that mean is kept / slices). Of the axes cut across,
   // the one nearest the principal axis: a broad sheet leaving the view at its side as well as at
   // its end (MuscleMap's latissimus dorsi, 5141: i = 511 at 1.52, k = 0 at 1.45) runs along k.
+  // Only a face across a long extent of the label is an end of it: a face across a short extent
+  // is its side, and a sheet or crescent that the view cuts at its side holds a long strip of its
+  // face there (the hard-shape side cuts: 2 to 9 times the mean section across i, their extent
+  // along i a tenth of their length).
   const FaceVoxels on_face = face_voxels(mask, dims, lo, hi);
+  std::array<double, 3> extent{};
+  for (int a = 0; a < 3; ++a) extent[a] = (hi[a] - lo[a] + 1) * glm::length(im.A[a]);
+  const double longest = *std::max_element(extent.begin(), extent.end());
   int cut_axis = -1, cut_end = 0;
   double cut_fraction = 0;
   for (int a = 0; a < 3; ++a)
     for (int end = 0; end < 2; ++end) {
+      if (extent[a] < 0.5 * longest) continue;
       const double fraction =
           static_cast<double>(on_face[a][end]) * (hi[a] - lo[a] + 1) / static_cast<double>(kept);
       if (fraction < kCutSection) continue;

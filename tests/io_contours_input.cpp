@@ -263,14 +263,15 @@ TEST(ContoursInput, BundledSoleus) {
       << all_notes(r.report);
   EXPECT_TRUE(has_note(r.report, "closing point that repeats the first in 7 contours"))
       << all_notes(r.report);
-  // The counts are the fewest that meet the default tolerance (half the median edge, 1 mm here):
-  // 4 layers along w, RMS 0.46 mm.
+  // The counts are the fewest that meet the default tolerance (half the median edge, 1 mm here)
+  // and keep the stack's volume within 0.5%: 6 layers along w, RMS 0.29 mm (4 lost 0.59%).
   EXPECT_LE(*r.report.data_distance_rms, 1.0);
-  // Its noise is at most 0.3 mm: asked for 0.3 mm, the fit keeps the boundary within it on average.
+  // Its noise is at most 0.3 mm: asked for 0.25 mm, the fit takes more layers and keeps the
+  // boundary within it on average (measured: 9 layers, 0.20 mm).
   io::FitOptions tight;
-  tight.tolerance = 0.3;
+  tight.tolerance = 0.25;
   const io::FitResult t = io::fit_input_file(file, tight);
-  EXPECT_LE(*t.report.data_distance_rms, 0.3);
+  EXPECT_LE(*t.report.data_distance_rms, 0.25);
   EXPECT_GT(t.solid.distinct(2), r.solid.distinct(2));
 }
 

@@ -280,9 +280,11 @@ TEST(VolumeInput, BentTubeInEveryFormat) {
     }
     // One voxel set, three readers: .mha and .nii the same solid (up to NIfTI's float origin);
     // the rotated .vti's contours start elsewhere (its image axes differ), which moves the solid's
-    // v = 0 and changes the volume by the fit's own discretisation (measured 0.04%).
+    // v = 0 and changes the volume by the fit's own discretisation (measured 0.04% with the
+    // paper's arclength along w, 0.26% at the coarsest pixel with the shared slice parameters,
+    // whose iso-w surfaces follow the slices rather than spreading the pixel steps along w).
     EXPECT_NEAR(volumes[2], volumes[1], 1e-6 * volumes[1]);
-    EXPECT_NEAR(volumes[0], volumes[1], 2e-3 * volumes[1]);
+    EXPECT_NEAR(volumes[0], volumes[1], 3e-3 * volumes[1]);
     EXPECT_NEAR(volumes[3], volumes[0], 1e-6 * volumes[0]);  // the same rotation, gzipped NIfTI
     const double err = std::abs(volumes[0] - exact) / exact;
     std::printf("h %.3g: tube volume %.6g (exact %.6g, error %.3g%%)\n", h, volumes[0], exact,

@@ -50,8 +50,9 @@ TEST(SmoothCurve, GivenParametersMakeOneLinearMap) {
                             (2.0 * a.control_points()[i] - 0.5 * b.control_points()[i])),
                 1e-12 * 20)
           << "lambda " << lambda << " control point " << i;
-    if (lambda == 0)
+    if (lambda == 0) {
       for (int i = 0; i < 11; ++i) EXPECT_LT(glm::length(a.evaluate(t[i]) - p[i]), 1e-12 * 20);
+    }
   }
   // Chord-length parameters of p itself give interpolate_curve's curve (to rounding: a different
   // solve of the same system).
