@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <utility>
 
 namespace bsolid::io {
@@ -125,38 +126,107 @@ std::string number(double x) {
   return buf;
 }
 
+// The refusal's words for a region whose final certificate is not fold-free: where it folds (or
+// where det J nears 0) and what untangling did.
+std::string not_fold_free(const std::string& what, const FoldCertificate& c, const Untangling& did,
+                          const std::string& units, const FitOptions& options) {
+  const auto num = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", x);
+    return std::string(buf);
+  };
+  const auto at = [&](const MaterialCoords& m) {
+    return "(u, v, w) = (" + num(m.u) + ", " + num(m.v) + ", " + num(m.w) + ")";
+  };
+  std::string s;
+  if (c.folded()) {
+    const FoldBox& worst = c.folds.front();
+    s = what + " folds (proven) in " + std::to_string(c.folds.size()) + " knot-span box" +
+        (c.folds.size() == 1 ? "" : "es") + ": worst det J " + num(worst.det_j) + " " + units +
+        "^3 at " + at(worst.point) + ", folded volume " + num(100 * c.folded_volume_fraction) +
+        "% of the solid";
+  } else {
+    s = what + " is not proven fold-free: det J is within rounding of 0 in " +
+        std::to_string(c.unresolved_boxes) + " sub-boxes (least det J found " + num(c.min_value) +
+        " " + units + "^3 at " + at(c.argmin) + ")";
+  }
+  switch (did.status) {
+    case Untangling::Status::Failed:
+      s += "; untangling was tried (" + std::to_string(did.rounds) +
+           " rounds) and could not prove it fold-free";
+      break;
+    case Untangling::Status::Off:
+      s += "; untangling was off (" + options.option_name("untangle") + ")";
+      break;
+    case Untangling::Status::NotApplicable:
+      s += "; untangling does not apply (only contour, label-volume and mesh fits are untangled: "
+           "here the fibres or curves themselves cross)";
+      break;
+    case Untangling::Status::NotNeeded:
+    case Untangling::Status::Untangled:
+      break;  // a fold-free fit is never refused
+  }
+  return s;
+}
+
 }  // namespace
 
-FitResult detail::untangled(FitResult r, const FitOptions& options) {
-  if (!options.untangle) return r;
+FitResult detail::finished(FitResult r, const FitOptions& options) {
+  r.untangling.assign(r.regions.size(), Untangling{});
+  std::vector<std::string> refused;
   for (std::size_t k = 0; k < r.regions.size(); ++k) {
-    const FoldCertificate before = certify_jacobian(r.regions[k].solid);
-    if (before.fold_free()) continue;
+    NamedSolid& region = r.regions[k];
+    Untangling& did = r.untangling[k];
+    auto cert = std::make_shared<const FoldCertificate>(certify_jacobian(region.solid));
     const std::string what =
-        r.regions[k].name.empty() ? std::string("the solid") : "region " + r.regions[k].name;
-    const std::string was = before.folded()
-                                ? "folded (worst det J " + number(before.folds.front().det_j) + ")"
-                                : "not proven fold-free";
-    // A fibre set's or a sketch's parameterisation carries its fibres and curves: moving control
-    // points would change the architecture measured from it. Only contour stacks are untangled.
-    if (r.contours.empty()) {
-      r.report.notes.push_back(what + " " + was +
-                               ": left as fitted (only contour, label-volume and mesh fits are "
-                               "untangled: here the fibres or curves themselves cross)");
-      continue;
+        region.name.empty() ? std::string("the solid") : "region " + region.name;
+    if (!cert->fold_free()) {
+      const std::string was = cert->folded()
+                                  ? "folded (worst det J " + number(cert->folds.front().det_j) + ")"
+                                  : "not proven fold-free";
+      if (!options.untangle) {
+        did.status = Untangling::Status::Off;
+      } else if (r.contours.empty()) {
+        // A fibre set's or a sketch's parameterisation carries its fibres and curves: moving
+        // control points would change the architecture measured from it. Only contour stacks are
+        // untangled.
+        did.status = Untangling::Status::NotApplicable;
+        r.report.notes.push_back(what + " " + was +
+                                 ": left as fitted (only contour, label-volume and mesh fits are "
+                                 "untangled: here the fibres or curves themselves cross)");
+      } else {
+        UntangleResult u = untangle(region.solid, {}, cert.get());
+        did.rounds = u.rounds;
+        if (u.after.fold_free()) {
+          did.status = Untangling::Status::Untangled;
+          did.control_max = u.control_max, did.boundary_max = u.boundary_max;
+          did.boundary_rms = u.boundary_rms;
+          region.solid = std::move(u.solid);
+          cert = std::make_shared<const FoldCertificate>(std::move(u.after));
+          r.report.notes.push_back(
+              what + " " + was + ": untangled by moving control points (at most " +
+              number(u.control_max) + " " + r.report.units + "); the boundary moved at most " +
+              number(u.boundary_max) + " " + r.report.units + ", RMS " + number(u.boundary_rms) +
+              " (fidelity figures are of the fit before untangling)");
+        } else {
+          did.status = Untangling::Status::Failed;
+          r.report.notes.push_back(what + " " + was + ": untangling failed after " +
+                                   std::to_string(u.rounds) + " rounds; kept the fit as it was");
+        }
+      }
     }
-    const UntangleResult u = untangle(r.regions[k].solid, {}, &before);
-    if (u.after.fold_free()) {
-      r.regions[k].solid = u.solid;
-      r.report.notes.push_back(what + " " + was + ": untangled by moving control points (at most " +
-                               number(u.control_max) + " " + r.report.units +
-                               "); the boundary moved at most " + number(u.boundary_max) + " " +
-                               r.report.units + ", RMS " + number(u.boundary_rms) +
-                               " (fidelity figures are of the fit before untangling)");
-    } else {
-      r.report.notes.push_back(what + " " + was + ": untangling failed after " +
-                               std::to_string(u.rounds) + " rounds; kept the fit as it was");
-    }
+    if (!cert->fold_free() && !options.allow_folds)
+      refused.push_back(not_fold_free(what, *cert, did, r.report.units, options));
+    region.certificate = std::move(cert);
+  }
+  // The one place a fit not proven fold-free is refused (issue 27): every solid a tool writes is
+  // proven fold-free unless the caller asks for folds.
+  if (!refused.empty()) {
+    std::string reason;
+    for (const auto& s : refused) reason += s + "; ";
+    throw DataError(r.report.input, "",
+                    reason + "refused: a fit not proven fold-free is kept only with " +
+                        options.option_name("allow_folds"));
   }
   r.solid = r.regions[0].solid;
   return r;
@@ -171,7 +241,7 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
                                    : detail::fit_mesh_input(path, options);
     if (r.regions.empty()) r.regions.push_back({"", r.solid});
     r.report.input = file;
-    return detail::untangled(std::move(r), options);
+    return detail::finished(std::move(r), options);
   }
   if (kind.empty()) {
     std::string known = ".json";
@@ -181,7 +251,7 @@ FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& op
         file, "",
         "unknown input format \"" + detail::lower_extension(path) + "\" (known: " + known + ")");
   }
-  return detail::untangled(fit_json(detail::parse_json_file(path), path, options), options);
+  return detail::finished(fit_json(detail::parse_json_file(path), path, options), options);
 }
 
 LabelsFit fit_labels(const std::filesystem::path& path, const LabelSelection& selection,
@@ -207,7 +277,8 @@ Regions LabelsFit::regions() const {
   for (const auto& o : outcomes)
     if (o.status == LabelStatus::Fitted)
       for (const auto& r : o.fit->regions)  // a branched label: "NAME branch 2"
-        out.push_back({r.name.empty() ? o.name : o.name + " " + r.name, r.solid, o.color});
+        out.push_back(
+            {r.name.empty() ? o.name : o.name + " " + r.name, r.solid, o.color, r.certificate});
   return out;
 }
 
@@ -218,7 +289,7 @@ std::size_t LabelsFit::count(LabelStatus s) const {
 
 FitResult fit_input_text(const std::string& text, const std::filesystem::path& path,
                          const FitOptions& options) {
-  return detail::untangled(fit_json(detail::parse_json_text(text, path), path, options), options);
+  return detail::finished(fit_json(detail::parse_json_text(text, path), path, options), options);
 }
 
 }  // namespace bsolid::io

@@ -1,6 +1,7 @@
 // The output formats (include/bsolid/io/outputs.hpp): one table, each format's extensions, what it
 // holds, how many regions it takes and its writer; the writers live with their adapters
 // (vtk_output.cpp, obj_output.cpp, solid_file.cpp) and write the path they are given directly.
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/outputs.hpp>
 #include "path_util.hpp"
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <memory>
 
 namespace bsolid::io {
 
@@ -31,7 +33,8 @@ const std::vector<OutputPlugin>& plugins() {
       {.format = {.extensions = {".vtu"},
                   .description = "volume mesh of hexahedra, sampled (MaterialCoordinates, "
                                  "FibreDirection, JacobianDeterminant)",
-                  .sampled = true},
+                  .sampled = true,
+                  .certified = true},
        .write = detail::write_vtu},
       {.format = {.extensions = {".bezier.vtu"},
                   .description = "the solid exactly: one Bezier hexahedron per knot-span box"},
@@ -134,10 +137,31 @@ void write_one(const std::filesystem::path& path, const std::filesystem::path& t
 }
 }  // namespace
 
+namespace {
+// `regions` with the fold certificate of each region that an output in `paths` shows
+// (OutputFormat::certified): a region that has none (a solid read from a file, not fitted) is
+// certified here, once for all the outputs; a fit's regions come with theirs. `filled` holds the
+// copy when one is needed.
+const Regions& certified(const std::vector<std::filesystem::path>& paths, const Regions& regions,
+                         Regions& filled) {
+  const bool shown = std::any_of(paths.begin(), paths.end(),
+                                 [](const auto& p) { return plugin_for(p).format.certified; });
+  const bool missing = std::any_of(regions.begin(), regions.end(),
+                                   [](const NamedSolid& r) { return !r.certificate; });
+  if (!shown || !missing) return regions;
+  filled = regions;
+  for (NamedSolid& r : filled)
+    if (!r.certificate)
+      r.certificate = std::make_shared<const FoldCertificate>(certify_jacobian(r.solid));
+  return filled;
+}
+}  // namespace
+
 void write_output_to(const std::filesystem::path& to, const std::filesystem::path& path,
                      const Regions& regions, const OutputOptions& options) {
   check_regions(path, regions.size());
-  write_one(path, to, regions, options);
+  Regions filled;
+  write_one(path, to, certified({path}, regions, filled), options);
 }
 
 void write_output(const std::filesystem::path& path, const BSplineSolid& solid,
@@ -153,8 +177,10 @@ void write_outputs(const std::vector<std::filesystem::path>& paths, const BSplin
 void write_outputs(const std::vector<std::filesystem::path>& paths, const Regions& regions,
                    const OutputOptions& options) {
   check_output_paths(paths, regions.size());
+  Regions filled;
+  const Regions& all = certified(paths, regions, filled);
   write_all_atomically(paths, [&](std::size_t i, const std::filesystem::path& tmp) {
-    write_one(paths[i], tmp, regions, options);
+    write_one(paths[i], tmp, all, options);
   });
 }
 

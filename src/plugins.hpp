@@ -19,12 +19,15 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options);
 // Inputs that are not JSON: label volumes (volume_input.cpp) and surface meshes (mesh_input.cpp).
 FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& options);
 FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& options);
-// Every selected label of a label volume (volume_input.cpp), each finished by `untangled`.
+// Every selected label of a label volume (volume_input.cpp), each finished by `finished`.
 LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelection& selection,
                             const FitOptions& options, const LabelProgress& progress);
-// The last stage of every fit (fit_input.cpp): the fold certificate of each region, and untangling
-// where it finds a fold (contour, label-volume and mesh fits), said in the notes.
-FitResult untangled(FitResult r, const FitOptions& options);
+// The last stage of every fit (fit_input.cpp), the one place a fit is certified: the fold
+// certificate of each region, untangling where it finds a fold (contour, label-volume and mesh
+// fits; said in the notes and in FitResult::untangling), each region's final certificate in its
+// NamedSolid::certificate, and the refusal (DataError) of a fit not proven fold-free unless
+// FitOptions::allow_folds.
+FitResult finished(FitResult r, const FitOptions& options);
 
 /// Fills report.surface_* with the two-sided distance between the solid's boundary surface and
 /// the triangle mesh (vertices, triangles) `source` (mesh_input.cpp, CGAL AABB tree).

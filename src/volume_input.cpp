@@ -1457,7 +1457,7 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
             FitResult r = fit_label(im, path, o.label, stats.at(o.label), options);
             if (r.regions.empty()) r.regions.push_back({"", r.solid});
             r.report.input = file;
-            r = untangled(std::move(r), options);
+            r = finished(std::move(r), options);
             o.cut_by_field_of_view = r.report.cut_by_field_of_view;
             o.fit = std::move(r);
             o.status = LabelStatus::Fitted;

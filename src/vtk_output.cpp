@@ -143,16 +143,23 @@ void write_xml(const std::filesystem::path& path, vtkDataObject* data, const cha
 
 // The fold certificate on the mesh: JacobianDeterminant exactly 0 on a collapsed face (not rounding
 // noise of either sign), and per cell the proven sign of det J on its knot-span box (FoldSign:
-// +1 positive, -1 negative, 0 both signs inside, 2 not proven).
-void mark_folds(const BSplineSolid& solid, VolumeTessellation& m, std::vector<int>& fold_sign) {
-  const FoldCertificate cert = certify_jacobian(solid);
+// +1 positive, -1 negative, 0 both signs inside, 2 not proven). The certificate is the region's own
+// (outputs.cpp gives every region of a .vtu one).
+void mark_folds(const std::filesystem::path& path, const NamedSolid& region, VolumeTessellation& m,
+                std::vector<int>& fold_sign) {
+  const BSplineSolid& solid = region.solid;
+  if (!region.certificate) fail(path, "no fold certificate given for the volume mesh");
+  const FoldCertificate& cert = *region.certificate;
+  const BezierSolid b = bezier_solid(solid);
+  if (cert.spans != std::array<int, 3>{b.spans(0), b.spans(1), b.spans(2)} ||
+      cert.span_sign.size() != std::size_t(b.spans(0)) * b.spans(1) * b.spans(2))
+    fail(path, "the fold certificate given is not of this solid (its knot-span boxes differ)");
   for (const CollapsedFace& f : cert.collapsed) {
     const auto& kv = solid.knots(f.direction);
     const double at = f.end ? kv.upper() : kv.lower(), tol = 1e-12 * kv.period();
     for (std::size_t n = 0; n < m.material.size(); ++n)
       if (std::abs(m.material[n][f.direction] - at) <= tol) m.jacobian[n] = 0;
   }
-  const BezierSolid b = bezier_solid(solid);
   for (const auto& cell : m.cells) {
     int span[3];
     for (int d = 0; d < 3; ++d) {
@@ -189,7 +196,7 @@ void write_vtu(const std::filesystem::path& path, const Regions& regions,
     VolumeTessellation m =
         sampled(path, [&] { return tessellate_volume(solid, output_resolution(solid, options)); });
     region_of_cell.insert(region_of_cell.end(), m.cells.size(), static_cast<int>(r));
-    mark_folds(solid, m, fold_sign);
+    mark_folds(path, regions[r], m, fold_sign);
     for (std::size_t f = 0; f < extra.size(); ++f)
       for (const MaterialCoords& u : m.material)
         extra[f].push_back(options.point_fields[f].value(r, u));

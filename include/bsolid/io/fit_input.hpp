@@ -59,6 +59,11 @@ struct FitOptions {
   /// notes say how far the boundary moved (--no-untangle: off). Fibre-set and profile fits are
   /// reported, not changed: their parameterisation is their fibres and curves.
   bool untangle = true;
+  /// A fit whose final solid (after untangling) the fold certificate does not prove fold-free
+  /// (folded, or undetermined) is refused: fit_input_file throws DataError naming the fold, and
+  /// fit_labels refuses that label with the same reason. With allow_folds it is kept and returned
+  /// with its certificate, for the caller to warn about (bsfit --allow-folds).
+  bool allow_folds = false;
   /// Contour stacks (contours, label volumes, meshes): how u runs across each slice (--section-map;
   /// see ContourCvsfOptions::section_map). Auto keeps the paper's radial map on slices that are
   /// star-shaped about their centroid and maps the others one-to-one.
@@ -67,7 +72,8 @@ struct FitOptions {
   SectionMapKind section_map = SectionMapKind::Auto;
   /// What the caller calls each option, for messages, by the name of its field here (or of its
   /// `settings` key): "label", "slice_axis", "axis", "slices", "tolerance", "control", "degree",
-  /// "section_map", "bones", "bone_meshes_m", "axial_m", "smoothing", "end_tolerance". A name not
+  /// "section_map", "bones", "bone_meshes_m", "axial_m", "smoothing", "end_tolerance", "untangle",
+  /// "allow_folds". A name not
   /// in the map is the field's own (as the Python keywords are); bsfit maps them to its flags
   /// (--label ...), so the library's messages name the data and the tools add their flag names.
   std::map<std::string, std::string> option_names{};
@@ -106,13 +112,35 @@ struct FitReport {
   std::string frame{};
 };
 
+/// What the last stage of a fit (untangling, io/untangle.hpp) did to one region.
+struct Untangling {
+  enum class Status {
+    NotNeeded,      ///< the fit was proven fold-free as it came
+    Off,            ///< not proven fold-free, and untangling was off (FitOptions::untangle)
+    NotApplicable,  ///< not proven fold-free, a fibre-set or profile fit: left as fitted
+    Untangled,      ///< moved until the certificate proved it fold-free; the moved solid is kept
+    Failed,         ///< tried and could not prove it fold-free; the fit is kept as it was
+  };
+  Status status = Status::NotNeeded;
+  int rounds = 0;  ///< rounds of (solve, certify) run (Untangled, Failed)
+  /// Untangled: the largest control point displacement and the boundary's movement (max, RMS),
+  /// in the report's units; 0 otherwise (nothing kept moved).
+  double control_max = 0, boundary_max = 0, boundary_rms = 0;
+  bool moved() const { return status == Status::Untangled; }
+  bool tried() const { return status == Status::Untangled || status == Status::Failed; }
+};
+
 struct FitResult {
   BSplineSolid solid;  ///< the first (for most inputs the only) region's solid
   FitReport report;
   /// Every region in input order, solids included; fit_input_file fills it with one unnamed entry
   /// (`solid`) for the inputs that make one solid. ({} keeps FitResult{solid, report} free of
-  /// -Wmissing-field-initializers.)
+  /// -Wmissing-field-initializers.) Each region of a finished fit (fit_input_file, fit_labels)
+  /// carries the fold certificate of its final solid (NamedSolid::certificate), computed once in
+  /// the fit's last stage; reports and writers use it.
   Regions regions{};
+  /// What untangling did, one entry per region in the same order (finished fits only).
+  std::vector<Untangling> untangling{};
   /// The contours fitted, bottom to top, for the inputs that are contour stacks or are sliced into
   /// one (contours, label volumes, surface meshes); empty otherwise.
   std::vector<std::vector<Point>> contours{};
@@ -121,7 +149,9 @@ struct FitResult {
 /// Reads `path` and fits. The extension picks the input kind: .json files go to the plug-in their
 /// "type" names; label volumes (.nrrd .nii .nii.gz .mha .mhd .vti, docs/formats/volumes.md) and
 /// surface meshes (.stl .obj .ply .off .vtp, docs/formats/meshes.md) are sliced into contours for
-/// the contour pipeline. Throws DataError (file, JSON path or "", reason).
+/// the contour pipeline. Throws DataError (file, JSON path or "", reason), also when the final
+/// solid is not proven fold-free and FitOptions::allow_folds is off (the reason names the fold:
+/// worst det J, its (u, v, w), the folded volume fraction, and what untangling did).
 FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options = {});
 
 /// The same for an input held in memory as JSON text (e.g. profiles being sketched), as if read

@@ -26,8 +26,9 @@ struct LabelSelection {
 };
 
 enum class LabelStatus {
-  Fitted,   ///< `fit` holds the solid and its report (it may still fold: see its certificate)
-  Refused,  ///< `why` says why (the DataError's reason, or "not in the volume")
+  Fitted,   ///< `fit` holds the solid, its report and its regions' certificates (proven
+            ///< fold-free, unless FitOptions::allow_folds)
+  Refused,  ///< `why` says why (the DataError's reason, e.g. a fold, or "not in the volume")
   Skipped,  ///< its name matched `why` (a --skip-labels pattern)
 };
 
@@ -63,7 +64,8 @@ struct LabelsFit {
 using LabelProgress = std::function<void(std::size_t done, std::size_t total, const LabelOutcome&)>;
 
 /// Reads the label volume `path` once and fits every selected label, several at a time (TBB when
-/// the build has it). `options` apply to each label as to one (`label` must be unset). Throws
+/// the build has it). `options` apply to each label as to one (`label` must be unset; a label
+/// whose fit is not proven fold-free is refused unless `allow_folds`, as fit_input_file). Throws
 /// DataError only for what concerns the whole file (unreadable, no labelled voxel, a --labels
 /// entry of 0); everything about one label is its outcome. The result is the same, bit for bit,
 /// as fitting each label alone with fit_input_file.

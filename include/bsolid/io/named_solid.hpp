@@ -5,9 +5,14 @@
 #include <bsolid/solid.hpp>
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace bsolid {
+struct FoldCertificate;  // fold_certificate.hpp
+}  // namespace bsolid
 
 namespace bsolid::io {
 
@@ -18,6 +23,12 @@ struct NamedSolid {
   /// none: the viewer's own. ({} keeps NamedSolid{name, solid} free of
   /// -Wmissing-field-initializers.)
   std::optional<std::array<double, 3>> color{};
+  /// The fold certificate of `solid` (fold_certificate.hpp) when whoever made the solid has it: a
+  /// fit carries the one of its final solid (after untangling, io/fit_input.hpp), and the outputs
+  /// and reports use it rather than certifying the solid again (the writers certify a region that
+  /// has none, once for all outputs). Empty for a solid read from a file. Shared and immutable, so
+  /// copies of a region are cheap; whoever changes `solid` must reset it.
+  std::shared_ptr<const FoldCertificate> certificate{};
 };
 
 using Regions = std::vector<NamedSolid>;

@@ -3,6 +3,8 @@
 // src/outputs.cpp: output_formats() lists them with what each holds (e.g. .vtu sampled volume mesh,
 // .bezier.vtu the exact Bezier cells, .vtp and .obj the boundary surface, .vts the control lattice,
 // .json the solid file); docs/formats/outputs.md describes the files.
+// The fold certificate a format shows is the regions' own (NamedSolid::certificate), not certified
+// again; see OutputFormat::certified.
 // A muscle of several regions (several solids) goes into each output whole: the meshes hold every
 // region's cells with a cell array Region (the region's index) and field data RegionNames; the
 // solid file takes its multi-region form. A format may hold fewer (OutputFormat::max_regions: a
@@ -29,6 +31,10 @@ struct OutputFormat {
   std::string description;      ///< what the file holds, one line for --help
   std::size_t max_regions = 0;  ///< the most regions one file holds; 0: any number
   bool sampled = false;         ///< sampled at OutputOptions::resolution (the others are exact)
+  /// Shows the fold certificate (the .vtu's FoldSign and its exact zeros on a collapsed face): the
+  /// writer takes each region's NamedSolid::certificate (a fit's, computed when it was fitted);
+  /// a region without one is certified once for all the outputs of a write.
+  bool certified = false;
 };
 
 /// The formats write_outputs writes, in the table's order.
