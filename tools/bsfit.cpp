@@ -42,14 +42,17 @@ const std::map<std::string, std::string> kFlagOfOption = {{"label", "--label"},
                                                           {"bone_meshes_m", "--osim"},
                                                           {"axial_m", "--path"},
                                                           {"smoothing", "--smoothing"},
-                                                          {"end_tolerance", "--end-tolerance"}};
+                                                          {"end_tolerance", "--end-tolerance"},
+                                                          {"untangle", "--no-untangle"},
+                                                          {"allow_folds", "--allow-folds"}};
 
 // The command line as CLI11 fills it.
 struct Arguments {
   std::string input;
   std::vector<std::string> outputs;
   std::string control, degree, resolution;
-  bool at_maxima = false, quiet = false, no_untangle = false, no_branches = false;
+  bool at_maxima = false, quiet = false, no_untangle = false, no_branches = false,
+       allow_folds = false;
   double smoothing = -1;
   std::vector<std::string> bones;
   double end_tolerance = -1;
@@ -181,6 +184,10 @@ void add_options(CLI::App& app, Arguments& a) {
   app.add_flag("--no-untangle", a.no_untangle,
                "keep a fit whose fold certificate finds a fold as it is (by default control points "
                "move as little as possible until no fold is proven; the notes say how far)");
+  app.add_flag("--allow-folds", a.allow_folds,
+               "write a fit the fold certificate does not prove fold-free (folded or undetermined, "
+               "after untangling), with a WARNING; by default it is refused (exit 1, nothing "
+               "written; with --labels that label is refused, exit 3)");
   app.footer(output_formats_footer());
   app.set_version_flag("--version", std::string("bsfit ") + BSOLID_VERSION);
 }
@@ -218,11 +225,12 @@ io::FitOptions fit_options(const Arguments& a) {
                                                         : SectionMapKind::Auto;
   options.sampling = a.at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
   options.untangle = !a.no_untangle;
+  options.allow_folds = a.allow_folds;
   options.branches = !a.no_branches;
   return options;
 }
 
-// Each region's |volume| and fold certificate.
+// Each region's |volume| and fold certificate (the fit's own, NamedSolid::certificate).
 struct Measured {
   std::vector<double> volume;
   std::vector<FoldCertificate> folds;
@@ -230,8 +238,11 @@ struct Measured {
 
 Measured measure(const io::FitResult& fit) {
   Measured m;
-  for (const auto& r : fit.regions)
-    m.volume.push_back(std::abs(volume(r.solid))), m.folds.push_back(certify_jacobian(r.solid));
+  for (const auto& r : fit.regions) {
+    if (!r.certificate)
+      throw Error("bsfit: the fit of region \"" + r.name + "\" has no certificate");
+    m.volume.push_back(std::abs(volume(r.solid))), m.folds.push_back(*r.certificate);
+  }
   return m;
 }
 

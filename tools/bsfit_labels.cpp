@@ -148,7 +148,10 @@ int run_labels(const LabelsRun& run) {
       std::vector<FoldCertificate> folds;
       for (const auto& r : f->regions) {  // the branches of a branched label
         measured[i].volume += std::abs(volume(r.solid));
-        folds.push_back(certify_jacobian(r.solid));
+        if (!r.certificate)
+          throw Error(run.input + ": label " + std::to_string(fit.outcomes[i].label) +
+                      " came without its fold certificate");
+        folds.push_back(*r.certificate);  // the fit's own
       }
       measured[i].fold = folds.size() == 1 ? folds[0] : combine_certificates(folds);
       measured[i].branches = f->regions.size();
