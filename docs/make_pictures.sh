@@ -20,7 +20,7 @@ mkdir -p "$out"
 
 # The fibre-set soleus (data/soleus-fibres.json, three regions) with 400 Sobol fibres traced by
 # bsfibres, coloured by their pennation angle to the line of action.
-"$bin/bsfit" "$data/soleus-fibres.json" -o "$tmp/soleus-fibres.json" --quiet
+"$bin/bsfit" "$data/soleus-fibres.json" -o "$tmp/soleus-fibres.json" --quiet --allow-folds
 "$bin/bsfibres" "$tmp/soleus-fibres.json" -n 400 --seeds sobol -o "$tmp/fibres.vtp" > /dev/null
 "$bin/bsrender" "$tmp/soleus-fibres.json" "$tmp/fibres.vtp" --view posterior \
   --color PennationAngle:0 --size 640,400 -o "$out/soleus-fibres.png"
