@@ -35,7 +35,9 @@ def main():
     print(f"{a.segmentation}: {labels.shape} voxels, voxel size {img.header.get_zooms()[:3]} mm")
 
     name = os.path.basename(a.segmentation)
-    fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name)
+    # allow_folds: a fit the certificate does not prove fold-free is returned (by default it raises
+    # DataError), so that this script can refit it below.
+    fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name, allow_folds=True)
     for note in fit.notes:
         print("note   ", note)
     cert = fit.solid.certify()
@@ -48,6 +50,7 @@ def main():
         print("WARNING", cert["description"])
         control = tuple(max(c - 2, d + 1) for c, d in zip(fit.solid.distinct, fit.solid.degrees))
         print(f"refit   with {control[0]} x {control[1]} x {control[2]} control points")
+        # Without allow_folds: should this one fold too, it raises DataError saying where.
         fit = bsolid.fit_labels(labels, img.affine, label=a.label, name=name, control=control)
         cert = fit.solid.certify()
     s = fit.solid

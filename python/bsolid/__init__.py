@@ -227,7 +227,8 @@ class FitResult:
     ``solids``: every region's solid in input order (one for most inputs); ``solid`` the first.
     ``report``: input, type, name, units, notes and the fidelity measures bsfit prints.
     ``notes``: plain sentences about what was done to the data (never repaired silently).
-    ``warnings``: what bsfit flags (a folded region). ``contours``: the contours fitted, bottom to
+    ``warnings``: what bsfit flags (a folded region, only with allow_folds=True: without, a fold
+    raises DataError). Each solid's ``certify()`` is the fit's own certificate, not computed again. ``contours``: the contours fitted, bottom to
     top, (n_i, 3) each (contours, label volumes and meshes).
     """
 
@@ -292,11 +293,12 @@ class FitResult:
 
 def _options(control=None, degree=None, smoothing=None, end_tolerance=None, bones=None,
              label=None, slice_axis=None, axis=None, slices=None,
-             sample_at_maxima=False, untangle=True, branches=True) -> dict:
+             sample_at_maxima=False, untangle=True, branches=True, allow_folds=False) -> dict:
     """bsfit's options, checked as bsfit checks them (untangle=False: bsfit --no-untangle;
-    branches=False: bsfit --no-branches)."""
+    branches=False: bsfit --no-branches; allow_folds=True: bsfit --allow-folds, else a fit the
+    fold certificate does not prove fold-free raises DataError naming the fold)."""
     o: dict[str, Any] = {"sample_at_maxima": bool(sample_at_maxima), "untangle": bool(untangle),
-                         "branches": bool(branches)}
+                         "branches": bool(branches), "allow_folds": bool(allow_folds)}
     for key, value in (("control", control), ("degree", degree)):
         if value is not None:
             v = tuple(int(x) for x in value)
@@ -341,7 +343,10 @@ def fit(path: str | os.PathLike, **options) -> FitResult:
     (.nrrd .nii .nii.gz .mha .mhd .vti) and surface meshes (.stl .obj .ply .off .vtp). Options
     are bsfit's: control=(nu, nv, nw), degree=(pu, pv, pw), smoothing, end_tolerance, bones,
     label, slice_axis ('i', 'j', 'k'), axis=(x, y, z), slices, sample_at_maxima, untangle,
-    branches (False: keep the largest piece of each slice instead of one solid per branch)."""
+    branches (False: keep the largest piece of each slice instead of one solid per branch),
+    allow_folds (False: a fit not proven fold-free after untangling raises DataError with the
+    worst det J, its (u, v, w) and the folded volume fraction; True: it is returned, with its
+    fold in ``warnings``)."""
     return _result(_bsolid._fit_file(os.fspath(path), _options(**options)))
 
 

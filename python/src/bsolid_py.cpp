@@ -111,6 +111,10 @@ struct Solid {
   std::string name;  ///< the solid file's (the muscle's)
   std::string source;
   std::string region;  ///< the region's name in a muscle of several; empty for a single solid
+  /// The fold certificate of `solid` (default options) when it came from a fit (the fit's own,
+  /// NamedSolid::certificate): certify() and the writers use it instead of certifying again. The
+  /// solid never changes once made, so it stays its own.
+  std::shared_ptr<const FoldCertificate> certificate{};
 };
 
 // Knots, degrees, closed flags and a control lattice (n0, n1, n2, 3) indexed [i, j, k].
@@ -156,13 +160,15 @@ nb::dict mass_dict(const MassProperties& m) {
 
 io::Regions regions_of(const std::vector<const Solid*>& solids) {
   io::Regions r;
-  for (const Solid* s : solids) r.push_back({s->region, s->solid});
+  for (const Solid* s : solids) r.push_back({s->region, s->solid, {}, s->certificate});
   return r;
 }
 
 // FitOptions from keyword arguments already checked by the Python layer.
 io::FitOptions fit_options(const nb::dict& o) {
   io::FitOptions f;
+  // The library's messages name the keywords that change what they are about.
+  f.option_names = {{"untangle", "untangle=False"}, {"allow_folds", "allow_folds=True"}};
   for (auto [key, value] : o) {
     const std::string k = nb::cast<std::string>(key);
     if (value.is_none()) continue;
@@ -174,6 +180,8 @@ io::FitOptions fit_options(const nb::dict& o) {
       f.sampling = nb::cast<bool>(value) ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
     else if (k == "untangle")
       f.untangle = nb::cast<bool>(value);
+    else if (k == "allow_folds")
+      f.allow_folds = nb::cast<bool>(value);
     else if (k == "branches")
       f.branches = nb::cast<bool>(value);
     else if (k == "smoothing" || k == "end_tolerance")
@@ -195,12 +203,52 @@ io::FitOptions fit_options(const nb::dict& o) {
   return f;
 }
 
+// A fold certificate as Solid.certify() returns it (and FitResult.certificates).
+nb::dict certificate_dict(const FoldCertificate& c, const std::string& units) {
+  nb::dict d;
+  d["sign"] = to_string(c.sign);
+  d["fold_free"] = c.fold_free();
+  d["folded"] = c.folded();
+  d["lower"] = c.lower, d["upper"] = c.upper;
+  d["min_value"] = c.min_value, d["max_value"] = c.max_value;
+  d["argmin"] = vec3(c.argmin), d["argmax"] = vec3(c.argmax);
+  d["volume"] = c.volume;
+  d["folded_volume_fraction"] = c.folded_volume_fraction;
+  nb::list collapsed;
+  for (const auto& f : c.collapsed) {
+    nb::dict e;
+    e["direction"] = std::string(1, "uvw"[f.direction]);
+    e["end"] = f.end;
+    e["along"] = f.along;
+    e["spread"] = f.spread;
+    collapsed.append(e);
+  }
+  d["collapsed"] = collapsed;
+  nb::list folds;
+  for (const auto& f : c.folds) {
+    nb::dict e;
+    e["span"] = f.span;
+    e["range"] = f.range;
+    e["point"] = vec3(f.point);
+    e["det_j"] = f.det_j;
+    e["volume"] = f.volume;
+    folds.append(e);
+  }
+  d["folds"] = folds;
+  std::vector<double> signs(c.span_sign.begin(), c.span_sign.end());
+  d["span_sign"] = lattice_scalars(std::move(signs), c.spans);
+  d["boxes_examined"] = c.boxes_examined;
+  d["unresolved_boxes"] = c.unresolved_boxes;
+  d["description"] = describe(c, units);
+  return d;
+}
+
 nb::dict fit_result(io::FitResult&& r) {
   nb::dict out;
   nb::list solids;
-  for (auto& reg : r.regions)
-    solids.append(
-        Solid{std::move(reg.solid), r.report.units, r.report.name, r.report.input, reg.name});
+  for (auto& reg : r.regions)  // each with the fit's certificate of its final solid
+    solids.append(Solid{std::move(reg.solid), r.report.units, r.report.name, r.report.input,
+                        reg.name, std::move(reg.certificate)});
   out["solids"] = solids;
   nb::dict rep;
   const io::FitReport& p = r.report;
@@ -573,47 +621,16 @@ default).)")
             if (max_boxes_per_span < 1) throw Error("certify: max_boxes_per_span must be >= 1");
             FoldCertificateOptions o;
             o.min_size = min_size, o.max_boxes_per_span = max_boxes_per_span;
+            const FoldCertificateOptions defaults;
+            if (s.certificate && o.min_size == defaults.min_size &&
+                o.max_boxes_per_span == defaults.max_boxes_per_span)
+              return certificate_dict(*s.certificate, s.units);  // the fit's own
             FoldCertificate c;
             {
               nb::gil_scoped_release release;
               c = certify_jacobian(s.solid, o);
             }
-            nb::dict d;
-            d["sign"] = to_string(c.sign);
-            d["fold_free"] = c.fold_free();
-            d["folded"] = c.folded();
-            d["lower"] = c.lower, d["upper"] = c.upper;
-            d["min_value"] = c.min_value, d["max_value"] = c.max_value;
-            d["argmin"] = vec3(c.argmin), d["argmax"] = vec3(c.argmax);
-            d["volume"] = c.volume;
-            d["folded_volume_fraction"] = c.folded_volume_fraction;
-            nb::list collapsed;
-            for (const auto& f : c.collapsed) {
-              nb::dict e;
-              e["direction"] = std::string(1, "uvw"[f.direction]);
-              e["end"] = f.end;
-              e["along"] = f.along;
-              e["spread"] = f.spread;
-              collapsed.append(e);
-            }
-            d["collapsed"] = collapsed;
-            nb::list folds;
-            for (const auto& f : c.folds) {
-              nb::dict e;
-              e["span"] = f.span;
-              e["range"] = f.range;
-              e["point"] = vec3(f.point);
-              e["det_j"] = f.det_j;
-              e["volume"] = f.volume;
-              folds.append(e);
-            }
-            d["folds"] = folds;
-            std::vector<double> signs(c.span_sign.begin(), c.span_sign.end());
-            d["span_sign"] = lattice_scalars(std::move(signs), c.spans);
-            d["boxes_examined"] = c.boxes_examined;
-            d["unresolved_boxes"] = c.unresolved_boxes;
-            d["description"] = describe(c, s.units);
-            return d;
+            return certificate_dict(c, s.units);
           },
           "min_size"_a = 1.0 / 4096, "max_boxes_per_span"_a = 4096,
           "The fold certificate (fold_certificate.hpp): det J bounded over the whole solid from "
