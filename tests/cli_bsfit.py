@@ -89,7 +89,16 @@ if check(os.path.exists(soleus), "data/soleus-contours.json is bundled"):
 # ---- the fibres input: several regions in every output, bad fibre sets refused ----
 fib = os.path.join(a.data, "soleus-fibres.json")
 outs = [os.path.join(w, "soleus-fibres" + e) for e in (".json", ".vtu", ".vtp", ".obj")]
-code, out, err = run(a, "bsfit", fib, *sum((["-o", o] for o in outs), []))
+# Its marginal region folds as fitted, and a fibre set is not untangled (issue 27): refused, exit 1,
+# the message naming the fold, nothing written; --allow-folds writes it with the WARNING.
+code, out, err = run(a, "bsfit", fib, *sum((["-o", o] for o in outs), []), expect_ok=False)
+check(code == 1, f"a folded fit is exit 1: {code} {err}")
+for word in ("bsfit: error:", "soleus-fibres.json: region marginal folds (proven) in ", "worst det J -",
+             "at (u, v, w) = (", "folded volume ", "untangling does not apply", "--allow-folds"):
+    check(word in err, f"the refusal names '{word}': {err}")
+check("posterior" not in err and "anterior" not in err, f"only the folded region is named: {err}")
+check(not any(os.path.exists(o) for o in outs), "a refused fit writes nothing")
+code, out, err = run(a, "bsfit", fib, *sum((["-o", o] for o in outs), []), "--allow-folds")
 for line in ("(fibres, soleus (synthetic))", "reversed 3 fibres digitised insertion to origin",
              "regions     3: posterior, marginal, anterior", "region      marginal: control",
              "WARNING: 1 of 3 regions not proven fold-free", "region marginal folded (worst det J",
@@ -105,7 +114,7 @@ check([r["name"] for r in json.load(open(outs[0]))["regions"]] == ["posterior", 
 # certificate reports has det J < 0 there (1e-6 differences of a ~100 mm model: ~1e-4 relative);
 # the regions proven fold-free have det J > 0 at every one of 9^3 samples.
 raw = os.path.join(w, "raw-fibres.json")
-code, out, err = run(a, "bsfit", fib, "-o", raw, "--no-untangle", "--json")
+code, out, err = run(a, "bsfit", fib, "-o", raw, "--no-untangle", "--json", "--allow-folds")
 summary = json.loads(out) if code == 0 else {"regions": []}
 regions = {r["name"]: r for r in json.load(open(raw))["regions"]} if code == 0 else {}
 for rs in summary["regions"]:
@@ -124,9 +133,49 @@ for rs in summary["regions"]:
 check([r["name"] for r in summary["regions"] if r["folded"]] == ["marginal"],
       f"the certificate finds the marginal region's fold and no other: {[r['folded'] for r in summary['regions']]}")
 code, _, err = run(a, "bsfit", fib, "-o", os.path.join(w, "lat.json"), "-o", os.path.join(w, "lat.vts"),
-                   expect_ok=False)
+                   "--allow-folds", expect_ok=False)
 check(code != 0 and ".vts" in err and "3 regions" in err, f"a .vts of three regions is refused: {err}")
 check(not os.path.exists(os.path.join(w, "lat.json")), "and nothing else is written")
+
+
+# ---- a contour fit that folds (issue 27): a crescent wrapping a bone of radius 11 (240 degrees,
+# 12 mm thick) and twisting 60 degrees over 100 mm; its sections are not star-shaped about their
+# centroid, so the radial section map folds it (measured: worst det J -2.6e5 mm^3, 17% of the
+# volume folded), and with --no-untangle nothing removes the fold ----
+def crescent(r1, r2, a0, a1, h):
+    rm, rho, pts = (r1 + r2) / 2, (r2 - r1) / 2, []
+    def arc(cx, cy, r, b0, b1):
+        m = max(2, math.ceil(abs(b1 - b0) * r / h))
+        pts.extend((cx + r * math.cos(b0 + (b1 - b0) * j / m), cy + r * math.sin(b0 + (b1 - b0) * j / m))
+                   for j in range(m))
+    arc(0, 0, r2, a0, a1)
+    arc(rm * math.cos(a1), rm * math.sin(a1), rho, a1, a1 + math.pi)
+    arc(0, 0, r1, a1, a0)
+    arc(rm * math.cos(a0), rm * math.sin(a0), rho, a0 + math.pi, a0 + 2 * math.pi)
+    return pts
+
+
+shape = crescent(11, 23, -2 * math.pi / 3, 2 * math.pi / 3, 2.0)
+twisted = [[[math.cos(t) * x - math.sin(t) * y, math.sin(t) * x + math.cos(t) * y, 100 * i / 10]
+            for x, y in shape] for i, t in ((i, math.pi / 3 * i / 10) for i in range(11))]
+cres = write_json(os.path.join(w, "crescent.json"),
+                  {"type": "contours", "units": "mm", "contours": [{"points": c} for c in twisted]})
+cres_outs = [os.path.join(w, "crescent-fit" + e) for e in (".json", ".vtu")]
+fold_args = ["--section-map", "radial", "--no-untangle"]
+code, out, err = run(a, "bsfit", cres, *sum((["-o", o] for o in cres_outs), []), *fold_args, expect_ok=False)
+check(code == 1, f"the folded crescent is exit 1: {code} {err}")
+for word in ("crescent.json: the solid folds (proven) in ", "worst det J -", "at (u, v, w) = (",
+             "folded volume ", "untangling was off (--no-untangle)", "kept only with --allow-folds"):
+    check(word in err, f"the crescent's refusal names '{word}': {err}")
+check(not any(os.path.exists(o) for o in cres_outs), "the refused crescent writes nothing")
+code, out, err = run(a, "bsfit", cres, *sum((["-o", o] for o in cres_outs), []), *fold_args, "--allow-folds")
+check("WARNING: FOLDED (proven)" in out and all(os.path.getsize(o) > 0 for o in cres_outs),
+      f"--allow-folds writes the folded crescent with the WARNING:\n{out}")
+code, out, err = run(a, "bsfit", cres, "-o", os.path.join(w, "crescent-j.json"), *fold_args, "--allow-folds",
+                     "--json")
+cj = json.loads(out) if code == 0 else {}
+check(cj.get("folded") is True and cj.get("fold", {}).get("worst_detJ", 0) < 0,
+      f"--json says folded: {cj.get('folded')} {cj.get('fold', {}).get('worst_detJ')}")
 
 good = json.load(open(os.path.join(a.data, "fibres-bipennate.json")))
 bad = json.loads(json.dumps(good)); bad["regions"][1]["name"] = "lateral"

@@ -179,6 +179,48 @@ check(not leftovers, f"no temporaries left: {leftovers}")
 code, out, _ = run(a, "bsfit", seg, "--label", "2", "--label-names", table, "-o", os.path.join(w, "m.json"), "--json")
 check(json.loads(out).get("name") == "medial_head" if code == 0 else False, f"--label named from the table: {out[:200]}")
 
+# ---- a label whose fit folds is refused (issue 27), the others written: exit 3 ----
+def wrapped(x, y, z):
+    # 1: a crescent 240 degrees around a bone of radius 11 (12 mm thick) twisting 60 degrees over
+    # 60 mm, not star-shaped about its centroid: the radial section map folds it (measured: worst
+    # det J -1.3e5 mm^3, 14% of the volume) and --no-untangle leaves the fold; 2: an ellipsoid
+    # beside it, fold-free (proven) as fitted.
+    t = -math.pi / 3 * z / 60
+    px = math.cos(t) * (x - 30) - math.sin(t) * (y - 30)
+    py = math.sin(t) * (x - 30) + math.cos(t) * (y - 30)
+    if 2 < z < 58 and 11 <= math.hypot(px, py) <= 23 and abs(math.atan2(py, px)) <= 2 * math.pi / 3:
+        return 1
+    if ((x - 70) / 8) ** 2 + ((y - 30) / 6) ** 2 + ((z - 30) / 24) ** 2 <= 1:
+        return 2
+    return 0
+
+
+fold_seg = nrrd(os.path.join(w, "wrapped.nrrd"), (84, 60, 16), (1.0, 1.0, 4.0), (0, 0, 0), wrapped)
+fold_outs = [os.path.join(w, "wrapped" + e) for e in (".json", ".vtu")]
+fold_args = [fold_seg, "--labels", "all", "--section-map", "radial", "--no-untangle"]
+code, out, err = run(a, "bsfit", *fold_args, *sum((["-o", o] for o in fold_outs), []), "--json",
+                     expect_ok=False)
+check(code == 3, f"a folding label makes exit 3: {code} {err}")
+s = json.loads(out) if out.strip() else {}
+by_label = {o["label"]: o for o in s.get("labels", [])}
+why = by_label.get(1, {}).get("why", "")
+check(by_label.get(1, {}).get("status") == "refused", f"label 1 refused: {by_label.get(1)}")
+for word in ("the solid folds (proven) in ", "worst det J -", "at (u, v, w) = (", "folded volume ",
+             "untangling was off (--no-untangle)", "--allow-folds"):
+    check(word in why, f"label 1's refusal names '{word}': {why}")
+check(by_label.get(2, {}).get("status") == "fitted" and by_label.get(2, {}).get("fold_free") is True,
+      f"label 2 fitted, fold-free: {by_label.get(2)}")
+if check(all(os.path.exists(o) for o in fold_outs), "the fold-free label is written"):
+    names = [r["name"] for r in json.load(open(fold_outs[0]))["regions"]]
+    check(names == ["label 2"], f"only label 2 is in the solid file: {names}")
+# --allow-folds: both written, the summary's WARNING, exit 0.
+code, out, err = run(a, "bsfit", *fold_args, "-o", os.path.join(w, "wrapped-all.json"), "--allow-folds")
+check(code == 0 and "WARNING: FOLDED (proven)" in out
+      and "WARNING: 1 of 2 fitted labels not proven fold-free" in out,
+      f"--allow-folds writes the folded label with the WARNING:\n{out}")
+check([r["name"] for r in json.load(open(os.path.join(w, "wrapped-all.json")))["regions"]]
+      == ["label 1", "label 2"] if code == 0 else False, "--allow-folds writes both labels")
+
 # ---- the shared TotalSegmentator segmentation: its four muscles, named ----
 shared = os.path.join(a.shared_data, "totalsegmentator-abdomen", "example_seg.nii.gz")
 if os.path.exists(shared):

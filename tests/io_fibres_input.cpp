@@ -12,6 +12,7 @@
 // fibres average down to about half a degree (the generator's docstring gives the spread over
 // twelve seeds: at most 0.8 degrees mean, 1.7 degrees at an end).
 #include <bsolid/architecture.hpp>
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>
 
 #include <gtest/gtest.h>
@@ -88,8 +89,10 @@ struct Measured {
   std::vector<Architecture> arch;  // regions, then the whole muscle
 };
 
-Measured measure(const fs::path& file, std::optional<Vector> line) {
-  Measured m{io::fit_input_file(file), {}, {}};
+Measured measure(const fs::path& file, std::optional<Vector> line, bool allow_folds = false) {
+  io::FitOptions o;
+  o.allow_folds = allow_folds;
+  Measured m{io::fit_input_file(file, o), {}, {}};
   std::vector<const BSplineSolid*> solids;
   for (const auto& r : m.fit.regions) solids.push_back(&r.solid);
   FibreSampling s;
@@ -188,7 +191,8 @@ TEST(FibresInput, BipennateHalvesGiveBackTheirTruth) {
 TEST(FibresInput, SoleusRegionsGiveBackTheirTruth) {
   const fs::path file = fs::path(BSOLID_DATA) / "soleus-fibres.json";
   const json truth = read_json(file)["truth"];
-  const Measured m = measure(file, Vector(0, 0, 1));
+  // Its marginal region folds as fitted (a fibre set is not untangled): kept with allow_folds.
+  const Measured m = measure(file, Vector(0, 0, 1), true);
   ASSERT_EQ(m.fit.regions.size(), 3u);
   for (std::size_t r = 0; r < 3; ++r) {
     const std::string& name = m.fit.regions[r].name;
@@ -198,6 +202,46 @@ TEST(FibresInput, SoleusRegionsGiveBackTheirTruth) {
   // The first region's solid is the result's `solid`.
   EXPECT_EQ(m.fit.solid.control_points(), m.fit.regions[0].solid.control_points());
   EXPECT_TRUE(has_note(m.fit.report, "reversed 3 fibres"));
+}
+
+// Issue 27: a fit not proven fold-free is refused, naming the fold; allow_folds keeps it. The
+// soleus's marginal region folds as fitted and, a fibre set, is not untangled.
+TEST(FibresInput, FoldedRegionRefusedUnlessAllowed) {
+  const fs::path file = fs::path(BSOLID_DATA) / "soleus-fibres.json";
+  try {
+    (void)io::fit_input_file(file);
+    ADD_FAILURE() << "the folded marginal region was not refused";
+  } catch (const DataError& e) {
+    const std::string why = e.reason();
+    EXPECT_EQ(e.file(), file.string());
+    for (const char* word :
+         {"region marginal folds (proven) in ", "worst det J -", " mm^3 at (u, v, w) = (",
+          "folded volume ", "untangling does not apply", "kept only with allow_folds"})
+      EXPECT_NE(why.find(word), std::string::npos) << word << " not in: " << why;
+    // The regions proven fold-free are not named.
+    EXPECT_EQ(why.find("posterior"), std::string::npos) << why;
+    EXPECT_EQ(why.find("anterior"), std::string::npos) << why;
+  }
+  io::FitOptions o;
+  o.allow_folds = true;
+  const io::FitResult r = io::fit_input_file(file, o);
+  ASSERT_EQ(r.regions.size(), 3u);
+  ASSERT_EQ(r.untangling.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& reg = r.regions[k];
+    ASSERT_TRUE(reg.certificate) << reg.name;
+    // The carried certificate is the final solid's: the same computation gives the same bits.
+    const FoldCertificate again = certify_jacobian(reg.solid);
+    EXPECT_EQ(reg.certificate->sign, again.sign) << reg.name;
+    EXPECT_EQ(reg.certificate->lower, again.lower) << reg.name;
+    EXPECT_EQ(reg.certificate->span_sign, again.span_sign) << reg.name;
+    const bool marginal = reg.name == "marginal";
+    EXPECT_EQ(reg.certificate->folded(), marginal) << reg.name;
+    EXPECT_EQ(r.untangling[k].status,
+              marginal ? io::Untangling::Status::NotApplicable : io::Untangling::Status::NotNeeded)
+        << reg.name;
+    EXPECT_FALSE(r.untangling[k].moved()) << reg.name;
+  }
 }
 
 TEST(FibresInput, FitBlocksAndOptions) {
