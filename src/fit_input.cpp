@@ -153,7 +153,7 @@ std::string not_fold_free(const std::string& what, const FoldCertificate& c, con
   switch (did.status) {
     case Untangling::Status::Failed:
       s += "; untangling was tried (" + std::to_string(did.rounds) +
-           " rounds) and could not prove it fold-free";
+           (did.rounds == 1 ? " round" : " rounds") + ") and could not prove it fold-free";
       break;
     case Untangling::Status::Off:
       s += "; untangling was off (" + options.option_name("untangle") + ")";
@@ -173,6 +173,11 @@ std::string not_fold_free(const std::string& what, const FoldCertificate& c, con
 
 FitResult detail::finished(FitResult r, const FitOptions& options) {
   r.untangling.assign(r.regions.size(), Untangling{});
+  // Fits of contour stacks are untangled: a contours file, a label volume or a mesh, also when it
+  // branched into one stack per branch (the result keeps no contours then: a contours file holds
+  // one stack).
+  const bool contour_stacks =
+      !r.contours.empty() || r.report.type == "label volume" || r.report.type == "surface mesh";
   std::vector<std::string> refused;
   for (std::size_t k = 0; k < r.regions.size(); ++k) {
     NamedSolid& region = r.regions[k];
@@ -186,7 +191,7 @@ FitResult detail::finished(FitResult r, const FitOptions& options) {
                                   : "not proven fold-free";
       if (!options.untangle) {
         did.status = Untangling::Status::Off;
-      } else if (r.contours.empty()) {
+      } else if (!contour_stacks) {
         // A fibre set's or a sketch's parameterisation carries its fibres and curves: moving
         // control points would change the architecture measured from it. Only contour stacks are
         // untangled.

@@ -192,6 +192,23 @@ TEST(VolumeInput, EllipsoidConverges) {
     });
     const fs::path file = write_volume(vol, "ellipsoid.nrrd");
     io::FitOptions o;
+    // At 0.25 mm a fold of det J -1.2 (max 9870) is proven in the end layer (w < 0.001, on the
+    // boundary) and untangling does not remove it: a known limitation. Such a fit is refused,
+    // naming the fold and that untangling was tried; allow_folds keeps it for the measures below.
+    if (h < 0.5) {
+      try {
+        (void)io::fit_input_file(file, o);
+        ADD_FAILURE() << "the 0.25 mm ellipsoid's fold was not refused";
+      } catch (const DataError& e) {
+        const std::string why = e.reason();
+        EXPECT_EQ(e.file(), file.string());
+        for (const char* word :
+             {"the solid folds (proven)", "worst det J", "at (u, v, w) = (", "folded volume",
+              "untangling was tried (", "could not prove it fold-free", "allow_folds"})
+          EXPECT_NE(why.find(word), std::string::npos) << word << " not in: " << why;
+      }
+      o.allow_folds = true;
+    }
     const io::FitResult r = io::fit_input_file(file, o);
     const double V = volume(r.solid);
     const double verr = std::abs(V - E.volume()) / E.volume();
@@ -214,11 +231,19 @@ TEST(VolumeInput, EllipsoidConverges) {
     EXPECT_LT(*r.report.surface_rms, 0.67 * last_rms);
     const FoldCertificate cert = certify_jacobian(r.solid);
     std::printf("  certificate: %s\n", describe(cert, "mm").c_str());
-    // Proven fold-free at 1 and 0.5 mm. At 0.25 mm a fold of det J -1.2 (max 9870) is proven in
-    // the end layer (w < 0.001, on the boundary) and untangling does not remove it: a known
-    // limitation, reported by bsfit, not asserted away.
+    // The fit carries the certificate of its final solid: the same one, computed once.
+    ASSERT_TRUE(r.regions[0].certificate);
+    EXPECT_EQ(r.regions[0].certificate->sign, cert.sign);
+    EXPECT_EQ(r.regions[0].certificate->lower, cert.lower);  // the same computation: exactly
+    EXPECT_EQ(r.regions[0].certificate->span_sign, cert.span_sign);
+    // Proven fold-free at 1 and 0.5 mm (above, at 0.25 mm, the fold is refused).
     if (h >= 0.5) {
       EXPECT_TRUE(cert.fold_free()) << describe(cert, "mm");
+    } else {
+      EXPECT_TRUE(cert.folded()) << describe(cert, "mm");
+      ASSERT_EQ(r.untangling.size(), 1u);
+      EXPECT_EQ(r.untangling[0].status, io::Untangling::Status::Failed);
+      EXPECT_GE(r.untangling[0].rounds, 1);
     }
     // Within about a slice spacing of the analytic surface everywhere (measured 1.09, 0.98,
     // 0.83 spacings).
