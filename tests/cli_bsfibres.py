@@ -18,7 +18,8 @@ check(out.startswith("bsfibres "), "--version")
 solids = {}
 for name in ("fibres-unipennate", "soleus-fibres"):
     solids[name] = os.path.join(w, name + ".solid.json")
-    run(a, "bsfit", os.path.join(a.data, name + ".json"), "-o", solids[name], "--quiet")
+    # The fibre soleus's marginal region folds as fitted (cli_bsfit): written with --allow-folds.
+    run(a, "bsfit", os.path.join(a.data, name + ".json"), "-o", solids[name], "--quiet", "--allow-folds")
 
 # The soleus: 500 fibres shared out between its three regions, both outputs.
 vtp, obj, bez = (os.path.join(w, "soleus" + e) for e in (".vtp", ".obj", ".bezier.vtu"))

@@ -148,7 +148,8 @@ if os.path.exists(ta):
     t = json.loads(out) if code == 0 else {}
     check(not t.get("folded", True) and abs(t.get("volume_error", 1)) < 0.01, f"TA fit: {out}")
     # As fitted (no untangling) the certificate's verdict agrees with an independent evaluation.
-    code, out, _ = run(a, "bsfit", ta, "-o", os.path.join(w, "ta-raw.json"), "--json", "--no-untangle")
+    code, out, _ = run(a, "bsfit", ta, "-o", os.path.join(w, "ta-raw.json"), "--json", "--no-untangle",
+                       "--allow-folds")
     t = json.loads(out) if code == 0 else {}
     if t.get("folded"):
         raw = json.load(open(os.path.join(w, "ta-raw.json")))

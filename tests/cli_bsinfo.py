@@ -54,7 +54,8 @@ for value in ("nan", "0", "-1"):
 def fitted(name, folder=None):
     src = os.path.join(folder or a.data, name + ".json")
     out = os.path.join(a.work, (os.path.basename(folder) + "-" if folder else "") + name + ".solid.json")
-    run(a, "bsfit", src, "-o", out, "--quiet")
+    # --allow-folds: the fibre soleus's marginal region folds as fitted (cli_bsfit).
+    run(a, "bsfit", src, "-o", out, "--quiet", "--allow-folds")
     return src, out
 
 

@@ -57,5 +57,5 @@ def soleus_file(tmp_path_factory):
 def fibres_file(tmp_path_factory):
     """The bundled three-region fibre-set soleus fitted by bsfit (degrees 2, 2, 2, all open)."""
     out = tmp_path_factory.mktemp("fibres") / "soleus-fibres.json"
-    tool("bsfit", DATA / "soleus-fibres.json", "-o", out, "-q")
+    tool("bsfit", DATA / "soleus-fibres.json", "-o", out, "-q", "--allow-folds")  # marginal folds
     return out

@@ -88,20 +88,22 @@ def test_contours_options_equal_bsfit(tmp_path):
 
 def test_fibre_sets_from_arrays_equal_bsfit(tmp_path):
     f = json.load(open(DATA / "soleus-fibres.json"))
-    theirs, summary = bsfit(tmp_path, DATA / "soleus-fibres.json")
+    # Its marginal region folds as fitted: bsfit --allow-folds and allow_folds=True keep it.
+    theirs, summary = bsfit(tmp_path, DATA / "soleus-fibres.json", "--allow-folds")
     regions = {r["name"]: [[np.array(fibre) for fibre in layer] for layer in r["layers"]]
                for r in f["regions"]}
     blocks = {r["name"]: r["fit"] for r in f["regions"] if "fit" in r}
-    fit = bsolid.fit_fibres(regions, name=f["name"], fit_blocks=blocks, degree=(2, 2, 2))
+    fit = bsolid.fit_fibres(regions, name=f["name"], fit_blocks=blocks, degree=(2, 2, 2),
+                            allow_folds=True)
     same_solids(fit.solids, theirs)
     same_summary(fit, summary)
     assert [s.region for s in fit.solids] == ["posterior", "marginal", "anterior"]
 
 
 def test_input_dict_equals_bsfit_on_the_file(tmp_path):
-    for name in ("fibres-unipennate.json", "soleus-fibres.json"):
-        theirs, summary = bsfit(tmp_path, DATA / name)
-        fit = bsolid.fit_input(json.load(open(DATA / name)), name=name)
+    for name in ("fibres-unipennate.json", "soleus-fibres.json"):  # the soleus folds (marginal)
+        theirs, summary = bsfit(tmp_path, DATA / name, "--allow-folds")
+        fit = bsolid.fit_input(json.load(open(DATA / name)), name=name, allow_folds=True)
         same_solids(fit.solids, theirs)
         same_summary(fit, summary)
 
@@ -294,11 +296,11 @@ def test_outputs_equal_bsfits(tmp_path):
     src = DATA / "soleus-fibres.json"  # three regions: every mesh holds them all
     names = ["m.json", "m.obj", "m.vtp", "m.vtu", "m.bezier.vtu"]
     (tmp_path / "tool").mkdir(), (tmp_path / "py").mkdir()
-    args = []
+    args = ["--allow-folds"]  # the marginal region folds as fitted
     for n in names:
         args += ["-o", tmp_path / "tool" / n]
     tool_json("bsfit", src, *args)
-    fit = bsolid.fit(src)
+    fit = bsolid.fit(src, allow_folds=True)
     fit.write(*[tmp_path / "py" / n for n in names])
     for n in names:
         assert (tmp_path / "py" / n).read_bytes() == (tmp_path / "tool" / n).read_bytes(), n

@@ -21,7 +21,7 @@ def text(field):
 def test_vtu_outputs_open_in_meshio(tmp_path):
     # The fibre set has three named regions, so RegionNames is written too.
     mesh = tmp_path / "soleus.vtu"
-    tool("bsfit", DATA / "soleus-fibres.json", "-o", mesh, "-q")
+    tool("bsfit", DATA / "soleus-fibres.json", "-o", mesh, "-q", "--allow-folds")  # marginal folds
     m = meshio.read(mesh)
     assert len(m.points) > 0 and sum(len(c.data) for c in m.cells) > 0
     assert text(m.field_data["Units"]) == ["mm"]

@@ -184,7 +184,7 @@ print(f"moment arms at {len(sweep)} ankle angles: largest relative difference {w
 # path, copied (--path-from), and the solid is placed along it (--placed) for pictures.
 fibres_input = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "soleus-fibres.json")
 fs_solid = os.path.join(a.work, "soleus-fibres.json")
-run(os.path.join(a.bin, "bsfit"), fibres_input, "-o", fs_solid)
+run(os.path.join(a.bin, "bsfit"), fibres_input, "-o", fs_solid, "--allow-folds")  # the marginal region folds
 fs_model = os.path.join(a.work, "gait2392-soleus_fs.osim")
 placed = os.path.join(a.work, "soleus-fibres-placed.json")
 fs = json.loads(run(os.path.join(a.bin, "bsosim"), model, "--solid", fs_solid, "--path-from", "soleus_r",
