@@ -182,11 +182,11 @@ std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& pvd,
   return out;
 }
 
-void write_simulation(const std::filesystem::path& pvd, const std::filesystem::path& csv,
-                      std::size_t count,
-                      const std::function<const Contraction&(std::size_t k)>& frame,
-                      const std::vector<SimulationSample>& samples, const std::string& units,
-                      const std::string& name) {
+void write_simulation(
+    const std::filesystem::path& pvd, const std::filesystem::path& csv, std::size_t count,
+    const std::function<const Contraction&(std::size_t k)>& frame,
+    const std::vector<SimulationSample>& samples, const std::string& units, const std::string& name,
+    const std::function<std::shared_ptr<const FoldCertificate>(std::size_t k)>& certificate) {
   if (detail::lower_extension(pvd) != ".pvd") throw Error(pvd.string() + ": expected a .pvd");
   const auto vtus = frame_paths(pvd, count);
   std::vector<double> times;
@@ -208,8 +208,10 @@ void write_simulation(const std::filesystem::path& pvd, const std::filesystem::p
           {"Activation", [&c](std::size_t, const M& m) { return c.activation_at(m); }},
           {"FibreStretch", [&c](std::size_t, const M& m) { return c.stretch_at(m); }},
           {"FibreForce", [&c](std::size_t, const M& m) { return c.fibre_force_at(m); }}};
-      // tmp has the .vtu extension (write_all_atomically keeps it): write_output picks the mesh.
-      write_output(tmp, c.solid(), o);
+      // tmp has the .vtu extension (write_all_atomically keeps it): it picks the mesh.
+      Regions frame_solid{{"", c.solid()}};
+      if (certificate) frame_solid[0].certificate = certificate(i);
+      write_outputs({tmp}, frame_solid, o);
       return;
     }
     std::ofstream out(tmp);

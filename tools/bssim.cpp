@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 int main(int argc, char** argv) {
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
     // Every frame's fold certificate: a contraction that folds the lattice is reported, not hidden.
     std::size_t folded_frames = 0, unproven_frames = 0;
     std::string first_fold;
+    std::shared_ptr<const FoldCertificate> frame_certificate;  // the current frame's
     // Each frame is written as soon as the run reaches it: only the current state is held.
     const auto advance_to = [&](std::size_t k) -> const Contraction& {
       for (const long target = std::min(steps, static_cast<long>(k) * every); done < target;) {
@@ -82,7 +84,9 @@ int main(int argc, char** argv) {
           tools::progress("bssim: t = " + std::to_string(c.time()) + " s of " +
                           std::to_string(in.duration));
       }
-      const FoldCertificate fc = certify_jacobian(c.solid());
+      // Certified once: the frame's .vtu takes this certificate (write_simulation's last argument).
+      frame_certificate = std::make_shared<const FoldCertificate>(certify_jacobian(c.solid()));
+      const FoldCertificate& fc = *frame_certificate;
       if (fc.folded() && first_fold.empty())
         first_fold = "frame " + std::to_string(k) + " (t = " + std::to_string(c.time()) +
                      " s): " + tools::fold_line(fc, f.units);
@@ -90,7 +94,8 @@ int main(int argc, char** argv) {
       unproven_frames += !fc.fold_free() && !fc.folded();
       return c;
     };
-    io::write_simulation(out, table, frames, advance_to, samples, f.units, f.name);
+    io::write_simulation(out, table, frames, advance_to, samples, f.units, f.name,
+                         [&](std::size_t) { return frame_certificate; });
     tools::progress_done();
     if (quiet) return 0;
     const char* u = f.units.c_str();

@@ -4,10 +4,12 @@
 // point data Activation, FibreStretch and FibreForce, and a CSV of time, activation, length, force
 // and volume.
 #include <bsolid/contraction.hpp>
+#include <bsolid/io/named_solid.hpp>
 
 #include <array>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -48,12 +50,14 @@ struct SimulationSample {
 /// frame(k), called for k = 0 .. count - 1 in order, brings the simulation to frame k and returns
 /// its state; `samples` (filled as it runs) is read after the last frame. Writes the .pvd, its
 /// frames beside it (STEM_NNNN.vtu), and the CSV, all or none: if frame(k) throws (a diverged run),
-/// nothing is written.
-void write_simulation(const std::filesystem::path& pvd, const std::filesystem::path& csv,
-                      std::size_t count,
-                      const std::function<const Contraction&(std::size_t k)>& frame,
-                      const std::vector<SimulationSample>& samples, const std::string& units,
-                      const std::string& name);
+/// nothing is written. `certificate`, when given, returns frame k's fold certificate (called
+/// after frame(k)): a caller that certifies every frame (bssim reports them) passes it on to the
+/// frame's FoldSign instead of having the writer certify the frame again.
+void write_simulation(
+    const std::filesystem::path& pvd, const std::filesystem::path& csv, std::size_t count,
+    const std::function<const Contraction&(std::size_t k)>& frame,
+    const std::vector<SimulationSample>& samples, const std::string& units, const std::string& name,
+    const std::function<std::shared_ptr<const FoldCertificate>(std::size_t k)>& certificate = {});
 
 /// The frame file names write_simulation uses for `count` frames.
 std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& pvd, std::size_t count);
