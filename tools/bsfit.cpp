@@ -240,7 +240,8 @@ Measured measure(const io::FitResult& fit) {
   Measured m;
   for (const auto& r : fit.regions) {
     if (!r.certificate)
-      throw Error("bsfit: the fit of region \"" + r.name + "\" has no certificate");
+      throw Error(fit.report.input + ": region \"" + r.name +
+                  "\" came without its fold certificate (an internal error)");
     m.volume.push_back(std::abs(volume(r.solid))), m.folds.push_back(*r.certificate);
   }
   return m;

@@ -150,7 +150,7 @@ int run_labels(const LabelsRun& run) {
         measured[i].volume += std::abs(volume(r.solid));
         if (!r.certificate)
           throw Error(run.input + ": label " + std::to_string(fit.outcomes[i].label) +
-                      " came without its fold certificate");
+                      " came without its fold certificate (an internal error)");
         folds.push_back(*r.certificate);  // the fit's own
       }
       measured[i].fold = folds.size() == 1 ? folds[0] : combine_certificates(folds);
