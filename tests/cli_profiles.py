@@ -29,7 +29,12 @@ if check(os.path.exists(example), "data/profile-example/profiles.json is bundled
     del doc["bones"]
     src = os.path.dirname(example)
     nobones = write_json(os.path.join(w, "nobones.json"), doc)
-    code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "plain.json"))
+    # Without its bones the sketch folds at the origin end (issue 29: profile fits are not yet
+    # fold-free by construction): refused unless --allow-folds, which writes it with the WARNING.
+    code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "refused.json"), expect_ok=False)
+    check(code == 1 and "folds (proven)" in err and not os.path.exists(os.path.join(w, "refused.json")),
+          f"a folded sketch is refused, nothing written: {code} {err}")
+    code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "plain.json"), "--allow-folds")
     check("snapped" not in out, f"no bones, no snapping:\n{out}")
     code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "snapped.json"),
                          "--bone", os.path.join(src, "upper.obj"), "--bone", os.path.join(src, "lower.obj"))
@@ -62,7 +67,7 @@ refused("two_points", bad, ["two_points.json", "/origin", "at least 3"])
 bad = dict(good, axial=[[5, 0, 0], [0, 0, 40]])
 refused("axial_off", bad, ["axial_off.json", "/axial/0", "does not start near the origin loop"])
 code, out, err = run(a, "bsfit", os.path.join(w, "axial_off.json"), "-o", os.path.join(w, "loose.vtu"),
-                     "--end-tolerance", "2")
+                     "--end-tolerance", "2", "--allow-folds")  # an axial curve off its loop folds
 check(code == 0 and os.path.exists(os.path.join(w, "loose.vtu")), f"--end-tolerance 2 accepts it: {err}")
 pts = [p[:] for p in good["insertion"]]
 pts[3] = pts[1]
@@ -95,7 +100,8 @@ if os.path.exists(model):
         "type": "profiles", "units": "mm", "origin": loop(ends[0], 14), "insertion": loop(ends[1], 6)})
     out_json = os.path.join(w, "soleus-osim-solid.json")
     code, out, err = run(a, "bsfit", sol_profiles, "--osim", model, "--bodies", "tibia_r,calcn_r",
-                         "--path", "soleus_r", "--end-tolerance", "1", "-o", out_json)
+                         "--path", "soleus_r", "--end-tolerance", "1", "-o", out_json,
+                         "--allow-folds")  # folds where the loops lie on curved bone (issue 29)
     check("the axial curve is the path of soleus_r in gait2392_millard2012muscle.osim" in out
           and "onto tibia_r/tibia_r.vtp" in out and "onto calcn_r/foot.vtp" in out, f"--osim notes:\n{out}")
     if code == 0:

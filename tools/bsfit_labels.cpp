@@ -161,9 +161,11 @@ int run_labels(const LabelsRun& run) {
   if (regions.empty()) {
     progress_done();
     std::string why;
-    for (const auto& o : fit.outcomes)
-      why += "\n  label " + std::to_string(o.label) + " " + o.name + ": " + status_name(o.status) +
-             (o.why.empty() ? "" : ": " + o.why);
+    for (const auto& o : fit.outcomes) {
+      const std::string label = "label " + std::to_string(o.label);
+      why += "\n  " + label + (o.name == label ? "" : " " + o.name) + ": " +
+             status_name(o.status) + (o.why.empty() ? "" : ": " + o.why);
+    }
     throw Error(run.input + ": no label was fitted, nothing written:" + why);
   }
   io::OutputOptions out_options = run.out_options;
