@@ -154,11 +154,20 @@ if os.path.exists(ta):
     code, out, _ = run(a, "bsfit", ta, "-o", os.path.join(w, "ta-raw.json"), "--json", "--no-untangle",
                        "--allow-folds")
     t = json.loads(out) if code == 0 else {}
+    check(t.get("sign") in ("positive", "negative", "folded"), f"TA as fitted: a proven verdict: {t.get('sign')}")
+    raw = json.load(open(os.path.join(w, "ta-raw.json"))) if code == 0 else {}
     if t.get("folded"):
-        raw = json.load(open(os.path.join(w, "ta-raw.json")))
         box = t["fold"]["boxes"][0]
         pt = [x + 1e-7 * (0.5 * (r0 + r1) - x) for x, (r0, r1) in zip(box["point"], (box["u"], box["v"], box["w"]))]
         check(det_j(raw, *pt) < 0, f"TA as fitted: certified fold at {box['point']} has det J < 0 independently")
+    elif raw:
+        # Proven fold-free: det J by finite differences is positive at a grid of points off the
+        # collapsed axis u = 0 (where it vanishes by construction), and the certificate's bound is
+        # below every value found.
+        values = [det_j(raw, u, v, ww) for u in (0.3, 0.7, 1.0) for v in (0.05, 0.4, 0.75)
+                  for ww in (0.0, 0.5, 1.0)]
+        check(min(values) > 0 and t.get("detJ_certified_min", 1) <= min(values) * (1 + 1e-6),
+              f"TA as fitted: proven fold-free, det J {min(values)} independently, bound {t.get('detJ_certified_min')}")
     check(abs(t.get("source_volume", 0) - 94374) < 1, f"TA voxel volume 94,374 mm^3: {t.get('source_volume')}")
 else:
     print(f"skipped the tibialis anterior: no {ta}")
