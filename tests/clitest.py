@@ -42,6 +42,18 @@ def write_json(path, obj):
     return path
 
 
+def write_raw_nrrd(path, dims, spacing, data, origin=(0, 0, 0)):
+    """A raw uint8 NRRD (LPS, axis-aligned): `data` holds the voxels, i fastest."""
+    nx, ny, nz = dims
+    header = (f"NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\n"
+              f"sizes: {nx} {ny} {nz}\nspace directions: ({spacing[0]},0,0) (0,{spacing[1]},0) "
+              f"(0,0,{spacing[2]})\nkinds: domain domain domain\nendian: little\nencoding: raw\n"
+              f"space origin: ({origin[0]},{origin[1]},{origin[2]})\n\n")
+    with open(path, "wb") as f:
+        f.write(header.encode() + bytes(data))
+    return path
+
+
 def write_nrrd(path, dims, spacing, label_at, origin=(0, 0, 0)):
     """A raw uint8 NRRD (LPS); label_at(x, y, z) in mm from the image origin gives each voxel's
     label."""
@@ -51,13 +63,7 @@ def write_nrrd(path, dims, spacing, label_at, origin=(0, 0, 0)):
         for j in range(ny):
             for i in range(nx):
                 data.append(label_at(i * spacing[0], j * spacing[1], k * spacing[2]))
-    header = (f"NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\n"
-              f"sizes: {nx} {ny} {nz}\nspace directions: ({spacing[0]},0,0) (0,{spacing[1]},0) "
-              f"(0,0,{spacing[2]})\nkinds: domain domain domain\nendian: little\nencoding: raw\n"
-              f"space origin: ({origin[0]},{origin[1]},{origin[2]})\n\n")
-    with open(path, "wb") as f:
-        f.write(header.encode() + bytes(data))
-    return path
+    return write_raw_nrrd(path, dims, spacing, data, origin)
 
 
 def finish(passed_checks_name):

@@ -21,6 +21,8 @@ import subprocess
 import tempfile
 import time
 
+from clitest import write_raw_nrrd
+
 ORIGIN = (-1200.0, 800.0, 1500.0)
 
 
@@ -128,12 +130,7 @@ def write_case(path, shape, dz, cut_side):
         lo[0] += first * spacing[0]
         dims[0] -= first
     origin = [ORIGIN[i] + lo[i] for i in range(3)]
-    header = (f"NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\n"
-              f"sizes: {dims[0]} {dims[1]} {dims[2]}\nspace directions: ({spacing[0]},0,0) "
-              f"(0,{spacing[1]},0) (0,0,{spacing[2]})\nkinds: domain domain domain\n"
-              f"endian: little\nencoding: raw\nspace origin: ({origin[0]},{origin[1]},{origin[2]})\n\n")
-    with open(path, "wb") as f:
-        f.write(header.encode() + bytes(data))
+    write_raw_nrrd(path, dims, spacing, data, origin)
     return {"file": os.path.basename(path), "shape": shape, "slice_mm": dz, "cut_side": cut_side,
             "voxels": n, "voxel_volume": spacing[0] * spacing[1] * spacing[2]}
 
