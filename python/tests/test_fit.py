@@ -33,7 +33,7 @@ def same_solids(ours, theirs):
 FLAGS = {"--tolerance": "tolerance", "--control": "control", "--degree": "degree",
          "--slice-axis": "slice_axis", "--slices": "slices", "--axis": "axis", "--label": "label",
          "--section-map": "section_map", "--bone": "bones", "--smoothing": "smoothing",
-         "--end-tolerance": "end_tolerance"}
+         "--end-tolerance": "end_tolerance", "--correspondence": "correspondence"}
 
 
 def as_keywords(notes):
