@@ -525,16 +525,17 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     }
     std::sort(med.begin(), med.end());
     std::sort(med_shift.begin(), med_shift.end());
-    const bool matched =
-        cvsf_options.correspondence == ContourCorrespondence::Matched;
+    const bool matched = cvsf_options.correspondence == ContourCorrespondence::Matched;
     notes.push_back(
         std::string("correspondence: ") +
         (matched ? "each contour's points matched to the one below's by the least-cost monotone "
                    "matching (distance and normals; "
                  : "equal arclength from the shifted v = 0 (") +
-        options.option_name("correspondence") + "): corresponding points slide along the "
-        "surface by " + fixed(med[med.size() / 2], 1) + " degrees (median over the contours), " +
-        fixed(most, 1) + " at most (contour " + std::to_string(most_at) + ")" +
+        options.option_name("correspondence") +
+        "): corresponding points slide along the "
+        "surface by " +
+        fixed(med[med.size() / 2], 1) + " degrees (median over the contours), " + fixed(most, 1) +
+        " at most (contour " + std::to_string(most_at) + ")" +
         (matched ? "; the shift alone: " + fixed(med_shift[med_shift.size() / 2], 1) + " and " +
                        fixed(most_shift, 1)
                  : std::string()));

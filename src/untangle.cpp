@@ -423,13 +423,14 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     current = BSplineSolid(solid.knot_vectors(), q);
     r.after = certify_jacobian(current);
     if (std::getenv("BSOLID_DEBUG_UNTANGLE"))
-      std::fprintf(stderr,
-                   "untangle round %d (weight %g): %zu dense boxes, %zu samples (%zu active), "
-                   "%zu free blocks: %d iterations, last: %s; certified min %.4g, %zu folds, folded "
-                   "fraction %.3g\n",
-                   round, weight, dense.size(), samples.size(), set_size, free_groups.size(),
-                   iterations, summary.BriefReport().c_str(), r.after.lower, r.after.folds.size(),
-                   r.after.folded_volume_fraction);
+      std::fprintf(
+          stderr,
+          "untangle round %d (weight %g): %zu dense boxes, %zu samples (%zu active), "
+          "%zu free blocks: %d iterations, last: %s; certified min %.4g, %zu folds, folded "
+          "fraction %.3g\n",
+          round, weight, dense.size(), samples.size(), set_size, free_groups.size(), iterations,
+          summary.BriefReport().c_str(), r.after.lower, r.after.folds.size(),
+          r.after.folded_volume_fraction);
     if (r.after.fold_free()) break;
     if (work_left <= 0) break;
     // No progress, no further round: the folds then lie between the samples (thin layers at a

@@ -336,8 +336,7 @@ TEST(ContourCvsf, MatchingFollowsATravellingLobe) {
       st[i].push_back(Point(r * std::cos(t), r * std::sin(t), 1.0 * i));
     }
   }
-  const ContourCvsf matched(st),
-      shift(st, {.correspondence = ContourCorrespondence::Shift});
+  const ContourCvsf matched(st), shift(st, {.correspondence = ContourCorrespondence::Shift});
   std::vector<double> med_matched, med_shift;
   for (std::size_t i = 1; i < matched.size(); ++i) {
     const auto& c = matched.contour(i);

@@ -231,8 +231,8 @@ io::FitOptions fit_options(const Arguments& a) {
   options.section_map = a.section_map == "radial"       ? SectionMapKind::Radial
                         : a.section_map == "mean-value" ? SectionMapKind::MeanValue
                                                         : SectionMapKind::Auto;
-  options.correspondence = a.correspondence == "shift" ? ContourCorrespondence::Shift
-                                                       : ContourCorrespondence::Matched;
+  options.correspondence =
+      a.correspondence == "shift" ? ContourCorrespondence::Shift : ContourCorrespondence::Matched;
   options.sampling = a.at_maxima ? CvsfSampling::AtMaxima : CvsfSampling::Uniform;
   options.untangle = !a.no_untangle;
   options.allow_folds = a.allow_folds;

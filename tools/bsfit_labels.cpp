@@ -163,8 +163,8 @@ int run_labels(const LabelsRun& run) {
     std::string why;
     for (const auto& o : fit.outcomes) {
       const std::string label = "label " + std::to_string(o.label);
-      why += "\n  " + label + (o.name == label ? "" : " " + o.name) + ": " +
-             status_name(o.status) + (o.why.empty() ? "" : ": " + o.why);
+      why += "\n  " + label + (o.name == label ? "" : " " + o.name) + ": " + status_name(o.status) +
+             (o.why.empty() ? "" : ": " + o.why);
     }
     throw Error(run.input + ": no label was fitted, nothing written:" + why);
   }

@@ -15,8 +15,8 @@
 #include <bsolid/interpolate.hpp>
 
 #include <algorithm>
-#include <cassert>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <numeric>
 #include <span>

@@ -241,7 +241,8 @@ class ContourCvsf {
                        const std::size_t i = static_cast<std::size_t>(ij) % nu,
                                          j = static_cast<std::size_t>(ij) / nu;
                        const CurveAlongW c = mapped_curve(us[i], vs[j]);
-                       for (std::size_t k = 0; k < nw; ++k) out[(k * nv + j) * nu + i] = c.at(ws[k]);
+                       for (std::size_t k = 0; k < nw; ++k)
+                         out[(k * nv + j) * nu + i] = c.at(ws[k]);
                      }
                    });
       return out;
@@ -577,13 +578,13 @@ class ContourCvsf {
     std::array<double, S + 1> stretch{};
     for (int st = 1; st <= S; ++st) stretch[st] = std::pow(std::log2(st / 4.0), 2);
     std::vector<Point> R(N), Q(M);
-    std::vector<double> cost(static_cast<std::size_t>(N) * width), D(cost.size()),
-        Dprev(width);
+    std::vector<double> cost(static_cast<std::size_t>(N) * width), D(cost.size());
     std::vector<unsigned char> step(cost.size());
     for (std::size_t i = 1; i < contours_.size(); ++i) {
       Contour& c = contours_[i];
       for (int k = 0; k < N; ++k) R[k] = contour_point(i - 1, double(k) / N);
-      for (int m = 0; m < M; ++m) Q[m] = c.curve.at_fraction(detail::wrap01(c.offset + double(m) / M));
+      for (int m = 0; m < M; ++m)
+        Q[m] = c.curve.at_fraction(detail::wrap01(c.offset + double(m) / M));
       const std::vector<Vector> nR = outward_normals(R, contours_[i - 1].plane.normal),
                                 nQ = outward_normals(Q, c.plane.normal);
       double ell = 0;
@@ -610,8 +611,7 @@ class ContourCvsf {
             for (int st = 1; st <= S; ++st) {
               const int dp = d + 4 - st;  // m(k - 1) = m(k) - st
               if (dp < 0 || dp >= width) continue;
-              const double v =
-                  D[static_cast<std::size_t>(k - 1) * width + dp] + pull * stretch[st];
+              const double v = D[static_cast<std::size_t>(k - 1) * width + dp] + pull * stretch[st];
               if (v < low) low = v, arg = st;
             }
             const std::size_t at = static_cast<std::size_t>(k) * width + d;
@@ -670,8 +670,8 @@ class ContourCvsf {
       Vector t = contour_point(i - 1, v + h) - contour_point(i - 1, v - h);
       t = glm::length(t) > 0 ? glm::normalize(t) : Vector(0.0);
       const Vector d = q - p;
-      angle[k] = std::atan2(std::abs(glm::dot(d, t)), std::abs(glm::dot(d, e))) * 180 /
-                 std::numbers::pi;
+      angle[k] =
+          std::atan2(std::abs(glm::dot(d, t)), std::abs(glm::dot(d, e))) * 180 / std::numbers::pi;
     }
     std::sort(angle.begin(), angle.end());
     return {angle[N / 2], angle.back()};

@@ -2,10 +2,10 @@
 // Input files for bsfit: a JSON object whose "type" picks the plug-in that turns it into a solid
 // (docs/formats/): "grid" (spatial points for Eq. 2 directly), "contours" (Sect. 4), "fibres"
 // (Sect. 5, one solid per region), and the plug-ins that follow.
+#include <bsolid/contour_correspondence.hpp>
 #include <bsolid/fit.hpp>
 #include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/io/named_solid.hpp>
-#include <bsolid/contour_correspondence.hpp>
 #include <bsolid/section_map.hpp>
 #include <bsolid/solid.hpp>
 
