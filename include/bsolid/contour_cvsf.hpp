@@ -645,8 +645,8 @@ class ContourCvsf {
         }
         dev.swap(tmp);
       }
-      shift_slides_.resize(contours_.size());
-      shift_slides_[i] = slide(i);  // before the warp changes v
+      const auto [med, most] = slide(i);  // under the shift alone, before the warp changes v
+      c.shift_slide_median = med, c.shift_slide_max = most;
       const double f0 = dev[0];
       c.warp.resize(N);
       for (int k = 0; k < N; ++k) c.warp[k] = double(k) / N + dev[k] - f0;
@@ -677,17 +677,14 @@ class ContourCvsf {
     return {angle[N / 2], angle.back()};
   }
 
+  // The slide each contour's correspondence leaves (with the shift alone, as the shift's too).
   void measure_slide() {
-    shift_slides_.resize(contours_.size());
     for (std::size_t i = 1; i < contours_.size(); ++i) {
       Contour& c = contours_[i];
       const auto [med, most] = slide(i);
       c.slide_median = med, c.slide_max = most;
-      const bool matched = !c.warp.empty();
-      c.shift_slide_median = matched ? shift_slides_[i][0] : med;
-      c.shift_slide_max = matched ? shift_slides_[i][1] : most;
+      if (c.warp.empty()) c.shift_slide_median = med, c.shift_slide_max = most;
     }
-    shift_slides_.clear();
   }
 
   // Each slice's map (after the re-indexing, so the polygon's first vertex is v = 0 and vertex k
@@ -731,7 +728,6 @@ class ContourCvsf {
   CurveAlongW axis_;
   std::vector<double> slice_w_;  // shared_slice_parameters: w_i of every curve along w
   int resolution_ = 64;
-  std::vector<std::array<double, 2>> shift_slides_;  // during construction: slide under the shift
 };
 
 }  // namespace bsolid
