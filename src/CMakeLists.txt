@@ -1,5 +1,8 @@
-# bsolid::io: compiled adapters to VTK, CGAL, OpenMesh, Ceres and JSON. Their headers stay in these .cpp
-# files; the public headers in include/bsolid/io/ include none of them.
+# bsolid::io: compiled adapters to VTK, CGAL, OpenMesh, Ceres and JSON, in io/ (which mirrors
+# include/bsolid/io/: io/X.cpp implements bsolid/io/X.hpp, io/inputs/ holds the input plug-ins and
+# io/outputs/ the mesh writers). Their headers stay in these .cpp files; the public headers in
+# include/bsolid/io/ include none of them. Private headers sit beside their sources and are
+# included as "io/...".
 set(BSOLID_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOLegacy FiltersCore FiltersGeometry
     IOImage FiltersGeneral
     CACHE INTERNAL "VTK modules bsolid::io links")
@@ -17,11 +20,12 @@ find_package(tinyxml2 CONFIG REQUIRED)
 # Compressed label volumes are inflated once to check their length (VTK fills a short one with 0).
 find_package(ZLIB REQUIRED)
 
-file(GLOB BSOLID_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE BSOLID_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
 add_library(bsolid_io ${BSOLID_IO_SOURCES})
 add_library(bsolid::io ALIAS bsolid_io)
 set_target_properties(bsolid_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_compile_options(bsolid_io PRIVATE ${BSOLID_WARNINGS})
+target_include_directories(bsolid_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsolid_io PUBLIC bsolid_core_compiled
   PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL OpenMeshCore Ceres::ceres tinyxml2::tinyxml2
           ZLIB::ZLIB ${VTK_LIBRARIES})

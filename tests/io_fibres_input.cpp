@@ -1,4 +1,4 @@
-// The "fibres" input of bsfit (src/fibres_input.cpp, docs/formats/fibres.md): on the bundled
+// The "fibres" input of bsfit (src/io/inputs/fibres.cpp, docs/formats/fibres.md): on the bundled
 // synthetic fibre sets the fitted solids give back the generator's fibre length and pennation;
 // reversed fibres are turned round and counted; every bad input is a DataError naming the JSON
 // path.

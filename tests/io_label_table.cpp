@@ -1,4 +1,4 @@
-// Label tables (src/label_table.cpp): the four forms read to the same table, colours to [0, 1]
+// Label tables (src/io/label_table.cpp): the four forms read to the same table, colours to [0, 1]
 // exactly (value / 255), and a bad entry names its file and line (or JSON path).
 #include <bsolid/errors.hpp>
 #include <bsolid/io/label_table.hpp>

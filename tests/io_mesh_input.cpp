@@ -1,4 +1,4 @@
-// Surface meshes as bsfit inputs (src/mesh_input.cpp): analytic ellipsoids and capsules written
+// Surface meshes as bsfit inputs (src/io/inputs/mesh.cpp): analytic ellipsoids and capsules written
 // by the test as OBJ, PLY and STL, at several resolutions and tilted away from the coordinate
 // axes (found by the principal axes), converge to the shape; meshes that are not closed, or not
 // consistently oriented, are refused with a clear error.

@@ -1,4 +1,4 @@
-// The "profiles" input of bsfit (src/profiles_input.cpp): fits through the profile CVSF with the
+// The "profiles" input of bsfit (src/io/inputs/profiles.cpp): fits through the profile CVSF with the
 // boundary properties intact, snapping onto bone meshes by the distances the summary reports,
 // every bad input a DataError naming the file and JSON path, the bundled example fold-free, and
 // (when ../shared/data is present) a soleus sketched from the OpenSim tibia to the calcaneus that

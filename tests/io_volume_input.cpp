@@ -1,4 +1,4 @@
-// Label volumes as bsfit inputs (src/volume_input.cpp): voxelised analytic shapes written by the
+// Label volumes as bsfit inputs (src/io/inputs/volume.cpp): voxelised analytic shapes written by the
 // test in every format, at several resolutions and anisotropic, rotated spacings, converge to the
 // shape; the real tibialis anterior mask fits fold-free to its voxel volume and reproduces the
 // shared contours; bad volumes are DataErrors that say what is wrong.

@@ -9,6 +9,8 @@ file(GLOB BSOLID_VIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(bsolid_view STATIC ${BSOLID_VIEW_SOURCES})
 add_library(bsolid::view ALIAS bsolid_view)
 target_compile_options(bsolid_view PRIVATE ${BSOLID_WARNINGS})
+# The io layer's private helpers ("io/vtk_util.hpp", ...).
+target_include_directories(bsolid_view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(bsolid_view PUBLIC bsolid_io PRIVATE nlohmann_json::nlohmann_json ${VTK_LIBRARIES} X11::X11)
 # VTK's object factories (the OpenGL window, fonts, interactor styles) register through autoinit.
 vtk_module_autoinit(TARGETS bsolid_view MODULES ${VTK_LIBRARIES})

@@ -1,7 +1,7 @@
 // bsrender's drawing (include/bsolid/view/render.hpp): inputs to VTK poly data, actors, an off
 // screen window, a PNG.
-#include "../path_util.hpp"
-#include "../vtk_util.hpp"
+#include "io/path_util.hpp"
+#include "io/vtk_util.hpp"
 #include "scene.hpp"
 
 #include <bsolid/errors.hpp>

@@ -1,6 +1,6 @@
 #include "scene.hpp"
 
-#include "../vtk_util.hpp"
+#include "io/vtk_util.hpp"
 
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
@@ -33,7 +33,7 @@ namespace {
 // On a collapsed face (the u = 0 axis of a muscle) the face's two tangents are parallel, so det J
 // is 0 by construction; evaluating it gives rounding noise of either sign instead (-2.2e-10
 // against 1.8e6 on the contour soleus), which would show as a fold. The .vtu output zeroes the
-// same points (vtk_output.cpp's mark_folds).
+// same points (outputs/vtk.cpp's mark_folds).
 bool on_collapsed_face(const BSplineSolid& solid, const SurfaceTessellation& s,
                        const MaterialCoords& m) {
   for (const BoundaryFace& f : s.faces) {

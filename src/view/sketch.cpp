@@ -2,8 +2,8 @@
 // fitted to them, a custom interactor style for picking, dragging and the keys.
 #include "scene.hpp"
 
-#include "../json_util.hpp"
-#include "../path_util.hpp"
+#include "io/json_util.hpp"
+#include "io/path_util.hpp"
 
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>

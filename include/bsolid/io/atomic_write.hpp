@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/atomic_write.cpp.
+//
 // Never leave a partial output: write to a temporary beside the target, then rename over it.
 #include <filesystem>
 #include <functional>

@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/bone_mesh.cpp.
+//
 // Bone surface meshes (Sect. 6): reading them, and the two queries the profile input needs on
 // them: the closest surface point (snapping origin and insertion points onto the bones) and the
 // first hit along a ray (picking without a depth buffer). Both go through a CGAL AABB tree over

@@ -1,4 +1,7 @@
 #pragma once
+// Implemented in src/io/fibre_output.cpp (the .vtp and .bezier.vtu writers in
+// src/io/outputs/vtk.cpp).
+//
 // Fibres traced in a muscle's solids (bsfibres; Sect. 5.2, Fig. 7) as polylines, chosen by
 // extension (docs/formats/outputs.md, "Fibres"):
 //   .vtp  VTK polylines with cell data Length, PennationAngle and AttachmentAngle (origin and

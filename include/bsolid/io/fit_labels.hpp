@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/fit_input.cpp and src/io/inputs/volume.cpp (the labels of one volume).
+//
 // Every muscle of a segmentation at once (bsfit --labels): each chosen label of a label volume is
 // fitted as fit_input_file fits one (--label), and becomes one named region of a multi-region
 // solid. A label that cannot be fitted is refused on its own, with why; the others are kept.

@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/invert.cpp.
+//
 // Point inversion (inversion.hpp) solved by Ceres: the bounded nonlinear least-squares problem
 // min |x(u, v, w) - x|^2 with the open directions bounded to their domain (Ceres' parameter bounds)
 // and the closed ones left free and wrapped afterwards; the residual's Jacobian is the solid's

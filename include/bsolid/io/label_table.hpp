@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/label_table.cpp.
+//
 // A label table: what each label of a segmentation is called, and its colour (bsfit --labels
 // --label-names; docs/formats/volumes.md). Four forms, told apart by the extension and then the
 // lines themselves:

@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/limits.cpp.
+//
 // Documented caps on what one input may ask for, checked before anything that size is allocated,
 // so a hostile or mistaken header ends in a message rather than std::bad_alloc or a swapping
 // machine. Each cap can be raised through its environment variable (README.md, "Limits").

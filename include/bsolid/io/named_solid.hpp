@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in this header (plain data).
+//
 // A muscle of several architecturally distinct regions is several solids (Sect. 5.1: the soleus
 // has posterior, marginal and anterior regions), each with its region's name. Inputs, outputs and
 // the solid file carry them as a list; a single-solid muscle is a list of one unnamed entry.

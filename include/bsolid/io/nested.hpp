@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/nested.cpp.
+//
 // Nesting (Sect. 7, nesting.hpp) as files: a model embedded in an enveloping solid, stored as the
 // material coordinates of its points (the nested file, docs/formats/nested.md), and re-evaluated in
 // a changed envelope. The model is a solid file (its control points are embedded), a triangle mesh

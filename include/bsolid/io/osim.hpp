@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/osim.cpp.
+//
 // OpenSim models (.osim, OpenSim 4's XML): the bodies with their meshes, the joints that connect
 // them, their coordinates, and each muscle's GeometryPath; the bodies posed in ground at given
 // coordinate values, as OpenSim's Frame::getTransformInGround places them. Lengths are in the

@@ -1,14 +1,16 @@
 #pragma once
+// Implemented in src/io/outputs.cpp (the table) and src/io/outputs/ (one file per library written
+// through).
+//
 // Outputs of a fitted solid, chosen by file extension. The formats are the table in
-// src/outputs.cpp: output_formats() lists them with what each holds (e.g. .vtu sampled volume mesh,
-// .bezier.vtu the exact Bezier cells, .vtp and .obj the boundary surface, .vts the control lattice,
-// .json the solid file); docs/formats/outputs.md describes the files.
-// The fold certificate a format shows is the regions' own (NamedSolid::certificate), not certified
-// again; see OutputFormat::certified.
-// A muscle of several regions (several solids) goes into each output whole: the meshes hold every
-// region's cells with a cell array Region (the region's index) and field data RegionNames; the
-// solid file takes its multi-region form. A format may hold fewer (OutputFormat::max_regions: a
-// .vts is one structured grid, so it takes one region).
+// src/io/outputs.cpp: output_formats() lists them with what each holds (e.g. .vtu sampled volume
+// mesh, .bezier.vtu the exact Bezier cells, .vtp and .obj the boundary surface, .vts the control
+// lattice, .json the solid file); docs/formats/outputs.md describes the files. The fold certificate
+// a format shows is the regions' own (NamedSolid::certificate), not certified again; see
+// OutputFormat::certified. A muscle of several regions (several solids) goes into each output
+// whole: the meshes hold every region's cells with a cell array Region (the region's index) and
+// field data RegionNames; the solid file takes its multi-region form. A format may hold fewer
+// (OutputFormat::max_regions: a .vts is one structured grid, so it takes one region).
 #include <bsolid/activation.hpp>
 #include <bsolid/io/named_solid.hpp>
 #include <bsolid/solid.hpp>
@@ -22,7 +24,7 @@
 
 namespace bsolid::io {
 
-/// One output format as the table in src/outputs.cpp lists it: what --help and the checks before
+/// One output format as the table in src/io/outputs.cpp lists it: what --help and the checks before
 /// any work know of it.
 struct OutputFormat {
   /// In lower case, the first naming the format (".bezier.vtu"); a file name ending in one of them

@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/section_mesh.cpp.
+//
 // Triangulating a cross-section for its section map (section_map.hpp): CGAL's constrained
 // Delaunay triangulation of the polygon, refined by Mesh_2 (Delaunay refinement). This header
 // includes none of CGAL.

@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/simulation.cpp.
+//
 // bssim's files (docs/formats/simulation.md): the simulation input (activation schedule, duration,
 // time step, ends, material constants), and the outputs: a .pvd time series of .vtu frames with
 // point data Activation, FibreStretch and FibreForce, and a CSV of time, activation, length, force

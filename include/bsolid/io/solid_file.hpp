@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/io/solid_file.cpp.
+//
 // The solid file (docs/formats/solid.md): a B-spline solid as JSON, the contract other tools and
 // languages read.
 //   { "format": "bsolid", "version": 1, "units": "mm", "degree": [pu, pv, pw],

@@ -1,11 +1,13 @@
 #pragma once
+// Implemented in src/io/untangle.cpp.
+//
 // Untangling: the last stage of a fit whose fold certificate finds a fold. Control points move as
 // little as possible so that det J is positive (of the solid's orientation) everywhere off a
 // collapsed face, and the certificate proves it. Anchors: high-order mesh untangling (Toulorge,
 // Geuzaine, Remacle, Lambrechts, J. Comput. Phys. 2013) and B-spline volume parameterisation by
 // optimisation (Xu, Mourrain, Duvigneau, Galligo 2013).
 //
-// The solve (Ceres, in src/untangle.cpp): least squares of the control points' displacements
+// The solve (Ceres, in src/io/untangle.cpp): least squares of the control points' displacements
 // (scaled by the model's size) plus a stiff penalty max(0, tau - s det J(x_k)) / tau at sample
 // points x_k in and around the folded knot-span boxes, tau a small fraction of the mean |det J|;
 // each round adds the samples where the certificate still finds a fold, until it proves none or the

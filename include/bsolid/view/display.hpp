@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/view/display.cpp.
+//
 // An X display for the tools that draw (bsrender, bssketch). Debian's VTK makes its OpenGL
 // context through X only, even off screen; without a display it aborts. These functions let a
 // tool find one or start a virtual X server (Xvfb) of its own.

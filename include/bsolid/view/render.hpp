@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/view/render.cpp.
+//
 // Pictures of solids, fibres and bones (bsrender): the inputs drawn off screen with VTK and saved
 // as a PNG. This header includes none of VTK; the adapter is src/view/render.cpp (library
 // bsolid_view, which alone links VTK's rendering modules).

@@ -1,4 +1,6 @@
 #pragma once
+// Implemented in src/view/sketch.cpp.
+//
 // Interactive sketching of profile curves on bones (bssketch; Sect. 6.2 of the paper). This
 // header includes none of VTK; the adapter is src/view/sketch.cpp (library bsolid_view).
 //

@@ -5,10 +5,10 @@
 #include <bsolid/io/nested.hpp>
 #include <bsolid/io/outputs.hpp>
 
-#include "json_util.hpp"
-#include "path_util.hpp"
-#include "plugins.hpp"
-#include "vtk_util.hpp"
+#include "io/json_util.hpp"
+#include "io/path_util.hpp"
+#include "io/plugins.hpp"
+#include "io/vtk_util.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>

@@ -1,7 +1,7 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/label_table.hpp>
 
-#include "json_util.hpp"
+#include "io/json_util.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,11 +1,11 @@
 // Fibre polylines (include/bsolid/io/fibre_output.hpp), a table of formats as for the solid's
-// outputs: .vtp and .bezier.vtu through VTK (vtk_output.cpp), .obj written here as text, since
+// outputs: .vtp and .bezier.vtu through VTK (outputs/vtk.cpp), .obj written here as text, since
 // OpenMesh keeps surfaces and has no polylines.
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fibre_output.hpp>
-#include "path_util.hpp"
+#include "io/path_util.hpp"
 
-#include "plugins.hpp"
+#include "io/plugins.hpp"
 
 #include <algorithm>
 #include <cctype>

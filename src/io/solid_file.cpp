@@ -3,8 +3,8 @@
 #include <bsolid/io/solid_file.hpp>
 #include <bsolid/measures.hpp>
 
-#include "json_util.hpp"
-#include "plugins.hpp"
+#include "io/json_util.hpp"
+#include "io/plugins.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,12 +1,12 @@
 // The output formats (include/bsolid/io/outputs.hpp): one table, each format's extensions, what it
 // holds, how many regions it takes and its writer; the writers live with their adapters
-// (vtk_output.cpp, obj_output.cpp, solid_file.cpp) and write the path they are given directly.
+// (outputs/vtk.cpp, outputs/obj.cpp, solid_file.cpp) and write the path they are given directly.
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/outputs.hpp>
-#include "path_util.hpp"
+#include "io/path_util.hpp"
 
-#include "plugins.hpp"
+#include "io/plugins.hpp"
 
 #include <algorithm>
 #include <functional>

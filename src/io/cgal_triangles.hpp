@@ -1,6 +1,6 @@
 #pragma once
 // Private: the CGAL AABB tree over triangles that bone snapping (bone_mesh.cpp) and the mesh
-// fidelity measure (mesh_input.cpp) share, with conversions to and from bsolid's points.
+// fidelity measure (inputs/mesh.cpp) share, with conversions to and from bsolid's points.
 #include <bsolid/types.hpp>
 
 #include <CGAL/AABB_traits.h>

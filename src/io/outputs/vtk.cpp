@@ -6,8 +6,8 @@
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/tessellate.hpp>
 
-#include "plugins.hpp"
-#include "vtk_util.hpp"
+#include "io/plugins.hpp"
+#include "io/vtk_util.hpp"
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>

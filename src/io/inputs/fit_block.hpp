@@ -2,7 +2,7 @@
 // Private, shared by the input plug-ins: the "fit" block of an input file ({"control_points":
 // [nu, nv, nw], "degree": [pu, pv, pw]}) and the command line's --control / --degree over it, with
 // errors that point at whichever of the two a bad value came from.
-#include "plugins.hpp"
+#include "io/plugins.hpp"
 
 #include <bsolid/io/limits.hpp>
 

@@ -3,10 +3,10 @@
 // (CGAL Polygon_mesh_slicer), the largest closed curve per plane, then the contour pipeline. And
 // the fidelity measure shared with label volumes: the two-sided distance between the solid's
 // boundary and a source surface, through CGAL AABB trees.
-#include "branches.hpp"
-#include "cgal_triangles.hpp"
-#include "fit_block.hpp"
-#include "plugins.hpp"
+#include "io/cgal_triangles.hpp"
+#include "io/inputs/branches.hpp"
+#include "io/inputs/fit_block.hpp"
+#include "io/plugins.hpp"
 
 #include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/tessellate.hpp>

@@ -1,7 +1,7 @@
 // The .obj output: tessellate.hpp's boundary surface with vertex normals, written by OpenMesh.
 #include <bsolid/tessellate.hpp>
 
-#include "plugins.hpp"
+#include "io/plugins.hpp"
 
 // MeshIO.hh must come before the mesh type so that the readers and writers are registered.
 #include <OpenMesh/Core/IO/MeshIO.hh>

@@ -4,9 +4,9 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/io/limits.hpp>
-#include "cgal_triangles.hpp"
-#include "path_util.hpp"
-#include "vtk_util.hpp"
+#include "io/cgal_triangles.hpp"
+#include "io/path_util.hpp"
+#include "io/vtk_util.hpp"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>

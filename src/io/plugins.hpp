@@ -7,7 +7,7 @@
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/io/solid_file.hpp>
 
-#include "json_util.hpp"
+#include "io/json_util.hpp"
 
 namespace bsolid::io::detail {
 
@@ -16,10 +16,10 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options);
 FitResult fit_contours_input(const Node& root, const FitOptions& options);
 FitResult fit_fibres_input(const Node& root, const FitOptions& options);
 FitResult fit_profiles_input(const Node& root, const FitOptions& options);
-// Inputs that are not JSON: label volumes (volume_input.cpp) and surface meshes (mesh_input.cpp).
+// Inputs that are not JSON: label volumes (inputs/volume.cpp) and surface meshes (inputs/mesh.cpp).
 FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& options);
 FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& options);
-// Every selected label of a label volume (volume_input.cpp), each finished by `finished`.
+// Every selected label of a label volume (inputs/volume.cpp), each finished by `finished`.
 LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelection& selection,
                             const FitOptions& options, const LabelProgress& progress);
 // The last stage of every fit (fit_input.cpp), the one place a fit is certified: the fold
@@ -30,7 +30,7 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
 FitResult finished(FitResult r, const FitOptions& options);
 
 /// Fills report.surface_* with the two-sided distance between the solid's boundary surface and
-/// the triangle mesh (vertices, triangles) `source` (mesh_input.cpp, CGAL AABB tree).
+/// the triangle mesh (vertices, triangles) `source` (inputs/mesh.cpp, CGAL AABB tree).
 void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& vertices,
                       const std::vector<std::array<int, 3>>& triangles, FitReport& report);
 /// The same for the union of several solids (a branched muscle), leaving out the end caps that

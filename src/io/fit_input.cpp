@@ -3,8 +3,8 @@
 #include <bsolid/io/fit_labels.hpp>
 #include <bsolid/io/untangle.hpp>
 
-#include "path_util.hpp"
-#include "plugins.hpp"
+#include "io/path_util.hpp"
+#include "io/plugins.hpp"
 
 #include <algorithm>
 #include <cstdio>

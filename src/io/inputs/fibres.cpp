@@ -10,8 +10,8 @@
 //
 // Everything done to the data is said in the report's notes; data that cannot be made into a solid
 // is a DataError naming the JSON path, and nothing is fitted.
-#include "fit_block.hpp"
-#include "plugins.hpp"
+#include "io/inputs/fit_block.hpp"
+#include "io/plugins.hpp"
 
 #include <bsolid/fibre_cvsf.hpp>
 

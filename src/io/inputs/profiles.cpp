@@ -8,8 +8,8 @@
 //     "bones": ["tibia.obj", {"file": "foot.vtp", "scale": 1000}],
 //     "fit": { "control_points": [nu, nv, nw], "degree": [1, 2, 2], "end_tolerance": 0.5,
 //              "middle_at": 0.5, "align": true, "snap": true } }
-#include "fit_block.hpp"
-#include "plugins.hpp"
+#include "io/inputs/fit_block.hpp"
+#include "io/plugins.hpp"
 
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/inversion.hpp>

@@ -1,13 +1,13 @@
 // Label volumes (segmentations from 3D Slicer, ITK-SNAP, ...): .nrrd .nii .nii.gz .mha .mhd .vti
 // through VTK's readers, the label's contour on every slice by marching squares at 0.5 of its
 // binary mask (our own, so that its vertices are exactly the edge midpoints), the largest piece
-// per slice, then the contour pipeline (contours_input.cpp). Coordinates are physical: index
+// per slice, then the contour pipeline (inputs/contours.cpp). Coordinates are physical: index
 // (i, j, k) sits at origin + A (i, j, k), A's columns the axes' directions times their spacing.
-#include "branches.hpp"
-#include "fit_block.hpp"
-#include "path_util.hpp"
-#include "plugins.hpp"
-#include "vtk_util.hpp"
+#include "io/inputs/branches.hpp"
+#include "io/inputs/fit_block.hpp"
+#include "io/path_util.hpp"
+#include "io/plugins.hpp"
+#include "io/vtk_util.hpp"
 
 #include <bsolid/detail/parallel.hpp>
 #include <bsolid/detail/symmetric_eigen3.hpp>

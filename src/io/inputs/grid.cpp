@@ -1,6 +1,6 @@
 // The "grid" input (docs/formats/grid.md): spatial points for Eq. 2 directly, one per distinct
 // control point, u fastest; the solid interpolates point (i, j, k) at u_max.
-#include "plugins.hpp"
+#include "io/plugins.hpp"
 
 #include <bsolid/io/limits.hpp>
 

@@ -3,8 +3,8 @@
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/io/simulation.hpp>
 
-#include "json_util.hpp"
-#include "path_util.hpp"
+#include "io/json_util.hpp"
+#include "io/path_util.hpp"
 
 #include <algorithm>
 #include <cmath>
