@@ -186,296 +186,301 @@ double contour_smoothing(const FitOptions& options, const std::string& file) {
   return kDefaultContourSmoothing;
 }
 
-FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options) {
-  const std::string& file = stack.file;
-  FitReport report;
-  report.units = stack.units;
-  std::array<int, 3> degrees = stack.shape.degrees;
-  std::optional<std::array<int, 3>> counts = stack.shape.counts;
-  const ValueOrigin& count_origin = stack.shape.count_origin;
-  ContourCvsfOptions cvsf_options;
-  cvsf_options.profile_degree = degrees[2];
-  cvsf_options.smoothing = stack.smoothing;
-  cvsf_options.section_map = options.section_map;
-  cvsf_options.correspondence = options.correspondence;
-  cvsf_options.triangulate = [](const std::vector<Point2>& p) { return triangulate_section(p); };
-  const auto fail_stack = [&](const std::string& why) {
-    stack.fail_stack(why);
-    throw DataError(file, "", why);  // fail_stack throws; this keeps the compiler sure of it
-  };
+namespace {
 
-  const int n = static_cast<int>(stack.contours.size());
-  if (n < degrees[2] + 1)
-    fail_stack(std::to_string(n) + " contours cannot carry degree " + std::to_string(degrees[2]) +
-               " along w (need at least " + std::to_string(degrees[2] + 1) + ")");
-  std::vector<std::vector<Point>> contours(n);
-  std::vector<int> closed_idx, dup_idx, nonplanar_idx;
-  int dup_total = 0;
+// ---- stage 1: every contour read and checked, with what was repaired (said in the notes) ----
+struct CheckedStack {
+  std::vector<std::vector<Point>> contours;
+  std::vector<int> closed, duplicated, nonplanar;  // contours with each repair
+  int duplicates = 0;                              // repeated points dropped in all
   double worst_off_plane = 0;
+};
+
+CheckedStack check_stack(const ContourStack& stack) {
+  const int n = static_cast<int>(stack.contours.size());
+  CheckedStack out;
+  out.contours.resize(n);
   for (int i = 0; i < n; ++i) {
-    const ContourFail fail = [&stack, i, &file](const std::string& why) {
+    const ContourFail fail = [&stack, i](const std::string& why) {
       stack.fail_contour(i, why);
-      throw DataError(file, "", why);
+      throw DataError(stack.file, "", why);
     };
     ReadContour r = read_contour(stack.contours[i], fail);
     const PlanarContour plane = analyse_contour(r.points);
     check_polygon(fail, r, plane);
-    if (r.closing_dropped) closed_idx.push_back(i);
-    if (r.duplicates_dropped) dup_idx.push_back(i), dup_total += r.duplicates_dropped;
+    if (r.closing_dropped) out.closed.push_back(i);
+    if (r.duplicates_dropped) out.duplicated.push_back(i), out.duplicates += r.duplicates_dropped;
     if (plane.off_plane > 0.01 * std::sqrt(plane.area)) {
-      nonplanar_idx.push_back(i);
-      worst_off_plane = std::max(worst_off_plane, plane.off_plane);
+      out.nonplanar.push_back(i);
+      out.worst_off_plane = std::max(out.worst_off_plane, plane.off_plane);
     }
-    contours[i] = std::move(r.points);
+    out.contours[i] = std::move(r.points);
   }
+  return out;
+}
 
-  // ---- the local frame: centred on the points and scaled to unit size ----
-  // Geometry far from the origin (scanner or Visible Human coordinates, z ~ 1.6 m) then fits as
-  // it does at the origin: the same solid, translated; every tolerance below is scaled with it.
-  Point centre(0.0);
-  std::size_t npoints = 0;
+// ---- stage 2: the local frame, centred on the points and scaled to unit size ----
+// Geometry far from the origin (scanner or Visible Human coordinates, z ~ 1.6 m) then fits as it
+// does at the origin: the same solid, translated; every tolerance is scaled with it.
+struct LocalFrame {
+  Point centre{0.0};
+  double scale = 1;  // the largest distance of a point from the centre
+  double median_edge = 0;
+  std::vector<std::vector<Point>> contours;  // (x - centre) / scale
+};
+
+LocalFrame local_frame(const std::vector<std::vector<Point>>& contours) {
+  LocalFrame f;
+  std::size_t count = 0;
   for (const auto& c : contours)
-    for (const Point& x : c) centre += x, ++npoints;
-  centre /= static_cast<double>(npoints);
+    for (const Point& x : c) f.centre += x, ++count;
+  f.centre /= static_cast<double>(count);
   double S = 0;
   for (const auto& c : contours)
-    for (const Point& x : c) S = std::max(S, glm::length(x - centre));
+    for (const Point& x : c) S = std::max(S, glm::length(x - f.centre));
+  f.scale = S;
   std::vector<double> edges;
   for (const auto& c : contours)
     for (std::size_t j = 0; j < c.size(); ++j)
       edges.push_back(glm::length(c[(j + 1) % c.size()] - c[j]));
   std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
-  const double median_edge = edges[edges.size() / 2];
-  std::vector<std::vector<Point>> local(n);
-  for (int i = 0; i < n; ++i)
-    for (const Point& x : contours[i]) local[i].push_back((x - centre) / S);
-  double tolerance = median_edge / 2;
-  std::string tolerance_what = "half the contours' median edge";
+  f.median_edge = edges[edges.size() / 2];
+  f.contours.resize(contours.size());
+  for (std::size_t i = 0; i < contours.size(); ++i)
+    for (const Point& x : contours[i]) f.contours[i].push_back((x - f.centre) / S);
+  return f;
+}
+
+// The geometric tolerance (RMS distance of the contour points from the boundary) and what it is:
+// --tolerance, else the stack's own (the pixel of a label volume), else half the median edge.
+std::pair<double, std::string> fit_tolerance(const ContourStack& stack, const FitOptions& options,
+                                             double median_edge) {
   if (options.tolerance) {
     if (!(*options.tolerance > 0) || !std::isfinite(*options.tolerance))
-      throw DataError(file, "", options.option_name("tolerance") + " must be a finite number > 0");
-    tolerance = *options.tolerance, tolerance_what = options.option_name("tolerance");
-  } else if (stack.tolerance > 0) {
-    tolerance = stack.tolerance, tolerance_what = stack.tolerance_what;
+      throw DataError(stack.file, "",
+                      options.option_name("tolerance") + " must be a finite number > 0");
+    return {*options.tolerance, options.option_name("tolerance")};
   }
-  cvsf_options.outline_scale = stack.outline_scale / S;
-  cvsf_options.tolerance = tolerance / S;
+  if (stack.tolerance > 0) return {stack.tolerance, stack.tolerance_what};
+  return {median_edge / 2, "half the contours' median edge"};
+}
 
-  // ---- the CVSF and the counts the data supports ----
-  std::optional<ContourCvsf> cvsf;
-  try {
-    cvsf.emplace(local, cvsf_options);
-  } catch (const DataError&) {
-    throw;
-  } catch (const Error& e) {
-    fail_stack(e.what());
+// Distance of the contour points (every `stride`-th) from the boundary u = 1 of a solid in the
+// local frame, in the input's units: max and RMS. Each projection starts at the point's own v and
+// where that v's profile meets its slice; the slice positions vary slowly with v, so a table of
+// them is interpolated.
+class BoundaryFidelity {
+ public:
+  BoundaryFidelity(const ContourCvsf& cvsf, double scale) : cvsf_(cvsf), scale_(scale) {
+    for (int t = 0; t < T; ++t) table_[t] = cvsf.slice_positions(double(t) / T);
   }
-  const std::array<int, 3> limits = cvsf->count_limits();
-  std::vector<int> mapped;
-  for (int i = 0; i < n; ++i)
-    if (cvsf->section_maps_used()[i] == SectionMapKind::MeanValue) mapped.push_back(i);
-  // A mean-value map is not linear in u: degree 1 would need many more layers (measured in
-  // tests/io_section_mesh.cpp), so u becomes quadratic unless the degrees were given.
-  const bool raised_u = !mapped.empty() && degrees[0] < 2 &&
-                        stack.shape.degree_origin.path.empty() &&
-                        stack.shape.degree_origin.option.empty();
-  if (raised_u) degrees[0] = 2;
-  const bool chosen = !counts;
-
-  // Distance of the contour points (every `stride`-th) from the boundary u = 1 of a solid in the
-  // local frame, in the input's units: max and RMS. Each projection starts at the point's own v
-  // and where that v's profile meets its slice; the slice positions vary slowly with v, so a table
-  // of them is interpolated.
-  constexpr int T = 64;
-  std::vector<std::vector<double>> table(T);
-  for (int t = 0; t < T; ++t) table[t] = cvsf->slice_positions(double(t) / T);
-  const auto fidelity = [&](const BSplineSolid& solid, std::size_t stride) {
+  std::array<double, 2> operator()(const BSplineSolid& solid, std::size_t stride) const {
     double worst = 0, sum2 = 0;
     std::size_t count = 0, seen = 0;
-    for (int i = 0; i < n; ++i) {
-      const std::vector<double> vs = cvsf->point_parameters(i);
-      const auto& pts = cvsf->contour(i).points;
+    for (std::size_t i = 0; i < cvsf_.size(); ++i) {
+      const std::vector<double> vs = cvsf_.point_parameters(i);
+      const auto& pts = cvsf_.contour(i).points;
       for (std::size_t j = 0; j < vs.size(); ++j) {
         if (seen++ % stride) continue;
         const double x = vs[j] * T;
         const int a = static_cast<int>(std::floor(x)) % T;
         const double f = x - std::floor(x);
-        const double w0 = (1 - f) * table[a][i] + f * table[(a + 1) % T][i];
+        const double w0 = (1 - f) * table_[a][i] + f * table_[(a + 1) % T][i];
         const BoundaryPoint bp = closest_boundary_point(solid, pts[j], vs[j], w0);
         worst = std::max(worst, bp.distance);
         sum2 += bp.distance * bp.distance;
         ++count;
       }
     }
-    return std::array<double, 2>{
-        worst * S, S * std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(count, 1)))};
-  };
-  const auto fit = [&](const std::array<int, 3>& c) {
-    try {
-      return fit_solid(*cvsf, SolidShape{c, degrees}, options.sampling);
-    } catch (const DataError&) {
-      throw;
-    } catch (const Error& e) {
-      fail_stack(std::string("fitting the solid: ") + e.what());
-    }
-    return BSplineSolid{};
-  };
+    return {worst * scale_,
+            scale_ * std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(count, 1)))};
+  }
 
-  // ---- counts from the tolerance: v from the contours, w the smallest that meets it unfolded ----
-  std::optional<BSplineSolid> chosen_solid;
-  std::string count_note;
-  if (!counts) {
-    const std::array<int, 3> base = cvsf->default_counts(degrees);
-    const int lo = std::min(std::max(degrees[2] + 1, 4), limits[2]);
-    std::vector<int> tries;
-    for (double w = lo; static_cast<int>(w) < limits[2]; w = std::ceil(w * 1.4))
-      tries.push_back(static_cast<int>(w));
-    tries.push_back(limits[2]);
-    // 1 in `stride` of the points is enough to compare counts (at most ~1500 projections a try).
-    const std::size_t stride = std::max<std::size_t>(1, npoints / 1500);
-    // The stack's own volume by the trapezoid rule on the contour areas and the distances between
-    // their planes (along the mean normal: an oblique muscle's centroids are further apart than its
-    // slices, and the centroid distance overestimated TotalSegmentator's label 88 by 21%): a count
-    // whose solid differs from it by more than 0.5% has lost shape along w (smoothed away a taper)
-    // even where the RMS distance is within the tolerance.
-    double stack_volume = 0;
-    for (int i = 0; i + 1 < n; ++i) {
-      const PlanarContour &a = cvsf->contour(i).plane, &b = cvsf->contour(i + 1).plane;
-      const Vector gap = b.centroid - a.centroid;
-      Vector axis = glm::dot(a.normal, b.normal) >= 0 ? a.normal + b.normal : a.normal - b.normal;
-      const double len = glm::length(axis);
-      const double h = len > 1e-6 ? std::abs(glm::dot(gap, axis / len)) : glm::length(gap);
-      stack_volume += 0.5 * (a.area + b.area) * h;
+ private:
+  static constexpr int T = 64;
+  const ContourCvsf& cvsf_;
+  double scale_;
+  std::array<std::vector<double>, T> table_;
+};
+
+// The stack's own volume by the trapezoid rule on the contour areas and the distances between
+// their planes (along the mean normal: an oblique muscle's centroids are further apart than its
+// slices, and the centroid distance overestimated TotalSegmentator's label 88 by 21%).
+double stack_volume(const ContourCvsf& cvsf) {
+  double v = 0;
+  for (std::size_t i = 0; i + 1 < cvsf.size(); ++i) {
+    const PlanarContour &a = cvsf.contour(i).plane, &b = cvsf.contour(i + 1).plane;
+    const Vector gap = b.centroid - a.centroid;
+    Vector axis = glm::dot(a.normal, b.normal) >= 0 ? a.normal + b.normal : a.normal - b.normal;
+    const double len = glm::length(axis);
+    const double h = len > 1e-6 ? std::abs(glm::dot(gap, axis / len)) : glm::length(gap);
+    v += 0.5 * (a.area + b.area) * h;
+  }
+  return v;
+}
+
+// ---- stage 3: the w count, the fewest whose solid meets the tolerance unfolded ----
+struct CountChoice {
+  std::array<int, 3> counts;
+  BSplineSolid solid;
+  std::string note;
+};
+
+using StackFit = std::function<BSplineSolid(const std::array<int, 3>&)>;
+
+CountChoice choose_counts(const ContourCvsf& cvsf, const std::array<int, 3>& degrees,
+                          double tolerance, const std::string& tolerance_what, const StackFit& fit,
+                          const BoundaryFidelity& fidelity, std::size_t point_count,
+                          const FitOptions& options, const std::string& units) {
+  const std::array<int, 3> base = cvsf.default_counts(degrees);
+  const int limit = cvsf.count_limits()[2];
+  const int lo = std::min(std::max(degrees[2] + 1, 4), limit);
+  std::vector<int> tries;
+  for (double w = lo; static_cast<int>(w) < limit; w = std::ceil(w * 1.4))
+    tries.push_back(static_cast<int>(w));
+  tries.push_back(limit);
+  // 1 in `stride` of the points is enough to compare counts (at most ~1500 projections a try).
+  const std::size_t stride = std::max<std::size_t>(1, point_count / 1500);
+  // A count whose solid differs from the stack's volume by more than 0.5% has lost shape along w
+  // (smoothed away a taper) even where the RMS distance is within the tolerance.
+  const double stack = stack_volume(cvsf);
+  struct Try {
+    int nw;
+    double rms, dv;
+    bool unfolded;
+    BSplineSolid solid;
+    bool meets(double tol) const { return rms <= tol && std::abs(dv) <= 0.005; }
+  };
+  std::vector<Try> done;
+  std::optional<std::size_t> pick;
+  std::string why;
+  int meets_but_folds = 0;
+  for (int nw : tries) {
+    BSplineSolid sol = fit({base[0], base[1], nw});
+    const double rms = fidelity(sol, stride)[1];
+    // Counts are compared by sampled det J (8 points per span), cheap enough for every try; the
+    // chosen solid is certified (and untangled if it folds) afterwards.
+    const bool unfolded = jacobian_range(sol, 8).min > 0;
+    const double dv = std::abs(volume(sol)) / stack - 1;
+    done.push_back({nw, rms, dv, unfolded, std::move(sol)});
+    if (done.back().meets(tolerance) && unfolded) {
+      pick = done.size() - 1;
+      break;
     }
-    struct Try {
-      int nw;
-      double rms, dv;
-      bool unfolded;
-      BSplineSolid solid;
-      bool meets(double tol) const { return rms <= tol && std::abs(dv) <= 0.005; }
-    };
-    std::vector<Try> done;
-    std::optional<std::size_t> pick;
-    std::string why;
-    int meets_but_folds = 0;
-    for (int nw : tries) {
-      BSplineSolid sol = fit({base[0], base[1], nw});
-      const double rms = fidelity(sol, stride)[1];
-      // Counts are compared by sampled det J (8 points per span), cheap enough for every try; the
-      // chosen solid is certified (and untangled if it folds) afterwards.
-      const bool unfolded = jacobian_range(sol, 8).min > 0;
-      const double dv = std::abs(volume(sol)) / stack_volume - 1;
-      done.push_back({nw, rms, dv, unfolded, std::move(sol)});
-      if (done.back().meets(tolerance) && unfolded) {
-        pick = done.size() - 1;
+    // The RMS levels off above the tolerance (the outlines' own fit and the slices' spacing set
+    // its floor): more layers buy under 5%, so the previous count is kept. On the anconeus mesh
+    // 19 layers give RMS 0.150 mm and 40 give 0.143, both above a fifth of the mean edge.
+    if (done.size() >= 2) {
+      const Try &before = done[done.size() - 2], &now = done.back();
+      if (!now.meets(tolerance) && before.unfolded && std::abs(before.dv) <= 0.005 &&
+          now.rms > 0.95 * before.rms) {
+        pick = done.size() - 2;
+        why = std::string(options.tolerance ? "WARNING: " : "") + "the RMS levels off at " +
+              fixed(before.rms, 3) + " " + units + ", above the tolerance (" +
+              std::to_string(now.nw) + " layers give " + fixed(now.rms, 3) + "): kept " +
+              std::to_string(before.nw);
         break;
       }
-      // The RMS levels off above the tolerance (the outlines' own fit and the slices' spacing set
-      // its floor): more layers buy under 5%, so the previous count is kept. On the anconeus mesh
-      // 19 layers give RMS 0.150 mm and 40 give 0.143, both above a fifth of the mean edge.
-      if (done.size() >= 2) {
-        const Try &before = done[done.size() - 2], &now = done.back();
-        if (!now.meets(tolerance) && before.unfolded && std::abs(before.dv) <= 0.005 &&
-            now.rms > 0.95 * before.rms) {
-          pick = done.size() - 2;
-          why = std::string(options.tolerance ? "WARNING: " : "") + "the RMS levels off at " +
-                fixed(before.rms, 3) + " " + report.units + ", above the tolerance (" +
-                std::to_string(now.nw) + " layers give " + fixed(now.rms, 3) + "): kept " +
-                std::to_string(before.nw);
-          break;
-        }
-      }
-      // More layers follow the slices more closely and fold more readily: two folded tries that
-      // meet the tolerance end the search.
-      if (done.back().meets(tolerance) && ++meets_but_folds >= 2) break;
     }
-    if (!pick) {
-      // The fewest that meet the tolerance, folded: the certificate and untangling follow, and
-      // moving a few control points costs less fidelity than a count too coarse for the shape
-      // (TotalSegmentator's label 87: 6 layers unfolded lost 1.7% of the volume, 9 met it folded).
-      for (std::size_t k = 0; k < done.size() && !pick; ++k)
-        if (done[k].meets(tolerance)) pick = k;
-      if (pick)
-        why =
-            "the fewest that meet the tolerance fold (sampled det J <= 0): kept, for the fold "
-            "certificate and untangling that follow";
-    }
-    if (!pick) {
-      // No try meets the tolerance: the closest unfolded one, else the one closest to the
-      // tolerance.
+    // More layers follow the slices more closely and fold more readily: two folded tries that
+    // meet the tolerance end the search.
+    if (done.back().meets(tolerance) && ++meets_but_folds >= 2) break;
+  }
+  if (!pick) {
+    // The fewest that meet the tolerance, folded: the certificate and untangling follow, and
+    // moving a few control points costs less fidelity than a count too coarse for the shape
+    // (TotalSegmentator's label 87: 6 layers unfolded lost 1.7% of the volume, 9 met it folded).
+    for (std::size_t k = 0; k < done.size() && !pick; ++k)
+      if (done[k].meets(tolerance)) pick = k;
+    if (pick)
+      why =
+          "the fewest that meet the tolerance fold (sampled det J <= 0): kept, for the fold "
+          "certificate and untangling that follow";
+  }
+  if (!pick) {
+    // No try meets the tolerance: the closest unfolded one, else the one closest to the
+    // tolerance.
+    for (std::size_t k = 0; k < done.size(); ++k)
+      if (done[k].unfolded && (!pick || done[k].rms < done[*pick].rms)) pick = k;
+    if (pick) {
+      why =
+          "WARNING: no count meets the tolerance (RMS and the stack's volume); kept the "
+          "closest unfolded one";
+    } else {
+      pick = 0;
       for (std::size_t k = 0; k < done.size(); ++k)
-        if (done[k].unfolded && (!pick || done[k].rms < done[*pick].rms)) pick = k;
-      if (pick) {
-        why =
-            "WARNING: no count meets the tolerance (RMS and the stack's volume); kept the "
-            "closest unfolded one";
-      } else {
-        pick = 0;
-        for (std::size_t k = 0; k < done.size(); ++k)
-          if (done[k].rms < done[*pick].rms) pick = k;
-        why =
-            "WARNING: every count tried folds (sampled det J <= 0); kept the closest to the "
-            "tolerance (the fold certificate and untangling follow)";
-      }
+        if (done[k].rms < done[*pick].rms) pick = k;
+      why =
+          "WARNING: every count tried folds (sampled det J <= 0); kept the closest to the "
+          "tolerance (the fold certificate and untangling follow)";
     }
-    std::string tried;
-    for (const Try& t : done)
-      tried += (tried.empty() ? "" : ", ") + std::to_string(t.nw) + " (RMS " + fixed(t.rms, 3) +
-               ", volume " + (t.dv >= 0 ? "+" : "") + fixed(100 * t.dv, 2) + "%" +
-               (t.unfolded ? "" : ", folds") + ")";
-    counts = std::array<int, 3>{base[0], base[1], done[*pick].nw};
-    chosen_solid = std::move(done[*pick].solid);
-    count_note = "control points " + std::to_string(base[0]) + " x " + std::to_string(base[1]) +
-                 " x " + std::to_string((*counts)[2]) + " chosen for a tolerance of " +
-                 fixed(tolerance, 3) + " " + report.units + " RMS (" + tolerance_what + "; " +
-                 options.option_name("tolerance") +
-                 "): v the fewest whose resampled contours keep it, w the fewest "
-                 "whose solid keeps it, keeps the stack's trapezoid volume within 0.5% and has no "
-                 "sampled fold (det J at 8 points per span), of " +
-                 tried + (why.empty() ? "" : "; " + why) + "; override with " +
-                 options.option_name("control") + " or fit.control_points";
   }
+  std::string tried;
+  for (const Try& t : done)
+    tried += (tried.empty() ? "" : ", ") + std::to_string(t.nw) + " (RMS " + fixed(t.rms, 3) +
+             ", volume " + (t.dv >= 0 ? "+" : "") + fixed(100 * t.dv, 2) + "%" +
+             (t.unfolded ? "" : ", folds") + ")";
+  CountChoice c;
+  c.counts = {base[0], base[1], done[*pick].nw};
+  c.solid = std::move(done[*pick].solid);
+  c.note = "control points " + std::to_string(base[0]) + " x " + std::to_string(base[1]) + " x " +
+           std::to_string(c.counts[2]) + " chosen for a tolerance of " + fixed(tolerance, 3) + " " +
+           units + " RMS (" + tolerance_what + "; " + options.option_name("tolerance") +
+           "): v the fewest whose resampled contours keep it, w the fewest "
+           "whose solid keeps it, keeps the stack's trapezoid volume within 0.5% and has no "
+           "sampled fold (det J at 8 points per span), of " +
+           tried + (why.empty() ? "" : "; " + why) + "; override with " +
+           options.option_name("control") + " or fit.control_points";
+  return c;
+}
+
+// Counts given by the file or the command line, checked against what the data supports.
+void check_counts(const ContourStack& stack, const std::array<int, 3>& counts,
+                  const std::array<int, 3>& degrees, const std::array<int, 3>& limits) {
   for (int d = 0; d < 3; ++d) {
-    const int c = (*counts)[d], p = degrees[d];
+    const int c = counts[d], p = degrees[d];
     if (c < p + 1)
-      count_origin.fail(file, d,
-                        std::to_string(c) + " control points in " + direction_name(d) +
-                            " cannot carry degree " + std::to_string(p) + " (need at least " +
-                            std::to_string(p + 1) + ")");
+      stack.shape.count_origin.fail(stack.file, d,
+                                    std::to_string(c) + " control points in " + direction_name(d) +
+                                        " cannot carry degree " + std::to_string(p) +
+                                        " (need at least " + std::to_string(p + 1) + ")");
     if (c > limits[d])
-      count_origin.fail(file, d,
-                        std::to_string(c) + " control points in " + direction_name(d) +
-                            " are more than the data supports: at most " +
-                            std::to_string(limits[d]) +
-                            (d == 1 ? " (the most points on any contour)" : " (one per contour)"));
+      stack.shape.count_origin.fail(
+          stack.file, d,
+          std::to_string(c) + " control points in " + direction_name(d) +
+              " are more than the data supports: at most " + std::to_string(limits[d]) +
+              (d == 1 ? " (the most points on any contour)" : " (one per contour)"));
   }
+}
 
-  FitResult result;
-  const BSplineSolid local_solid = chosen_solid ? std::move(*chosen_solid) : fit(*counts);
-  {
-    std::vector<Point> world = local_solid.control_points();
-    for (Point& x : world) x = centre + S * x;
-    result.solid = BSplineSolid(local_solid.knot_vectors(), std::move(world));
-  }
-
-  // ---- notes: every repair and choice ----
-  auto& notes = report.notes;
-  if (!closed_idx.empty())
+// ---- the notes: every repair and choice ----
+void repair_notes(const CheckedStack& checked, const std::string& units,
+                  std::vector<std::string>& notes) {
+  const auto& closed = checked.closed;
+  const auto& dup = checked.duplicated;
+  const int dup_total = checked.duplicates;
+  if (!closed.empty())
     notes.push_back("dropped the closing point that repeats the first in " +
-                    std::to_string(closed_idx.size()) + " contour" +
-                    (closed_idx.size() > 1 ? "s" : "") + " (" + list(closed_idx) + ")");
-  if (!dup_idx.empty())
+                    std::to_string(closed.size()) + " contour" + (closed.size() > 1 ? "s" : "") +
+                    " (" + list(closed) + ")");
+  if (!dup.empty())
     notes.push_back("dropped " + std::to_string(dup_total) + " repeated consecutive point" +
-                    (dup_total > 1 ? "s" : "") + " in contour" + (dup_idx.size() > 1 ? "s " : " ") +
-                    list(dup_idx));
-  if (!nonplanar_idx.empty())
-    notes.push_back(std::to_string(nonplanar_idx.size()) + " contour" +
-                    (nonplanar_idx.size() > 1 ? "s are" : " is") + " not planar (up to " +
-                    fixed(worst_off_plane, 3) + " " + report.units + " off the best-fit plane: " +
-                    list(nonplanar_idx) + "); areas and centroids are taken in that plane");
+                    (dup_total > 1 ? "s" : "") + " in contour" + (dup.size() > 1 ? "s " : " ") +
+                    list(dup));
+  if (!checked.nonplanar.empty())
+    notes.push_back(std::to_string(checked.nonplanar.size()) + " contour" +
+                    (checked.nonplanar.size() > 1 ? "s are" : " is") + " not planar (up to " +
+                    fixed(checked.worst_off_plane, 3) + " " + units + " off the best-fit plane: " +
+                    list(checked.nonplanar) + "); areas and centroids are taken in that plane");
+}
+
+// Orientation, re-indexing and correspondence: how the contours were put in step.
+void correspondence_notes(const ContourCvsf& cvsf, double scale, const FitOptions& options,
+                          const std::string& units, std::vector<std::string>& notes) {
+  const int n = static_cast<int>(cvsf.size());
   std::vector<int> reversed;
   for (int i = 0; i < n; ++i)
-    if (cvsf->contour(i).reversed) reversed.push_back(i);
+    if (cvsf.contour(i).reversed) reversed.push_back(i);
   if (!reversed.empty())
     notes.push_back("reversed " + std::to_string(reversed.size()) + " contour" +
                     (reversed.size() > 1 ? "s" : "") + " (" + list(reversed) +
@@ -488,12 +493,12 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     int largest_at = 0;
     std::vector<double> fractions;
     for (int i = 1; i < n; ++i) {
-      const auto& c = cvsf->contour(i);
+      const auto& c = cvsf.contour(i);
       const double f = std::abs(c.shift);
       if (f > 0.5 / static_cast<double>(c.points.size())) {
         moved.push_back(i);
         fractions.push_back(f);
-        if (f > largest) largest = f, largest_at = i, largest_mm = f * c.curve.length() * S;
+        if (f > largest) largest = f, largest_at = i, largest_mm = f * c.curve.length() * scale;
       }
     }
     if (moved.empty()) {
@@ -502,13 +507,13 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
           "spacing of the first point)");
     } else {
       std::sort(fractions.begin(), fractions.end());
-      notes.push_back(
-          "re-indexed " + std::to_string(moved.size()) + " of " + std::to_string(n - 1) +
-          " contours to remove rotational twist (v = 0 moved by the cyclic shift that "
-          "minimises the distance to the contour below): median " +
-          fixed(100 * fractions[fractions.size() / 2], 1) + "%, largest " +
-          fixed(100 * largest, 1) + "% of the perimeter (contour " + std::to_string(largest_at) +
-          ", " + fixed(largest_mm, 2) + " " + report.units + ")");
+      notes.push_back("re-indexed " + std::to_string(moved.size()) + " of " +
+                      std::to_string(n - 1) +
+                      " contours to remove rotational twist (v = 0 moved by the cyclic shift that "
+                      "minimises the distance to the contour below): median " +
+                      fixed(100 * fractions[fractions.size() / 2], 1) + "%, largest " +
+                      fixed(100 * largest, 1) + "% of the perimeter (contour " +
+                      std::to_string(largest_at) + ", " + fixed(largest_mm, 2) + " " + units + ")");
     }
   }
   if (n > 1) {
@@ -518,14 +523,14 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     double most = 0, most_shift = 0;
     int most_at = 1;
     for (int i = 1; i < n; ++i) {
-      const auto& c = cvsf->contour(i);
+      const auto& c = cvsf.contour(i);
       med.push_back(c.slide_median), med_shift.push_back(c.shift_slide_median);
       if (c.slide_max > most) most = c.slide_max, most_at = i;
       most_shift = std::max(most_shift, c.shift_slide_max);
     }
     std::sort(med.begin(), med.end());
     std::sort(med_shift.begin(), med_shift.end());
-    const bool matched = cvsf_options.correspondence == ContourCorrespondence::Matched;
+    const bool matched = cvsf.options().correspondence == ContourCorrespondence::Matched;
     notes.push_back(
         std::string("correspondence: ") +
         (matched ? "each contour's points matched to the one below's by the least-cost monotone "
@@ -540,54 +545,138 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
                        fixed(most_shift, 1)
                  : std::string()));
   }
+}
+
+// The section maps, the curves along w and the outlines' fit.
+void shape_notes(const ContourCvsf& cvsf, const ContourStack& stack, double scale, bool raised_u,
+                 const FitOptions& options, std::vector<std::string>& notes) {
+  const int n = static_cast<int>(cvsf.size());
+  const ContourCvsfOptions& o = cvsf.options();
+  std::vector<int> mapped;
+  for (int i = 0; i < n; ++i)
+    if (cvsf.section_maps_used()[i] == SectionMapKind::MeanValue) mapped.push_back(i);
   if (!mapped.empty())
     notes.push_back("section map: " + std::to_string(mapped.size()) + " of " + std::to_string(n) +
                     " contours (" + list(mapped) +
                     ") use a one-to-one mean-value map of the disk (u = 0 at its centre), " +
-                    (cvsf_options.section_map == SectionMapKind::Auto
+                    (o.section_map == SectionMapKind::Auto
                          ? "since they are not star-shaped about their centroid; the others the "
                            "radial map"
                          : "as " + options.option_name("section_map") + " asked") +
                     (raised_u ? "; degree 2 in u" : ""));
-  else if (cvsf_options.section_map == SectionMapKind::Auto)
+  else if (o.section_map == SectionMapKind::Auto)
     notes.push_back("section map: radial (every contour is star-shaped about its centroid)");
-  if (cvsf_options.smoothing > 0)
+  if (o.smoothing > 0)
     notes.push_back("profile and axis curves are smoothing splines along w (smoothing " +
-                    fixed(cvsf_options.smoothing, 3) +
+                    fixed(o.smoothing, 3) +
                     "): they pass near, not through, the contours; 0 interpolates them");
   else
     notes.push_back("profile and axis curves interpolate the contours (smoothing 0)");
-  {
-    // How the outlines were fitted (least squares, not interpolation).
-    int most = 0, least = std::numeric_limits<int>::max(), over = 0;
-    double worst = 0;
-    for (int i = 0; i < n; ++i) {
-      const auto& c = cvsf->contour(i);
-      most = std::max(most, c.fit_count), least = std::min(least, c.fit_count);
-      worst = std::max(worst, c.fit_rms * S);
-      over += c.fit_rms > c.fit_tolerance * (1 + 1e-9);
-    }
-    notes.push_back(
-        "contours fitted by closed least-squares splines (" + std::to_string(least) + " to " +
-        std::to_string(most) + " control points), smoothed over half of " +
-        (stack.outline_scale > 0
-             ? stack.outline_what + " (" + fixed(stack.outline_scale, 3) + " " + report.units + ")"
-             : std::string("each contour's median edge")) +
-        ": outline RMS up to " + fixed(worst, 3) + " " + report.units +
-        (over ? "; WARNING: " + std::to_string(over) +
-                    " contours miss their outline tolerance at the most control "
-                    "points they allow"
-              : std::string()));
+  // How the outlines were fitted (least squares, not interpolation).
+  int most = 0, least = std::numeric_limits<int>::max(), over = 0;
+  double worst = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& c = cvsf.contour(i);
+    most = std::max(most, c.fit_count), least = std::min(least, c.fit_count);
+    worst = std::max(worst, c.fit_rms * scale);
+    over += c.fit_rms > c.fit_tolerance * (1 + 1e-9);
   }
-  if (chosen) notes.push_back(count_note);
+  notes.push_back(
+      "contours fitted by closed least-squares splines (" + std::to_string(least) + " to " +
+      std::to_string(most) + " control points), smoothed over half of " +
+      (stack.outline_scale > 0
+           ? stack.outline_what + " (" + fixed(stack.outline_scale, 3) + " " + stack.units + ")"
+           : std::string("each contour's median edge")) +
+      ": outline RMS up to " + fixed(worst, 3) + " " + stack.units +
+      (over ? "; WARNING: " + std::to_string(over) +
+                  " contours miss their outline tolerance at the most control "
+                  "points they allow"
+            : std::string()));
+}
+
+}  // namespace
+
+FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options) {
+  const auto fail_stack = [&](const std::string& why) {
+    stack.fail_stack(why);
+    throw DataError(stack.file, "", why);  // fail_stack throws; this keeps the compiler sure of it
+  };
+  std::array<int, 3> degrees = stack.shape.degrees;
+  const int n = static_cast<int>(stack.contours.size());
+  if (n < degrees[2] + 1)
+    fail_stack(std::to_string(n) + " contours cannot carry degree " + std::to_string(degrees[2]) +
+               " along w (need at least " + std::to_string(degrees[2] + 1) + ")");
+  CheckedStack checked = check_stack(stack);
+  const LocalFrame frame = local_frame(checked.contours);
+  const double S = frame.scale;
+  const auto [tolerance, tolerance_what] = fit_tolerance(stack, options, frame.median_edge);
+
+  // ---- the CVSF and the degrees it needs ----
+  ContourCvsfOptions cvsf_options;
+  cvsf_options.profile_degree = degrees[2];
+  cvsf_options.smoothing = stack.smoothing;
+  cvsf_options.section_map = options.section_map;
+  cvsf_options.correspondence = options.correspondence;
+  cvsf_options.triangulate = [](const std::vector<Point2>& p) { return triangulate_section(p); };
+  cvsf_options.outline_scale = stack.outline_scale / S;
+  cvsf_options.tolerance = tolerance / S;
+  std::optional<ContourCvsf> cvsf;
+  try {
+    cvsf.emplace(frame.contours, cvsf_options);
+  } catch (const DataError&) {
+    throw;
+  } catch (const Error& e) {
+    fail_stack(e.what());
+  }
+  // A mean-value map is not linear in u: degree 1 would need many more layers (measured in
+  // tests/io_section_mesh.cpp), so u becomes quadratic unless the degrees were given.
+  bool mapped = false;
+  for (SectionMapKind k : cvsf->section_maps_used()) mapped |= k == SectionMapKind::MeanValue;
+  const bool raised_u = mapped && degrees[0] < 2 && stack.shape.degree_origin.path.empty() &&
+                        stack.shape.degree_origin.option.empty();
+  if (raised_u) degrees[0] = 2;
+
+  // ---- the counts: given and checked, or chosen from the tolerance ----
+  const BoundaryFidelity fidelity(*cvsf, S);
+  const StackFit fit = [&](const std::array<int, 3>& c) {
+    try {
+      return fit_solid(*cvsf, SolidShape{c, degrees}, options.sampling);
+    } catch (const DataError&) {
+      throw;
+    } catch (const Error& e) {
+      fail_stack(std::string("fitting the solid: ") + e.what());
+    }
+    return BSplineSolid{};
+  };
+  std::size_t point_count = 0;
+  for (const auto& c : checked.contours) point_count += c.size();
+  std::optional<CountChoice> chosen;
+  if (!stack.shape.counts)
+    chosen = choose_counts(*cvsf, degrees, tolerance, tolerance_what, fit, fidelity, point_count,
+                           options, stack.units);
+  const std::array<int, 3> counts = chosen ? chosen->counts : *stack.shape.counts;
+  check_counts(stack, counts, degrees, cvsf->count_limits());
+  const BSplineSolid local_solid = chosen ? std::move(chosen->solid) : fit(counts);
+
+  FitResult result;
+  {
+    std::vector<Point> world = local_solid.control_points();
+    for (Point& x : world) x = frame.centre + S * x;
+    result.solid = BSplineSolid(local_solid.knot_vectors(), std::move(world));
+  }
+  FitReport& report = result.report;
+  report.units = stack.units;
+  repair_notes(checked, stack.units, report.notes);
+  correspondence_notes(*cvsf, S, options, stack.units, report.notes);
+  shape_notes(*cvsf, stack, S, raised_u, options, report.notes);
+  if (chosen) report.notes.push_back(chosen->note);
 
   // ---- fidelity: every kept contour point to the boundary u = 1 ----
   const auto [worst, rms] = fidelity(local_solid, 1);
   report.data_distance_what = "contour points to the boundary";
   report.data_distance_max = worst;
   report.data_distance_rms = rms;
-  result.report = std::move(report);
-  result.contours = std::move(contours);
+  result.contours = std::move(checked.contours);
   return result;
 }
 
