@@ -399,6 +399,27 @@ TEST(ContourCvsf, AreaCentroidNotVertexMean) {
   EXPECT_NEAR(pl.off_plane, 0.0, 1e-12);
 }
 
+// Slices of an oblique muscle (the contours of a tilted cylinder cut by parallel planes 2 apart):
+// their centroids are further apart than the slices (2 / cos 0.6 along the axis); the gaps are
+// the planes' distance. 1e-9: the planes are exact to rounding, the tilt moves nothing else.
+TEST(ContourCvsf, SliceGapsAreBetweenThePlanesNotTheCentroids) {
+  Stack s(4);
+  const double tilt = 0.6, z[4] = {0, 2, 4, 7};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 24; ++j) {
+      const double t = 2 * pi * j / 24;
+      // A circle of radius 3 in the plane z = z[i], its centre sliding along x with z.
+      s[i].push_back(Point(3 * std::cos(t) + z[i] * std::tan(tilt), 3 * std::sin(t), z[i]));
+    }
+  const ContourCvsf cvsf(s);
+  const std::vector<double> h = cvsf.slice_gaps();
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_NEAR(h[0], 2.0, 1e-9);
+  EXPECT_NEAR(h[1], 2.0, 1e-9);
+  EXPECT_NEAR(h[2], 3.0, 1e-9);
+  EXPECT_GT(glm::length(cvsf.contour(1).plane.centroid - cvsf.contour(0).plane.centroid), 2.3);
+}
+
 // The pixel-jagged case the smoothing exists for: contours with +-0.3 deterministic noise around a
 // circle of radius 5, 21 slices. Interpolating profiles zig-zag; smoothing straightens them, so
 // the boundary is closer to the noise-free cylinder.

@@ -325,6 +325,22 @@ class ContourCvsf {
     return t;
   }
 
+  /// The distance between consecutive contours' planes (n - 1 of them), along their mean normal:
+  /// an oblique muscle's centroids are further apart than its slices (the centroid distance
+  /// overestimated TotalSegmentator's label 88 by 21%).
+  std::vector<double> slice_gaps() const {
+    std::vector<double> h;
+    for (std::size_t i = 0; i + 1 < contours_.size(); ++i) {
+      const PlanarContour &a = contours_[i].plane, &b = contours_[i + 1].plane;
+      const Vector gap = b.centroid - a.centroid;
+      const Vector axis =
+          glm::dot(a.normal, b.normal) >= 0 ? a.normal + b.normal : a.normal - b.normal;
+      const double len = glm::length(axis);
+      h.push_back(len > 1e-6 ? std::abs(glm::dot(gap, axis / len)) : glm::length(gap));
+    }
+    return h;
+  }
+
   /// The most control points the data supports in v (the largest contour's point count: more
   /// would invent detail no contour has) and in w (the contour count: one layer per slice).
   std::array<int, 3> count_limits() const {

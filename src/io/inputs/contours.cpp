@@ -304,18 +304,12 @@ class BoundaryFidelity {
 };
 
 // The stack's own volume by the trapezoid rule on the contour areas and the distances between
-// their planes (along the mean normal: an oblique muscle's centroids are further apart than its
-// slices, and the centroid distance overestimated TotalSegmentator's label 88 by 21%).
+// their planes (ContourCvsf::slice_gaps).
 double stack_volume(const ContourCvsf& cvsf) {
+  const std::vector<double> h = cvsf.slice_gaps();
   double v = 0;
-  for (std::size_t i = 0; i + 1 < cvsf.size(); ++i) {
-    const PlanarContour &a = cvsf.contour(i).plane, &b = cvsf.contour(i + 1).plane;
-    const Vector gap = b.centroid - a.centroid;
-    Vector axis = glm::dot(a.normal, b.normal) >= 0 ? a.normal + b.normal : a.normal - b.normal;
-    const double len = glm::length(axis);
-    const double h = len > 1e-6 ? std::abs(glm::dot(gap, axis / len)) : glm::length(gap);
-    v += 0.5 * (a.area + b.area) * h;
-  }
+  for (std::size_t i = 0; i + 1 < cvsf.size(); ++i)
+    v += 0.5 * (cvsf.contour(i).plane.area + cvsf.contour(i + 1).plane.area) * h[i];
   return v;
 }
 
