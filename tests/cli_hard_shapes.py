@@ -2,8 +2,7 @@
 180 degrees round a bone, a fan widening 4:1, a thin curved sheet 8x wider than thick and a
 spindle oblique to every image axis, at 1 and 5 mm slices, far from the origin, and each once cut
 by the field of view on the side face i = 0. Every case must fit, proven fold-free, with its volume
-within 1% of the voxels kept, and the cut reported where it is and nowhere else; the one case that
-still folds (REFUSED_TODAY) must be refused with its fold and nothing written.
+within 1% of the voxels kept, and the cut reported where it is and nowhere else.
 
 BSOLID_SANITIZED=1 (set by tests/CMakeLists.txt in -DBSOLID_SANITIZE=ON builds, several times
 slower) fits the same shapes at 5 mm slices only, the cut ones too, with the same checks."""
@@ -27,22 +26,8 @@ with concurrent.futures.ThreadPoolExecutor(2) as pool:
     results = list(pool.map(lambda c: (c, *hard_shapes.fit(bsfit, c, a.work)), listing))
 print(f"{len(results)} fits in {time.monotonic() - t0:.1f} s, {sum(r[5] for r in results):.1f} s CPU")
 
-# What still folds: the thin sheet cut at its side at 1 mm slices folds where the cut's corners
-# meet the end face, and untangling (samples of det J) cannot reach folds in such thin layers.
-# bsfit must then refuse it, naming the fold, and write nothing; if it ever fits, it must meet
-# every target like the others (then move it out of this set).
-REFUSED_TODAY = {"sheet-1mm-cut.nrrd"}
-
 for c, code, o, err, seconds, cpu, mb in results:
     name = c["file"]
-    if name in REFUSED_TODAY and code != 0:
-        out_file = os.path.join(a.work, name[:-len(".nrrd")] + ".json")
-        check(code == 1 and "folds (proven)" in err and "--allow-folds" in err
-              and not os.path.exists(out_file),
-              f"{name}: a fold must be refused with its place, nothing written: exit {code}: "
-              f"{err.strip()[-400:]}")
-        print(f"{name}: refused, as known: {err.strip().splitlines()[-1][:200]}")
-        continue
     if not check(code == 0 and o is not None, f"{name}: bsfit exit code {code}: {err.strip()[-400:]}"):
         continue
     moved = hard_shapes.untangling(o)

@@ -1,6 +1,7 @@
-// The "contours" input of bsfit (src/io/inputs/contours.cpp): every bad input is a DataError naming the
-// JSON path; every repair is a note; and on the real tibialis anterior MRI contours the default fit
-// is fold-free, has the volume of the slices and stays within half a millimetre of the contours.
+// The "contours" input of bsfit (src/io/inputs/contours.cpp): every bad input is a DataError naming
+// the JSON path; every repair is a note; and on the real tibialis anterior MRI contours the default
+// fit is fold-free, has the volume of the slices and stays within half a millimetre of the
+// contours.
 #include <bsolid/contour_cvsf.hpp>
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>

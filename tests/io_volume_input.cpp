@@ -1,6 +1,6 @@
-// Label volumes as bsfit inputs (src/io/inputs/volume.cpp): voxelised analytic shapes written by the
-// test in every format, at several resolutions and anisotropic, rotated spacings, converge to the
-// shape; the real tibialis anterior mask fits fold-free to its voxel volume and reproduces the
+// Label volumes as bsfit inputs (src/io/inputs/volume.cpp): voxelised analytic shapes written by
+// the test in every format, at several resolutions and anisotropic, rotated spacings, converge to
+// the shape; the real tibialis anterior mask fits fold-free to its voxel volume and reproduces the
 // shared contours; bad volumes are DataErrors that say what is wrong.
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>
@@ -195,7 +195,7 @@ TEST(VolumeInput, EllipsoidConverges) {
     });
     const fs::path file = write_volume(vol, "ellipsoid.nrrd");
     io::FitOptions o;
-    // At 0.25 mm a fold of det J -1.2 (max 9870) is proven in the end layer (w < 0.001, on the
+    // At 0.25 mm a fold of det J -0.3 (max 13,600) is proven in the end layer (w < 0.001, on the
     // boundary) and untangling does not remove it: a known limitation. Such a fit is refused,
     // naming the fold and that untangling was tried; allow_folds keeps it for the measures below.
     if (h < 0.5) {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -264,7 +265,11 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     double factor = 1;
     for (const auto& face : r.before.collapsed) {
       if (face.direction != d || b[d] != (face.end ? spans[d] - 1 : 0)) continue;
-      if ((face.end ? 1 - f : f) < 0.05) f = face.end ? 0.95 : 0.05;
+      // Not on the face itself, where det J is 0 whatever the points do, but close: near the axis
+      // of a thin sheet det J turned negative within 1.5% of the first span (u ~ 0.005), where
+      // samples kept 5% off it never looked.
+      constexpr double kOff = 0.001;
+      if ((face.end ? 1 - f : f) < kOff) f = face.end ? 1 - kOff : kOff;
       factor *= face.end ? 1 - f : f;
     }
     return factor;
@@ -320,12 +325,19 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
   // Bounded by work, not by the clock, so that a fit is the same on every machine and every run:
   // det J sample evaluations over all rounds (samples x Levenberg-Marquardt iterations).
   double work_left = options.work;
-  // Penalty continuation: a violation of tau first costs as much as moving a point by a tenth of
-  // the model's size, then ten times more each round. A stiff penalty from the start left
-  // Levenberg-Marquardt far from the optimum; starting soft moved TotalSegmentator's label 87 by
-  // 0.33 mm where a weight of 1 moved it by 3.2 mm.
-  double weight = 0.01;
+  // The penalty's weight, one for every round: violating a sample's target by the whole target
+  // costs as much as moving a point by a hundredth of the model's size. Raising it tenfold each
+  // round (penalty continuation) made the second round of a thin sheet run away: each solve pushed
+  // points far enough to break samples outside the active set, and the folds grew from -1.5e3 to
+  // -4e4 (the lumbar left latissimus dorsi, the side-cut sheet of tests/hard_shapes.py).
+  constexpr double kWeight = 0.01;
   double least_folded = r.before.folded() ? r.before.folded_volume_fraction : INFINITY;
+  // The least folded state so far (the fit as it was to begin with): a round that makes the folds
+  // worse is undone, and the next starts from here.
+  std::vector<std::array<double, 3>> best_params = params;
+  std::optional<BSplineSolid> best_solid;
+  FoldCertificate best_after = r.before;
+  int setbacks = 0;
   for (int round = 1; round <= options.rounds; ++round) {
     r.rounds = round;
     // New samples: boxes that became dense or came to depend on a free point, new worst points.
@@ -371,7 +383,6 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     std::size_t n_active = 0;
     for (std::size_t i = 0; i < samples.size(); ++i)
       if (det_now(samples[i]) < kActive * samples[i].target) active[i] = 1, ++n_active;
-    const double penalty = weight / tau;
     // Iterations this round: the work left shared over the rounds left.
     const int rounds_left = options.rounds - round + 1;
     int iterations = 0;
@@ -386,6 +397,9 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
         if (!active[i]) continue;
         std::vector<double*> blocks;
         for (int g : samples[i].blocks) blocks.push_back(params[g].data()), used.insert(g);
+        // Each violation relative to its own target: one of tau (the global target) made a
+        // sample near the axis, whose target is a hundredth of tau, cost nothing to violate.
+        const double penalty = kWeight / std::max(samples[i].target, 1e-12 * tau);
         problem.AddResidualBlock(new DetPenalty(&samples[i], sign, penalty), nullptr, blocks);
       }
       for (int g : used) {
@@ -425,22 +439,34 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
     if (std::getenv("BSOLID_DEBUG_UNTANGLE"))
       std::fprintf(
           stderr,
-          "untangle round %d (weight %g): %zu dense boxes, %zu samples (%zu active), "
+          "untangle round %d: %zu dense boxes, %zu samples (%zu active), "
           "%zu free blocks: %d iterations, last: %s; certified min %.4g, %zu folds, folded "
           "fraction %.3g\n",
-          round, weight, dense.size(), samples.size(), set_size, free_groups.size(), iterations,
+          round, dense.size(), samples.size(), set_size, free_groups.size(), iterations,
           summary.BriefReport().c_str(), r.after.lower, r.after.folds.size(),
           r.after.folded_volume_fraction);
-    if (r.after.fold_free()) break;
+    if (r.after.fold_free()) {
+      best_solid = current, best_after = r.after;
+      break;
+    }
+    const bool progress = r.after.folded_volume_fraction < 0.9 * least_folded;
+    if (progress) {
+      least_folded = r.after.folded_volume_fraction;
+      best_params = params, best_solid = current, best_after = r.after;
+      setbacks = 0;
+    }
     if (work_left <= 0) break;
-    // No progress, no further round: the folds then lie between the samples (thin layers at a
-    // face) and stiffer penalties only pull harder on the samples around them (the lumbar
-    // latissimus dorsi and a side-cut sheet went from -1.5e3 to -4e4 in the next round).
-    if (!(r.after.folded_volume_fraction < 0.9 * least_folded)) break;
-    least_folded = r.after.folded_volume_fraction;
+    // The folds this round found join the dense boxes either way. Where it made them worse, they
+    // opened between the samples (thin layers at a face), so the round is undone and tried again
+    // with those places watched. Two setbacks in a row end the untangling.
     add_folds(r.after);
-    weight = std::min(weight * 10, 1e4);
+    if (!progress) {
+      params = best_params;
+      if (++setbacks >= 2) break;
+    }
   }
+  current = best_solid ? std::move(*best_solid) : solid;
+  r.after = best_after;
   r.solid = current;
   r.changed = true;
   for (std::size_t i = 0; i < q0.size(); ++i)

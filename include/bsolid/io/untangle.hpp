@@ -8,11 +8,13 @@
 // optimisation (Xu, Mourrain, Duvigneau, Galligo 2013).
 //
 // The solve (Ceres, in src/io/untangle.cpp): least squares of the control points' displacements
-// (scaled by the model's size) plus a stiff penalty max(0, tau - s det J(x_k)) / tau at sample
-// points x_k in and around the folded knot-span boxes, tau a small fraction of the mean |det J|;
-// each round adds the samples where the certificate still finds a fold, until it proves none or the
-// rounds run out. Points of a collapsed face move together, so the face stays collapsed; a closed
-// direction's wrapped copies move with their originals.
+// (scaled by the model's size) plus a penalty max(0, tau_k - s det J(x_k)) / tau_k at sample points
+// x_k in and around the folded knot-span boxes, tau_k a small fraction of the mean |det J| of the
+// sample's box (smaller towards a collapsed face). Each round adds samples where the certificate
+// still finds a fold; a round that leaves the folds worse is undone (the next starts from the
+// least folded state, with the new places watched), until the certificate proves none, two rounds
+// in a row fail, or the rounds or the work run out. Points of a collapsed face move together, so
+// the face stays collapsed; a closed direction's wrapped copies move with their originals.
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/solid.hpp>
 
