@@ -150,7 +150,7 @@ TEST(SolidFile, NotJsonAndMissingFile) {
     io::read_solid_file(tmp_dir() / "absent.json");
     FAIL();
   } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("absent.json: no such file"), std::string::npos);
   }
 }
 

@@ -22,11 +22,11 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("nested", nested, "the nested file bsembed wrote")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("--outer", outer,
                  "the changed envelope (.json): the same lattice shape, moved control points")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("-o,--output", outputs,
                  "outputs: a solid to " +
                      bsolid::tools::join(

@@ -168,7 +168,7 @@ struct Arguments {
 void add_options(CLI::App& app, Arguments& a) {
   app.add_option("solid", a.input, "solid file (.json, format \"bsolid\")")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   // Upper bounds well above any tissue (bone ~2 g/cm^3) keep the mass and force finite.
   app.add_option("--density", a.density,
                  "density in g/cm^3 (default 1.056, skeletal muscle; at most 100)")
@@ -197,7 +197,7 @@ void add_options(CLI::App& app, Arguments& a) {
                  "moment arm -dL/dq (m) about this coordinate of --osim of the line of action "
                  "through the cross-sections' centroids; repeatable");
   app.add_option("--osim", a.osim, "moment arm: the OpenSim model (.osim)")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("--bodies", a.osim_bodies,
                  "moment arm: ORIGIN,INSERTION bodies (the insertion section moves with the "
                  "insertion body, the others with the origin body)");

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   std::string output, view_name, camera, up, color, size = "800,600";
   double mesh_scale = 1, tube = 0;
   bool no_bar = false, no_legend = false, striations = false, quiet = false;
-  app.add_option("inputs", inputs, "files to draw")->required()->check(CLI::ExistingFile);
+  app.add_option("inputs", inputs, "files to draw")->required()->check(CLI::ExistingPath);
   app.add_option("-o,--output", output, "the picture (.png)")->required();
   app.add_option(
       "--view", view_name,

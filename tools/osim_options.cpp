@@ -5,7 +5,7 @@
 namespace bsolid::tools {
 
 void OsimBonesOptions::add(CLI::App& app, const std::string& what) {
-  option = app.add_option("--osim", model, what)->check(CLI::ExistingFile);
+  option = app.add_option("--osim", model, what)->check(CLI::ExistingPath);
   app.add_option("--bodies", bodies, "with --osim: the bodies whose meshes to use, A,B,...")
       ->needs(option);
   app.add_option("--coordinate", coordinates,

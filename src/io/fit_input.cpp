@@ -1,6 +1,7 @@
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/io/fit_labels.hpp>
+#include <bsolid/io/limits.hpp>
 #include <bsolid/io/untangle.hpp>
 
 #include "io/path_util.hpp"
@@ -240,6 +241,7 @@ FitResult detail::finished(FitResult r, const FitOptions& options) {
 FitResult fit_input_file(const std::filesystem::path& path, const FitOptions& options) {
   const std::string file = path.string();
   const std::string kind = input_kind(path);
+  check_input_file(path);
   if (kind == "volume" || kind == "mesh") {
     check_applicable(file, kind == "volume" ? "a label volume" : "a surface mesh", options, kind);
     FitResult r = kind == "volume" ? detail::fit_volume_input(path, options)

@@ -1,5 +1,7 @@
 #include "io/json_util.hpp"
 
+#include <bsolid/io/limits.hpp>
+
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -99,6 +101,7 @@ std::string parser_words(const json::exception& e) {
 }  // namespace
 
 json parse_json_file(const std::filesystem::path& path) {
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DataError(path.string(), "", "cannot open the file for reading");
   std::stringstream ss;

@@ -1,5 +1,6 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/label_table.hpp>
+#include <bsolid/io/limits.hpp>
 
 #include "io/json_util.hpp"
 
@@ -259,6 +260,7 @@ LabelTable read_label_table(const std::filesystem::path& path) {
   const std::string file = path.string();
   const std::string ext = lower(path.extension().string());
   LabelTable table;
+  check_input_file(path);
   if (ext == ".json") {
     read_json_table(path, table);
   } else {

@@ -2,6 +2,7 @@
 #include <bsolid/io/limits.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 
 namespace bsolid::io {
@@ -27,6 +28,47 @@ void check_limit(const Limit& limit, std::uint64_t n, const std::string& file,
   throw DataError(file, json_path,
                   count + " " + limit.what + " exceed the limit of " + std::to_string(cap) +
                       " (set " + limit.variable + " to raise it)");
+}
+
+void check_input_file(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const std::string file = path.string();
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  const char* kind = nullptr;
+  switch (st.type()) {
+    case fs::file_type::regular:
+      break;
+    case fs::file_type::not_found:
+      throw DataError(file, "", "no such file");
+    case fs::file_type::none:
+      throw DataError(file, "", "cannot be examined (" + ec.message() + ")");
+    case fs::file_type::directory:
+      kind = "a directory";
+      break;
+    case fs::file_type::fifo:
+      kind = "a FIFO or pipe";
+      break;
+    case fs::file_type::character:
+      kind = "a character device";
+      break;
+    case fs::file_type::block:
+      kind = "a block device";
+      break;
+    case fs::file_type::socket:
+      kind = "a socket";
+      break;
+    default:
+      kind = "of a kind that cannot be told";
+      break;
+  }
+  if (kind)
+    throw DataError(
+        file, "",
+        std::string("not a regular file (") + kind + "): an input must be a file of known length");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw DataError(file, "", "cannot tell the file's size (" + ec.message() + ")");
+  check_limit(kInputBytesLimit, size, file);
 }
 
 std::uint64_t saturating_product(const std::array<std::int64_t, 3>& factors) {

@@ -6,6 +6,7 @@
 #include <bsolid/centroid_curve.hpp>
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/limits.hpp>
 #include <bsolid/io/osim.hpp>
 
 #include <tinyxml2.h>
@@ -856,7 +857,7 @@ SolidMuscle muscle_from_solid(const OsimModel& model, const OsimCoordinates& ref
 OsimModel read_osim(const std::filesystem::path& path) {
   const Reader r{path.string()};
   tinyxml2::XMLDocument doc;
-  if (!std::filesystem::exists(path)) r.fail("", "no such file");
+  check_input_file(path);
   if (doc.LoadFile(path.string().c_str()) != tinyxml2::XML_SUCCESS)
     r.fail("", std::string("not readable XML: ") + doc.ErrorStr());
   const XMLElement* root = doc.RootElement();

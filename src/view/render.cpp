@@ -6,6 +6,7 @@
 
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/limits.hpp>
 #include <bsolid/io/solid_file.hpp>
 #include <bsolid/view/display.hpp>
 
@@ -61,7 +62,7 @@ using io::detail::lower_extension;
 template <class Reader>
 vtkSmartPointer<vtkDataObject> read_xml(const std::filesystem::path& path, const char* what) {
   const std::string file = path.string();
-  if (!std::filesystem::is_regular_file(path)) throw DataError(file, "", "no such file");
+  io::check_input_file(path);
   vtkNew<Reader> reader;
   if (!reader->CanReadFile(file.c_str()))
     throw DataError(file, "", std::string("not a VTK XML ") + what + " file");
@@ -443,6 +444,7 @@ View parse_view(const std::string& name) {
 }
 
 InputKind input_kind(const std::filesystem::path& path) {
+  io::check_input_file(path);  // a pipe or device is no input whatever its name
   const std::string e = lower_extension(path);
   if (e == ".json") return InputKind::Solid;
   if (e == ".vtu") return InputKind::Volume;

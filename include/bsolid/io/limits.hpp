@@ -6,6 +6,7 @@
 // machine. Each cap can be raised through its environment variable (README.md, "Limits").
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 namespace bsolid::io {
@@ -25,6 +26,11 @@ inline constexpr Limit kVoxelLimit{"voxels", "BSOLID_MAX_VOXELS", 1'073'741'824}
 inline constexpr Limit kMeshElementLimit{"mesh vertices or faces", "BSOLID_MAX_MESH_ELEMENTS",
                                          100'000'000};
 
+/// Bytes of one input file: a JSON or text file is read whole into memory, and no input the other
+/// caps allow comes near it (2^30 voxels of 8-byte values, a 256^3 solid's ~1.2 GB of JSON).
+inline constexpr Limit kInputBytesLimit{"bytes in one input file", "BSOLID_MAX_INPUT_BYTES",
+                                        17'179'869'184};
+
 /// The cap in force: the environment variable when it holds a positive whole number, else
 /// `fallback`. A variable that is set but not a positive whole number is an Error (not ignored).
 std::uint64_t limit_value(const Limit& limit);
@@ -33,6 +39,12 @@ std::uint64_t limit_value(const Limit& limit);
 /// it when n exceeds the cap.
 void check_limit(const Limit& limit, std::uint64_t n, const std::string& file,
                  const std::string& json_path = "");
+
+/// Every reader's first step: throws DataError(path, "", ...) unless `path` (links followed) is a
+/// regular file within kInputBytesLimit: "no such file", "not a regular file (a FIFO or pipe)",
+/// "(a directory)", "(a character device)", ... A pipe or /dev/zero is refused before any byte is
+/// read, as its length is unbounded.
+void check_input_file(const std::filesystem::path& path);
 
 /// a * b * c, or UINT64_MAX when the product does not fit (any factor <= 0 gives 0): a count
 /// product to compare against a limit without wrapping round to something small.
