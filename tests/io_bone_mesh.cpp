@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 namespace fs = std::filesystem;
 using namespace bsolid;
 
@@ -343,7 +345,8 @@ TEST(BoneMesh, BadFiles) {
   expect_data_error([&] { io::read_bone_mesh(d / "bone.xyz"); }, "bone.xyz",
                     "unknown bone mesh format");
   std::ofstream(d / "garbage.obj") << "this is not a mesh\n";
-  expect_data_error([&] { io::read_bone_mesh(d / "garbage.obj"); }, "garbage.obj", "no triangles");
+  expect_data_error([&] { io::read_bone_mesh(d / "garbage.obj"); }, "garbage.obj",
+                    "line 1: \"this\" is not an OBJ statement");
   std::ofstream(d / "garbage.vtp") << "<VTKFile type=\"PolyData\"> not xml at all";
   expect_data_error([&] { io::read_bone_mesh(d / "garbage.vtp"); }, "garbage.vtp", "VTK");
   std::ofstream(d / "binary.stl") << "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n";
@@ -363,6 +366,104 @@ TEST(BoneMesh, BadFiles) {
   std::ofstream(d / "nan.obj") << "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n";
   expect_data_error([&] { io::read_bone_mesh(d / "nan.obj"); }, "nan.obj", "");
   expect_data_error([&] { io::read_bone_mesh(d / "book.obj", -1); }, "book.obj", "scale");
+}
+
+// `text` with its first `from` replaced by `to`, written to d / name.
+fs::path spoil(const fs::path& good, const std::string& name, const std::string& from,
+               const std::string& to) {
+  std::ifstream in(good, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const fs::path out = good.parent_path() / name;
+  std::ofstream(out, std::ios::binary) << text;
+  return out;
+}
+
+// Garbage lines and tokens, and header counts one more or one fewer than the data: OpenMesh
+// skipped or zeroed them and a mesh was drawn. Each is refused naming the line or the element.
+TEST(BoneMesh, GarbageAndCountsThatDisagreeWithTheData) {
+  const io::BoneMesh m = icosphere(20, {5, -3, 8}, 1);  // 42 vertices, 80 faces
+  const fs::path d = tmp_dir();
+  write_obj(d / "good.obj", m);
+  write_stl(d / "good.stl", m);
+  write_ply(d / "good.ply", m);
+  const std::string nv = std::to_string(m.vertices.size()), nf = std::to_string(m.triangles.size());
+  const auto refused = [&](const fs::path& p, const std::string& words) {
+    expect_data_error([&] { io::read_bone_mesh(p); }, p.filename().string(), words);
+  };
+  std::ofstream(d / "good.obj", std::ios::app) << "g part\ns off\n# a comment\n";
+  EXPECT_EQ(io::read_bone_mesh(d / "good.obj").triangles.size(), m.triangles.size());
+  refused(spoil(d / "good.obj", "line.obj", "f ", "hello world\nf "),
+          "line " + std::to_string(m.vertices.size() + 1) + ": \"hello\" is not an OBJ statement");
+  refused(spoil(d / "good.obj", "token.obj", "v ", "v 1 x "), "\"x\" is not a finite number");
+  refused(spoil(d / "good.obj", "short.obj", "v ", "v 1\nv "),
+          "line 1: \"v\" takes 3 to 7 numbers");
+  refused(spoil(d / "good.stl", "token.stl", "vertex ", "vertex 1 garbage "),
+          "line 4: \"vertex 1 garbage ");
+  refused(spoil(d / "good.stl", "token.stl", "vertex ", "vertex 1 garbage "),
+          "is not a valid ASCII STL line here (expected vertex x y z)");
+  refused(spoil(d / "good.stl", "line.stl", "endloop", "endloop\nrubbish"),
+          "line 8: \"rubbish\" is not a valid ASCII STL line here (expected endfacet)");
+  refused(spoil(d / "good.stl", "end.stl", "endsolid test\n", ""), "ends inside a solid");
+  // PLY: one more vertex than the data reads the first face line as a vertex; one more face
+  // than the data runs out; one fewer leaves data over; a garbage token.
+  const std::string lines = std::to_string(10 + m.vertices.size());  // 9 header lines, vertices
+  refused(spoil(d / "good.ply", "vertex+1.ply", "element vertex " + nv,
+                "element vertex " + std::to_string(m.vertices.size() + 1)),
+          "line " + lines + ": vertex " + nv + " of the " + std::to_string(m.vertices.size() + 1) +
+              " the header declares: 4 values, its properties need 3");
+  refused(spoil(d / "good.ply", "face+1.ply", "element face " + nf,
+                "element face " + std::to_string(m.triangles.size() + 1)),
+          "the data ends after " + nf + " of the " + std::to_string(m.triangles.size() + 1) +
+              " face elements the header declares");
+  refused(spoil(d / "good.ply", "face-1.ply", "element face " + nf,
+                "element face " + std::to_string(m.triangles.size() - 1)),
+          "data after the last element the header declares");
+  refused(spoil(d / "good.ply", "token.ply", "end_header\n", "end_header\n1 2e ")
+              .replace_extension(".ply"),
+          "\"2e\" is not a finite number");
+  // Binary PLY: the same walk over the bytes; a good one reads, one more vertex is refused.
+  const auto binary_ply = [&](const fs::path& p, std::size_t vertices) {
+    std::ofstream o(p, std::ios::binary);
+    o << "ply\nformat binary_little_endian 1.0\nelement vertex " << vertices
+      << "\nproperty double x\nproperty double y\nproperty double z\nelement face "
+      << m.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const Point& x : m.vertices) o.write(reinterpret_cast<const char*>(&x), sizeof x);
+    for (const auto& t : m.triangles) {
+      o.put(3);
+      for (int k : t) o.write(reinterpret_cast<const char*>(&k), sizeof k);
+    }
+  };
+  binary_ply(d / "binary.ply", m.vertices.size());
+  EXPECT_EQ(io::read_bone_mesh(d / "binary.ply").triangles.size(), m.triangles.size());
+  binary_ply(d / "binary+1.ply", m.vertices.size() + 1);
+  refused(d / "binary+1.ply", "the header declares has a list of 0 vertex indices");
+  std::ofstream(d / "binary.ply", std::ios::app | std::ios::binary) << "xx";
+  refused(d / "binary.ply", "2 bytes after the last element the header declares");
+}
+
+// Not a regular file: refused by its kind before a byte is read; a file past the size limit
+// names the limit and the variable that raises it.
+TEST(BoneMesh, NotARegularFileOrTooLarge) {
+  const fs::path d = tmp_dir();
+  fs::create_directories(d / "folder.stl");
+  expect_data_error([&] { io::read_bone_mesh(d / "folder.stl"); }, "folder.stl",
+                    "not a regular file (a directory)");
+  fs::remove(d / "pipe.obj");
+  ASSERT_EQ(mkfifo((d / "pipe.obj").c_str(), 0600), 0);
+  expect_data_error([&] { io::read_bone_mesh(d / "pipe.obj"); }, "pipe.obj",
+                    "not a regular file (a FIFO or pipe)");
+  fs::remove(d / "pipe.obj");
+  expect_data_error([&] { io::read_bone_mesh("/dev/zero"); }, "/dev/zero",
+                    "not a regular file (a character device)");
+  write_obj(d / "limit.obj", icosphere(20, {0, 0, 0}, 1));
+  setenv("BSOLID_MAX_INPUT_BYTES", "100", 1);
+  expect_data_error([&] { io::read_bone_mesh(d / "limit.obj"); }, "limit.obj",
+                    "bytes in one input file exceed the limit of 100 (set BSOLID_MAX_INPUT_BYTES "
+                    "to raise it)");
+  unsetenv("BSOLID_MAX_INPUT_BYTES");
 }
 
 TEST(BoneMesh, OpenSimBones) {

@@ -5,6 +5,7 @@
 #include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/io/limits.hpp>
 #include "io/cgal_triangles.hpp"
+#include "io/obj_check.hpp"
 #include "io/path_util.hpp"
 #include "io/vtk_util.hpp"
 
@@ -30,6 +31,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -169,8 +171,154 @@ int ply_type_size(const std::string& t) {
   return 0;
 }
 
+// One PLY element as its header declares it: each property a scalar (list_count 0) or a list
+// (the size of its count and of its items).
+struct PlyProperty {
+  int size = 0, list_count = 0;
+  bool integer = false, signed_count = false;
+};
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+bool ply_integer_type(const std::string& t) {
+  return t != "float" && t != "float32" && t != "double" && t != "float64";
+}
+
+// "line N: NAME element K of M" for a message.
+std::string ply_where(std::uint64_t line, const PlyElement& e, std::uint64_t k) {
+  return "line " + std::to_string(line) + ": " + e.name + " " + std::to_string(k) + " of the " +
+         std::to_string(e.count) + " the header declares";
+}
+
+// The ASCII data, one element a line: OpenMesh reads tokens in a row, so a header count one more
+// than the data takes the next element's numbers for this one, and garbage is read as 0.
+void check_ply_ascii(std::istream& in, std::uint64_t line_number,
+                     const std::vector<PlyElement>& elements, const std::string& file) {
+  std::string line;
+  const auto next_line = [&]() {
+    while (std::getline(in, line)) {
+      ++line_number;
+      if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+    }
+    return false;
+  };
+  const auto number = [&](const std::string& t, bool integer, double& x) {
+    char* end = nullptr;
+    x = std::strtod(t.c_str(), &end);
+    return !t.empty() && *end == '\0' && std::isfinite(x) && (!integer || x == std::floor(x));
+  };
+  for (const PlyElement& e : elements)
+    for (std::uint64_t k = 0; k < e.count; ++k) {
+      if (!next_line())
+        throw DataError(file, "",
+                        "the data ends after " + std::to_string(k) + " of the " +
+                            std::to_string(e.count) + " " + e.name +
+                            " elements the header declares");
+      std::istringstream ts(line);
+      std::vector<std::string> tokens;
+      for (std::string t; ts >> t;) tokens.push_back(t);
+      std::size_t at = 0;
+      for (const PlyProperty& p : e.properties) {
+        std::uint64_t items = 1;
+        double x = 0;
+        if (p.list_count > 0) {
+          if (at >= tokens.size() || !number(tokens[at], true, x) || x < 0)
+            throw DataError(
+                file, "", ply_where(line_number, e, k) + ": a list does not start with its count");
+          items = static_cast<std::uint64_t>(x);
+          ++at;
+        }
+        for (std::uint64_t i = 0; i < items; ++i, ++at) {
+          if (at >= tokens.size())
+            throw DataError(file, "",
+                            ply_where(line_number, e, k) + ": " + std::to_string(tokens.size()) +
+                                " values, fewer than its properties need");
+          if (!number(tokens[at], p.integer, x))
+            throw DataError(file, "",
+                            ply_where(line_number, e, k) + ": \"" + tokens[at].substr(0, 40) +
+                                "\" is not " + (p.integer ? "a whole number" : "a finite number"));
+        }
+      }
+      if (at != tokens.size())
+        throw DataError(file, "",
+                        ply_where(line_number, e, k) + ": " + std::to_string(tokens.size()) +
+                            " values, its properties need " + std::to_string(at) +
+                            " (does the header's count match the data?)");
+    }
+  if (next_line())
+    throw DataError(file, "",
+                    "line " + std::to_string(line_number) +
+                        ": data after the last element the header declares (its counts are fewer "
+                        "than the data's)");
+}
+
+// Binary data: walked element by element (a list's count read from the data), so that the data
+// must end exactly where the header's counts say.
+void check_ply_binary(std::istream& in, std::uint64_t rest, bool big_endian,
+                      const std::vector<PlyElement>& elements, const std::string& file) {
+  std::uint64_t used = 0;
+  const auto fail_short = [&](const PlyElement& e, std::uint64_t k) {
+    throw DataError(file, "",
+                    "the data ends in " + e.name + " " + std::to_string(k) + " of the " +
+                        std::to_string(e.count) +
+                        " the header declares (truncated, or a count "
+                        "larger than the data?)");
+  };
+  for (const PlyElement& e : elements) {
+    bool lists = false;
+    std::uint64_t fixed = 0;
+    for (const PlyProperty& p : e.properties)
+      lists = lists || p.list_count > 0, fixed += p.list_count > 0 ? 0 : p.size;
+    if (!lists) {
+      if (fixed * e.count > rest - used)
+        fail_short(e, (rest - used) / std::max<std::uint64_t>(fixed, 1));
+      used += fixed * e.count;
+      in.seekg(static_cast<std::streamoff>(fixed * e.count), std::ios::cur);
+      continue;
+    }
+    for (std::uint64_t k = 0; k < e.count; ++k)
+      for (const PlyProperty& p : e.properties) {
+        std::uint64_t bytes = static_cast<std::uint64_t>(p.size);
+        if (p.list_count > 0) {
+          unsigned char c[8] = {};
+          if (!in.read(reinterpret_cast<char*>(c), p.list_count)) fail_short(e, k);
+          used += static_cast<std::uint64_t>(p.list_count);
+          std::uint64_t n = 0;
+          for (int b = 0; b < p.list_count; ++b)
+            n |= static_cast<std::uint64_t>(c[big_endian ? p.list_count - 1 - b : b]) << (8 * b);
+          // A signed count's top bit set is a negative count.
+          if (p.signed_count && (n >> (8 * p.list_count - 1)) & 1)
+            throw DataError(file, "",
+                            e.name + " " + std::to_string(k) + ": a list with a negative count");
+          // A face of fewer than 3 corners is where a misread count (a vertex count one more
+          // than the data) most often shows.
+          if (e.name == "face" && n < 3)
+            throw DataError(file, "",
+                            "face " + std::to_string(k) + " of the " + std::to_string(e.count) +
+                                " the header declares has a list of " + std::to_string(n) +
+                                " vertex indices (a face needs 3; do the header's counts match "
+                                "the data?)");
+          bytes = n * static_cast<std::uint64_t>(p.size);
+        }
+        if (bytes > rest - used) fail_short(e, k);
+        used += bytes;
+        in.seekg(static_cast<std::streamoff>(bytes), std::ios::cur);
+      }
+  }
+  if (used < rest)
+    throw DataError(file, "",
+                    std::to_string(rest - used) +
+                        " bytes after the last element the header declares (its counts are fewer "
+                        "than the data's)");
+}
+
 void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
   const std::string file = path.string();
+  std::vector<PlyElement> declared;
+  bool big_endian = false;
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
@@ -213,6 +361,7 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
                               " of the PLY header: expected one \"format ascii 1.0\" (or "
                               "binary_little_endian, binary_big_endian) line");
       ascii = f == "ascii";
+      big_endian = f == "binary_big_endian";
     } else if (key == "element") {
       ++elements;
       close_element();
@@ -221,6 +370,7 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
       count = header_count(n, ("\"" + name + "\" element").c_str(), file);
       counts += (counts.empty() ? "" : ", ") + n + " " + name;
       element_bytes = 0;
+      declared.push_back({name, count, {}});
     } else if (key == "property") {
       // OpenMesh's can_u_read indexes the current element: a property before any crashed it.
       if (elements == 0)
@@ -238,6 +388,12 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
                          : ply_type_size(type) == 0)
         header_fail(file,
                     "line " + std::to_string(lines) + " of the PLY header: unknown property type");
+      if (type == "list")
+        declared.back().properties.push_back(
+            {ply_type_size(item_type), ply_type_size(count_type_word), ply_integer_type(item_type),
+             count_type_word[0] != 'u'});
+      else
+        declared.back().properties.push_back({ply_type_size(type), 0, ply_integer_type(type)});
       // ASCII: a number and a separator; binary: the type's size, or a list's count alone.
       if (ascii)
         element_bytes += 2;
@@ -257,24 +413,104 @@ void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
   const auto at = in.tellg();
   const std::uint64_t rest = at < 0 ? 0 : size - static_cast<std::uint64_t>(at);
   check_fits(need, rest, counts, file);
+  if (ascii)
+    check_ply_ascii(in, lines, declared, file);
+  else
+    check_ply_binary(in, rest, big_endian, declared, file);
+}
+
+bool finite_number(const std::string& t) {
+  char* end = nullptr;
+  const double x = std::strtod(t.c_str(), &end);
+  return !t.empty() && *end == '\0' && std::isfinite(x);
+}
+
+// ASCII STL, line by line: "solid", then per triangle "facet normal x y z", "outer loop", three
+// "vertex x y z", "endloop", "endfacet", and "endsolid". OpenMesh looks for the words it needs and
+// reads a garbage token as 0 (or skips it), so the file is held to the grammar here.
+void check_stl_ascii(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  // 0: before "solid"; 1: in a solid; 2: after "facet"; 3..5: after "outer loop" and 0..2
+  // vertices; 6: after the third vertex; 7: after "endloop".
+  int state = 0;
+  static const char* const expected[] = {"solid",        "facet normal x y z or endsolid",
+                                         "outer loop",   "vertex x y z",
+                                         "vertex x y z", "vertex x y z",
+                                         "endloop",      "endfacet"};
+  for (std::uint64_t number = 1; std::getline(in, line); ++number) {
+    // The keywords in any case (some writers use upper case).
+    std::string lower = line;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    std::istringstream ts(lower);
+    std::vector<std::string> t;
+    for (std::string w; ts >> w;) t.push_back(w);
+    if (t.empty()) continue;
+    const std::string& key = t[0];
+    const auto numbers = [&](std::size_t from) {
+      if (t.size() != from + 3) return false;
+      for (std::size_t i = from; i < t.size(); ++i)
+        if (!finite_number(t[i])) return false;
+      return true;
+    };
+    bool ok = false;
+    const int before = state;
+    if (state == 0 || state == 1) {
+      if (state == 0 && key == "solid")
+        ok = true, state = 1;  // a name may follow
+      else if (state == 1 && key == "endsolid")
+        ok = true, state = 0;
+      else if (state == 1 && key == "facet")
+        ok = t.size() > 1 && t[1] == "normal" && numbers(2), state = 2;
+    } else if (state == 2) {
+      ok = key == "outer" && t.size() == 2 && t[1] == "loop", state = 3;
+    } else if (state >= 3 && state <= 5) {
+      ok = key == "vertex" && numbers(1), ++state;
+    } else if (state == 6) {
+      ok = key == "endloop" && t.size() == 1, state = 7;
+    } else {
+      ok = key == "endfacet" && t.size() == 1, state = 1;
+    }
+    if (!ok)
+      throw DataError(file, "",
+                      "line " + std::to_string(number) + ": \"" + line.substr(0, 60) +
+                          "\" is not a valid ASCII STL line here (expected " + expected[before] +
+                          ")");
+  }
+  if (state != 0) throw DataError(file, "", "the ASCII STL ends inside a solid (no endsolid)");
 }
 
 void check_stl_header(const std::filesystem::path& path, std::uint64_t size) {
   std::ifstream in(path, std::ios::binary);
   char head[84] = {};
   in.read(head, sizeof head);
-  if (in.gcount() < 84) return;  // too short to be binary; OpenMesh reads (or refuses) ASCII
-  if (std::string(head, 5) == "solid") return;
   std::uint32_t n = 0;
+  std::memcpy(&n, head + 80, 4);  // little-endian on every machine this builds for
+  // OpenMesh reads a file of exactly 84 + 50 n bytes as binary, whatever its first word.
+  const bool binary_size = in.gcount() == 84 && size == 84 + 50ull * n;
+  const std::size_t lead =
+      std::string(head, static_cast<std::size_t>(in.gcount())).find_first_not_of(" \t\r\n");
+  if (!binary_size && lead != std::string::npos &&
+      std::string(head + lead, std::min<std::size_t>(5, in.gcount() - lead)) == "solid")
+    return check_stl_ascii(path);
+  if (in.gcount() < 84) return;  // too short to be binary; OpenMesh refuses it
+  if (std::string(head, 5) == "solid") return;
   std::memcpy(&n, head + 80, 4);  // little-endian on every machine this builds for
   check_limit(kMeshElementLimit, n, path.string());
   check_fits(50ull * n, size - 84, std::to_string(n) + " triangles", path.string());
 }
 
-// Every face line "f a b c ..." of an OBJ names at least three vertices, each corner starting with
-// its vertex index (v, v/t, v//n, v/t/n): Debian's OpenMesh asserts (and aborts the program) on a
-// corner without one such as "/71".
-void check_obj_faces(const std::filesystem::path& path) {
+}  // namespace
+
+// Every line of an OBJ is a statement it knows with well-formed arguments. Every face line
+// "f a b c ..." names at least three vertices, each corner starting with its vertex index (v, v/t,
+// v//n, v/t/n): Debian's OpenMesh asserts (and aborts the program) on a corner without one such
+// as "/71". OpenMesh skips a line it does not know and reads a malformed number as 0, and
+// bsembed's fibre reader read neither, so a garbage line is refused here for both.
+void detail::check_obj_lines(const std::filesystem::path& path) {
+  const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
   std::string line;
   const auto is_index = [](const std::string& t, std::size_t from, std::size_t to) {
@@ -285,31 +521,64 @@ void check_obj_faces(const std::filesystem::path& path) {
       if (t[i] < '0' || t[i] > '9') return false;
     return true;
   };
+  // Statements with free-form arguments (names, flags): nothing to read wrongly.
+  static const std::set<std::string> free_text = {
+      "g",      "o",   "s",          "mg",        "usemtl", "mtllib",   "maplib",
+      "usemap", "lod", "shadow_obj", "trace_obj", "bevel",  "c_interp", "d_interp"};
+  static const std::set<std::string> free_form = {"cstype", "deg",  "bmat", "step", "curv",
+                                                  "curv2",  "surf", "parm", "trim", "hole",
+                                                  "scrv",   "sp",   "end",  "con"};
+  const auto fail = [&](std::uint64_t number, const std::string& why) {
+    throw DataError(file, "", "line " + std::to_string(number) + ": " + why);
+  };
   for (std::uint64_t number = 1; std::getline(in, line); ++number) {
-    std::size_t at = line.find_first_not_of(" \t");
-    if (at == std::string::npos || line[at] != 'f' || at + 1 >= line.size() ||
-        (line[at + 1] != ' ' && line[at + 1] != '\t'))
+    std::istringstream ts(line);
+    std::vector<std::string> t;
+    for (std::string w; ts >> w && w[0] != '#';) t.push_back(w);
+    if (t.empty()) continue;
+    const std::string& key = t[0];
+    const std::size_t args = t.size() - 1;
+    if (free_text.count(key)) continue;
+    if (free_form.count(key))
+      fail(number, "free-form geometry (\"" + key + "\") is not read: only v, f and l are");
+    if (key == "v" || key == "vt" || key == "vn" || key == "vp") {
+      const std::size_t lo = key == "v" || key == "vn" ? 3 : 1, hi = key == "v" ? 7 : 3;
+      if (args < lo || args > (key == "vn" ? 3 : hi))
+        fail(number, "\"" + key + "\" takes " + std::to_string(lo) +
+                         (key == "vn" ? std::string() : " to " + std::to_string(hi)) +
+                         " numbers, this one has " + std::to_string(args));
+      for (std::size_t i = 1; i < t.size(); ++i)
+        if (!finite_number(t[i]))
+          fail(number, "\"" + t[i].substr(0, 40) + "\" is not a finite number");
       continue;
-    std::istringstream tokens(line.substr(at + 1));
-    std::string t;
-    int count = 0;
-    while (tokens >> t && t[0] != '#') {
-      // The vertex index first; what follows it (texture and normal indices) is OpenMesh's to read.
-      const std::size_t slash = t.find('/');
-      const bool ok = is_index(t, 0, slash == std::string::npos ? t.size() : slash) &&
-                      t.find_first_not_of("0123456789/-") == std::string::npos;
-      if (!ok)
-        throw DataError(path.string(), "",
-                        "line " + std::to_string(number) + ": face corner \"" + t.substr(0, 40) +
-                            "\" is not a vertex index (v, v/t, v//n or v/t/n)");
-      ++count;
     }
-    if (count < 3)
-      throw DataError(path.string(), "",
-                      "line " + std::to_string(number) +
-                          ": a face needs at least 3 vertices, it has " + std::to_string(count));
+    if (key == "f" || key == "l" || key == "p") {
+      for (std::size_t i = 1; i < t.size(); ++i) {
+        // The vertex index first; what follows it (texture and normal indices) is OpenMesh's.
+        const std::size_t slash = t[i].find('/');
+        if (!is_index(t[i], 0, slash == std::string::npos ? t[i].size() : slash) ||
+            t[i].find_first_not_of("0123456789/-") != std::string::npos)
+          fail(number, std::string(key == "f"   ? "face"
+                                   : key == "l" ? "line"
+                                                : "point") +
+                           " corner \"" + t[i].substr(0, 40) +
+                           "\" is not a vertex index (v, v/t, v//n or v/t/n)");
+      }
+      const std::size_t need = key == "f" ? 3 : key == "l" ? 2 : 1;
+      if (args < need)
+        fail(number, std::string(key == "f"   ? "a face"
+                                 : key == "l" ? "a line"
+                                              : "a point") +
+                         " needs at least " + std::to_string(need) + " vertices, it has " +
+                         std::to_string(args));
+      continue;
+    }
+    fail(number, "\"" + key.substr(0, 40) +
+                     "\" is not an OBJ statement (v, vt, vn, f, l, g, o, s, usemtl, mtllib, ...)");
   }
 }
+
+namespace {
 
 // NumberOfPoints / NumberOfPolys... of every <Piece>: within the limit, and for uncompressed
 // data within what the file can hold (a compressed block can shrink ~1000-fold, so only the limit
@@ -341,7 +610,7 @@ void check_mesh_header(const std::filesystem::path& path, const std::string& ext
   std::error_code ec;
   const std::uint64_t size = std::filesystem::file_size(path, ec);
   if (ec) return;  // the reader reports an unreadable file
-  if (ext == ".obj") check_obj_faces(path);
+  if (ext == ".obj") detail::check_obj_lines(path);
   if (ext == ".off") check_off_header(path, size);
   if (ext == ".ply") check_ply_header(path, size);
   if (ext == ".stl") check_stl_header(path, size);
@@ -467,7 +736,7 @@ void check_manifold(BoneMesh& m, const std::string& file) {
 
 BoneMesh read_bone_mesh(const std::filesystem::path& path, double scale) {
   const std::string file = path.string(), ext = lower_extension(path);
-  if (!std::filesystem::is_regular_file(path)) throw DataError(file, "", "no such file");
+  check_input_file(path);
   if (!(scale > 0) || !std::isfinite(scale))
     throw DataError(file, "", "the scale must be a finite number > 0");
   check_mesh_header(path, ext);

@@ -2,10 +2,12 @@
 // itself, and writing a model re-evaluated in a changed envelope.
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/bone_mesh.hpp>
+#include <bsolid/io/limits.hpp>
 #include <bsolid/io/nested.hpp>
 #include <bsolid/io/outputs.hpp>
 
 #include "io/json_util.hpp"
+#include "io/obj_check.hpp"
 #include "io/path_util.hpp"
 #include "io/plugins.hpp"
 #include "io/vtk_util.hpp"
@@ -38,7 +40,7 @@ const char* kind_name(EmbeddedKind k) {
 
 EmbeddedModel read_vtp(const std::filesystem::path& path) {
   const std::string file = path.string();
-  if (!std::filesystem::is_regular_file(path)) throw DataError(file, "", "no such file");
+  check_input_file(path);
   vtkNew<vtkXMLPolyDataReader> reader;
   reader->SetFileName(path.c_str());
   reader->Update();
@@ -87,6 +89,8 @@ bool obj_has_lines_only(const std::filesystem::path& path) {
 }
 
 EmbeddedModel read_obj_lines(const std::filesystem::path& path) {
+  // Every line well formed first (a garbage line or token was skipped without a word).
+  detail::check_obj_lines(path);
   std::ifstream in(path);
   EmbeddedModel m;
   m.kind = EmbeddedKind::Fibres;
@@ -95,21 +99,23 @@ EmbeddedModel read_obj_lines(const std::filesystem::path& path) {
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
-    std::istringstream ss(line.substr(std::min<std::size_t>(2, line.size())));
-    if (line.rfind("v ", 0) == 0) {
+    std::istringstream ss(line);
+    std::string key;
+    ss >> key;
+    if (key == "v") {
       Point p;
-      if (!(ss >> p.x >> p.y >> p.z))
-        throw DataError(path.string(), "", "line " + std::to_string(number) + ": bad vertex");
+      ss >> p.x >> p.y >> p.z;
       m.points.push_back(p);
-    } else if (line.rfind("l ", 0) == 0) {
+    } else if (key == "l") {
       std::vector<int> ids;
-      int i = 0;
-      while (ss >> i) {
-        if (i < 1 || i > static_cast<int>(m.points.size()))
-          throw DataError(path.string(), "",
-                          "line " + std::to_string(number) + ": vertex " + std::to_string(i) +
-                              " does not exist (yet)");
-        ids.push_back(i - 1);
+      for (std::string t; ss >> t && t[0] != '#';) {
+        const std::string index = t.substr(0, t.find('/'));
+        const long long i = index.size() > 18 ? -1 : std::stoll(index);
+        if (i < 1 || i > static_cast<long long>(m.points.size()))
+          throw DataError(
+              path.string(), "",
+              "line " + std::to_string(number) + ": vertex " + index + " does not exist (yet)");
+        ids.push_back(static_cast<int>(i - 1));
       }
       m.polylines.push_back(std::move(ids));
     }
@@ -214,6 +220,7 @@ EmbeddedModel single_precision(EmbeddedModel m) {
 
 EmbeddedModel read_embeddable(const std::filesystem::path& path) {
   const std::string ext = detail::lower_extension(path);
+  check_input_file(path);
   if (ext == ".json") {
     EmbeddedModel m;
     m.kind = EmbeddedKind::Solid;
@@ -228,7 +235,7 @@ EmbeddedModel read_embeddable(const std::filesystem::path& path) {
     EmbeddedModel m = finite_points(read_vtp(path), path);
     return m.precision > 0 ? single_precision(std::move(m)) : m;
   }
-  if (ext == ".obj" && std::filesystem::is_regular_file(path) && obj_has_lines_only(path))
+  if (ext == ".obj" && obj_has_lines_only(path))
     return single_precision(finite_points(read_obj_lines(path), path));
   if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") {
     BoneMesh mesh = read_bone_mesh(path);
