@@ -1,6 +1,6 @@
-// Label volumes as bsfit inputs (src/io/inputs/volume.cpp): voxelised analytic shapes written by the
-// test in every format, at several resolutions and anisotropic, rotated spacings, converge to the
-// shape; the real tibialis anterior mask fits fold-free to its voxel volume and reproduces the
+// Label volumes as bsfit inputs (src/io/inputs/volume.cpp): voxelised analytic shapes written by
+// the test in every format, at several resolutions and anisotropic, rotated spacings, converge to
+// the shape; the real tibialis anterior mask fits fold-free to its voxel volume and reproduces the
 // shared contours; bad volumes are DataErrors that say what is wrong.
 #include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/fit_input.hpp>
@@ -28,9 +28,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
+
+#include <sys/stat.h>
 
 namespace fs = std::filesystem;
 using namespace bsolid;
@@ -608,6 +611,102 @@ TEST(VolumeInput, BadVolumes) {
   expect_data_error(ok, "slices applies to a surface mesh", o);
   o.option_names = {{"slices", "--slices"}};
   expect_data_error(ok, "--slices applies to a surface mesh", o);
+}
+
+namespace {
+
+// `file` with its first `from` replaced by `to` (a header field of a good volume spoiled).
+fs::path spoiled(const fs::path& file, const std::string& name, const std::string& from,
+                 const std::string& to) {
+  std::ifstream in(file, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from << " not in " << file;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const fs::path out = tmp_dir() / name;
+  std::ofstream(out, std::ios::binary) << text;
+  return out;
+}
+
+// The float at byte `at` of a NIfTI-1 header set to x.
+fs::path nifti_with(const fs::path& good, const std::string& name, int at, float x) {
+  const fs::path out = tmp_dir() / name;
+  fs::copy_file(good, out, fs::copy_options::overwrite_existing);
+  std::fstream f(out, std::ios::binary | std::ios::in | std::ios::out);
+  f.seekp(at);
+  f.write(reinterpret_cast<const char*>(&x), sizeof x);
+  return out;
+}
+
+}  // namespace
+
+// NaN, infinite, zero or negative spacing, and a NaN origin or direction, in every format: each
+// refused naming its field (VTK's readers took "nan" for no value, then 1, and fitted).
+TEST(VolumeInput, GeometryFieldsAreFiniteAndSpacingsPositive) {
+  const Volume vol = voxelise({16, 16, 8}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0),
+                              [](const Point& x) -> unsigned char {
+                                return std::hypot(x.x - 8, x.y - 8, (x.z - 8) / 2) < 5 ? 1 : 0;
+                              });
+  const fs::path vti = write_volume(vol, "geometry.vti"), mha = write_volume(vol, "geometry.mha"),
+                 nrrd = write_volume(vol, "geometry.nrrd"), nii = write_volume(vol, "geometry.nii");
+  for (const fs::path& good : {vti, mha, nrrd, nii})
+    EXPECT_NO_THROW(io::fit_input_file(good)) << good;
+  expect_data_error(spoiled(vti, "nan-spacing.vti", "Spacing=\"1 1 2\"", "Spacing=\"nan 1 2\""),
+                    "\"Spacing\": \"nan\" is not a finite number");
+  expect_data_error(spoiled(vti, "zero-spacing.vti", "Spacing=\"1 1 2\"", "Spacing=\"1 0 2\""),
+                    "\"Spacing\": the spacing along j is 0, not a finite number > 0");
+  expect_data_error(spoiled(vti, "neg-spacing.vti", "Spacing=\"1 1 2\"", "Spacing=\"1 1 -2\""),
+                    "\"Spacing\": the spacing along k is -2, not a finite number > 0");
+  expect_data_error(spoiled(vti, "inf-origin.vti", "Origin=\"", "Origin=\"inf "),
+                    "\"Origin\": \"inf\" is not a finite number");
+  expect_data_error(spoiled(mha, "nan.mha", "ElementSpacing = 1 1 2", "ElementSpacing = 1 nan 2"),
+                    "\"ElementSpacing\": \"nan\" is not a finite number");
+  expect_data_error(spoiled(mha, "neg.mha", "ElementSpacing = 1 1 2", "ElementSpacing = -1 1 2"),
+                    "\"ElementSpacing\": the spacing along i is -1, not a finite number > 0");
+  expect_data_error(spoiled(mha, "nan-offset.mha", "Offset = 0 0 0", "Offset = 0 nan 0"),
+                    "\"Offset\": \"nan\" is not a finite number");
+  expect_data_error(
+      spoiled(mha, "nan-matrix.mha", "TransformMatrix = 1 0 0", "TransformMatrix = nan 0 0"),
+      "\"TransformMatrix\": \"nan\" is not a finite number");
+  expect_data_error(
+      spoiled(nrrd, "zero.nrrd", "space directions: (1,0,0)", "space directions: (0,0,0)"),
+      "\"space directions\": the vector of axis i is zero");
+  expect_data_error(
+      spoiled(nrrd, "nan.nrrd", "space directions: (1,0,0)", "space directions: (nan,0,0)"),
+      "\"space directions\": \"nan\" is not a finite number");
+  expect_data_error(spoiled(nrrd, "spacings.nrrd", "space directions: (1,0,0) (0,1,0) (0,0,2)",
+                            "spacings: 1 1 0"),
+                    "\"spacings\": the spacing along k is 0, not a finite number > 0");
+  expect_data_error(spoiled(nrrd, "nan-origin.nrrd", "space origin: (", "space origin: (nan"),
+                    "\"space origin\"");
+  // pixdim[1..3] at bytes 80, 84, 88; qoffset_x .. z at 268, 272, 276 (the writer sets a qform).
+  expect_data_error(nifti_with(nii, "nan-pixdim.nii", 84, std::numeric_limits<float>::quiet_NaN()),
+                    "\"pixdim[1..3]\": the spacing along j is nan, not a finite number > 0");
+  expect_data_error(nifti_with(nii, "neg-pixdim.nii", 80, -1.0f),
+                    "\"pixdim[1..3]\": the spacing along i is -1, not a finite number > 0");
+  expect_data_error(nifti_with(nii, "inf-qoffset.nii", 272, std::numeric_limits<float>::infinity()),
+                    "\"qoffset_y\" holds a number that is not finite");
+}
+
+// An input that is not a regular file (a directory, a FIFO, a device) is refused before a byte
+// is read, by its kind; so is a file past the size limit, naming the limit and its variable.
+TEST(VolumeInput, NotARegularFileOrTooLarge) {
+  const fs::path dir = tmp_dir() / "folder.nrrd";
+  fs::create_directories(dir);
+  expect_data_error(dir, "not a regular file (a directory)");
+  const fs::path fifo = tmp_dir() / "pipe.nii";
+  fs::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expect_data_error(fifo, "not a regular file (a FIFO or pipe)");
+  fs::remove(fifo);
+  const Volume vol = voxelise({16, 16, 8}, {1, 1, 2}, Point(0.0), glm::dmat3(1.0),
+                              [](const Point& x) -> unsigned char { return x.z > 4 && x.x > 3; });
+  const fs::path big = write_volume(vol, "limit.nrrd");
+  setenv("BSOLID_MAX_INPUT_BYTES", "1000", 1);
+  expect_data_error(big, std::to_string(fs::file_size(big)) +
+                             " bytes in one input file exceed the limit of 1000 (set "
+                             "BSOLID_MAX_INPUT_BYTES to raise it)");
+  unsetenv("BSOLID_MAX_INPUT_BYTES");
 }
 
 // A staircase-pixelated elliptic cylinder (a = 24, b = 14 mm, 8 slices of 3 mm, one empty slice

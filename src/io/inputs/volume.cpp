@@ -145,6 +145,22 @@ std::vector<double> strict_numbers(const std::string& text, const std::string& f
   return v;
 }
 
+// A spacing field: `count` finite numbers, each > 0 (a zero or negative step is no voxel size;
+// VTK's readers take it as given and NIfTI's as 1).
+void check_spacing(const std::vector<double>& v, std::size_t count, const std::string& file,
+                   const std::string& key) {
+  if (v.size() != count)
+    throw DataError(file, "", "\"" + key + "\" must give " + std::to_string(count) + " numbers");
+  for (std::size_t a = 0; a < count; ++a)
+    if (!(v[a] > 0 && std::isfinite(v[a]))) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", v[a]);
+      throw DataError(file, "",
+                      "\"" + key + "\": the spacing along " + kAxisName[a] + " is " + value +
+                          ", not a finite number > 0");
+    }
+}
+
 // Voxels of `dims` against the voxel limit (the product saturates instead of wrapping).
 void check_voxels(const std::vector<double>& dims, const std::string& file) {
   std::array<std::int64_t, 3> n{};
@@ -301,6 +317,45 @@ void check_nifti_header(const std::filesystem::path& path) {
                       "dim[" + std::to_string(a) + "] is " + std::to_string(dim[a]) +
                           ": every axis needs at least one voxel");
   check_limit(kVoxelLimit, saturating_product({dim[1], dim[2], dim[3]}), file);
+  // pixdim and the qform and sform numbers: VTK's reader passes NaN through to the geometry, and
+  // NIfTI's own rule reads a pixdim <= 0 as 1.
+  const auto real = [&](int at) {
+    if (version == 1) {
+      std::uint32_t v;
+      std::memcpy(&v, h + at, 4);
+      if (swap) v = __builtin_bswap32(v);
+      float f;
+      std::memcpy(&f, &v, 4);
+      return static_cast<double>(f);
+    }
+    std::uint64_t v;
+    std::memcpy(&v, h + at, 8);
+    if (swap) v = __builtin_bswap64(v);
+    double d;
+    std::memcpy(&d, &v, 8);
+    return d;
+  };
+  const int size = version == 1 ? 4 : 8;
+  std::vector<double> pixdim(3);
+  for (int a = 0; a < 3; ++a) pixdim[a] = real((version == 1 ? 76 : 104) + size * (a + 1));
+  check_spacing(pixdim, 3, file, "pixdim[1..3]");
+  // quatern_b .. qoffset_z when qform_code > 0, srow_x, srow_y, srow_z when sform_code > 0.
+  const char* const names[] = {"quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y",
+                               "qoffset_z", "srow_x",    "srow_y",    "srow_z"};
+  const auto code = [&](int at) {
+    if (version == 2) return i32(at, swap);
+    std::uint16_t v;
+    std::memcpy(&v, h + at, 2);
+    if (swap) v = __builtin_bswap16(v);
+    return static_cast<std::int32_t>(static_cast<std::int16_t>(v));
+  };
+  const bool qform = code(version == 1 ? 252 : 344) > 0, sform = code(version == 1 ? 254 : 348) > 0;
+  const int first = version == 1 ? 256 : 352;
+  for (int n = 0; n < 18; ++n)
+    if ((n < 6 ? qform : sform) && !std::isfinite(real(first + size * n)))
+      throw DataError(file, "",
+                      std::string("\"") + names[n < 6 ? n : 6 + (n - 6) / 4] +
+                          "\" holds a number that is not finite");
 }
 
 // A VTI's WholeExtent within the voxel limit before vtkXMLImageDataReader allocates for it.
@@ -310,6 +365,23 @@ void check_vti_header(const std::filesystem::path& path) {
   std::string head(65536, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
+  // The geometry of <ImageData>: vtkXMLImageDataReader reads "nan 1 1" as no Spacing (then 1 1 1).
+  if (const std::size_t tag = head.find("<ImageData"); tag != std::string::npos) {
+    const std::string attrs = head.substr(tag, head.find('>', tag) - tag);
+    for (const char* name : {"Spacing", "Origin", "Direction"}) {
+      const std::string k = std::string(" ") + name + "=\"";
+      const std::size_t from = attrs.find(k);
+      if (from == std::string::npos) continue;
+      const std::size_t to = attrs.find('"', from + k.size());
+      const std::vector<double> v =
+          strict_numbers(attrs.substr(from + k.size(), to - from - k.size()), file, name);
+      if (name[0] == 'S') check_spacing(v, 3, file, name);
+      if (v.size() != (name[0] == 'D' ? 9u : 3u))
+        throw DataError(
+            file, "",
+            std::string("\"") + name + "\" must give " + (name[0] == 'D' ? "9" : "3") + " numbers");
+    }
+  }
   const std::string key = "WholeExtent=\"";
   const std::size_t at = head.find(key);
   if (at == std::string::npos) return;  // the reader says what is missing
@@ -383,10 +455,12 @@ void check_metaimage_header(const std::filesystem::path& path,
     if (it == h.end()) continue;
     const std::vector<double> v = strict_numbers(it->second, file, key);
     if (v.size() != 3) throw DataError(file, "", std::string(key) + " must give three numbers");
-    if (key[0] == 'E')
-      for (double x : v)
-        if (x == 0) throw DataError(file, "", std::string(key) + " must not be zero");
+    if (key[0] == 'E') check_spacing(v, 3, file, key);
   }
+  for (const char* key : {"TransformMatrix", "Rotation", "Orientation"})
+    if (const auto it = h.find(key);
+        it != h.end() && strict_numbers(it->second, file, key).size() != 9)
+      throw DataError(file, "", std::string(key) + " must give nine numbers");
   const std::string type = get("ElementType"), where = get("ElementDataFile");
   if (type.empty() || where.empty())
     throw DataError(file, "", "the MetaImage header has no ElementType or no ElementDataFile");
@@ -416,8 +490,9 @@ void check_metaimage_header(const std::filesystem::path& path,
     have = in && start >= 0 ? static_cast<double>(in.tellg() - start) : 0;
   } else {
     const std::filesystem::path raw = path.parent_path() / where;
-    if (!std::filesystem::is_regular_file(raw))
+    if (!std::filesystem::exists(raw))
       throw DataError(file, "", "its data file " + raw.string() + " does not exist");
+    check_input_file(raw);
     have = static_cast<double>(std::filesystem::file_size(raw));
   }
   const double need = n[0] * n[1] * n[2] * b->second;
@@ -433,7 +508,7 @@ LabelImage read_image(const std::filesystem::path& path) {
   std::transform(name.begin(), name.end(), name.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   const std::string ext = lower_extension(path);
-  if (!std::filesystem::is_regular_file(path)) throw DataError(file, "", "no such file");
+  check_input_file(path);
   LabelImage im;
   vtkImageData* data = nullptr;
   vtkSmartPointer<vtkAlgorithm> keep;
@@ -481,10 +556,16 @@ LabelImage read_image(const std::filesystem::path& path) {
       const std::vector<double> v = strict_numbers(it->second, file, "space directions");
       if (v.size() != 9)
         throw DataError(file, "", "\"space directions\" must give three vectors of three numbers");
-      for (int a = 0; a < 3; ++a) nrrd->A[a] = Vector(v[3 * a], v[3 * a + 1], v[3 * a + 2]);
+      for (int a = 0; a < 3; ++a) {
+        nrrd->A[a] = Vector(v[3 * a], v[3 * a + 1], v[3 * a + 2]);
+        if (!(glm::length(nrrd->A[a]) > 0))
+          throw DataError(file, "",
+                          std::string("\"space directions\": the vector of axis ") + kAxisName[a] +
+                              " is zero (a spacing > 0 is its length)");
+      }
     } else if (auto sp = h.find("spacings"); sp != h.end()) {
       const std::vector<double> v = strict_numbers(sp->second, file, "spacings");
-      if (v.size() != 3) throw DataError(file, "", "\"spacings\" must give three numbers");
+      check_spacing(v, 3, file, "spacings");
       for (int a = 0; a < 3; ++a) nrrd->A[a][a] = v[a];
     }
     if (auto it = h.find("space origin"); it != h.end()) {
