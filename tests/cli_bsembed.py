@@ -169,4 +169,38 @@ check(code != 0 and "lattice differs" in err, f"another lattice refused:\n{err}"
 code, _, err = run(a, "bsdeform", nested_mesh, "--outer", outer_json, "-o", os.path.join(w, "x.vtu"), expect_ok=False)
 check(code != 0 and ".obj .vtp" in err, f"a mesh cannot become a .vtu:\n{err}")
 
+# Issue 28's silent answers. A fibres .obj with a garbage line or token is refused naming the line
+# (it was embedded as if the line were not there).
+for name, text, words in (("garbage-line", "v 0 0 20\nv 0 0 30\nthis is garbage\nl 1 2\n",
+                           'line 3: "this" is not an OBJ statement'),
+                          ("garbage-token", "v 0 0 20\nv 0 0 30\nl 1 x 2\n",
+                           'line 3: line corner "x" is not a vertex index')):
+    obj = os.path.join(w, name + ".obj")
+    with open(obj, "w") as f:
+        f.write(text)
+    target = os.path.join(w, name + "-nested.json")
+    code, _, err = run(a, "bsembed", obj, "--in", outer_json, "-o", target, expect_ok=False)
+    check(code == 1 and name + ".obj" in err and words in err and not os.path.exists(target),
+          f"{name} refused:\n{err}")
+# A point too far for its distance to be a double (1e200 mm) wrote null residuals (NaN and
+# infinity have no JSON): refused, naming the point, with nothing written.
+far = dict(inner, control_points=[[1e200, 0, 0]] + inner["control_points"][1:])
+far_json = write_json(os.path.join(w, "far.json"), far)
+target = os.path.join(w, "far-nested.json")
+code, out, err = run(a, "bsembed", far_json, "--in", outer_json, "-o", target, "--allow-outside",
+                     expect_ok=False)
+check(code == 1 and "point 0 (1e+200 0 0) cannot be measured against the envelope" in err
+      and "not a finite number" in err and not os.path.exists(target), f"a point at 1e200 refused:\n{err}")
+huge = dict(outer, control_points=[[c * 1e300 for c in p] for p in outer["control_points"]])
+huge_json = write_json(os.path.join(w, "huge.json"), huge)
+code, _, err = run(a, "bsembed", inner_json, "--in", huge_json, "-o", target, expect_ok=False)
+check(code == 1 and "huge.json: the envelope's size is not a finite number" in err
+      and not os.path.exists(target), f"an envelope of 1e300 refused:\n{err}")
+# Not a regular file: /dev/zero was answered "out of memory".
+code, _, err = run(a, "bsembed", "/dev/zero", "--in", outer_json, "-o", target, expect_ok=False)
+check(code == 1 and "/dev/zero: not a regular file (a character device)" in err, f"/dev/zero refused:\n{err}")
+os.mkfifo(os.path.join(w, "pipe.json"))
+code, _, err = run(a, "bsembed", os.path.join(w, "pipe.json"), "--in", outer_json, "-o", target, expect_ok=False)
+check(code == 1 and "pipe.json: not a regular file (a FIFO or pipe)" in err, f"a FIFO refused:\n{err}")
+
 finish("cli_bsembed")

@@ -112,6 +112,12 @@ refused("not_a_solid", os.path.join(a.data, "fibres-unipennate.json"), words=["f
 refused("bad_seeds", uni, "--seeds", "halton")
 code, _, err = run(a, "bsfibres", uni, "-o", os.path.join(w, "ok.vtp"), "-o", os.path.join(w, "f.vtu"), expect_ok=False)
 check(code != 0 and ".vtu" in err and not os.path.exists(os.path.join(w, "ok.vtp")), f"bad extension: {err}")
+# Fewer fibres than regions: a region -n shared out by volume leaves none has no statistics. Its
+# summary printed "mean nan mm"; it now says so, and no NaN or infinity is printed.
+code, out, err = run(a, "bsfibres", solids["soleus-fibres"], "-n", "1", "-o", os.path.join(w, "one.vtp"))
+check("nan" not in out.lower() and "inf" not in out.lower(), f"-n 1 over three regions prints no NaN:\n{out}")
+check(out.count("no fibres (its share of -n 1 by volume rounds to none)") == 2
+      and out.count("no seeds") == 2, f"the two regions without a fibre are said to have none:\n{out}")
 leftovers = [f for f in os.listdir(w) if ".tmp" in f]
 check(not leftovers, f"no temporaries left: {leftovers}")
 finish("cli_bsfibres")

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -25,11 +26,11 @@ int main(int argc, char** argv) {
                  "the model: a solid file (.json), a mesh (.obj .off .ply .stl .vtp) or fibres "
                  "(.vtp or .obj polylines, as bsfibres writes)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("--in,--outer", outer,
                  "the enveloping solid file (.json, one region); --outer as in bsdeform")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("-o,--output", output, "the nested file (.json)")->required();
   app.add_option("--tolerance", tolerance,
                  "a point is inside when it is this close to the envelope, in its units "
@@ -59,6 +60,12 @@ int main(int argc, char** argv) {
       f.outer_control[d] = env.solid.distinct(d);
       f.outer_periodic[d] = env.solid.closed(d);
     }
+    // The nested file holds no NaN or infinity (JSON has none: the writer would put null), so a
+    // distance that overflows a double is refused, not written.
+    if (!std::isfinite(env.solid.model_size()))
+      throw DataError(outer, "",
+                      "the envelope's size is not a finite number (its control points lie too far "
+                      "apart for a double to measure): nothing can be embedded in it");
     InversionOptions opt;
     opt.tolerance = tolerance;
     // A file written in single precision (bsfit's .obj) is ~1e-6 off the solid it came from:
@@ -68,6 +75,20 @@ int main(int argc, char** argv) {
     tools::progress("bsembed: inverting " + std::to_string(f.inner.points.size()) + " points");
     f.embedding = embed_points(env.solid, f.inner.points, opt);
     tools::progress_done();
+    for (std::size_t i = 0; i < f.embedding.residual.size(); ++i) {
+      const MaterialCoords& m = f.embedding.material[i];
+      if (std::isfinite(f.embedding.residual[i]) && std::isfinite(m.u) && std::isfinite(m.v) &&
+          std::isfinite(m.w))
+        continue;
+      const Point& p = f.inner.points[i];
+      char at[96];
+      std::snprintf(at, sizeof at, "%g %g %g", p.x, p.y, p.z);
+      throw DataError(inner, "",
+                      "point " + std::to_string(i) + " (" + at +
+                          ") cannot be measured against the envelope " + outer +
+                          ": its distance is not a finite number (the coordinates are too large "
+                          "for a double); nothing written");
+    }
     const std::size_t out = f.embedding.outside.size();
     if (out > 0 && !allow_outside)
       throw DataError(inner, "",

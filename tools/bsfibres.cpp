@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("solid", input, "solid file (.json, format \"bsolid\", one region or several)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("-o,--output", outputs,
                  "output .vtp, .obj (polylines) or .bezier.vtu (exact Bezier curves); repeat -o "
                  "for several")
@@ -119,6 +119,10 @@ int main(int argc, char** argv) {
     for (std::size_t r = 0; r < m.regions.size(); ++r) {
       const SeedEvenness& e = m.regions[r].evenness;
       std::string label = f.regions[r].name.empty() ? "" : f.regions[r].name + ": ";
+      if (e.count == 0) {  // -n shared out by volume left this region none: nothing to measure
+        std::printf("evenness    %sno seeds\n", label.c_str());
+        continue;
+      }
       std::printf(
           "evenness    %s%zu seeds: mean nearest-neighbour distance %.3f of the hexagonal "
           "ideal (smallest %.3f)",
@@ -143,6 +147,12 @@ int main(int argc, char** argv) {
     else
       std::printf("axis        line of action %.4g %.4g %.4g (%s)\n", l.x, l.y, l.z, from);
     const auto show = [&](const Architecture& x, const std::string& label) {
+      // A region -n shared out by volume gave no fibre has no statistics (they would be NaN).
+      if (x.fibres == 0) {
+        std::printf("length      %sno fibres (its share of -n %zu by volume rounds to none)\n",
+                    label.c_str(), n);
+        return;
+      }
       std::printf("length      %smean %.5g %s, sd %.3g, %.5g .. %.5g\n", label.c_str(),
                   x.length.mean, u, x.length.sd, x.length.min, x.length.max);
       std::printf("pennation   %smean %.4g deg (origin %.4g, insertion %.4g), sd %.3g\n",
