@@ -43,6 +43,11 @@ refused("no_label", [vol], ["several labels", "--label", "1 (", "2 ("])
 refused("absent_label", [vol, "--label", "5"], ["label 5 is not in the volume", "1 ("])
 refused("bone_on_volume", [vol, "--label", "1", "--bone", vol], ["--bone applies to a profiles input"])
 refused("axis_on_volume", [vol, "--label", "1", "--axis", "0,0,1"], ["--axis applies to a surface mesh"])
+# An empty --save-contours names no file: a usage error (the fit ran and saved nothing, exit 0).
+code, _, err = run(a, "bsfit", vol, "--label", "1", "-o", os.path.join(w, "empty.json"), "--save-contours", "",
+                   expect_ok=False)
+check(code == 2 and "--save-contours" in err and "an empty path names no file" in err
+      and not os.path.exists(os.path.join(w, "empty.json")), f"--save-contours '' is a usage error:\n{err}")
 
 # The fit, its summary for scripts, and the extracted contours.
 contours = os.path.join(w, "leg-contours.json")

@@ -92,12 +92,26 @@ for name, sim, what in (("bad-mode", {"type": "simulation", "mode": "sideways"},
                         ("bad-dt", {"type": "simulation", "duration": 0.01, "dt": 0.1}, "/dt"),
                         ("bad-exc", {"type": "simulation", "excitation": [[0, 0], [0, 1]]}, "/excitation/1/0"),
                         ("bad-type", {"type": "contours"}, "/type"),
-                        ("bad-region", {"type": "simulation", "region": {"w": [0.6, 0.2]}}, "/region/w")):
+                        ("bad-region", {"type": "simulation", "region": {"w": [0.6, 0.2]}}, "/region/w"),
+                        # Unknown names were ignored: the whole muscle excited, or a default kept.
+                        ("unknown-direction", {"type": "simulation", "region": {"x": [0, 0.5]}},
+                         'at /region/x: unknown direction "x" (known: u, v, w)'),
+                        ("unknown-key", {"type": "simulation", "durration": 0.05},
+                         'at /durration: unknown key "durration" (known: type, duration, dt,'),
+                        ("unknown-material", {"type": "simulation", "material": {"stifness": 1e4}},
+                         'at /material/stifness: unknown key "stifness" (known: density,')):
     path = write_json(os.path.join(w, name + ".json"), sim)
     target = os.path.join(w, name + "-out.pvd")
     code, _, err = run(a, "bssim", block, "--sim", path, "-o", target, expect_ok=False)
     check(code != 0 and what in err and name in err and not os.path.exists(target)
           and not os.path.exists(os.path.join(w, name + "-out_0000.vtu")), f"{name} refused at {what}:\n{err}")
+
+# An empty --csv names no file: a usage error (it was taken for "not given", the default written).
+target = os.path.join(w, "empty-csv.pvd")
+code, _, err = run(a, "bssim", block, "--sim", os.path.join(a.data, "simulation-free.json"), "-o", target,
+                   "--csv", "", expect_ok=False)
+check(code == 2 and "--csv" in err and "an empty path names no file" in err and not os.path.exists(target),
+      f"--csv '' is a usage error:\n{err}")
 
 # The inputs docs/tools.md runs ship in data/: the same block, the isometric run reaches F_max within
 # 2% (59 N of 60 after 100 ms, activation still rising), the free one shortens below 30 mm (29.373)

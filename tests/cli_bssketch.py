@@ -319,6 +319,20 @@ for extra, words in ((["--play", not_events], "not a vtkInteractorEventRecorder 
     check(code != 0 and words in err, f"{extra}: refused with '{words}':\n{err}")
 check(not os.path.exists(os.path.join(w, "bad.json")) and not os.path.exists(os.path.join(w, "bad.jpg")),
       "nothing written on error")
+# A --save name longer than the file system holds failed at the first save, after the log and the
+# recording were opened: both were left behind. It is refused before anything is opened.
+long_save = os.path.join(w, "p" * 295 + ".json")
+picks, rec = os.path.join(w, "long-picks.log"), os.path.join(w, "long-record.txt")
+code, _, err = run(a, "bssketch", upper_obj, "--play", events, "--save", long_save, "--log", picks, "--record", rec,
+                   expect_ok=False)
+check(code == 1 and "cannot write: its name is 300 bytes, more than the 243 this folder allows" in err,
+      f"a 300-byte --save name refused:\n{err}")
+check(not os.path.exists(picks) and not os.path.exists(rec) and not [f for f in os.listdir(w) if ".tmp" in f],
+      f"no log, recording or temporary left: {sorted(os.listdir(w))}")
+# Empty paths are usage errors (an empty --record recorded nothing, silently).
+for option in ("--save", "--record", "--log", "--screenshot"):
+    code, _, err = run(a, "bssketch", upper_obj, "--play", events, option, "", expect_ok=False)
+    check(code == 2 and option in err and "an empty path names no file" in err, f"{option} '': usage error:\n{err}")
 
 # The overlay's text wraps inside a narrow window: its white glyphs stay off the right edge, on
 # more rows than in a wide window (the same lines, broken at spaces).

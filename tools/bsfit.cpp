@@ -105,7 +105,7 @@ std::string sampled_extensions() {
 void add_options(CLI::App& app, Arguments& a) {
   app.add_option("input", a.input, "input file: JSON with a \"type\", a label volume or a mesh")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   // -o takes one file, so `-o a.vtu input.json` still finds the input.
   app.add_option("-o,--output", a.outputs, "output file; repeat -o for several")
       ->required()
@@ -121,7 +121,7 @@ void add_options(CLI::App& app, Arguments& a) {
   app.add_option("--bone", a.bones,
                  "profiles: a bone mesh (.obj .off .ply .stl .vtp) to snap origin and insertion "
                  "points to; repeat --bone for several")
-      ->check(CLI::ExistingFile)
+      ->check(CLI::ExistingPath)
       ->allow_extra_args(false);
   a.osim.add(app,
              "profiles: an OpenSim model (.osim) whose bones (--bodies) are snapped to, posed in "
@@ -146,7 +146,7 @@ void add_options(CLI::App& app, Arguments& a) {
                  "with --labels (or --label): a label table naming the labels and giving their "
                  "colours: 3D Slicer colour table, ITK-SNAP label description, CSV index,name or "
                  "JSON (docs/formats/volumes.md)")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("--skip-labels", a.skip_labels,
                  "with --labels: skip the labels whose name matches PATTERN ('*' any run, '?' one "
                  "character, any case), e.g. '*vertebra*'; repeat or separate with commas")
@@ -184,7 +184,8 @@ void add_options(CLI::App& app, Arguments& a) {
       ->check(CLI::IsMember({"matched", "shift"}));
   app.add_option("--save-contours", a.save_contours,
                  "write the contours fitted (e.g. those extracted from a volume or mesh) as a "
-                 "contours JSON file");
+                 "contours JSON file")
+      ->check(bsolid::tools::check_path);
   app.add_flag("--json", a.as_json, "print the summary as one JSON object instead of text");
   app.add_flag("--sample-at-maxima", a.at_maxima,
                "sample the CVSF at the basis maxima u_max instead of a uniform grid");

@@ -26,12 +26,13 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("solid", solid, "the solid file (.json, one region)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("--sim", sim, "the simulation file (docs/formats/simulation.md)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("-o,--output", pvd, "the .pvd; frames go beside it as STEM_NNNN.vtu")->required();
-  app.add_option("--csv", csv, "the CSV (default: the .pvd's name with .csv)");
+  app.add_option("--csv", csv, "the CSV (default: the .pvd's name with .csv)")
+      ->check(bsolid::tools::check_path);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.set_version_flag("--version", std::string("bssim ") + BSOLID_VERSION);
   if (const auto code = bsolid::tools::parse_command_line(app, argc, argv, "bssim")) return *code;

@@ -31,10 +31,11 @@ int main(int argc, char** argv) {
   double scale = 1, lift = 10;
   tools::OsimBonesOptions osim;
   app.add_option("bones", bones, "bone meshes (.obj .off .ply .stl .vtp)")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   app.add_option("--profiles", profiles, "start from this profiles file (and its bones)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--save", save, "where s saves the profiles (default profiles.json)");
+      ->check(CLI::ExistingPath);
+  app.add_option("--save", save, "where s saves the profiles (default profiles.json)")
+      ->check(bsolid::tools::check_path);
   app.add_option(
          "--bone-scale,--mesh-scale", scale,
          "multiply the bones' coordinates (1000: metres to mm; --mesh-scale as in bsrender)")
@@ -51,10 +52,13 @@ int main(int argc, char** argv) {
       ->excludes("--view");
   app.add_option("--size", size, "window size W,H in pixels (default 1000,800)");
   app.add_option("--play", play, "replay a vtkInteractorEventRecorder file, then stop")
-      ->check(CLI::ExistingFile);
-  app.add_option("--record", record, "record the session's events to this file");
-  app.add_option("--screenshot", shot, "PNG of the window at the end");
-  app.add_option("--log", log, "write the pick log (also on stderr) to this file");
+      ->check(CLI::ExistingPath);
+  app.add_option("--record", record, "record the session's events to this file")
+      ->check(bsolid::tools::check_path);
+  app.add_option("--screenshot", shot, "PNG of the window at the end")
+      ->check(bsolid::tools::check_path);
+  app.add_option("--log", log, "write the pick log (also on stderr) to this file")
+      ->check(bsolid::tools::check_path);
   app.add_option(
       "--solid", solid,
       "write the last fitted solid at the end (" + tools::join(io::output_extensions(), " ") + ")");

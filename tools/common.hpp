@@ -26,6 +26,11 @@ bsolid::Vector parse_direction(const std::string& text,
 /// wrong (CLI11's own PositiveNumber accepts NaN and prints the whole double range).
 std::string check_positive(const std::string& text);
 std::string check_non_negative(const std::string& text);
+/// For a path option: "" names no file, so it is a usage error (an empty --save-contours or --csv
+/// was taken for "not given", and nothing said so).
+inline std::string check_path(const std::string& text) {
+  return text.empty() ? "an empty path names no file" : "";
+}
 /// A check like check_positive with an upper bound: physical quantities (a density of 1e308
 /// g/cm^3) that would overflow the measures downstream are refused, naming the range.
 std::function<std::string(const std::string&)> check_positive_at_most(double most);

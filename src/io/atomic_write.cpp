@@ -5,6 +5,8 @@
 #include <string>
 #include <system_error>
 
+#include <unistd.h>
+
 namespace bsolid::io {
 
 void check_writable(const std::filesystem::path& target) {
@@ -14,6 +16,16 @@ void check_writable(const std::filesystem::path& target) {
   if (!fs::is_directory(dir, ec))
     throw Error(target.string() + ": cannot write: folder " + dir.string() + " does not exist");
   if (fs::is_directory(target, ec)) throw Error(target.string() + ": cannot write: it is a folder");
+  // Every output is staged under "NAME.tmpDIGITS.EXT" beside it: a name the folder's file system
+  // cannot hold (with those 12 more bytes) would fail only when written, after the work (and
+  // after bssketch had opened its log and its recording).
+  const long name_max = pathconf(dir.c_str(), _PC_NAME_MAX);
+  const std::size_t most = static_cast<std::size_t>(name_max > 12 ? name_max : 255) - 12;
+  const std::size_t name = target.filename().string().size();
+  if (name > most)
+    throw Error(target.string() + ": cannot write: its name is " + std::to_string(name) +
+                " bytes, more than the " + std::to_string(most) + " this folder allows (" +
+                std::to_string(most + 12) + ", less 12 for the temporary it is written under)");
   const auto perms = fs::status(dir, ec).permissions();
   if (!ec && (perms & (fs::perms::owner_write | fs::perms::group_write |
                        fs::perms::others_write)) == fs::perms::none)

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,20 @@ struct Node {
     return {value[i], file, path + "/" + std::to_string(i)};
   }
   std::size_t size() const { return value.size(); }
+  /// Fails at the first key of this object that is not one of `known` (a misspelt key would
+  /// otherwise be ignored in silence), naming the known ones.
+  void only(std::initializer_list<const char*> known, const char* what = "key") const {
+    if (!value.is_object()) return;
+    for (const auto& [key, v] : value.items()) {
+      bool ok = false;
+      for (const char* k : known) ok = ok || key == k;
+      if (ok) continue;
+      std::string list;
+      for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+      Node{v, file, path + "/" + key}.fail("unknown " + std::string(what) + " \"" + key +
+                                           "\" (known: " + list + ")");
+    }
+  }
 
   const json& array(std::size_t min_size = 0) const {
     if (!value.is_array()) fail(std::string("expected an array, got ") + value.type_name());

@@ -38,6 +38,9 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
   if (!root.value.is_object()) root.fail("expected a JSON object");
   if (root["type"].string() != "simulation")
     root["type"].fail("expected \"simulation\" (this is not a simulation file)");
+  root.only({"type", "duration", "dt", "frame_every", "mode", "excitation", "region",
+             "optimal_fibre_length", "max_isometric_force", "material", "load",
+             "insertion_velocity"});
   SimulationInput in;
   in.file = file;
   ContractionSetup& s = in.setup;
@@ -101,6 +104,7 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
     // excitation's spatial pattern, box_field over the solid (set by the caller, which has it).
     const Node r = root["region"];
     if (!r.value.is_object()) r.fail("expected an object {\"u\": [lo, hi], ...}");
+    r.only({"u", "v", "w"}, "direction");
     in.region = std::array<std::array<double, 2>, 3>{{{0, 1}, {0, 1}, {0, 1}}};
     const char* names[3] = {"u", "v", "w"};
     for (int d = 0; d < 3; ++d) {
@@ -119,6 +123,8 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
   if (root.has("material")) {
     const Node m = root["material"];
     if (!m.value.is_object()) m.fail("expected an object");
+    m.only({"density", "max_stress", "stiffness", "viscosity", "bulk_modulus", "tau_act",
+            "tau_deact", "v_max", "gamma", "k_pe", "e0", "a_f", "f_len"});
     ContractionMaterial& c = s.material;
     const auto set = [&](const char* key, double& to, bool allow_zero) {
       if (m.has(key)) to = allow_zero ? non_negative(m[key]) : positive(m[key]);

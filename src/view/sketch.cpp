@@ -8,6 +8,7 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fit_input.hpp>
+#include <bsolid/io/limits.hpp>
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/picking.hpp>
 #include <bsolid/view/display.hpp>
@@ -136,6 +137,7 @@ vtkStandardNewMacro(SketchStyle)
   std::optional<io::Regions> solid_;
   SketchSummary summary_;
   std::ofstream log_;
+  std::filesystem::path record_tmp_;  // where the recorder writes until the run succeeds
   double scene_size_ = 1;
 
   vtkNew<vtkRenderer> renderer_;
@@ -746,21 +748,29 @@ SketchSummary Sketch::run() {
   }
   if (options_.size[0] < 64 || options_.size[1] < 64)
     throw Error("window size must be at least 64x64 pixels");
-  if (!options_.log) return run_checked();
-  // The log is staged like every output: a run that fails leaves an existing log as it was.
-  const std::filesystem::path tmp = io::temporary_beside(*options_.log);
-  log_.open(tmp);
-  if (!log_) throw Error(options_.log->string() + ": cannot write the log");
+  // The log and the recording are staged like every output: a run that fails leaves neither
+  // behind, and an existing one as it was.
+  if (options_.record) record_tmp_ = io::temporary_beside(*options_.record);
+  std::filesystem::path tmp;
   try {
-    SketchSummary s = run_checked();
-    log_.close();
-    if (!log_) throw Error(options_.log->string() + ": writing the log failed (disk full?)");
-    std::filesystem::rename(tmp, *options_.log);
+    if (options_.log) {
+      tmp = io::temporary_beside(*options_.log);
+      log_.open(tmp);
+      if (!log_) throw Error(options_.log->string() + ": cannot write the log");
+    }
+    SketchSummary s = run_checked();  // the recorder, closed when it returns
+    if (options_.log) {
+      log_.close();
+      if (!log_) throw Error(options_.log->string() + ": writing the log failed (disk full?)");
+      std::filesystem::rename(tmp, *options_.log);
+    }
+    if (options_.record) std::filesystem::rename(record_tmp_, *options_.record);
     return s;
   } catch (...) {
-    log_.close();
+    if (log_.is_open()) log_.close();
     std::error_code ec;
-    std::filesystem::remove(tmp, ec);
+    if (!tmp.empty()) std::filesystem::remove(tmp, ec);
+    if (!record_tmp_.empty()) std::filesystem::remove(record_tmp_, ec);
     throw;
   }
 }
@@ -781,13 +791,12 @@ SketchSummary Sketch::run_checked() {
   if (options_.record) {
     // Records whatever reaches the interactor: the user's events, or a replay's.
     recorder->SetInteractor(interactor_);
-    recorder->SetFileName(options_.record->c_str());
+    recorder->SetFileName(record_tmp_.c_str());
     recorder->On();
     recorder->Record();
   }
   if (options_.play) {
-    if (!std::filesystem::is_regular_file(*options_.play))
-      throw DataError(options_.play->string(), "", "no such file");
+    io::check_input_file(*options_.play);
     player->SetInteractor(interactor_);
     player->SetFileName(options_.play->c_str());
     player->Play();

@@ -21,7 +21,8 @@ void write_all_atomically(
     const std::vector<std::filesystem::path>& targets,
     const std::function<void(std::size_t i, const std::filesystem::path& tmp)>& write);
 
-/// Throws Error naming `target` unless its folder exists and is writable and it is not a folder.
+/// Throws Error naming `target` unless its folder exists and is writable, it is not a folder, and
+/// its name (and the temporary's, 12 bytes longer) fits the folder's file system.
 void check_writable(const std::filesystem::path& target);
 
 /// A temporary path beside `target` with the same extension (unique per call).
