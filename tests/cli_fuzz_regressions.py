@@ -368,6 +368,43 @@ if rc == 0:
     expect("material coordinate 1.5", "bsdeform", [bad_nested, "--outer", sol_json, "-o", os.path.join(w, "d.obj")], 1,
            ["/material_coordinates/0/0", "must lie in [0, 1]"])
 
+# ---- issue 28: inputs that were answered wrongly, or with "out of memory", in silence ----
+# /dev/zero was read until memory ran out; a FIFO would block. Refused by kind, before reading.
+for tool, argv in (("bsfit", ["/dev/zero", "-o", out_json]), ("bsinfo", ["/dev/zero"]),
+                   ("bsrender", ["/dev/zero", "-o", os.path.join(w, "z.png")])):
+    expect(f"/dev/zero, {tool}", tool, argv, 1, ["/dev/zero: not a regular file (a character device)"])
+expect("a folder as input", "bsinfo", [w], 1, ["not a regular file (a directory)"])
+# A .vti with Spacing="nan 1 1" was fitted (VTK read it as 1 1 1).
+nan_vti = os.path.join(w, "nan-spacing.vti")
+with open(nan_vti, "w") as f:
+    f.write('<?xml version="1.0"?>\n<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian">\n'
+            '<ImageData WholeExtent="0 3 0 3 0 3" Origin="0 0 0" Spacing="nan 1 1">\n'
+            '<Piece Extent="0 3 0 3 0 3"><PointData Scalars="l"><DataArray type="UInt8" Name="l" format="ascii">'
+            + " ".join("1" for _ in range(64)) + '</DataArray></PointData></Piece></ImageData></VTKFile>\n')
+expect("vti nan spacing", "bsfit", [nan_vti, "-o", out_json], 1, ['"Spacing": "nan" is not a finite number'])
+# An ASCII STL with a garbage token, and a PLY declaring one vertex more than its data, were drawn.
+tet = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+faces = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
+stl = os.path.join(w, "garbage-token.stl")
+with open(stl, "w") as f:
+    f.write("solid t\n")
+    for k, t in enumerate(faces):
+        f.write("facet normal 0 0 1\nouter loop\n")
+        for i in t:
+            f.write("vertex %g %g %s\n" % (tet[i][0], tet[i][1], "zz" if k == 2 and i == 3 else tet[i][2]))
+        f.write("endloop\nendfacet\n")
+    f.write("endsolid t\n")
+expect("stl garbage token", "bsrender", [stl, "-o", os.path.join(w, "t.png")], 1,
+       ["garbage-token.stl: line 19:", "is not a valid ASCII STL line here (expected vertex x y z)"])
+ply = os.path.join(w, "count-plus-one.ply")
+with open(ply, "w") as f:
+    f.write("ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 4\nproperty list uchar int vertex_indices\nend_header\n")
+    f.writelines("%g %g %g\n" % p for p in tet)
+    f.writelines("3 %d %d %d\n" % t for t in faces)
+expect("ply vertex count + 1", "bsrender", [ply, "-o", os.path.join(w, "p.png")], 1,
+       ["line 14: vertex 4 of the 5 the header declares: 4 values, its properties need 3"])
+
 # Every kept input is run by a case above.
 unused = sorted(set(os.listdir(corpus)) - used - {"README.md"})
 check(not unused, f"corpus files no case runs: {unused}")
