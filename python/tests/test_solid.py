@@ -197,7 +197,7 @@ def test_bad_files_raise_the_tools_message(tmp_path):
     missing = tmp_path / "missing.json"
     with pytest.raises(bsolid.DataError) as e:
         bsolid.Solid.load(missing)
-    assert str(e.value) == f"{missing}: cannot open the file for reading"
+    assert str(e.value) == f"{missing}: no such file"
     assert e.value.file == str(missing)
     assert isinstance(e.value, ValueError)
 
