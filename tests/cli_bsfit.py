@@ -37,11 +37,12 @@ check(out == "", "--quiet prints nothing")
 
 
 def refused(name, doc_or_path, words, *extra):
-    """The input is refused: non-zero exit, the message has `words`, no output file exists."""
+    """The input is refused as bad data: exit 1 with "bsfit: error:", the message has `words`, no
+    output file exists."""
     path = doc_or_path if isinstance(doc_or_path, str) else write_json(os.path.join(w, name + ".json"), doc_or_path)
     target = os.path.join(w, name + ".out.json")
     code, out, err = run(a, "bsfit", path, "-o", target, *extra, expect_ok=False)
-    check(code != 0, f"{name}: exit code {code}")
+    check(code == 1 and err.startswith("bsfit: error: "), f"{name}: exit code {code}: {err}")
     for word in words:
         check(word in err, f"{name}: message lacks '{word}': {err}")
     check(not os.path.exists(target), f"{name}: no output left")
@@ -67,18 +68,47 @@ with open(os.path.join(w, "nan.json"), "w") as f:
     f.write(json.dumps(good).replace("[3.0, 0.0, 0.0]", "[NaN, 0.0, 0.0]", 1))
 refused("nan", os.path.join(w, "nan.json"), ["nan.json", "JSON"])
 
-# --bone belongs to profiles inputs; elsewhere it is an error, not silently ignored.
-code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "b.json"), "--bone", grid, expect_ok=False)
-check(code != 0 and "--bone" in err and not os.path.exists(os.path.join(w, "b.json")), f"--bone on a grid: {err}")
-
 # Outputs: an unknown extension and a missing folder are refused before any work.
 code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "x.stl"), expect_ok=False)
 check(code != 0 and ".stl" in err and not os.path.exists(os.path.join(w, "x.stl")), f"unknown extension: {err}")
 code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "ok.json"), "-o", os.path.join(w, "no", "x.vtu"),
                    expect_ok=False)
-check(code != 0 and not os.path.exists(os.path.join(w, "ok.json")), f"no output at all when one is bad: {err}")
+check(code == 1 and not os.path.exists(os.path.join(w, "ok.json")), f"no output at all when one is bad: {err}")
 code, _, err = run(a, "bsfit", grid, "-o", os.path.join(w, "c.json"), "--control", "3,x,2", expect_ok=False)
 check(code != 0 and "--control" in err, f"bad --control: {err}")
+
+# ---- exit codes, one rule (README, "Exit codes and limits"): the command line's fault is 2 ----
+def usage_error(name, argv, words):
+    """bsfit exits 2 with "bsfit: usage error:", names `words`, and writes nothing."""
+    target = os.path.join(w, name + ".out.json")
+    code, _, err = run(a, "bsfit", *argv, "-o", target, expect_ok=False)
+    check(code == 2 and err.startswith("bsfit: usage error: ") and "(see bsfit --help)" in err,
+          f"{name}: exit {code}, expected 2 (usage): {err}")
+    for word in words:
+        check(word in err, f"{name}: message lacks '{word}': {err}")
+    check(not os.path.exists(target), f"{name}: no output left")
+
+
+contours_in = os.path.join(a.data, "soleus-contours.json")
+# An option that does not apply to the input: the library's OptionError, exit 2 like CLI11's own
+# (these were exit 1 through the library's check). --bone belongs to profiles inputs: elsewhere it
+# is refused, not silently ignored.
+usage_error("label_on_grid", [grid, "--label", "1"], ["--label applies to a label volume"])
+usage_error("bone_on_grid", [grid, "--bone", grid], ["--bone applies to a profiles input"])
+usage_error("smoothing_on_grid", [grid, "--smoothing", "1"], ["--smoothing applies to a contours input"])
+usage_error("end_tolerance_on_contours", [contours_in, "--end-tolerance", "1"],
+            ["--end-tolerance applies to a profiles input"])
+usage_error("control_on_grid", [grid, "--control", "4,4,4"], ["fixes its control counts", "--control"])
+usage_error("save_contours_on_grid", [grid, "--save-contours", os.path.join(w, "none.json")], ["--save-contours"])
+usage_error("labels_on_json", [grid, "--labels", "all"], ["several labels are fitted from a label volume"])
+usage_error("unknown_output", [grid, "-o", os.path.join(w, "x.stl")], ["x.stl", "unknown output extension"])
+check(not os.path.exists(os.path.join(w, "none.json")), "no contours file from a grid")
+# Every tool's --help ends with the rule.
+for tool in ("bsfit", "bsinfo", "bsfibres", "bsrender", "bssketch", "bsembed", "bsdeform", "bssim", "bsosim"):
+    code, out, err = run(a, tool, "--help")
+    check(code == 0 and out.rstrip().endswith(
+        "Exit codes: 0 success, 1 bad data or a failed run, 2 usage error (a flag misused, malformed or "
+        "not applying to this input)"), f"{tool} --help ends with the exit codes:\n{out[-300:]}")
 
 # The bundled example of the README.
 soleus = os.path.join(a.data, "soleus-contours.json")

@@ -149,10 +149,10 @@ s = json.loads(out) if code == 0 else {}
 check(len(s.get("regions", [])) == 1 and s.get("volume_error", 0) < -0.25,
       f"--no-branches loses a head: {s.get('volume_error')}")
 refused("save_contours_branched", [heads, "--save-contours", os.path.join(w, "hc.json")],
-        ["fitted as 3 branches", "--no-branches"], 1)
+        ["fitted as 3 branches", "--no-branches"], 2)
 check(not os.path.exists(os.path.join(w, "hc.json")), "no contours file from a branched fit")
 refused("branches_on_json", [os.path.join(a.data, "soleus-contours.json"), "--no-branches"],
-        ["--no-branches applies to a label volume or a surface mesh"], 1)
+        ["--no-branches applies to a label volume or a surface mesh"], 2)
 
 # ---- bad lists, bad tables, options that do not go together ----
 refused("list_word", [seg, "--labels", "soleus"], ["--labels", "\"soleus\" is not a label"], 2)
@@ -170,7 +170,7 @@ refused("bad_table", [seg, "--labels", "all", "--label-names", bad_table],
         ["bad.txt", "line 3: label 1 is given twice (also on line 2)"], 1)
 refused("names_alone", [seg, "--label-names", table], ["--label-names names the labels"], 2)
 refused("json_input", [os.path.join(a.data, "soleus-contours.json"), "--labels", "all"],
-        ["label volume"], 1)
+        ["usage error", "label volume"], 2)  # --labels does not apply to this input
 # Nothing fitted: an error, nothing written.
 refused("none_fitted", [seg, "--labels", "3"], ["no label was fitted", "label 3"], 1)
 leftovers = [n for n in os.listdir(w) if ".tmp" in n]

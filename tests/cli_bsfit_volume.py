@@ -24,11 +24,12 @@ def two_labels(x, y, z):
 vol = nrrd(os.path.join(w, "leg.nrrd"), (21, 21, 19), (1.0, 1.0, 2.0), two_labels)
 
 
-def refused(name, argv, words):
-    """bsfit fails, its message has `words`, and no output is left."""
+def refused(name, argv, words, code_expected):
+    """bsfit exits `code_expected` (1 data, 2 usage: README), its message has `words`, and no output
+    is left."""
     target = os.path.join(w, name + ".vtu")
     code, out, err = run(a, "bsfit", *argv, "-o", target, expect_ok=False)
-    check(code != 0, f"{name}: exit code {code}")
+    check(code == code_expected, f"{name}: exit code {code}, expected {code_expected}: {err}")
     for word in words:
         check(word in err, f"{name}: message lacks '{word}': {err}")
     check(not os.path.exists(target), f"{name}: no output left")
@@ -39,10 +40,10 @@ code, out, _ = run(a, "bsfit", "--help")
 for word in (".nrrd", ".stl", "--label", "--slice-axis", "--axis", "--slices", "--save-contours", "--json"):
     check(word in out, f"--help mentions {word}")
 
-refused("no_label", [vol], ["several labels", "--label", "1 (", "2 ("])
-refused("absent_label", [vol, "--label", "5"], ["label 5 is not in the volume", "1 ("])
-refused("bone_on_volume", [vol, "--label", "1", "--bone", vol], ["--bone applies to a profiles input"])
-refused("axis_on_volume", [vol, "--label", "1", "--axis", "0,0,1"], ["--axis applies to a surface mesh"])
+refused("no_label", [vol], ["several labels", "--label", "1 (", "2 ("], 1)
+refused("absent_label", [vol, "--label", "5"], ["label 5 is not in the volume", "1 ("], 1)
+refused("bone_on_volume", [vol, "--label", "1", "--bone", vol], ["--bone applies to a profiles input"], 2)
+refused("axis_on_volume", [vol, "--label", "1", "--axis", "0,0,1"], ["--axis applies to a surface mesh"], 2)
 
 # The fit, its summary for scripts, and the extracted contours.
 contours = os.path.join(w, "leg-contours.json")
@@ -94,19 +95,19 @@ for line in ("fidelity    boundary to the label's surface", "source      volume"
 grid = write_json(os.path.join(w, "grid.json"), {
     "type": "grid", "degree": [1, 1, 1], "counts": [2, 2, 2],
     "points": [[i, j, k] for k in range(2) for j in range(2) for i in range(2)]})
-refused("slice_axis_on_json", [contours, "--slice-axis", "i"], ["--slice-axis applies to a label volume"])
-refused("slices_on_json", [contours, "--slices", "9"], ["--slices applies to a surface mesh"])
-refused("save_contours_on_grid", [grid, "--save-contours", os.path.join(w, "none.json")], ["--save-contours"])
+refused("slice_axis_on_json", [contours, "--slice-axis", "i"], ["--slice-axis applies to a label volume"], 2)
+refused("slices_on_json", [contours, "--slices", "9"], ["--slices applies to a surface mesh"], 2)
+refused("save_contours_on_grid", [grid, "--save-contours", os.path.join(w, "none.json")], ["--save-contours"], 2)
 check(not os.path.exists(os.path.join(w, "none.json")), "no contours file from a grid")
 
 # Bad volumes.
 refused("empty", [nrrd(os.path.join(w, "empty.nrrd"), (8, 8, 6), (1, 1, 2), lambda x, y, z: 0)],
-        ["empty.nrrd", "no labelled voxel"])
+        ["empty.nrrd", "no labelled voxel"], 1)
 refused("one_slice", [nrrd(os.path.join(w, "flat.nrrd"), (8, 8, 1), (1, 1, 2), lambda x, y, z: 1)],
-        ["one slice"])
+        ["one slice"], 1)
 with open(os.path.join(w, "junk.nii"), "wb") as f:
     f.write(b"not a NIfTI image at all" * 20)
-refused("unreadable", [os.path.join(w, "junk.nii")], ["junk.nii"])
+refused("unreadable", [os.path.join(w, "junk.nii")], ["junk.nii"], 1)
 
 
 # Meshes: a closed ellipsoid, and the same with a hole.
@@ -134,15 +135,15 @@ def ellipsoid_obj(path, hole=False, rings=12, around=16):
 
 
 mesh = ellipsoid_obj(os.path.join(w, "muscle.obj"))
-refused("axis_zero", [mesh, "--axis", "0,0,0"], ["--axis: \"0,0,0\" is not a non-zero direction"])
+refused("axis_zero", [mesh, "--axis", "0,0,0"], ["--axis: \"0,0,0\" is not a non-zero direction"], 2)
 code, out, _ = run(a, "bsfit", mesh, "-o", os.path.join(w, "muscle.vtu"), "--slices", "16", "--json")
 m = json.loads(out) if code == 0 else {}
 check(m.get("type") == "surface mesh" and not m.get("folded", True) and m.get("contours") == 16, f"mesh fit: {out}")
 check(abs(m.get("volume_error", 1)) < 0.05 and m.get("surface_what") == "the mesh", f"mesh fidelity: {out}")
 code, out, _ = run(a, "bsfit", mesh, "-o", os.path.join(w, "muscle2.vtu"), "--axis", "0,0,1")
 check("from --axis" in out and "fidelity    boundary to the mesh" in out, f"--axis summary:\n{out}")
-refused("holed_mesh", [ellipsoid_obj(os.path.join(w, "holed.obj"), hole=True)], ["holed.obj", "not closed"])
-refused("label_on_mesh", [mesh, "--label", "1"], ["--label applies to a label volume"])
+refused("holed_mesh", [ellipsoid_obj(os.path.join(w, "holed.obj"), hole=True)], ["holed.obj", "not closed"], 1)
+refused("label_on_mesh", [mesh, "--label", "1"], ["--label applies to a label volume"], 2)
 
 # The real tibialis anterior, when the shared data is there.
 ta = os.path.join(a.shared_data, "tibialis-anterior", "mask.nrrd")
@@ -192,7 +193,7 @@ if os.path.exists(anc):
     check(abs(t2.get("volume_error", 1)) < 0.01, f"bsfit's own .obj fits again: {out[-400:]}")
     code, out, _ = run(a, "bsfit", anc, "-o", os.path.join(w, "anc3.json"), "--tolerance", "0.05")
     check("tolerance of 0.050 mm RMS (--tolerance" in out, f"--tolerance said: {out}")
-    refused("bad_tolerance", [anc, "--tolerance", "0"], ["--tolerance"])
+    refused("bad_tolerance", [anc, "--tolerance", "0"], ["--tolerance"], 2)
 else:
     print(f"skipped the anconeus: no {anc}")
 

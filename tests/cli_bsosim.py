@@ -73,23 +73,26 @@ grid = write_json(os.path.join(w, "block.json"), {"type": "grid", "units": "mm",
 block = os.path.join(w, "block.solid.json")
 run(a, "bsfit", grid, "-o", block, "--quiet")
 into = os.path.join(w, "with-block.osim")
+# Exit 2 where the command line is at fault (malformed, clashing or missing options), 1 where the
+# model lacks what it names (README, exit codes).
 bad = [
-    (["--coordinate", "q=abc"], "'abc' is not a number"),
-    (["--coordinate", "knee=10"], "no coordinate named 'knee'"),
-    (["--coordinate", "q"], "expected NAME=VALUE"),
-    (["--moment-arm", "q"], "--moment-arm needs a --muscle"),
-    (["--muscle", "biceps"], "no muscle named 'biceps'"),
-    (["--into", into], "--bodies, --path-from and --into need a --solid"),
-    (["--solid", block, "--path-from", "biceps"], "no muscle named 'biceps'"),
-    (["--solid", block, "--path-from", "flexor", "--solid-frame", "arm"], "--solid-frame is the frame of --placed"),
-    (["--solid", block, "--bodies", "arm"], "--solid needs --bodies ORIGIN,INSERTION"),
-    (["--solid", block, "--bodies", "ground,leg"], "no body named 'leg'"),
-    (["--solid", block, "--bodies", "ground,arm", "--into", into], "no tendon"),
-    (["--solid", block, "--bodies", "ground,arm", "--into", os.path.join(w, "missing", "x.osim")], "missing"),
+    (["--coordinate", "q=abc"], "'abc' is not a number", 2),
+    (["--coordinate", "knee=10"], "no coordinate named 'knee'", 1),
+    (["--coordinate", "q"], "expected NAME=VALUE", 2),
+    (["--moment-arm", "q"], "--moment-arm needs a --muscle", 2),
+    (["--muscle", "biceps"], "no muscle named 'biceps'", 1),
+    (["--into", into], "--bodies, --path-from and --into need a --solid", 2),
+    (["--solid", block, "--path-from", "biceps"], "no muscle named 'biceps'", 1),
+    (["--solid", block, "--path-from", "flexor", "--solid-frame", "arm"], "--solid-frame is the frame of --placed", 2),
+    (["--solid", block, "--bodies", "arm"], "--solid needs --bodies ORIGIN,INSERTION", 2),
+    (["--solid", block, "--bodies", "ground,leg"], "no body named 'leg'", 1),
+    (["--solid", block, "--bodies", "ground,arm", "--into", into], "no tendon", 1),
+    (["--solid", block, "--bodies", "ground,arm", "--into", os.path.join(w, "missing", "x.osim")], "missing", 1),
 ]
-for extra, words in bad:
+for extra, words, expected in bad:
     code, out, err = run(a, "bsosim", model, *extra, expect_ok=False)
-    check(code == 1 and words in err, f"bsosim {' '.join(extra)}: exit {code}, stderr {err!r}; expected {words!r}")
+    check(code == expected and words in err and ("usage error" in err) == (expected == 2),
+          f"bsosim {' '.join(extra)}: exit {code}, stderr {err!r}; expected {expected}, {words!r}")
 check(not os.path.exists(into), "a refused --into wrote a file")
 for extra in (["--solid", block, "--path-from", "flexor", "--bodies", "ground,arm"],
               ["--solid", block, "--path-from", "flexor", "--sections", "5"],
@@ -169,10 +172,12 @@ check(all(abs(r[1] - expected_arm(r[0])) < 1e-8 for r in loa["sweep"]["q"]), f"b
 code, out, _ = run(a, "bsinfo", oblique, "--osim", model, "--bodies", "ground,arm", "--solid-frame", "ground",
                    "--moment-arm", "q")
 check("moment arm  about q: " in out, f"bsinfo text:\n{out}")
-for extra, words in [(["--moment-arm", "q"], "--moment-arm needs --osim"),
-                     (["--osim", model], "--osim and --bodies go with --moment-arm"),
-                     (["--osim", model, "--moment-arm", "q", "--bodies", "arm"], "--bodies ORIGIN,INSERTION"),
-                     (["--osim", model, "--moment-arm", "knee", "--bodies", "ground,arm"], "no coordinate named 'knee'")]:
+for extra, words, expected in [
+        (["--moment-arm", "q"], "--moment-arm needs --osim", 2),
+        (["--osim", model], "--osim and --bodies go with --moment-arm", 2),
+        (["--osim", model, "--moment-arm", "q", "--bodies", "arm"], "--bodies ORIGIN,INSERTION", 2),
+        (["--osim", model, "--moment-arm", "knee", "--bodies", "ground,arm"], "no coordinate named 'knee'", 1)]:
     code, out, err = run(a, "bsinfo", oblique, *extra, expect_ok=False)
-    check(code == 1 and words in err, f"bsinfo {' '.join(extra)}: exit {code}, stderr {err!r}; expected {words!r}")
+    check(code == expected and words in err,
+          f"bsinfo {' '.join(extra)}: exit {code}, stderr {err!r}; expected {expected}, {words!r}")
 finish("cli_bsosim")

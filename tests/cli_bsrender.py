@@ -366,7 +366,7 @@ for view, (across, up) in {"anterior": (0, 2), "right": (1, 2), "superior": (0, 
     check(abs((x0 + x1) / 2 - SIZE / 2) <= 3 and abs((y0 + y1) / 2 - SIZE / 2) <= 3,
           f"RAS {view}: centred: {(x0, y0, x1, y1)}")
 code, _, err = render(os.path.join(w, "ras-lateral.png"), ras_file, "--view", "lateral", expect_ok=False)
-check(code == 1 and "use --view left or --view right" in err, f"lateral refused in an image frame: {err}")
+check(code == 2 and "use --view left or --view right" in err, f"lateral refused in an image frame: {err}")
 code, _, err = render(os.path.join(w, "mixed.png"), ras_file, solid, expect_ok=False)
 check(code == 1 and "declare different frames" in err, f"mixed frames refused: {err}")
 

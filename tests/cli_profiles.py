@@ -119,7 +119,8 @@ if os.path.exists(model):
     check(code == 1 and "no body \"femur\"" in err, f"--bodies with an unknown body: exit {code}\n{err}")
     code, _, err = run(a, "bsfit", os.path.join(a.data, "soleus-contours.json"), "--osim", model,
                        "--path", "soleus_r", "-o", os.path.join(w, "x.json"), expect_ok=False)
-    check(code == 1 and "applies to a profiles input" in err, f"--path on contours: exit {code}\n{err}")
+    check(code == 2 and "usage error" in err and "applies to a profiles input" in err,
+          f"--path on contours is a usage error: exit {code}\n{err}")
 else:
     print("gait2392 not found: --osim checks skipped")
 code, _, err = run(a, "bsfit", os.path.join(w, "good.json"), "--bodies", "tibia_r", "-o",

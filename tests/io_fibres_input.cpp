@@ -348,12 +348,13 @@ TEST(FibresInput, BadFilesNameTheJsonPath) {
   try {
     io::fit_input_file(write(good), o);
     ADD_FAILURE() << "--smoothing was taken";
-  } catch (const DataError& e) {
-    EXPECT_NE(e.reason().find("unknown setting \"smoothing\""), std::string::npos) << e.what();
+  } catch (const OptionError& e) {  // the caller's option, not the file: a usage error
+    EXPECT_NE(e.reason().find("smoothing applies to a contours input"), std::string::npos)
+        << e.what();
   }
   o = {};
   o.bones = {"tibia.obj"};
-  EXPECT_THROW(io::fit_input_file(write(good), o), DataError);
+  EXPECT_THROW(io::fit_input_file(write(good), o), OptionError);
 }
 
 TEST(FibresInput, NonFiniteNumbers) {

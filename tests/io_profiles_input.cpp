@@ -1,5 +1,5 @@
-// The "profiles" input of bsfit (src/io/inputs/profiles.cpp): fits through the profile CVSF with the
-// boundary properties intact, snapping onto bone meshes by the distances the summary reports,
+// The "profiles" input of bsfit (src/io/inputs/profiles.cpp): fits through the profile CVSF with
+// the boundary properties intact, snapping onto bone meshes by the distances the summary reports,
 // every bad input a DataError naming the file and JSON path, the bundled example fold-free, and
 // (when ../shared/data is present) a soleus sketched from the OpenSim tibia to the calcaneus that
 // snaps to the bones and has det J > 0 everywhere.
@@ -261,7 +261,7 @@ TEST(ProfilesInput, BadInput) {
   expect_error(doc, "/fit/control_points/1", "cannot carry degree 2");
   io::FitOptions unknown;
   unknown.settings["smoothing"] = 1;
-  expect_error(spindle(), "", "unknown setting \"smoothing\"", unknown);
+  expect_error(spindle(), "/type", "smoothing applies to a contours input", unknown);
   doc = spindle();
   doc.erase("insertion");
   expect_error(doc, "/", "missing key \"insertion\"");

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 int main(int argc, char** argv) {
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
     using namespace bsolid;
     const auto start = std::chrono::steady_clock::now();
     if (std::filesystem::path(output).extension() != ".json")
-      throw Error(output + ": the nested file is JSON: name it .json");
+      throw std::invalid_argument(output + ": the nested file is JSON: name it .json");
     io::check_writable(output);
     const io::SolidFile env = io::read_solid_file(outer);
     io::NestedFile f;

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -213,7 +214,8 @@ io::FitOptions fit_options(const Arguments& a) {
   io::OsimCoordinates pose;
   if (const auto model = a.osim.read(pose)) {
     if (a.osim.bodies.empty() && a.osim_path.empty())
-      throw Error("--osim needs --bodies A,B (bones to snap to) or --path MUSCLE, or both");
+      throw std::invalid_argument(
+          "--osim needs --bodies A,B (bones to snap to) or --path MUSCLE, or both");
     options.bone_meshes_m =
         io::posed_bone_meshes(*model, tools::split_names(a.osim.bodies), pose, 1.0);
     if (!a.osim_path.empty()) {
@@ -264,12 +266,13 @@ std::vector<std::filesystem::path> write_results(const Arguments& a, const io::F
                                                  io::OutputOptions out_options) {
   if (!a.save_contours.empty() && fit.contours.empty() && fit.regions.size() > 1 &&
       (fit.report.type == "label volume" || fit.report.type == "surface mesh"))
-    throw Error("--save-contours: this " + fit.report.type + " was fitted as " +
-                std::to_string(fit.regions.size()) +
-                " branches, and a contours file holds one stack (--no-branches fits one)");
+    throw std::invalid_argument(
+        "--save-contours: this " + fit.report.type + " was fitted as " +
+        std::to_string(fit.regions.size()) +
+        " branches, and a contours file holds one stack (--no-branches fits one)");
   if (!a.save_contours.empty() && fit.contours.empty())
-    throw Error("--save-contours: a \"" + fit.report.type +
-                "\" input has no contours (contours, label volumes and meshes do)");
+    throw std::invalid_argument("--save-contours: a \"" + fit.report.type +
+                                "\" input has no contours (contours, label volumes and meshes do)");
   const std::string source = std::filesystem::path(a.input).filename().string();
   out_options.units = fit.report.units;
   out_options.frame = fit.report.frame;

@@ -223,10 +223,10 @@ int run_labels(const LabelsRun& run) {
     for (const auto& p : run.outputs) std::printf("wrote       %s\n", p.string().c_str());
     if (refused)
       std::printf("status      %zu label(s) refused (above); the others were written (exit %d)\n",
-                  refused, kExitSomeRefused);
+                  refused, kExitPartial);
     std::printf("time        %.3f s\n", seconds);
   }
-  return refused ? kExitSomeRefused : 0;
+  return refused ? kExitPartial : 0;
 }
 
 }  // namespace bsolid::tools

@@ -10,9 +10,6 @@
 
 namespace bsolid::tools {
 
-/// Exit status when some labels were refused and the others written.
-inline constexpr int kExitSomeRefused = 3;
-
 /// "all" (every label in the volume: an empty list) or "86,87,100-103"; throws
 /// std::invalid_argument naming --labels.
 std::vector<long long> parse_label_list(const std::string& text);
@@ -27,8 +24,8 @@ struct LabelsRun {
 };
 
 /// Fits, writes every output (all or none) and prints the summary; returns 0 when every label
-/// chosen was fitted or skipped, kExitSomeRefused when some were refused. Throws Error when none
-/// was fitted (nothing is written then).
+/// chosen was fitted or skipped, kExitPartial (common.hpp) when some were refused. Throws Error
+/// when none was fitted (nothing is written then).
 int run_labels(const LabelsRun& run);
 
 }  // namespace bsolid::tools

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -125,7 +126,7 @@ nlohmann::json moment_arms(const io::SolidsFile& f, const std::string& model_fil
   const io::OsimCoordinates q = model.values(set);
   const auto comma = bodies.find(',');
   if (comma == std::string::npos || bodies.find(',', comma + 1) != std::string::npos)
-    throw Error("--moment-arm needs --bodies ORIGIN,INSERTION");
+    throw std::invalid_argument("--moment-arm needs --bodies ORIGIN,INSERTION");
   io::SolidMuscleOptions o;
   o.bodies = {bodies.substr(0, comma), bodies.substr(comma + 1)};
   o.frame = frame;
@@ -268,12 +269,12 @@ MuscleArchitecture trace_architecture(const io::SolidsFile& f, const Arguments& 
 // --moment-arm with the options it needs; nothing without it.
 std::optional<nlohmann::json> line_of_action(const io::SolidsFile& f, const Arguments& a) {
   if (!a.moment_arm.empty()) {
-    if (a.osim.empty()) throw Error("--moment-arm needs --osim MODEL and --bodies");
+    if (a.osim.empty()) throw std::invalid_argument("--moment-arm needs --osim MODEL and --bodies");
     return moment_arms(f, a.osim, a.osim_bodies, a.solid_frame, a.osim_coordinates, a.moment_arm,
                        a.sweep);
   }
   if (!a.osim.empty() || !a.osim_bodies.empty())
-    throw Error("--osim and --bodies go with --moment-arm");
+    throw std::invalid_argument("--osim and --bodies go with --moment-arm");
   return std::nullopt;
 }
 

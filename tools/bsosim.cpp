@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -119,14 +120,15 @@ int main(int argc, char** argv) {
     double metres = 1;
     std::string solid_units;
     if (solid_file.empty() && (!bodies_text.empty() || !into.empty() || !path_from.empty()))
-      throw Error("--bodies, --path-from and --into need a --solid");
+      throw std::invalid_argument("--bodies, --path-from and --into need a --solid");
     std::optional<io::SolidPlacement> placement;
     if (!solid_file.empty()) {
       io::SolidMuscleOptions o;
       if (path_from.empty()) {
         const auto comma = bodies_text.find(',');
         if (comma == std::string::npos || bodies_text.find(',', comma + 1) != std::string::npos)
-          throw Error("--solid needs --bodies ORIGIN,INSERTION (or --path-from MUSCLE)");
+          throw std::invalid_argument(
+              "--solid needs --bodies ORIGIN,INSERTION (or --path-from MUSCLE)");
         o.bodies = {bodies_text.substr(0, comma), bodies_text.substr(comma + 1)};
         for (const auto& b : o.bodies) model.body(b);
         if (solid_frame.empty()) solid_frame = o.bodies[0];
@@ -136,7 +138,7 @@ int main(int argc, char** argv) {
         model.muscle(path_from);
         if (!solid_frame.empty()) model.body(solid_frame);
         if (!solid_frame.empty() && placed_file.empty())
-          throw Error("with --path-from, --solid-frame is the frame of --placed");
+          throw std::invalid_argument("with --path-from, --solid-frame is the frame of --placed");
         o.path_from = path_from;
       }
       if (new_name.empty()) new_name = std::filesystem::path(solid_file).stem().string();
@@ -175,7 +177,8 @@ int main(int argc, char** argv) {
       if (!into.empty()) io::write_osim_with_muscle(model, made->muscle, into);
       model = model.with_muscle(made->muscle);
     }
-    if (!moment_arms.empty() && muscles.empty()) throw Error("--moment-arm needs a --muscle");
+    if (!moment_arms.empty() && muscles.empty())
+      throw std::invalid_argument("--moment-arm needs a --muscle");
     for (const auto& c : moment_arms) model.coordinate(c);
     for (const auto& m : muscles) model.muscle(m);
     const auto pose = model.pose(q);

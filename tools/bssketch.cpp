@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -84,7 +85,7 @@ int main(int argc, char** argv) {
     if (const auto model = osim.read(pose))
       o.bone_meshes = io::posed_bone_meshes(*model, tools::split_names(osim.bodies), pose, 1000);
     if (bones.empty() && profiles.empty() && osim.model.empty())
-      throw Error("give bone meshes, --osim MODEL --bodies A,B or --profiles FILE");
+      throw std::invalid_argument("give bone meshes, --osim MODEL --bodies A,B or --profiles FILE");
     view::ensure_display();  // starts Xvfb when there is no display
     const view::SketchSummary s = view::run_sketch(o);
     std::printf("picks       %d on the bones, %d missed (background)\n", s.picks, s.misses);
@@ -105,7 +106,7 @@ int main(int argc, char** argv) {
       // the last one failed a replay or a script must not read exit 0 as "saved".
       std::fprintf(stderr, "bssketch: error: the last save failed (%d of %d failed): %s\n",
                    s.failed_saves, s.failed_saves + s.saves, s.save_error.c_str());
-      return 1;
+      return tools::kExitData;
     }
     return 0;
   });

@@ -140,6 +140,8 @@ std::array<int, 2> parse_size(const std::string& text) {
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool) {
+  const std::string footer = app.get_footer();  // the rule, last in every tool's --help
+  app.footer(footer.empty() ? std::string(kExitCodesHelp) : footer + "\n" + kExitCodesHelp);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -160,12 +162,17 @@ int run_tool(const char* tool, const std::function<int()>& body) {
   // Past a file size limit (ulimit -f) the kernel's default for SIGXFSZ kills the process in the
   // middle of a write; ignored, the write fails with EFBIG and the staged write cleans up.
   std::signal(SIGXFSZ, SIG_IGN);
+  const auto usage = [tool](const char* what) {
+    progress_done();
+    std::fprintf(stderr, "%s: usage error: %s (see %s --help)\n", tool, what, tool);
+    return kExitUsage;
+  };
   try {
     return body();
   } catch (const std::invalid_argument& e) {
-    progress_done();
-    std::fprintf(stderr, "%s: usage error: %s (see %s --help)\n", tool, e.what(), tool);
-    return kExitUsage;
+    return usage(e.what());
+  } catch (const OptionError& e) {  // before DataError's catch below (an Error, an exception)
+    return usage(e.what());
   } catch (const std::bad_alloc&) {
     progress_done();
     std::fprintf(stderr,

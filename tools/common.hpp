@@ -46,17 +46,32 @@ std::vector<std::string> split_names(const std::string& text);
 /// `items` joined by `separator` (for --help lists: join(io::output_extensions(), " ")).
 std::string join(const std::vector<std::string>& items, const std::string& separator);
 
-/// Exit codes shared by the tools (README.md, docs/tools.md): 0 success, 1 bad data or a failed
-/// run, 2 a usage error (an unknown option, a missing argument, a malformed option value).
+/// Exit codes, one rule for every tool (README.md "Exit codes and limits"), decided here:
+/// parse_command_line and run_tool map what went wrong to its code, and a tool only throws.
+///  - kExitUsage (2): the command line is at fault: an unknown or misused flag, a missing argument,
+///    a malformed or out-of-range value, flags that clash or need another, a flag that does not
+///    apply to this input. CLI11's errors, std::invalid_argument (which the parsers here and the
+///    tools' own checks throw) and bsolid::OptionError (the library's word for an option that does
+///    not apply to the input).
+///  - kExitData (1): the data is at fault or the run failed: any other exception (bad input, a
+///    limit passed, out of memory, a failed write).
+///  - kExitPartial (3): some of the work was refused and the rest written (bsfit --labels); a
+///    tool returns it itself.
 inline constexpr int kExitData = 1;
 inline constexpr int kExitUsage = 2;
+inline constexpr int kExitPartial = 3;
+
+/// One line for --help footers: the rule above in words.
+inline constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 success, 1 bad data or a failed run, 2 usage error (a flag misused, malformed "
+    "or not applying to this input)";
 
 /// Parses the command line with CLI11. Returns nothing when the tool should run; 0 after --help
 /// or --version; kExitUsage after printing "TOOL: usage error: ..." on stderr.
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool);
 
-/// Runs body(); prints a bsolid::Error (or any exception) as "TOOL: error: ..." and returns 1
-/// (kExitUsage for std::invalid_argument, which the option parsers above throw), 0 on success.
+/// Runs body() and returns its code; on an exception prints "TOOL: usage error: ... (see TOOL
+/// --help)" and returns kExitUsage, or "TOOL: error: ..." and kExitData, by the rule above.
 int run_tool(const char* tool, const std::function<int()>& body);
 
 /// True when stderr is a terminal (progress lines go there only then).

@@ -48,4 +48,13 @@ class DataError : public Error {
   std::string file_, path_, reason_;
 };
 
+/// An option the caller gave (a tool's flag, a FitOptions field, a Python keyword) that does not
+/// apply to this input or clashes with another: the caller's usage, not the data, is at fault.
+/// A DataError still (it names the file), so every handler of DataError handles it; the tools
+/// tell it apart to exit 2 (usage) rather than 1 (data).
+class OptionError : public DataError {
+ public:
+  using DataError::DataError;
+};
+
 }  // namespace bsolid

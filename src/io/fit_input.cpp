@@ -58,14 +58,28 @@ std::string input_kind(const std::filesystem::path& path) {
   return "";
 }
 
-// Options that only some inputs take are errors on the others, not silently ignored.
+// Options that only some inputs take are errors on the others, not silently ignored; an
+// OptionError, so that the tools exit on them as on any other usage error.
 void check_applicable(const std::string& file, const std::string& what, const FitOptions& o,
                       const std::string& kind) {
   const auto refuse = [&](const std::string& option, const char* applies) {
-    throw DataError(file, kind == "json" ? "/type" : "",
-                    option + " applies to " + applies + ", not to " + what);
+    throw OptionError(file, kind == "json" ? "/type" : "",
+                      option + " applies to " + applies + ", not to " + what);
   };
   const auto name = [&](const char* field) { return o.option_name(field); };
+  // The plug-ins' settings, each for the inputs that take it (a grid would ignore them all).
+  const bool contour_stack = what == "\"contours\"" || kind == "volume" || kind == "mesh";
+  for (const auto& [key, value] : o.settings) {
+    if (key == "smoothing") {
+      if (!contour_stack)
+        refuse(name("smoothing"), "a contours input, a label volume or a surface mesh");
+    } else if (key == "end_tolerance") {
+      if (what != "\"profiles\"") refuse(name("end_tolerance"), "a profiles input");
+    } else {
+      throw OptionError(file, "",
+                        "unknown setting \"" + key + "\" (known: smoothing, end_tolerance)");
+    }
+  }
   if (!o.bones.empty() && what != "\"profiles\"") refuse(name("bones"), "a profiles input");
   if (!o.bone_meshes_m.empty() && what != "\"profiles\"")
     refuse("bones from a model (" + name("bone_meshes_m") + ")", "a profiles input");
@@ -265,15 +279,15 @@ LabelsFit fit_labels(const std::filesystem::path& path, const LabelSelection& se
   if (input_kind(path) != "volume") {
     std::string known;
     for (const auto& e : volume_extensions()) known += (known.empty() ? "" : " ") + e;
-    throw DataError(
+    throw OptionError(
         file, "",
         "several labels are fitted from a label volume (" + known + "), not from this file");
   }
   check_applicable(file, "a label volume", options, "volume");
   if (options.label)
-    throw DataError(file, "",
-                    options.option_name("label") + " and " + options.option_name("labels") +
-                        " do not go together: the labels are chosen by the selection");
+    throw OptionError(file, "",
+                      options.option_name("label") + " and " + options.option_name("labels") +
+                          " do not go together: the labels are chosen by the selection");
   return detail::fit_volume_labels(path, selection, options, progress);
 }
 

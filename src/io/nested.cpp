@@ -388,8 +388,9 @@ void write_deformed(const std::vector<std::filesystem::path>& paths, const Neste
     if (std::find(allowed.begin(), allowed.end(), e) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : " ") + a;
-      throw Error(p.string() + ": the deformed " + kind_name(f.inner.kind) + " can be written as " +
-                  list);
+      throw OptionError(
+          p.string(), "",  // the output chosen does not apply to this model
+          std::string("the deformed ") + kind_name(f.inner.kind) + " can be written as " + list);
     }
     check_writable(p);
   }

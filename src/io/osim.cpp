@@ -732,13 +732,13 @@ std::pair<std::string, double> parse_coordinate_value(const OsimModel& model,
                                                       const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw Error("coordinate value '" + text + "': expected NAME=VALUE");
+    throw OptionError("", "", "coordinate value '" + text + "': expected NAME=VALUE");
   const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(value.c_str(), &end);
   if (value.empty() || end != value.c_str() + value.size() || errno == ERANGE || !std::isfinite(v))
-    throw Error("coordinate value '" + text + "': '" + value + "' is not a number");
+    throw OptionError("", "", "coordinate value '" + text + "': '" + value + "' is not a number");
   const OsimCoordinate& c = model.coordinate(name);  // throws for an unknown name
   return {name, c.rotational ? v * std::numbers::pi / 180 : v};
 }

@@ -102,8 +102,9 @@ void check_regions(const std::filesystem::path& path, std::size_t regions) {
   if (regions == 0) throw Error("no solid to write");
   const OutputPlugin& out = plugin_for(path);
   if (out.format.max_regions != 0 && regions > out.format.max_regions)
-    throw Error(path.string() + ": " + out.holds + ", and this muscle has " +
-                std::to_string(regions) + " regions (" + out.instead + ")");
+    throw OptionError(path.string(), "",  // the output chosen does not apply to this muscle
+                      out.holds + ", and this muscle has " + std::to_string(regions) +
+                          " regions (" + out.instead + ")");
 }
 }  // namespace
 

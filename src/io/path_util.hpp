@@ -47,8 +47,10 @@ inline std::string pick_extension(const std::filesystem::path& p,
   std::string list;
   for (std::size_t i = 0; i < known.size(); ++i)
     list += (i == 0 ? "" : i + 1 < known.size() ? ", " : " or ") + known[i];
-  throw Error(path.string() + ": unknown " + what + " extension \"" + path.extension().string() +
-              "\" (use " + list + ")");
+  // An output named by the caller (-o): a usage error, not the data's.
+  throw OptionError(
+      path.string(), "",
+      "unknown " + what + " extension \"" + path.extension().string() + "\" (use " + list + ")");
 }
 
 }  // namespace bsolid::io::detail

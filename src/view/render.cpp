@@ -172,10 +172,11 @@ FieldSpec parse_field(const std::string& text) {
     f.name = text.substr(0, colon);
     const std::string k = text.substr(colon + 1);
     if (k.size() != 1 || !std::isdigit(static_cast<unsigned char>(k[0])))
-      throw Error("--color " + text + ": the component after ':' must be a digit 0..9");
+      throw OptionError("", "",
+                        "--color " + text + ": the component after ':' must be a digit 0..9");
     f.component = k[0] - '0';
   }
-  if (f.name.empty()) throw Error("--color: no field name");
+  if (f.name.empty()) throw OptionError("", "", "--color: no field name");
   return f;
 }
 
@@ -206,12 +207,14 @@ Scalars field_scalars(vtkPolyData* pd, const FieldSpec& f, const std::string& fi
       list += (c ? ", " : "") + f.name + ":" + std::to_string(c) +
               (cn && *cn ? std::string(" (") + cn + ")" : "");
     }
-    throw Error(file + ": --color " + f.name + ": a field of " + std::to_string(nc) +
-                " components; colour by one of them: " + list);
+    throw OptionError(file, "",
+                      "--color " + f.name + ": a field of " + std::to_string(nc) +
+                          " components; colour by one of them: " + list);
   }
   if (f.component >= nc)
-    throw Error(file + ": field " + f.name + " has " + std::to_string(nc) +
-                " component(s), no component " + std::to_string(f.component));
+    throw OptionError(file, "",
+                      "field " + f.name + " has " + std::to_string(nc) +
+                          " component(s), no component " + std::to_string(f.component));
   s.integral = a->GetDataType() != VTK_FLOAT && a->GetDataType() != VTK_DOUBLE && nc == 1;
   s.values = vtkSmartPointer<vtkDoubleArray>::New();
   s.values->SetName("bsrender colour");
@@ -245,9 +248,11 @@ void view_axes(View v, double dir[3], double up[3], const std::string& frame = "
       {0, 0, 1, 0, 1, 0}, {0, 0, -1, 0, 1, 0}, {-1, 0, 0, 0, 0, 1}, {1, 0, 0, 0, 0, 1}};
   const int i = static_cast<int>(v);
   if (!frame.empty() && (v == View::Lateral || v == View::Medial))
-    throw Error(std::string("the ") + kViewNames[i] + " view is ambiguous in the " + frame +
-                " frame the solid files declare (which side is lateral depends on the muscle): "
-                "use --view left or --view right");
+    throw OptionError(
+        "", "",
+        std::string("the ") + kViewNames[i] + " view is ambiguous in the " + frame +
+            " frame the solid files declare (which side is lateral depends on the muscle): "
+            "use --view left or --view right");
   const auto& a = frame == "LPS" ? lps[i] : frame == "RAS" ? ras[i] : opensim[i];
   for (int k = 0; k < 3; ++k) dir[k] = a[k], up[k] = a[3 + k];
 }
@@ -439,7 +444,7 @@ View parse_view(const std::string& name) {
     if (name == kViewNames[i]) return static_cast<View>(i);
   std::string all;
   for (const auto& n : view_names()) all += (all.empty() ? "" : ", ") + n;
-  throw Error("unknown view \"" + name + "\" (views: " + all + ")");
+  throw OptionError("", "", "unknown view \"" + name + "\" (views: " + all + ")");
 }
 
 InputKind input_kind(const std::filesystem::path& path) {
@@ -459,20 +464,23 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
   if (inputs.empty()) throw Error("nothing to draw: no inputs");
   if (options.size[0] < 16 || options.size[1] < 16 || options.size[0] > 8192 ||
       options.size[1] > 8192)
-    throw Error("picture size " + std::to_string(options.size[0]) + "x" +
-                std::to_string(options.size[1]) + " is outside 16..8192 pixels");
-  if (lower_extension(png) != ".png") throw Error(png.string() + ": the picture must be a .png");
+    throw OptionError("", "",
+                      "picture size " + std::to_string(options.size[0]) + "x" +
+                          std::to_string(options.size[1]) + " is outside 16..8192 pixels");
+  if (lower_extension(png) != ".png")
+    throw OptionError("", "", png.string() + ": the picture must be a .png");
   io::check_writable(png);
 
   if (const auto& c = options.camera) {
     const Vector d = c->focal - c->position;
     if (!(glm::length(d) > 0) ||
         !(glm::length(glm::cross(d, c->up)) > 1e-9 * glm::length(d) * glm::length(c->up)))
-      throw Error(
+      throw OptionError(
+          "", "",
           "--camera: the position must differ from the focal point, and up must not be "
           "along the view direction");
   }
-  if (options.up && options.camera) throw Error("--up: a --camera gives its own up");
+  if (options.up && options.camera) throw OptionError("", "", "--up: a --camera gives its own up");
   std::vector<Item> items;
   for (const auto& p : inputs) items.push_back(load(p, options));
   RenderSummary summary;
@@ -500,9 +508,10 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
     view_axes(options.view.value_or(View::Anterior), dir, up, summary.frame);
     const Vector d(dir[0], dir[1], dir[2]), u = *options.up;
     if (!(glm::length(glm::cross(d, u)) > 1e-6 * glm::length(u)))
-      throw Error(std::string("--up: zero or along the direction of the ") +
-                  kViewNames[static_cast<int>(options.view.value_or(View::Anterior))] +
-                  " view; up must point across it");
+      throw OptionError("", "",
+                        std::string("--up: zero or along the direction of the ") +
+                            kViewNames[static_cast<int>(options.view.value_or(View::Anterior))] +
+                            " view; up must point across it");
   }
 
   // Colours: the field's values on the items that have it, one range over all of them.
@@ -528,8 +537,9 @@ RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
     if (summary.colored.empty()) {
       std::string all;
       for (const auto& n : fields) all += (all.empty() ? "" : ", ") + n;
-      throw Error("--color " + options.color + ": no input has a field " + f.name +
-                  " (their fields: " + (all.empty() ? "none" : all) + ")");
+      throw OptionError("", "",
+                        "--color " + options.color + ": no input has a field " + f.name +
+                            " (their fields: " + (all.empty() ? "none" : all) + ")");
     }
     summary.value_range = {lo, hi};
     summary.color_title =

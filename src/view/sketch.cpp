@@ -730,7 +730,7 @@ SketchSummary Sketch::run() {
   io::check_writable(options_.save);
   if (options_.screenshot) {
     if (io::detail::lower_extension(*options_.screenshot) != ".png")
-      throw Error(options_.screenshot->string() + ": the screenshot must be a .png");
+      throw OptionError("", "", options_.screenshot->string() + ": the screenshot must be a .png");
     io::check_writable(*options_.screenshot);
   }
   if (options_.record) io::check_writable(*options_.record);
@@ -745,7 +745,7 @@ SketchSummary Sketch::run() {
                       "1.1\")");
   }
   if (options_.size[0] < 64 || options_.size[1] < 64)
-    throw Error("window size must be at least 64x64 pixels");
+    throw OptionError("", "", "window size must be at least 64x64 pixels");
   if (!options_.log) return run_checked();
   // The log is staged like every output: a run that fails leaves an existing log as it was.
   const std::filesystem::path tmp = io::temporary_beside(*options_.log);

@@ -211,7 +211,8 @@ OsimMuscle centroid_path(const OsimModel& model, const OsimCoordinates& referenc
 
 /// "NAME=VALUE" as the tools take it: VALUE in degrees for a rotational coordinate, metres
 /// otherwise (as OpenSim's GUI shows them); returns the name and the value in radians or metres.
-/// Throws bsolid::Error naming the text for a malformed one or an unknown coordinate.
+/// Throws bsolid::OptionError naming the text for a malformed one (the caller's usage), Error for
+/// a coordinate the model does not have.
 std::pair<std::string, double> parse_coordinate_value(const OsimModel& model,
                                                       const std::string& text);
 

@@ -85,9 +85,9 @@ FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
   FitReport report;
   if (root.has("units")) report.units = root["units"].string();
   if (!options.bones.empty())
-    throw DataError(file, "",
-                    options.option_name("bones") +
-                        " does not apply to a fibres input (it snaps profile curves)");
+    throw OptionError(file, "",
+                      options.option_name("bones") +
+                          " does not apply to a fibres input (it snaps profile curves)");
   if (!options.settings.empty())
     throw DataError(file, "",
                     "unknown setting \"" + options.settings.begin()->first +

@@ -21,9 +21,10 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options) {
     if (c < 2) n.fail("a count must be at least 2");
     return c;
   });
-  if (options.control && *options.control != spec.counts)
-    root["counts"].fail("a grid input fixes its control counts; " + options.option_name("control") +
-                        " does not apply");
+  if (options.control && *options.control != spec.counts)  // usage, not data: an OptionError
+    throw OptionError(root.file, "/counts",
+                      "a grid input fixes its control counts; " + options.option_name("control") +
+                          " does not apply");
   if (options.degree) spec.degrees = *options.degree;
   for (int d = 0; d < 3; ++d)
     if (spec.counts[d] < spec.degrees[d] + 1)
