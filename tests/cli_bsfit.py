@@ -90,6 +90,10 @@ def usage_error(name, argv, words):
 
 
 contours_in = os.path.join(a.data, "soleus-contours.json")
+# A trailing comma, refused as --camera's and --size's parser refuses it (it was taken as 4,8,4).
+usage_error("control_trailing_comma", [grid, "--control", "4,8,4,"], ["--control", "\"4,8,4,\""])
+usage_error("degree_trailing_comma", [contours_in, "--degree", "1,2,2,"], ["--degree"])
+usage_error("resolution_trailing_comma", [grid, "--resolution", "5,5,5,"], ["--resolution"])
 # An option that does not apply to the input: the library's OptionError, exit 2 like CLI11's own
 # (these were exit 1 through the library's check). --bone belongs to profiles inputs: elsewhere it
 # is refused, not silently ignored.

@@ -37,7 +37,8 @@ std::array<int, 3> parse_triple(const std::string& text, const std::string& what
       throw std::invalid_argument(what + ": \"" + part + "\" is not a positive whole number");
     out[n++] = v;
   }
-  if (n != 3)
+  // getline drops a trailing empty part: "4,8,4," is refused as parse_numbers refuses it.
+  if (n != 3 || text.back() == ',')
     throw std::invalid_argument(what + " takes three numbers a,b,c, got \"" + text + "\"");
   return out;
 }
