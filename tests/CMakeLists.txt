@@ -54,6 +54,22 @@ if(BSOLID_BUILD_IO)
       --work ${CMAKE_CURRENT_BINARY_DIR}/cli/${name})
     set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   endforeach()
+  # The sections on the shared real data (BSOLID_SHARED_DATA), one test each (`ctest -L shared`):
+  # shared_<tool>.py --section NAME exits 77 without its data, so ctest shows it skipped, not passed.
+  set(shared_sections bsfit_volume:tibialis_anterior bsfit_volume:anconeus
+    bsfit_labels:totalsegmentator bsrender:opensim_bones bssketch:opensim_bones bssketch:gait2392
+    profiles:gait2392)
+  foreach(entry ${shared_sections})
+    string(REPLACE ":" ";" parts ${entry})
+    list(GET parts 0 tool)
+    list(GET parts 1 section)
+    set(name shared_${tool}_${section})
+    add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/shared_${tool}.py
+      --section ${section} --bin $<TARGET_FILE_DIR:bsfit> --data ${PROJECT_SOURCE_DIR}/data
+      --test-data ${CMAKE_CURRENT_SOURCE_DIR}/data --shared-data ${BSOLID_SHARED_DATA}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/cli/${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS shared)
+  endforeach()
   # Issue 15's regression corpus: `ctest -L fuzz` runs it (and the fuzz targets' corpora, fuzz/).
   set_tests_properties(cli_fuzz_regressions PROPERTIES LABELS fuzz)
   # Issue 27's hard shapes (`ctest -L hard`): two fits at a time, so two processors; the sanitizer

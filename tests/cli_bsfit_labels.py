@@ -222,22 +222,6 @@ check(code == 0 and "WARNING: FOLDED (proven)" in out
 check([r["name"] for r in json.load(open(os.path.join(w, "wrapped-all.json")))["regions"]]
       == ["label 1", "label 2"] if code == 0 else False, "--allow-folds writes both labels")
 
-# ---- the shared TotalSegmentator segmentation: its four muscles, named ----
-shared = os.path.join(a.shared_data, "totalsegmentator-abdomen", "example_seg.nii.gz")
-if os.path.exists(shared):
-    names = os.path.join(w, "total.csv")
-    with open(names, "w") as f:
-        f.write("index,name\n86,autochthon_left\n87,autochthon_right\n88,iliopsoas_left\n89,iliopsoas_right\n")
-    out_file = os.path.join(w, "trunk.json")
-    code, out, err = run(a, "bsfit", shared, "--labels", "86-89", "--label-names", names, "-o", out_file, "--json")
-    s = json.loads(out) if code == 0 else {}
-    check(s.get("fitted") == 4 and s.get("fold_free") is True, f"all four fitted fold-free: {err}")
-    for o in s.get("labels", []):
-        check(abs(o.get("volume_error", 1)) < 0.01, f"{o.get('name')}: volume within 1% of the voxels: {o.get('volume_error')}")
-    cut = {o["label"]: o.get("cut_faces") for o in s.get("labels", []) if o.get("cut_by_field_of_view")}
-    want = {86: ["k=0", "k=29"], 87: ["k=0", "k=29"], 88: ["k=0"], 89: ["k=0"]}
-    check(cut == want, f"the field of view cuts all four, 86 and 87 at both ends: {cut}")
-else:
-    print(f"skipped the shared segmentation: no {shared}")
+# The shared TotalSegmentator segmentation: shared_bsfit_labels.py.
 
 finish("cli_bsfit_labels")

@@ -4,7 +4,7 @@ import json
 import math
 import os
 
-from clitest import write_nrrd, args, check, det_j, finish, run, write_json
+from clitest import write_nrrd, args, check, finish, run, write_json
 
 a = args()
 w = a.work
@@ -145,56 +145,6 @@ check("from --axis" in out and "fidelity    boundary to the mesh" in out, f"--ax
 refused("holed_mesh", [ellipsoid_obj(os.path.join(w, "holed.obj"), hole=True)], ["holed.obj", "not closed"], 1)
 refused("label_on_mesh", [mesh, "--label", "1"], ["--label applies to a label volume"], 2)
 
-# The real tibialis anterior, when the shared data is there.
-ta = os.path.join(a.shared_data, "tibialis-anterior", "mask.nrrd")
-if os.path.exists(ta):
-    code, out, _ = run(a, "bsfit", ta, "-o", os.path.join(w, "ta.vtu"), "--json")
-    t = json.loads(out) if code == 0 else {}
-    check(not t.get("folded", True) and abs(t.get("volume_error", 1)) < 0.01, f"TA fit: {out}")
-    # As fitted (no untangling) the certificate's verdict agrees with an independent evaluation.
-    code, out, _ = run(a, "bsfit", ta, "-o", os.path.join(w, "ta-raw.json"), "--json", "--no-untangle",
-                       "--allow-folds")
-    t = json.loads(out) if code == 0 else {}
-    check(t.get("sign") in ("positive", "negative", "folded"), f"TA as fitted: a proven verdict: {t.get('sign')}")
-    raw = json.load(open(os.path.join(w, "ta-raw.json"))) if code == 0 else {}
-    if t.get("folded"):
-        box = t["fold"]["boxes"][0]
-        pt = [x + 1e-7 * (0.5 * (r0 + r1) - x) for x, (r0, r1) in zip(box["point"], (box["u"], box["v"], box["w"]))]
-        check(det_j(raw, *pt) < 0, f"TA as fitted: certified fold at {box['point']} has det J < 0 independently")
-    elif raw:
-        # Proven fold-free: det J by finite differences is positive at a grid of points off the
-        # collapsed axis u = 0 (where it vanishes by construction), and the certificate's bound is
-        # below every value found.
-        values = [det_j(raw, u, v, ww) for u in (0.3, 0.7, 1.0) for v in (0.05, 0.4, 0.75)
-                  for ww in (0.0, 0.5, 1.0)]
-        check(min(values) > 0 and t.get("detJ_certified_min", 1) <= min(values) * (1 + 1e-6),
-              f"TA as fitted: proven fold-free, det J {min(values)} independently, bound {t.get('detJ_certified_min')}")
-    check(abs(t.get("source_volume", 0) - 94374) < 1, f"TA voxel volume 94,374 mm^3: {t.get('source_volume')}")
-else:
-    print(f"skipped the tibialis anterior: no {ta}")
-
-# The real anconeus (a quad mesh with uneven vertex spacing; it used to run without end), when the
-# shared data is there: it fits within the issue's targets (volume 1% of the mesh's, boundary RMS
-# 1% of the mean section diameter, about 0.18 mm here), says how it chose its counts, prints no
-# progress when stderr is not a terminal, and its own .obj output is a closed mesh that fits again.
-anc = os.path.join(a.shared_data, "anconeus", "anconeus.obj")
-if os.path.exists(anc):
-    anc_obj = os.path.join(w, "anconeus-fit.obj")
-    code, out, err = run(a, "bsfit", anc, "-o", os.path.join(w, "anc.vtu"), "-o", anc_obj, "--json")
-    t = json.loads(out) if code == 0 else {}
-    check(abs(t.get("volume_error", 1)) < 0.01, f"anconeus volume within 1%: {t.get('volume_error')}")
-    check(t.get("surface_rms", 1) < 0.18, f"anconeus boundary RMS < 0.18 mm: {t.get('surface_rms')}")
-    check(not t.get("folded", True), f"anconeus unfolded (sampled): {t.get('detJ_min')}")
-    check(t.get("time", 99) < 5, f"anconeus under 5 s: {t.get('time')}")
-    check(any("chosen for a tolerance" in n for n in t.get("notes", [])), "anconeus counts explained")
-    check(err == "", f"no progress on a non-terminal stderr: {err!r}")
-    code, out, _ = run(a, "bsfit", anc_obj, "-o", os.path.join(w, "anc2.json"), "--json")
-    t2 = json.loads(out) if code == 0 else {}
-    check(abs(t2.get("volume_error", 1)) < 0.01, f"bsfit's own .obj fits again: {out[-400:]}")
-    code, out, _ = run(a, "bsfit", anc, "-o", os.path.join(w, "anc3.json"), "--tolerance", "0.05")
-    check("tolerance of 0.050 mm RMS (--tolerance" in out, f"--tolerance said: {out}")
-    refused("bad_tolerance", [anc, "--tolerance", "0"], ["--tolerance"], 2)
-else:
-    print(f"skipped the anconeus: no {anc}")
+# The real tibialis anterior and anconeus (the shared data): shared_bsfit_volume.py.
 
 finish("cli_bsfit_volume")

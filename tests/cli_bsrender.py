@@ -222,15 +222,7 @@ render(png, *bones, "--camera", "400,100,0,0,-160,0,0,1,0", "--size", "200,200")
 f = fraction(pngimage.read(png))
 check(0.02 < f < 0.8, f"camera view covers {f:.3f}")
 
-# Real bones (OpenSim, metres): drawn in millimetres with --mesh-scale.
-tibia = os.path.join(a.shared_data, "opensim-bones", "tibia_r.vtp")
-if os.path.exists(tibia):
-    png = os.path.join(w, "tibia.png")
-    render(png, tibia, "--mesh-scale", "1000", "--view", "anterior", "--size", "160,240")
-    f = fraction(pngimage.read(png))
-    check(0.02 < f < 0.8, f"the OpenSim tibia covers {f:.3f}")
-else:
-    print("no OpenSim bones in the shared data: that part skipped")
+# Real bones (OpenSim, metres) drawn in millimetres with --mesh-scale: shared_bsrender.py.
 
 # Region colours and the legend. A two-region solid file: the soleus and a copy 100 mm further
 # anterior (+x), coloured red and blue in the file ("color"). The superior view (x up) shows them

@@ -264,38 +264,7 @@ if check(os.path.exists(scratch), "the sketch from scratch was saved"):
           f"bsfit fits the saved file to the solid bssketch showed: control points differ by {diff:.3g} mm")
     print(f"live solid against bsfit's: control points within {diff:.3g} mm")
 
-# Real bones: the OpenSim tibia and foot in metres, a replay that only looks.
-bones = os.path.join(a.shared_data, "opensim-bones")
-if os.path.exists(os.path.join(bones, "tibia_r.vtp")):
-    empty = os.path.join(w, "empty.txt")
-    with open(empty, "w") as f:
-        f.write("# StreamVersion 1.1\n")
-    shot2 = os.path.join(w, "opensim.png")
-    code, out, err = run(a, "bssketch", os.path.join(bones, "tibia_r.vtp"), "--bone-scale", "1000", "--view",
-                         "anterior", "--size", "300,300", "--play", empty, "--screenshot", shot2,
-                         "--save", os.path.join(w, "unused.json"))
-    f = sum(1 for _, _, p in pngimage.read(shot2).pixels() if p[0] > 150 and p[2] > 110) / 300 / 300
-    check(0.01 < f < 0.8, f"the OpenSim tibia is drawn: {f:.3f} of the window")
-else:
-    print("no OpenSim bones in the shared data: that part skipped")
-
-# Bones from an OpenSim model, posed (--osim --bodies): gait2392's tibia_r (tibia and fibula) and
-# calcn_r (foot) drawn in mm, 3 meshes.
-model = os.path.join(a.shared_data, "opensim-gait2392", "gait2392_millard2012muscle.osim")
-if os.path.exists(model):
-    empty = os.path.join(w, "empty-osim.txt")
-    with open(empty, "w") as f:
-        f.write("# StreamVersion 1.1\n")
-    shot3 = os.path.join(w, "osim.png")
-    code, out, err = run(a, "bssketch", "--osim", model, "--bodies", "tibia_r,calcn_r", "--view", "posterior",
-                         "--size", "300,300", "--play", empty, "--screenshot", shot3,
-                         "--save", os.path.join(w, "unused-osim.json"))
-    check("3 bone(s)" in err, f"--osim draws the bodies' 3 meshes:\n{err}")
-    f = sum(1 for _, _, p in pngimage.read(shot3).pixels() if p[0] > 150 and p[2] > 110) / 300 / 300
-    check(0.01 < f < 0.8, f"the model's bones are drawn: {f:.3f} of the window")
-    code, _, err = run(a, "bssketch", "--osim", model, "--bodies", "tibia_r,humerus", "--play", empty,
-                       "--save", os.path.join(w, "unused-osim.json"), expect_ok=False)
-    check(code == 1 and "no body \"humerus\"" in err, f"an unknown body: exit {code}\n{err}")
+# Real bones, and bones posed from an OpenSim model (the shared data): shared_bssketch.py.
 code, _, err = run(a, "bssketch", "--bodies", "tibia_r", "--save", os.path.join(w, "bad.json"), expect_ok=False)
 check(code == 2 and "--osim" in err, f"--bodies without --osim is a usage error: exit {code}\n{err}")
 

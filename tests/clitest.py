@@ -14,6 +14,8 @@ def args():
     p = argparse.ArgumentParser()
     for name in ("--bin", "--data", "--test-data", "--shared-data", "--work"):
         p.add_argument(name, required=True)
+    # The shared_*.py scripts run one section on the shared real data each (tests/CMakeLists.txt).
+    p.add_argument("--section")
     a = p.parse_args()
     shutil.rmtree(a.work, ignore_errors=True)
     os.makedirs(a.work)
@@ -27,6 +29,19 @@ def run(a, tool, *argv, expect_ok=True):
     if expect_ok and r.returncode != 0:
         check(False, f"{' '.join(cmd)} failed ({r.returncode}):\n{r.stdout}\n{r.stderr}")
     return r.returncode, r.stdout, r.stderr
+
+
+SKIP = 77  # ctest's SKIP_RETURN_CODE (tests/CMakeLists.txt): shown as skipped, not passed
+
+
+def require_shared(a, *parts):
+    """The path of the shared data file a.shared_data/parts...; exits SKIP when it is absent, so
+    that a section on the shared data never passes without it."""
+    path = os.path.join(a.shared_data, *parts)
+    if not os.path.exists(path):
+        print(f"skipped: no {path} (the shared data, ../shared/data beside the checkout)")
+        sys.exit(SKIP)
+    return path
 
 
 def check(cond, message):
