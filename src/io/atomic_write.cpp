@@ -1,6 +1,7 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
 
+#include <new>
 #include <random>
 #include <string>
 #include <system_error>
@@ -60,12 +61,17 @@ void write_all_atomically(
       tmps.push_back(temporary_beside(targets[i]));
       write(i, tmps.back());
     }
+  } catch (const std::bad_alloc&) {  // kept as it is: the tools say "out of memory" for it
+    for (const auto& t : tmps) std::filesystem::remove(t, ec);
+    throw;
   } catch (const std::exception& e) {
     for (const auto& t : tmps) std::filesystem::remove(t, ec);
     std::string what = e.what();
     for (std::size_t i = 0; i < tmps.size(); ++i)
       for (std::size_t at; (at = what.find(tmps[i].string())) != std::string::npos;)
         what.replace(at, tmps[i].string().size(), targets[i].string());
+    // The kind survives the renaming: an option that does not apply stays a usage error.
+    if (dynamic_cast<const OptionError*>(&e)) throw OptionError("", "", what);
     throw Error(what);
   } catch (...) {
     for (const auto& t : tmps) std::filesystem::remove(t, ec);

@@ -16,7 +16,8 @@ void write_atomically(const std::filesystem::path& target,
 
 /// Writes several files as one: write(i, tmp_i) for every target first, then all renamed. On any
 /// exception every temporary is removed, no target is touched, and the message names the targets
-/// (a writer's message names the temporary it was given).
+/// (a writer's message names the temporary it was given): rethrown as Error (OptionError when it
+/// was one), or as it was when it is not a std::exception or is std::bad_alloc.
 void write_all_atomically(
     const std::vector<std::filesystem::path>& targets,
     const std::function<void(std::size_t i, const std::filesystem::path& tmp)>& write);
