@@ -144,3 +144,16 @@ TEST(FitInput, AnUnknownInputIsTheDataNotTheUsage) {
     EXPECT_TRUE(has(e.reason(), "unknown input format \".md\"")) << e.reason();
   }
 }
+
+TEST(FitInput, OneTableOfInputKinds) {
+  using io::InputFileKind;
+  for (const auto& e : io::volume_extensions())
+    EXPECT_EQ(io::input_file_kind("seg" + e), InputFileKind::LabelVolume) << e;
+  for (const auto& e : io::mesh_extensions())
+    EXPECT_EQ(io::input_file_kind("bone" + e), InputFileKind::SurfaceMesh) << e;
+  EXPECT_EQ(io::input_file_kind("dir/Muscle.JSON"), InputFileKind::Json);    // any case
+  EXPECT_EQ(io::input_file_kind("SEG.NII.GZ"), InputFileKind::LabelVolume);  // taken whole
+  EXPECT_EQ(io::input_file_kind("notes.gz"), InputFileKind::Unknown);
+  EXPECT_EQ(io::input_file_kind("solid.vtu"), InputFileKind::Unknown);  // an output, not an input
+  EXPECT_EQ(io::input_file_kind(".json"), InputFileKind::Unknown);      // a name is more than that
+}

@@ -40,21 +40,36 @@ std::vector<std::string> mesh_extensions() {
   return {".stl", ".obj", ".ply", ".off", ".vtp"};
 }
 
-namespace {
-
-// The input's kind from its name: "json", "volume" or "mesh"; "" when unknown.
-std::string input_kind(const std::filesystem::path& path) {
+InputFileKind input_file_kind(const std::filesystem::path& path) {
   std::string name = path.filename().string();
   std::transform(name.begin(), name.end(), name.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   const auto ends = [&](const std::string& e) {
     return name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0;
   };
-  if (ends(".json")) return "json";
+  if (ends(".json")) return InputFileKind::Json;
   for (const auto& e : volume_extensions())
-    if (ends(e)) return "volume";
+    if (ends(e)) return InputFileKind::LabelVolume;
   for (const auto& e : mesh_extensions())
-    if (ends(e)) return "mesh";
+    if (ends(e)) return InputFileKind::SurfaceMesh;
+  return InputFileKind::Unknown;
+}
+
+namespace {
+
+// The input's kind as check_applicable and the messages name it: "json", "volume" or "mesh"; ""
+// when unknown.
+std::string input_kind(const std::filesystem::path& path) {
+  switch (input_file_kind(path)) {
+    case InputFileKind::Json:
+      return "json";
+    case InputFileKind::LabelVolume:
+      return "volume";
+    case InputFileKind::SurfaceMesh:
+      return "mesh";
+    case InputFileKind::Unknown:
+      break;
+  }
   return "";
 }
 

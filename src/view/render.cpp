@@ -6,6 +6,7 @@
 
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/fit_input.hpp>
 #include <bsolid/io/solid_file.hpp>
 #include <bsolid/view/display.hpp>
 
@@ -452,8 +453,8 @@ InputKind input_kind(const std::filesystem::path& path) {
   if (e == ".json") return InputKind::Solid;
   if (e == ".vtu") return InputKind::Volume;
   if (e == ".vtp") return is_fibres(read_vtp(path)) ? InputKind::Fibres : InputKind::Mesh;
-  for (const auto& m : io::bone_mesh_extensions())
-    if (e == m) return InputKind::Mesh;
+  // The fit inputs' table (io/fit_input.hpp): bsrender draws every surface mesh bsfit reads.
+  if (io::input_file_kind(path) == io::InputFileKind::SurfaceMesh) return InputKind::Mesh;
   throw Error(path.string() +
               ": unknown input kind (bsrender draws .json solid files, .vtu volume meshes, .vtp "
               "fibres or surfaces, .obj .off .ply .stl meshes)");

@@ -175,6 +175,17 @@ std::vector<std::string> input_types();
 std::vector<std::string> volume_extensions();
 std::vector<std::string> mesh_extensions();
 
+/// What an input file is, by its name: the one table of input kinds (the extensions above), which
+/// fit_input_file, fit_labels and bsrender's mesh inputs ask.
+enum class InputFileKind {
+  Json,         ///< .json: the plug-in its "type" names
+  LabelVolume,  ///< volume_extensions()
+  SurfaceMesh,  ///< mesh_extensions()
+  Unknown,
+};
+/// The kind of `path` by its extension, in any case (".nii.gz" taken whole).
+InputFileKind input_file_kind(const std::filesystem::path& path);
+
 /// Writes `contours` (e.g. FitResult::contours) as a "contours" input file (docs/formats/
 /// contours.md), atomically; `name` and `source` are recorded when not empty.
 void write_contours_file(const std::filesystem::path& path,
