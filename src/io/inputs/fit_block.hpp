@@ -82,6 +82,12 @@ struct ShapeChoice {
   ValueOrigin count_origin;
 };
 
+/// The degrees (u, v, w) of the fits whose u runs from an axis out to the boundary (contours, label
+/// volumes, meshes, profiles) when neither the caller nor the file gives them: linear across,
+/// quadratic around and along. One place for the four plug-ins; a fibre set's solid is another
+/// shape (its own default, in fibres.cpp).
+inline constexpr std::array<int, 3> kAxialDefaultDegrees{1, 2, 2};
+
 inline ShapeChoice choose_shape(const FitBlock& block, const FitOptions& options,
                                 const std::array<int, 3>& default_degrees,
                                 const std::string& file) {

@@ -88,7 +88,7 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
   if (has_fit && !fit.value.is_object()) fit.fail("expected an object");
   FitBlock block;
   read_fit_block(root, block);
-  const ShapeChoice shape = choose_shape(block, options, {1, 2, 2}, file);
+  const ShapeChoice shape = choose_shape(block, options, kAxialDefaultDegrees, file);
   const std::array<int, 3> degrees = shape.degrees;
   std::optional<std::array<int, 3>> counts = shape.counts;
   const ValueOrigin& count_origin = shape.count_origin;
