@@ -149,10 +149,10 @@ s = json.loads(out) if code == 0 else {}
 check(len(s.get("regions", [])) == 1 and s.get("volume_error", 0) < -0.25,
       f"--no-branches loses a head: {s.get('volume_error')}")
 refused("save_contours_branched", [heads, "--save-contours", os.path.join(w, "hc.json")],
-        ["fitted as 3 branches", "--no-branches"], 1)
+        ["fitted as 3 branches", "--no-branches"], 2)
 check(not os.path.exists(os.path.join(w, "hc.json")), "no contours file from a branched fit")
 refused("branches_on_json", [os.path.join(a.data, "soleus-contours.json"), "--no-branches"],
-        ["--no-branches applies to a label volume or a surface mesh"], 1)
+        ["--no-branches applies to a label volume or a surface mesh"], 2)
 
 # ---- bad lists, bad tables, options that do not go together ----
 refused("list_word", [seg, "--labels", "soleus"], ["--labels", "\"soleus\" is not a label"], 2)
@@ -170,7 +170,7 @@ refused("bad_table", [seg, "--labels", "all", "--label-names", bad_table],
         ["bad.txt", "line 3: label 1 is given twice (also on line 2)"], 1)
 refused("names_alone", [seg, "--label-names", table], ["--label-names names the labels"], 2)
 refused("json_input", [os.path.join(a.data, "soleus-contours.json"), "--labels", "all"],
-        ["label volume"], 1)
+        ["usage error", "label volume"], 2)  # --labels does not apply to this input
 # Nothing fitted: an error, nothing written.
 refused("none_fitted", [seg, "--labels", "3"], ["no label was fitted", "label 3"], 1)
 leftovers = [n for n in os.listdir(w) if ".tmp" in n]
@@ -222,22 +222,6 @@ check(code == 0 and "WARNING: FOLDED (proven)" in out
 check([r["name"] for r in json.load(open(os.path.join(w, "wrapped-all.json")))["regions"]]
       == ["label 1", "label 2"] if code == 0 else False, "--allow-folds writes both labels")
 
-# ---- the shared TotalSegmentator segmentation: its four muscles, named ----
-shared = os.path.join(a.shared_data, "totalsegmentator-abdomen", "example_seg.nii.gz")
-if os.path.exists(shared):
-    names = os.path.join(w, "total.csv")
-    with open(names, "w") as f:
-        f.write("index,name\n86,autochthon_left\n87,autochthon_right\n88,iliopsoas_left\n89,iliopsoas_right\n")
-    out_file = os.path.join(w, "trunk.json")
-    code, out, err = run(a, "bsfit", shared, "--labels", "86-89", "--label-names", names, "-o", out_file, "--json")
-    s = json.loads(out) if code == 0 else {}
-    check(s.get("fitted") == 4 and s.get("fold_free") is True, f"all four fitted fold-free: {err}")
-    for o in s.get("labels", []):
-        check(abs(o.get("volume_error", 1)) < 0.01, f"{o.get('name')}: volume within 1% of the voxels: {o.get('volume_error')}")
-    cut = {o["label"]: o.get("cut_faces") for o in s.get("labels", []) if o.get("cut_by_field_of_view")}
-    want = {86: ["k=0", "k=29"], 87: ["k=0", "k=29"], 88: ["k=0"], 89: ["k=0"]}
-    check(cut == want, f"the field of view cuts all four, 86 and 87 at both ends: {cut}")
-else:
-    print(f"skipped the shared segmentation: no {shared}")
+# The shared TotalSegmentator segmentation: shared_bsfit_labels.py.
 
 finish("cli_bsfit_labels")

@@ -261,7 +261,7 @@ TEST(ProfilesInput, BadInput) {
   expect_error(doc, "/fit/control_points/1", "cannot carry degree 2");
   io::FitOptions unknown;
   unknown.settings["smoothing"] = 1;
-  expect_error(spindle(), "", "unknown setting \"smoothing\"", unknown);
+  expect_error(spindle(), "/type", "smoothing applies to a contours input", unknown);
   doc = spindle();
   doc.erase("insertion");
   expect_error(doc, "/", "missing key \"insertion\"");

@@ -732,7 +732,7 @@ SketchSummary Sketch::run() {
   io::check_writable(options_.save);
   if (options_.screenshot) {
     if (io::detail::lower_extension(*options_.screenshot) != ".png")
-      throw Error(options_.screenshot->string() + ": the screenshot must be a .png");
+      throw OptionError("", "", options_.screenshot->string() + ": the screenshot must be a .png");
     io::check_writable(*options_.screenshot);
   }
   if (options_.record) io::check_writable(*options_.record);
@@ -747,7 +747,7 @@ SketchSummary Sketch::run() {
                       "1.1\")");
   }
   if (options_.size[0] < 64 || options_.size[1] < 64)
-    throw Error("window size must be at least 64x64 pixels");
+    throw OptionError("", "", "window size must be at least 64x64 pixels");
   // The log and the recording are staged like every output: a run that fails leaves neither
   // behind, and an existing one as it was.
   if (options_.record) record_tmp_ = io::temporary_beside(*options_.record);
