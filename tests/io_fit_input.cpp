@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 using namespace bsolid;
@@ -135,14 +137,19 @@ TEST(FitInput, OptionsThatDoNotApplyAreUsageErrors) {
 }
 
 TEST(FitInput, AnUnknownInputIsTheDataNotTheUsage) {
+  // A file that exists (a missing one is "no such file", checked first), refused by its name.
+  const std::filesystem::path notes =
+      std::filesystem::temp_directory_path() / "bsolid-io-fit-input-notes.md";
+  std::ofstream(notes) << "# notes\n";
   try {
-    io::fit_input_file("nowhere.md");  // refused by its name, before any read
+    io::fit_input_file(notes);
     ADD_FAILURE() << "a .md file was fitted";
   } catch (const OptionError& e) {
     ADD_FAILURE() << "the input file's kind is not a usage error: " << e.what();
   } catch (const DataError& e) {
     EXPECT_TRUE(has(e.reason(), "unknown input format \".md\"")) << e.reason();
   }
+  std::filesystem::remove(notes);
 }
 
 TEST(FitInput, OneTableOfInputKinds) {
