@@ -3,6 +3,7 @@
 import json
 import math
 import os
+import re
 
 from clitest import args, check, finish, run, write_json
 
@@ -29,13 +30,19 @@ if check(os.path.exists(example), "data/profile-example/profiles.json is bundled
     del doc["bones"]
     src = os.path.dirname(example)
     nobones = write_json(os.path.join(w, "nobones.json"), doc)
-    # Without its bones the sketch folds at the origin end (issue 29: profile fits are not yet
-    # fold-free by construction): refused unless --allow-folds, which writes it with the WARNING.
-    code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "refused.json"), expect_ok=False)
+    # Without its bones the sketch folds at the origin end as fitted (issue 29): with untangling off
+    # it is refused and nothing written; untangling (profile fits are untangled, their attachment
+    # points kept) removes the fold, moving the boundary by at most 0.5 mm (measured 0.28: the loops
+    # are 10 mm across, a pick is good to a millimetre).
+    code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "refused.json"), "--no-untangle",
+                         expect_ok=False)
     check(code == 1 and "folds (proven)" in err and not os.path.exists(os.path.join(w, "refused.json")),
           f"a folded sketch is refused, nothing written: {code} {err}")
-    code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "plain.json"), "--allow-folds")
+    code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "plain.json"))
     check("snapped" not in out, f"no bones, no snapping:\n{out}")
+    moved = re.search(r"untangled by moving control points .*; the boundary moved at most ([0-9.e+-]+) mm", out)
+    check("no fold (proven)" in out and moved is not None and float(moved.group(1)) <= 0.5,
+          f"the sketch without bones is untangled, the boundary moved at most 0.5 mm:\n{out}")
     code, out, err = run(a, "bsfit", nobones, "-o", os.path.join(w, "snapped.json"),
                          "--bone", os.path.join(src, "upper.obj"), "--bone", os.path.join(src, "lower.obj"))
     check("onto upper.obj" in out and "onto lower.obj" in out and "no fold (proven)" in out, f"--bone snaps:\n{out}")

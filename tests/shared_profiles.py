@@ -4,6 +4,7 @@ run (--section, one ctest test each: tests/CMakeLists.txt); exits 77 (skipped) w
 import json
 import math
 import os
+import re
 
 from clitest import args, check, finish, require_shared, run, write_json
 
@@ -30,11 +31,18 @@ def gait2392():
     sol_profiles = write_json(os.path.join(w, "soleus-osim.json"), {
         "type": "profiles", "units": "mm", "origin": loop(ends[0], 14), "insertion": loop(ends[1], 6)})
     out_json = os.path.join(w, "soleus-osim-solid.json")
+    # It folds as fitted where the loops lie on curved bone (issue 29, det J -1.1e4); untangling,
+    # the attachment points kept, proves it fold-free. The boundary moves by at most 1.5 mm, the
+    # noise of a user's pick (issue 29 lifts its picks 1.5 mm off the bone); measured 1.21 mm at the
+    # same (u, v, w), 0.81 if the axis's ends were free to move, and they must not: they are
+    # soleus_r's path points.
     code, out, err = run(a, "bsfit", sol_profiles, "--osim", model, "--bodies", "tibia_r,calcn_r",
-                         "--path", "soleus_r", "--end-tolerance", "1", "-o", out_json,
-                         "--allow-folds")  # folds where the loops lie on curved bone (issue 29)
+                         "--path", "soleus_r", "--end-tolerance", "1", "-o", out_json)
     check("the axial curve is the path of soleus_r in gait2392_millard2012muscle.osim" in out
           and "onto tibia_r/tibia_r.vtp" in out and "onto calcn_r/foot.vtp" in out, f"--osim notes:\n{out}")
+    moved = re.search(r"untangled by moving control points .*; the boundary moved at most ([0-9.e+-]+) mm", out)
+    check(code == 0 and "no fold (proven)" in out and moved is not None and float(moved.group(1)) <= 1.5,
+          f"soleus_r on gait2392's bones: proven fold-free, boundary moved at most 1.5 mm:\n{out}")
     if code == 0:
         s = json.load(open(out_json))
         nu, nv, nw = s["counts"]

@@ -189,8 +189,8 @@ std::string not_fold_free(const std::string& what, const FoldCertificate& c, con
       s += "; untangling was off (" + options.option_name("untangle") + ")";
       break;
     case Untangling::Status::NotApplicable:
-      s += "; untangling does not apply (only contour, label-volume and mesh fits are untangled: "
-           "here the fibres or curves themselves cross)";
+      s += "; untangling does not apply (only contour, label-volume, mesh and profile fits are "
+           "untangled: a fibre set's or a grid's parameterisation is its data)";
       break;
     case Untangling::Status::NotNeeded:
     case Untangling::Status::Untangled:
@@ -205,9 +205,11 @@ FitResult detail::finished(FitResult r, const FitOptions& options) {
   r.untangling.assign(r.regions.size(), Untangling{});
   // Fits of contour stacks are untangled: a contours file, a label volume or a mesh, also when it
   // branched into one stack per branch (the result keeps no contours then: a contours file holds
-  // one stack).
-  const bool contour_stacks =
-      !r.contours.empty() || r.report.type == "label volume" || r.report.type == "surface mesh";
+  // one stack). So are profile fits, with their attachment points kept: on gait2392's soleus,
+  // where the loops lie on curved bone, untangling moved the boundary at most 0.81 mm.
+  const bool profiles = r.report.type == "profiles";
+  const bool untangled = !r.contours.empty() || r.report.type == "label volume" ||
+                         r.report.type == "surface mesh" || profiles;
   std::vector<std::string> refused;
   for (std::size_t k = 0; k < r.regions.size(); ++k) {
     NamedSolid& region = r.regions[k];
@@ -221,16 +223,19 @@ FitResult detail::finished(FitResult r, const FitOptions& options) {
                                   : "not proven fold-free";
       if (!options.untangle) {
         did.status = Untangling::Status::Off;
-      } else if (!contour_stacks) {
-        // A fibre set's or a sketch's parameterisation carries its fibres and curves: moving
-        // control points would change the architecture measured from it. Only contour stacks are
-        // untangled.
+      } else if (!untangled) {
+        // A fibre set's parameterisation carries its fibres: moving control points would change
+        // the architecture measured from it (the soleus's marginal region: the boundary moved
+        // 14 mm, the mean pennation from 12 to 25 degrees).
         did.status = Untangling::Status::NotApplicable;
         r.report.notes.push_back(what + " " + was +
-                                 ": left as fitted (only contour, label-volume and mesh fits are "
-                                 "untangled: here the fibres or curves themselves cross)");
+                                 ": left as fitted (only contour, label-volume, mesh and profile "
+                                 "fits are untangled: a fibre set's or a grid's "
+                                 "parameterisation is its data)");
       } else {
-        UntangleResult u = untangle(region.solid, {}, cert.get());
+        UntangleOptions how;
+        how.keep_axis_ends = profiles;
+        UntangleResult u = untangle(region.solid, how, cert.get());
         did.rounds = u.rounds;
         if (u.after.fold_free()) {
           did.status = Untangling::Status::Untangled;

@@ -316,6 +316,14 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
   const int m_dense = std::max(options.samples, 2);
   std::size_t worst_sampled = 0;
 
+  // Groups that never move: the axis's ends, when asked to keep them.
+  std::set<int> pinned;
+  if (options.keep_axis_ends)
+    for (const CollapsedFace& f : r.before.collapsed)
+      if (f.direction == 0 && f.end == 0 && f.along[1] && !solid.closed(2)) {
+        pinned.insert(groups.of[solid.index(0, 0, 0)]);
+        pinned.insert(groups.of[solid.index(0, 0, solid.stored_count(2) - 1)]);
+      }
   std::vector<std::array<double, 3>> params(groups.members.size());
   for (std::size_t g = 0; g < params.size(); ++g) {
     const Point& p = q0[groups.members[g][0]];
@@ -403,7 +411,7 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
         problem.AddResidualBlock(new DetPenalty(&samples[i], sign, penalty), nullptr, blocks);
       }
       for (int g : used) {
-        if (!free_groups.count(g)) {
+        if (!free_groups.count(g) || pinned.count(g)) {
           problem.SetParameterBlockConstant(params[g].data());
           continue;
         }

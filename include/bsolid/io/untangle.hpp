@@ -32,6 +32,9 @@ struct UntangleOptions {
   double work = 2.5e6;
   /// Samples per direction in each folded knot-span box (and its neighbours).
   int samples = 5;
+  /// The two ends of a collapsed axis u = 0 stay where they are: a profile solid's attachment
+  /// points (its axial curve's ends, an OpenSim path's first and last points).
+  bool keep_axis_ends = false;
 };
 
 struct UntangleResult {
