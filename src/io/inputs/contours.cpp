@@ -152,7 +152,7 @@ FitResult fit_contours_input(const Node& root, const FitOptions& options) {
   ContourStack stack;
   stack.file = file;
   if (root.has("units")) stack.units = root["units"].string();
-  stack.shape = choose_shape(block, options, {1, 2, 2}, file);
+  stack.shape = choose_shape(block, options, kAxialDefaultDegrees, file);
   stack.smoothing = contour_smoothing(options, file);
   if (!options.settings.count("smoothing") && has_fit && fit.has("smoothing")) {
     stack.smoothing = fit["smoothing"].number();

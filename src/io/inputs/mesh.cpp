@@ -302,7 +302,7 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
   // axis (a long prism side, say) say nothing of the detail around a section.
   const auto fit_stack = [&](ContourStack& st) {
     FitBlock block;
-    st.shape = choose_shape(block, options, {1, 2, 2}, file);
+    st.shape = choose_shape(block, options, kAxialDefaultDegrees, file);
     st.smoothing = contour_smoothing(options, file);
     double edge = 0;
     std::size_t edges = 0;

@@ -48,6 +48,7 @@
 #include <map>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -1144,7 +1145,7 @@ FitResult fit_mask(const LabelImage& im, const std::filesystem::path& path, long
   };
   stack.fail_stack = [&](const std::string& why) { throw DataError(file, "", what + ": " + why); };
   FitBlock block;
-  stack.shape = choose_shape(block, options, {1, 2, 2}, file);
+  stack.shape = choose_shape(block, options, kAxialDefaultDegrees, file);
   stack.smoothing = contour_smoothing(options, file);
   FitResult r = fit_contour_stack(stack, options);
 
@@ -1676,9 +1677,11 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
       to_fit.push_back(i);
     }
   }
-  // Several labels at a time; each catches its own refusal so that the others go on.
+  // Several labels at a time; each catches its own refusal so that the others go on. A misused
+  // option is not a label's refusal: it is kept and thrown once all have run (a usage error).
   std::mutex report;
   std::size_t done = 0;
+  std::optional<OptionError> misuse;
   bsolid::detail::parallel_for(
       static_cast<std::ptrdiff_t>(to_fit.size()), 1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
         for (std::ptrdiff_t n = b; n < e; ++n) {
@@ -1692,6 +1695,10 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
             o.cut_faces = r.report.cut_faces;
             o.fit = std::move(r);
             o.status = LabelStatus::Fitted;
+          } catch (const OptionError& err) {
+            const std::lock_guard<std::mutex> lock(report);
+            if (!misuse) misuse = err;
+            continue;
           } catch (const DataError& err) {
             o.status = LabelStatus::Refused;
             o.why = err.reason();
@@ -1705,6 +1712,7 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
           }
         }
       });
+  if (misuse) throw *misuse;
   return out;
 }
 
