@@ -224,8 +224,15 @@ def test_synthetic_label_volume_errors_and_fidelity():
     assert str(e.value).startswith("ellipsoid: ") and "5" in str(e.value)
     with pytest.raises(bsolid.DataError, match="a label volume is a 3-D array"):
         bsolid.fit_labels(lab[0])
-    with pytest.raises(bsolid.DataError, match="the image's axes are not independent"):
+    # A zero axis (its spacing 0) is refused by the header check, naming the field.
+    with pytest.raises(bsolid.DataError, match="the vector of axis j is zero"):
         bsolid.fit_labels(lab, affine=np.diag([1.0, 0.0, 1.0, 1.0]))
+    # Two axes along one direction, neither zero: refused as dependent.
+    parallel = np.diag([1.0, 1.0, 1.0, 1.0])
+    parallel[0, 1] = 1.0
+    parallel[1, 1] = 0.0
+    with pytest.raises(bsolid.DataError, match="the image's axes are not independent"):
+        bsolid.fit_labels(lab, affine=parallel)
 
 
 def test_two_headed_label_branches():
