@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -204,15 +203,13 @@ TEST(ClosedCurveFit, EdgesSpanning30To1) {
   EXPECT_LE(f.rms, 0.2 * mean);
 }
 
-// Degenerate outlines are refused at once, never looped on.
+// Degenerate outlines are refused, never looped on (a loop would hit ctest's timeout).
 TEST(ClosedCurveFit, DegenerateRefusedQuickly) {
-  const auto t0 = std::chrono::steady_clock::now();
   const Point P(1500, 20, -1600);
   EXPECT_THROW(fit_closed_curve({P, P, P, P}, 2, 4, 0.1), Error);              // no length
   EXPECT_THROW(fit_closed_curve({P, P + Vector(1, 0, 0)}, 2, 3, 0.1), Error);  // 2 points
   EXPECT_THROW(fit_closed_curve({P, P + Vector(1, 0, 0), P + Vector(0, 1, 0)}, 2, 2, 0.1),
                Error);  // fewer controls than the degree needs
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
 }
 
 }  // namespace

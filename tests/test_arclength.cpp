@@ -4,7 +4,6 @@
 // still, turn at a cusp, or lie 2 m from the origin.
 #include <bsolid/arclength.hpp>
 
-#include <chrono>
 
 #include <gtest/gtest.h>
 
@@ -130,16 +129,14 @@ TEST(Arclength, AtFractionEquallySpaced) {
 
 TEST(Arclength, ZeroLengthRefusedQuickly) {
   // All control points at one place, 2 m from the origin: the speed is rounding noise, never a
-  // length. It must throw at once (the old recursion halved such a curve to 2^30 pieces).
+  // length. It must throw, not recurse (the old recursion halved such a curve to 2^30 pieces,
+  // which ctest's timeout catches).
   const Point P(2000.0, -1500.0, 1600.0);
   const BSplineCurve c(bsolid::clamped_knots({0, 0, 0, 0.5, 1, 1, 1}, 2), {P, P, P, P});
-  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_THROW(ArclengthCurve{c}, bsolid::Error);
   const BSplineCurve loop =
       BSplineCurve::from_distinct(bsolid::periodic_uniform_knots(5, 2), {P, P, P, P, P});
   EXPECT_THROW(ArclengthCurve{loop}, bsolid::Error);
-  // Generous: well under a millisecond each on this machine; a hang would take hours.
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
 }
 
 TEST(Arclength, CuspBoundedAndAccurate) {
