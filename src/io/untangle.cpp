@@ -4,6 +4,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -83,50 +84,57 @@ Groups make_groups(const BSplineSolid& s) {
 
 // det J at one material point as a function of the control points in its support.
 struct Sample {
+  std::array<int, 3> box{};               // the knot-span box it lies in
   std::vector<int> blocks;                // group of each parameter block
   std::vector<int> slot;                  // local support point -> parameter block
   std::vector<std::array<double, 3>> dw;  // d/du, d/dv, d/dw basis products per support point
   double target = 0;
 };
 
+// The penalty of the samples of one knot-span box, one residual each: they share the box's
+// support, so that Ceres builds J^T J from one block per box rather than one per sample (its
+// products and their sort were 41% of a failing untangling's time).
 class DetPenalty : public ceres::CostFunction {
  public:
-  DetPenalty(const Sample* sample, double sign, double scale)
-      : s_(sample), sign_(sign), scale_(scale) {
-    set_num_residuals(1);
-    for (std::size_t b = 0; b < sample->blocks.size(); ++b)
+  // Each sample's weight: kWeight over its own target (see untangle()).
+  DetPenalty(std::vector<const Sample*> samples, std::vector<double> scales, double sign)
+      : s_(std::move(samples)), scale_(std::move(scales)), sign_(sign) {
+    assert(!s_.empty() && s_.size() == scale_.size());
+    set_num_residuals(static_cast<int>(s_.size()));
+    for (std::size_t b = 0; b < s_[0]->blocks.size(); ++b)
       mutable_parameter_block_sizes()->push_back(3);
   }
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
-    Vector xu(0.0), xv(0.0), xw(0.0);
-    for (std::size_t l = 0; l < s_->slot.size(); ++l) {
-      const double* q = params[s_->slot[l]];
-      const Vector p(q[0], q[1], q[2]);
-      xu += s_->dw[l][0] * p, xv += s_->dw[l][1] * p, xw += s_->dw[l][2] * p;
-    }
-    const double det = glm::dot(xu, glm::cross(xv, xw));
-    const double gap = s_->target - sign_ * det;
-    const bool active = gap > 0;
-    residuals[0] = active ? scale_ * gap : 0.0;
-    if (jacobians) {
-      for (std::size_t b = 0; b < s_->blocks.size(); ++b)
-        if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 3, 0.0);
-      if (active) {
-        const Vector cu = glm::cross(xv, xw), cv = glm::cross(xw, xu), cw = glm::cross(xu, xv);
-        for (std::size_t l = 0; l < s_->slot.size(); ++l) {
-          double* J = jacobians[s_->slot[l]];
-          if (!J) continue;
-          const Vector g = s_->dw[l][0] * cu + s_->dw[l][1] * cv + s_->dw[l][2] * cw;
-          for (int c = 0; c < 3; ++c) J[c] -= scale_ * sign_ * g[c];
-        }
+    const std::size_t blocks = s_[0]->blocks.size();
+    if (jacobians)
+      for (std::size_t b = 0; b < blocks; ++b)
+        if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 3 * s_.size(), 0.0);
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      const Sample& smp = *s_[i];
+      Vector xu(0.0), xv(0.0), xw(0.0);
+      for (std::size_t l = 0; l < smp.slot.size(); ++l) {
+        const double* q = params[smp.slot[l]];
+        const Vector p(q[0], q[1], q[2]);
+        xu += smp.dw[l][0] * p, xv += smp.dw[l][1] * p, xw += smp.dw[l][2] * p;
+      }
+      const double gap = smp.target - sign_ * glm::dot(xu, glm::cross(xv, xw));
+      residuals[i] = gap > 0 ? scale_[i] * gap : 0.0;
+      if (!jacobians || !(gap > 0)) continue;
+      const Vector cu = glm::cross(xv, xw), cv = glm::cross(xw, xu), cw = glm::cross(xu, xv);
+      for (std::size_t l = 0; l < smp.slot.size(); ++l) {
+        double* J = jacobians[smp.slot[l]];
+        if (!J) continue;
+        const Vector g = smp.dw[l][0] * cu + smp.dw[l][1] * cv + smp.dw[l][2] * cw;
+        for (int c = 0; c < 3; ++c) J[3 * i + c] -= scale_[i] * sign_ * g[c];
       }
     }
     return true;
   }
 
  private:
-  const Sample* s_;
-  double sign_, scale_;
+  std::vector<const Sample*> s_;
+  std::vector<double> scale_;
+  double sign_;
 };
 
 struct Displacement {
@@ -243,6 +251,7 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
       t[d] += 1e-9 * (mid - t[d]);
     }
     Sample s;
+    s.box = b;
     s.target = target;
     detail::BasisAt B[3];
     for (int d = 0; d < 3; ++d) solid.basis(d, t[d], true, B[d]);
@@ -401,14 +410,22 @@ UntangleResult untangle(const BSplineSolid& solid, const UntangleOptions& option
       po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
       ceres::Problem problem(po);
       std::set<int> used;
+      std::map<Box, std::pair<std::vector<const Sample*>, std::vector<double>>> by_box;
       for (std::size_t i = 0; i < samples.size(); ++i) {
         if (!active[i]) continue;
-        std::vector<double*> blocks;
-        for (int g : samples[i].blocks) blocks.push_back(params[g].data()), used.insert(g);
+        auto& [in_box, penalties] = by_box[samples[i].box];
+        assert(in_box.empty() || in_box[0]->blocks == samples[i].blocks);
+        in_box.push_back(&samples[i]);
         // Each violation relative to its own target: one of tau (the global target) made a
         // sample near the axis, whose target is a hundredth of tau, cost nothing to violate.
-        const double penalty = kWeight / std::max(samples[i].target, 1e-12 * tau);
-        problem.AddResidualBlock(new DetPenalty(&samples[i], sign, penalty), nullptr, blocks);
+        penalties.push_back(kWeight / std::max(samples[i].target, 1e-12 * tau));
+      }
+      for (auto& [box, in_box] : by_box) {
+        std::vector<double*> blocks;
+        for (int g : in_box.first[0]->blocks) blocks.push_back(params[g].data()), used.insert(g);
+        problem.AddResidualBlock(
+            new DetPenalty(std::move(in_box.first), std::move(in_box.second), sign), nullptr,
+            blocks);
       }
       for (int g : used) {
         if (!free_groups.count(g) || pinned.count(g)) {
