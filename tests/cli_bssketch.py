@@ -320,4 +320,26 @@ for width in (260, 700):
     rows[width] = len({y for _, y in white})
 check(rows[260] > 1.3 * rows[700], f"the narrow window's text wraps onto more rows: {rows}")
 
+# The overlay and the summary carry the fold certificate of the live fit (issue 29). The bundled
+# sketch, its loops snapped onto the bones, is proven fold-free.
+code, out, _ = run(a, "bssketch", "--profiles", os.path.join(pe, "profiles.json"), "--play", keys, "--size",
+                   "300,300", "--save", os.path.join(w, "unused.json"), "--solid", os.path.join(w, "good.json"))
+check(code == 0 and re.search(r"solid +fitted; det J in .*: no fold \(proven\)", out)
+      and os.path.exists(os.path.join(w, "good.json")), f"the bundled sketch: fold-free, written:\n{out}")
+# Its origin loop clicked out of order (a pentagram, 0 3 6 1 4 7 2 5): the loop crosses itself and
+# the solid folds. bssketch draws it with the fold (so that the user sees it) and says where; a
+# folded solid is never written (--solid), as bsfit refuses it: exit 1.
+star = dict(profiles)
+star["origin"] = [profiles["origin"][(3 * i) % len(profiles["origin"])] for i in range(len(profiles["origin"]))]
+star["bones"] = [os.path.join(pe, b) for b in profiles["bones"]]
+star_file = os.path.join(w, "star.json")
+with open(star_file, "w") as f:
+    json.dump(star, f)
+folded_out = os.path.join(w, "folded.json")
+code, out, err = run(a, "bssketch", "--profiles", star_file, "--no-untangle", "--play", keys, "--size", "300,300",
+                     "--save", os.path.join(w, "unused.json"), "--solid", folded_out, expect_ok=False)
+check(code == 1 and re.search(r"solid +fitted; det J in .*FOLDED \(proven\) in \d+ knot-span box.*at \(u, v, w\)", out)
+      and "not written: the last solid is not proven fold-free" in err and not os.path.exists(folded_out),
+      f"a folded sketch: shown with the fold's place, not written, exit 1: {code}\n{out}\n{err}")
+
 finish("cli_bssketch")

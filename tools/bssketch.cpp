@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
       ->check(bsolid::tools::check_path);
   app.add_option("--log", log, "write the pick log (also on stderr) to this file")
       ->check(bsolid::tools::check_path);
+  bool no_untangle = false;
+  app.add_flag("--no-untangle", no_untangle,
+               "show each fit as the picks make it, folds included (by default it is untangled as "
+               "bsfit untangles it)");
   app.add_option(
       "--solid", solid,
       "write the last fitted solid at the end (" + tools::join(io::output_extensions(), " ") + ")");
@@ -85,6 +89,7 @@ int main(int argc, char** argv) {
     if (!shot.empty()) o.screenshot = shot;
     if (!log.empty()) o.log = log;
     if (!solid.empty()) o.solid = solid;
+    o.untangle = !no_untangle;
     io::OsimCoordinates pose;
     if (const auto model = osim.read(pose))
       o.bone_meshes = io::posed_bone_meshes(*model, tools::split_names(osim.bodies), pose, 1000);
@@ -95,7 +100,10 @@ int main(int argc, char** argv) {
     std::printf("picks       %d on the bones, %d missed (background)\n", s.picks, s.misses);
     std::printf("precision   depth buffer %d bits; depth picks within %.3g of the exact ray pick\n",
                 s.depth_bits, s.worst_error);
-    std::printf("solid       %s\n", s.solid_fitted ? "fitted" : "not fitted (too few points)");
+    if (s.solid_fitted)
+      std::printf("solid       fitted; %s\n", s.certificate.c_str());
+    else
+      std::printf("solid       not fitted (too few points, or the picks make no solid)\n");
     std::printf("saved       %d time(s) to %s\n", s.saves, save.c_str());
     if (!osim.model.empty() && s.saves > 0)
       std::printf(
@@ -104,7 +112,14 @@ int main(int argc, char** argv) {
           save.c_str(), osim.model.c_str(), osim.bodies.c_str(),
           osim.coordinates.empty() ? "" : " --coordinate ...");
     if (!shot.empty()) std::printf("screenshot  %s\n", shot.c_str());
-    if (!solid.empty() && s.solid_fitted) std::printf("wrote       %s\n", solid.c_str());
+    if (s.solid_written) std::printf("wrote       %s\n", solid.c_str());
+    if (!solid.empty() && s.solid_fitted && !s.solid_written) {
+      std::fprintf(stderr,
+                   "bssketch: error: --solid %s not written: the last solid is not proven "
+                   "fold-free (%s)\n",
+                   solid.c_str(), s.certificate.c_str());
+      return tools::kExitData;
+    }
     if (!s.save_error.empty()) {
       // The session went on after the failed save (a later save may have succeeded), but when
       // the last one failed a replay or a script must not read exit 0 as "saved".

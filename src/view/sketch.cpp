@@ -6,6 +6,7 @@
 #include "io/path_util.hpp"
 
 #include <bsolid/errors.hpp>
+#include <bsolid/fold_certificate.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/io/limits.hpp>
@@ -39,6 +40,7 @@
 #include <vtkWorldPointPicker.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -119,6 +121,7 @@ vtkStandardNewMacro(SketchStyle)
   std::optional<Point> pick(int x, int y, const char* what);
   void push();  // the current curves become a new undo state
   void refit();
+  void certify(const io::FitResult& r);
   void redraw();
   std::string profiles_text(bool with_bones) const;
   void save();
@@ -135,6 +138,7 @@ vtkStandardNewMacro(SketchStyle)
   bool show_lattice_ = false, show_fibres_ = false, drag_pushed_ = false;
   std::string status_, fit_message_;
   std::optional<io::Regions> solid_;
+  std::optional<Point> fold_at_;  // the worst fold of the live fit, if it folds
   SketchSummary summary_;
   std::ofstream log_;
   std::filesystem::path record_tmp_;  // where the recorder writes until the run succeeds
@@ -146,7 +150,7 @@ vtkStandardNewMacro(SketchStyle)
   vtkNew<SketchStyle> style_;
   vtkNew<vtkWorldPointPicker> picker_;
   std::vector<vtkSmartPointer<vtkActor>> bone_actors_;
-  vtkNew<vtkActor> solid_actor_, lattice_actor_, fibres_actor_;
+  vtkNew<vtkActor> solid_actor_, lattice_actor_, fibres_actor_, fold_actor_;
   std::array<vtkSmartPointer<vtkActor>, 4> point_actors_, line_actors_;
   vtkNew<vtkTextActor> overlay_;
   void set_overlay(const std::string& text);
@@ -276,7 +280,8 @@ void Sketch::build_scene() {
   renderer_->ComputeVisiblePropBounds(b);
   scene_size_ = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
                           (b[5] - b[4]) * (b[5] - b[4]));
-  for (vtkActor* a : {solid_actor_.Get(), lattice_actor_.Get(), fibres_actor_.Get()}) {
+  for (vtkActor* a :
+       {solid_actor_.Get(), lattice_actor_.Get(), fibres_actor_.Get(), fold_actor_.Get()}) {
     vtkNew<vtkPolyDataMapper> m;
     a->SetMapper(m);
     a->VisibilityOff();
@@ -284,6 +289,7 @@ void Sketch::build_scene() {
     renderer_->AddActor(a);
   }
   solid_actor_->GetProperty()->SetColor(0.8, 0.33, 0.3);
+  fold_actor_->GetProperty()->SetColor(1.0, 0.9, 0.1);
   lattice_actor_->GetProperty()->SetColor(0.3, 0.9, 0.9);
   fibres_actor_->GetProperty()->SetColor(0.5, 0.08, 0.1);
   fibres_actor_->GetProperty()->SetLineWidth(1.5);
@@ -510,20 +516,51 @@ void Sketch::refit() {
   } else {
     try {
       const auto t0 = std::chrono::steady_clock::now();
-      const io::FitResult r = io::fit_input_text(profiles_text(false), options_.save);
+      io::FitOptions how;
+      how.allow_folds = true;  // drawn so that the user sees the fold; never written (run())
+      how.untangle = options_.untangle;
+      const io::FitResult r = io::fit_input_text(profiles_text(false), options_.save, how);
       solid_ = r.regions;
       char buf[200];
       std::snprintf(buf, sizeof buf, "solid: %d x %d x %d control points, fitted in %.2f s",
                     r.solid.distinct(0), r.solid.distinct(1), r.solid.distinct(2),
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       fit_message_ = buf;
+      certify(r);
     } catch (const Error& e) {
       fit_message_ = std::string("solid: ") + e.what();
     }
   }
   summary_.solid_fitted = solid_.has_value();
+  if (!solid_) summary_.fold_free = false, summary_.certificate.clear(), fold_at_.reset();
   if (log_.is_open()) log_ << fit_message_ << "\n" << std::flush;
   redraw();
+}
+
+// The certificate line of a live fit (its one region) and the place of its worst fold.
+void Sketch::certify(const io::FitResult& r) {
+  const io::NamedSolid& region = r.regions.front();
+  assert(region.certificate);
+  const FoldCertificate& c = *region.certificate;
+  std::string line = describe(c, units_);
+  if (!r.untangling.empty() && r.untangling.front().moved()) {
+    char moved[64];
+    std::snprintf(moved, sizeof moved, "%.3g", r.untangling.front().boundary_max);
+    line = "untangled (the boundary moved at most " + std::string(moved) + " " + units_ + "); " +
+           line;
+  }
+  if (!r.untangling.empty() && r.untangling.front().status == io::Untangling::Status::Failed)
+    line = "untangling tried (" + std::to_string(r.untangling.front().rounds) +
+           " rounds) and could not prove it fold-free; " + line;
+  summary_.fold_free = c.fold_free();
+  summary_.certificate = line;
+  fold_at_.reset();
+  if (c.folded()) {
+    const MaterialCoords& m = c.folds.front().point;
+    fold_at_ = region.solid.evaluate(m.u, m.v, m.w);
+    line += "; marked in yellow; not saved as a solid (bsfit refuses it too)";
+  }
+  fit_message_ += "\n" + line;
 }
 
 void Sketch::redraw() {
@@ -563,6 +600,15 @@ void Sketch::redraw() {
   solid_actor_->SetVisibility(solid_.has_value());
   lattice_actor_->SetVisibility(solid_.has_value() && show_lattice_);
   fibres_actor_->SetVisibility(solid_.has_value() && show_fibres_);
+  fold_actor_->SetVisibility(fold_at_.has_value());
+  if (fold_at_) {
+    vtkNew<vtkSphereSource> marker;
+    marker->SetCenter(fold_at_->x, fold_at_->y, fold_at_->z);
+    marker->SetRadius(0.02 * scene_size_);
+    marker->SetThetaResolution(16), marker->SetPhiResolution(12);
+    marker->Update();
+    vtkPolyDataMapper::SafeDownCast(fold_actor_->GetMapper())->SetInputData(marker->GetOutput());
+  }
   if (solid_) {
     vtkPolyDataMapper::SafeDownCast(solid_actor_->GetMapper())
         ->SetInputData(detail::solid_surface(*solid_));
@@ -812,12 +858,13 @@ SketchSummary Sketch::run_checked() {
     redraw();
     detail::write_png(window_, *options_.screenshot);
   }
-  if (options_.solid && solid_) {
+  if (options_.solid && solid_ && summary_.fold_free) {
     io::OutputOptions out;
     out.units = units_;
     out.name = name_;
     out.source = "bssketch";
     io::write_outputs({*options_.solid}, *solid_, out);
+    summary_.solid_written = true;
   }
   return summary_;
 }

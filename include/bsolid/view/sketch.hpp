@@ -14,7 +14,10 @@
 // cursor (else the last), n clears the curve, u undoes, r redoes, s saves, l and f show the
 // control lattice and fibres, c resets the camera, h prints help, q quits. The solid is fitted
 // again after every change (the profiles input of bsfit, without snapping: the points are on the
-// bones already) and drawn shaded.
+// bones already; untangled as bsfit untangles, unless `untangle` is off) and drawn shaded, with
+// its fold certificate in the overlay: "no fold (proven)", or FOLDED with the worst point, which a
+// marker shows on the solid. A folded solid is drawn so that the user sees the fold they made, but
+// never written (`solid`), as bsfit refuses it.
 #include <bsolid/io/bone_mesh.hpp>
 #include <bsolid/types.hpp>
 #include <bsolid/view/render.hpp>
@@ -47,8 +50,11 @@ struct SketchOptions {
   std::optional<std::filesystem::path> record;      ///< record the session's events to this file
   std::optional<std::filesystem::path> screenshot;  ///< PNG of the window at the end
   std::optional<std::filesystem::path> log;         ///< the pick log, besides stderr
-  /// The last fitted solid at the end, as a bsfit output (.json, .vtu, ...); none if not fitted.
+  /// The last fitted solid at the end, as a bsfit output (.json, .vtu, ...); none if not fitted
+  /// or not proven fold-free.
   std::optional<std::filesystem::path> solid;
+  /// Untangle each live fit as bsfit does (off: see the fit as the picks make it, folds included).
+  bool untangle = true;
 };
 
 struct SketchSummary {
@@ -60,6 +66,10 @@ struct SketchSummary {
   int failed_saves = 0;       ///< saves that could not be written (the session goes on)
   std::string save_error;     ///< why the last save failed; empty when it succeeded
   bool solid_fitted = false;  ///< the last state fitted a solid
+  bool fold_free = false;     ///< ... and its fold certificate proves it fold-free
+  /// The last fit's certificate (describe() of fold_certificate.hpp), with what untangling did.
+  std::string certificate;
+  bool solid_written = false;  ///< `solid` was written
 };
 
 /// Opens the window and runs the session (or the replay). Throws DataError / Error for bad
