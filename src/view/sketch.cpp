@@ -546,8 +546,8 @@ void Sketch::certify(const io::FitResult& r) {
   if (!r.untangling.empty() && r.untangling.front().moved()) {
     char moved[64];
     std::snprintf(moved, sizeof moved, "%.3g", r.untangling.front().boundary_max);
-    line = "untangled (the boundary moved at most " + std::string(moved) + " " + units_ + "); " +
-           line;
+    line =
+        "untangled (the boundary moved at most " + std::string(moved) + " " + units_ + "); " + line;
   }
   if (!r.untangling.empty() && r.untangling.front().status == io::Untangling::Status::Failed)
     line = "untangling tried (" + std::to_string(r.untangling.front().rounds) +
