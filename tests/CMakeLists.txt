@@ -43,6 +43,11 @@ if(BSOLID_BUILD_IO)
     target_link_libraries(${name} PRIVATE bsolid::bsolid ${VTK_LIBRARIES} OpenMeshCore)
     bsolid_add_gtest(${name})
   endforeach()
+  # The tests of the label-volume reader's private parts (src/io/inputs/) include their headers,
+  # "io/inputs/...", as the library's sources do.
+  foreach(name io_label_image io_label_mask io_slice_contours io_slicing_axis)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  endforeach()
   # CLI end-to-end tests: each cli_<tool>.py runs the installed-layout tools as a user would.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.py)

@@ -1,6 +1,6 @@
 #pragma once
 // Implemented in src/io/fit_input.cpp (the input table, the last stage of every fit) and
-// src/io/inputs/ (one file per input kind).
+// src/io/inputs/ (one file per input kind; a label volume's parts beside volume.cpp).
 //
 // Input files for bsfit: a JSON object whose "type" picks the plug-in that turns it into a solid
 // (docs/formats/): "grid" (spatial points for Eq. 2 directly), "contours" (Sect. 4), "fibres"

@@ -1,5 +1,6 @@
 #pragma once
-// Implemented in src/io/fit_input.cpp and src/io/inputs/volume.cpp (the labels of one volume).
+// Implemented in src/io/fit_input.cpp and src/io/inputs/volume.cpp (the labels of one volume, read
+// in inputs/label_image.cpp).
 //
 // Every muscle of a segmentation at once (bsfit --labels): each chosen label of a label volume is
 // fitted as fit_input_file fits one (--label), and becomes one named region of a multi-region

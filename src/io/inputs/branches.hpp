@@ -3,7 +3,7 @@
 // by slice; pieces of neighbouring slices that overlap are linked. A branch is a run of pieces, one
 // per slice, each linked only to the next and that one only to it; where two merge into one, or
 // one splits, one branch ends and the others begin, and each branch becomes a solid. Shared by
-// inputs/volume.cpp and inputs/mesh.cpp.
+// inputs/label_mask.cpp (a label's branches), inputs/volume.cpp and inputs/mesh.cpp.
 #include <bsolid/io/fit_input.hpp>
 #include <bsolid/solid.hpp>
 
