@@ -1,8 +1,8 @@
-// Reading a label volume, alone (src/io/inputs/label_image.cpp): the geometry of small files
-// written here in each format, the header checks made before VTK's readers run, and the labels a
-// volume holds. The geometry is parsed from decimal text of small binary fractions (1.5, 2, 0.25)
-// and products of those, so it is compared exactly; so are the voxel values, the counts and the
-// messages.
+// Reading a label volume, alone (src/io/inputs/label_image.cpp): the reader each extension of the
+// table of input kinds takes (and no other), the geometry of small files written here in each
+// format, the header checks made before VTK's readers run, and the labels a volume holds.
+// The geometry is parsed from decimal text of small binary fractions (1.5, 2, 0.25) and products
+// of those, so it is compared exactly; so are the voxel values, the counts and the messages.
 #include "io/inputs/label_image.hpp"
 
 #include <bsolid/errors.hpp>
@@ -89,6 +89,35 @@ LabelImage image_of(std::array<int, 3> dims, const std::vector<double>& values) 
 }
 
 }  // namespace
+
+TEST(ImageFormat, OneReaderForEachExtensionOfTheInputTable) {
+  // The table of input kinds decides what a label volume is; the readers' table has an entry for
+  // each of its extensions and no other.
+  std::set<std::string> registry, readers;
+  for (const auto& e : volume_extensions()) registry.insert(e);
+  for (const auto& [e, format] : image_readers()) readers.insert(e);
+  EXPECT_EQ(readers, registry);
+  EXPECT_EQ(image_readers().size(), readers.size());  // no extension twice
+  for (const auto& e : volume_extensions()) {
+    EXPECT_EQ(input_file_kind("seg" + e), InputFileKind::LabelVolume) << e;
+    EXPECT_TRUE(image_format("seg" + e)) << e;
+  }
+  EXPECT_EQ(image_format("dir/SEG.NII.GZ"), ImageFormat::NiftiGz);  // any case, taken whole
+  EXPECT_EQ(image_format("seg.nii"), ImageFormat::Nifti);
+  EXPECT_EQ(image_format("seg.MHD"), ImageFormat::MetaImage);
+  // Names the table does not call label volumes have no reader: a detached NRRD header (.nhdr),
+  // which read_image once took on its own, meshes, and a bare extension.
+  for (const char* name : {"seg.nhdr", "seg.gz", "bone.stl", "muscle.json", ".nrrd"}) {
+    EXPECT_NE(input_file_kind(name), InputFileKind::LabelVolume) << name;
+    EXPECT_FALSE(image_format(name)) << name;
+  }
+}
+
+TEST(ReadImage, RefusesANameTheTableDoesNotList) {
+  const fs::path p = tmp_dir() / "seg.nhdr";
+  write(p, nrrd(""));
+  expect_refused(p, "unknown label volume format \".nhdr\"");
+}
 
 TEST(ReadImage, NrrdGeometryFromItsHeader) {
   const fs::path p = tmp_dir() / "seg.nrrd";

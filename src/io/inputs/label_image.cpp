@@ -684,17 +684,27 @@ void vtk_geometry(const Voxels& v, vtkDataArray* s, const std::string& file, Lab
 
 }  // namespace
 
+const std::vector<std::pair<std::string, ImageFormat>>& image_readers() {
+  static const std::vector<std::pair<std::string, ImageFormat>> table = {
+      {".nrrd", ImageFormat::Nrrd},      {".nii", ImageFormat::Nifti},
+      {".nii.gz", ImageFormat::NiftiGz}, {".mha", ImageFormat::MetaImage},
+      {".mhd", ImageFormat::MetaImage},  {".vti", ImageFormat::Vti}};
+  return table;
+}
+
 std::optional<ImageFormat> image_format(const std::filesystem::path& path) {
+  if (input_file_kind(path) != InputFileKind::LabelVolume) return std::nullopt;
   std::string name = path.filename().string();
   std::transform(name.begin(), name.end(), name.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  const std::string ext = lower_extension(path);
-  if (ext == ".nrrd" || ext == ".nhdr") return ImageFormat::Nrrd;
-  if (ext == ".nii") return ImageFormat::Nifti;
-  if (name.ends_with(".nii.gz")) return ImageFormat::NiftiGz;
-  if (ext == ".mha" || ext == ".mhd") return ImageFormat::MetaImage;
-  if (ext == ".vti") return ImageFormat::Vti;
-  return std::nullopt;
+  // The longest extension the name ends with (".nii.gz" before ".nii"), as input_file_kind reads.
+  std::optional<ImageFormat> format;
+  std::size_t longest = 0;
+  for (const auto& [e, f] : image_readers())
+    if (name.size() > e.size() && e.size() > longest &&
+        name.compare(name.size() - e.size(), e.size(), e) == 0)
+      format = f, longest = e.size();
+  return format;
 }
 
 LabelImage read_image(const std::filesystem::path& path) {

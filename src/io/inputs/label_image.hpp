@@ -1,7 +1,7 @@
 #pragma once
 // Private (inputs/label_image.cpp): a label volume read (segmentations from 3D Slicer, ITK-SNAP,
 // ...: .nrrd .nii .nii.gz .mha .mhd .vti through VTK's readers). The header checks made before a
-// reader runs, the reader each extension takes, and the geometry:
+// reader runs, the reader each extension of io::volume_extensions() takes, and the geometry:
 // index (i, j, k) sits at origin + A (i, j, k), A's columns the axes' directions times their
 // spacing, in mm. Also the labels the volume holds.
 #include <bsolid/types.hpp>
@@ -48,7 +48,13 @@ struct LabelImage {
 /// The readers of label volumes.
 enum class ImageFormat { Nrrd, Nifti, NiftiGz, MetaImage, Vti };
 
-/// The reader of `path` by its extension, any case.
+/// The reader of each extension of io::volume_extensions(), the one table of input kinds
+/// (fit_input.cpp): that table decides what a label volume is, this one only which reader reads
+/// it, and holds an entry for each of its extensions, no more (tests/io_label_image.cpp).
+const std::vector<std::pair<std::string, ImageFormat>>& image_readers();
+
+/// The reader of `path` by its name, any case: none unless io::input_file_kind calls it a label
+/// volume.
 std::optional<ImageFormat> image_format(const std::filesystem::path& path);
 
 /// Reads a label volume: DataError (file, "", reason) for a file no reader takes, a header that
