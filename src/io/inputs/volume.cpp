@@ -503,19 +503,12 @@ FitResult fit_volume_input(const std::filesystem::path& path, const FitOptions& 
   return fit_label(im, path, label, stats.at(label), options);
 }
 
-LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelection& selection,
-                            const FitOptions& options, const LabelProgress& progress) {
-  const std::string file = path.string();
-  assert(!options.label && "fit_labels takes the labels from the selection");
-  check_settings(options, file);
-  const LabelImage im = read_image(path);
-  require_3d(im, file);
-  const auto stats = label_stats(im, file);
-  LabelsFit out;
-  out.input = file;
-  out.notes = im.notes;
-  out.frame = im.frame;
-  out.labels_present = stats.size();
+namespace {
+
+// The labels a selection chooses (every label present when it names none), each once, none 0.
+std::vector<long long> chosen_labels(const LabelSelection& selection,
+                                     const std::map<long long, LabelStats>& stats,
+                                     const FitOptions& options, const std::string& file) {
   std::vector<long long> chosen = selection.labels;
   if (chosen.empty())
     for (const auto& [l, st] : stats) chosen.push_back(l);
@@ -531,16 +524,25 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
                           std::to_string(i + 1) + ")");
     seen[l] = i;
   }
-  // Names: the table's, else "label N"; a name two labels share gets the label number after it.
+  return chosen;
+}
+
+// Each chosen label's outcome before any fit: its name (the table's, else "label N"; a name two
+// labels share gets the label number after it), colour and voxels, skipped when its name matches
+// a --skip-labels pattern, refused when the volume does not hold it. Returns the outcomes to fit.
+std::vector<std::size_t> label_outcomes(const std::vector<long long>& chosen,
+                                        const LabelSelection& selection,
+                                        const std::map<long long, LabelStats>& stats,
+                                        std::vector<LabelOutcome>& outcomes) {
   std::map<std::string, int> uses;
   for (long long l : chosen) {
     const auto it = selection.table.find(l);
     ++uses[it != selection.table.end() ? it->second.name : "label " + std::to_string(l)];
   }
-  out.outcomes.resize(chosen.size());
+  outcomes.resize(chosen.size());
   std::vector<std::size_t> to_fit;
   for (std::size_t i = 0; i < chosen.size(); ++i) {
-    LabelOutcome& o = out.outcomes[i];
+    LabelOutcome& o = outcomes[i];
     o.label = chosen[i];
     const auto it = selection.table.find(o.label);
     o.name = it != selection.table.end() ? it->second.name : "label " + std::to_string(o.label);
@@ -560,6 +562,26 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
       to_fit.push_back(i);
     }
   }
+  return to_fit;
+}
+
+}  // namespace
+
+LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelection& selection,
+                            const FitOptions& options, const LabelProgress& progress) {
+  const std::string file = path.string();
+  assert(!options.label && "fit_labels takes the labels from the selection");
+  check_settings(options, file);
+  const LabelImage im = read_image(path);
+  require_3d(im, file);
+  const auto stats = label_stats(im, file);
+  LabelsFit out;
+  out.input = file;
+  out.notes = im.notes;
+  out.frame = im.frame;
+  out.labels_present = stats.size();
+  const std::vector<long long> chosen = chosen_labels(selection, stats, options, file);
+  const std::vector<std::size_t> to_fit = label_outcomes(chosen, selection, stats, out.outcomes);
   // Several labels at a time; each catches its own refusal so that the others go on. A misused
   // option is not a label's refusal: it is kept and thrown once all have run (a usage error).
   std::mutex report;
