@@ -70,8 +70,11 @@ TEST(FitInput, AFoldedFitIsRefusedUnlessFoldsAreAllowed) {
     ADD_FAILURE() << "a fold is the data's, not a usage error: " << e.what();
   } catch (const DataError& e) {
     EXPECT_EQ(e.file(), kFile);
-    for (const char* part : {"folds (proven) in ", "worst det J -", "at (u, v, w) = (",
-                             "untangling does not apply", "kept only with --allow-folds"})
+    for (const char* part :
+         {"folds (proven) in ", "worst det J -", "at (u, v, w) = (", "untangling does not apply",
+          // the grid plug-in's reason (UntanglePolicy), not a generic one
+          "a grid's points are interpolated at u_max: they are the data",
+          "kept only with --allow-folds"})
       EXPECT_TRUE(has(e.reason(), part)) << part << " not in: " << e.reason();
   }
   o.allow_folds = true;

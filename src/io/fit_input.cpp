@@ -159,7 +159,8 @@ std::string number(double x) {
 // The refusal's words for a region whose final certificate is not fold-free: where it folds (or
 // where det J nears 0) and what untangling did.
 std::string not_fold_free(const std::string& what, const FoldCertificate& c, const Untangling& did,
-                          const std::string& units, const FitOptions& options) {
+                          const std::string& why_not, const std::string& units,
+                          const FitOptions& options) {
   const auto num = [](double x) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.4g", x);
@@ -189,8 +190,7 @@ std::string not_fold_free(const std::string& what, const FoldCertificate& c, con
       s += "; untangling was off (" + options.option_name("untangle") + ")";
       break;
     case Untangling::Status::NotApplicable:
-      s += "; untangling does not apply (only contour, label-volume, mesh and profile fits are "
-           "untangled: a fibre set's or a grid's parameterisation is its data)";
+      s += "; untangling does not apply (" + why_not + ")";
       break;
     case Untangling::Status::NotNeeded:
     case Untangling::Status::Untangled:
@@ -203,13 +203,8 @@ std::string not_fold_free(const std::string& what, const FoldCertificate& c, con
 
 FitResult detail::finished(FitResult r, const FitOptions& options) {
   r.untangling.assign(r.regions.size(), Untangling{});
-  // Fits of contour stacks are untangled: a contours file, a label volume or a mesh, also when it
-  // branched into one stack per branch (the result keeps no contours then: a contours file holds
-  // one stack). So are profile fits, with their attachment points kept: on gait2392's soleus,
-  // where the loops lie on curved bone, untangling moved the boundary at most 0.81 mm.
-  const bool profiles = r.report.type == "profiles";
-  const bool untangled = !r.contours.empty() || r.report.type == "label volume" ||
-                         r.report.type == "surface mesh" || profiles;
+  // Whether (and how) a fold may be untangled is the plug-in's word (UntanglePolicy).
+  const UntanglePolicy& policy = r.untangle_policy;
   std::vector<std::string> refused;
   for (std::size_t k = 0; k < r.regions.size(); ++k) {
     NamedSolid& region = r.regions[k];
@@ -223,18 +218,12 @@ FitResult detail::finished(FitResult r, const FitOptions& options) {
                                   : "not proven fold-free";
       if (!options.untangle) {
         did.status = Untangling::Status::Off;
-      } else if (!untangled) {
-        // A fibre set's parameterisation carries its fibres: moving control points would change
-        // the architecture measured from it (the soleus's marginal region: the boundary moved
-        // 14 mm, the mean pennation from 12 to 25 degrees).
+      } else if (!policy.allowed) {
         did.status = Untangling::Status::NotApplicable;
-        r.report.notes.push_back(what + " " + was +
-                                 ": left as fitted (only contour, label-volume, mesh and profile "
-                                 "fits are untangled: a fibre set's or a grid's "
-                                 "parameterisation is its data)");
+        r.report.notes.push_back(what + " " + was + ": left as fitted (" + policy.why_not + ")");
       } else {
         UntangleOptions how;
-        how.keep_axis_ends = profiles;
+        how.keep_axis_ends = policy.keep_axis_ends;
         UntangleResult u = untangle(region.solid, how, cert.get());
         did.rounds = u.rounds;
         if (u.after.fold_free()) {
@@ -256,7 +245,7 @@ FitResult detail::finished(FitResult r, const FitOptions& options) {
       }
     }
     if (!cert->fold_free() && !options.allow_folds)
-      refused.push_back(not_fold_free(what, *cert, did, r.report.units, options));
+      refused.push_back(not_fold_free(what, *cert, did, policy.why_not, r.report.units, options));
     region.certificate = std::move(cert);
   }
   // The one place a fit not proven fold-free is refused (issue 27): every solid a tool writes is

@@ -127,7 +127,7 @@ struct Untangling {
   enum class Status {
     NotNeeded,      ///< the fit was proven fold-free as it came
     Off,            ///< not proven fold-free, and untangling was off (FitOptions::untangle)
-    NotApplicable,  ///< not proven fold-free, a fibre-set or profile fit: left as fitted
+    NotApplicable,  ///< not proven fold-free, and its plug-in forbids moving it (UntanglePolicy)
     Untangled,      ///< moved until the certificate proved it fold-free; the moved solid is kept
     Failed,         ///< tried and could not prove it fold-free; the fit is kept as it was
   };
@@ -138,6 +138,16 @@ struct Untangling {
   double control_max = 0, boundary_max = 0, boundary_rms = 0;
   bool moved() const { return status == Status::Untangled; }
   bool tried() const { return status == Status::Untangled || status == Status::Failed; }
+};
+
+/// Whether the last stage of a fit may move control points to remove a fold (io/untangle.hpp),
+/// decided by the plug-in that made the fit, the one place that knows what its parameterisation
+/// means. The default is no: a fit is moved only where its plug-in says so.
+struct UntanglePolicy {
+  bool allowed = false;         ///< contour stacks (contours, label volumes, meshes), profiles
+  bool keep_axis_ends = false;  ///< profiles: the attachment points (the axis's ends) stay
+  /// Why not, when not allowed, for the notes and the refusal.
+  std::string why_not = "this input's parameterisation is its data";
 };
 
 struct FitResult {
@@ -154,6 +164,8 @@ struct FitResult {
   /// The contours fitted, bottom to top, for the inputs that are contour stacks or are sliced into
   /// one (contours, label volumes, surface meshes); empty otherwise.
   std::vector<std::vector<Point>> contours{};
+  /// Set by the plug-in; read by the fit's last stage.
+  UntanglePolicy untangle_policy{};
 };
 
 /// Reads `path` and fits. The extension picks the input kind: .json files go to the plug-in their

@@ -653,6 +653,9 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
   const BSplineSolid local_solid = chosen ? std::move(chosen->solid) : fit(counts);
 
   FitResult result;
+  // A contour stack's parameterisation is the paper's construction, not data: untangling may move
+  // it (the boundary moves by a measured amount, said in the notes).
+  result.untangle_policy.allowed = true;
   {
     std::vector<Point> world = local_solid.control_points();
     for (Point& x : world) x = frame.centre + S * x;

@@ -100,6 +100,11 @@ FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
   regions.array(1);
   std::map<std::string, std::string> seen;  // region name -> JSON path
   FitResult result;
+  // Moving control points would change the architecture measured from the fibres (the soleus's
+  // marginal region: the boundary moved 14 mm, the mean pennation from 12 to 25 degrees).
+  result.untangle_policy.why_not =
+      "a fibre set's parameterisation carries its fibres: moving control points would change the "
+      "fibre architecture measured from it";
   std::vector<std::string> reversed, reordered;
   int duplicates = 0;
   double worst = 0, sum2 = 0;

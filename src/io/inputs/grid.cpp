@@ -44,6 +44,7 @@ FitResult fit_grid_input(const Node& root, const FitOptions& options) {
   std::vector<Point> x = pts.points();
   const TensorFit fit(spec);
   FitResult r{fit.solve(x), {}};
+  r.untangle_policy.why_not = "a grid's points are interpolated at u_max: they are the data";
   r.report.data_distance_what = "grid points to the solid at u_max";
   // The fit interpolates: say how exactly, measured, not assumed.
   double worst = 0, sum2 = 0;

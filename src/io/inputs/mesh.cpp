@@ -444,6 +444,7 @@ FitResult fit_mesh_input(const std::filesystem::path& path, const FitOptions& op
         }
         for (const auto& note : r.report.notes) branch_notes.push_back(name + ": " + note);
         merge_branch_report(all.report, r.report, k == 0);
+        all.untangle_policy = r.untangle_policy;  // each branch is a contour stack
         inner.push_back(caps);
         all.regions.push_back({name, std::move(r.solid)});
       }

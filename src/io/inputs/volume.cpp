@@ -399,6 +399,7 @@ FitResult fit_branches(const LabelToFit& l, const Branching& br, const FitOption
     total += static_cast<std::size_t>(
         std::llround(*r.report.source_volume / std::abs(glm::determinant(im.A))));
     merge_branch_report(all.report, r.report, k == 0);
+    all.untangle_policy = r.untangle_policy;  // each branch is a contour stack
     snap_branch_ends(r.solid, im, br, k, snapped, unsnapped);
     all.regions.push_back({m.branch, std::move(r.solid)});
   }
