@@ -100,6 +100,10 @@ if(BSOLID_BUILD_IO)
     --bin $<TARGET_FILE_DIR:bsosim> --venv ${BSOLID_OSIM_VENV} --shared-data ${BSOLID_SHARED_DATA}
     --work ${CMAKE_CURRENT_BINARY_DIR}/osim/muscle)
   set_tests_properties(osim_muscle PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
+  add_test(NAME osim_personalise COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/osim/osim_personalise.py
+    --bin $<TARGET_FILE_DIR:bsosim> --venv ${BSOLID_OSIM_VENV} --shared-data ${BSOLID_SHARED_DATA}
+    --maps ${PROJECT_SOURCE_DIR}/data/maps --work ${CMAKE_CURRENT_BINARY_DIR}/osim/personalise)
+  set_tests_properties(osim_personalise PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
 endif()
 
 # The examples/ are the package tests: consumer_install installs the build tree once into a fresh

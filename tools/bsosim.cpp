@@ -2,12 +2,14 @@
 #include <bsolid/errors.hpp>
 #include <bsolid/io/atomic_write.hpp>
 #include <bsolid/io/osim.hpp>
+#include <bsolid/io/personalise.hpp>
 #include <bsolid/io/solid_file.hpp>
 #include <bsolid/nesting.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -38,6 +40,76 @@ double metres_per_unit(const std::string& units) {
   throw Error("unknown units \"" + units + "\" (bsosim knows mm, cm, m)");
 }
 
+// --personalise: the mapped muscles' forces from a subject's volumes, into a copy of the model.
+int personalise(const io::OsimModel& model, const std::string& fit_file,
+                const std::string& map_file, const std::string& into, double tension,
+                bool as_json) {
+  const io::MuscleMap map = io::read_muscle_map(map_file);
+  const std::vector<io::FittedLabel> labels = io::read_fitted_labels(fit_file);
+  if (!into.empty()) io::check_writable(into);
+  const io::Personalisation p = io::personalise(model, map, labels, tension);
+  if (!into.empty()) io::write_osim_forces(model, p.forces(), into);
+  if (as_json) {
+    nlohmann::json j;
+    j["model"] = model.name();
+    j["model_file"] = model.file().string();
+    j["fit"] = fit_file;
+    j["map"] = map_file;
+    j["written"] = into;
+    j["specific_tension_n_per_cm2"] = tension;
+    j["muscles"] = nlohmann::json::array();
+    for (const auto& c : p.changed)
+      j["muscles"].push_back({{"muscle", c.muscle},
+                              {"label", c.label},
+                              {"label_volume_cm3", c.label_volume * 1e6},
+                              {"share", c.share},
+                              {"volume_cm3", c.volume * 1e6},
+                              {"optimal_fiber_length", c.optimal_fiber_length},
+                              {"pennation_angle_at_optimal", c.pennation_angle_at_optimal},
+                              {"pcsa_cm2", c.pcsa * 1e4},
+                              {"old_max_isometric_force", c.old_force},
+                              {"max_isometric_force", c.new_force},
+                              {"ratio", c.old_force > 0 ? nlohmann::json(c.new_force / c.old_force)
+                                                        : nlohmann::json(nullptr)},
+                              {"cut_by_field_of_view", c.cut_by_field_of_view}});
+    j["unchanged"] = nlohmann::json::array();
+    for (const auto& u : p.unchanged)
+      j["unchanged"].push_back({{"muscle", u.muscle}, {"why", u.why}});
+    j["unused_labels"] = nlohmann::json::array();
+    for (const auto& u : p.unused_labels)
+      j["unused_labels"].push_back({{"label", u.label}, {"why", u.why}});
+    j["notes"] = p.notes;
+    std::printf("%s\n", j.dump(1).c_str());
+    return 0;
+  }
+  std::printf("model        %s (%s)\n", model.name().c_str(), model.file().string().c_str());
+  std::printf("personalised %zu of %zu muscles from %s by %s, %.4g N/cm^2\n", p.changed.size(),
+              model.muscles().size(), fit_file.c_str(), map_file.c_str(), tension);
+  std::printf("  %-14s %-28s %9s %6s %8s %7s %9s %10s %10s\n", "muscle", "label", "V cm^3", "share",
+              "L_opt m", "alpha", "PCSA cm^2", "old F N", "new F N");
+  for (const auto& c : p.changed)
+    std::printf("  %-14s %-28s %9.4g %6.3f %8.4g %7.4g %9.4g %10.6g %10.6g%s\n", c.muscle.c_str(),
+                c.label.c_str(), c.volume * 1e6, c.share, c.optimal_fiber_length,
+                c.pennation_angle_at_optimal, c.pcsa * 1e4, c.old_force, c.new_force,
+                c.cut_by_field_of_view ? "  (label cut by the field of view)" : "");
+  // The muscles left as they were, grouped by why ("no label in the map" first).
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups{{"no label in the map", {}}};
+  for (const auto& u : p.unchanged) {
+    auto g =
+        std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == u.why; });
+    if (g == groups.end()) g = groups.insert(groups.end(), {u.why, {}});
+    g->second.push_back(u.muscle);
+  }
+  for (const auto& [why, names] : groups)
+    std::printf("unchanged    %zu muscles, %s: %s\n", names.size(), why.c_str(),
+                tools::join(names, " ").c_str());
+  for (const auto& u : p.unused_labels)
+    std::printf("unused label %s: %s\n", u.label.c_str(), u.why.c_str());
+  for (const auto& n : p.notes) std::printf("note         %s\n", n.c_str());
+  if (!into.empty()) std::printf("written      %s\n", into.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -51,6 +123,7 @@ int main(int argc, char** argv) {
   bool as_json = false;
   std::string solid_file, solid_frame, bodies_text, new_name, type = "Millard2012EquilibriumMuscle",
                                                               into, path_from, placed_file;
+  std::string fit_file, map_file;
   int sections = 11;
   double split = 1, tension = 60;
   std::optional<double> sarcomere;
@@ -65,8 +138,21 @@ int main(int argc, char** argv) {
                  "with --moment-arm: also at N evenly spaced values over the coordinate's range")
       ->check(CLI::Range(2, 10000));
   app.add_flag("--json", as_json, "print one JSON object instead of text");
-  app.add_option("--solid", solid_file,
-                 "a muscle solid (bsolid .json): its centroid curve becomes a new muscle's path");
+  auto* solid_opt = app.add_option(
+      "--solid", solid_file,
+      "a muscle solid (bsolid .json): its centroid curve becomes a new muscle's path");
+  auto* personalise_opt =
+      app.add_option("--personalise", fit_file,
+                     "a subject's fit (the report of bsfit SEG --labels all --json): set each "
+                     "mapped muscle's max_isometric_force from its label's volume, PCSA = V "
+                     "cos(pennation) / optimal_fiber_length x --specific-tension")
+          ->check(tools::check_path)
+          ->excludes(solid_opt);
+  app.add_option("--map", map_file,
+                 "with --personalise: the muscle map, CSV label,muscle (data/maps/)")
+      ->check(tools::check_path)
+      ->needs(personalise_opt);
+  personalise_opt->needs("--map");
   auto* bodies_opt =
       app.add_option("--bodies", bodies_text, "with --solid: ORIGIN,INSERTION bodies");
   app.add_option("--solid-frame", solid_frame,
@@ -97,7 +183,8 @@ int main(int argc, char** argv) {
                  "Thelen2003Muscle")
       ->check(CLI::IsMember({"Millard2012EquilibriumMuscle", "Thelen2003Muscle"}));
   app.add_option("--specific-tension", tension,
-                 "with --solid: N/cm^2 for the maximum isometric force (default 60)")
+                 "with --solid or --personalise: N/cm^2 for the maximum isometric force (default "
+                 "60)")
       ->check(tools::check_positive);
   app.add_option("--sarcomere-length", sarcomere,
                  "with --solid: measured sarcomere length in um, normalising the fibre length "
@@ -107,12 +194,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   app.add_option("--into", into,
                  "with --solid: write a copy of the model with the new muscle (in place of a "
-                 "force of the same name) to this .osim");
+                 "force of the same name) to this .osim; with --personalise, with the new "
+                 "forces");
   app.set_version_flag("--version", std::string("bsosim ") + BSOLID_VERSION);
   if (const auto code = tools::parse_command_line(app, argc, argv, "bsosim")) return *code;
 
   return tools::run_tool("bsosim", [&] {
     io::OsimModel model = io::read_osim(input);
+    if (!fit_file.empty()) {
+      if (!given.empty() || !muscles.empty() || !bodies_text.empty() || !path_from.empty())
+        throw std::invalid_argument(
+            "--personalise takes only --map, --into, --specific-tension and --json");
+      return personalise(model, fit_file, map_file, into, tension, as_json);
+    }
     io::OsimCoordinates set;
     for (const auto& g : given) set.insert(io::parse_coordinate_value(model, g));
     const io::OsimCoordinates q = model.values(set);
