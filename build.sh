@@ -47,13 +47,15 @@ case "$mode" in
       # object factories) are never freed and would fail every test that draws; use-after-free,
       # overflows and undefined behaviour still fail the test. The consumer_* tests are left out:
       # they build the examples against the installed static library, which would need the
-      # sanitizer runtime at their link.
+      # sanitizer runtime at their link. So is workflow_cohort: it tests the Snakemake workflow's
+      # glue (the tools it calls are under the sanitizers in their own tests), and a second venv
+      # and the instrumented fits would add minutes to CI for nothing new.
       san_dir="${build_dir}-sanitize"
       cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
         -DBSOLID_SANITIZE=ON
       cmake --build "$san_dir" -j "$jobs"
       ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-        ctest --test-dir "$san_dir" -j "$jobs" --output-on-failure -E '^consumer_'
+        ctest --test-dir "$san_dir" -j "$jobs" --output-on-failure -E '^(consumer_|workflow_)'
       # libFuzzer (clang): the readers' four targets over their seeds and kept corpus once, then a
       # bounded run of each (a fixed number of inputs from seed 1, about 25 s each: CI runs
       # exactly the inputs a local run of this commit does).

@@ -104,6 +104,14 @@ if(BSOLID_BUILD_IO)
     --bin $<TARGET_FILE_DIR:bsosim> --venv ${BSOLID_OSIM_VENV} --shared-data ${BSOLID_SHARED_DATA}
     --maps ${PROJECT_SOURCE_DIR}/data/maps --work ${CMAKE_CURRENT_BINARY_DIR}/osim/personalise)
   set_tests_properties(osim_personalise PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
+  # The cohort workflow (workflow/Snakefile) under Snakemake 9 from PyPI, in a venv made once under
+  # the build tree (`ctest -L workflow`); skipped without the shared data or PyPI.
+  add_test(NAME workflow_cohort COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/workflow/workflow_cohort.py
+    --bin $<TARGET_FILE_DIR:bsfit> --workflow ${PROJECT_SOURCE_DIR}/workflow --maps ${PROJECT_SOURCE_DIR}/data/maps
+    --shared-data ${BSOLID_SHARED_DATA} --venv ${CMAKE_CURRENT_BINARY_DIR}/workflow-venv
+    --work ${CMAKE_CURRENT_BINARY_DIR}/workflow/cohort)
+  set_tests_properties(workflow_cohort PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77 LABELS workflow
+    PROCESSORS 2)
 endif()
 
 # The examples/ are the package tests: consumer_install installs the build tree once into a fresh

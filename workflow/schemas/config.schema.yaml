@@ -1,0 +1,65 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: the cohort workflow's configuration (workflow/config.yaml)
+type: object
+additionalProperties: false
+properties:
+  subjects:
+    type: string
+    minLength: 1
+    description: the subjects table, CSV (schemas/subjects.schema.yaml)
+  results:
+    type: string
+    minLength: 1
+    default: results
+  bin:
+    type: string
+    default: ""
+    description: the folder of bsfit, bsinfo and bsosim; empty for PATH
+  labels:
+    type: string
+    pattern: "^(all|-?[0-9]+(--?[0-9]+)?(,-?[0-9]+(--?[0-9]+)?)*)$"
+    default: all
+  map:
+    type: string
+    default: ""
+  specific_tension:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1000
+    default: 60
+  fit_args:
+    type: array
+    items: {type: string}
+    default: []
+  record_failures:
+    type: boolean
+    default: true
+  parquet:
+    type: boolean
+    default: true
+  threads:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      fit: {type: integer, minimum: 1, default: 2}
+      measure: {type: integer, minimum: 1, default: 1}
+      personalise: {type: integer, minimum: 1, default: 1}
+  resources:
+    description: per rule, mem_mb and runtime (minutes), the figures Snakemake hands a cluster
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      fit: {$ref: "#/$defs/resources"}
+      measure: {$ref: "#/$defs/resources"}
+      personalise: {$ref: "#/$defs/resources"}
+      gather: {$ref: "#/$defs/resources"}
+required: [subjects]
+$defs:
+  resources:
+    type: object
+    additionalProperties: false
+    properties:
+      mem_mb: {type: integer, minimum: 1}
+      runtime: {type: integer, minimum: 1}
