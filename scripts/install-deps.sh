@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libbenchmark-dev                 # tests and benchmarks
   clang libclang-rt-14-dev                      # build.sh test: the libFuzzer targets in fuzz/
   python3-dev python3-venv                      # the Python package (pip install ., build.sh test)
+  slurm-wlm munge                               # workflow_slurm: a one-node SLURM cluster on localhost
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -112,6 +112,15 @@ if(BSOLID_BUILD_IO)
     --work ${CMAKE_CURRENT_BINARY_DIR}/workflow/cohort)
   set_tests_properties(workflow_cohort PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77 LABELS workflow
     PROCESSORS 2)
+  # The same on a one-node SLURM cluster the test starts (slurm-wlm, munge), or locally where the
+  # daemons cannot start; one SLURM test at a time.
+  add_test(NAME workflow_slurm COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/workflow/workflow_slurm.py
+    --bin $<TARGET_FILE_DIR:bsfit> --workflow ${PROJECT_SOURCE_DIR}/workflow --maps ${PROJECT_SOURCE_DIR}/data/maps
+    --shared-data ${BSOLID_SHARED_DATA} --venv ${CMAKE_CURRENT_BINARY_DIR}/workflow-venv
+    --work ${CMAKE_CURRENT_BINARY_DIR}/workflow/slurm)
+  # It waits on the executor's status checks most of the time: one processor.
+  set_tests_properties(workflow_slurm PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77 LABELS workflow
+    PROCESSORS 1 RESOURCE_LOCK slurm_cluster)
 endif()
 
 # The examples/ are the package tests: consumer_install installs the build tree once into a fresh
