@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -164,4 +165,55 @@ TEST(AtomicWrite, TemporariesAreUniquePerCall) {
     seen.insert(t);
   }
   EXPECT_EQ(seen.size(), 50u);  // 50 draws from 1e8 names: a collision has odds ~1e-5
+}
+
+// A temporary is live (the signal handlers would remove it) exactly while it is being written.
+TEST(AtomicWrite, TemporariesAreLiveOnlyWhileWritten) {
+  const fs::path dir = folder();
+  ASSERT_EQ(io::live_temporaries(), 0u);
+  std::size_t during = 0;
+  io::write_all_atomically({dir / "a.txt", dir / "b.txt"}, [&](std::size_t, const fs::path& tmp) {
+    put(tmp, "x");
+    during = io::live_temporaries();
+  });
+  EXPECT_EQ(during, 2u);  // seen while writing the second: both staged
+  EXPECT_EQ(io::live_temporaries(), 0u);
+  EXPECT_THROW(io::write_atomically(dir / "c.txt",
+                                    [&](const fs::path&) {
+                                      during = io::live_temporaries();
+                                      throw std::runtime_error("fails");
+                                    }),
+               std::runtime_error);
+  EXPECT_EQ(during, 1u);
+  EXPECT_EQ(io::live_temporaries(), 0u);
+  {
+    io::LiveTemporary a(dir / "x.tmp1"), b;
+    b = std::move(a);  // moved, not doubled
+    EXPECT_EQ(io::live_temporaries(), 1u);
+  }
+  EXPECT_EQ(io::live_temporaries(), 0u);
+}
+
+// SIGTERM or SIGINT in the middle of a write: the handler unlinks the live temporaries, keeps the
+// old target, says so and exits 128 + the signal (checked in a child process).
+TEST(AtomicWrite, ASignalRemovesTheLiveTemporaries) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  for (int sig : {SIGTERM, SIGINT}) {
+    const fs::path dir = folder() / std::to_string(sig);
+    fs::create_directories(dir);
+    put(dir / "out.txt", "old");
+    EXPECT_EXIT(
+        {
+          io::remove_temporaries_on_signals("writer");
+          io::write_all_atomically({dir / "new.txt", dir / "out.txt"},
+                                   [&](std::size_t i, const fs::path& tmp) {
+                                     put(tmp, "partial");
+                                     if (i == 1) std::raise(sig);
+                                   });
+        },
+        ::testing::ExitedWithCode(128 + sig),
+        std::string("writer: stopped by ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT"));
+    EXPECT_EQ(listing(dir), std::set<std::string>{"out.txt"});
+    EXPECT_EQ(get(dir / "out.txt"), "old");
+  }
 }

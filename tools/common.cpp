@@ -1,6 +1,7 @@
 #include "common.hpp"
 
 #include <bsolid/errors.hpp>
+#include <bsolid/io/atomic_write.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -163,6 +164,8 @@ int run_tool(const char* tool, const std::function<int()>& body) {
   // Past a file size limit (ulimit -f) the kernel's default for SIGXFSZ kills the process in the
   // middle of a write; ignored, the write fails with EFBIG and the staged write cleans up.
   std::signal(SIGXFSZ, SIG_IGN);
+  // Interrupted (Ctrl-C, kill, a closed terminal), the tool leaves no temporary behind.
+  io::remove_temporaries_on_signals(tool);
   const auto usage = [tool](const char* what) {
     progress_done();
     std::fprintf(stderr, "%s: usage error: %s (see %s --help)\n", tool, what, tool);

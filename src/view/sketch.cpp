@@ -751,10 +751,14 @@ SketchSummary Sketch::run() {
   // The log and the recording are staged like every output: a run that fails leaves neither
   // behind, and an existing one as it was.
   if (options_.record) record_tmp_ = io::temporary_beside(*options_.record);
+  const io::LiveTemporary live_record =
+      record_tmp_.empty() ? io::LiveTemporary() : io::LiveTemporary(record_tmp_);
   std::filesystem::path tmp;
+  io::LiveTemporary live_log;  // both removed if a signal ends bssketch (tools/common.cpp)
   try {
     if (options_.log) {
       tmp = io::temporary_beside(*options_.log);
+      live_log = io::LiveTemporary(tmp);
       log_.open(tmp);
       if (!log_) throw Error(options_.log->string() + ": cannot write the log");
     }
