@@ -165,16 +165,12 @@ void write_poly_vtp(const std::filesystem::path& path, const NestedFile& f,
   mc->SetNumberOfComponents(3);
   for (const MaterialCoords& m : f.embedding.material) mc->InsertNextTuple3(m.u, m.v, m.w);
   poly->GetPointData()->AddArray(mc);
-  vtkNew<vtkXMLPolyDataWriter> w;
-  // In memory first: VTK 9.1's XML writer crashes when a file write fails (disk full).
-  w->WriteToOutputStringOn();
-  w->SetInputData(poly);
-  w->SetDataModeToBinary();
-  w->SetCompressorTypeToZLib();
-  if (w->Write() == 0) throw Error(path.string() + ": cannot write the deformed model");
-  const std::string text = w->GetOutputString();
+  vtkNew<detail::XmlWriter<vtkXMLPolyDataWriter>> w;
+  // In memory first, then to the file: a failed file write is then ours to report.
+  const std::string* text = detail::write_xml_to_memory(w.Get(), poly);
+  if (!text) throw Error(path.string() + ": cannot write the deformed model");
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.write(text->data(), static_cast<std::streamsize>(text->size()));
   out.close();
   if (!out) throw Error(path.string() + ": cannot write the deformed model (disk full?)");
 }

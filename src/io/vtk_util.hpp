@@ -13,6 +13,7 @@
 #include <vtkDataArray.h>
 #include <vtkDataObject.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkObject.h>
@@ -20,9 +21,14 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLStructuredDataWriter.h>
+#include <vtkXMLUnstructuredDataWriter.h>
+#include <vtkXMLUnstructuredGridWriter.h>
 
+#include <new>
 #include <string>
-
+#include <type_traits>
 #include <vector>
 
 namespace bsolid::io::detail {
@@ -46,6 +52,55 @@ inline bool update_quietly(vtkAlgorithm* reader) {
   vtkObject::SetGlobalWarningDisplay(display);
   reader->RemoveObserver(tag);  // the flag lives on this stack frame only
   return flag.failed;
+}
+
+/// A VTK XML writer (vtkXMLUnstructuredGridWriter, vtkXMLPolyDataWriter, ...) that survives a
+/// failed write. VTK 9.1's writers free their appended-mode position arrays when the stream fails
+/// (ErrorCode OutOfDiskSpaceError), but leave them uninitialised in binary (inline) mode: a stream
+/// that fails (a full disk, or the in-memory document failing to grow under a memory limit) freed
+/// garbage and crashed (issue 28: SIGSEGV after 42 s under ulimit -v). Here they start null.
+template <class Base>
+class XmlWriter : public Base {
+ public:
+  static XmlWriter* New() {
+    auto* w = new XmlWriter;
+    w->InitializeObjectBase();
+    return w;
+  }
+  /// The document written with WriteToOutputStringOn, without the copy GetOutputString makes.
+  const std::string& output() const { return this->OutputString; }
+  /// True when the writer's stream failed (VTK calls every stream failure "out of disk space").
+  bool stream_failed() const { return this->ErrorCode == vtkErrorCode::OutOfDiskSpaceError; }
+
+ protected:
+  XmlWriter() {
+    if constexpr (std::is_base_of_v<vtkXMLUnstructuredDataWriter, Base>)
+      this->NumberOfPointsPositions = nullptr;
+    if constexpr (std::is_base_of_v<vtkXMLUnstructuredGridWriter, Base>)
+      this->NumberOfCellsPositions = nullptr;
+    if constexpr (std::is_base_of_v<vtkXMLPolyDataWriter, Base>) {
+      this->NumberOfVertsPositions = nullptr;
+      this->NumberOfLinesPositions = nullptr;
+      this->NumberOfStripsPositions = nullptr;
+      this->NumberOfPolysPositions = nullptr;
+    }
+    if constexpr (std::is_base_of_v<vtkXMLStructuredDataWriter, Base>)
+      this->ExtentPositions = nullptr;
+  }
+};
+
+/// Writes `data` with `writer` (binary, zlib) into memory and returns the document; a stream that
+/// failed there could not grow: std::bad_alloc, which the tools report as out of memory. Returns
+/// nullptr when Write() failed otherwise (the caller names the file and the VTK message).
+template <class Base>
+const std::string* write_xml_to_memory(XmlWriter<Base>* writer, vtkDataObject* data) {
+  writer->WriteToOutputStringOn();
+  writer->SetInputData(data);
+  writer->SetDataModeToBinary();
+  writer->SetCompressorTypeToZLib();
+  const int ok = writer->Write();
+  if (writer->stream_failed()) throw std::bad_alloc();
+  return ok ? &writer->output() : nullptr;
 }
 
 /// Throws DataError(file, ...) unless every cell of `cells` names points 0..points-1 and its

@@ -114,7 +114,7 @@ struct ErrorLog {
 
 template <class Writer>
 void write_xml(const std::filesystem::path& path, vtkDataObject* data, const char* what) {
-  vtkNew<Writer> writer;
+  vtkNew<XmlWriter<Writer>> writer;
   ErrorLog log;
   vtkNew<vtkCallbackCommand> on_error;
   on_error->SetCallback(&ErrorLog::record);
@@ -122,19 +122,15 @@ void write_xml(const std::filesystem::path& path, vtkDataObject* data, const cha
   writer->AddObserver(vtkCommand::ErrorEvent, on_error);
   // The pipeline executive reports the writer's failure once more, in a page of pipeline state.
   writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, on_error);
-  // VTK 9.1's XML writers crash (a free of uninitialised position arrays) when a write to the
-  // file fails mid-piece, as on a full disk: the document is built in memory and written here.
-  writer->WriteToOutputStringOn();
-  writer->SetInputData(data);
-  writer->SetDataModeToBinary();
-  writer->SetCompressorTypeToZLib();
-  // Write() returns 0 on failure; a message without a failed return (or the reverse) still fails.
-  if (writer->Write() == 0 || !log.text.empty())
+  // The document is built in memory and written here: a write to the file that fails mid-piece
+  // (a full disk) is then ours to report. Write() returns 0 on failure; a message without a
+  // failed return (or the reverse) still fails.
+  const std::string* text = write_xml_to_memory(writer.Get(), data);
+  if (!text || !log.text.empty())
     fail(path, std::string("cannot write the ") + what +
                    (log.text.empty() ? std::string() : " (VTK: " + log.text + ")"));
-  const std::string text = writer->GetOutputString();
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.write(text->data(), static_cast<std::streamsize>(text->size()));
   out.close();
   if (!out)
     fail(path, std::string("cannot write the ") + what + ": " + std::strerror(errno) +
