@@ -315,3 +315,40 @@ TEST(ContoursInput, RealTibialisAnterior) {
       100 * (V - reference) / reference, jacobian_range(r.solid, 8).min,
       *r.report.data_distance_rms, *r.report.data_distance_max);
 }
+
+// Issue 28: a contour far denser than the tolerance needs (5,000 points among 12-point ones ran
+// for minutes) is resampled before the fit, and a note says which and to how many points; the
+// solid is the one its 12-point neighbours' density gives (volume within 1% of the same stack
+// with that contour at 12 points, the contour's own points within the tolerance of the boundary).
+// A stack with no such contour gets no note and is fitted as before.
+TEST(ContoursInput, ResamplesAContourFarDenserThanTheToleranceNeeds) {
+  json sparse = cylinder(8, 12), dense = cylinder(8, 12);
+  json pts = json::array();
+  for (int j = 0; j < 5000; ++j) {
+    const double t = 2 * pi * j / 5000;
+    pts.push_back({3 * std::cos(t), 2 * std::sin(t), 10.0 * 2 / 7});
+  }
+  dense["contours"][2]["points"] = pts;
+  const io::FitResult s = io::fit_input_file(write(sparse, "sparse.json"));
+  const io::FitResult d = io::fit_input_file(write(dense, "dense.json"));
+  EXPECT_FALSE(has_note(s.report, "far denser than the tolerance")) << all_notes(s.report);
+  EXPECT_TRUE(has_note(d.report, "resampled 1 contour far denser than the tolerance"))
+      << all_notes(d.report);
+  EXPECT_TRUE(has_note(d.report, "contour 2 (5000 -> ")) << all_notes(d.report);
+  ASSERT_EQ(d.contours.size(), 8u);
+  EXPECT_LT(d.contours[2].size(), 100u);  // 12-point edges of ~1.4 mm: tolerance 0.7, spacing 0.35
+  EXPECT_NEAR(volume(d.solid), volume(s.solid), 0.01 * volume(s.solid));
+  EXPECT_TRUE(certify_jacobian(d.solid).fold_free());
+  ASSERT_TRUE(d.report.data_distance_rms);
+  EXPECT_LT(*d.report.data_distance_rms, 0.7);
+}
+
+// resample_dense_contours keeps what is not far denser than the tolerance, bit for bit.
+TEST(ContoursInput, KeepsContoursAsDenseAsTheToleranceNeeds) {
+  json j = cylinder(8, 12);
+  j["contours"][3] = cylinder(8, 60)["contours"][3];  // 5x denser: under the 8x that resamples
+  const io::FitResult r = io::fit_input_file(write(j));
+  EXPECT_FALSE(has_note(r.report, "far denser than the tolerance")) << all_notes(r.report);
+  ASSERT_EQ(r.contours.size(), 8u);
+  EXPECT_EQ(r.contours[3].size(), 60u);
+}

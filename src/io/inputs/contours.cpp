@@ -7,6 +7,7 @@
 //
 // Everything done to the data is said in the report's notes; data that cannot be made into a solid
 // is a DataError naming the JSON path, and nothing is fitted.
+#include "io/inputs/contour_resample.hpp"
 #include "io/inputs/fit_block.hpp"
 #include "io/plugins.hpp"
 
@@ -601,9 +602,15 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
     fail_stack(std::to_string(n) + " contours cannot carry degree " + std::to_string(degrees[2]) +
                " along w (need at least " + std::to_string(degrees[2] + 1) + ")");
   CheckedStack checked = check_stack(stack);
+  // Contours far denser than the tolerance needs are resampled first (contour_resample.hpp); the
+  // tolerance they were resampled for is then the fit's.
+  const auto dense_tolerance = fit_tolerance(stack, options, median_contour_edge(checked.contours));
+  const DenseResampling resampled =
+      resample_dense_contours(checked.contours, dense_tolerance.first);
   const LocalFrame frame = local_frame(checked.contours);
   const double S = frame.scale;
-  const auto [tolerance, tolerance_what] = fit_tolerance(stack, options, frame.median_edge);
+  const auto [tolerance, tolerance_what] =
+      resampled.empty() ? fit_tolerance(stack, options, frame.median_edge) : dense_tolerance;
 
   // ---- the CVSF and the degrees it needs ----
   ContourCvsfOptions cvsf_options;
@@ -661,6 +668,8 @@ FitResult fit_contour_stack(const ContourStack& stack, const FitOptions& options
   FitReport& report = result.report;
   report.units = stack.units;
   repair_notes(checked, stack.units, report.notes);
+  if (!resampled.empty())
+    report.notes.push_back(resampled.note(tolerance, tolerance_what, stack.units));
   correspondence_notes(*cvsf, S, options, stack.units, report.notes);
   shape_notes(*cvsf, stack, S, raised_u, options, report.notes);
   if (chosen) report.notes.push_back(chosen->note);
