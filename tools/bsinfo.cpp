@@ -429,12 +429,20 @@ int main(int argc, char** argv) {
   if (const auto code = tools::parse_command_line(app, argc, argv, "bsinfo")) return *code;
 
   return tools::run_tool("bsinfo", [&] {
+    tools::progress("bsinfo: reading " + a.input);
     const io::SolidsFile f = io::read_solids(a.input);
     const double cm = cm_per_unit(f.units);
+    // A 100^3 lattice takes half a minute to measure and certify: the terminal shows where it is.
+    tools::progress("bsinfo: measuring and certifying " + std::to_string(f.regions.size()) +
+                    " region(s)");
     const MuscleMeasures measures = measure_muscle(f, a.density * (cm * cm * cm));
     std::optional<MuscleArchitecture> architecture;
-    if (a.arch) architecture = trace_architecture(f, a, cm);
+    if (a.arch) {
+      tools::progress("bsinfo: tracing fibres");
+      architecture = trace_architecture(f, a, cm);
+    }
     const std::optional<nlohmann::json> arms = line_of_action(f, a);
+    tools::progress_done();
     const Findings found{f, cm, measures, architecture, arms};
     if (a.as_json)
       std::printf("%s\n", info_json(a, found).dump(2).c_str());

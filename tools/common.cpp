@@ -141,6 +141,10 @@ std::array<int, 2> parse_size(const std::string& text) {
   return {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
 }
 
+namespace {
+bool g_quiet = false;  // -q given: no progress line
+}  // namespace
+
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool) {
   const std::string footer = app.get_footer();  // the rule, last in every tool's --help
   app.footer(footer.empty() ? std::string(kExitCodesHelp) : footer + "\n" + kExitCodesHelp);
@@ -157,6 +161,9 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, cons
     std::fprintf(stderr, "%s: usage error: %s (see %s --help)\n", tool, e.what(), tool);
     return kExitUsage;
   }
+  // -q silences the progress line too, in every tool that has it.
+  if (const CLI::Option* q = app.get_option_no_throw("--quiet"); q && q->count() > 0)
+    g_quiet = true;
   return std::nullopt;
 }
 
@@ -196,13 +203,13 @@ bool stderr_is_terminal() {
 }
 
 void progress(const std::string& message) {
-  if (!stderr_is_terminal()) return;
+  if (g_quiet || !stderr_is_terminal()) return;
   std::fprintf(stderr, "\r\033[K%s", message.c_str());
   std::fflush(stderr);
 }
 
 void progress_done() {
-  if (!stderr_is_terminal()) return;
+  if (g_quiet || !stderr_is_terminal()) return;
   std::fprintf(stderr, "\r\033[K");
   std::fflush(stderr);
 }

@@ -82,7 +82,8 @@ int run_tool(const char* tool, const std::function<int()>& body);
 /// True when stderr is a terminal (progress lines go there only then).
 bool stderr_is_terminal();
 
-/// A one-line progress message on stderr, overwritten by the next; only on a terminal.
+/// A one-line progress message on stderr, overwritten by the next; only on a terminal, and not
+/// after -q (--quiet, which parse_command_line notes for every tool that has it).
 void progress(const std::string& message);
 void progress_done();
 
