@@ -1,5 +1,5 @@
-"""Issue 28: an interrupted tool leaves no temporary behind. bsfit fits a 60 x 60 x 60 grid (216,000
-points) into VTK outputs (.bezier.vtu, .vtp, .vtu) that it stages under NAME.tmpDIGITS.EXT; it is
+"""Issue 28: an interrupted tool leaves no temporary behind. bsfit fits a 30 x 30 x 30 grid (27,000
+points; a 2 s fit, then about 10 s of writing, 5x that under the sanitizers) into VTK outputs (.bezier.vtu, .vtp, .vtu) that it stages under NAME.tmpDIGITS.EXT; it is
 sent SIGTERM once a temporary appears (while it writes) and SIGINT in the middle of the fit. Each
 time it must end with exit 128 + the signal, say so, leave no temporary, keep the old output byte
 for byte and create none of the others. No times are asserted: the test waits for the tool's state
@@ -14,7 +14,7 @@ from clitest import args, check, finish, write_json
 
 a = args()
 w = a.work
-N = 60
+N = 30
 
 
 def grid(path, n):
@@ -66,7 +66,7 @@ def wait_until(proc, ready, what):
     return False
 
 
-src = grid(os.path.join(w, "g60.json"), N)
+src = grid(os.path.join(w, "g30.json"), N)
 
 
 def interrupted(label, sig, when):
@@ -88,8 +88,8 @@ def interrupted(label, sig, when):
     sent = wait_until(proc, lambda: catches(proc.pid, sig), "its signal handlers were installed")
     if sent and when == "writing":
         sent = wait_until(proc, lambda: temporaries(folder), "a temporary appeared")
-    elif sent:  # in the fit: past reading the 10 MB input (about 0.3 s of CPU)
-        sent = wait_until(proc, lambda: cpu_seconds(proc.pid) >= 1.5, "it had run 1.5 s of CPU")
+    elif sent:  # in the fit: past reading the 1.2 MB input (under 0.1 s of CPU)
+        sent = wait_until(proc, lambda: cpu_seconds(proc.pid) >= 0.5, "it had run 0.5 s of CPU")
     if sent:
         if when == "writing":
             print(f"{label}: temporaries on disk when signalled: {temporaries(folder)}")

@@ -29,6 +29,8 @@ struct Slot {
 };
 Slot g_slots[kSlots];
 char g_tool[64] = "bsolid";
+bool g_stderr_terminal = false;  // decided when the handlers are installed (isatty is not
+                                 // async-signal-safe)
 
 void write_stderr(const char* text) {
   std::size_t left = std::strlen(text);
@@ -44,7 +46,7 @@ extern "C" void remove_temporaries_and_exit(int sig) {
   for (Slot& s : g_slots)
     if (s.state.load(std::memory_order_acquire) == kLive) ::unlink(s.path);
   const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
-  write_stderr("\r\033[K");  // over a progress line, if one is shown (harmless elsewhere)
+  if (g_stderr_terminal) write_stderr("\r\033[K");  // over a progress line, if one is shown
   write_stderr(g_tool);
   write_stderr(": stopped by ");
   write_stderr(name);
@@ -88,6 +90,7 @@ LiveTemporary& LiveTemporary::operator=(LiveTemporary&& other) noexcept {
 
 void remove_temporaries_on_signals(const char* tool) {
   std::strncpy(g_tool, tool, sizeof g_tool - 1);
+  g_stderr_terminal = isatty(STDERR_FILENO) != 0;
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     struct sigaction old {};
     if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
