@@ -1,6 +1,7 @@
 #include "common.hpp"
 
 #include <bsolid/errors.hpp>
+#include <bsolid/io/atomic_write.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -140,6 +141,10 @@ std::array<int, 2> parse_size(const std::string& text) {
   return {static_cast<int>(wh[0]), static_cast<int>(wh[1])};
 }
 
+namespace {
+bool g_quiet = false;  // -q given: no progress line
+}  // namespace
+
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* tool) {
   const std::string footer = app.get_footer();  // the rule, last in every tool's --help
   app.footer(footer.empty() ? std::string(kExitCodesHelp) : footer + "\n" + kExitCodesHelp);
@@ -156,6 +161,9 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, cons
     std::fprintf(stderr, "%s: usage error: %s (see %s --help)\n", tool, e.what(), tool);
     return kExitUsage;
   }
+  // -q silences the progress line too, in every tool that has it.
+  if (const CLI::Option* q = app.get_option_no_throw("--quiet"); q && q->count() > 0)
+    g_quiet = true;
   return std::nullopt;
 }
 
@@ -163,6 +171,8 @@ int run_tool(const char* tool, const std::function<int()>& body) {
   // Past a file size limit (ulimit -f) the kernel's default for SIGXFSZ kills the process in the
   // middle of a write; ignored, the write fails with EFBIG and the staged write cleans up.
   std::signal(SIGXFSZ, SIG_IGN);
+  // Interrupted (Ctrl-C, kill, a closed terminal), the tool leaves no temporary behind.
+  io::remove_temporaries_on_signals(tool);
   const auto usage = [tool](const char* what) {
     progress_done();
     std::fprintf(stderr, "%s: usage error: %s (see %s --help)\n", tool, what, tool);
@@ -193,13 +203,13 @@ bool stderr_is_terminal() {
 }
 
 void progress(const std::string& message) {
-  if (!stderr_is_terminal()) return;
+  if (g_quiet || !stderr_is_terminal()) return;
   std::fprintf(stderr, "\r\033[K%s", message.c_str());
   std::fflush(stderr);
 }
 
 void progress_done() {
-  if (!stderr_is_terminal()) return;
+  if (g_quiet || !stderr_is_terminal()) return;
   std::fprintf(stderr, "\r\033[K");
   std::fflush(stderr);
 }
