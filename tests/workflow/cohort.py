@@ -15,6 +15,12 @@ SKIP = 77
 UNREACHABLE = ("Could not find a version that satisfies", "NewConnectionError", "Max retries exceeded",
                "Temporary failure in name resolution", "Network is unreachable", "No matching distribution")
 S = 1.1  # the scaled copy's factor
+FIBRES = 40  # architecture_fibres and picture_fibres: few, to keep the test short
+PNG = b"\x89PNG\r\n\x1a\n"
+ARCHITECTURE = {"architecture_fibres": "fibres", "fibre_length_mean": "fibre_length_mean",
+                "fibre_length_sd": "fibre_length_sd", "pennation_angle_mean_deg": "pennation_angle_mean_deg",
+                "pennation_angle_sd_deg": "pennation_angle_sd_deg", "fibre_pcsa": "pcsa",
+                "fibre_max_isometric_force": "max_isometric_force"}  # the table's column: bsinfo's key
 NAMES = ["autochthon_left", "autochthon_right", "iliopsoas_left", "iliopsoas_right"]
 failures = []
 
@@ -97,7 +103,8 @@ def scaled_copy(src, dst, s, t):
 def make_cohort(w, seg, model, tools, maps, parquet):
     """Three subjects in the folder w: s1 the segmentation (labels 86-89, gait2392, 70 kg, 1.75 m), s2
     a copy moved by (12, -7, 25) mm and scaled by S through its affine (gait2392, no mass), and a
-    broken file; returns the config file."""
+    broken file; FIBRES fibres for the architecture and the pictures, and small pictures; returns
+    the config file."""
     shutil.rmtree(w, ignore_errors=True)
     os.makedirs(w)
     scaled_copy(seg, os.path.join(w, "scaled.nii.gz"), S, (12.0, -7.0, 25.0))
@@ -114,13 +121,15 @@ def make_cohort(w, seg, model, tools, maps, parquet):
     config = os.path.join(w, "config.yaml")
     with open(config, "w") as f:
         f.write(f"subjects: subjects.csv\nbin: {tools}\nmap: {os.path.join(maps, 'gait2392-totalsegmentator.csv')}\n"
-                f"parquet: {'true' if parquet else 'false'}\n")
+                f"parquet: {'true' if parquet else 'false'}\narchitecture_fibres: {FIBRES}\n"
+                f"picture_fibres: {FIBRES}\npicture_size: \"320,240\"\n")
     return config
 
 
 def check_results(w, tools, model, py, parquet):
-    """The cohort's table, models, figure and logs (the checks the tests' docstrings list); returns
-    the largest relative deviation of the scaled copy's volume ratios from S^3."""
+    """The cohort's table, models, architecture, pictures, figures and logs (the checks the tests'
+    docstrings list); returns the largest relative deviation of the scaled copy's volume ratios from
+    S^3."""
     results = os.path.join(w, "results")
     table_path = os.path.join(results, "cohort.csv")
     if not check(os.path.exists(table_path), "the cohort table was written"):
@@ -160,6 +169,25 @@ def check_results(w, tools, model, py, parquet):
                 mine, theirs = float(row.get(key) or "nan"), regions[n][key]
                 check(abs(mine - theirs) <= 1e-12 * abs(theirs), f"{s} {n} {key}: table {mine}, bsinfo {theirs}")
 
+    # The architecture columns equal bsinfo --json --architecture on the subject's solid (the same
+    # fibres: Sobol seeds, deterministic), to 1e-12 relative; PCSA in cm^2 from mm^2.
+    for s in ("s1", "s2"):
+        arch = json.loads(subprocess.run([os.path.join(tools, "bsinfo"), os.path.join(results, s, "muscles.json"),
+                                          "--json", "--architecture", "--fibres", str(FIBRES)],
+                                         capture_output=True, text=True, check=True).stdout)["architecture"]
+        regions = {r["name"]: r for r in arch["regions"]}
+        for n in names:
+            row = by.get((s, n), {})
+            for column, key in ARCHITECTURE.items():
+                mine, theirs = float(row.get(column) or "nan"), regions[n][key]
+                check(abs(mine - theirs) <= 1e-12 * abs(theirs), f"{s} {n} {column}: table {mine}, bsinfo {key} {theirs}")
+            mine, theirs = float(row.get("fibre_pcsa_cm2") or "nan"), regions[n]["pcsa"] * 0.01
+            check(abs(mine - theirs) <= 1e-12 * abs(theirs), f"{s} {n} fibre_pcsa_cm2: table {mine}, bsinfo {theirs}")
+            check(row.get("picture") == f"{s}/picture.png", f"{s} {n}: the picture in the row: {row.get('picture')}")
+            check(not row.get("why"), f"{s} {n}: nothing failed: {row.get('why')}")
+        check(sum(r["fibres"] for r in arch["regions"]) == FIBRES, f"{s}: {FIBRES} fibres shared out")
+    check(broken.get("picture") == "" and broken.get("fibre_length_mean") == "", f"the broken subject: no picture: {broken}")
+
     # The personalised models: each force from the table's volume and gait2392's own parameters.
     base = json.loads(subprocess.run([os.path.join(tools, "bsosim"), model, "--json", *sum(
         (["--muscle", m] for m in ("ercspn_l", "ercspn_r", "iliacus_l", "psoas_l", "iliacus_r", "psoas_r")), [])],
@@ -192,10 +220,22 @@ def check_results(w, tools, model, py, parquet):
               "Parquet volumes are the CSV's")
     else:
         print("pyarrow did not install here: no Parquet table checked")
-    with open(os.path.join(results, "volumes.png"), "rb") as f:
-        check(f.read(8) == b"\x89PNG\r\n\x1a\n", "the figure is a PNG")
+    for figure in ("volumes.png", "fold_free.png"):
+        path = os.path.join(results, figure)
+        if check(os.path.exists(path), f"the figure {figure} was drawn"):
+            with open(path, "rb") as f:
+                check(f.read(8) == PNG, f"the figure {figure} is a PNG")
+    for s in ("s1", "s2"):  # the subjects' pictures, bsrender's PNGs of --size 320,240
+        path = os.path.join(results, s, "picture.png")
+        if check(os.path.exists(path), f"{s}: a picture"):
+            with open(path, "rb") as f:
+                head = f.read(24)
+            check(head[:8] == PNG and struct.unpack(">II", head[16:24]) == (320, 240),
+                  f"{s}: the picture is a 320 x 240 PNG: {head!r}")
+        check(os.path.getsize(os.path.join(results, s, "fibres.vtp")) > 0, f"{s}: bsfibres wrote the fibres")
     for s in ("s1", "s2", "broken"):
-        check(os.path.exists(os.path.join(results, "logs", s, "fit.log")), f"{s}: a fit log")
+        for rule in ("fit", "measure", "architecture", "fibres", "render"):
+            check(os.path.exists(os.path.join(results, "logs", s, f"{rule}.log")), f"{s}: a {rule} log")
     with open(os.path.join(results, "logs", "broken", "fit.log")) as f:
         check("exit 1" in f.read(), "the broken fit's log has bsfit's exit 1")
 

@@ -1,8 +1,9 @@
 """The cohort workflow through SLURM (snakemake-executor-plugin-slurm) on a one-node cluster the test
 starts on localhost (slurm_cluster.py: munged, slurmctld, slurmd from a generated slurm.conf) and
 stops again: the same three-subject cohort and the same checks as workflow_cohort.py (every subject x
-label, the scaled copy's volumes s^3 times the original's within 0.5%, rows equal to bsinfo, the
-personalised forces, Parquet, figure, logs), and every job but the local ones (the table, the figure)
+label, the scaled copy's volumes s^3 times the original's within 0.5%, rows equal to bsinfo and
+bsinfo --architecture, the personalised forces, Parquet, pictures, figures, logs), and every job but
+the local ones (the table, the figures)
 ran as a SLURM job (its log under .snakemake/slurm_logs/, its id in squeue's list of finished jobs).
 Where the daemons cannot start (not installed, not root, a daemon that does not come up) the test
 says why and runs the workflow locally instead, with the same checks. Exits 77 (skipped) without the
@@ -58,14 +59,16 @@ try:
     check(r.returncode == 0, f"snakemake {' '.join(argv)}: exit {r.returncode}:\n{r.stdout[-5000:]}")
     worst = cohort.check_results(w, a.bin, model, py, parquet)
     if env is not None:
-        # 3 fits, 3 measures, 2 personalisations: 8 SLURM jobs, each with its log.
+        # 3 fits, measures, architectures, fibres and pictures, 2 personalisations: 17 SLURM jobs,
+        # each with its log.
         logs = glob.glob(os.path.join(w, ".snakemake", "slurm_logs", "rule_*", "*", "*.log"))
         rules = sorted(os.path.basename(os.path.dirname(os.path.dirname(x))) for x in logs)
-        check(rules == ["rule_fit"] * 3 + ["rule_measure"] * 3 + ["rule_personalise"] * 2,
-              f"every job ran as a SLURM job: {rules}")
+        want = sorted(["rule_fit", "rule_measure", "rule_architecture", "rule_fibres", "rule_render"] * 3
+                      + ["rule_personalise"] * 2)
+        check(rules == want, f"every job ran as a SLURM job: {rules}")
         q = subprocess.run(["squeue", "-h", "-t", "all", "-o", "%i %j %T"], env=env, capture_output=True, text=True)
         done = [line for line in q.stdout.splitlines() if line.split()[-1] == "COMPLETED"]
-        check(len(done) == 8, f"squeue lists 8 completed jobs: {q.stdout}")
+        check(len(done) == len(want), f"squeue lists {len(want)} completed jobs: {q.stdout}")
     if worst is not None:
         where = "on the local SLURM cluster" if env is not None else "locally"
         print(f"workflow_slurm: ran {where} in {wall:.1f} s (not asserted); the scaled copy's volumes are "

@@ -1,7 +1,10 @@
-"""The cohort figure (PNG, matplotlib, no display): each muscle's volume across subjects, one bar
-per subject; under it, where subjects give body mass and height, the volume over mass x height
+"""The cohort's figures (PNG, matplotlib, no display). -o: each muscle's volume across subjects, one
+bar per subject; under it, where subjects give body mass and height, the volume over mass x height
 (Handsfield et al. 2014, cm^3 / (kg m)); labels the fit refused are marked with a cross, and the
-title gives the fold-free share of the fitted labels."""
+title gives the fold-free share of the fitted labels. --fold-free: the fold-free share per subject,
+one stacked bar each: the fraction of its labels proven fold-free (bsfit's certificate), fitted
+but not proven, and refused, with the count proven over the labels; a subject whose fit failed
+as a whole is marked "failed"."""
 import argparse
 import csv
 import math
@@ -19,13 +22,45 @@ def number(text):
     return v if math.isfinite(v) else None
 
 
+def fold_free_figure(all_rows, path):
+    subjects = sorted({r["subject"] for r in all_rows})
+    fig, ax = plt.subplots(figsize=(max(5, 0.8 * len(subjects) + 2), 3.6))
+    shares = {"proven fold-free": [], "fitted, not proven": [], "refused": []}
+    for i, s in enumerate(subjects):
+        labels = [r for r in all_rows if r["subject"] == s and r["name"]]
+        n = len(labels)
+        proven = sum(r["status"] == "fitted" and r["fold_free"] == "True" for r in labels)
+        fitted = sum(r["status"] == "fitted" for r in labels)
+        shares["proven fold-free"].append(proven / n if n else 0)
+        shares["fitted, not proven"].append((fitted - proven) / n if n else 0)
+        shares["refused"].append((n - fitted) / n if n else 0)
+        ax.text(i, 1.02, f"{proven}/{n}" if n else "failed", ha="center", va="bottom", fontsize=8)
+    bottom = [0.0] * len(subjects)
+    for (name, values), colour in zip(shares.items(), ("tab:green", "tab:orange", "lightgrey")):
+        ax.bar(range(len(subjects)), values, 0.7, bottom=bottom, label=name, color=colour)
+        bottom = [b + v for b, v in zip(bottom, values)]
+    ax.set_xticks(range(len(subjects)))
+    ax.set_xticklabels(subjects, rotation=45, ha="right", fontsize=8)
+    ax.set_ylim(0, 1.15)
+    ax.set_ylabel("share of the subject's labels")
+    ax.set_title(f"Fold-free share across {len(subjects)} subjects (proven / labels)", fontsize=10)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("table")
-    p.add_argument("-o", "--output", required=True)
+    p.add_argument("-o", "--output", required=True, help="the volumes figure")
+    p.add_argument("--fold-free", help="the fold-free share figure")
     a = p.parse_args()
     with open(a.table) as f:
-        rows = [r for r in csv.DictReader(f) if r["name"]]
+        all_rows = list(csv.DictReader(f))
+    if a.fold_free:
+        fold_free_figure(all_rows, a.fold_free)
+    rows = [r for r in all_rows if r["name"]]
     subjects = sorted({r["subject"] for r in rows})
     muscles = sorted({r["name"] for r in rows})
     fitted = [r for r in rows if r["status"] == "fitted"]
