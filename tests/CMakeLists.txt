@@ -59,6 +59,8 @@ if(BSOLID_BUILD_IO)
       --work ${CMAKE_CURRENT_BINARY_DIR}/cli/${name})
     set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   endforeach()
+  # Its cases each have a hang guard of their own (400 s); together they took 130 s on 2 cores.
+  set_tests_properties(cli_fuzz_regressions PROPERTIES TIMEOUT 1500)
   # The sections on the shared real data (BSOLID_SHARED_DATA), one test each (`ctest -L shared`):
   # shared_<tool>.py --section NAME exits 77 without its data, so ctest shows it skipped, not passed.
   set(shared_sections bsfit_volume:tibialis_anterior bsfit_volume:anconeus

@@ -20,8 +20,11 @@ w = a.work
 corpus = os.path.join(a.test_data, "fuzz-regressions")
 used = set()
 
-# 2 GB of address space and 120 s: the blow-ups needed 4-11 GB and the hangs never ended.
+# 2 GB of address space, and a hang guard: the blow-ups needed 4-11 GB and the hangs never ended.
+# The guard is no time limit on the work: the slowest case (bsinfo on a 100^3 solid, 32 s alone)
+# took over 120 s on the 2-core machine while the workflow tests ran beside it.
 MEMORY = 2 << 30
+HANG = 400
 
 
 # AddressSanitizer reserves terabytes of address space for its shadow: under it (ASAN_OPTIONS set,
@@ -41,10 +44,10 @@ def limited(fsize=None):
 def run_limited(tool, *argv, fsize=None, cwd=None):
     cmd = [os.path.join(a.bin, tool), *map(str, argv)]
     try:
-        r = subprocess.run(cmd, capture_output=True, text=True, errors="replace", timeout=120,
+        r = subprocess.run(cmd, capture_output=True, text=True, errors="replace", timeout=HANG,
                            preexec_fn=limited(fsize), cwd=cwd)
     except subprocess.TimeoutExpired:
-        return None, "", "timed out after 120 s"
+        return None, "", f"no end after {HANG} s (a hang)"
     return r.returncode, r.stdout, r.stderr
 
 
@@ -191,7 +194,7 @@ with open(big_solid, "w") as f:
     f.write("]}")
 if SANITIZED:
     # A memory bound: under AddressSanitizer no address-space limit applies (see above), and the
-    # instrumented certificate of 10^6 knot-span boxes outlasts the 120 s limit.
+    # instrumented certificate of 10^6 knot-span boxes takes minutes.
     print("bsinfo 100^3 within 2 GB: skipped under AddressSanitizer (no RLIMIT_AS there)")
 else:
     rc, out, err = run_limited("bsinfo", big_solid, "--json")
