@@ -1,5 +1,8 @@
 #pragma once
-// Implemented in src/io/osim.cpp.
+// Implemented in src/io/osim/: xml.cpp and functions.cpp (reading elements, OpenSim functions),
+// read_model.cpp, read_bodies.cpp, frames.cpp, read_joints.cpp, read_forces.cpp (read_osim),
+// model.cpp and kinematics.cpp (OsimModel, posing), write.cpp (with_muscle,
+// write_osim_with_muscle), solid_muscle.cpp (muscle_from_solid, centroid_path, place_on_path).
 //
 // OpenSim models (.osim, OpenSim 4's XML): the bodies with their meshes, the joints that connect
 // them, their coordinates, and each muscle's GeometryPath; the bodies posed in ground at given
