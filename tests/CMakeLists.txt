@@ -48,6 +48,12 @@ if(BSOLID_BUILD_IO)
   foreach(name io_label_image io_label_mask io_slice_contours io_slicing_axis)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   endforeach()
+  # So do the tests of the .osim reader's parts (src/io/osim/), "io/osim/...", which parse XML.
+  find_package(tinyxml2 CONFIG REQUIRED)
+  foreach(name io_osim_xml io_osim_functions io_osim_kinematics io_osim_readers)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(${name} PRIVATE tinyxml2::tinyxml2)
+  endforeach()
   # CLI end-to-end tests: each cli_<tool>.py runs the installed-layout tools as a user would.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.py)
