@@ -4,7 +4,6 @@
 // still, turn at a cusp, or lie 2 m from the origin.
 #include <bsolid/arclength.hpp>
 
-
 #include <gtest/gtest.h>
 
 #include <cmath>
