@@ -1,5 +1,6 @@
 # One test file per header or tool. test_<header>.cpp files test bsolid::core alone;
-# io_<name>.cpp files test the adapters in bsolid::io; cli_*.cmake files drive the tools.
+# io_<name>.cpp files test the adapters in bsolid::io; view_<part>.cpp files the parts of
+# bsolid_view that need no window; cli_*.cmake files drive the tools.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -53,6 +54,18 @@ if(BSOLID_BUILD_IO)
   foreach(name io_osim_xml io_osim_functions io_osim_kinematics io_osim_readers)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(${name} PRIVATE tinyxml2::tinyxml2)
+  endforeach()
+  # view_<part>.cpp files test a part of bsolid_view that needs no window (src/view/<part>.cpp,
+  # "view/<part>.hpp"): the test builds that source itself and links bsolid::bsolid, not
+  # bsolid_view, so that it runs without VTK's rendering or an X display.
+  file(GLOB view_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view_*.cpp)
+  foreach(src ${view_tests})
+    get_filename_component(name ${src} NAME_WE)
+    string(REGEX REPLACE "^view_" "" part ${name})
+    add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/src/view/${part}.cpp)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(${name} PRIVATE bsolid::bsolid)
+    bsolid_add_gtest(${name})
   endforeach()
   # CLI end-to-end tests: each cli_<tool>.py runs the installed-layout tools as a user would.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -1,5 +1,7 @@
 #pragma once
-// Implemented in src/view/sketch.cpp.
+// Implemented in src/view/sketch.cpp (the window: scene, camera, picking, drawing, replay) and
+// src/view/sketch_state.cpp (what is drawn: the curves, undo, the profiles text, the live fit and
+// the keys that change them; no VTK).
 //
 // Interactive sketching of profile curves on bones (bssketch; Sect. 6.2 of the paper). This
 // header includes none of VTK; the adapter is src/view/sketch.cpp (library bsolid_view).
