@@ -176,6 +176,13 @@ void SketchStyle::OnLeftButtonUp() {
 }
 
 void SketchStyle::OnKeyPress() {
+  // A key ends a drag first: undo, delete or a new mode would leave the dragged index past the end
+  // of the curve being edited.
+  if (dragging_ >= 0) {
+    const int* p = Interactor->GetEventPosition();
+    sketch->drag(dragging_, p[0], p[1], true);
+    dragging_ = -1;
+  }
   const char* sym = Interactor->GetKeySym();
   std::string s = sym ? sym : "";
   if (s.empty() && Interactor->GetKeyCode()) s = std::string(1, Interactor->GetKeyCode());
