@@ -503,7 +503,10 @@ std::string nested_text(const std::string& from = "", const std::string& to = ""
 
 void expect_refused(const std::string& text, const std::string& json_path,
                     const std::string& words) {
-  const fs::path path = fs::path(BSOLID_TEST_TMP) / "io_nested" / "bad" / "nested.json";
+  // One file per test: ctest runs the tests of this binary in parallel processes.
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path path =
+      fs::path(BSOLID_TEST_TMP) / "io_nested" / "bad" / info->name() / "nested.json";
   fs::create_directories(path.parent_path());
   put(path, text);
   const DataError e = data_error([&] { io::read_nested(path); });
@@ -555,11 +558,10 @@ TEST(ReadNested, BadFilesAreDataErrorsNamingFileAndPath) {
   expect_refused(get(dir / "nested.json"), "/points", "control points");
 }
 
-// DEFECT: "residuals" of another length than "points" are dropped without a word (read_nested
-// reads them only when the counts agree, else sets every residual to 0): a hand-edited or
-// truncated file is accepted, and bsdeform then reports residuals of 0. Every other per-point
-// array is refused at its path when the count disagrees.
-TEST(ReadNested, DISABLED_ResidualsOfAnotherCountAreRefused) {
+// "residuals" of another length than "points" were dropped without a word (every residual set
+// to 0), so a truncated file was accepted and bsdeform reported residuals of 0; refused at its
+// path now, as every other per-point array is.
+TEST(ReadNested, ResidualsOfAnotherCountAreRefused) {
   expect_refused(nested_text("\"residuals\": [0, 0, 0]", "\"residuals\": [0, 0]"), "/residuals",
-                 "");
+                 "one per point");
 }

@@ -323,8 +323,14 @@ NestedFile read_nested(const std::filesystem::path& path) {
             "a material coordinate must lie in [0, 1]");
   }
   f.embedding.residual.assign(n, 0.0);
-  if (root.has("residuals") && root["residuals"].array().size() == n)
-    for (std::size_t i = 0; i < n; ++i) f.embedding.residual[i] = root["residuals"][i].number();
+  if (root.has("residuals")) {
+    // Optional, but one per point when given, as every per-point array is.
+    const Node r = root["residuals"];
+    if (r.array().size() != n)
+      r.fail("expected " + std::to_string(n) + " entries, one per point, got " +
+             std::to_string(r.size()));
+    for (std::size_t i = 0; i < n; ++i) f.embedding.residual[i] = r[i].number();
+  }
   if (root.has("outside")) {
     const Node o = root["outside"];
     o.array();

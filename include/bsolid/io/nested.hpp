@@ -27,9 +27,10 @@ struct EmbeddedModel {
   std::vector<std::array<int, 3>> triangles;  ///< kind Mesh
   std::vector<std::vector<int>> polylines;    ///< kind Fibres: point indices per fibre
   std::string source;                         ///< the file's name
-  /// How far the file's coordinates may be from the model they were written from: two float
-  /// ulps at the largest coordinate for formats written in single precision (.obj .off .ply
-  /// .stl, Float32 .vtp points), 0 for a solid file (17 digits, exact). bsembed's default
+  /// How far the file's coordinates may be from the model they were written from: 2^-22 times
+  /// the largest coordinate's magnitude (two to four float ulps there) for formats written in
+  /// single precision (.obj .off .ply .stl, Float32 .vtp points), 0 for a solid file (17 digits,
+  /// exact). bsembed's default
   /// tolerance is at least this, so bsfit's own .obj of the envelope counts as inside it.
   double precision = 0;
 };
