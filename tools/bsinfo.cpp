@@ -160,7 +160,7 @@ struct Arguments {
   std::optional<double> sarcomere;
   std::size_t fibres = 200;
   std::uint64_t seed = 0;
-  bool as_json = false, arch = false;
+  bool as_json = false, arch = false, quiet = false;
   std::string osim, osim_bodies, solid_frame;
   std::vector<std::string> osim_coordinates, moment_arm;
   int sweep = 0;
@@ -175,6 +175,9 @@ void add_options(CLI::App& app, Arguments& a) {
                  "density in g/cm^3 (default 1.056, skeletal muscle; at most 100)")
       ->check(tools::check_positive_at_most(100));
   app.add_flag("--json", a.as_json, "print one JSON object instead of text");
+  // The measures are bsinfo's output: -q silences only the progress line (tools/common.hpp).
+  app.add_flag("-q,--quiet", a.quiet,
+               "no progress line on the terminal (the measures are printed)");
   app.add_flag("--architecture", a.arch,
                "measure fibre length, pennation, PCSA and force on fibres traced in the solid");
   app.add_option("--fibres", a.fibres,
