@@ -202,8 +202,11 @@ with tempfile.TemporaryDirectory() as w:
             c, tri = nearest(q, tris)
             n = tangent_frame(c, tri, r, tris)
             ends.append((c, n, sub(nxt, c), r))
+            # Near 90 degrees the path runs along the bone: the loop is seen edge-on from the axial curve.
+            tilt = math.degrees(math.acos(min(1, abs(dot(n, unit(sub(nxt, c)))))))
             print(f"{muscle} {('origin', 'insertion')[end]}: on {body}, {math.dist(q, c):.2f} mm from path point "
-                  f"{path[0 if end == 0 else -1]['name']}, radius {r} mm, normal {', '.join(f'{x:.2f}' for x in n)}")
+                  f"{path[0 if end == 0 else -1]['name']}, radius {r} mm, normal {', '.join(f'{x:.2f}' for x in n)}, "
+                  f"{tilt:.0f} deg to the path's normal plane")
         axial = [ends[0][0]] + pts[1:-1] + [ends[1][0]]
         alltris = bone_cache[bodies[0]] + (bone_cache[bodies[1]] if bodies[1] != bodies[0] else [])
         fold_free, refused, moved, to_loops, to_axis, skipped = 0, {}, [], [], [], None
@@ -227,14 +230,20 @@ with tempfile.TemporaryDirectory() as w:
                 dl, da = solid_distances(solid, snap(origin), snap(insertion), axial)
                 to_loops.append(dl)
                 to_axis.append(da)
-                print(f"{muscle} seed {seed:3d}: proven fold-free" + (f", untangled (boundary moved {moved[-1]:.3g} mm)" if m else "")
+                print(f"{muscle} seed {seed:3d}: proven fold-free"
+                      + (f", untangled (boundary moved {moved[-1]:.3g} mm)" if m else "")
                       + f"; solid to the snapped loops {dl:.3g} mm, to the axial points {da:.3g} mm")
             else:
-                why = (r.stderr.strip().split(": error: ")[-1] or r.stdout.strip().splitlines()[-1]).replace(sketch + ": ", "")
+                why = r.stderr.strip().split(": error: ")[-1] or r.stdout.strip().splitlines()[-1]
+                why = why.replace(sketch + ": ", "")
                 if "not a manifold surface" in why or "/bones" in why:
                     skipped = why  # the same bone refuses every seed
                     break
-                key = re.sub(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?", "#", why)[:100]  # the reason, its numbers aside
+                key = re.sub(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?", "#", why.split("; ")[0])[:140]  # its numbers aside
+                at = re.search(r"at \(u, v, w\) = \([^,]+, [^,]+, ([^)]+)\)", why)
+                if at:  # a fold: at which end, if at one
+                    key += {"0": " (worst at the origin, w = 0)", "1": " (worst at the insertion, w = 1)"}.get(
+                        at.group(1), " (worst inside, 0 < w < 1)")
                 refused[key] = refused.get(key, 0) + 1
                 print(f"{muscle} seed {seed:3d}: exit {r.returncode}: {why[:200]}")
         if skipped:
@@ -249,6 +258,7 @@ for muscle, skipped, fold_free, refused, moved, to_loops, to_axis in summaries:
     print(f"{muscle}: {fold_free} proven fold-free, {sum(refused.values())} refused"
           + (f"; untangling moved the boundary median {median(moved):.3g}, max {max(moved):.3g} mm"
              f"; solid to the snapped loops median {median(to_loops):.3g}, max {max(to_loops):.3g} mm"
-             f"; to the axial points max {max(to_axis):.3g} mm" if moved else ""))
+             f"; to the axial points max {max(to_axis):.3g} mm; within 1 mm of both (issue 29): "
+             f"{sum(1 for x, y in zip(to_loops, to_axis) if max(x, y) <= 1)}" if moved else ""))
     for why, n in sorted(refused.items(), key=lambda x: -x[1]):
         print(f"  refused {n}: {why}")
