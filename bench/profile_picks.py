@@ -12,7 +12,7 @@ refusals and their reasons, the boundary movement untangling needed, and the sol
 written, after untangling) to the snapped loops and to the axial curve's points.
 
     bench/profile_picks.py [--build BUILD_DIR] [--data DATA_DIR] [--seeds N] [--noise MM]
-                           [--muscles A,B,...] [--keep DIR]
+                           [--muscles A,B,...] [--lead RADII] [--keep DIR]
 
 Prints one line per seed, then a summary per muscle. A benchmark, not a test: about 1-3 s a seed."""
 import argparse
@@ -44,6 +44,10 @@ p.add_argument("--seeds", type=int, default=100)
 p.add_argument("--noise", type=float, default=1.5, help="RMS of each pick's error, mm (default 1.5)")
 p.add_argument("--muscles", default="soleus_r,tib_ant_r,per_long_r,med_gas_r,lat_gas_r,bifemlh_r",
                help="gait2392's muscle names, comma-separated")
+p.add_argument("--lead", type=float, default=0,
+               help="an experiment (issue 29): add an axial point along each loop's normal, this many loop "
+                    "radii off the bone, so that the axial curve leaves the attachment across its loop "
+                    "(default 0: the path as it is)")
 p.add_argument("--keep", help="keep every sketch's profiles file (MUSCLE-SEED.json) in this folder")
 a = p.parse_args()
 tools = os.path.join(a.build, "tools")
@@ -208,6 +212,9 @@ with tempfile.TemporaryDirectory() as w:
                   f"{path[0 if end == 0 else -1]['name']}, radius {r} mm, normal {', '.join(f'{x:.2f}' for x in n)}, "
                   f"{tilt:.0f} deg to the path's normal plane")
         axial = [ends[0][0]] + pts[1:-1] + [ends[1][0]]
+        if a.lead:  # distances to the axial points then include these two, which the axis need not pass
+            off = [[c[i] + a.lead * r * n[i] for i in range(3)] for c, n, t, r in ends]
+            axial = axial[:1] + [off[0]] + axial[1:-1] + [off[1]] + axial[-1:]
         alltris = bone_cache[bodies[0]] + (bone_cache[bodies[1]] if bodies[1] != bodies[0] else [])
         fold_free, refused, moved, to_loops, to_axis, skipped = 0, {}, [], [], [], None
         for seed in range(1, a.seeds + 1):
