@@ -11,6 +11,7 @@ import subprocess
 import sys
 
 import osimenv
+from osimenv import check
 
 p = argparse.ArgumentParser()
 p.add_argument("--probe", required=True)
@@ -18,13 +19,6 @@ p.add_argument("--venv", required=True)
 p.add_argument("--work", required=True)
 a = p.parse_args()
 os.makedirs(a.work, exist_ok=True)
-failures = []
-
-
-def check(cond, message):
-    if not cond:
-        failures.append(message)
-        print("FAIL:", message)
 
 
 reference = json.loads(osimenv.run(a.venv, r"""
@@ -100,7 +94,5 @@ for act, fal, v, f, df in fv:
     worst["fv"] = max(worst["fv"], abs(ov - f))
 print(f"curves: {len(fl)} fl, {len(fpe)} fpe, {len(fv) - extrapolated} fv points compared "
       f"({extrapolated} fv points in OpenSim's linear extrapolation); largest value differences {worst}")
-if failures:
-    print(f"osim_hill: {len(failures)} check(s) failed")
-    sys.exit(1)
+osimenv.finish("osim_hill")
 print("osim_hill: all checks passed")

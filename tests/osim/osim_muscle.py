@@ -19,31 +19,14 @@ import subprocess
 import sys
 
 import osimenv
+from osimenv import check, run_tool
 
 p = argparse.ArgumentParser()
 for name in ("--bin", "--venv", "--shared-data", "--work"):
     p.add_argument(name, required=True)
 a = p.parse_args()
 os.makedirs(a.work, exist_ok=True)
-model = os.path.join(a.shared_data, "opensim-gait2392", "gait2392_millard2012muscle.osim")
-if not os.path.exists(model):
-    print(f"osim_muscle: {model} is absent: skipped")
-    sys.exit(77)
-failures = []
-
-
-def check(cond, message):
-    if not cond:
-        failures.append(message)
-        print("FAIL:", message)
-    return cond
-
-
-def run(*cmd):
-    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"{' '.join(map(str, cmd))} failed:\n{r.stdout}\n{r.stderr}")
-    return r.stdout
+model = osimenv.gait2392(a.shared_data, "osim_muscle")
 
 
 def loop(c, n, r1, r2, m):
@@ -73,9 +56,9 @@ prof_path = os.path.join(a.work, "soleus-profiles.json")
 with open(prof_path, "w") as f:
     json.dump(profiles, f)
 solid = os.path.join(a.work, "soleus.json")
-run(os.path.join(a.bin, "bsfit"), prof_path, "-o", solid)
+run_tool(os.path.join(a.bin, "bsfit"), prof_path, "-o", solid)
 out_model = os.path.join(a.work, "gait2392-soleus_bs.osim")
-ours = json.loads(run(os.path.join(a.bin, "bsosim"), model, "--solid", solid, "--bodies", "tibia_r,calcn_r",
+ours = json.loads(run_tool(os.path.join(a.bin, "bsosim"), model, "--solid", solid, "--bodies", "tibia_r,calcn_r",
                       "--name", "soleus_bs", "--into", out_model, "--muscle", "soleus_bs", "--muscle", "soleus_r",
                       "--moment-arm", "ankle_angle_r", "--sweep", "9", "--json"))
 new = ours["new_muscle"]
@@ -184,10 +167,10 @@ print(f"moment arms at {len(sweep)} ankle angles: largest relative difference {w
 # path, copied (--path-from), and the solid is placed along it (--placed) for pictures.
 fibres_input = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "soleus-fibres.json")
 fs_solid = os.path.join(a.work, "soleus-fibres.json")
-run(os.path.join(a.bin, "bsfit"), fibres_input, "-o", fs_solid, "--allow-folds")  # the marginal region folds
+run_tool(os.path.join(a.bin, "bsfit"), fibres_input, "-o", fs_solid, "--allow-folds")  # the marginal region folds
 fs_model = os.path.join(a.work, "gait2392-soleus_fs.osim")
 placed = os.path.join(a.work, "soleus-fibres-placed.json")
-fs = json.loads(run(os.path.join(a.bin, "bsosim"), model, "--solid", fs_solid, "--path-from", "soleus_r",
+fs = json.loads(run_tool(os.path.join(a.bin, "bsosim"), model, "--solid", fs_solid, "--path-from", "soleus_r",
                     "--name", "soleus_fs", "--placed", placed, "--into", fs_model, "--muscle", "soleus_fs",
                     "--muscle", "soleus_r", "--moment-arm", "ankle_angle_r", "--sweep", "9", "--json"))
 fnew = fs["new_muscle"]
@@ -230,7 +213,5 @@ print(f"fibre-set soleus on soleus_r's path: fibre length {fnew['mean_fibre_leng
       f"isometric force at excitation 0.5 after 50 ms {frun['tendon_force']:.4g} N; belly "
       f"{fs['placed']['solid_extent']:.3g} mm of the {fs['placed']['path_span']:.3g} mm path")
 
-if failures:
-    print(f"osim_muscle: {len(failures)} check(s) failed")
-    sys.exit(1)
+osimenv.finish("osim_muscle")
 print("osim_muscle: all checks passed")

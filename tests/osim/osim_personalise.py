@@ -19,31 +19,14 @@ import sys
 import xml.etree.ElementTree as ET
 
 import osimenv
+from osimenv import check, run_tool
 
 p = argparse.ArgumentParser()
 for name in ("--bin", "--venv", "--shared-data", "--work", "--maps"):
     p.add_argument(name, required=True)
 a = p.parse_args()
 os.makedirs(a.work, exist_ok=True)
-model = os.path.join(a.shared_data, "opensim-gait2392", "gait2392_millard2012muscle.osim")
-if not os.path.exists(model):
-    print(f"osim_personalise: {model} is absent: skipped")
-    sys.exit(77)
-failures = []
-
-
-def check(cond, message):
-    if not cond:
-        failures.append(message)
-        print("FAIL:", message)
-    return cond
-
-
-def run(*cmd):
-    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"{' '.join(map(str, cmd))} failed:\n{r.stdout}\n{r.stderr}")
-    return r.stdout
+model = osimenv.gait2392(a.shared_data, "osim_personalise")
 
 
 OPENSIM = r"""
@@ -94,7 +77,7 @@ for map_name, sided in SIDED.items():
     with open(report, "w") as f:
         json.dump({"units": "mm", "labels": labels}, f)
     out = os.path.join(a.work, map_name.replace(".csv", ".osim"))
-    j = json.loads(run(os.path.join(a.bin, "bsosim"), model, "--personalise", report, "--map", map_file,
+    j = json.loads(run_tool(os.path.join(a.bin, "bsosim"), model, "--personalise", report, "--map", map_file,
                        "--into", out, "--json"))
     check(any(u["label"] == "liver" for u in j["unused_labels"]), f"{map_name}: liver reported unused")
     check(all(not m["cut_by_field_of_view"] for m in j["muscles"]), f"{map_name}: nothing cut")
@@ -146,6 +129,5 @@ for out in outputs:
             check(x.tag == "max_isometric_force", f"{what}: {x.tag} text changed")
     check(differ <= len(changed), f"{what}: {differ} texts changed for {len(changed)} forces")
 
-if failures:
-    sys.exit(f"osim_personalise: {len(failures)} check(s) failed")
+osimenv.finish("osim_personalise")
 print("osim_personalise: all checks passed")

@@ -18,6 +18,7 @@ import subprocess
 import sys
 
 import osimenv
+from osimenv import check
 
 p = argparse.ArgumentParser()
 p.add_argument("--bsosim", required=True)
@@ -26,18 +27,7 @@ p.add_argument("--shared-data", required=True)
 p.add_argument("--work", required=True)
 a = p.parse_args()
 os.makedirs(a.work, exist_ok=True)
-model = os.path.join(a.shared_data, "opensim-gait2392", "gait2392_millard2012muscle.osim")
-if not os.path.exists(model):
-    print(f"osim_pose: {model} is absent: skipped")
-    sys.exit(77)
-failures = []
-
-
-def check(cond, message):
-    if not cond:
-        failures.append(message)
-        print("FAIL:", message)
-    return cond
+model = osimenv.gait2392(a.shared_data, "osim_pose")
 
 
 OPENSIM = r"""
@@ -167,7 +157,5 @@ for (mname, c), rows in zip(sweeps, ref["sweeps"]):
         check(rel <= 0.01, f"{mname} about {c} at {v}: geometric {geometric} m, OpenSim {theirs} m")
 print(f"{len(poses)} poses x {len(ref['poses'][0]['bodies'])} bodies x {len(muscle_names)} muscles; "
       f"{sum(len(r) for r in ref['sweeps'])} moment arms; largest differences {worst}")
-if failures:
-    print(f"osim_pose: {len(failures)} check(s) failed")
-    sys.exit(1)
+osimenv.finish("osim_pose")
 print("osim_pose: all checks passed")

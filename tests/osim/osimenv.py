@@ -1,6 +1,7 @@
 """Shared by the osim_*.py tests: OpenSim 4.6 from PyPI in a virtual environment under the build
-directory (made once, under a lock, since ctest may run these tests in parallel), and a way to run
-a script with it. Exits 77 (ctest's skip) only when pip cannot reach the package."""
+directory (made once, under a lock, since ctest may run these tests in parallel), a way to run a
+script with it, the shared gait2392 model, and the tests' checks. Exits 77 (ctest's skip) only when
+pip cannot reach the package or the shared data is absent."""
 import fcntl
 import os
 import subprocess
@@ -41,3 +42,38 @@ def run(venv, script, *argv):
     if r.returncode != 0:
         sys.exit(f"opensim script failed ({r.returncode}):\n{r.stdout}\n{r.stderr}")
     return r.stdout
+
+
+def gait2392(shared_data, test):
+    """The shared gait2392 model's path; exits 77 (skipped) when the shared data is absent."""
+    model = os.path.join(shared_data, "opensim-gait2392", "gait2392_millard2012muscle.osim")
+    if not os.path.exists(model):
+        print(f"{test}: {model} is absent: skipped")
+        sys.exit(SKIP)
+    return model
+
+
+def run_tool(*cmd):
+    """Runs one of bsolid's tools; returns its stdout (fails the test if the tool fails)."""
+    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"{' '.join(map(str, cmd))} failed:\n{r.stdout}\n{r.stderr}")
+    return r.stdout
+
+
+failures = []
+
+
+def check(cond, message):
+    """Records a failed check and goes on, so that one run shows every failure."""
+    if not cond:
+        failures.append(message)
+        print("FAIL:", message)
+    return cond
+
+
+def finish(test):
+    """Exits 1 when a check failed."""
+    if failures:
+        print(f"{test}: {len(failures)} check(s) failed")
+        sys.exit(1)
