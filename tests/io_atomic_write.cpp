@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -22,21 +24,11 @@ using namespace bsolid;
 
 namespace {
 
+using test::get;
+using test::put;
+
 fs::path folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(BSOLID_TEST_TMP) / "io_atomic_write" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-void put(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string get(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return test::fresh_folder("io_atomic_write");
 }
 
 std::set<std::string> listing(const fs::path& dir) {

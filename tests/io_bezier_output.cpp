@@ -14,6 +14,7 @@
 #include <bsolid/measures.hpp>
 
 #include <gtest/gtest.h>
+
 #include <vtkBezierCurve.h>
 #include <vtkBezierHexahedron.h>
 #include <vtkCellData.h>
@@ -26,6 +27,7 @@
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
+#include "test_folder.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -41,11 +43,7 @@ using namespace bsolid;
 namespace {
 
 fs::path folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(BSOLID_TEST_TMP) / "io_bezier_output" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::fresh_folder("io_bezier_output");
 }
 
 // A bent elliptic tube: degrees (1, 2, 3), v closed, through the whole fitting pipeline.

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
+
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -33,11 +35,7 @@ namespace {
 constexpr double kDeg = 180 / std::numbers::pi;
 
 fs::path folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(BSOLID_TEST_TMP) / "io_fibre_output" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::fresh_folder("io_fibre_output");
 }
 
 std::vector<std::string> listing(const fs::path& dir) {

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
+
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -27,11 +29,7 @@ using io::Limit;
 namespace {
 
 fs::path folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(BSOLID_TEST_TMP) / "io_limits" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::fresh_folder("io_limits");
 }
 
 // A cap of its own, so that no test changes the environment of the real ones.

@@ -28,6 +28,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
+
 #include <vtkDataArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -49,21 +51,11 @@ using namespace bsolid;
 
 namespace {
 
+using test::get;
+using test::put;
+
 fs::path folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(BSOLID_TEST_TMP) / "io_nested" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-void put(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string get(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return test::fresh_folder("io_nested");
 }
 
 std::set<std::string> listing(const fs::path& dir) {

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
+
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
@@ -66,11 +68,7 @@ BSplineSolid spindle(bool pinch = false) {
 
 // A fresh, empty folder per test under BSOLID_TEST_TMP.
 fs::path folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(BSOLID_TEST_TMP) / "io_outputs" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return bsolid::test::fresh_folder("io_outputs");
 }
 
 std::vector<std::string> listing(const fs::path& dir) {
