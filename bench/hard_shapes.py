@@ -4,8 +4,10 @@ points, volume against the voxels kept, the fold certificate (and untangling), w
 the field of view is reported, wall and CPU time and peak memory. tests/cli_hard_shapes.py checks
 the same cases.
 
-    bench/hard_shapes.py [BUILD_DIR] [WORK_DIR]
+    bench/hard_shapes.py [--thigh] [BUILD_DIR] [WORK_DIR]
 
+--thigh fits the harder thigh-like shapes instead (hard_shapes.THIGH: a 270-degree wrap whose tips
+turn round the bone, a spiralling strap, a sliding and turning broad fan, a bent triangular fan).
 BUILD_DIR defaults to ./build (bsfit in BUILD_DIR/tools); WORK_DIR (default: a temporary folder,
 removed after) keeps the NRRD files and the fitted solids. BSFIT_ARGS adds arguments to every fit.
 One fit at a time, so that the times are comparable with bench/real_cases.sh's.
@@ -22,17 +24,21 @@ import hard_shapes  # noqa: E402  (the one copy of the generator, beside the tes
 
 
 def main():
-    build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "build")
+    argv = sys.argv[1:]
+    shapes = hard_shapes.SHAPES
+    if argv[:1] == ["--thigh"]:
+        shapes, argv = hard_shapes.THIGH, argv[1:]
+    build = argv[0] if argv else os.path.join(here, "..", "build")
     bsfit = os.path.join(build, "tools", "bsfit")
     if not os.access(bsfit, os.X_OK):
         sys.exit(f"no bsfit at {bsfit} (build it first)")
-    work = sys.argv[2] if len(sys.argv) > 2 else tempfile.mkdtemp()
+    work = argv[1] if len(argv) > 1 else tempfile.mkdtemp()
     extra = os.environ.get("BSFIT_ARGS", "").split()
     try:
         print("| hard shape | voxels | control | volume vs voxels | fold certificate | cut reported "
               "| time (CPU) | memory |")
         print("|---|---|---|---|---|---|---|---|")
-        for c in hard_shapes.write_all(work):
+        for c in hard_shapes.write_all(work, shapes=shapes):
             code, o, err, secs, cpu, mb = hard_shapes.fit(bsfit, c, work, extra)
             if o is None:
                 last = (err.strip().splitlines() or [""])[-1]
@@ -57,7 +63,7 @@ def main():
                   f"{100 * vol:+.2f}% ({'ok' if abs(vol) <= 0.01 else 'over 1%'}) | {cert} | "
                   f"{got} (want {want}) | {secs:.1f} s ({cpu:.1f}) | {mb:.0f} MB |", flush=True)
     finally:
-        if len(sys.argv) <= 2:
+        if len(argv) <= 1:
             shutil.rmtree(work, ignore_errors=True)
 
 

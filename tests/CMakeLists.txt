@@ -100,7 +100,7 @@ if(BSOLID_BUILD_IO)
   set_tests_properties(cli_fuzz_regressions PROPERTIES LABELS fuzz)
   # Issue 27's hard shapes (`ctest -L hard`): two fits at a time, so two processors; the sanitizer
   # builds, several times slower, fit them at 5 mm slices only (BSOLID_SANITIZED).
-  set_tests_properties(cli_hard_shapes PROPERTIES LABELS hard PROCESSORS 2)
+  set_tests_properties(cli_hard_shapes cli_hard_shapes_thigh PROPERTIES LABELS hard PROCESSORS 2)
   # Issue 28's bounded-work cases under ulimit -v and signals (`ctest -L bounded`).
   set_tests_properties(cli_memory_limit cli_interrupt PROPERTIES LABELS bounded)
   if(BSOLID_SANITIZE)
