@@ -3,6 +3,7 @@ fidelity lines, options that belong to other inputs, and bad files with no outpu
 import json
 import math
 import os
+import re
 
 from clitest import write_nrrd, args, check, finish, run, write_json
 
@@ -149,6 +150,44 @@ code, out, _ = run(a, "bsfit", mesh, "-o", os.path.join(w, "muscle2.vtu"), "--ax
 check("from --axis" in out and "fidelity    boundary to the mesh" in out, f"--axis summary:\n{out}")
 refused("holed_mesh", [ellipsoid_obj(os.path.join(w, "holed.obj"), hole=True)], ["holed.obj", "not closed"], 1)
 refused("label_on_mesh", [mesh, "--label", "1"], ["--label applies to a label volume"], 2)
+
+# A small noisy label (issue 28: it must not cost more than a clean one ten times its size): a
+# blob 15 voxels across whose boundary jitters by up to 1.5 voxels, with 15% of its voxels left
+# out as holes. Every w count tried folds and none meets the tolerance; the count kept is then the
+# fewest within 5% of the best RMS tried, and the search stops where the RMS levels off. It took
+# the most layers tried before (22 of 4-22, RMS 0.919 against 0.956 at 6), and untangling its
+# 3,520 control points took 28 s. Untangling is off here: this checks the choice, not the fix.
+def jitter(i, j, k):
+    """A fixed pseudo-random number in [0, 1) per voxel (the same on every run and platform)."""
+    h = (i * 73856093) ^ (j * 19349663) ^ (k * 83492791)
+    h = (h ^ (h >> 13)) * 1274126177 & 0xFFFFFFFF
+    return ((h ^ (h >> 16)) & 0xFFFF) / 65536.0
+
+
+def noisy_blob(x, y, z):
+    i, j, k = int(x), int(y), int(z)
+    r = math.sqrt((x - 11) ** 2 + (y - 11) ** 2 + (0.8 * (z - 13)) ** 2)
+    edge = 7.3 + 3.0 * (jitter(i, j, k) - 0.5)
+    return 1 if r <= edge and jitter(k, i, j) >= 0.15 else 0
+
+
+noisy = nrrd(os.path.join(w, "noisy.nrrd"), (23, 23, 27), (1.0, 1.0, 1.0), noisy_blob)
+code, out, err = run(a, "bsfit", noisy, "--label", "1", "-o", os.path.join(w, "noisy.json"), "--json",
+                     "--no-untangle", "--allow-folds")
+notes = json.loads(out).get("notes", []) if code == 0 else []
+choice = next((n for n in notes if n.startswith("control points") and "chosen for" in n), "")
+tries = [(int(t[0]), float(t[1]), t[2] == ", folds")
+         for t in re.findall(r"(\d+) \(RMS ([0-9.]+), volume [-+0-9.]+%(, folds)?\)", choice)]
+if check(len(tries) >= 2 and all(f for _, _, f in tries) and "every count tried folds" in choice,
+         f"the noisy blob: every w count tried folds:\n{choice}"):
+    best = min(r for _, r, _ in tries)
+    fewest = next(n for n, r, _ in tries if 0.95 * r <= best)
+    kept = int(re.match(r"control points \d+ x \d+ x (\d+) chosen", choice).group(1))
+    check(kept == fewest, f"the noisy blob kept {kept} layers, the fewest within 5% of the best RMS is "
+          f"{fewest}:\n{choice}")
+    # The search stopped at the first try that gained under 5% on the one before.
+    gains = [tries[t][1] > 0.95 * tries[t - 1][1] for t in range(1, len(tries))]
+    check(gains[-1] and not any(gains[:-1]), f"the noisy blob's count search went on past the level-off:\n{choice}")
 
 # The real tibialis anterior and anconeus (the shared data): shared_bsfit_volume.py.
 

@@ -380,6 +380,12 @@ CountChoice choose_counts(const ContourCvsf& cvsf, const std::array<int, 3>& deg
     // More layers follow the slices more closely and fold more readily: two folded tries that
     // meet the tolerance end the search.
     if (done.back().meets(tolerance) && ++meets_but_folds >= 2) break;
+    // Where every try so far folds and the RMS levels off above the tolerance, more layers only
+    // give untangling more to move (see the last fallback below).
+    if (done.size() >= 2 && !done.back().meets(tolerance) &&
+        std::none_of(done.begin(), done.end(), [](const Try& t) { return t.unfolded; }) &&
+        done.back().rms > 0.95 * done[done.size() - 2].rms)
+      break;
   }
   if (!pick) {
     // The fewest that meet the tolerance, folded: the certificate and untangling follow, and
@@ -402,12 +408,17 @@ CountChoice choose_counts(const ContourCvsf& cvsf, const std::array<int, 3>& deg
           "WARNING: no count meets the tolerance (RMS and the stack's volume); kept the "
           "closest unfolded one";
     } else {
+      // Every try folds and none meets the tolerance: the fewest layers within 5% of the best
+      // RMS tried (the level-off rule above). The closest alone took the most layers: a noisy
+      // 1,807-voxel blob got 22 where 6 are within 4% of them, and untangling its 3,520 control
+      // points took 28 s.
+      double best = INFINITY;
+      for (const Try& t : done) best = std::min(best, t.rms);
       pick = 0;
-      for (std::size_t k = 0; k < done.size(); ++k)
-        if (done[k].rms < done[*pick].rms) pick = k;
+      while (0.95 * done[*pick].rms > best) ++*pick;
       why =
-          "WARNING: every count tried folds (sampled det J <= 0); kept the closest to the "
-          "tolerance (the fold certificate and untangling follow)";
+          "WARNING: every count tried folds (sampled det J <= 0); kept the fewest within 5% "
+          "of the best RMS (the fold certificate and untangling follow)";
     }
   }
   std::string tried;
