@@ -12,7 +12,7 @@ refusals and their reasons, the boundary movement untangling needed, and the sol
 written, after untangling) to the snapped loops and to the axial curve's points.
 
     bench/profile_picks.py [--build BUILD_DIR] [--data DATA_DIR] [--seeds N] [--noise MM]
-                           [--muscles A,B,...] [--lead RADII] [--keep DIR]
+                           [--muscles A,B,...] [--lead RADII] [--fit-lead on|off] [--keep DIR]
 
 Prints one line per seed, then a summary per muscle. A benchmark, not a test: about 1-3 s a seed."""
 import argparse
@@ -48,6 +48,9 @@ p.add_argument("--lead", type=float, default=0,
                help="an experiment (issue 29): add an axial point along each loop's normal, this many loop "
                     "radii off the bone, so that the axial curve leaves the attachment across its loop "
                     "(default 0: the path as it is)")
+p.add_argument("--fit-lead", choices=("on", "off"), default="on",
+               help="bsfit's own lead (fit.lead, issue 29): the axial curve leaves an edge-on loop along the "
+                    "bone's normal (default on, bsfit's default; off: the fit as before leads)")
 p.add_argument("--keep", help="keep every sketch's profiles file (MUSCLE-SEED.json) in this folder")
 a = p.parse_args()
 tools = os.path.join(a.build, "tools")
@@ -217,16 +220,23 @@ with tempfile.TemporaryDirectory() as w:
             axial = axial[:1] + [off[0]] + axial[1:-1] + [off[1]] + axial[-1:]
         alltris = bone_cache[bodies[0]] + (bone_cache[bodies[1]] if bodies[1] != bodies[0] else [])
         fold_free, refused, moved, to_loops, to_axis, skipped = 0, {}, [], [], [], None
+        leads = {"origin": [], "insertion": []}  # bsfit's lead lengths, mm, where it used one
         for seed in range(1, a.seeds + 1):
             rng = random.Random(seed)
             origin, insertion = (loop(c, n, t, r, rng) for c, n, t, r in ends)
             sketch = os.path.join(keep, f"{muscle}-{seed}.json")
+            doc = {"type": "profiles", "units": "mm", "name": muscle, "origin": origin, "insertion": insertion,
+                   "axial": axial}
+            if a.fit_lead == "off":
+                doc["fit"] = {"lead": False}
             with open(sketch, "w") as f:
-                json.dump({"type": "profiles", "units": "mm", "name": muscle, "origin": origin,
-                           "insertion": insertion, "axial": axial}, f)
+                json.dump(doc, f)
             solid = os.path.join(w, "s.json")
             r = subprocess.run([os.path.join(tools, "bsfit"), sketch, "--osim", model, "--bodies",
                                 ",".join(dict.fromkeys(bodies)), "-o", solid], capture_output=True, text=True)
+            for end, length in re.findall(r"the (origin|insertion) loop is at \d+ degrees[^:]*: the axial curve "
+                                          r"leaves it along the bone's normal, a lead of ([0-9.]+) mm", r.stdout):
+                leads[end].append(float(length))
             if r.returncode == 0 and "no fold (proven)" in r.stdout:
                 fold_free += 1
                 m = re.search(r"the boundary moved at most ([0-9.e+-]+) mm", r.stdout)
@@ -255,10 +265,10 @@ with tempfile.TemporaryDirectory() as w:
                 print(f"{muscle} seed {seed:3d}: exit {r.returncode}: {why[:200]}")
         if skipped:
             print(f"{muscle}: skipped, its bones are not available posed: {skipped}")
-        summaries.append((muscle, skipped, fold_free, refused, moved, to_loops, to_axis))
+        summaries.append((muscle, skipped, fold_free, refused, moved, to_loops, to_axis, leads))
 
 print(f"\n{a.seeds} sketches per muscle with {a.noise} mm picks on the bone:")
-for muscle, skipped, fold_free, refused, moved, to_loops, to_axis in summaries:
+for muscle, skipped, fold_free, refused, moved, to_loops, to_axis, leads in summaries:
     if skipped:
         print(f"{muscle}: skipped: {skipped}")
         continue
@@ -267,5 +277,8 @@ for muscle, skipped, fold_free, refused, moved, to_loops, to_axis in summaries:
              f"; solid to the snapped loops median {median(to_loops):.3g}, max {max(to_loops):.3g} mm"
              f"; to the axial points max {max(to_axis):.3g} mm; within 1 mm of both (issue 29): "
              f"{sum(1 for x, y in zip(to_loops, to_axis) if max(x, y) <= 1)}" if moved else ""))
+    for end, ls in leads.items():
+        if ls:
+            print(f"  bsfit's lead at the {end}: {len(ls)} fits, {min(ls):.3g} to {max(ls):.3g} mm")
     for why, n in sorted(refused.items(), key=lambda x: -x[1]):
         print(f"  refused {n}: {why}")

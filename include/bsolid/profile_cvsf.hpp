@@ -31,12 +31,21 @@
 // right-handed and det J > 0; reversed loops are recorded. v = 0 of the insertion and middle loops
 // is moved (continuously) to line up with the origin's in the local frames, which removes the
 // twist a different choice of first points would put in the solid; the shift is recorded.
+//
+// Leads (issue 29): a loop on bone that the muscle leaves along the bone is seen nearly edge-on
+// from the axial curve through the given points, so its end section is nearly flat and the solid
+// folds there. Where the caller gives the bone's normal under a loop and the loop's plane is more
+// than lead_angle from the axial curve's normal plane, the axial curve is interpolated with an end
+// leg instead (interpolate_curve_with_legs): it still passes every axial point, but leaves the
+// attachment along the normal, so the end section lies across the axis. The leg's length is
+// bounded by the data: a fraction of the loop's equivalent radius and of the chord to the next
+// axial point, so the curve turns back to its points within the muscle's end.
 #include <bsolid/arclength.hpp>
 #include <bsolid/cvsf.hpp>
 #include <bsolid/detail/parallel.hpp>
 #include <bsolid/detail/reindex.hpp>
 #include <bsolid/frames.hpp>
-#include <bsolid/interpolate.hpp>
+#include <bsolid/interpolate_legs.hpp>
 #include <bsolid/planar_contour.hpp>
 
 #include <algorithm>
@@ -89,6 +98,18 @@ struct ProfileCvsfOptions {
   double end_tolerance = 0.5;
   /// Move v = 0 of the insertion and middle loops to line up with the origin's (see above).
   bool align = true;
+  /// Unit normals of the bone under the origin and insertion loops, away from the bone; without
+  /// one, that end has no lead.
+  std::optional<Vector> origin_normal, insertion_normal;
+  /// Degrees between a loop's plane and the axial curve's normal plane above which the end gets
+  /// a lead. gait2392's loops that fold lie at 75-88 degrees; the lateral gastrocnemius, at about
+  /// 60, fits better without one (bench/profile_picks.py).
+  double lead_angle = 70;
+  /// The lead (the leg from the end point to the next control point) is at most this many
+  /// equivalent radii of the loop ...
+  double lead_radii = 1.0;
+  /// ... and at most this fraction of the chord from the end to the next axial point.
+  double lead_span = 0.5;
   int frame_steps = RotationMinimizingFrames::kDefaultSteps;
   RmfMethod frame_method = RmfMethod::DoubleReflection;
 };
@@ -107,6 +128,9 @@ class ProfileCvsf {
     /// radii (checked against end_tolerance at the ends).
     double end_distance = 0;
     double cos_tangent = 1;  ///< cosine of the angle between the loop's normal and the tangent
+    /// |cos| of that angle on the axial curve without leads (what decides a lead).
+    double cos_plain = 1;
+    double lead = 0;  ///< length of the axial curve's leg along the bone's normal (0: none)
     std::vector<double> point_fractions;  ///< arclength fraction of each point on `curve`
 
     double equivalent_radius() const {
@@ -127,12 +151,15 @@ class ProfileCvsf {
     check_loop(ProfilePart::Insertion, insertion);
     if (middle) check_loop(ProfilePart::Middle, *middle);
     check_axial(axial);
+    if (!(options.lead_angle >= 0 && options.lead_angle <= 90))
+      throw Error("profile CVSF: the lead angle must lie between 0 and 90 degrees");
     const int pa = std::min(options.axial_degree, static_cast<int>(axial.size()) - 1);
     axial_ = ArclengthCurve(interpolate_curve(axial, pa, false));
     loops_[0] = make_loop(origin);
+    loops_[1] = make_loop(insertion);
+    add_leads(axial);
     frames_ = RotationMinimizingFrames(axial_, loops_[0].points[0] - axial_.at_fraction(0),
                                        options.frame_steps, options.frame_method);
-    loops_[1] = make_loop(insertion);
     if (middle) loops_[2] = make_loop(*middle), has_middle_ = true;
     orient(0, 0.0);
     orient(1, 1.0);
@@ -299,6 +326,34 @@ class ProfileCvsf {
     l.points = p;
     l.plane = analyse_contour(p);
     return l;
+  }
+
+  // The lead of end `which` (0 origin, 1 insertion) along `normal`, or none: its length, 0 when
+  // the loop is not edge-on (see lead_angle). Records the loop's angle to the plain axial curve.
+  double lead_length(int which, const std::optional<Vector>& normal,
+                     const std::vector<Point>& axial) {
+    Loop& l = loops_[which];
+    l.cos_plain = std::abs(glm::dot(l.plane.normal, axial_.tangent_at_fraction(which)));
+    const double edge_on = std::cos(options_.lead_angle * std::numbers::pi / 180);
+    if (!normal || !(l.cos_plain < edge_on)) return 0;
+    const std::size_t n = axial.size();
+    const double chord =
+        which == 0 ? glm::length(axial[1] - axial[0]) : glm::length(axial[n - 1] - axial[n - 2]);
+    return std::min(options_.lead_radii * l.equivalent_radius(), options_.lead_span * chord);
+  }
+
+  // Re-interpolates the axial curve with legs along the bone normals at the edge-on ends.
+  void add_leads(const std::vector<Point>& axial) {
+    loops_[0].lead = lead_length(0, options_.origin_normal, axial);
+    loops_[1].lead = lead_length(1, options_.insertion_normal, axial);
+    if (!(loops_[0].lead > 0) && !(loops_[1].lead > 0)) return;
+    const auto leg = [&](int which, const std::optional<Vector>& normal) -> std::optional<Vector> {
+      if (!(loops_[which].lead > 0)) return std::nullopt;
+      return loops_[which].lead * glm::normalize(*normal);
+    };
+    axial_ = ArclengthCurve(interpolate_curve_with_legs(axial, std::max(2, options_.axial_degree),
+                                                        leg(0, options_.origin_normal),
+                                                        leg(1, options_.insertion_normal)));
   }
 
   void orient(int which, double w) {

@@ -7,7 +7,7 @@
 //     "origin": [[x, y, z], ...], "insertion": [...], "axial": [...], "middle": [...],
 //     "bones": ["tibia.obj", {"file": "foot.vtp", "scale": 1000}],
 //     "fit": { "control_points": [nu, nv, nw], "degree": [1, 2, 2], "end_tolerance": 0.5,
-//              "middle_at": 0.5, "align": true, "snap": true } }
+//              "middle_at": 0.5, "align": true, "snap": true, "lead": true, "lead_angle": 70 } }
 #include "io/inputs/fit_block.hpp"
 #include "io/plugins.hpp"
 
@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -54,6 +55,35 @@ ReadCurve read_loop(const Node& n, const char* what) {
            " loop is closed and needs at least 3 distinct points, got " +
            std::to_string(r.points.size()));
   return r;
+}
+
+// +1 for a mesh whose triangles face outwards (positive enclosed volume by the divergence
+// theorem), -1 for one that faces inwards: the vertex order alone does not say which side is bone.
+double outward_sign(const BoneMesh& m) {
+  double volume6 = 0;
+  for (const auto& t : m.triangles) {
+    const Vector a = m.vertices[t[0]], b = m.vertices[t[1]], c = m.vertices[t[2]];
+    volume6 += glm::dot(a, glm::cross(b, c));
+  }
+  return volume6 < 0 ? -1.0 : 1.0;
+}
+
+// The mean normal of the bone patch under a loop (its snapped points' triangles), away from the
+// bone; nullopt where the triangles under the loop face opposite ways (a sharp ridge, or a mesh
+// not oriented alike), for then the mean says nothing about which way is out.
+std::optional<Vector> patch_normal(const BoneSet& bones, const std::vector<SurfacePoint>& under,
+                                   const std::vector<double>& signs) {
+  std::vector<Vector> normals;
+  Vector sum(0.0);
+  for (const SurfacePoint& s : under) {
+    normals.push_back(signs[s.mesh] * bones.normal(s));
+    sum += normals.back();
+  }
+  if (!(glm::length(sum) > 0)) return std::nullopt;
+  const Vector mean = glm::normalize(sum);
+  for (const Vector& n : normals)
+    if (!(glm::dot(n, mean) > 0)) return std::nullopt;
+  return mean;
 }
 
 // A bone named in the file or on the command line.
@@ -109,6 +139,12 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
       fit["middle_at"].fail("the middle position must lie strictly between 0 and 1");
   }
   if (has_fit && fit.has("align")) cvsf_options.align = fit["align"].boolean();
+  const bool lead = !(has_fit && fit.has("lead")) || fit["lead"].boolean();
+  if (has_fit && fit.has("lead_angle")) {
+    cvsf_options.lead_angle = fit["lead_angle"].number();
+    if (!(cvsf_options.lead_angle >= 0 && cvsf_options.lead_angle <= 90))
+      fit["lead_angle"].fail("the lead angle must lie between 0 and 90 degrees");
+  }
   const bool snap = !(has_fit && fit.has("snap")) || fit["snap"].boolean();
 
   // ---- the curves ----
@@ -184,7 +220,8 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
 
   // ---- snapping: origin and insertion points onto the nearest bone surface ----
   const bool snapped = snap && !bones.empty();
-  const auto snap_loop = [&](ReadCurve& c, const char* what) {
+  std::vector<SurfacePoint> under_origin, under_insertion;
+  const auto snap_loop = [&](ReadCurve& c, const char* what, std::vector<SurfacePoint>& under) {
     std::vector<std::string> moved;
     double largest = 0;
     int largest_at = 0;
@@ -195,6 +232,7 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
       if (s.distance >= largest)
         largest = s.distance, largest_at = static_cast<int>(j), onto = bones.meshes()[s.mesh].name;
       c.points[j] = s.point;
+      under.push_back(s);
     }
     std::string list;
     for (std::size_t j = 0; j < moved.size(); ++j) list += (j ? ", " : "") + moved[j];
@@ -203,8 +241,14 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
                     std::to_string(largest_at) + ", onto " + onto + ")");
   };
   if (snapped) {
-    snap_loop(origin, "origin");
-    snap_loop(insertion, "insertion");
+    snap_loop(origin, "origin", under_origin);
+    snap_loop(insertion, "insertion", under_insertion);
+    if (lead) {
+      std::vector<double> signs;
+      for (const BoneMesh& m : bones.meshes()) signs.push_back(outward_sign(m));
+      cvsf_options.origin_normal = patch_normal(bones, under_origin, signs);
+      cvsf_options.insertion_normal = patch_normal(bones, under_insertion, signs);
+    }
   } else if (!bones.empty()) {
     notes.push_back("bones read but not snapped to (fit.snap is false)");
   }
@@ -266,12 +310,20 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
                       pct(std::abs(l.shift)) + " of its perimeter (" +
                       fixed(std::abs(l.shift) * l.curve.length(), 2) + " " + u +
                       ") to line up with the origin loop in the local frames (removes twist)");
+    const auto degrees = [](double c) {
+      return fixed(std::acos(std::clamp(c, -1.0, 1.0)) * 180 / std::numbers::pi, 0);
+    };
+    if (l.lead > 0)
+      notes.push_back(std::string("the ") + what + " loop is at " + degrees(l.cos_plain) +
+                      " degrees to the axial curve's normal plane (over " +
+                      fixed(cvsf_options.lead_angle, 0) +
+                      "): the axial curve leaves it along the bone's normal, a lead of " +
+                      fixed(l.lead, 2) + " " + u + " (now at " + degrees(l.cos_tangent) +
+                      " degrees; fit.lead false turns leads off)");
     // A loop seen nearly edge-on from the axial curve gives a flat end section.
-    if (l.cos_tangent < 0.26)
-      notes.push_back(
-          std::string("the ") + what + " loop is at " +
-          fixed(std::acos(std::clamp(l.cos_tangent, -1.0, 1.0)) * 180 / 3.14159265358979, 0) +
-          " degrees to the axial curve's normal plane: its section is nearly flat");
+    else if (l.cos_tangent < 0.26)
+      notes.push_back(std::string("the ") + what + " loop is at " + degrees(l.cos_tangent) +
+                      " degrees to the axial curve's normal plane: its section is nearly flat");
   };
   loop_notes(cvsf->origin_loop(), "origin", false);
   loop_notes(cvsf->insertion_loop(), "insertion", cvsf_options.align);
