@@ -151,7 +151,10 @@ for shape, r in itertools.product(SHAPES, RADII):
 # fitted) it is within 1.5 mm, the pick noise issue 29 allows (measured 1.03). The axis (u = 0)
 # lies on the axial line and ends exactly at its ends (untangling keeps the attachment points);
 # untangling moves its inner control points, so then it is within their largest move (measured
-# 0.29 mm at most).
+# 0.29 mm at most). The axis stays on the line because no loop here gets a lead (issue 29: the
+# axial curve leaving an edge-on loop along the bone's normal): a lead is used only for a loop over
+# 70 degrees from the axial curve's normal plane, and these are tilted 60 at most (noise turns a
+# loop's plane by a few degrees); tests/cli_profiles_lead.py tests the lead itself.
 def tolerance(sigma):
     return 0.05 if sigma == 0 else 2 * sigma
 
@@ -197,6 +200,7 @@ for shape, r, tilt, sigma, n in itertools.product(SHAPES, RADII, TILTS, NOISES, 
           f"{case}: the end loops are {ends} mm off the snapped points (allowed {tolerance(sigma)})")
     check(moved is None if sigma == 0 else moved is None or moved <= tolerance(sigma),
           f"{case}: untangling moved the boundary by {moved} mm (allowed {0 if sigma == 0 else tolerance(sigma)})")
+    check(not any("a lead of" in note for note in rep["notes"]), f"{case}: a lead on a loop tilted {tilt}: {rep['notes']}")
     axis_allowed = 1e-6 if control is None else control
     check(axis <= axis_allowed and axis_ends <= 1e-9,
           f"{case}: the axis is {axis} mm off the axial line (allowed {axis_allowed}), its ends {axis_ends} mm")
