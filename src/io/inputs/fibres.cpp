@@ -78,12 +78,8 @@ double material_coordinate(const std::vector<double>& cvsf, const std::vector<do
   return umax[k - 1] + t * (umax[k] - umax[k - 1]);
 }
 
-}  // namespace
-
-FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
-  const std::string& file = root.file;
-  FitReport report;
-  if (root.has("units")) report.units = root["units"].string();
+// Refuses what a fibre set cannot take: bone meshes (they snap profile curves) and settings.
+void check_fibres_options(const FitOptions& options, const std::string& file) {
   if (!options.bones.empty())
     throw OptionError(file, "",
                       options.option_name("bones") +
@@ -92,6 +88,198 @@ FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
     throw DataError(file, "",
                     "unknown setting \"" + options.settings.begin()->first +
                         "\" for a fibres input (it has none)");
+}
+
+// A region's name, refused when empty or already used; `seen` maps names to their JSON paths.
+std::string region_name(const Node& reg, std::map<std::string, std::string>& seen) {
+  if (!reg.value.is_object())
+    reg.fail(std::string("expected a region object, got ") + reg.value.type_name());
+  const Node name_node = reg["name"];
+  const std::string name = name_node.string();
+  if (name.empty()) name_node.fail("a region needs a name");
+  if (auto it = seen.find(name); it != seen.end())
+    name_node.fail("duplicate region name \"" + name + "\" (also at " + it->second + ")");
+  seen[name] = name_node.path;
+  return name;
+}
+
+// What was done to the data on the way in, over all regions, for the notes.
+struct Repairs {
+  std::vector<std::string> reversed, reordered;
+  int duplicates = 0;  // repeated points dropped
+};
+
+// A region's layers of fibres, superficial to deep: at least two, with some layer two fibres wide.
+std::vector<FibreCvsf::LayerPoints> read_layers(const Node& layers_node, Repairs& repairs) {
+  layers_node.array();
+  if (layers_node.size() == 0) layers_node.fail("a region without layers");
+  if (layers_node.size() == 1)
+    layers_node.fail("a region needs at least two layers (one layer is a sheet with no volume)");
+  std::vector<FibreCvsf::LayerPoints> layers(layers_node.size());
+  bool wide = false;
+  for (std::size_t i = 0; i < layers_node.size(); ++i) {
+    const Node layer = layers_node[i];
+    if (!layer.value.is_array())
+      layer.fail(std::string("expected a layer (an array of fibres), got ") +
+                 layer.value.type_name());
+    if (layer.size() == 0) layer.fail("a layer without fibres");
+    wide = wide || layer.size() >= 2;
+    for (std::size_t j = 0; j < layer.size(); ++j)
+      layers[i].push_back(read_fibre(layer[j], repairs.duplicates));
+  }
+  if (!wide)
+    layers_node.fail(
+        "every layer holds a single fibre, so the region has no width (some layer "
+        "needs two fibres or more)");
+  return layers;
+}
+
+// Refuses a layer that lies on the superficial side of the one above it.
+void check_no_crossing(const FibreCvsf& cvsf, const Node& layers_node, const std::string& units) {
+  const auto& c = cvsf.crossing();
+  if (!c) return;
+  const int i = c->layer;
+  layers_node[static_cast<std::size_t>(i)].fail(
+      "layer " + std::to_string(i) + " crosses layer " + std::to_string(i - 1) +
+      ": near its fibre " + std::to_string(c->fibre) + " (v " + fixed(c->v, 2) + ", w " +
+      fixed(c->w, 2) + ") it lies " + fixed(-c->offset, 3) + " " + units +
+      " on the superficial side of layer " + std::to_string(i - 1) + ", more than " +
+      fixed(100 * cvsf.options().crossing_tolerance, 0) + "% of the mean layer spacing (" +
+      fixed(c->spacing, 3) + " " + units + "); layers run superficial to deep");
+}
+
+// Layers that are copies of one another, or fibres that coincide within their layers, span no
+// volume: the mean layer spacing (0 when no layer has a width to take a normal from) is measured
+// against the region's size.
+void check_spans_volume(const FibreCvsf& cvsf, const Node& layers_node, const std::string& units) {
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (int i = 0; i < cvsf.layer_count(); ++i)
+    for (int j = 0; j < cvsf.fibre_count(i); ++j)
+      for (const auto& q : cvsf.fibre(i, j).points) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  const double size = glm::length(hi - lo);
+  if (!(cvsf.mean_layer_spacing() > 1e-6 * size))
+    layers_node.fail("the layers span no volume: their mean spacing is " +
+                     fixed(cvsf.mean_layer_spacing(), 6) + " " + units +
+                     " against the region's size " + fixed(size, 3) + " " + units +
+                     " (are the layers copies of one another, or do a layer's fibres coincide?)");
+}
+
+// The fibres and layers the CVSF turned round to run like the rest, for the notes.
+void note_reversals(const FibreCvsf& cvsf, const std::string& name, Repairs& repairs) {
+  for (int i = 0; i < cvsf.layer_count(); ++i) {
+    const auto& l = cvsf.layer(i);
+    if (l.order_reversed) repairs.reordered.push_back(name + " layer " + std::to_string(i));
+    for (const auto& f : l.fibres)
+      if (f.reversed)
+        repairs.reversed.push_back(name + " " + std::to_string(i) + "/" +
+                                   std::to_string(f.input_index));
+  }
+}
+
+// Degrees and counts: the command line, the region's fit block, the file's, then the defaults
+// (degree 2 in every direction; counts from the CVSF).
+SolidShape region_shape(const Node& reg, const FitBlock& file_fit, const FitOptions& options,
+                        const FibreCvsf& cvsf, const std::string& file) {
+  FitBlock fit = file_fit;
+  read_fit_block(reg, fit);
+  const ShapeChoice choice = choose_shape(fit, options, {2, 2, 2}, file);
+  const std::array<int, 3> degrees = choice.degrees;
+  const std::array<int, 3> counts = choice.counts.value_or(cvsf.default_counts(degrees));
+  const ValueOrigin& count_origin = choice.count_origin;
+  for (int d = 0; d < 3; ++d)
+    if (counts[d] < degrees[d] + 1)
+      count_origin.fail(file, d,
+                        std::to_string(counts[d]) + " control points in " + direction_name(d) +
+                            " cannot carry degree " + std::to_string(degrees[d]) +
+                            " (need at least " + std::to_string(degrees[d] + 1) + ")");
+  return SolidShape{counts, degrees};
+}
+
+// The distances of the digitised points from the solid, over all regions.
+struct PointErrors {
+  double worst = 0, sum2 = 0;
+  std::size_t count = 0;
+};
+
+// Each digitised point against the solid at its material coordinates.
+void measure_points(const FibreCvsf& cvsf, const BSplineSolid& solid, const SolidShape& solid_shape,
+                    CvsfSampling sampling, PointErrors& errors) {
+  const TensorFit shape(fit_spec(solid_shape, cvsf.closed()));
+  std::array<std::vector<double>, 3> cv, um;
+  for (int d = 0; d < 3; ++d) {
+    cv[d] = cvsf_parameters(shape, d, sampling);
+    um[d] = shape.parameters(d);
+  }
+  for (int i = 0; i < cvsf.layer_count(); ++i) {
+    const double u = material_coordinate(cv[0], um[0], cvsf.layer_parameter(i));
+    for (int j = 0; j < cvsf.fibre_count(i); ++j) {
+      const double v = material_coordinate(cv[1], um[1], cvsf.fibre_parameter(i, j));
+      const auto& f = cvsf.fibre(i, j);
+      for (std::size_t k = 0; k < f.points.size(); ++k) {
+        const double w = material_coordinate(cv[2], um[2], f.point_fractions[k]);
+        const double e = glm::length(solid.evaluate(u, v, w) - f.points[k]);
+        errors.worst = std::max(errors.worst, e);
+        errors.sum2 += e * e;
+        ++errors.count;
+      }
+    }
+  }
+}
+
+// One region: its layers read and checked, the fibre-set CVSF, the fit, and its points measured.
+BSplineSolid fit_region(const Node& reg, const std::string& name, const FitBlock& file_fit,
+                        const FitOptions& options, const std::string& units, Repairs& repairs,
+                        PointErrors& errors) {
+  const std::string& file = reg.file;
+  const Node layers_node = reg["layers"];
+  const std::vector<FibreCvsf::LayerPoints> layers = read_layers(layers_node, repairs);
+  std::optional<FibreCvsf> cvsf;
+  try {
+    cvsf.emplace(layers);
+  } catch (const DataError&) {
+    throw;
+  } catch (const Error& e) {
+    layers_node.fail(e.what());
+  }
+  check_no_crossing(*cvsf, layers_node, units);
+  check_spans_volume(*cvsf, layers_node, units);
+  note_reversals(*cvsf, name, repairs);
+
+  const SolidShape solid_shape = region_shape(reg, file_fit, options, *cvsf, file);
+  BSplineSolid solid;
+  try {
+    solid = fit_solid(*cvsf, solid_shape, options.sampling);
+  } catch (const Error& e) {
+    layers_node.fail(std::string("the fit failed: ") + e.what());
+  }
+  measure_points(*cvsf, solid, solid_shape, options.sampling, errors);
+  return solid;
+}
+
+void add_repair_notes(const Repairs& repairs, std::vector<std::string>& notes) {
+  if (!repairs.reversed.empty())
+    notes.push_back("reversed " + plural(repairs.reversed.size(), "fibre", "fibres") +
+                    " digitised insertion to origin, to run like the rest of their layer "
+                    "(region layer/fibre: " +
+                    listing(repairs.reversed) + ")");
+  if (!repairs.reordered.empty())
+    notes.push_back("reversed the side-to-side order of " +
+                    plural(repairs.reordered.size(), "layer", "layers") +
+                    " whose fibres ran the other way from the layer above (" +
+                    listing(repairs.reordered) + ")");
+  if (repairs.duplicates > 0)
+    notes.push_back("dropped " +
+                    plural(static_cast<std::size_t>(repairs.duplicates), "point", "points") +
+                    " that repeated the point before them on a fibre");
+}
+
+}  // namespace
+
+FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
+  const std::string& file = root.file;
+  FitReport report;
+  if (root.has("units")) report.units = root["units"].string();
+  check_fibres_options(options, file);
 
   FitBlock file_fit;
   read_fit_block(root, file_fit);
@@ -105,149 +293,21 @@ FitResult fit_fibres_input(const Node& root, const FitOptions& options) {
   result.untangle_policy.why_not =
       "a fibre set's parameterisation carries its fibres: moving control points would change the "
       "fibre architecture measured from it";
-  std::vector<std::string> reversed, reordered;
-  int duplicates = 0;
-  double worst = 0, sum2 = 0;
-  std::size_t count = 0;
+  Repairs repairs;
+  PointErrors errors;
   for (std::size_t r = 0; r < regions.size(); ++r) {
     const Node reg = regions[r];
-    if (!reg.value.is_object())
-      reg.fail(std::string("expected a region object, got ") + reg.value.type_name());
-    const Node name_node = reg["name"];
-    const std::string name = name_node.string();
-    if (name.empty()) name_node.fail("a region needs a name");
-    if (auto it = seen.find(name); it != seen.end())
-      name_node.fail("duplicate region name \"" + name + "\" (also at " + it->second + ")");
-    seen[name] = name_node.path;
-
-    // ---- the layers ----
-    const Node layers_node = reg["layers"];
-    layers_node.array();
-    if (layers_node.size() == 0) layers_node.fail("a region without layers");
-    if (layers_node.size() == 1)
-      layers_node.fail("a region needs at least two layers (one layer is a sheet with no volume)");
-    std::vector<FibreCvsf::LayerPoints> layers(layers_node.size());
-    bool wide = false;
-    for (std::size_t i = 0; i < layers_node.size(); ++i) {
-      const Node layer = layers_node[i];
-      if (!layer.value.is_array())
-        layer.fail(std::string("expected a layer (an array of fibres), got ") +
-                   layer.value.type_name());
-      if (layer.size() == 0) layer.fail("a layer without fibres");
-      wide = wide || layer.size() >= 2;
-      for (std::size_t j = 0; j < layer.size(); ++j)
-        layers[i].push_back(read_fibre(layer[j], duplicates));
-    }
-    if (!wide)
-      layers_node.fail(
-          "every layer holds a single fibre, so the region has no width (some layer "
-          "needs two fibres or more)");
-
-    std::optional<FibreCvsf> cvsf;
-    try {
-      cvsf.emplace(layers);
-    } catch (const DataError&) {
-      throw;
-    } catch (const Error& e) {
-      layers_node.fail(e.what());
-    }
-    if (const auto& c = cvsf->crossing()) {
-      const int i = c->layer;
-      layers_node[static_cast<std::size_t>(i)].fail(
-          "layer " + std::to_string(i) + " crosses layer " + std::to_string(i - 1) +
-          ": near its fibre " + std::to_string(c->fibre) + " (v " + fixed(c->v, 2) + ", w " +
-          fixed(c->w, 2) + ") it lies " + fixed(-c->offset, 3) + " " + report.units +
-          " on the superficial side of layer " + std::to_string(i - 1) + ", more than " +
-          fixed(100 * cvsf->options().crossing_tolerance, 0) + "% of the mean layer spacing (" +
-          fixed(c->spacing, 3) + " " + report.units + "); layers run superficial to deep");
-    }
-    {
-      // Layers that are copies of one another, or fibres that coincide within their layers, span
-      // no volume: the mean layer spacing (0 when no layer has a width to take a normal from) is
-      // measured against the region's size.
-      glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-      for (int i = 0; i < cvsf->layer_count(); ++i)
-        for (int j = 0; j < cvsf->fibre_count(i); ++j)
-          for (const auto& q : cvsf->fibre(i, j).points) lo = glm::min(lo, q), hi = glm::max(hi, q);
-      const double size = glm::length(hi - lo);
-      if (!(cvsf->mean_layer_spacing() > 1e-6 * size))
-        layers_node.fail(
-            "the layers span no volume: their mean spacing is " +
-            fixed(cvsf->mean_layer_spacing(), 6) + " " + report.units +
-            " against the region's size " + fixed(size, 3) + " " + report.units +
-            " (are the layers copies of one another, or do a layer's fibres coincide?)");
-    }
-    for (int i = 0; i < cvsf->layer_count(); ++i) {
-      const auto& l = cvsf->layer(i);
-      if (l.order_reversed) reordered.push_back(name + " layer " + std::to_string(i));
-      for (const auto& f : l.fibres)
-        if (f.reversed)
-          reversed.push_back(name + " " + std::to_string(i) + "/" + std::to_string(f.input_index));
-    }
-
-    // ---- degrees and counts: the command line, the region's fit block, the file's, defaults ----
-    FitBlock fit = file_fit;
-    read_fit_block(reg, fit);
-    const ShapeChoice choice = choose_shape(fit, options, {2, 2, 2}, file);
-    const std::array<int, 3> degrees = choice.degrees;
-    const std::array<int, 3> counts = choice.counts.value_or(cvsf->default_counts(degrees));
-    const ValueOrigin& count_origin = choice.count_origin;
-    for (int d = 0; d < 3; ++d)
-      if (counts[d] < degrees[d] + 1)
-        count_origin.fail(file, d,
-                          std::to_string(counts[d]) + " control points in " + direction_name(d) +
-                              " cannot carry degree " + std::to_string(degrees[d]) +
-                              " (need at least " + std::to_string(degrees[d] + 1) + ")");
-
-    const SolidShape solid_shape{counts, degrees};
-    BSplineSolid solid;
-    try {
-      solid = fit_solid(*cvsf, solid_shape, options.sampling);
-    } catch (const Error& e) {
-      layers_node.fail(std::string("the fit failed: ") + e.what());
-    }
-
-    // ---- fidelity: each digitised point against the solid at its material coordinates ----
-    const TensorFit shape(fit_spec(solid_shape, cvsf->closed()));
-    std::array<std::vector<double>, 3> cv, um;
-    for (int d = 0; d < 3; ++d) {
-      cv[d] = cvsf_parameters(shape, d, options.sampling);
-      um[d] = shape.parameters(d);
-    }
-    for (int i = 0; i < cvsf->layer_count(); ++i) {
-      const double u = material_coordinate(cv[0], um[0], cvsf->layer_parameter(i));
-      for (int j = 0; j < cvsf->fibre_count(i); ++j) {
-        const double v = material_coordinate(cv[1], um[1], cvsf->fibre_parameter(i, j));
-        const auto& f = cvsf->fibre(i, j);
-        for (std::size_t k = 0; k < f.points.size(); ++k) {
-          const double w = material_coordinate(cv[2], um[2], f.point_fractions[k]);
-          const double e = glm::length(solid.evaluate(u, v, w) - f.points[k]);
-          worst = std::max(worst, e);
-          sum2 += e * e;
-          ++count;
-        }
-      }
-    }
+    const std::string name = region_name(reg, seen);
+    BSplineSolid solid = fit_region(reg, name, file_fit, options, report.units, repairs, errors);
     if (r == 0) result.solid = solid;
     result.regions.push_back({name, std::move(solid)});
   }
 
-  auto& notes = report.notes;
-  if (!reversed.empty())
-    notes.push_back("reversed " + plural(reversed.size(), "fibre", "fibres") +
-                    " digitised insertion to origin, to run like the rest of their layer "
-                    "(region layer/fibre: " +
-                    listing(reversed) + ")");
-  if (!reordered.empty())
-    notes.push_back(
-        "reversed the side-to-side order of " + plural(reordered.size(), "layer", "layers") +
-        " whose fibres ran the other way from the layer above (" + listing(reordered) + ")");
-  if (duplicates > 0)
-    notes.push_back("dropped " + plural(static_cast<std::size_t>(duplicates), "point", "points") +
-                    " that repeated the point before them on a fibre");
+  add_repair_notes(repairs, report.notes);
   report.data_distance_what = "fibre points to the solid at their material coordinates";
-  report.data_distance_max = worst;
-  report.data_distance_rms = std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(count, 1)));
+  report.data_distance_max = errors.worst;
+  report.data_distance_rms =
+      std::sqrt(errors.sum2 / static_cast<double>(std::max<std::size_t>(errors.count, 1)));
   result.report = std::move(report);
   return result;
 }
