@@ -42,6 +42,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -259,15 +260,20 @@ void view_axes(View v, double dir[3], double up[3], const std::string& frame = "
   for (int k = 0; k < 3; ++k) dir[k] = a[k], up[k] = a[3 + k];
 }
 
+// The length of the box `bounds` (xmin, xmax, ymin, ymax, zmin, zmax) corner to corner.
+double diagonal(const double bounds[6]) {
+  return std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+                   (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+                   (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+}
+
 // A parallel camera looking along -dir at the centre of `bounds`, scaled so that the bounds'
 // projection fills the picture but for `margin` of it on each side.
 void frame_parallel(vtkCamera* cam, const double bounds[6], const double dir[3], const double up[3],
                     double aspect, double margin) {
   const double c[3] = {(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2,
                        (bounds[4] + bounds[5]) / 2};
-  const double diag = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-                                (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
-                                (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  const double diag = diagonal(bounds);
   // right = up x dir points to the picture's right for a camera looking along -dir.
   const double right[3] = {up[1] * dir[2] - up[2] * dir[1], up[2] * dir[0] - up[0] * dir[2],
                            up[0] * dir[1] - up[1] * dir[0]};
@@ -435,6 +441,401 @@ vtkSmartPointer<vtkTexture> stripe_texture() {
   return tex;
 }
 
+// Everything about the request that can be refused before any input is read: the picture's
+// size and name, and a camera that can look.
+void check_request(const std::vector<std::filesystem::path>& inputs,
+                   const std::filesystem::path& png, const RenderOptions& options) {
+  if (inputs.empty()) throw Error("nothing to draw: no inputs");
+  if (options.size[0] < 16 || options.size[1] < 16 || options.size[0] > 8192 ||
+      options.size[1] > 8192)
+    throw OptionError("", "",
+                      "picture size " + std::to_string(options.size[0]) + "x" +
+                          std::to_string(options.size[1]) + " is outside 16..8192 pixels");
+  if (lower_extension(png) != ".png")
+    throw OptionError("", "", png.string() + ": the picture must be a .png");
+  io::check_writable(png);
+
+  if (const auto& c = options.camera) {
+    const Vector d = c->focal - c->position;
+    if (!(glm::length(d) > 0) ||
+        !(glm::length(glm::cross(d, c->up)) > 1e-9 * glm::length(d) * glm::length(c->up)))
+      throw OptionError(
+          "", "",
+          "--camera: the position must differ from the focal point, and up must not be "
+          "along the view direction");
+  }
+  if (options.up && options.camera) throw OptionError("", "", "--up: a --camera gives its own up");
+}
+
+// The frame the named views follow: the one the solid files declare, all the same ("" without
+// solid files); throws Error when they differ.
+std::string declared_frame(const std::vector<Item>& items) {
+  const Item* first = nullptr;
+  for (const auto& it : items) {
+    if (it.kind != InputKind::Solid) continue;
+    if (first && it.frame != first->frame)
+      throw Error("the solid files declare different frames (" + first->file + ": " +
+                  (first->frame.empty() ? "none, OpenSim's" : first->frame) + ", " + it.file +
+                  ": " + (it.frame.empty() ? "none, OpenSim's" : it.frame) +
+                  "): draw them apart, or give --camera");
+    first = first ? first : &it;
+  }
+  return first ? first->frame : "";
+}
+
+// Refuses a named view that `frame` makes ambiguous, and an --up along the view's direction.
+void check_view(const RenderOptions& options, const std::string& frame) {
+  if (!options.camera) {
+    double dir[3], up[3];
+    view_axes(options.view.value_or(View::Anterior), dir, up, frame);
+  }
+  if (options.up) {
+    double dir[3], up[3];
+    view_axes(options.view.value_or(View::Anterior), dir, up, frame);
+    const Vector d(dir[0], dir[1], dir[2]), u = *options.up;
+    if (!(glm::length(glm::cross(d, u)) > 1e-6 * glm::length(u)))
+      throw OptionError("", "",
+                        std::string("--up: zero or along the direction of the ") +
+                            kViewNames[static_cast<int>(options.view.value_or(View::Anterior))] +
+                            " view; up must point across it");
+  }
+}
+
+// The colouring by a field (RenderOptions::color): its values on the items that have it, one
+// range over all of them, and the map.
+struct FieldColours {
+  std::vector<Scalars> scalars;  // one per item; no values where the item lacks the field
+  double lo = INFINITY, hi = -INFINITY;
+  bool integral = true;
+  ColorMap map = ColorMap::Viridis;
+};
+
+// The field `color` names on every item (none when it is empty); fills the summary's colour
+// fields. Throws OptionError when no item has the field, listing the fields they have.
+FieldColours field_colours(const std::vector<Item>& items, const std::string& color,
+                           RenderSummary& summary) {
+  FieldColours c;
+  c.scalars.resize(items.size());
+  if (color.empty()) return c;
+  const FieldSpec f = parse_field(color);
+  std::set<std::string> fields;
+  int components = 1;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    c.scalars[i] = field_scalars(items[i].data, f, items[i].file);
+    list_fields(items[i].data, fields);
+    if (!c.scalars[i].values) continue;
+    summary.colored.push_back(items[i].file);
+    components = std::max(components, c.scalars[i].components);
+    double r[2];
+    c.scalars[i].values->GetRange(r);
+    c.lo = std::min(c.lo, r[0]), c.hi = std::max(c.hi, r[1]);
+    c.integral = c.integral && c.scalars[i].integral;
+  }
+  if (summary.colored.empty()) {
+    std::string all;
+    for (const auto& n : fields) all += (all.empty() ? "" : ", ") + n;
+    throw OptionError("", "",
+                      "--color " + color + ": no input has a field " + f.name +
+                          " (their fields: " + (all.empty() ? "none" : all) + ")");
+  }
+  summary.value_range = {c.lo, c.hi};
+  summary.color_title = components > 1 ? f.name + "[" + std::to_string(f.component) + "]" : f.name;
+  // det J's sign is what matters (a fold is negative): a diverging map with 0 at its centre.
+  if (f.name == "JacobianDeterminant" && !c.integral) {
+    c.map = ColorMap::CoolWarm;
+    const double m = std::max(std::abs(c.lo), std::abs(c.hi));
+    c.lo = -m, c.hi = m;
+  }
+  summary.color_map = c.map == ColorMap::Viridis ? "viridis" : "cool-warm";
+  summary.color_range = {c.lo, c.hi};
+  return c;
+}
+
+// The lookup table of a field colouring: one entry per value for integral fields (at most 256).
+vtkSmartPointer<vtkLookupTable> field_lut(const FieldColours& c) {
+  const int n = c.integral ? static_cast<int>(c.hi - c.lo) + 1 : 256;
+  return make_lut(c.map, c.lo, c.hi, std::clamp(n, 1, 256));
+}
+
+// Fixed colours for what is not coloured by the field: a region's own, else the palette's next;
+// one per region of a solid file, else one per item (none for items the field colours). Each is
+// a legend entry of the summary.
+std::vector<std::vector<Rgb>> fixed_colours(const std::vector<Item>& items,
+                                            const FieldColours& field, RenderSummary& summary) {
+  std::vector<Rgb> own;
+  for (const auto& it : items)
+    for (const auto& r : it.regions)
+      if (r.color) own.push_back(*r.color);
+  ColorSource palette(own);
+  std::vector<std::vector<Rgb>> fixed(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (field.scalars[i].values) continue;
+    const Item& it = items[i];
+    if (it.kind == InputKind::Solid) {
+      for (std::size_t r = 0; r < it.regions.size(); ++r) {
+        fixed[i].push_back(it.regions[r].color ? *it.regions[r].color : palette.next(false));
+        summary.entries.push_back({region_label(it, r), fixed[i].back()});
+      }
+    } else {
+      // A surface from bsfit (.vtp, with material coordinates) is a muscle, not a bone.
+      const bool bone =
+          it.kind == InputKind::Mesh && !it.data->GetPointData()->GetArray("MaterialCoordinates");
+      fixed[i].push_back(palette.next(bone));
+      summary.entries.push_back({std::filesystem::path(it.file).filename().string(), fixed[i][0]});
+    }
+  }
+  return fixed;
+}
+
+// The box of every input together, which the camera frames.
+std::array<double, 6> scene_bounds(const std::vector<Item>& items) {
+  // Empty bounds that any point widens (vtkMath::UninitializeBounds' (1, -1) would keep 1 in
+  // every range: a model far from the origin was framed as if it reached to 1).
+  std::array<double, 6> scene = {INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY, -INFINITY};
+  for (const auto& it : items) {
+    double b[6];
+    it.data->GetBounds(b);
+    for (int i = 0; i < 3; ++i) {
+      if (!(scene[2 * i] <= b[2 * i])) scene[2 * i] = b[2 * i];
+      if (!(scene[2 * i + 1] >= b[2 * i + 1])) scene[2 * i + 1] = b[2 * i + 1];
+    }
+  }
+  return scene;
+}
+
+// An item's data with the field's values, or with each cell's region colour (direct RGB) when a
+// solid file has several regions in fixed colours, on a shallow copy so that the colours go on
+// this actor's data only; the item's data itself otherwise.
+vtkSmartPointer<vtkPolyData> coloured_data(const Item& it, const Scalars& field,
+                                           const std::vector<Rgb>& fixed) {
+  vtkSmartPointer<vtkPolyData> pd = it.data;
+  if (!field.values && fixed.size() <= 1) return pd;
+  auto copy = vtkSmartPointer<vtkPolyData>::New();
+  copy->ShallowCopy(pd);
+  if (field.values) {
+    if (field.on_cells)
+      copy->GetCellData()->SetScalars(field.values);
+    else
+      copy->GetPointData()->SetScalars(field.values);
+  } else {
+    vtkDataArray* region = pd->GetCellData()->GetArray("Region");
+    vtkNew<vtkUnsignedCharArray> rgb;
+    rgb->SetName("bsrender region colours");
+    rgb->SetNumberOfComponents(3);
+    rgb->SetNumberOfTuples(pd->GetNumberOfCells());
+    for (vtkIdType c = 0; c < pd->GetNumberOfCells(); ++c) {
+      const auto r = static_cast<std::size_t>(region ? region->GetComponent(c, 0) : 0);
+      const Rgb& col = fixed[std::min(r, fixed.size() - 1)];
+      for (int k = 0; k < 3; ++k)
+        rgb->SetComponent(c, k, std::clamp(std::lround(255 * col[k]), 0L, 255L));
+    }
+    copy->GetCellData()->SetScalars(rgb);
+  }
+  return copy;
+}
+
+// What every actor of one picture shares.
+struct ActorStyle {
+  vtkLookupTable* lut = nullptr;    // with a field
+  vtkTexture* stripes = nullptr;    // with --striations
+  bool see_through_solids = false;  // fibres inside a solid show through it
+  double tube_radius = 0;
+};
+
+// One item's actor, in its colours, added to `renderer`; notes a striated item in the summary.
+void add_actor(vtkRenderer* renderer, const Item& it, const Scalars& field,
+               const std::vector<Rgb>& fixed, const ActorStyle& style, RenderSummary& summary) {
+  vtkSmartPointer<vtkPolyData> pd = coloured_data(it, field, fixed);
+  const bool per_region = !field.values && fixed.size() > 1;
+  vtkNew<vtkPolyDataMapper> mapper;
+  if (it.kind == InputKind::Fibres) {
+    vtkNew<vtkTubeFilter> tubes;
+    tubes->SetInputData(pd);
+    tubes->SetRadius(style.tube_radius);
+    tubes->SetNumberOfSides(8);
+    tubes->CappingOn();
+    tubes->Update();
+    mapper->SetInputConnection(tubes->GetOutputPort());
+  } else {
+    mapper->SetInputData(pd);
+  }
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  vtkProperty* prop = actor->GetProperty();
+  if (field.values) {
+    mapper->ScalarVisibilityOn();
+    mapper->SetScalarModeToDefault();
+    mapper->SetLookupTable(style.lut);
+    mapper->UseLookupTableScalarRangeOn();
+  } else if (per_region) {
+    mapper->ScalarVisibilityOn();
+    mapper->SetScalarModeToUseCellData();
+    mapper->SetColorModeToDirectScalars();
+  } else {
+    mapper->ScalarVisibilityOff();
+    prop->SetColor(fixed[0][0], fixed[0][1], fixed[0][2]);
+  }
+  if (style.stripes && it.kind != InputKind::Fibres && pd->GetPointData()->GetTCoords()) {
+    actor->SetTexture(style.stripes);
+    summary.striated.push_back(it.file);
+  }
+  if (style.see_through_solids && (it.kind == InputKind::Solid || it.kind == InputKind::Volume))
+    prop->SetOpacity(0.3);
+  prop->SetAmbient(0.15);  // surfaces seen edge-on stay visible
+  prop->SetSpecular(0.2);
+  prop->SetSpecularPower(20);
+  renderer->AddActor(actor);
+}
+
+// Strips on the right, so that neither covers the model: the legend (20% of the width), then the
+// colour bar (16%); the model keeps the rest. Widths are fractions of the picture's.
+struct Layout {
+  double legend_w = 0, bar_w = 0, model_w = 1;
+};
+
+Layout layout(bool legend, bool bar) {
+  Layout l;
+  l.legend_w = legend ? 0.2 : 0.0;
+  l.bar_w = bar ? 0.16 : 0.0;
+  l.model_w = 1 - l.legend_w - l.bar_w;
+  return l;
+}
+
+// The legend strip: a swatch and a name per entry, from the top down.
+void add_legend(vtkRenderWindow* window, const Layout& l, const std::vector<LegendEntry>& entries,
+                const std::array<int, 2>& size) {
+  vtkNew<vtkRenderer> legend_renderer;
+  legend_renderer->SetViewport(l.model_w, 0, l.model_w + l.legend_w, 1);
+  legend_renderer->SetBackground(1, 1, 1);
+  window->AddRenderer(legend_renderer);
+  vtkNew<vtkLegendBoxActor> legend;
+  const auto n = static_cast<int>(entries.size());
+  legend->SetNumberOfEntries(n);
+  double no_color[3] = {-1, -1, -1};  // text in the entry text property's colour
+  for (int e = 0; e < n; ++e)
+    legend->SetEntry(e, swatch(entries[e].color).GetPointer(), entries[e].label.c_str(), no_color);
+  legend->BorderOff();
+  legend->ScalarVisibilityOn();  // swatches in their own scalars' colours
+  vtkTextProperty* t = legend->GetEntryTextProperty();
+  t->SetColor(0, 0, 0);
+  t->ShadowOff();
+  t->BoldOff();
+  t->ItalicOff();
+  // An entry a fifteenth of the picture high (at least 14 pixels), from the top down; VTK fits
+  // the text into it.
+  const double entry = std::max(14.0, size[1] / 15.0) / size[1];
+  const double h = std::min(0.92, n * entry);
+  legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  legend->GetPositionCoordinate()->SetValue(0.04, 0.96 - h);
+  legend->GetPosition2Coordinate()->SetCoordinateSystemToNormalizedViewport();
+  legend->GetPosition2Coordinate()->SetValue(0.92, h);
+  legend_renderer->AddViewProp(legend);
+}
+
+// The colour bar strip: the field's table, titled, with labels sized by the picture.
+void add_colour_bar(vtkRenderWindow* window, const Layout& l, vtkLookupTable* lut,
+                    const FieldColours& field, const std::string& title,
+                    const std::array<int, 2>& size) {
+  vtkNew<vtkRenderer> bar_renderer;
+  bar_renderer->SetViewport(1 - l.bar_w, 0, 1, 1);
+  bar_renderer->SetBackground(1, 1, 1);
+  window->AddRenderer(bar_renderer);
+  vtkNew<vtkScalarBarActor> sb;
+  sb->SetLookupTable(lut);
+  sb->SetTitle(title.c_str());
+  sb->SetNumberOfLabels(
+      field.integral ? std::clamp(static_cast<int>(field.hi - field.lo) + 1, 2, 11) : 5);
+  sb->SetLabelFormat(field.integral ? "%.0f" : "%-#6.3g");
+  sb->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  sb->GetPositionCoordinate()->SetValue(0.05, 0.08);
+  sb->SetWidth(0.9);
+  sb->SetHeight(0.84);
+  sb->SetBarRatio(0.3);
+  // Text sized by the picture, not squeezed to the bar's width (which makes titles unreadable).
+  sb->UnconstrainedFontSizeOn();
+  const int font = std::max(8, size[1] / 30);
+  // A long title (JacobianDeterminant) shrinks to the strip's width: ~0.6 font sizes a glyph.
+  const double strip = l.bar_w * size[0];
+  const int fits = static_cast<int>(0.95 * strip / (0.6 * std::max<std::size_t>(title.size(), 1)));
+  sb->GetTitleTextProperty()->SetFontSize(std::max(6, std::min(font * 4 / 5, fits)));
+  sb->GetLabelTextProperty()->SetFontSize(font);
+  for (vtkTextProperty* t : {sb->GetTitleTextProperty(), sb->GetLabelTextProperty()}) {
+    t->SetColor(0, 0, 0);
+    t->ShadowOff();
+    t->BoldOff();
+    t->ItalicOff();
+  }
+  bar_renderer->AddViewProp(sb);
+}
+
+// The camera: --camera's perspective pose, else the named view's parallel one framing `scene`
+// in a viewport of width : height `aspect`.
+void place_camera(vtkCamera* cam, const RenderOptions& options, const std::string& frame,
+                  const std::array<double, 6>& scene, double aspect) {
+  if (options.camera) {
+    const CameraPose& c = *options.camera;
+    cam->ParallelProjectionOff();
+    cam->SetPosition(c.position.x, c.position.y, c.position.z);
+    cam->SetFocalPoint(c.focal.x, c.focal.y, c.focal.z);
+    cam->SetViewUp(c.up.x, c.up.y, c.up.z);
+    cam->SetViewAngle(30);
+    return;
+  }
+  double dir[3], up[3];
+  view_axes(options.view.value_or(View::Anterior), dir, up, frame);
+  if (options.up) {
+    // Perpendicular to the view direction (check_view refused one along it).
+    const Vector d(dir[0], dir[1], dir[2]);
+    const Vector u = glm::normalize(*options.up - glm::dot(*options.up, d) * d);
+    for (int k = 0; k < 3; ++k) up[k] = u[k];
+  }
+  frame_parallel(cam, scene.data(), dir, up, aspect, 0.04);
+}
+
+// The off-screen render of the items in their colours, with the legend and colour bar the
+// summary asks for, written to `png`.
+void draw(const std::vector<Item>& items, const FieldColours& field,
+          const std::vector<std::vector<Rgb>>& fixed, const RenderOptions& options,
+          RenderSummary& summary, const std::filesystem::path& png) {
+  if (!display_available())
+    throw Error("no X display to draw with (DISPLAY unset or unreachable): see ensure_display");
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(1, 1, 1);
+  vtkSmartPointer<vtkLookupTable> lut;
+  if (!summary.colored.empty()) lut = field_lut(field);
+  vtkSmartPointer<vtkTexture> stripes;
+  if (options.striations) stripes = stripe_texture();
+  const std::array<double, 6> scene = scene_bounds(items);
+  ActorStyle style;
+  style.lut = lut;
+  style.stripes = stripes;
+  for (const auto& it : items)
+    style.see_through_solids = style.see_through_solids || it.kind == InputKind::Fibres;
+  style.tube_radius =
+      options.tube_radius > 0 ? options.tube_radius : 0.0025 * diagonal(scene.data());
+  for (std::size_t i = 0; i < items.size(); ++i)
+    add_actor(renderer, items[i], field.scalars[i], fixed[i], style, summary);
+
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(options.size[0], options.size[1]);
+  window->AddRenderer(renderer);
+  const bool bar = options.color_bar && !summary.colored.empty();
+  const Layout l = layout(summary.legend, bar);
+  renderer->SetViewport(0, 0, l.model_w, 1);
+  if (summary.legend) add_legend(window, l, summary.entries, options.size);
+  if (bar) add_colour_bar(window, l, lut, field, summary.color_title, options.size);
+  place_camera(renderer->GetActiveCamera(), options, summary.frame, scene,
+               l.model_w * options.size[0] / options.size[1]);
+  renderer->ResetCameraClippingRange();
+  detail::VtkErrors errors;
+  errors.watch(window);
+  window->Render();
+  if (!errors.text().empty()) throw Error("cannot draw: VTK: " + errors.text());
+  detail::write_png(window, png);
+}
+
 }  // namespace
 
 std::vector<std::string> view_names() {
@@ -464,325 +865,17 @@ InputKind input_kind(const std::filesystem::path& path) {
 
 RenderSummary render_png(const std::vector<std::filesystem::path>& inputs,
                          const std::filesystem::path& png, const RenderOptions& options) {
-  if (inputs.empty()) throw Error("nothing to draw: no inputs");
-  if (options.size[0] < 16 || options.size[1] < 16 || options.size[0] > 8192 ||
-      options.size[1] > 8192)
-    throw OptionError("", "",
-                      "picture size " + std::to_string(options.size[0]) + "x" +
-                          std::to_string(options.size[1]) + " is outside 16..8192 pixels");
-  if (lower_extension(png) != ".png")
-    throw OptionError("", "", png.string() + ": the picture must be a .png");
-  io::check_writable(png);
-
-  if (const auto& c = options.camera) {
-    const Vector d = c->focal - c->position;
-    if (!(glm::length(d) > 0) ||
-        !(glm::length(glm::cross(d, c->up)) > 1e-9 * glm::length(d) * glm::length(c->up)))
-      throw OptionError(
-          "", "",
-          "--camera: the position must differ from the focal point, and up must not be "
-          "along the view direction");
-  }
-  if (options.up && options.camera) throw OptionError("", "", "--up: a --camera gives its own up");
+  check_request(inputs, png, options);
   std::vector<Item> items;
   for (const auto& p : inputs) items.push_back(load(p, options));
   RenderSummary summary;
   for (const auto& it : items) summary.kinds.push_back(it.kind);
-  // The frame the named views follow: the one the solid files declare, all the same.
-  {
-    const Item* first = nullptr;
-    for (const auto& it : items) {
-      if (it.kind != InputKind::Solid) continue;
-      if (first && it.frame != first->frame)
-        throw Error("the solid files declare different frames (" + first->file + ": " +
-                    (first->frame.empty() ? "none, OpenSim's" : first->frame) + ", " + it.file +
-                    ": " + (it.frame.empty() ? "none, OpenSim's" : it.frame) +
-                    "): draw them apart, or give --camera");
-      first = first ? first : &it;
-    }
-    if (first) summary.frame = first->frame;
-  }
-  if (!options.camera) {
-    double dir[3], up[3];
-    view_axes(options.view.value_or(View::Anterior), dir, up, summary.frame);
-  }
-  if (options.up) {
-    double dir[3], up[3];
-    view_axes(options.view.value_or(View::Anterior), dir, up, summary.frame);
-    const Vector d(dir[0], dir[1], dir[2]), u = *options.up;
-    if (!(glm::length(glm::cross(d, u)) > 1e-6 * glm::length(u)))
-      throw OptionError("", "",
-                        std::string("--up: zero or along the direction of the ") +
-                            kViewNames[static_cast<int>(options.view.value_or(View::Anterior))] +
-                            " view; up must point across it");
-  }
-
-  // Colours: the field's values on the items that have it, one range over all of them.
-  std::vector<Scalars> scalars(items.size());
-  double lo = INFINITY, hi = -INFINITY;
-  bool integral = true;
-  ColorMap map = ColorMap::Viridis;
-  if (!options.color.empty()) {
-    const FieldSpec f = parse_field(options.color);
-    std::set<std::string> fields;
-    int components = 1;
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      scalars[i] = field_scalars(items[i].data, f, items[i].file);
-      list_fields(items[i].data, fields);
-      if (!scalars[i].values) continue;
-      summary.colored.push_back(items[i].file);
-      components = std::max(components, scalars[i].components);
-      double r[2];
-      scalars[i].values->GetRange(r);
-      lo = std::min(lo, r[0]), hi = std::max(hi, r[1]);
-      integral = integral && scalars[i].integral;
-    }
-    if (summary.colored.empty()) {
-      std::string all;
-      for (const auto& n : fields) all += (all.empty() ? "" : ", ") + n;
-      throw OptionError("", "",
-                        "--color " + options.color + ": no input has a field " + f.name +
-                            " (their fields: " + (all.empty() ? "none" : all) + ")");
-    }
-    summary.value_range = {lo, hi};
-    summary.color_title =
-        components > 1 ? f.name + "[" + std::to_string(f.component) + "]" : f.name;
-    // det J's sign is what matters (a fold is negative): a diverging map with 0 at its centre.
-    if (f.name == "JacobianDeterminant" && !integral) {
-      map = ColorMap::CoolWarm;
-      const double m = std::max(std::abs(lo), std::abs(hi));
-      lo = -m, hi = m;
-    }
-    summary.color_map = map == ColorMap::Viridis ? "viridis" : "cool-warm";
-    summary.color_range = {lo, hi};
-  }
-
-  // Fixed colours for what is not coloured by the field: a region's own, else the palette's next.
-  std::vector<Rgb> own;
-  for (const auto& it : items)
-    for (const auto& r : it.regions)
-      if (r.color) own.push_back(*r.color);
-  ColorSource palette(own);
-  std::vector<std::vector<Rgb>> fixed(items.size());  // per region of a solid, else one
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (scalars[i].values) continue;
-    const Item& it = items[i];
-    if (it.kind == InputKind::Solid) {
-      for (std::size_t r = 0; r < it.regions.size(); ++r) {
-        fixed[i].push_back(it.regions[r].color ? *it.regions[r].color : palette.next(false));
-        summary.entries.push_back({region_label(it, r), fixed[i].back()});
-      }
-    } else {
-      // A surface from bsfit (.vtp, with material coordinates) is a muscle, not a bone.
-      const bool bone =
-          it.kind == InputKind::Mesh && !it.data->GetPointData()->GetArray("MaterialCoordinates");
-      fixed[i].push_back(palette.next(bone));
-      summary.entries.push_back({std::filesystem::path(it.file).filename().string(), fixed[i][0]});
-    }
-  }
+  summary.frame = declared_frame(items);
+  check_view(options, summary.frame);
+  const FieldColours field = field_colours(items, options.color, summary);
+  const std::vector<std::vector<Rgb>> fixed = fixed_colours(items, field, summary);
   summary.legend = options.legend && summary.entries.size() >= 2;
-
-  if (!display_available())
-    throw Error("no X display to draw with (DISPLAY unset or unreachable): see ensure_display");
-  vtkNew<vtkRenderer> renderer;
-  renderer->SetBackground(1, 1, 1);
-  vtkSmartPointer<vtkLookupTable> lut;
-  if (!summary.colored.empty()) {
-    const int n = integral ? static_cast<int>(hi - lo) + 1 : 256;
-    lut = make_lut(map, lo, hi, std::clamp(n, 1, 256));
-  }
-  vtkSmartPointer<vtkTexture> stripes;
-  if (options.striations) stripes = stripe_texture();
-
-  bool any_fibres = false;
-  for (const auto& it : items) any_fibres = any_fibres || it.kind == InputKind::Fibres;
-  // The camera frames the box of every input together.
-  // Empty bounds that any point widens (vtkMath::UninitializeBounds' (1, -1) would keep 1 in
-  // every range: a model far from the origin was framed as if it reached to 1).
-  double scene[6] = {INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY, -INFINITY};
-  for (const auto& it : items) {
-    double b[6];
-    it.data->GetBounds(b);
-    for (int i = 0; i < 3; ++i) {
-      if (!(scene[2 * i] <= b[2 * i])) scene[2 * i] = b[2 * i];
-      if (!(scene[2 * i + 1] >= b[2 * i + 1])) scene[2 * i + 1] = b[2 * i + 1];
-    }
-  }
-  const double diag = std::sqrt((scene[1] - scene[0]) * (scene[1] - scene[0]) +
-                                (scene[3] - scene[2]) * (scene[3] - scene[2]) +
-                                (scene[5] - scene[4]) * (scene[5] - scene[4]));
-
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const Item& it = items[i];
-    vtkSmartPointer<vtkPolyData> pd = it.data;
-    // Several regions in one input: each cell's region colour, as direct RGB scalars.
-    const bool per_region = !scalars[i].values && fixed[i].size() > 1;
-    if (scalars[i].values || per_region) {
-      // A shallow copy, so the colours go on this actor's data only.
-      auto copy = vtkSmartPointer<vtkPolyData>::New();
-      copy->ShallowCopy(pd);
-      if (scalars[i].values) {
-        if (scalars[i].on_cells)
-          copy->GetCellData()->SetScalars(scalars[i].values);
-        else
-          copy->GetPointData()->SetScalars(scalars[i].values);
-      } else {
-        vtkDataArray* region = pd->GetCellData()->GetArray("Region");
-        vtkNew<vtkUnsignedCharArray> rgb;
-        rgb->SetName("bsrender region colours");
-        rgb->SetNumberOfComponents(3);
-        rgb->SetNumberOfTuples(pd->GetNumberOfCells());
-        for (vtkIdType c = 0; c < pd->GetNumberOfCells(); ++c) {
-          const auto r = static_cast<std::size_t>(region ? region->GetComponent(c, 0) : 0);
-          const Rgb& col = fixed[i][std::min(r, fixed[i].size() - 1)];
-          for (int k = 0; k < 3; ++k)
-            rgb->SetComponent(c, k, std::clamp(std::lround(255 * col[k]), 0L, 255L));
-        }
-        copy->GetCellData()->SetScalars(rgb);
-      }
-      pd = copy;
-    }
-    vtkNew<vtkPolyDataMapper> mapper;
-    if (it.kind == InputKind::Fibres) {
-      vtkNew<vtkTubeFilter> tubes;
-      tubes->SetInputData(pd);
-      tubes->SetRadius(options.tube_radius > 0 ? options.tube_radius : 0.0025 * diag);
-      tubes->SetNumberOfSides(8);
-      tubes->CappingOn();
-      tubes->Update();
-      mapper->SetInputConnection(tubes->GetOutputPort());
-    } else {
-      mapper->SetInputData(pd);
-    }
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(mapper);
-    vtkProperty* prop = actor->GetProperty();
-    if (scalars[i].values) {
-      mapper->ScalarVisibilityOn();
-      mapper->SetScalarModeToDefault();
-      mapper->SetLookupTable(lut);
-      mapper->UseLookupTableScalarRangeOn();
-    } else if (per_region) {
-      mapper->ScalarVisibilityOn();
-      mapper->SetScalarModeToUseCellData();
-      mapper->SetColorModeToDirectScalars();
-    } else {
-      mapper->ScalarVisibilityOff();
-      prop->SetColor(fixed[i][0][0], fixed[i][0][1], fixed[i][0][2]);
-    }
-    if (stripes && it.kind != InputKind::Fibres && pd->GetPointData()->GetTCoords()) {
-      actor->SetTexture(stripes);
-      summary.striated.push_back(it.file);
-    }
-    // Fibres inside a solid show through it.
-    if (any_fibres && (it.kind == InputKind::Solid || it.kind == InputKind::Volume))
-      prop->SetOpacity(0.3);
-    prop->SetAmbient(0.15);  // surfaces seen edge-on stay visible
-    prop->SetSpecular(0.2);
-    prop->SetSpecularPower(20);
-    renderer->AddActor(actor);
-  }
-
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(options.size[0], options.size[1]);
-  window->AddRenderer(renderer);
-  // Strips on the right, so that neither covers the model: the legend (20% of the width), then the
-  // colour bar (16%); the model keeps the rest.
-  const bool bar = options.color_bar && !summary.colored.empty();
-  const double legend_w = summary.legend ? 0.2 : 0.0, bar_w = bar ? 0.16 : 0.0;
-  const double model_w = 1 - legend_w - bar_w;
-  renderer->SetViewport(0, 0, model_w, 1);
-  vtkNew<vtkRenderer> legend_renderer;
-  if (summary.legend) {
-    legend_renderer->SetViewport(model_w, 0, model_w + legend_w, 1);
-    legend_renderer->SetBackground(1, 1, 1);
-    window->AddRenderer(legend_renderer);
-    vtkNew<vtkLegendBoxActor> legend;
-    const auto n = static_cast<int>(summary.entries.size());
-    legend->SetNumberOfEntries(n);
-    double no_color[3] = {-1, -1, -1};  // text in the entry text property's colour
-    for (int e = 0; e < n; ++e)
-      legend->SetEntry(e, swatch(summary.entries[e].color).GetPointer(),
-                       summary.entries[e].label.c_str(), no_color);
-    legend->BorderOff();
-    legend->ScalarVisibilityOn();  // swatches in their own scalars' colours
-    vtkTextProperty* t = legend->GetEntryTextProperty();
-    t->SetColor(0, 0, 0);
-    t->ShadowOff();
-    t->BoldOff();
-    t->ItalicOff();
-    // An entry a fifteenth of the picture high (at least 14 pixels), from the top down; VTK fits
-    // the text into it.
-    const double entry = std::max(14.0, options.size[1] / 15.0) / options.size[1];
-    const double h = std::min(0.92, n * entry);
-    legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend->GetPositionCoordinate()->SetValue(0.04, 0.96 - h);
-    legend->GetPosition2Coordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend->GetPosition2Coordinate()->SetValue(0.92, h);
-    legend_renderer->AddViewProp(legend);
-  }
-  vtkNew<vtkRenderer> bar_renderer;
-  if (bar) {
-    bar_renderer->SetViewport(1 - bar_w, 0, 1, 1);
-    bar_renderer->SetBackground(1, 1, 1);
-    window->AddRenderer(bar_renderer);
-    vtkNew<vtkScalarBarActor> sb;
-    sb->SetLookupTable(lut);
-    sb->SetTitle(summary.color_title.c_str());
-    sb->SetNumberOfLabels(integral ? std::clamp(static_cast<int>(hi - lo) + 1, 2, 11) : 5);
-    sb->SetLabelFormat(integral ? "%.0f" : "%-#6.3g");
-    sb->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    sb->GetPositionCoordinate()->SetValue(0.05, 0.08);
-    sb->SetWidth(0.9);
-    sb->SetHeight(0.84);
-    sb->SetBarRatio(0.3);
-    // Text sized by the picture, not squeezed to the bar's width (which makes titles unreadable).
-    sb->UnconstrainedFontSizeOn();
-    const int font = std::max(8, options.size[1] / 30);
-    // A long title (JacobianDeterminant) shrinks to the strip's width: ~0.6 font sizes a glyph.
-    const std::string& title = summary.color_title;
-    const double strip = bar_w * options.size[0];
-    const int fits =
-        static_cast<int>(0.95 * strip / (0.6 * std::max<std::size_t>(title.size(), 1)));
-    sb->GetTitleTextProperty()->SetFontSize(std::max(6, std::min(font * 4 / 5, fits)));
-    sb->GetLabelTextProperty()->SetFontSize(font);
-    for (vtkTextProperty* t : {sb->GetTitleTextProperty(), sb->GetLabelTextProperty()}) {
-      t->SetColor(0, 0, 0);
-      t->ShadowOff();
-      t->BoldOff();
-      t->ItalicOff();
-    }
-    bar_renderer->AddViewProp(sb);
-  }
-  const double aspect = model_w * options.size[0] / options.size[1];
-
-  vtkCamera* cam = renderer->GetActiveCamera();
-  if (options.camera) {
-    const CameraPose& c = *options.camera;
-    cam->ParallelProjectionOff();
-    cam->SetPosition(c.position.x, c.position.y, c.position.z);
-    cam->SetFocalPoint(c.focal.x, c.focal.y, c.focal.z);
-    cam->SetViewUp(c.up.x, c.up.y, c.up.z);
-    cam->SetViewAngle(30);
-  } else {
-    double dir[3], up[3];
-    view_axes(options.view.value_or(View::Anterior), dir, up, summary.frame);
-    if (options.up) {
-      // Perpendicular to the view direction (checked non-parallel above).
-      const Vector d(dir[0], dir[1], dir[2]);
-      const Vector u = glm::normalize(*options.up - glm::dot(*options.up, d) * d);
-      for (int k = 0; k < 3; ++k) up[k] = u[k];
-    }
-    frame_parallel(cam, scene, dir, up, aspect, 0.04);
-  }
-  renderer->ResetCameraClippingRange();
-  detail::VtkErrors errors;
-  errors.watch(window);
-  window->Render();
-  if (!errors.text().empty()) throw Error("cannot draw: VTK: " + errors.text());
-  detail::write_png(window, png);
+  draw(items, field, fixed, options, summary, png);
   return summary;
 }
 
