@@ -88,6 +88,11 @@ bad = [
     (["--solid", block, "--bodies", "ground,leg"], "no body named 'leg'", 1),
     (["--solid", block, "--bodies", "ground,arm", "--into", into], "no tendon", 1),
     (["--solid", block, "--bodies", "ground,arm", "--into", os.path.join(w, "missing", "x.osim")], "missing", 1),
+    # A misused option is refused before --into writes (it wrote the model, then exited 2).
+    (["--solid", block, "--path-from", "flexor", "--name", "flexor_bs", "--into", into, "--moment-arm", "q"],
+     "--moment-arm needs a --muscle", 2),
+    (["--solid", block, "--path-from", "flexor", "--name", "flexor_bs", "--into", into, "--muscle", "flexor",
+      "--moment-arm", "knee"], "no coordinate named 'knee'", 1),
 ]
 for extra, words, expected in bad:
     code, out, err = run(a, "bsosim", model, *extra, expect_ok=False)

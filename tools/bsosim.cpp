@@ -466,14 +466,15 @@ int report(io::OsimModel model, const Options& o) {
   const io::OsimCoordinates q = model.values(set);
   if (o.solid_file.empty() && (!o.bodies_text.empty() || !o.into.empty() || !o.path_from.empty()))
     throw std::invalid_argument("--bodies, --path-from and --into need a --solid");
+  // Checked before --into writes anything: a refused command line leaves no file.
+  if (!o.moment_arms.empty() && o.muscles.empty())
+    throw std::invalid_argument("--moment-arm needs a --muscle");
+  for (const auto& c : o.moment_arms) model.coordinate(c);
   std::optional<NewMuscle> made;
   if (!o.solid_file.empty()) {
     made = add_solid_muscle(model, q, o);
     model = model.with_muscle(made->made.muscle);
   }
-  if (!o.moment_arms.empty() && o.muscles.empty())
-    throw std::invalid_argument("--moment-arm needs a --muscle");
-  for (const auto& c : o.moment_arms) model.coordinate(c);
   for (const auto& m : o.muscles) model.muscle(m);
   const BodyPoses pose = model.pose(q);
   const nlohmann::json out = report_json(model, q, pose, made, o);
