@@ -1,7 +1,8 @@
 // fold_certificate.hpp: the certified bounds of det J against closed forms (affine solids, whose
 // det J is constant, degrees 1 to 4; a cylinder with its collapsed axis), a fold planted by moving
 // one control point, and random solids against dense sampling with an independent evaluation
-// (BSplineSolid::jacobian_determinant: basis functions, not Bezier products).
+// (BSplineSolid::jacobian_determinant: basis functions, not Bezier products), and the certificate
+// against the two-pass implementation it replaced, bit for bit (fold_certificate_reference.hpp).
 //
 // Tolerances: an affine solid's coefficients are all det A up to the rounding of the Bezier
 // extraction and two convolutions of a few hundred terms, ~1e-14 relative; 1e-10 leaves room
@@ -10,11 +11,14 @@
 #include <bsolid/fit.hpp>
 #include <bsolid/fold_certificate.hpp>
 
+#include "fold_certificate_reference.hpp"
+
 #include <gtest/gtest.h>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <random>
 
@@ -217,4 +221,76 @@ TEST(FoldCertificate, RandomSolidsAgreeWithDenseSampling) {
   // The amplitudes cover both outcomes, so both branches above were exercised.
   EXPECT_GT(folded, 3);
   EXPECT_GT(clean, 3);
+}
+
+// The single-pass, buffer-reusing certificate against the old two-pass one it replaced
+// (fold_certificate_reference.hpp), field by field with no tolerance: it sums the same products in
+// the same order and re-certifies exactly the boxes whose bounds tightening would change, so any
+// difference, even in the last bit or the sign of a zero, is a mistake.
+namespace {
+void expect_identical(const FoldCertificate& a, const FoldCertificate& b, const std::string& what) {
+  const auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  EXPECT_EQ(a.sign, b.sign) << what;
+  EXPECT_TRUE(same(a.lower, b.lower)) << what << ": " << a.lower << " vs " << b.lower;
+  EXPECT_TRUE(same(a.upper, b.upper)) << what << ": " << a.upper << " vs " << b.upper;
+  EXPECT_TRUE(same(a.min_value, b.min_value)) << what;
+  EXPECT_TRUE(same(a.max_value, b.max_value)) << what;
+  EXPECT_TRUE(same(a.volume, b.volume)) << what;
+  EXPECT_TRUE(same(a.folded_volume_fraction, b.folded_volume_fraction)) << what;
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_TRUE(same(a.argmin[d], b.argmin[d])) << what;
+    EXPECT_TRUE(same(a.argmax[d], b.argmax[d])) << what;
+  }
+  EXPECT_EQ(a.span_sign, b.span_sign) << what;
+  EXPECT_EQ(a.boxes_examined, b.boxes_examined) << what;
+  EXPECT_EQ(a.unresolved_boxes, b.unresolved_boxes) << what;
+  EXPECT_EQ(a.collapsed.size(), b.collapsed.size()) << what;
+  ASSERT_EQ(a.folds.size(), b.folds.size()) << what;
+  for (std::size_t i = 0; i < a.folds.size(); ++i) {
+    EXPECT_EQ(a.folds[i].span, b.folds[i].span) << what;
+    EXPECT_TRUE(same(a.folds[i].det_j, b.folds[i].det_j)) << what;
+    EXPECT_TRUE(same(a.folds[i].volume, b.folds[i].volume)) << what;
+    for (int d = 0; d < 3; ++d) EXPECT_TRUE(same(a.folds[i].point[d], b.folds[i].point[d])) << what;
+  }
+}
+}  // namespace
+
+TEST(FoldCertificate, BitIdenticalToTheTwoPassCertificate) {
+  // Affine (every box at the targets), bent and tapered, folded, near-zero random and collapsed
+  // solids, degrees 1 to 4: each path of the certificate (no tightening, tightening, splitting to
+  // a fold, the face factor).
+  std::vector<std::pair<std::string, BSplineSolid>> cases;
+  const glm::dmat3 A(glm::dvec3(3, 0.5, 0.2), glm::dvec3(-0.4, 2, 0.3), glm::dvec3(0.1, 0.7, 5));
+  for (int p = 1; p <= 4; ++p)
+    cases.emplace_back("affine degree " + std::to_string(p),
+                       affine_solid(A, Point(20, -3, 7), {p, p, p}, {p + 3, p + 4, p + 2}));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jitter(-1, 1);
+  for (int trial = 0; trial < 8; ++trial) {
+    const int p = 1 + trial % 3;
+    BSplineSolid s =
+        affine_solid(glm::dmat3(8.0), Point(0.0), {p, p + 1 - trial % 2, p}, {p + 2, p + 3, p + 3});
+    const double amp = 0.1 + 0.15 * trial;  // from gentle to folding
+    for (int k = 0; k < s.stored_count(2); ++k)
+      for (int j = 0; j < s.stored_count(1); ++j)
+        for (int i = 0; i < s.stored_count(0); ++i)
+          s.set_control_point(
+              i, j, k,
+              s.control_point(i, j, k) +
+                  amp * 8.0 / (p + 1) * Point(jitter(rng), jitter(rng), jitter(rng)));
+    cases.emplace_back("random " + std::to_string(trial), s);
+  }
+  for (int pu = 1; pu <= 2; ++pu)
+    cases.emplace_back("cylinder pu " + std::to_string(pu),
+                       fit_solid(Cylinder{}, SolidShape{{3, 16, 6}, {pu, 2, 2}}));
+  int folded = 0, tightened = 0;
+  for (const auto& [what, s] : cases) {
+    const FoldCertificate now = certify_jacobian(s), before = reference::certify_jacobian(s);
+    expect_identical(now, before, what);
+    folded += now.folded();
+    tightened += now.boxes_examined > now.span_sign.size();
+  }
+  // Both kinds of case were there: folds, and boxes split (for a sign or to tighten).
+  EXPECT_GT(folded, 2);
+  EXPECT_GT(tightened, 4);
 }

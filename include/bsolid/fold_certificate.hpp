@@ -160,118 +160,139 @@ struct BernsteinBox {
 struct Scaled {
   std::array<int, 3> n{1, 1, 1};
   std::vector<double> v;
-  Scaled() = default;
-  explicit Scaled(std::array<int, 3> dims)
-      : n(dims), v(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2], 0.0) {}
+  // Zeroed at these dimensions, keeping the storage: a buffer reused box after box allocates once.
+  void reshape(std::array<int, 3> dims) {
+    n = dims;
+    v.assign(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2], 0.0);
+  }
   double& at(int a, int b, int c) { return v[(static_cast<std::size_t>(c) * n[1] + b) * n[0] + a]; }
   double at(int a, int b, int c) const {
     return v[(static_cast<std::size_t>(c) * n[1] + b) * n[0] + a];
   }
 };
 
-// h += sign * f g (scaled forms).
+inline std::array<int, 3> convolve_dims(const Scaled& f, const Scaled& g) {
+  return {f.n[0] + g.n[0] - 1, f.n[1] + g.n[1] - 1, f.n[2] + g.n[2] - 1};
+}
+
+// h += sign * f g (scaled forms). Each coefficient of h sums its products in the order of g's
+// index, lexicographic from the last direction (the order the certificate has always used, so its
+// bounds stay bit-identical: tests/fold_certificate_reference.hpp): for a fixed coefficient that
+// is f's index in the reverse order, so f runs outside, descending, and g's rows run inside,
+// contiguous and vectorisable. A zero product adds nothing: h starts at +0 and never becomes -0.
 inline void convolve_add(const Scaled& f, const Scaled& g, double sign, Scaled& h) {
-  for (int c2 = 0; c2 < g.n[2]; ++c2)
-    for (int c1 = 0; c1 < g.n[1]; ++c1)
-      for (int c0 = 0; c0 < g.n[0]; ++c0) {
-        const double gv = sign * g.at(c0, c1, c2);
-        if (gv == 0) continue;
-        for (int a2 = 0; a2 < f.n[2]; ++a2)
-          for (int a1 = 0; a1 < f.n[1]; ++a1) {
-            const double* fr = &f.v[(static_cast<std::size_t>(a2) * f.n[1] + a1) * f.n[0]];
-            double* hr = &h.v[(static_cast<std::size_t>(a2 + c2) * h.n[1] + a1 + c1) * h.n[0] + c0];
-            for (int a0 = 0; a0 < f.n[0]; ++a0) hr[a0] += fr[a0] * gv;
+  const int g0 = g.n[0], g1 = g.n[1], g2 = g.n[2];
+  for (int a2 = f.n[2] - 1; a2 >= 0; --a2)
+    for (int a1 = f.n[1] - 1; a1 >= 0; --a1)
+      for (int a0 = f.n[0] - 1; a0 >= 0; --a0) {
+        // f (sign g) = (sign f) g exactly: sign is +1 or -1.
+        const double fv = sign * f.at(a0, a1, a2);
+        for (int c2 = 0; c2 < g2; ++c2)
+          for (int c1 = 0; c1 < g1; ++c1) {
+            const double* gr = &g.v[(static_cast<std::size_t>(c2) * g1 + c1) * g0];
+            double* hr = &h.v[(static_cast<std::size_t>(a2 + c2) * h.n[1] + a1 + c1) * h.n[0] + a0];
+            for (int c0 = 0; c0 < g0; ++c0) hr[c0] += fv * gr[c0];
           }
       }
 }
 
-inline Scaled convolve_dims(const Scaled& f, const Scaled& g) {
-  return Scaled({f.n[0] + g.n[0] - 1, f.n[1] + g.n[1] - 1, f.n[2] + g.n[2] - 1});
-}
-
-// The three components of a derivative net, scaled, with their absolute values (plus the
-// extraction error `delta` where the component is not exactly zero by construction).
-struct DerivativeNet {
-  std::array<Scaled, 3> x, abs, abs_delta;
+// Every buffer jacobian_polynomial needs, kept from one knot-span box to the next (one per
+// thread): a 100^3 lattice has ~10^6 boxes, and allocating these per box cost more page faults
+// and malloc than arithmetic.
+struct JacobianWorkspace {
+  // Per derivative direction and component: the scaled net, its absolute values, and those plus
+  // the extraction error.
+  std::array<std::array<Scaled, 3>, 3> x, abs, abs_delta;
+  std::array<Scaled, 3> C, Ca, Cd;  // x_v x x_w, with its absolute-value counterparts
+  Scaled det, A, E;                 // det J, and its two error polynomials
 };
 
-// det J's Bernstein coefficients on one knot-span box, from its net `net` (u fastest), with error
-// bounds; `delta` bounds the error of each net point (per coordinate). Bit d of snapped[i] marks a
-// point taken as one with its neighbours along d (a collapsed face): differences along d between
-// two such points are exactly zero by definition.
-inline BernsteinBox jacobian_polynomial(const std::vector<Point>& net, std::array<int, 3> p,
-                                        double delta, const std::vector<unsigned char>& snapped) {
+// det J's Bernstein coefficients on one knot-span box into `out`, from its net `net` (u fastest),
+// with error bounds; `delta` bounds the error of each net point (per coordinate). Bit d of
+// snapped[i] marks a point taken as one with its neighbours along d (a collapsed face):
+// differences along d between two such points are exactly zero by definition.
+inline void jacobian_polynomial(const std::vector<Point>& net, std::array<int, 3> p, double delta,
+                                const std::vector<unsigned char>& snapped, JacobianWorkspace& ws,
+                                BernsteinBox& out) {
   const auto& B = binomials();
   const int w0 = p[0] + 1, w1 = p[1] + 1;
-  const auto P = [&](int a, int b, int c) -> const Point& {
-    return net[(static_cast<std::size_t>(c) * w1 + b) * w0 + a];
+  const auto flat = [&](int i, int j, int k) {
+    return (static_cast<std::size_t>(k) * w1 + j) * w0 + i;
   };
-  DerivativeNet D[3];
   for (int d = 0; d < 3; ++d) {
     std::array<int, 3> dims{p[0] + 1, p[1] + 1, p[2] + 1};
     dims[d] = p[d];
     for (int comp = 0; comp < 3; ++comp) {
-      D[d].x[comp] = Scaled(dims);
-      D[d].abs[comp] = Scaled(dims);
-      D[d].abs_delta[comp] = Scaled(dims);
+      ws.x[d][comp].reshape(dims);
+      ws.abs[d][comp].reshape(dims);
+      ws.abs_delta[d][comp].reshape(dims);
     }
+    const double e = 2 * p[d] * delta;
     for (int c = 0; c < dims[2]; ++c)
       for (int b = 0; b < dims[1]; ++b)
         for (int a = 0; a < dims[0]; ++a) {
-          const int ijk[3] = {a, b, c};
           int next[3] = {a, b, c};
           ++next[d];
-          const Vector diff = double(p[d]) * (P(next[0], next[1], next[2]) - P(a, b, c));
-          const auto flat = [&](int i, int j, int k) {
-            return (static_cast<std::size_t>(k) * w1 + j) * w0 + i;
-          };
-          const bool exact =
-              (snapped[flat(a, b, c)] & snapped[flat(next[0], next[1], next[2])] & (1u << d)) != 0;
-          const double scale =
-              B[dims[0] - 1][ijk[0]] * B[dims[1] - 1][ijk[1]] * B[dims[2] - 1][ijk[2]];
+          const std::size_t here = flat(a, b, c), there = flat(next[0], next[1], next[2]);
+          const Vector diff = double(p[d]) * (net[there] - net[here]);
+          const bool exact = (snapped[here] & snapped[there] & (1u << d)) != 0;
+          const double scale = B[dims[0] - 1][a] * B[dims[1] - 1][b] * B[dims[2] - 1][c];
           for (int comp = 0; comp < 3; ++comp) {
-            const double e = exact ? 0.0 : 2 * p[d] * delta;
-            D[d].x[comp].at(a, b, c) = scale * diff[comp];
-            D[d].abs[comp].at(a, b, c) = scale * std::abs(diff[comp]);
-            D[d].abs_delta[comp].at(a, b, c) = scale * (std::abs(diff[comp]) + e);
+            ws.x[d][comp].at(a, b, c) = scale * diff[comp];
+            ws.abs[d][comp].at(a, b, c) = scale * std::abs(diff[comp]);
+            ws.abs_delta[d][comp].at(a, b, c) = scale * (std::abs(diff[comp]) + (exact ? 0.0 : e));
           }
         }
   }
   // C = x_v x x_w, then det = x_u . C, each with its absolute-value counterparts.
-  const Scaled dims_c = convolve_dims(D[1].x[0], D[2].x[0]);
-  std::array<Scaled, 3> C, Ca, Cd;
-  for (int comp = 0; comp < 3; ++comp) C[comp] = Ca[comp] = Cd[comp] = Scaled(dims_c.n);
+  const std::array<int, 3> dims_c = convolve_dims(ws.x[1][0], ws.x[2][0]);
   for (int comp = 0; comp < 3; ++comp) {
+    ws.C[comp].reshape(dims_c);
+    ws.Ca[comp].reshape(dims_c);
+    ws.Cd[comp].reshape(dims_c);
     const int i = (comp + 1) % 3, j = (comp + 2) % 3;
-    convolve_add(D[1].x[i], D[2].x[j], 1.0, C[comp]);
-    convolve_add(D[1].x[j], D[2].x[i], -1.0, C[comp]);
-    convolve_add(D[1].abs[i], D[2].abs[j], 1.0, Ca[comp]);
-    convolve_add(D[1].abs[j], D[2].abs[i], 1.0, Ca[comp]);
-    convolve_add(D[1].abs_delta[i], D[2].abs_delta[j], 1.0, Cd[comp]);
-    convolve_add(D[1].abs_delta[j], D[2].abs_delta[i], 1.0, Cd[comp]);
+    convolve_add(ws.x[1][i], ws.x[2][j], 1.0, ws.C[comp]);
+    convolve_add(ws.x[1][j], ws.x[2][i], -1.0, ws.C[comp]);
+    convolve_add(ws.abs[1][i], ws.abs[2][j], 1.0, ws.Ca[comp]);
+    convolve_add(ws.abs[1][j], ws.abs[2][i], 1.0, ws.Ca[comp]);
+    convolve_add(ws.abs_delta[1][i], ws.abs_delta[2][j], 1.0, ws.Cd[comp]);
+    convolve_add(ws.abs_delta[1][j], ws.abs_delta[2][i], 1.0, ws.Cd[comp]);
   }
-  Scaled det = convolve_dims(D[0].x[0], C[0]), A = det, E = det;
+  const std::array<int, 3> dims_det = convolve_dims(ws.x[0][0], ws.C[0]);
+  ws.det.reshape(dims_det);
+  ws.A.reshape(dims_det);
+  ws.E.reshape(dims_det);
   for (int comp = 0; comp < 3; ++comp) {
-    convolve_add(D[0].x[comp], C[comp], 1.0, det);
-    convolve_add(D[0].abs[comp], Ca[comp], 1.0, A);
-    convolve_add(D[0].abs_delta[comp], Cd[comp], 1.0, E);
+    convolve_add(ws.x[0][comp], ws.C[comp], 1.0, ws.det);
+    convolve_add(ws.abs[0][comp], ws.Ca[comp], 1.0, ws.A);
+    convolve_add(ws.abs_delta[0][comp], ws.Cd[comp], 1.0, ws.E);
   }
-  BernsteinBox out;
-  for (int d = 0; d < 3; ++d) out.deg[d] = det.n[d] - 1;
+  for (int d = 0; d < 3; ++d) out.deg[d] = dims_det[d] - 1;
+  out.lo = {0, 0, 0};
+  out.hi = {1, 1, 1};
   // Arithmetic: at most `terms` products summed per coefficient through the two convolutions.
-  const std::size_t terms = D[0].x[0].v.size() * 3 + D[1].x[0].v.size() * 2 + 16;
+  const std::size_t terms = ws.x[0][0].v.size() * 3 + ws.x[1][0].v.size() * 2 + 16;
   const double gamma = 2.0 * static_cast<double>(terms) * std::numeric_limits<double>::epsilon();
-  out.c.resize(det.v.size());
-  out.err.resize(det.v.size());
-  for (int c = 0; c < det.n[2]; ++c)
-    for (int b = 0; b < det.n[1]; ++b)
-      for (int a = 0; a < det.n[0]; ++a) {
+  out.c.resize(ws.det.v.size());
+  out.err.resize(ws.det.v.size());
+  for (int c = 0; c < dims_det[2]; ++c)
+    for (int b = 0; b < dims_det[1]; ++b)
+      for (int a = 0; a < dims_det[0]; ++a) {
         const double s = B[out.deg[0]][a] * B[out.deg[1]][b] * B[out.deg[2]][c];
         const std::size_t i = out.index(a, b, c);
-        out.c[i] = det.at(a, b, c) / s;
+        out.c[i] = ws.det.at(a, b, c) / s;
         // (E - A) covers the extraction error of the net, gamma E the arithmetic.
-        out.err[i] = ((E.at(a, b, c) - A.at(a, b, c)) + gamma * E.at(a, b, c)) / s * (1 + 1e-12);
+        out.err[i] =
+            ((ws.E.at(a, b, c) - ws.A.at(a, b, c)) + gamma * ws.E.at(a, b, c)) / s * (1 + 1e-12);
       }
+}
+
+// The same, returned (for callers that certify one box).
+inline BernsteinBox jacobian_polynomial(const std::vector<Point>& net, std::array<int, 3> p,
+                                        double delta, const std::vector<unsigned char>& snapped) {
+  JacobianWorkspace ws;
+  BernsteinBox out;
+  jacobian_polynomial(net, p, delta, snapped, ws, out);
   return out;
 }
 
@@ -385,6 +406,23 @@ inline std::vector<double> bernstein_grid(const BernsteinBox& f,
   return out;
 }
 
+// The q-point Gauss-Legendre rule on [0, 1], nodes and weights, for q = 1 to 8: built once, as
+// every knot-span box asks for one.
+inline const std::array<std::vector<double>, 2>& unit_gauss_rule(int q) {
+  static const std::array<std::array<std::vector<double>, 2>, 9> rules = [] {
+    std::array<std::array<std::vector<double>, 2>, 9> r;
+    for (int n = 1; n <= 8; ++n) {
+      const GaussRule g = gauss_legendre(n);
+      for (int i = 0; i < n; ++i) {
+        r[n][0].push_back(0.5 * (1 + g.nodes[i]));
+        r[n][1].push_back(0.5 * g.weights[i]);
+      }
+    }
+    return r;
+  }();
+  return rules[q];
+}
+
 // What a knot-span box contributes to the certificate.
 struct SpanResult {
   signed char sign = 2;
@@ -424,6 +462,18 @@ struct FaceFactor {
     return false;
   }
 };
+
+// Whether certify_span with these targets would tighten a box that `r` (certify_span's result
+// without targets: -INFINITY, INFINITY) describes: the test its tightening loop makes first, on
+// the same bounds and attained values.
+inline bool would_tighten(const SpanResult& r, const FoldCertificateOptions& opt, double target_min,
+                          double target_max) {
+  if (opt.tighten_splits <= 0) return false;
+  const double low = std::min(target_min, r.min_value), high = std::max(target_max, r.max_value);
+  const double low_gap = opt.tighten_gap * std::max(std::abs(low), 1e-300);
+  const double high_gap = opt.tighten_gap * std::max(std::abs(high), 1e-300);
+  return !(r.lower >= low - low_gap) || !(r.upper <= high + high_gap);
+}
 
 inline void certify_span(const BernsteinBox& root, const FaceFactor& factor, double root_integral,
                          const FoldCertificateOptions& opt, double target_min, double target_max,
@@ -524,11 +574,7 @@ inline void certify_span(const BernsteinBox& root, const FaceFactor& factor, dou
   // exact on a box of one sign for these degrees).
   bool all_pos = true, all_neg = true;
   const int q = std::min(8, (*std::max_element(root.deg.begin(), root.deg.end()) + 2) / 2 + 1);
-  std::vector<double> gx(q), gw(q);
-  {
-    const GaussRule g = gauss_legendre(q);
-    for (int i = 0; i < q; ++i) gx[i] = 0.5 * (1 + g.nodes[i]), gw[i] = 0.5 * g.weights[i];
-  }
+  const auto& [gx, gw] = unit_gauss_rule(q);
   for (const BernsteinBox& f : leaves) {
     const auto [lo, hi] = bounds(f);
     r.lower = std::min(r.lower, det_bounds(f)[0]);
@@ -608,7 +654,8 @@ inline std::vector<CollapsedFace> collapsed_faces(const BezierSolid& b, double t
 }
 
 /// The fold certificate of a solid (see the file comment). Cost: one Bernstein product per
-/// knot-span box plus the subdivisions where det J nears zero; the boxes run in parallel.
+/// knot-span box (again for the few whose bounds are tightened) plus the subdivisions where det J
+/// nears zero; the boxes run in parallel.
 inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
                                         const FoldCertificateOptions& options = {}) {
   const BezierSolid b = bezier_solid(solid);
@@ -626,18 +673,29 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
   const double delta =
       2.0 * (3 * degree_sum + 4) * std::numeric_limits<double>::epsilon() * magnitude;
 
+  // One thread's buffers, reused box after box.
+  struct Buffers {
+    detail::JacobianWorkspace ws;
+    std::vector<Point> net;
+    std::vector<unsigned char> snapped;
+  };
   struct Prepared {
     detail::BernsteinBox g;
     detail::FaceFactor factor;
     double integral = 0, scale = 1;  // scale: 1 / (span lengths' product), local -> physical
   };
-  const auto prepare = [&](std::size_t index) {
+  const std::array<int, 3> p = b.degree;
+  const auto prepare = [&](std::size_t index, Buffers& buf, Prepared& pr) {
     const std::array<int, 3> box{int(index % cert.spans[0]),
                                  int(index / cert.spans[0] % cert.spans[1]),
                                  int(index / cert.spans[0] / cert.spans[1])};
-    std::vector<Point> net = b.net(box);
-    std::vector<unsigned char> snapped(net.size(), 0);
-    const std::array<int, 3> p = b.degree;
+    std::vector<Point>& net = buf.net;
+    net.clear();
+    for (int c = 0; c <= p[2]; ++c)
+      for (int bb = 0; bb <= p[1]; ++bb)
+        for (int a = 0; a <= p[0]; ++a) net.push_back(b.points[b.index(box, a, bb, c)]);
+    std::vector<unsigned char>& snapped = buf.snapped;
+    snapped.assign(net.size(), 0);
     detail::FaceFactor factor;
     for (const CollapsedFace& face : cert.collapsed) {
       const int d = face.direction;
@@ -662,8 +720,7 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
         (face.end ? factor.hi : factor.lo)[d] += 1;
       }
     }
-    Prepared pr;
-    pr.g = detail::jacobian_polynomial(net, p, delta, snapped);
+    detail::jacobian_polynomial(net, p, delta, snapped, buf.ws, pr.g);
     double sum = 0;
     for (double c : pr.g.c) sum += c;
     pr.integral = sum / double(pr.g.c.size());
@@ -675,18 +732,22 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
     double h = 1;
     for (int d = 0; d < 3; ++d) h *= b.breaks[d][box[d] + 1] - b.breaks[d][box[d]];
     pr.scale = 1 / h;
-    return pr;
   };
 
-  // Targets for tightening: the extremes over the knot-span boxes' corners, a cheap first look.
-  // Each box's polynomial is built again in the second pass rather than kept: a 100^3 lattice has
-  // ~10^6 boxes, whose coefficients would need gigabytes.
+  // One pass certifies every box with no tightening, and takes the extremes over the boxes'
+  // corners as the targets for tightening. Tightening then acts only on the boxes whose bounds
+  // stand further from those targets than asked (near the extremes, a few): they are certified
+  // again from scratch with the targets, so the result is the one a second full pass gave, at
+  // the cost of those few. (The polynomials are not kept: a 100^3 lattice has ~10^6 boxes, whose
+  // coefficients would need gigabytes.)
   std::vector<detail::SpanResult> results(total);
   std::vector<double> scales(total), box_min(total), box_max(total);
   detail::parallel_for(
       static_cast<std::ptrdiff_t>(total), 64, [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+        Buffers buf;
+        Prepared pr;
         for (std::ptrdiff_t i = lo; i < hi; ++i) {
-          const Prepared pr = prepare(i);
+          prepare(i, buf, pr);
           scales[i] = pr.scale;
           double mn = INFINITY, mx = -INFINITY;
           const auto& g = pr.g;
@@ -698,19 +759,28 @@ inline FoldCertificate certify_jacobian(const BSplineSolid& solid,
             mn = std::min(mn, v), mx = std::max(mx, v);
           }
           box_min[i] = mn, box_max[i] = mx;
+          detail::certify_span(pr.g, pr.factor, pr.integral, options, -INFINITY, INFINITY,
+                               results[i]);
         }
       });
   const double target_min = *std::min_element(box_min.begin(), box_min.end());
   const double target_max = *std::max_element(box_max.begin(), box_max.end());
+  std::vector<std::size_t> to_tighten;
+  for (std::size_t i = 0; i < total; ++i)
+    if (detail::would_tighten(results[i], options, target_min / scales[i], target_max / scales[i]))
+      to_tighten.push_back(i);
   detail::parallel_for(
-      static_cast<std::ptrdiff_t>(total), 4, [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
-        for (std::ptrdiff_t i = lo; i < hi; ++i) {
-          const Prepared pr = prepare(i);
+      static_cast<std::ptrdiff_t>(to_tighten.size()), 4, [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+        Buffers buf;
+        Prepared pr;
+        for (std::ptrdiff_t k = lo; k < hi; ++k) {
+          const std::size_t i = to_tighten[k];
+          prepare(i, buf, pr);
+          results[i] = detail::SpanResult{};
           detail::certify_span(pr.g, pr.factor, pr.integral, options, target_min / pr.scale,
                                target_max / pr.scale, results[i]);
         }
       });
-
   // Combine: physical units, material coordinates, the orientation and the folds.
   cert.span_sign.resize(total);
   cert.lower = INFINITY, cert.upper = -INFINITY;
