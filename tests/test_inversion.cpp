@@ -1,5 +1,6 @@
 // Point inversion (inversion.hpp): round trips x(u) -> u on open and closed solids, points outside
-// flagged with their distance, the collapsed axis of a contour-like solid, and the coarse grid.
+// flagged with their distance, the collapsed axis of a contour-like solid, and the coarse grid
+// (its bucketed nearest-sample search against a scan of every sample).
 #include <bsolid/fit.hpp>
 #include <bsolid/inversion.hpp>
 
@@ -131,6 +132,62 @@ TEST(Inversion, GridNearestIsTheClosestSample) {
     const double a = glm::length(s.evaluate(near[i - 1].u, near[i - 1].v, near[i - 1].w) - p);
     const double b = glm::length(s.evaluate(near[i].u, near[i].v, near[i].w) - p);
     EXPECT_LE(a, b + 1e-12);
+  }
+}
+
+// The bucketed search answers as the scan of every sample in index order did (the code before the
+// buckets, written out here over the same samples): the same samples, in the same order, exactly,
+// on grids big enough for buckets (> 4096 samples), for points inside, outside and far away, and
+// on a collapsed axis, where many samples share a position and only the first counts.
+std::vector<bsolid::MaterialCoords> scan_all(const BSplineSolid& s, int per_span, const Point& p,
+                                             std::size_t kk) {
+  std::array<std::vector<double>, 3> params;
+  for (int d = 0; d < 3; ++d) {
+    const bsolid::KnotVector& kv = s.knots(d);
+    for (int i = kv.degree; i < kv.size(); ++i)
+      if (kv.knots[i + 1] > kv.knots[i])
+        for (int j = 0; j < per_span; ++j)
+          params[d].push_back(kv.knots[i] + (kv.knots[i + 1] - kv.knots[i]) * j / per_span);
+    if (!kv.periodic) params[d].push_back(kv.upper());
+  }
+  const auto x = bsolid::evaluate_grid(s, params[0], params[1], params[2]).x;
+  const double eps = 1e-12 * s.model_size();
+  std::vector<std::pair<double, std::size_t>> best;
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    const double d2 = glm::dot(x[n] - p, x[n] - p);
+    if (best.size() == kk && d2 >= best.back().first) continue;
+    bool repeated = false;
+    for (const auto& b : best) repeated = repeated || glm::length(x[b.second] - x[n]) <= eps;
+    if (repeated) continue;
+    best.insert(std::upper_bound(best.begin(), best.end(), std::make_pair(d2, n)), {d2, n});
+    if (best.size() > kk) best.pop_back();
+  }
+  std::vector<bsolid::MaterialCoords> out;
+  const std::size_t nu = params[0].size(), nv = params[1].size();
+  for (const auto& [d2, n] : best)
+    out.push_back({params[0][n % nu], params[1][n / nu % nv], params[2][n / (nu * nv)]});
+  return out;
+}
+
+TEST(Inversion, BucketedNearestIsTheFullScan) {
+  const BSplineSolid tube = bsolid::fit_solid(BentTube{}, {{8, 24, 16}, {2, 2, 3}});
+  const BSplineSolid axis = bsolid::fit_solid(AxisTube{}, {{8, 24, 16}, {2, 2, 2}});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (const BSplineSolid* s : {&tube, &axis}) {
+    const bsolid::InversionGrid g(*s, 3);
+    ASSERT_GT(g.size(), 4096u);  // bucketed
+    std::vector<Point> points;
+    for (int i = 0; i < 40; ++i) points.push_back(s->evaluate(U(rng), U(rng), U(rng)));
+    for (int i = 0; i < 10; ++i) points.push_back(s->evaluate(0, U(rng), U(rng)));  // u = 0
+    points.push_back(Point(0, 0, -30)), points.push_back(Point(500, -400, 900));    // outside
+    for (const Point& p : points)
+      for (int k : {1, 3, 12}) {
+        const auto got = g.nearest(p, k), want = scan_all(*s, 3, p, std::size_t(k));
+        ASSERT_EQ(got.size(), want.size());
+        for (std::size_t i = 0; i < got.size(); ++i)
+          for (int d = 0; d < 3; ++d) EXPECT_EQ(got[i][d], want[i][d]) << p.x << " " << k;
+      }
   }
 }
 

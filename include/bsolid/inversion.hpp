@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <vector>
@@ -62,25 +63,69 @@ class InversionGrid {
     }
     x_ = evaluate_grid(solid, params_[0], params_[1], params_[2]).x;
     eps_ = 1e-12 * solid.model_size();
+    build_buckets();
   }
 
-  /// The material coordinates of the `k` samples nearest to p, nearest first.
+  /// The material coordinates of the `k` samples nearest to p, nearest first; samples at one
+  /// position (a collapsed axis or face: every v of u = 0) count once, so that the starts differ
+  /// in space. The answer is that of scanning every sample in index order (consider), found
+  /// by scanning only the buckets within a radius that doubles until the answer lies well inside.
   std::vector<MaterialCoords> nearest(const Point& p, int k) const {
     const std::size_t kk = static_cast<std::size_t>(std::max(k, 1));
-    std::vector<std::pair<double, std::size_t>> best;  // (distance^2, sample), sorted, size <= kk
-    for (std::size_t n = 0; n < x_.size(); ++n) {
-      const Vector d = x_[n] - p;
-      const double d2 = glm::dot(d, d);
-      if (best.size() == kk && d2 >= best.back().first) continue;
-      // Samples at one position (a collapsed axis or face: every v of u = 0) count once, so that
-      // the starts differ in space.
-      bool repeated = false;
-      for (const auto& b : best) repeated = repeated || glm::length(x_[b.second] - x_[n]) <= eps_;
-      if (repeated) continue;
-      auto it = std::upper_bound(best.begin(), best.end(), std::make_pair(d2, n));
-      best.insert(it, {d2, n});
-      if (best.size() > kk) best.pop_back();
+    std::vector<std::pair<double, std::size_t>> best;
+    if (!buckets_.empty() && std::isfinite(p.x + p.y + p.z)) {
+      std::vector<std::uint32_t> near;
+      for (double radius = cell_;; radius *= 2) {
+        std::array<int, 3> lo, hi;
+        bool covers_all = true;
+        for (int d = 0; d < 3; ++d) {
+          lo[d] = cell_index(p[d] - radius, d);
+          hi[d] = cell_index(p[d] + radius, d);
+          covers_all = covers_all && lo[d] == 0 && hi[d] == cells_[d] - 1;
+        }
+        if (covers_all) break;
+        near.clear();
+        for (int c = lo[2]; c <= hi[2]; ++c)
+          for (int b = lo[1]; b <= hi[1]; ++b)
+            for (int a = lo[0]; a <= hi[0]; ++a) {
+              const std::size_t cell = (std::size_t(c) * cells_[1] + b) * cells_[0] + a;
+              for (std::uint32_t i = buckets_[cell]; i < buckets_[cell + 1]; ++i) {
+                const Vector d = x_[order_[i]] - p;
+                if (glm::dot(d, d) < radius * radius) near.push_back(order_[i]);
+              }
+            }
+        std::sort(near.begin(), near.end());  // the full scan's order
+        best.clear();
+        for (std::uint32_t n : near) consider(p, kk, n, best);
+        // A sample beyond the radius can neither displace these nor, over 2 eps_ away, hide one
+        // (coincident samples come in clusters far narrower than eps_): the full scan keeps them.
+        if (best.size() == kk && std::sqrt(best.back().first) + 4 * eps_ < radius)
+          return coords(best);
+      }
+      best.clear();
     }
+    for (std::size_t n = 0; n < x_.size(); ++n) consider(p, kk, n, best);
+    return coords(best);
+  }
+
+  std::size_t size() const { return x_.size(); }
+
+ private:
+  // One step of the scan: sample n enters `best` (the kk nearest so far, as (distance^2,
+  // sample), sorted) unless it is farther than all of them or at the position of one of them.
+  void consider(const Point& p, std::size_t kk, std::size_t n,
+                std::vector<std::pair<double, std::size_t>>& best) const {
+    const Vector d = x_[n] - p;
+    const double d2 = glm::dot(d, d);
+    if (best.size() == kk && d2 >= best.back().first) return;
+    for (const auto& b : best)
+      if (glm::length(x_[b.second] - x_[n]) <= eps_) return;
+    best.insert(std::upper_bound(best.begin(), best.end(), std::make_pair(d2, n)), {d2, n});
+    if (best.size() > kk) best.pop_back();
+  }
+
+  std::vector<MaterialCoords> coords(
+      const std::vector<std::pair<double, std::size_t>>& best) const {
     std::vector<MaterialCoords> out;
     const std::size_t nu = params_[0].size(), nv = params_[1].size();
     for (const auto& [d2, n] : best)
@@ -89,12 +134,49 @@ class InversionGrid {
     return out;
   }
 
-  std::size_t size() const { return x_.size(); }
+  int cell_index(double x, int d) const {
+    const double c = std::floor((x - origin_[d]) / cell_);
+    return c < 0 ? 0 : c >= cells_[d] - 1 ? cells_[d] - 1 : int(c);
+  }
 
- private:
+  // Cubic buckets of about 8 samples over the samples' bounding box, the samples sorted by
+  // bucket; none (every query scans all) for few samples, or a flat or non-finite box.
+  void build_buckets() {
+    if (x_.size() < 4096 || x_.size() >= UINT32_MAX) return;
+    Point lo(INFINITY), hi(-INFINITY);
+    for (const Point& x : x_) lo = glm::min(lo, x), hi = glm::max(hi, x);
+    const Vector extent = hi - lo;
+    const double largest = std::max({extent.x, extent.y, extent.z});
+    if (!std::isfinite(largest) || !(largest > 0)) return;
+    double volume = 1;
+    for (int d = 0; d < 3; ++d) volume *= std::max(extent[d], 1e-3 * largest);
+    cell_ = std::cbrt(volume * 8 / double(x_.size()));
+    double total = 1;
+    for (int d = 0; d < 3; ++d) total *= std::floor(extent[d] / cell_) + 1;
+    if (!(total <= double(x_.size()))) return;
+    for (int d = 0; d < 3; ++d) cells_[d] = int(std::floor(extent[d] / cell_)) + 1;
+    origin_ = lo;
+    const auto cell_of = [&](const Point& x) {
+      return (std::size_t(cell_index(x[2], 2)) * cells_[1] + cell_index(x[1], 1)) * cells_[0] +
+             cell_index(x[0], 0);
+    };
+    buckets_.assign(static_cast<std::size_t>(total) + 1, 0);
+    for (const Point& x : x_) ++buckets_[cell_of(x) + 1];
+    for (std::size_t c = 0; c + 1 < buckets_.size(); ++c) buckets_[c + 1] += buckets_[c];
+    order_.resize(x_.size());
+    std::vector<std::uint32_t> fill(buckets_.begin(), buckets_.end() - 1);
+    for (std::size_t n = 0; n < x_.size(); ++n) order_[fill[cell_of(x_[n])]++] = std::uint32_t(n);
+  }
+
   std::array<std::vector<double>, 3> params_;
   std::vector<Point> x_;
   double eps_ = 0;
+  // The buckets (none: scan every sample): samples order_[buckets_[c] .. buckets_[c + 1]) lie in
+  // bucket c (x fastest), cubes of edge cell_ from origin_.
+  std::vector<std::uint32_t> buckets_, order_;
+  std::array<int, 3> cells_{1, 1, 1};
+  double cell_ = 0;
+  Point origin_{0.0};
 };
 
 /// The tolerance `options` asks for on `solid` (model units).
