@@ -175,23 +175,50 @@ inline std::array<int, 3> convolve_dims(const Scaled& f, const Scaled& g) {
   return {f.n[0] + g.n[0] - 1, f.n[1] + g.n[1] - 1, f.n[2] + g.n[2] - 1};
 }
 
-// h += sign * f g (scaled forms). Each coefficient of h sums its products in the order of g's
-// index, lexicographic from the last direction (the order the certificate has always used, so its
-// bounds stay bit-identical: tests/fold_certificate_reference.hpp): for a fixed coefficient that
-// is f's index in the reverse order, so f runs outside, descending, and g's rows run inside,
-// contiguous and vectorisable. A zero product adds nothing: h starts at +0 and never becomes -0.
-inline void convolve_add(const Scaled& f, const Scaled& g, double sign, Scaled& h) {
-  const int g0 = g.n[0], g1 = g.n[1], g2 = g.n[2];
-  for (int a2 = f.n[2] - 1; a2 >= 0; --a2)
-    for (int a1 = f.n[1] - 1; a1 >= 0; --a1)
-      for (int a0 = f.n[0] - 1; a0 >= 0; --a0) {
-        // f (sign g) = (sign f) g exactly: sign is +1 or -1.
-        const double fv = sign * f.at(a0, a1, a2);
-        for (int c2 = 0; c2 < g2; ++c2)
-          for (int c1 = 0; c1 < g1; ++c1) {
-            const double* gr = &g.v[(static_cast<std::size_t>(c2) * g1 + c1) * g0];
-            double* hr = &h.v[(static_cast<std::size_t>(a2 + c2) * h.n[1] + a1 + c1) * h.n[0] + a0];
-            for (int c0 = 0; c0 < g0; ++c0) hr[c0] += fv * gr[c0];
+// A polynomial with its two error companions (absolute values; absolute values plus the
+// extraction error), which are multiplied alongside it.
+struct ScaledTriple {
+  const Scaled* value;
+  const Scaled* abs;
+  const Scaled* abs_delta;
+};
+struct ScaledTripleOut {
+  Scaled* value;
+  Scaled* abs;
+  Scaled* abs_delta;
+};
+
+// h += f g for each of the three (scaled forms), the value's product with `sign` (+1 or -1), the
+// companions' with +1. Each coefficient of h sums its products in the order of g's index,
+// lexicographic from the last direction (the order the certificate has always used, so that its
+// bounds stay bit-identical: tests/fold_certificate_reference.hpp); for a fixed coefficient that
+// is f's index in the reverse order, so f runs outside, descending, and g's rows inside,
+// contiguous. A zero product adds nothing: h starts at +0 and never becomes -0.
+inline void convolve_add(const ScaledTriple& f, const ScaledTriple& g, double sign,
+                         const ScaledTripleOut& h) {
+  const std::array<int, 3> fn = f.value->n, gn = g.value->n, hn = h.value->n;
+  for (int a2 = fn[2] - 1; a2 >= 0; --a2)
+    for (int a1 = fn[1] - 1; a1 >= 0; --a1)
+      for (int a0 = fn[0] - 1; a0 >= 0; --a0) {
+        // f (sign g) = (sign f) g exactly.
+        const double fv = sign * f.value->at(a0, a1, a2), fa = f.abs->at(a0, a1, a2),
+                     fd = f.abs_delta->at(a0, a1, a2);
+        for (int c2 = 0; c2 < gn[2]; ++c2)
+          for (int c1 = 0; c1 < gn[1]; ++c1) {
+            const std::size_t gi = (static_cast<std::size_t>(c2) * gn[1] + c1) * gn[0];
+            const std::size_t hi =
+                (static_cast<std::size_t>(a2 + c2) * hn[1] + a1 + c1) * hn[0] + a0;
+            const double* gv = &g.value->v[gi];
+            const double* ga = &g.abs->v[gi];
+            const double* gd = &g.abs_delta->v[gi];
+            double* hv = &h.value->v[hi];
+            double* ha = &h.abs->v[hi];
+            double* hd = &h.abs_delta->v[hi];
+            for (int c0 = 0; c0 < gn[0]; ++c0) {
+              hv[c0] += fv * gv[c0];
+              ha[c0] += fa * ga[c0];
+              hd[c0] += fd * gd[c0];
+            }
           }
       }
 }
@@ -245,28 +272,26 @@ inline void jacobian_polynomial(const std::vector<Point>& net, std::array<int, 3
         }
   }
   // C = x_v x x_w, then det = x_u . C, each with its absolute-value counterparts.
+  const auto derivative = [&](int d, int comp) {
+    return ScaledTriple{&ws.x[d][comp], &ws.abs[d][comp], &ws.abs_delta[d][comp]};
+  };
   const std::array<int, 3> dims_c = convolve_dims(ws.x[1][0], ws.x[2][0]);
   for (int comp = 0; comp < 3; ++comp) {
     ws.C[comp].reshape(dims_c);
     ws.Ca[comp].reshape(dims_c);
     ws.Cd[comp].reshape(dims_c);
     const int i = (comp + 1) % 3, j = (comp + 2) % 3;
-    convolve_add(ws.x[1][i], ws.x[2][j], 1.0, ws.C[comp]);
-    convolve_add(ws.x[1][j], ws.x[2][i], -1.0, ws.C[comp]);
-    convolve_add(ws.abs[1][i], ws.abs[2][j], 1.0, ws.Ca[comp]);
-    convolve_add(ws.abs[1][j], ws.abs[2][i], 1.0, ws.Ca[comp]);
-    convolve_add(ws.abs_delta[1][i], ws.abs_delta[2][j], 1.0, ws.Cd[comp]);
-    convolve_add(ws.abs_delta[1][j], ws.abs_delta[2][i], 1.0, ws.Cd[comp]);
+    const ScaledTripleOut out_c{&ws.C[comp], &ws.Ca[comp], &ws.Cd[comp]};
+    convolve_add(derivative(1, i), derivative(2, j), 1.0, out_c);
+    convolve_add(derivative(1, j), derivative(2, i), -1.0, out_c);
   }
   const std::array<int, 3> dims_det = convolve_dims(ws.x[0][0], ws.C[0]);
   ws.det.reshape(dims_det);
   ws.A.reshape(dims_det);
   ws.E.reshape(dims_det);
-  for (int comp = 0; comp < 3; ++comp) {
-    convolve_add(ws.x[0][comp], ws.C[comp], 1.0, ws.det);
-    convolve_add(ws.abs[0][comp], ws.Ca[comp], 1.0, ws.A);
-    convolve_add(ws.abs_delta[0][comp], ws.Cd[comp], 1.0, ws.E);
-  }
+  for (int comp = 0; comp < 3; ++comp)
+    convolve_add(derivative(0, comp), {&ws.C[comp], &ws.Ca[comp], &ws.Cd[comp]}, 1.0,
+                 {&ws.det, &ws.A, &ws.E});
   for (int d = 0; d < 3; ++d) out.deg[d] = dims_det[d] - 1;
   out.lo = {0, 0, 0};
   out.hi = {1, 1, 1};
