@@ -50,13 +50,11 @@ int main(int argc, char** argv) {
     io::require_volume(f, solid, "a contraction");
     io::SimulationInput in = io::read_simulation(sim, f.units);
     io::apply_region(in, f.solid);
+    io::check_simulation_cost(in, f.solid);
     Contraction c(f.solid, in.setup);
     std::vector<io::SimulationSample> samples;
-    const long steps = std::lround(in.duration / in.dt);
-    const long every = std::max(1L, std::lround(in.frame_every / in.dt));
-    // Frames at step 0, every `every` steps, and at the last step.
-    const std::size_t frames =
-        1 + static_cast<std::size_t>(steps / every) + (steps % every != 0 ? 1 : 0);
+    const long steps = in.steps(), every = in.steps_per_frame();
+    const std::size_t frames = in.frames();
     const auto sample = [&] {
       samples.push_back({c.time(), c.mean_activation(), c.length(), c.tendon_force(),
                          c.fibre_force(), c.volume_now()});

@@ -1,5 +1,6 @@
 // bssim's input and outputs (io/simulation.hpp, docs/formats/simulation.md).
 #include <bsolid/io/atomic_write.hpp>
+#include <bsolid/io/limits.hpp>
 #include <bsolid/io/outputs.hpp>
 #include <bsolid/io/simulation.hpp>
 
@@ -8,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace bsolid::io {
@@ -56,9 +59,7 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
     (root.has("dt") ? root["dt"] : root)
         .fail("duration / dt is " + std::to_string(std::lround(in.duration / in.dt)) +
               " steps, more than the 1000000 bssim runs (a larger dt)");
-  if (in.duration / std::max(in.frame_every, in.dt) > 1e4)
-    (root.has("frame_every") ? root["frame_every"] : root)
-        .fail("more than 10000 frames (a larger frame_every)");
+  check_limit(kFrameLimit, in.frames(), file, root.has("frame_every") ? "/frame_every" : "");
   if (root.has("mode")) {
     const std::string m = root["mode"].string();
     if (m == "isometric")
@@ -176,6 +177,15 @@ std::string xml_attribute(const std::string& text) {
   return out;
 }
 }  // namespace
+
+void check_simulation_cost(const SimulationInput& in, const BSplineSolid& solid) {
+  const auto r = output_resolution(solid, OutputOptions{});
+  const std::uint64_t points = saturating_product({r[0], r[1], r[2]});
+  const std::uint64_t frames = in.frames();
+  constexpr std::uint64_t most = std::numeric_limits<std::uint64_t>::max();
+  const std::uint64_t total = points > most / frames ? most : points * frames;
+  check_limit(kFramePointLimit, total, in.file);
+}
 
 std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& pvd,
                                                std::size_t count) {

@@ -26,6 +26,15 @@ inline constexpr Limit kVoxelLimit{"voxels", "BSOLID_MAX_VOXELS", 1'073'741'824}
 inline constexpr Limit kMeshElementLimit{"mesh vertices or faces", "BSOLID_MAX_MESH_ELEMENTS",
                                          100'000'000};
 
+/// Frames one bssim run writes, each a .vtu file: a frame costs ~4 ms (VTK's writer, its
+/// compression, the frame's fold certificate) on the 2-core machine of README's table, so the
+/// default run stays under 10 s.
+inline constexpr Limit kFrameLimit{"frames", "BSOLID_MAX_FRAMES", 2'000};
+/// Mesh points over all the frames of a bssim run (frames times each frame's volume-mesh points):
+/// the writing that dominates a run on a finer lattice.
+inline constexpr Limit kFramePointLimit{"mesh points over all frames", "BSOLID_MAX_FRAME_POINTS",
+                                        20'000'000};
+
 /// Bytes of one input file: a JSON or text file is read whole into memory, and no input the other
 /// caps allow comes near it (2^30 voxels of 8-byte values, a 256^3 solid's ~1.2 GB of JSON).
 inline constexpr Limit kInputBytesLimit{"bytes in one input file", "BSOLID_MAX_INPUT_BYTES",

@@ -8,7 +8,10 @@
 #include <bsolid/contraction.hpp>
 #include <bsolid/io/named_solid.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -29,6 +32,16 @@ struct SimulationInput {
   /// The "region" box in material coordinates ([lo, hi] for u, v, w), if any: apply it with
   /// apply_region once the solid is known.
   std::optional<std::array<std::array<double, 2>, 3>> region;
+
+  /// Time steps of the run.
+  long steps() const { return std::lround(duration / dt); }
+  /// Steps between two frames.
+  long steps_per_frame() const { return std::max(1L, std::lround(frame_every / dt)); }
+  /// Frames written: at step 0, every steps_per_frame() steps, and at the last step.
+  std::size_t frames() const {
+    const long n = steps(), every = steps_per_frame();
+    return 1 + static_cast<std::size_t>(n / every) + (n % every != 0 ? 1 : 0);
+  }
 };
 
 /// Sets setup.pattern to box_field(solid, region) when the input has a region.
@@ -40,7 +53,8 @@ inline void apply_region(SimulationInput& in, const BSplineSolid& solid) {
 }
 
 /// Reads a simulation file; `units` are the solid's (mm, cm, m), which set setup.unit. Throws
-/// DataError naming the file and JSON path.
+/// DataError naming the file and JSON path, also for more steps than bssim runs or more frames
+/// than kFrameLimit.
 SimulationInput read_simulation(const std::filesystem::path& path, const std::string& units);
 
 /// One row of the CSV.
@@ -60,6 +74,10 @@ void write_simulation(
     const std::function<const Contraction&(std::size_t k)>& frame,
     const std::vector<SimulationSample>& samples, const std::string& units, const std::string& name,
     const std::function<std::shared_ptr<const FoldCertificate>(std::size_t k)>& certificate = {});
+
+/// The run's cost checked before it starts, once the solid is known: throws DataError(sim file)
+/// when the frames times the points of each frame's mesh pass kFramePointLimit.
+void check_simulation_cost(const SimulationInput& in, const BSplineSolid& solid);
 
 /// The frame file names write_simulation uses for `count` frames.
 std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& pvd, std::size_t count);
