@@ -1,6 +1,6 @@
 #pragma once
-// Private: the CGAL AABB tree over triangles that bone snapping (bone_mesh.cpp) and the mesh
-// fidelity measure (inputs/mesh.cpp) share, with conversions to and from bsolid's points.
+// Private: the CGAL AABB tree over triangles that bone snapping (bone_mesh.cpp) and the surface
+// fidelity measure (inputs/surface_fidelity.cpp) share, with conversions to and from points.
 #include <bsolid/types.hpp>
 
 #include <CGAL/AABB_traits.h>

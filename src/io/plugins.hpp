@@ -29,17 +29,6 @@ LabelsFit fit_volume_labels(const std::filesystem::path& path, const LabelSelect
 // FitOptions::allow_folds.
 FitResult finished(FitResult r, const FitOptions& options);
 
-/// Fills report.surface_* with the two-sided distance between the solid's boundary surface and
-/// the triangle mesh (vertices, triangles) `source` (inputs/mesh.cpp, CGAL AABB tree).
-void surface_fidelity(const BSplineSolid& solid, const std::vector<Point>& vertices,
-                      const std::vector<std::array<int, 3>>& triangles, FitReport& report);
-/// The same for the union of several solids (a branched muscle), leaving out the end caps that
-/// lie inside it: inner_caps[r] = {w = 0 cap, w = 1 cap} of solids[r] where branches meet.
-void surface_fidelity(const std::vector<const BSplineSolid*>& solids,
-                      const std::vector<std::array<bool, 2>>& inner_caps,
-                      const std::vector<Point>& vertices,
-                      const std::vector<std::array<int, 3>>& triangles, FitReport& report);
-
 // A solid file's object of either form (the file's root, or one embedded in another file, such as
 // a nested file's "inner"); `regions_path`, when given, receives the JSON path of "regions".
 SolidsFile read_solids_node(const Node& root, std::string* regions_path = nullptr);

@@ -10,6 +10,7 @@
 #include "io/inputs/label_mask.hpp"
 #include "io/inputs/slice_contours.hpp"
 #include "io/inputs/slicing_axis.hpp"
+#include "io/inputs/surface_fidelity.hpp"
 #include "io/plugins.hpp"
 
 #include <bsolid/detail/parallel.hpp>
