@@ -93,15 +93,23 @@ struct BoneSource {
   std::string json_path;  // "" for FitOptions::bones
 };
 
-}  // namespace
+// ---- reading: the fit block and the command line ----
 
-FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
+// What the fit block and the command line choose: the units' scale, the solid's shape, the CVSF's
+// options and whether to lead and to snap.
+struct ProfileSettings {
+  double per_metre = 1;  // metres (an OpenSim model's curves and bones) to the file's units
+  ShapeChoice shape;
+  ProfileCvsfOptions cvsf;
+  bool lead = true, snap = true;
+};
+
+ProfileSettings read_settings(const Node& root, const FitOptions& options, FitReport& report) {
   const std::string& file = root.file;
-  FitReport report;
   if (root.has("units")) report.units = root["units"].string();
-  const char* u = report.units.c_str();
+  ProfileSettings s;
   // Curves and bones given in metres (an OpenSim model's) are converted to the file's units.
-  const double per_metre = report.units == "mm" ? 1e3 : report.units == "cm" ? 1e2 : 1.0;
+  s.per_metre = report.units == "mm" ? 1e3 : report.units == "cm" ? 1e2 : 1.0;
   if ((options.axial_m || !options.bone_meshes_m.empty()) && report.units != "mm" &&
       report.units != "cm" && report.units != "m")
     throw DataError(file, "/units",
@@ -112,17 +120,13 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
       throw DataError(
           file, "", "unknown setting \"" + key + "\" for a profiles input (known: end_tolerance)");
 
-  // ---- the fit block and the command line ----
   const bool has_fit = root.has("fit");
   const Node fit = has_fit ? root["fit"] : root;
   if (has_fit && !fit.value.is_object()) fit.fail("expected an object");
   FitBlock block;
   read_fit_block(root, block);
-  const ShapeChoice shape = choose_shape(block, options, kAxialDefaultDegrees, file);
-  const std::array<int, 3> degrees = shape.degrees;
-  std::optional<std::array<int, 3>> counts = shape.counts;
-  const ValueOrigin& count_origin = shape.count_origin;
-  ProfileCvsfOptions cvsf_options;
+  s.shape = choose_shape(block, options, kAxialDefaultDegrees, file);
+  ProfileCvsfOptions& cvsf_options = s.cvsf;
   if (auto it = options.settings.find("end_tolerance"); it != options.settings.end()) {
     if (!(it->second > 0) || !std::isfinite(it->second))
       throw DataError(file, "",
@@ -139,20 +143,32 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
       fit["middle_at"].fail("the middle position must lie strictly between 0 and 1");
   }
   if (has_fit && fit.has("align")) cvsf_options.align = fit["align"].boolean();
-  const bool lead = !(has_fit && fit.has("lead")) || fit["lead"].boolean();
+  s.lead = !(has_fit && fit.has("lead")) || fit["lead"].boolean();
   if (has_fit && fit.has("lead_angle")) {
     cvsf_options.lead_angle = fit["lead_angle"].number();
     if (!(cvsf_options.lead_angle >= 0 && cvsf_options.lead_angle <= 90))
       fit["lead_angle"].fail("the lead angle must lie between 0 and 90 degrees");
   }
-  const bool snap = !(has_fit && fit.has("snap")) || fit["snap"].boolean();
+  s.snap = !(has_fit && fit.has("snap")) || fit["snap"].boolean();
+  return s;
+}
 
-  // ---- the curves ----
-  ReadCurve origin = read_loop(root["origin"], "origin");
-  ReadCurve insertion = read_loop(root["insertion"], "insertion");
+// ---- reading: the curves ----
+
+struct ProfileCurves {
+  ReadCurve origin, insertion;
   std::optional<ReadCurve> middle;
-  if (root.has("middle")) middle = read_loop(root["middle"], "middle");
   std::vector<Point> axial;
+};
+
+ProfileCurves read_curves(const Node& root, const FitOptions& options, double per_metre) {
+  const std::string& file = root.file;
+  ProfileCurves c{read_loop(root["origin"], "origin"),
+                  read_loop(root["insertion"], "insertion"),
+                  std::nullopt,
+                  {}};
+  if (root.has("middle")) c.middle = read_loop(root["middle"], "middle");
+  std::vector<Point>& axial = c.axial;
   if (options.axial_m) {
     for (const Point& p : *options.axial_m) axial.push_back(per_metre * p);
     if (axial.size() < 2)
@@ -166,8 +182,13 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
       axial_node.fail("the axial curve is open and needs at least 2 points, got " +
                       std::to_string(axial.size()));
   }
+  return c;
+}
 
-  // ---- the bones ----
+// ---- reading: the bones ----
+
+std::vector<BoneMesh> read_bones(const Node& root, const FitOptions& options, double per_metre) {
+  const std::string& file = root.file;
   std::vector<BoneSource> sources;
   const std::filesystem::path base = std::filesystem::path(file).parent_path();
   if (root.has("bones")) {
@@ -207,58 +228,63 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
     for (Point& p : m.vertices) p *= per_metre;
     meshes.push_back(std::move(m));
   }
-  if (options.axial_m)
-    report.notes.push_back("the axial curve is " + options.axial_what + " (" +
-                           std::to_string(options.axial_m->size()) + " points)" +
-                           (root.has("axial") ? ", in place of the file's" : ""));
-  const BoneSet bones(std::move(meshes));
+  return meshes;
+}
 
-  auto& notes = report.notes;
-  if (origin.closing_dropped || insertion.closing_dropped || (middle && middle->closing_dropped))
-    notes.push_back(
-        "dropped the closing point that repeats the first (the loops are closed anyway)");
+// ---- snapping: origin and insertion points onto the nearest bone surface ----
 
-  // ---- snapping: origin and insertion points onto the nearest bone surface ----
-  const bool snapped = snap && !bones.empty();
+void snap_loop(const BoneSet& bones, ReadCurve& c, const char* what,
+               std::vector<SurfacePoint>& under, const char* u, std::vector<std::string>& notes) {
+  std::vector<std::string> moved;
+  double largest = 0;
+  int largest_at = 0;
+  std::string onto;
+  for (std::size_t j = 0; j < c.points.size(); ++j) {
+    const SurfacePoint s = bones.closest(c.points[j]);
+    moved.push_back(fixed(s.distance, 2));
+    if (s.distance >= largest)
+      largest = s.distance, largest_at = static_cast<int>(j), onto = bones.meshes()[s.mesh].name;
+    c.points[j] = s.point;
+    under.push_back(s);
+  }
+  std::string list;
+  for (std::size_t j = 0; j < moved.size(); ++j) list += (j ? ", " : "") + moved[j];
+  notes.push_back(std::string("snapped the ") + what + " points to the bones: moved " + list + " " +
+                  u + " (largest " + fixed(largest, 2) + " " + u + ", point " +
+                  std::to_string(largest_at) + ", onto " + onto + ")");
+}
+
+// Snaps the origin and insertion loops when asked and there are bones, and then (for the leads)
+// gives the CVSF the bone's normal under each; returns whether they were snapped.
+bool snap_to_bones(const BoneSet& bones, ProfileCurves& curves, ProfileSettings& settings,
+                   const char* u, std::vector<std::string>& notes) {
+  const bool snapped = settings.snap && !bones.empty();
   std::vector<SurfacePoint> under_origin, under_insertion;
-  const auto snap_loop = [&](ReadCurve& c, const char* what, std::vector<SurfacePoint>& under) {
-    std::vector<std::string> moved;
-    double largest = 0;
-    int largest_at = 0;
-    std::string onto;
-    for (std::size_t j = 0; j < c.points.size(); ++j) {
-      const SurfacePoint s = bones.closest(c.points[j]);
-      moved.push_back(fixed(s.distance, 2));
-      if (s.distance >= largest)
-        largest = s.distance, largest_at = static_cast<int>(j), onto = bones.meshes()[s.mesh].name;
-      c.points[j] = s.point;
-      under.push_back(s);
-    }
-    std::string list;
-    for (std::size_t j = 0; j < moved.size(); ++j) list += (j ? ", " : "") + moved[j];
-    notes.push_back(std::string("snapped the ") + what + " points to the bones: moved " + list +
-                    " " + u + " (largest " + fixed(largest, 2) + " " + u + ", point " +
-                    std::to_string(largest_at) + ", onto " + onto + ")");
-  };
   if (snapped) {
-    snap_loop(origin, "origin", under_origin);
-    snap_loop(insertion, "insertion", under_insertion);
-    if (lead) {
+    snap_loop(bones, curves.origin, "origin", under_origin, u, notes);
+    snap_loop(bones, curves.insertion, "insertion", under_insertion, u, notes);
+    if (settings.lead) {
       std::vector<double> signs;
       for (const BoneMesh& m : bones.meshes()) signs.push_back(outward_sign(m));
-      cvsf_options.origin_normal = patch_normal(bones, under_origin, signs);
-      cvsf_options.insertion_normal = patch_normal(bones, under_insertion, signs);
+      settings.cvsf.origin_normal = patch_normal(bones, under_origin, signs);
+      settings.cvsf.insertion_normal = patch_normal(bones, under_insertion, signs);
     }
   } else if (!bones.empty()) {
     notes.push_back("bones read but not snapped to (fit.snap is false)");
   }
+  return snapped;
+}
 
-  // ---- the CVSF ----
-  std::optional<ProfileCvsf> cvsf;
+// ---- the CVSF ----
+
+ProfileCvsf build_cvsf(const Node& root, const FitOptions& options, const ProfileCurves& curves,
+                       const ProfileSettings& settings, bool snapped) {
+  const std::string& file = root.file;
+  const std::optional<ReadCurve>& middle = curves.middle;
   try {
-    cvsf.emplace(origin.points, insertion.points, axial,
-                 middle ? std::optional<std::vector<Point>>(middle->points) : std::nullopt,
-                 cvsf_options);
+    return ProfileCvsf(curves.origin.points, curves.insertion.points, curves.axial,
+                       middle ? std::optional<std::vector<Point>>(middle->points) : std::nullopt,
+                       settings.cvsf);
   } catch (const ProfileError& e) {
     if (e.part() == ProfilePart::Axial && options.axial_m)
       throw DataError(file, "",
@@ -275,16 +301,24 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
   } catch (const Error& e) {
     root.fail(e.what());
   }
+}
 
-  const bool chosen = !counts;
-  if (!counts) counts = cvsf->default_counts(degrees);
+// ---- the fit ----
+
+// The solid through the CVSF, its control points the shape's or (`chosen`) the data's.
+FitResult fit_profile_solid(const Node& root, const FitOptions& options, const ProfileCvsf& cvsf,
+                            const ShapeChoice& shape, std::array<int, 3>& counts, bool& chosen) {
+  const std::string& file = root.file;
+  const std::array<int, 3> degrees = shape.degrees;
+  chosen = !shape.counts;
+  counts = shape.counts ? *shape.counts : cvsf.default_counts(degrees);
   for (int d = 0; d < 3; ++d) {
-    const int c = (*counts)[d], p = degrees[d];
+    const int c = counts[d], p = degrees[d];
     if (c < p + 1)
-      count_origin.fail(file, d,
-                        std::to_string(c) + " control points in " + direction_name(d) +
-                            " cannot carry degree " + std::to_string(p) + " (need at least " +
-                            std::to_string(p + 1) + ")");
+      shape.count_origin.fail(file, d,
+                              std::to_string(c) + " control points in " + direction_name(d) +
+                                  " cannot carry degree " + std::to_string(p) + " (need at least " +
+                                  std::to_string(p + 1) + ")");
   }
   FitResult result;
   // Untangled with the attachment points kept: on gait2392's soleus, where the loops lie on curved
@@ -292,76 +326,117 @@ FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
   result.untangle_policy.allowed = true;
   result.untangle_policy.keep_axis_ends = true;
   try {
-    result.solid = fit_solid(*cvsf, SolidShape{*counts, degrees}, options.sampling);
+    result.solid = fit_solid(cvsf, SolidShape{counts, degrees}, options.sampling);
   } catch (const DataError&) {
     throw;
   } catch (const Error& e) {
     root.fail(std::string("fitting the solid: ") + e.what());
   }
+  return result;
+}
 
-  // ---- notes ----
-  const auto loop_notes = [&](const ProfileCvsf::Loop& l, const char* what, bool aligned) {
-    if (l.reversed)
-      notes.push_back(
-          std::string("reversed the ") + what +
-          " loop to run counter-clockwise about the axial curve (a right-handed solid)");
-    if (aligned && std::abs(l.shift) > 0.5 / static_cast<double>(l.points.size()))
-      notes.push_back(std::string("moved v = 0 of the ") + what + " loop by " +
-                      pct(std::abs(l.shift)) + " of its perimeter (" +
-                      fixed(std::abs(l.shift) * l.curve.length(), 2) + " " + u +
-                      ") to line up with the origin loop in the local frames (removes twist)");
-    const auto degrees = [](double c) {
-      return fixed(std::acos(std::clamp(c, -1.0, 1.0)) * 180 / std::numbers::pi, 0);
-    };
-    if (l.lead > 0)
-      notes.push_back(std::string("the ") + what + " loop is at " + degrees(l.cos_plain) +
-                      " degrees to the axial curve's normal plane (over " +
-                      fixed(cvsf_options.lead_angle, 0) +
-                      "): the axial curve leaves it along the bone's normal, a lead of " +
-                      fixed(l.lead, 2) + " " + u + " (now at " + degrees(l.cos_tangent) +
-                      " degrees; fit.lead false turns leads off)");
-    // A loop seen nearly edge-on from the axial curve gives a flat end section.
-    else if (l.cos_tangent < 0.26)
-      notes.push_back(std::string("the ") + what + " loop is at " + degrees(l.cos_tangent) +
-                      " degrees to the axial curve's normal plane: its section is nearly flat");
+// ---- notes: how each loop was turned, lined up and led into ----
+
+void loop_notes(const ProfileCvsf::Loop& l, const char* what, bool aligned, double lead_angle,
+                const char* u, std::vector<std::string>& notes) {
+  if (l.reversed)
+    notes.push_back(std::string("reversed the ") + what +
+                    " loop to run counter-clockwise about the axial curve (a right-handed solid)");
+  if (aligned && std::abs(l.shift) > 0.5 / static_cast<double>(l.points.size()))
+    notes.push_back(std::string("moved v = 0 of the ") + what + " loop by " +
+                    pct(std::abs(l.shift)) + " of its perimeter (" +
+                    fixed(std::abs(l.shift) * l.curve.length(), 2) + " " + u +
+                    ") to line up with the origin loop in the local frames (removes twist)");
+  const auto degrees = [](double c) {
+    return fixed(std::acos(std::clamp(c, -1.0, 1.0)) * 180 / std::numbers::pi, 0);
   };
-  loop_notes(cvsf->origin_loop(), "origin", false);
-  loop_notes(cvsf->insertion_loop(), "insertion", cvsf_options.align);
-  if (cvsf->middle_given())
-    loop_notes(cvsf->middle_loop(), "middle", cvsf_options.align);
+  if (l.lead > 0)
+    notes.push_back(std::string("the ") + what + " loop is at " + degrees(l.cos_plain) +
+                    " degrees to the axial curve's normal plane (over " + fixed(lead_angle, 0) +
+                    "): the axial curve leaves it along the bone's normal, a lead of " +
+                    fixed(l.lead, 2) + " " + u + " (now at " + degrees(l.cos_tangent) +
+                    " degrees; fit.lead false turns leads off)");
+  // A loop seen nearly edge-on from the axial curve gives a flat end section.
+  else if (l.cos_tangent < 0.26)
+    notes.push_back(std::string("the ") + what + " loop is at " + degrees(l.cos_tangent) +
+                    " degrees to the axial curve's normal plane: its section is nearly flat");
+}
+
+void orientation_notes(const ProfileCvsf& cvsf, const ProfileCvsfOptions& cvsf_options,
+                       const char* u, std::vector<std::string>& notes) {
+  const double lead_angle = cvsf_options.lead_angle;
+  loop_notes(cvsf.origin_loop(), "origin", false, lead_angle, u, notes);
+  loop_notes(cvsf.insertion_loop(), "insertion", cvsf_options.align, lead_angle, u, notes);
+  if (cvsf.middle_given())
+    loop_notes(cvsf.middle_loop(), "middle", cvsf_options.align, lead_angle, u, notes);
   else
     notes.push_back("middle loop generated at w = " + fixed(cvsf_options.middle_at, 2) +
                     " from the average of the origin's and insertion's local coordinates");
-  notes.push_back("the axial curve starts " + fixed(cvsf->origin_loop().end_distance, 2) +
-                  " and ends " + fixed(cvsf->insertion_loop().end_distance, 2) +
+  notes.push_back("the axial curve starts " + fixed(cvsf.origin_loop().end_distance, 2) +
+                  " and ends " + fixed(cvsf.insertion_loop().end_distance, 2) +
                   " equivalent radii from the loops' centroids (allowed: " +
                   fixed(cvsf_options.end_tolerance, 2) + ")");
-  if (chosen)
-    notes.push_back("control points " + std::to_string((*counts)[0]) + " x " +
-                    std::to_string((*counts)[1]) + " x " + std::to_string((*counts)[2]) +
-                    " chosen from the data (v from the loops' point counts, w from the axial "
-                    "curve's); override with " +
-                    options.option_name("control") + " or fit.control_points");
+}
 
-  // ---- fidelity: the loop points (as snapped) to the solid's boundary at their sections ----
+// ---- fidelity: the loop points (as snapped) to the solid's boundary at their sections ----
+
+void loop_fidelity(const ProfileCvsf& cvsf, const BSplineSolid& solid, double middle_at,
+                   bool snapped, FitReport& report) {
   double worst = 0, sum2 = 0;
   std::size_t count = 0;
   const auto measure = [&](int which, const ProfileCvsf::Loop& l, double w) {
-    const std::vector<double> vs = cvsf->point_parameters(which);
+    const std::vector<double> vs = cvsf.point_parameters(which);
     for (std::size_t j = 0; j < vs.size(); ++j) {
-      const BoundaryPoint bp = closest_boundary_point(result.solid, l.points[j], vs[j], w);
+      const BoundaryPoint bp = closest_boundary_point(solid, l.points[j], vs[j], w);
       worst = std::max(worst, bp.distance);
       sum2 += bp.distance * bp.distance;
       ++count;
     }
   };
-  measure(0, cvsf->origin_loop(), 0.0);
-  measure(1, cvsf->insertion_loop(), 1.0);
-  if (cvsf->middle_given()) measure(2, cvsf->middle_loop(), cvsf_options.middle_at);
+  measure(0, cvsf.origin_loop(), 0.0);
+  measure(1, cvsf.insertion_loop(), 1.0);
+  if (cvsf.middle_given()) measure(2, cvsf.middle_loop(), middle_at);
   report.data_distance_what =
       std::string("loop points to the boundary") + (snapped ? " (as snapped)" : "");
   report.data_distance_max = worst;
   report.data_distance_rms = std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(count, 1)));
+}
+
+}  // namespace
+
+FitResult fit_profiles_input(const Node& root, const FitOptions& options) {
+  FitReport report;
+  ProfileSettings settings = read_settings(root, options, report);
+  const char* u = report.units.c_str();
+  ProfileCurves curves = read_curves(root, options, settings.per_metre);
+  std::vector<BoneMesh> meshes = read_bones(root, options, settings.per_metre);
+  if (options.axial_m)
+    report.notes.push_back("the axial curve is " + options.axial_what + " (" +
+                           std::to_string(options.axial_m->size()) + " points)" +
+                           (root.has("axial") ? ", in place of the file's" : ""));
+  const BoneSet bones(std::move(meshes));
+
+  auto& notes = report.notes;
+  if (curves.origin.closing_dropped || curves.insertion.closing_dropped ||
+      (curves.middle && curves.middle->closing_dropped))
+    notes.push_back(
+        "dropped the closing point that repeats the first (the loops are closed anyway)");
+
+  const bool snapped = snap_to_bones(bones, curves, settings, u, notes);
+  const ProfileCvsf cvsf = build_cvsf(root, options, curves, settings, snapped);
+  std::array<int, 3> counts{};
+  bool chosen = false;
+  FitResult result = fit_profile_solid(root, options, cvsf, settings.shape, counts, chosen);
+
+  orientation_notes(cvsf, settings.cvsf, u, notes);
+  if (chosen)
+    notes.push_back("control points " + std::to_string(counts[0]) + " x " +
+                    std::to_string(counts[1]) + " x " + std::to_string(counts[2]) +
+                    " chosen from the data (v from the loops' point counts, w from the axial "
+                    "curve's); override with " +
+                    options.option_name("control") + " or fit.control_points");
+
+  loop_fidelity(cvsf, result.solid, settings.cvsf.middle_at, snapped, report);
   result.report = std::move(report);
   return result;
 }
