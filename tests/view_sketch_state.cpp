@@ -181,8 +181,10 @@ TEST(SketchState, ProfilesTextReadsBack) {
   add_all(s, SketchState::Middle, middle);
 
   const nlohmann::json live = nlohmann::json::parse(s.profiles_text(false));
-  EXPECT_FALSE(live.contains("bones"));
-  EXPECT_EQ(live["fit"], (nlohmann::json{{"snap", false}}));  // the points are on the bones
+  // The live fit reads the bones as the saved file names them, for the bone's normal under each
+  // loop (bsfit's leads), but does not snap to them: the points are on the bones.
+  EXPECT_EQ(live["bones"], nlohmann::json::parse(s.profiles_text(true))["bones"]);
+  EXPECT_EQ(live["fit"], (nlohmann::json{{"snap", false}}));
   // The axial curve saved runs from centroid to centroid through the inner points.
   ASSERT_EQ(live["axial"].size(), 4u);
   const auto& a = live["axial"];

@@ -264,7 +264,7 @@ void SketchState::certify(const io::FitResult& r) {
   fit_message_ += "\n" + line;
 }
 
-std::string SketchState::profiles_text(bool with_bones) const {
+std::string SketchState::profiles_text(bool as_saved) const {
   nlohmann::json j;
   j["type"] = "profiles";
   j["units"] = units_;
@@ -277,8 +277,9 @@ std::string SketchState::profiles_text(bool with_bones) const {
   axial.push_back(centroid(curves_[Insertion]));
   j["axial"] = points_json(axial);
   if (curves_[Middle].size() >= 3) j["middle"] = points_json(curves_[Middle]);
-  if (with_bones) {
-    // Relative to the saved file's folder, as the profiles format reads them.
+  {
+    // Relative to the saved file's folder, as the profiles format reads them. The live fit reads
+    // them too, for the bone's normal under each loop (bsfit's leads), but does not snap to them.
     const auto folder = std::filesystem::absolute(save_path_).parent_path();
     nlohmann::json bones = nlohmann::json::array();
     for (const auto& b : bone_files_) {
@@ -295,7 +296,7 @@ std::string SketchState::profiles_text(bool with_bones) const {
   }
   nlohmann::json fit = fit_block_.is_object() ? fit_block_ : nlohmann::json::object();
   // The live fit needs no snapping (the points are on the bones); a saved file keeps the user's.
-  if (!with_bones) fit["snap"] = false;
+  if (!as_saved) fit["snap"] = false;
   if (!fit.empty()) j["fit"] = fit;
   return j.dump(1);
 }

@@ -100,9 +100,10 @@ class SketchState {
   const std::string& certificate() const { return certificate_; }
 
   // ---- saving ----
-  /// The profiles file of the curves; `with_bones`: as saved (the bones listed, the fit block as
-  /// loaded), else as fitted live (no bones, no snapping: the points are on the bones already).
-  std::string profiles_text(bool with_bones) const;
+  /// The profiles file of the curves, the bones listed; `as_saved`: as saved (the fit block as
+  /// loaded), else as fitted live (no snapping: the points are on the bones already; the bones
+  /// give the leads' normals).
+  std::string profiles_text(bool as_saved) const;
   /// Writes profiles_text(true) atomically to `save`. Throws Error when it cannot.
   void save();
   /// The summary's saves and fit fields.

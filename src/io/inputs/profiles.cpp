@@ -254,8 +254,16 @@ void snap_loop(const BoneSet& bones, ReadCurve& c, const char* what,
                   std::to_string(largest_at) + ", onto " + onto + ")");
 }
 
+// The bone's surface points nearest a loop's points (the patch under it).
+std::vector<SurfacePoint> under_loop(const BoneSet& bones, const ReadCurve& c) {
+  std::vector<SurfacePoint> under;
+  for (const Point& x : c.points) under.push_back(bones.closest(x));
+  return under;
+}
+
 // Snaps the origin and insertion loops when asked and there are bones, and then (for the leads)
-// gives the CVSF the bone's normal under each; returns whether they were snapped.
+// gives the CVSF the bone's normal under each, snapped or not (bssketch's live fit does not snap
+// its picks again, and must get bsfit's leads); returns whether they were snapped.
 bool snap_to_bones(const BoneSet& bones, ProfileCurves& curves, ProfileSettings& settings,
                    const char* u, std::vector<std::string>& notes) {
   const bool snapped = settings.snap && !bones.empty();
@@ -263,14 +271,18 @@ bool snap_to_bones(const BoneSet& bones, ProfileCurves& curves, ProfileSettings&
   if (snapped) {
     snap_loop(bones, curves.origin, "origin", under_origin, u, notes);
     snap_loop(bones, curves.insertion, "insertion", under_insertion, u, notes);
-    if (settings.lead) {
-      std::vector<double> signs;
-      for (const BoneMesh& m : bones.meshes()) signs.push_back(outward_sign(m));
-      settings.cvsf.origin_normal = patch_normal(bones, under_origin, signs);
-      settings.cvsf.insertion_normal = patch_normal(bones, under_insertion, signs);
-    }
   } else if (!bones.empty()) {
     notes.push_back("bones read but not snapped to (fit.snap is false)");
+    if (settings.lead) {
+      under_origin = under_loop(bones, curves.origin);
+      under_insertion = under_loop(bones, curves.insertion);
+    }
+  }
+  if (settings.lead && !bones.empty()) {
+    std::vector<double> signs;
+    for (const BoneMesh& m : bones.meshes()) signs.push_back(outward_sign(m));
+    settings.cvsf.origin_normal = patch_normal(bones, under_origin, signs);
+    settings.cvsf.insertion_normal = patch_normal(bones, under_insertion, signs);
   }
   return snapped;
 }
