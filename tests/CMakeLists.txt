@@ -98,6 +98,14 @@ if(BSOLID_BUILD_IO)
   endforeach()
   # Issue 15's regression corpus: `ctest -L fuzz` runs it (and the fuzz targets' corpora, fuzz/).
   set_tests_properties(cli_fuzz_regressions PROPERTIES LABELS fuzz)
+  # Issue 28's black-box CLI fuzzer (fuzz/cli_fuzz.py, `ctest -L fuzz`): mutated inputs and command
+  # lines through every tool, each run under a 10 s clock and 4 GB of address space. A fixed count of
+  # cases from seed 1 (so CI runs the cases a local run does), about 75 s on 2 cores;
+  # BSOLID_CLI_FUZZ_SCALE=N in the environment runs N times as many.
+  add_test(NAME cli_fuzz COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/fuzz/cli_fuzz.py
+    --bin $<TARGET_FILE_DIR:bsfit> --source ${PROJECT_SOURCE_DIR} --shared ${BSOLID_SHARED_DATA}
+    --work ${CMAKE_CURRENT_BINARY_DIR}/cli/cli_fuzz --cases 250 --seed 1 --jobs 2)
+  set_tests_properties(cli_fuzz PROPERTIES LABELS fuzz TIMEOUT 900 PROCESSORS 2 SKIP_RETURN_CODE 77)
   # Issue 27's hard shapes (`ctest -L hard`): two fits at a time, so two processors; the sanitizer
   # builds, several times slower, fit them at 5 mm slices only (BSOLID_SANITIZED).
   set_tests_properties(cli_hard_shapes PROPERTIES LABELS hard PROCESSORS 2)
@@ -107,6 +115,8 @@ if(BSOLID_BUILD_IO)
     set_tests_properties(cli_hard_shapes PROPERTIES ENVIRONMENT BSOLID_SANITIZED=1)
     # Address-space limits (ulimit -v) cannot hold ASan's shadow memory: the test skips (77).
     set_tests_properties(cli_memory_limit PROPERTIES ENVIRONMENT BSOLID_SANITIZED=1)
+    # So can the fuzzer's limit per case: it runs against the Release tools only (skips, 77).
+    set_tests_properties(cli_fuzz PROPERTIES ENVIRONMENT BSOLID_SANITIZED=1)
   endif()
 endif()
 
