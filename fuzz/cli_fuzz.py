@@ -5,7 +5,8 @@ values, empty strings, huge numbers, NaN, unknown names). Every tool runs each c
 folder under a wall clock and an address-space limit, and each outcome is classified:
 
   crash      killed by a signal, or an exit code the README does not list (0, 1, 2; 3 for bsfit --labels)
-  hang       still running at the clock (confirmed by a second run)
+  hang       still running at the clock, twice (the second clock stretched by the machine's load),
+             or more processor time than the clock on 2 cores
   oom        answered "out of memory" (an input that should have been refused by a limit)
   partial    a temporary (*.tmp*) left behind, or a file written by a run that failed
   nan        NaN or infinity in stdout or in any output (text, JSON, or a VTK XML array)
@@ -40,6 +41,7 @@ import threading
 import time
 import zlib
 
+BOUND_CORES = 2  # "within 10 s on 2 cores" (issue 28): the processor time a case may take is 2 clocks
 CLASSES = ("crash", "hang", "oom", "partial", "nan", "refused", "message")
 
 # ---------------------------------------------------------------- seed inputs
@@ -192,7 +194,8 @@ def write_json_seeds(folder):
         paths.append(p)
 
     put("grid.json", {"type": "grid", "units": "mm", "degree": [1, 1, 1], "counts": [3, 3, 3],
-                      "points": [[10 * i, 10 * j, 10 * k + i * j] for k in range(3) for j in range(3) for i in range(3)]})
+                      "points": [[10 * i, 10 * j, 10 * k + i * j]
+                                 for k in range(3) for j in range(3) for i in range(3)]})
     put("box-solid.json", {"format": "bsolid", "version": 1, "units": "mm", "degree": [1, 1, 1],
                            "periodic": [False] * 3, "knots": [[0, 0, 1, 1]] * 3,
                            "control_points": [[40 * i - 15, 40 * j - 15, 40 * k - 15]
@@ -470,7 +473,11 @@ def bsfit_case(c):
             c.argv += ["--bone", c.input("mesh", 0.3)]
     if kind == "volume":
         if r.random() < 0.4:
-            c.argv += ["--labels", r.choice(["all", "1,2", "1-2", "2", "1-100000", "7"])]
+            # Every label of a real segmentation is a cohort's work (the README's "Many subjects"),
+            # not one case's: there, a few labels.
+            real = SHARED_ROOT and c.inputs[-1][0].startswith(SHARED_ROOT)
+            lists = ["1,2", "2", "7", "1-3"] if real else ["all", "1,2", "1-2", "2", "1-100000", "7"]
+            c.argv += ["--labels", r.choice(lists)]
             c.maybe(0.5, "--label-names", c.input("labels", 0.5))
             c.maybe(0.2, "--skip-labels", r.choice(["*sol*", "?", "*"]))
         else:
@@ -597,6 +604,7 @@ TOOLS = {"bsfit": (bsfit_case, 8), "bsinfo": (bsinfo_case, 3), "bsfibres": (bsfi
          "bsembed": (bsembed_case, 2), "bsdeform": (bsdeform_case, 2), "bssim": (bssim_case, 2),
          "bsosim": (bsosim_case, 2), "bsrender": (bsrender_case, 1), "bssketch": (bssketch_case, 0.3)}
 
+SHARED_ROOT = None  # the shared data's folder, when it is used (main)
 DRAWING = ("bsrender", "bssketch")  # they need an X server: Xvfb, started by the tool
 NEEDS = {"bsfit": ["contours"], "bsinfo": ["solid"], "bsfibres": ["solid"], "bsembed": ["mesh", "solid"],
          "bsdeform": ["solid"], "bssim": ["solid", "simulation"], "bsosim": ["osim"],
@@ -824,8 +832,8 @@ def run_case(opts, seeds, others, index):
     executions = 1
     if code is None:
         # The wall clock of a loaded machine is not the work's: the case runs again with the clock
-        # stretched by the load, and is a hang when it still does not end or when it needed more
-        # processor time than the clock.
+        # stretched by the load, and is a hang when it still does not end or when its processor
+        # time could not fit in the clock on the 2 cores the README's bounds are stated for.
         for f in set(os.listdir(folder)) - before:
             p = os.path.join(folder, f)
             shutil.rmtree(p) if os.path.isdir(p) and not os.path.islink(p) else os.remove(p)
@@ -833,9 +841,9 @@ def run_case(opts, seeds, others, index):
         code, out, err, secs, cpu = run_tool(opts.bin, c.tool, c.argv, folder, opts.clock * stretch, opts.memory)
         executions += 1
     found = classify(c, code, out, err, folder, before, opts.clock)
-    if code is not None and cpu > opts.clock:
-        found.insert(0, ("hang", "%.1f s of processor time (%.1f s wall), over the %g s clock"
-                         % (cpu, secs, opts.clock)))
+    if code is not None and cpu > BOUND_CORES * opts.clock:
+        found.insert(0, ("hang", "%.1f s of processor time (%.1f s wall), over the %g s clock on %d cores"
+                         % (cpu, secs, opts.clock, BOUND_CORES)))
     if code == 0 and not found:
         for tool, argv in c.readback:
             if not all(os.path.exists(os.path.join(folder, a)) for a in argv if a.startswith("out")):
@@ -845,7 +853,8 @@ def run_case(opts, seeds, others, index):
             if rc != 0:
                 found.append(("refused", "%s %s: exit %s: %s" % (tool, " ".join(argv), rc, rerr.strip()[:300])))
     record = {"case": index, "tool": c.tool, "argv": c.argv, "inputs": [[s, n, m] for s, n, m in c.inputs],
-              "exit": code, "seconds": round(secs, 2), "cpu": round(cpu, 2), "findings": found, "executions": executions,
+              "exit": code, "seconds": round(secs, 2), "cpu": round(cpu, 2), "findings": found,
+              "executions": executions,
               "stderr": err[-2000:], "stdout": out[-2000:]}
     if found:
         keep = os.path.join(opts.work, "findings", "case-%d" % index)
@@ -869,8 +878,13 @@ def main():
     p.add_argument("--memory-gb", type=float, default=4, help="address-space limit per run")
     p.add_argument("--jobs", type=int, default=1)
     p.add_argument("--case", type=int, help="run only case K (a replay)")
+    p.add_argument("--minutes", type=float, help="a local run: start no case after this long (the cases "
+                   "run are still the first ones of the count)")
     opts = p.parse_args()
     opts.memory = int(opts.memory_gb * (1 << 30))
+    global SHARED_ROOT
+    if opts.shared and os.path.isdir(opts.shared):
+        SHARED_ROOT = os.path.abspath(opts.shared)
     if os.environ.get("BSOLID_SANITIZED") or "ASAN_OPTIONS" in os.environ:
         print("skipped: the tools are built with AddressSanitizer, whose shadow memory RLIMIT_AS cannot hold")
         return 77
@@ -887,25 +901,43 @@ def main():
     indices = [opts.case] if opts.case is not None else range(cases)
     start = time.monotonic()
     counts = {k: 0 for k in CLASSES}
-    executions, findings, lock = 0, [], threading.Lock()
+    executions, findings, lock, by_tool, ran = 0, [], threading.Lock(), {}, 0
     with concurrent.futures.ThreadPoolExecutor(opts.jobs) as pool:
-        for record in pool.map(lambda i: run_case(opts, seeds, others, i), indices):
+        deadline = start + 60 * opts.minutes if opts.minutes else math.inf
+        run = lambda i: run_case(opts, seeds, others, i) if time.monotonic() < deadline else None  # noqa: E731
+        for record in pool.map(run, indices):
+            if record is None:
+                continue
             with lock:
+                ran += 1
                 executions += record["executions"]
+                exits = by_tool.setdefault(record["tool"], {})
+                exits[record["exit"]] = exits.get(record["exit"], 0) + 1
                 if record["findings"] or opts.case is not None:
                     print("case %d: %s %s: exit %s, %.1f s" % (record["case"], record["tool"],
                                                               " ".join(record["argv"])[:300], record["exit"],
                                                               record["seconds"]))
+                if record["findings"]:
+                    findings.append(record)
                 for cls, detail in record["findings"]:
                     counts[cls] += 1
-                    findings.append(record)
                     print("  %s: %s" % (cls, detail[:400]))
                 if opts.case is not None:
                     print(record["stderr"][-1000:])
     secs = time.monotonic() - start
     print("%d cases, %d executions in %.0f s (seed %d, clock %g s, %g GB); findings: %s"
-          % (len(indices), executions, secs, opts.seed, opts.clock, opts.memory_gb,
+          % (ran, executions, secs, opts.seed, opts.clock, opts.memory_gb,
              ", ".join("%s %d" % kv for kv in counts.items())))
+    for tool, exits in sorted(by_tool.items()):  # how deep the mutations reach: 0 is past every check
+        print("  %-9s %s" % (tool, ", ".join("exit %s: %d" % (k, n) for k, n in sorted(exits.items(), key=str))))
+    # The same fault found by many cases: one line per class, tool and message shape.
+    kinds = {}
+    for record in findings:
+        for cls, detail in record["findings"]:
+            shape = re.sub(r"0x[0-9a-f]+|\d+(\.\d+)?|in\d+-[\w.-]+|'.*?'", "#", detail)[:90]
+            kinds.setdefault((cls, record["tool"], shape), []).append(record["case"])
+    for (cls, tool, shape), where in sorted(kinds.items()):
+        print("  distinct: %s %s x%d (case %d): %s" % (cls, tool, len(where), where[0], shape))
     if findings:
         print("kept in %s; replay one with --case K" % os.path.join(opts.work, "findings"))
     return 1 if findings else 0
