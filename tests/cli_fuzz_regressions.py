@@ -408,6 +408,19 @@ with open(ply, "w") as f:
 expect("ply vertex count + 1", "bsrender", [ply, "-o", os.path.join(w, "p.png")], 1,
        ["line 14: vertex 4 of the 5 the header declares: 4 values, its properties need 3"])
 
+# ---- issue 28's CLI fuzzer (fuzz/cli_fuzz.py) ----
+# A VTP whose offsets array is shorter than its polygons: bsembed's reader let VTK print its own
+# error line before the tool's message (expect() checks the first line is the tool's).
+expect("vtp short offsets, bsembed", "bsembed",
+       [input_file("vtp-short-offsets.vtp"), "--in", box, "-o", os.path.join(w, "short.json")], 1,
+       ["vtp-short-offsets.vtp", "cannot read it as VTK XML PolyData"])
+check(not os.path.exists(os.path.join(w, "short.json")), "a refused bsembed run wrote its output")
+
+# A MetaImage header line that is not "key = value" (here "3 0 0 0"): MetaIO stopped there with
+# its own messages on the console, and the empty image was refused as "one slice along i".
+expect("mha garbage header line", "bsfit", [input_file("mha-garbage-line.mha"), "-o", out_json], 1,
+       ["mha-garbage-line.mha", "line 3 of the header is not \"key = value\""])
+
 # Every kept input is run by a case above.
 unused = sorted(set(os.listdir(corpus)) - used - {"README.md"})
 check(not unused, f"corpus files no case runs: {unused}")

@@ -43,9 +43,10 @@ EmbeddedModel read_vtp(const std::filesystem::path& path) {
   check_input_file(path);
   vtkNew<vtkXMLPolyDataReader> reader;
   reader->SetFileName(path.c_str());
-  reader->Update();
+  // Quietly: VTK's own report of a broken file came before the tool's message (the CLI fuzzer).
+  const bool failed = detail::update_quietly(reader);
   vtkPolyData* poly = reader->GetOutput();
-  if (!poly || reader->GetErrorCode() != 0 || poly->GetNumberOfPoints() == 0)
+  if (failed || !poly || reader->GetErrorCode() != 0 || poly->GetNumberOfPoints() == 0)
     throw DataError(file, "", "cannot read it as VTK XML PolyData with points");
   detail::check_cell_ids(poly, file);
   EmbeddedModel m;

@@ -64,6 +64,12 @@ std::map<std::string, std::string> header_fields(const std::string& file, const 
                             code + "): not a text header");
       }
     const auto at = line.find(sep);
+    // MetaIO stops at a line that is not "key = value", with its messages on the console, and
+    // leaves the image empty (the CLI fuzzer): such a line is named here instead.
+    if (sep == " = " && line.find('=') == std::string::npos &&
+        line.find_first_not_of(" \t") != std::string::npos)
+      throw DataError(file, "",
+                      "line " + std::to_string(n + 1) + " of the header is not \"key = value\"");
     if (at == std::string::npos) continue;
     std::string key = line.substr(0, at), value = line.substr(at + sep.size());
     while (!key.empty() && key.back() == ' ') key.pop_back();
