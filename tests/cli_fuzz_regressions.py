@@ -421,6 +421,15 @@ check(not os.path.exists(os.path.join(w, "short.json")), "a refused bsembed run 
 expect("mha garbage header line", "bsfit", [input_file("mha-garbage-line.mha"), "-o", out_json], 1,
        ["mha-garbage-line.mha", "line 3 of the header is not \"key = value\""])
 
+# A control point at -1e308: bsinfo printed "volume nan mm^3" and a NaN centroid (the products of
+# three coordinates overflowed), exit 0. Solid files now hold coordinates to 1e100.
+huge = json.load(open(box))
+huge["control_points"][3][1] = -1e308
+huge_solid = write_json(os.path.join(w, "huge-coordinate.json"), huge)
+rc, out, err = expect("control point at -1e308, bsinfo", "bsinfo", [huge_solid], 1,
+                      ["/control_points/3", "coordinate -1e+308 is beyond 1e100"])
+check("nan" not in out.lower(), f"bsinfo printed NaN:\n{out}")
+
 # Every kept input is run by a case above.
 unused = sorted(set(os.listdir(corpus)) - used - {"README.md"})
 check(not unused, f"corpus files no case runs: {unused}")

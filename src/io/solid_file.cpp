@@ -54,6 +54,17 @@ BSplineSolid read_solid_keys(const Node& root) {
   const std::uint64_t expected = saturating_product({kv[0].size(), kv[1].size(), kv[2].size()});
   check_limit(kControlPointLimit, expected, root.file, cp.path);
   std::vector<Point> q = cp.points();
+  // Volumes and det J multiply three coordinates: past 1e100 they overflow to infinity and NaN
+  // (bsinfo printed "volume nan" for a control point at -1e308; the CLI fuzzer).
+  constexpr double kCoordinateLimit = 1e100;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(q[i][a]) > kCoordinateLimit) {
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", q[i][a]);
+        cp[i].fail(std::string("coordinate ") + value +
+                   " is beyond 1e100 in size: a volume, a product of three, would overflow");
+      }
   if (q.size() != expected)
     cp.fail("expected " + std::to_string(kv[0].size()) + " x " + std::to_string(kv[1].size()) +
             " x " + std::to_string(kv[2].size()) + " = " + std::to_string(expected) +
