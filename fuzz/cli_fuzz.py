@@ -5,8 +5,9 @@ values, empty strings, huge numbers, NaN, unknown names). Every tool runs each c
 folder under a wall clock and an address-space limit, and each outcome is classified:
 
   crash      killed by a signal, or an exit code the README does not list (0, 1, 2; 3 for bsfit --labels)
-  hang       still running at the clock, twice (the second clock stretched by the machine's load),
-             or more processor time than the clock on 2 cores
+  hang       still running at the clock, twice (the second clock 6 times as long, or more on a loaded
+             machine), or more processor time than the clock on 2 cores (twice that when bsfit
+             untangled a fold: the README's untangling bound)
   oom        answered "out of memory" (an input that should have been refused by a limit)
   partial    a temporary (*.tmp*) left behind, or a file written by a run that failed
   nan        NaN or infinity in stdout or in any output (text, JSON, or a VTK XML array)
@@ -42,6 +43,13 @@ import time
 import zlib
 
 BOUND_CORES = 2  # "within 10 s on 2 cores" (issue 28): the processor time a case may take is 2 clocks
+# The second run of a case the clock ended may take this many clocks of wall time (more on a
+# loaded machine): it measures the processor time, which is what the verdict is on.
+CONFIRM_STRETCH = 6
+# bsfit's untangling of a folded fit has a bound of its own in the README's limits table (8 rounds,
+# 2.5e6 det J evaluations: about 20 s of processor time): a run that untangled is held to twice
+# the processor time of the others.
+UNTANGLE_CLOCKS = 2
 CLASSES = ("crash", "hang", "oom", "partial", "nan", "refused", "message")
 
 # ---------------------------------------------------------------- seed inputs
@@ -243,12 +251,11 @@ def gather_seeds(source, shared, folder, bin_dir):
     verts, faces = cylinder_mesh()
     files += write_meshes(folder, verts, faces) + write_volumes(folder) + write_json_seeds(folder)
     nested = make_nested(folder, bin_dir)
-    if nested:
-        files.append(nested)
     if shared and os.path.isdir(shared):
         files += sorted(os.path.abspath(p) for p in glob.glob(os.path.join(shared, "**", "*"), recursive=True)
                         if os.path.isfile(p) and os.path.getsize(p) < 8 << 20)
-    seeds = {}
+    # bsdeform needs a nested file and the envelope it was embedded in (another lattice is refused).
+    seeds = {"nested": [nested], "envelope": [os.path.join(folder, "around-cylinder.json")]} if nested else {}
     for p in files:
         k = kind_of(p)
         if k:
@@ -546,7 +553,8 @@ def bsdeform_case(c):
         c.argv += ["--outer", c.input("solid"), "-o", c.output(".obj")]
         return
     c.argv.append(c.input("nested", 0.6))
-    c.argv += ["--outer", c.input("solid", 0.5), "-o", c.output(r.choice([".obj", ".vtp"]))]
+    outer = c.input("envelope", 0.5) if r.random() < 0.8 else c.input("solid", 0.5)
+    c.argv += ["--outer", outer, "-o", c.output(r.choice([".obj", ".vtp"]))]
 
 
 def bssim_case(c):
@@ -837,13 +845,14 @@ def run_case(opts, seeds, others, index):
         for f in set(os.listdir(folder)) - before:
             p = os.path.join(folder, f)
             shutil.rmtree(p) if os.path.isdir(p) and not os.path.islink(p) else os.remove(p)
-        stretch = max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))
+        stretch = max(CONFIRM_STRETCH, os.getloadavg()[0] / (os.cpu_count() or 1))
         code, out, err, secs, cpu = run_tool(opts.bin, c.tool, c.argv, folder, opts.clock * stretch, opts.memory)
         executions += 1
     found = classify(c, code, out, err, folder, before, opts.clock)
-    if code is not None and cpu > BOUND_CORES * opts.clock:
-        found.insert(0, ("hang", "%.1f s of processor time (%.1f s wall), over the %g s clock on %d cores"
-                         % (cpu, secs, opts.clock, BOUND_CORES)))
+    budget = BOUND_CORES * opts.clock * (UNTANGLE_CLOCKS if "untangl" in out + err else 1)
+    if code is not None and cpu > budget:
+        found.insert(0, ("hang", "%.1f s of processor time (%.1f s wall), over the %.0f s it may take"
+                         % (cpu, secs, budget)))
     if code == 0 and not found:
         for tool, argv in c.readback:
             if not all(os.path.exists(os.path.join(folder, a)) for a in argv if a.startswith("out")):

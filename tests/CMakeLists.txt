@@ -104,7 +104,7 @@ if(BSOLID_BUILD_IO)
   # BSOLID_CLI_FUZZ_SCALE=N in the environment runs N times as many.
   add_test(NAME cli_fuzz COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/fuzz/cli_fuzz.py
     --bin $<TARGET_FILE_DIR:bsfit> --source ${PROJECT_SOURCE_DIR} --shared ${BSOLID_SHARED_DATA}
-    --work ${CMAKE_CURRENT_BINARY_DIR}/cli/cli_fuzz --cases 250 --seed 1 --jobs 2)
+    --work ${CMAKE_CURRENT_BINARY_DIR}/cli/cli_fuzz --cases 300 --seed 1 --jobs 2)
   set_tests_properties(cli_fuzz PROPERTIES LABELS fuzz TIMEOUT 900 PROCESSORS 2 SKIP_RETURN_CODE 77)
   # Issue 27's hard shapes (`ctest -L hard`): two fits at a time, so two processors; the sanitizer
   # builds, several times slower, fit them at 5 mm slices only (BSOLID_SANITIZED).
