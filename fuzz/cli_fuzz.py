@@ -786,9 +786,13 @@ def classify(c, code, out, err, folder, before, clock):
     new = sorted(now - before - set(temps))
     if code not in (0, 3, None) and new:
         found.append(("partial", "exit %d wrote %s" % (code, new[:5])))
-    if NON_FINITE_TEXT.search(out):
-        m = NON_FINITE_TEXT.search(out)
-        found.append(("nan", "stdout: %r" % out[max(0, m.start() - 40):m.end() + 10]))
+    # A line naming an input echoes the names in it ("block muscle NaN x 10"), not a number.
+    names = [n for _, n, _ in c.inputs]
+    for line in out.splitlines():
+        m = NON_FINITE_TEXT.search(line)
+        if m and not any(n in line for n in names):
+            found.append(("nan", "stdout: %r" % line[max(0, m.start() - 40):m.end() + 10]))
+            break
     if code in (0, 3):
         for f in new:
             path = os.path.join(folder, f)
