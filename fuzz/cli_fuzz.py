@@ -895,6 +895,7 @@ def main():
                    "run are still the first ones of the count)")
     opts = p.parse_args()
     opts.memory = int(opts.memory_gb * (1 << 30))
+    opts.bin, opts.work = os.path.abspath(opts.bin), os.path.abspath(opts.work)  # cases run in their folders
     global SHARED_ROOT
     if opts.shared and os.path.isdir(opts.shared):
         SHARED_ROOT = os.path.abspath(opts.shared)
