@@ -430,6 +430,11 @@ rc, out, err = expect("control point at -1e308, bsinfo", "bsinfo", [huge_solid],
                       ["/control_points/3", "coordinate -1e+308 is beyond 1e100"])
 check("nan" not in out.lower(), f"bsinfo printed NaN:\n{out}")
 
+# A NIfTI header whose datatype (10) and bitpix (10) are no scalar type (a mutated
+# nii-dim3-zero.nii): vtkNIFTIImageReader read out of bounds, SIGSEGV.
+expect("nifti datatype 10", "bsfit", [input_file("nii-datatype-10.nii"), "-o", out_json, "--labels", "1,2"], 1,
+       ["nii-datatype-10.nii", "datatype 10 with bitpix 10 is not a NIfTI scalar type"])
+
 # Every kept input is run by a case above.
 unused = sorted(set(os.listdir(corpus)) - used - {"README.md"})
 check(not unused, f"corpus files no case runs: {unused}")

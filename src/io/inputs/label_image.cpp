@@ -301,6 +301,21 @@ void check_nifti_header(const std::filesystem::path& path) {
     std::memcpy(&d, &v, 8);
     return d;
   };
+  // vtkNIFTIImageReader reads an unknown datatype, or one whose bitpix disagrees, out of bounds
+  // (SIGSEGV on datatype 10, found by the CLI fuzzer).
+  const auto i16 = [&](int at) {
+    std::uint16_t v;
+    std::memcpy(&v, h + at, 2);
+    if (swap) v = __builtin_bswap16(v);
+    return static_cast<int>(static_cast<std::int16_t>(v));
+  };
+  const int datatype = i16(version == 1 ? 70 : 12), bitpix = i16(version == 1 ? 72 : 14);
+  const std::map<int, int> scalar_bits = {{2, 8},   {4, 16},   {8, 32},   {16, 32},   {64, 64},
+                                          {256, 8}, {512, 16}, {768, 32}, {1024, 64}, {1280, 64}};
+  if (const auto t = scalar_bits.find(datatype); t == scalar_bits.end() || t->second != bitpix)
+    throw DataError(file, "",
+                    "datatype " + std::to_string(datatype) + " with bitpix " +
+                        std::to_string(bitpix) + " is not a NIfTI scalar type of that size");
   const int size = version == 1 ? 4 : 8;
   std::vector<double> pixdim(3);
   for (int a = 0; a < 3; ++a) pixdim[a] = real((version == 1 ? 76 : 104) + size * (a + 1));
