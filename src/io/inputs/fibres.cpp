@@ -176,13 +176,17 @@ void note_reversals(const FibreCvsf& cvsf, const std::string& name, Repairs& rep
   }
 }
 
+// A fibre set's solid has no axis: quadratic in every direction unless the caller or the file
+// says otherwise (the axial inputs' default is kAxialDefaultDegrees, fit_block.hpp).
+constexpr std::array<int, 3> kFibreDefaultDegrees{2, 2, 2};
+
 // Degrees and counts: the command line, the region's fit block, the file's, then the defaults
-// (degree 2 in every direction; counts from the CVSF).
+// (kFibreDefaultDegrees; counts from the CVSF).
 SolidShape region_shape(const Node& reg, const FitBlock& file_fit, const FitOptions& options,
                         const FibreCvsf& cvsf, const std::string& file) {
   FitBlock fit = file_fit;
   read_fit_block(reg, fit);
-  const ShapeChoice choice = choose_shape(fit, options, {2, 2, 2}, file);
+  const ShapeChoice choice = choose_shape(fit, options, kFibreDefaultDegrees, file);
   const std::array<int, 3> degrees = choice.degrees;
   const std::array<int, 3> counts = choice.counts.value_or(cvsf.default_counts(degrees));
   const ValueOrigin& count_origin = choice.count_origin;
