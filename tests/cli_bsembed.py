@@ -183,18 +183,20 @@ for name, text, words in (("garbage-line", "v 0 0 20\nv 0 0 30\nthis is garbage\
     check(code == 1 and name + ".obj" in err and words in err and not os.path.exists(target),
           f"{name} refused:\n{err}")
 # A point too far for its distance to be a double (1e200 mm) wrote null residuals (NaN and
-# infinity have no JSON): refused, naming the point, with nothing written.
+# infinity have no JSON): refused, naming the point, with nothing written. The solid file's reader
+# now refuses coordinates beyond 1e100 (where a volume, a product of three, would overflow), so
+# both are refused there, at the JSON path.
 far = dict(inner, control_points=[[1e200, 0, 0]] + inner["control_points"][1:])
 far_json = write_json(os.path.join(w, "far.json"), far)
 target = os.path.join(w, "far-nested.json")
 code, out, err = run(a, "bsembed", far_json, "--in", outer_json, "-o", target, "--allow-outside",
                      expect_ok=False)
-check(code == 1 and "point 0 (1e+200 0 0) cannot be measured against the envelope" in err
-      and "not a finite number" in err and not os.path.exists(target), f"a point at 1e200 refused:\n{err}")
+check(code == 1 and "far.json: at /control_points/0: coordinate 1e+200 is beyond 1e100" in err
+      and not os.path.exists(target), f"a point at 1e200 refused:\n{err}")
 huge = dict(outer, control_points=[[c * 1e300 for c in p] for p in outer["control_points"]])
 huge_json = write_json(os.path.join(w, "huge.json"), huge)
 code, _, err = run(a, "bsembed", inner_json, "--in", huge_json, "-o", target, expect_ok=False)
-check(code == 1 and "huge.json: the envelope's size is not a finite number" in err
+check(code == 1 and "huge.json: at /control_points/0: coordinate" in err and "is beyond 1e100" in err
       and not os.path.exists(target), f"an envelope of 1e300 refused:\n{err}")
 # Not a regular file: /dev/zero was answered "out of memory".
 code, _, err = run(a, "bsembed", "/dev/zero", "--in", outer_json, "-o", target, expect_ok=False)
