@@ -30,7 +30,7 @@ import random
 import re
 import time
 
-from clitest import args, check, evaluate_solid, finish, run, write_json
+from clitest import args, check, evaluate_solid, finish, run, uv_sphere, write_json, write_obj
 
 a = args()
 w = a.work
@@ -40,30 +40,9 @@ GAP = 80  # the muscle's length at T = 0, between the two bones' surfaces
 CYL_HALF = 30  # half the cylinder's length along x: the loops reach 6 mm along it
 
 
-def write_obj(path, verts, tris):
-    with open(path, "w") as f:
-        f.writelines(f"v {x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in verts)
-        f.writelines(f"f {i + 1} {j + 1} {k + 1}\n" for i, j, k in tris)
-    return path
-
-
 def sphere_mesh(r, cz, steps=120):
     """A closed UV sphere about (0, 0, cz): `steps` latitude bands, 2 * steps longitudes."""
-    m = 2 * steps
-    verts = [(0.0, 0.0, cz + r)]
-    for i in range(1, steps):
-        th = math.pi * i / steps
-        verts += [(r * math.sin(th) * math.cos(2 * math.pi * j / m), r * math.sin(th) * math.sin(2 * math.pi * j / m),
-                   cz + r * math.cos(th)) for j in range(m)]
-    verts.append((0.0, 0.0, cz - r))
-    ring = lambda i, j: 1 + (i - 1) * m + j % m
-    tris = [(0, ring(1, j), ring(1, j + 1)) for j in range(m)]
-    for i in range(1, steps - 1):
-        for j in range(m):
-            tris += [(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)), (ring(i, j), ring(i + 1, j + 1), ring(i, j + 1))]
-    south = len(verts) - 1
-    tris += [(ring(steps - 1, j + 1), ring(steps - 1, j), south) for j in range(m)]
-    return verts, tris
+    return uv_sphere(r, (0.0, 0.0, cz), steps)
 
 
 def cylinder_mesh(r, cz, segments=360):

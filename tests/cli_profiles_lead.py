@@ -16,18 +16,11 @@ import math
 import os
 import re
 
-from clitest import args, check, evaluate_solid, finish, run, write_json
+from clitest import args, check, evaluate_solid, finish, run, uv_sphere, write_json, write_obj
 
 a = args()
 w = a.work
 R = 15.0
-
-
-def write_obj(path, verts, tris):
-    with open(path, "w") as f:
-        f.writelines(f"v {x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in verts)
-        f.writelines(f"f {i + 1} {j + 1} {k + 1}\n" for i, j, k in tris)
-    return path
 
 
 def cylinder(path, reverse=False, segments=360, half=30.0):
@@ -47,22 +40,7 @@ def cylinder(path, reverse=False, segments=360, half=30.0):
 
 def sphere(path, centre, steps=90):
     """A closed UV sphere of radius R about centre, facing outwards."""
-    m = 2 * steps
-    cx, cy, cz = centre
-    verts = [(cx, cy, cz + R)]
-    for i in range(1, steps):
-        th = math.pi * i / steps
-        verts += [(cx + R * math.sin(th) * math.cos(2 * math.pi * j / m), cy + R * math.sin(th) * math.sin(2 * math.pi * j / m),
-                   cz + R * math.cos(th)) for j in range(m)]
-    verts.append((cx, cy, cz - R))
-    ring = lambda i, j: 1 + (i - 1) * m + j % m
-    tris = [(0, ring(1, j), ring(1, j + 1)) for j in range(m)]
-    for i in range(1, steps - 1):
-        for j in range(m):
-            tris += [(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)), (ring(i, j), ring(i + 1, j + 1), ring(i, j + 1))]
-    south = len(verts) - 1
-    tris += [(ring(steps - 1, j + 1), ring(steps - 1, j), south) for j in range(m)]
-    return write_obj(path, verts, tris)
+    return write_obj(path, *uv_sphere(R, centre, steps))
 
 
 def unit(v):

@@ -81,6 +81,40 @@ def write_nrrd(path, dims, spacing, label_at, origin=(0, 0, 0)):
     return write_raw_nrrd(path, dims, spacing, data, origin)
 
 
+def write_obj(path, verts, tris):
+    """A Wavefront OBJ of vertices (x, y, z) and triangles (0-based vertex indices); returns path."""
+    with open(path, "w") as f:
+        f.writelines(f"v {x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in verts)
+        f.writelines(f"f {i + 1} {j + 1} {k + 1}\n" for i, j, k in tris)
+    return path
+
+
+def uv_sphere(r, centre, steps):
+    """A closed UV sphere of radius r about centre, facing outwards: `steps` latitude bands and
+    2 * steps longitudes. Returns (vertices, triangles) for write_obj."""
+    m = 2 * steps
+    cx, cy, cz = centre
+    verts = [(cx, cy, cz + r)]
+    for i in range(1, steps):
+        th = math.pi * i / steps
+        verts += [(cx + r * math.sin(th) * math.cos(2 * math.pi * j / m),
+                   cy + r * math.sin(th) * math.sin(2 * math.pi * j / m), cz + r * math.cos(th))
+                  for j in range(m)]
+    verts.append((cx, cy, cz - r))
+
+    def ring(i, j):
+        return 1 + (i - 1) * m + j % m
+
+    tris = [(0, ring(1, j), ring(1, j + 1)) for j in range(m)]
+    for i in range(1, steps - 1):
+        for j in range(m):
+            tris += [(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)),
+                     (ring(i, j), ring(i + 1, j + 1), ring(i, j + 1))]
+    south = len(verts) - 1
+    tris += [(ring(steps - 1, j + 1), ring(steps - 1, j), south) for j in range(m)]
+    return verts, tris
+
+
 def finish(passed_checks_name):
     if FAILURES:
         print(f"{passed_checks_name}: {len(FAILURES)} check(s) failed")
