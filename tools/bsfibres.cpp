@@ -35,6 +35,71 @@ SeedEvenness random_reference(std::size_t n, int sets) {
   return mean;
 }
 
+// Evenness of each region's seeds in its (u, v) square, against the mean of 16 sets of random
+// seeds of the same size (the paper's comparison, Fig. 7).
+void print_evenness(const MuscleFibres& m, const io::SolidsFile& f) {
+  for (std::size_t r = 0; r < m.regions.size(); ++r) {
+    const SeedEvenness& e = m.regions[r].evenness;
+    std::string label = f.regions[r].name.empty() ? "" : f.regions[r].name + ": ";
+    if (e.count == 0) {  // -n shared out by volume left this region none: nothing to measure
+      std::printf("evenness    %sno seeds\n", label.c_str());
+      continue;
+    }
+    std::printf(
+        "evenness    %s%zu seeds: mean nearest-neighbour distance %.3f of the hexagonal "
+        "ideal (smallest %.3f)",
+        label.c_str(), e.count, e.nearest_neighbour_ratio, e.min_distance_ratio);
+    if (e.centred_discrepancy >= 0)
+      std::printf(", centred L2 discrepancy %.4g", e.centred_discrepancy);
+    if (e.count >= 2 && e.count <= 5000) {
+      const SeedEvenness ref = random_reference(e.count, 16);
+      std::printf("; random seeds: %.3f (smallest %.3f), %.4g", ref.nearest_neighbour_ratio,
+                  ref.min_distance_ratio, ref.centred_discrepancy);
+    }
+    std::printf("\n");
+  }
+}
+
+// The summary: the solid, the fibres and their seeds' evenness, the line of action, and each
+// region's lengths and pennation.
+void print_summary(const std::string& input, const io::SolidsFile& f, const MuscleFibres& m,
+                   const std::vector<Architecture>& a, const std::string& seeds, std::size_t n,
+                   int samples) {
+  const double deg = 180 / std::numbers::pi;
+  const char* u = f.units.c_str();
+  std::printf("solid       %s%s%s\n", input.c_str(), f.name.empty() ? "" : " ", f.name.c_str());
+  std::printf("fibres      %zu, %s seeds%s, %d points each\n", a.back().fibres, seeds.c_str(),
+              seeds == "grid" && a.back().fibres != n ? " (whole grids: at least -n)" : "",
+              samples);
+  print_evenness(m, f);
+  const Vector& l = m.line_of_action;
+  const char* from = m.principal_axis ? "principal long axis" : "given";
+  if (f.separate_muscles)
+    for (std::size_t r = 0; r < f.regions.size(); ++r) {
+      const Vector& lr = m.region_line_of_action[r];
+      std::printf("axis        %s: line of action %.4g %.4g %.4g (%s; a muscle of its own)\n",
+                  f.regions[r].name.c_str(), lr.x, lr.y, lr.z, from);
+    }
+  else
+    std::printf("axis        line of action %.4g %.4g %.4g (%s)\n", l.x, l.y, l.z, from);
+  const auto show = [&](const Architecture& x, const std::string& label) {
+    // A region -n shared out by volume gave no fibre has no statistics (they would be NaN).
+    if (x.fibres == 0) {
+      std::printf("length      %sno fibres (its share of -n %zu by volume rounds to none)\n",
+                  label.c_str(), n);
+      return;
+    }
+    std::printf("length      %smean %.5g %s, sd %.3g, %.5g .. %.5g\n", label.c_str(), x.length.mean,
+                u, x.length.sd, x.length.min, x.length.max);
+    std::printf("pennation   %smean %.4g deg (origin %.4g, insertion %.4g), sd %.3g\n",
+                label.c_str(), x.pennation.mean * deg, x.pennation_start.mean * deg,
+                x.pennation_end.mean * deg, x.pennation.sd * deg);
+  };
+  if (!f.separate_muscles) show(a.back(), f.regions.size() > 1 ? "all: " : "");
+  if (f.regions.size() > 1)
+    for (std::size_t r = 0; r < f.regions.size(); ++r) show(a[r], f.regions[r].name + ": ");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,60 +173,7 @@ int main(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (quiet) return 0;
 
-    const double deg = 180 / std::numbers::pi;
-    const char* u = f.units.c_str();
-    std::printf("solid       %s%s%s\n", input.c_str(), f.name.empty() ? "" : " ", f.name.c_str());
-    std::printf("fibres      %zu, %s seeds%s, %d points each\n", a.back().fibres, seeds.c_str(),
-                seeds == "grid" && a.back().fibres != n ? " (whole grids: at least -n)" : "",
-                samples);
-    // Evenness of each region's seeds in its (u, v) square, against the mean of 16 sets of random
-    // seeds of the same size (the paper's comparison, Fig. 7).
-    for (std::size_t r = 0; r < m.regions.size(); ++r) {
-      const SeedEvenness& e = m.regions[r].evenness;
-      std::string label = f.regions[r].name.empty() ? "" : f.regions[r].name + ": ";
-      if (e.count == 0) {  // -n shared out by volume left this region none: nothing to measure
-        std::printf("evenness    %sno seeds\n", label.c_str());
-        continue;
-      }
-      std::printf(
-          "evenness    %s%zu seeds: mean nearest-neighbour distance %.3f of the hexagonal "
-          "ideal (smallest %.3f)",
-          label.c_str(), e.count, e.nearest_neighbour_ratio, e.min_distance_ratio);
-      if (e.centred_discrepancy >= 0)
-        std::printf(", centred L2 discrepancy %.4g", e.centred_discrepancy);
-      if (e.count >= 2 && e.count <= 5000) {
-        const SeedEvenness ref = random_reference(e.count, 16);
-        std::printf("; random seeds: %.3f (smallest %.3f), %.4g", ref.nearest_neighbour_ratio,
-                    ref.min_distance_ratio, ref.centred_discrepancy);
-      }
-      std::printf("\n");
-    }
-    const Vector& l = m.line_of_action;
-    const char* from = m.principal_axis ? "principal long axis" : "given";
-    if (f.separate_muscles)
-      for (std::size_t r = 0; r < f.regions.size(); ++r) {
-        const Vector& lr = m.region_line_of_action[r];
-        std::printf("axis        %s: line of action %.4g %.4g %.4g (%s; a muscle of its own)\n",
-                    f.regions[r].name.c_str(), lr.x, lr.y, lr.z, from);
-      }
-    else
-      std::printf("axis        line of action %.4g %.4g %.4g (%s)\n", l.x, l.y, l.z, from);
-    const auto show = [&](const Architecture& x, const std::string& label) {
-      // A region -n shared out by volume gave no fibre has no statistics (they would be NaN).
-      if (x.fibres == 0) {
-        std::printf("length      %sno fibres (its share of -n %zu by volume rounds to none)\n",
-                    label.c_str(), n);
-        return;
-      }
-      std::printf("length      %smean %.5g %s, sd %.3g, %.5g .. %.5g\n", label.c_str(),
-                  x.length.mean, u, x.length.sd, x.length.min, x.length.max);
-      std::printf("pennation   %smean %.4g deg (origin %.4g, insertion %.4g), sd %.3g\n",
-                  label.c_str(), x.pennation.mean * deg, x.pennation_start.mean * deg,
-                  x.pennation_end.mean * deg, x.pennation.sd * deg);
-    };
-    if (!f.separate_muscles) show(a.back(), f.regions.size() > 1 ? "all: " : "");
-    if (f.regions.size() > 1)
-      for (std::size_t r = 0; r < f.regions.size(); ++r) show(a[r], f.regions[r].name + ": ");
+    print_summary(input, f, m, a, seeds, n, samples);
     for (const auto& p : paths) std::printf("wrote       %s\n", p.string().c_str());
     std::printf("time        %.3f s (tracing and measuring %.3f s)\n", seconds, traced);
     return 0;
