@@ -61,19 +61,6 @@ def run_tool(*cmd):
     return r.stdout
 
 
-failures = []
-
-
-def check(cond, message):
-    """Records a failed check and goes on, so that one run shows every failure."""
-    if not cond:
-        failures.append(message)
-        print("FAIL:", message)
-    return cond
-
-
-def finish(test):
-    """Exits 1 when a check failed."""
-    if failures:
-        print(f"{test}: {len(failures)} check(s) failed")
-        sys.exit(1)
+# The checks of every test script, once (tests/clitest.py).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from clitest import check, finish  # noqa: E402,F401  (re-exported to the osim tests)

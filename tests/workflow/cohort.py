@@ -22,20 +22,9 @@ ARCHITECTURE = {"architecture_fibres": "fibres", "fibre_length_mean": "fibre_len
                 "pennation_angle_sd_deg": "pennation_angle_sd_deg", "fibre_pcsa": "pcsa",
                 "fibre_max_isometric_force": "max_isometric_force"}  # the table's column: bsinfo's key
 NAMES = ["autochthon_left", "autochthon_right", "iliopsoas_left", "iliopsoas_right"]
-failures = []
-
-
-def check(cond, message):
-    if not cond:
-        failures.append(message)
-        print("FAIL:", message)
-    return cond
-
-
-def finish(name):
-    if failures:
-        sys.exit(f"{name}: {len(failures)} check(s) failed")
-    print(f"{name}: all checks passed")
+# The checks of every test script, once (tests/clitest.py).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from clitest import check, finish  # noqa: E402,F401  (re-exported to the workflow tests)
 
 
 def shared_inputs(shared):
