@@ -95,4 +95,3 @@ for act, fal, v, f, df in fv:
 print(f"curves: {len(fl)} fl, {len(fpe)} fpe, {len(fv) - extrapolated} fv points compared "
       f"({extrapolated} fv points in OpenSim's linear extrapolation); largest value differences {worst}")
 osimenv.finish("osim_hill")
-print("osim_hill: all checks passed")

@@ -214,4 +214,3 @@ print(f"fibre-set soleus on soleus_r's path: fibre length {fnew['mean_fibre_leng
       f"{fs['placed']['solid_extent']:.3g} mm of the {fs['placed']['path_span']:.3g} mm path")
 
 osimenv.finish("osim_muscle")
-print("osim_muscle: all checks passed")

@@ -130,4 +130,3 @@ for out in outputs:
     check(differ <= len(changed), f"{what}: {differ} texts changed for {len(changed)} forces")
 
 osimenv.finish("osim_personalise")
-print("osim_personalise: all checks passed")

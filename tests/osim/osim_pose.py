@@ -158,4 +158,3 @@ for (mname, c), rows in zip(sweeps, ref["sweeps"]):
 print(f"{len(poses)} poses x {len(ref['poses'][0]['bodies'])} bodies x {len(muscle_names)} muscles; "
       f"{sum(len(r) for r in ref['sweeps'])} moment arms; largest differences {worst}")
 osimenv.finish("osim_pose")
-print("osim_pose: all checks passed")
