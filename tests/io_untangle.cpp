@@ -91,8 +91,9 @@ TEST(Untangle, AFoldFreeSolidIsLeftAsItIs) {
 }
 
 TEST(Untangle, AFoldItCannotRemoveIsReportedAsSuch) {
-  // A budget of 10 det J evaluations cannot move anything far enough: the result says so (the
-  // certificate of the solid returned is not fold-free), rather than claiming a fix.
+  // A budget of 10 block products (the floor of 5 iterations) cannot move anything far enough: the
+  // result says so (the certificate of the solid returned is not fold-free), rather than claiming a
+  // fix.
   const BSplineSolid folded = folded_cube();
   io::UntangleOptions o;
   o.work = 10;

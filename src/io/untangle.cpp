@@ -177,6 +177,13 @@ void boundary_movement(const BSplineSolid& a, const BSplineSolid& b,
   rms = count ? std::sqrt(sum2 / double(count)) : 0;
 }
 
+// A sample's share of one Levenberg-Marquardt iteration: the 3 x 3 block products it adds to
+// J^T J, one per pair of the control point groups its det J depends on (UntangleOptions::work).
+double products(const Sample& s) {
+  const double b = double(s.blocks.size());
+  return b * b;
+}
+
 using Box = std::array<int, 3>;
 
 // One untangling (see the header): the groups of control points that move together, the samples
@@ -247,8 +254,8 @@ class Untangler {
   std::map<Box, double> box_tau_;
   std::map<Box, int> sampled_;  // samples per direction each box has had
   std::vector<std::array<double, 3>> params_;
-  // Bounded by work, not by the clock, so that a fit is the same on every machine and every run:
-  // det J sample evaluations over all rounds (samples x Levenberg-Marquardt iterations).
+  // Bounded by work, not by the clock, so that a fit is the same on every machine and every run
+  // (UntangleOptions::work).
   double work_left_ = 0;
 };
 
@@ -425,8 +432,10 @@ void Untangler::pin_axis_ends() {
 int Untangler::solve(int round, std::size_t& set_size, ceres::Solver::Summary& summary) {
   std::vector<char> active(samples_.size(), 0);
   std::size_t n_active = 0;
+  double per_iteration = 0;  // J^T J block products of the problem (see UntangleOptions::work)
   for (std::size_t i = 0; i < samples_.size(); ++i)
-    if (det_now(samples_[i]) < kActive * samples_[i].target) active[i] = 1, ++n_active;
+    if (det_now(samples_[i]) < kActive * samples_[i].target)
+      active[i] = 1, ++n_active, per_iteration += products(samples_[i]);
   // Iterations this round: the work left shared over the rounds left.
   const int rounds_left = options_.rounds - round + 1;
   int iterations = 0;
@@ -465,17 +474,18 @@ int Untangler::solve(int round, std::size_t& set_size, ceres::Solver::Summary& s
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.max_num_iterations = static_cast<int>(
-        std::clamp(work_left_ / (std::max<double>(1, double(n_active)) * rounds_left), 5.0, 100.0));
+        std::clamp(work_left_ / (std::max(1.0, per_iteration) * rounds_left), 5.0, 100.0));
     so.logging_type = ceres::SILENT;
     so.num_threads = 2;
     ceres::Solve(so, &problem, &summary);
     iterations += static_cast<int>(summary.iterations.size());
-    work_left_ -= double(n_active) * double(summary.iterations.size());
+    work_left_ -= per_iteration * double(summary.iterations.size());
     set_size = n_active;
     // Samples left out that the moves pushed below their target join, and the solve goes on.
     std::size_t joined = 0;
     for (std::size_t i = 0; i < samples_.size(); ++i)
-      if (!active[i] && det_now(samples_[i]) < samples_[i].target) active[i] = 1, ++joined;
+      if (!active[i] && det_now(samples_[i]) < samples_[i].target)
+        active[i] = 1, ++joined, per_iteration += products(samples_[i]);
     n_active += joined;
     if (!joined) break;
   }

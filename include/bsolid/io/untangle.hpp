@@ -25,11 +25,17 @@ struct UntangleOptions {
   double target_fraction = 0.05;
   /// Rounds of (solve, certify) before giving up.
   int rounds = 8;
-  /// The work of all rounds together, in det J sample evaluations (samples x iterations): bounded
-  /// on any input, and the same on every machine (a clock would make fits differ from run to run).
-  /// The default is about 8 s on the 2-core reference machine when untangling fails (a voxelised
-  /// ellipsoid at 0.25 mm pixels); the shared real cases untangle in one round, within 1 s.
-  double work = 2.5e6;
+  /// The work of all rounds together, in the 3 x 3 block products of Ceres' normal equations J^T J
+  /// (each Levenberg-Marquardt iteration, each sample in the problem: the square of the number of
+  /// control point groups its det J depends on), the solve's dominant cost: bounded on any input,
+  /// and the same on every machine (a clock would make fits differ from run to run). Counted in
+  /// samples, a degree-2 label's sample (about 640 products) was charged as a profile's (about
+  /// 240), and a large label that still folds ran 20-28 s before it was refused. The default is
+  /// about 10 s on the 2-core reference machine when untangling fails on such a label
+  /// (TotalSegmentator's vertebrae); the successful untanglings of the shared real cases, the
+  /// synthetic hard shapes, 80 picked profiles (bench/profile_picks.py) and the test suite use at
+  /// most 4.6e8.
+  double work = 7e8;
   /// Samples per direction in each folded knot-span box (and its neighbours).
   int samples = 5;
   /// The two ends of a collapsed axis u = 0 stay where they are: a profile solid's attachment
