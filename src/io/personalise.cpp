@@ -222,128 +222,181 @@ std::map<std::string, double> Personalisation::forces() const {
   return out;
 }
 
-Personalisation personalise(const OsimModel& model, const MuscleMap& map,
-                            const std::vector<FittedLabel>& labels, double specific_tension) {
-  if (!(specific_tension > 0) || !std::isfinite(specific_tension))
-    throw Error("the specific tension must be a positive number of N/cm^2");
-  const std::string model_file = model.file().string();
-  std::map<std::string, const OsimMuscle*> muscles;
-  for (const auto& m : model.muscles()) muscles[m.name] = &m;
-  // Every row names a muscle of the model, as written or with a side.
+namespace {
+
+using MusclesByName = std::map<std::string, const OsimMuscle*>;
+
+// Every row names a muscle of the model, as written or with a side.
+void check_map_muscles(const MuscleMap& map, const MusclesByName& muscles,
+                       const std::string& model_file) {
   for (const auto& r : map.rows)
     if (!muscles.count(r.muscle) && !muscles.count(r.muscle + "_r") &&
         !muscles.count(r.muscle + "_l"))
       throw DataError(map.file, "line " + std::to_string(r.line),
                       "muscle " + r.muscle + " (nor " + r.muscle + "_r, " + r.muscle +
                           "_l) is not a muscle of " + model_file);
+}
 
-  Personalisation out;
-  out.specific_tension = specific_tension;
-  std::map<std::string, std::string> why_unchanged;  // muscle -> why, for mapped muscles
-  std::set<std::string> mapped_labels;
-  for (const auto& l : labels) {
-    const LabelSide s = label_side(l.name);
-    const std::string whole = normalise_label_name(l.name);
-    std::vector<const MuscleMapRow*> rows;
-    for (const auto& r : map.rows)
-      if (r.label == whole || (s.side && r.label == s.base)) rows.push_back(&r);
-    if (rows.empty()) {
-      out.unused_labels.push_back({l.name, "not in the map " + map.file});
-      continue;
-    }
-    // The model muscles this label gives volume to: a row matched by the whole name keeps its
-    // muscle as written; one matched without the side gets the side's suffix.
-    std::vector<const OsimMuscle*> targets;
-    std::vector<std::string> absent;
-    for (const MuscleMapRow* r : rows) {
-      const std::string name = r->label == whole ? r->muscle : muscle_with_side(r->muscle, s.side);
-      const auto it = muscles.find(name);
-      if (it == muscles.end())
-        absent.push_back(name);
-      else
-        targets.push_back(it->second);
-    }
-    if (l.status != "fitted") {
-      for (const auto* m : targets)
-        why_unchanged[m->name] =
-            "its label " + l.name + " was " + l.status + (l.why.empty() ? "" : ": " + l.why);
-      out.unused_labels.push_back({l.name, l.status + (l.why.empty() ? "" : ": " + l.why)});
-      continue;
-    }
-    if (!absent.empty()) {
-      std::string list;
-      for (const auto& a : absent) list += (list.empty() ? "" : ", ") + a;
-      out.notes.push_back("label " + l.name + ": the model has no " + list);
-    }
-    if (targets.empty()) {
-      out.unused_labels.push_back({l.name, "the model has none of its muscles"});
-      continue;
-    }
-    mapped_labels.insert(l.name);
-    std::vector<double> old;
-    for (const auto* m : targets) {
-      if (!(std::isfinite(m->optimal_fiber_length) && m->optimal_fiber_length > 0))
-        throw DataError(model_file, "ForceSet/" + m->type + "[" + m->name + "]",
-                        "muscle " + m->name + " has no positive optimal_fiber_length");
-      const double alpha =
-          std::isfinite(m->pennation_angle_at_optimal) ? m->pennation_angle_at_optimal : 0.0;
-      if (!(std::abs(alpha) < std::numbers::pi / 2))
-        throw DataError(model_file, "ForceSet/" + m->type + "[" + m->name + "]",
-                        "muscle " + m->name + ": pennation_angle_at_optimal " + number_text(alpha) +
-                            " rad is not below 90 degrees");
-      old.push_back(m->max_isometric_force);
-    }
-    std::vector<double> shares{1.0};
-    if (targets.size() > 1) {
-      shares = volume_shares(old);
-      if (shares.empty() || std::any_of(old.begin(), old.end(),
-                                        [](double f) { return !std::isfinite(f) || f < 0; })) {
-        std::string list;
-        for (std::size_t i = 0; i < targets.size(); ++i)
-          list += (i ? ", " : "") + targets[i]->name + " " +
-                  (std::isfinite(old[i]) ? number_text(old[i]) + " N" : "none");
-        throw DataError(model_file, "ForceSet",
-                        "label " + l.name + " is split over " + std::to_string(targets.size()) +
-                            " muscles by their max_isometric_force, but theirs (" + list +
-                            ") are not non-negative numbers with a positive sum");
-      }
-    }
-    for (std::size_t i = 0; i < targets.size(); ++i) {
-      const OsimMuscle& m = *targets[i];
-      PersonalisedMuscle p;
-      p.muscle = m.name;
-      p.label = l.name;
-      p.label_volume = l.volume;
-      p.share = shares[i];
-      p.volume = l.volume * shares[i];
-      p.optimal_fiber_length = m.optimal_fiber_length;
-      p.pennation_angle_at_optimal =
-          std::isfinite(m.pennation_angle_at_optimal) ? m.pennation_angle_at_optimal : 0.0;
-      p.pcsa = pcsa(p.volume, p.pennation_angle_at_optimal, p.optimal_fiber_length);
-      p.old_force = m.max_isometric_force;
-      p.new_force = max_isometric_force(p.pcsa, specific_tension);
-      p.cut_by_field_of_view = l.cut_by_field_of_view;
-      out.changed.push_back(p);
-    }
-    if (l.cut_by_field_of_view)
-      out.notes.push_back("label " + l.name +
-                          " is cut by the field of view: its volume, and so the force of its "
-                          "muscles, is only the part in view");
+// The model muscles a label gives volume to, and the names the map gives it that the model lacks.
+struct LabelTargets {
+  bool in_map = false;  // a row of the map matches the label
+  std::vector<const OsimMuscle*> found;
+  std::vector<std::string> absent;
+};
+
+// A row matched by the label's whole name keeps its muscle as written; one matched without the
+// side gets the side's suffix.
+LabelTargets label_targets(const FittedLabel& l, const MuscleMap& map,
+                           const MusclesByName& muscles) {
+  const LabelSide s = label_side(l.name);
+  const std::string whole = normalise_label_name(l.name);
+  LabelTargets out;
+  for (const auto& r : map.rows) {
+    if (r.label != whole && !(s.side && r.label == s.base)) continue;
+    out.in_map = true;
+    const std::string name = r.label == whole ? r.muscle : muscle_with_side(r.muscle, s.side);
+    const auto it = muscles.find(name);
+    if (it == muscles.end())
+      out.absent.push_back(name);
+    else
+      out.found.push_back(it->second);
   }
-  std::set<std::string> changed;
-  for (const auto& c : out.changed) changed.insert(c.muscle);
+  return out;
+}
+
+// The muscles' original forces, once each has what its PCSA needs: a positive optimal fibre
+// length and a pennation below 90 degrees.
+std::vector<double> original_forces(const std::vector<const OsimMuscle*>& targets,
+                                    const std::string& model_file) {
+  std::vector<double> old;
+  for (const auto* m : targets) {
+    if (!(std::isfinite(m->optimal_fiber_length) && m->optimal_fiber_length > 0))
+      throw DataError(model_file, "ForceSet/" + m->type + "[" + m->name + "]",
+                      "muscle " + m->name + " has no positive optimal_fiber_length");
+    const double alpha =
+        std::isfinite(m->pennation_angle_at_optimal) ? m->pennation_angle_at_optimal : 0.0;
+    if (!(std::abs(alpha) < std::numbers::pi / 2))
+      throw DataError(model_file, "ForceSet/" + m->type + "[" + m->name + "]",
+                      "muscle " + m->name + ": pennation_angle_at_optimal " + number_text(alpha) +
+                          " rad is not below 90 degrees");
+    old.push_back(m->max_isometric_force);
+  }
+  return old;
+}
+
+// Each muscle's share of the label's volume: a label over several muscles is split by their
+// original forces, which must then be usable as weights.
+std::vector<double> label_shares(const FittedLabel& l,
+                                 const std::vector<const OsimMuscle*>& targets,
+                                 const std::vector<double>& old, const std::string& model_file) {
+  std::vector<double> shares{1.0};
+  if (targets.size() > 1) {
+    shares = volume_shares(old);
+    if (shares.empty() ||
+        std::any_of(old.begin(), old.end(), [](double f) { return !std::isfinite(f) || f < 0; })) {
+      std::string list;
+      for (std::size_t i = 0; i < targets.size(); ++i)
+        list += (i ? ", " : "") + targets[i]->name + " " +
+                (std::isfinite(old[i]) ? number_text(old[i]) + " N" : "none");
+      throw DataError(model_file, "ForceSet",
+                      "label " + l.name + " is split over " + std::to_string(targets.size()) +
+                          " muscles by their max_isometric_force, but theirs (" + list +
+                          ") are not non-negative numbers with a positive sum");
+    }
+  }
+  return shares;
+}
+
+PersonalisedMuscle personalised_muscle(const OsimMuscle& m, const FittedLabel& l, double share,
+                                       double specific_tension) {
+  PersonalisedMuscle p;
+  p.muscle = m.name;
+  p.label = l.name;
+  p.label_volume = l.volume;
+  p.share = share;
+  p.volume = l.volume * share;
+  p.optimal_fiber_length = m.optimal_fiber_length;
+  p.pennation_angle_at_optimal =
+      std::isfinite(m.pennation_angle_at_optimal) ? m.pennation_angle_at_optimal : 0.0;
+  p.pcsa = pcsa(p.volume, p.pennation_angle_at_optimal, p.optimal_fiber_length);
+  p.old_force = m.max_isometric_force;
+  p.new_force = max_isometric_force(p.pcsa, specific_tension);
+  p.cut_by_field_of_view = l.cut_by_field_of_view;
+  return p;
+}
+
+// One label of the fit: its muscles' new forces into out.changed, or why it gave none.
+// why_unchanged takes, for the muscles of a label that was not fitted, the label's status.
+void personalise_label(const FittedLabel& l, const MuscleMap& map, const MusclesByName& muscles,
+                       const std::string& model_file, Personalisation& out,
+                       std::map<std::string, std::string>& why_unchanged) {
+  const LabelTargets t = label_targets(l, map, muscles);
+  if (!t.in_map) {
+    out.unused_labels.push_back({l.name, "not in the map " + map.file});
+    return;
+  }
+  if (l.status != "fitted") {
+    for (const auto* m : t.found)
+      why_unchanged[m->name] =
+          "its label " + l.name + " was " + l.status + (l.why.empty() ? "" : ": " + l.why);
+    out.unused_labels.push_back({l.name, l.status + (l.why.empty() ? "" : ": " + l.why)});
+    return;
+  }
+  if (!t.absent.empty()) {
+    std::string list;
+    for (const auto& a : t.absent) list += (list.empty() ? "" : ", ") + a;
+    out.notes.push_back("label " + l.name + ": the model has no " + list);
+  }
+  if (t.found.empty()) {
+    out.unused_labels.push_back({l.name, "the model has none of its muscles"});
+    return;
+  }
+  const std::vector<double> old = original_forces(t.found, model_file);
+  const std::vector<double> shares = label_shares(l, t.found, old, model_file);
+  for (std::size_t i = 0; i < t.found.size(); ++i)
+    out.changed.push_back(personalised_muscle(*t.found[i], l, shares[i], out.specific_tension));
+  if (l.cut_by_field_of_view)
+    out.notes.push_back("label " + l.name +
+                        " is cut by the field of view: its volume, and so the force of its "
+                        "muscles, is only the part in view");
+}
+
+// Every muscle of the model whose force was not set, in model order, and why.
+std::vector<UnchangedMuscle> unchanged_muscles(
+    const OsimModel& model, const MuscleMap& map, const std::vector<PersonalisedMuscle>& changed,
+    const std::map<std::string, std::string>& why_unchanged) {
+  std::set<std::string> set;
+  for (const auto& c : changed) set.insert(c.muscle);
   std::set<std::string> in_map;
   for (const auto& r : map.rows)
     for (const std::string& name : {r.muscle, r.muscle + "_r", r.muscle + "_l"})
       in_map.insert(name);
+  std::vector<UnchangedMuscle> out;
   for (const auto& m : model.muscles()) {
-    if (changed.count(m.name)) continue;
+    if (set.count(m.name)) continue;
     const auto w = why_unchanged.find(m.name);
-    out.unchanged.push_back({m.name, w != why_unchanged.end() ? w->second
-                                     : in_map.count(m.name)
-                                         ? "mapped, but its label is not in the fit"
-                                         : "no label in the map"});
+    out.push_back({m.name, w != why_unchanged.end() ? w->second
+                           : in_map.count(m.name)   ? "mapped, but its label is not in the fit"
+                                                    : "no label in the map"});
   }
+  return out;
+}
+
+}  // namespace
+
+Personalisation personalise(const OsimModel& model, const MuscleMap& map,
+                            const std::vector<FittedLabel>& labels, double specific_tension) {
+  if (!(specific_tension > 0) || !std::isfinite(specific_tension))
+    throw Error("the specific tension must be a positive number of N/cm^2");
+  const std::string model_file = model.file().string();
+  MusclesByName muscles;
+  for (const auto& m : model.muscles()) muscles[m.name] = &m;
+  check_map_muscles(map, muscles, model_file);
+  Personalisation out;
+  out.specific_tension = specific_tension;
+  std::map<std::string, std::string> why_unchanged;  // muscle -> why, for mapped muscles
+  for (const auto& l : labels) personalise_label(l, map, muscles, model_file, out, why_unchanged);
+  out.unchanged = unchanged_muscles(model, map, out.changed, why_unchanged);
   return out;
 }
 
