@@ -32,6 +32,109 @@ double non_negative(const Node& n) {
   return x;
 }
 
+// Metres per unit of the solid's units.
+double unit_of(const std::string& units, const std::string& file) {
+  const double unit = units == "mm" ? 1e-3 : units == "cm" ? 1e-2 : units == "m" ? 1.0 : 0.0;
+  if (unit == 0)
+    throw DataError(file, "", "the solid's units \"" + units + "\" are not mm, cm or m");
+  return unit;
+}
+
+// Duration, time step and frames, within what bssim runs and keeps.
+void read_timing(const Node& root, const std::string& file, SimulationInput& in) {
+  if (root.has("duration")) in.duration = positive(root["duration"]);
+  if (root.has("dt")) in.dt = positive(root["dt"]);
+  if (in.dt > in.duration) root["dt"].fail("the time step is longer than the duration");
+  if (root.has("frame_every")) in.frame_every = positive(root["frame_every"]);
+  // Every step's sample and every frame's lattice are kept until the end (written all or none).
+  if (in.duration / in.dt > 1e6)
+    (root.has("dt") ? root["dt"] : root)
+        .fail("duration / dt is " + std::to_string(std::lround(in.duration / in.dt)) +
+              " steps, more than the 1000000 bssim runs (a larger dt)");
+  check_limit(kFrameLimit, in.frames(), file, root.has("frame_every") ? "/frame_every" : "");
+}
+
+EndCondition read_mode(const Node& n) {
+  const std::string m = n.string();
+  if (m == "isometric") return EndCondition::Isometric;
+  if (m == "free") return EndCondition::Free;
+  n.fail("expected \"isometric\" or \"free\", got \"" + m + "\"");
+}
+
+// The excitation schedule: one constant, or [time, excitation] pairs at increasing times.
+std::vector<std::pair<double, double>> read_schedule(const Node& e) {
+  std::vector<std::pair<double, double>> schedule;
+  if (e.value.is_number()) {
+    const double x = e.number();
+    if (x < 0 || x > 1) e.fail("an excitation is in [0, 1]");
+    return {{0.0, x}};
+  }
+  e.array(1);
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const Node p = e[i];
+    if (!p.value.is_array() || p.size() != 2) p.fail("expected [time, excitation]");
+    const double t = p[0].number(), x = p[1].number();
+    if (x < 0 || x > 1) p[1].fail("an excitation is in [0, 1]");
+    if (!schedule.empty() && t <= schedule.back().first) p[0].fail("times must increase");
+    schedule.push_back({t, x});
+  }
+  return schedule;
+}
+
+// The schedule as a function of time: linear between its points, constant before and after.
+auto piecewise_linear(std::vector<std::pair<double, double>> sched) {
+  return [sched](double t) {
+    if (t <= sched.front().first) return sched.front().second;
+    for (std::size_t i = 1; i < sched.size(); ++i)
+      if (t <= sched[i].first) {
+        const auto [t0, e0] = sched[i - 1];
+        const auto [t1, e1] = sched[i];
+        return e0 + (e1 - e0) * (t - t0) / (t1 - t0);
+      }
+    return sched.back().second;
+  };
+}
+
+// A material box [lo, hi] per direction ("u", "v", "w"; a missing one is [0, 1]): the
+// excitation's spatial pattern, box_field over the solid (set by the caller, which has it).
+std::array<std::array<double, 2>, 3> read_region(const Node& r) {
+  if (!r.value.is_object()) r.fail("expected an object {\"u\": [lo, hi], ...}");
+  r.only({"u", "v", "w"}, "direction");
+  std::array<std::array<double, 2>, 3> region{{{0, 1}, {0, 1}, {0, 1}}};
+  const char* names[3] = {"u", "v", "w"};
+  for (int d = 0; d < 3; ++d) {
+    if (!r.has(names[d])) continue;
+    const auto lohi = r[names[d]].fixed<2>([](Node n) { return n.number(); });
+    if (!(lohi[0] <= lohi[1])) r[names[d]].fail("expected [lo, hi] with lo <= hi");
+    region[d] = lohi;
+  }
+  return region;
+}
+
+void read_material(const Node& m, ContractionMaterial& c) {
+  if (!m.value.is_object()) m.fail("expected an object");
+  m.only({"density", "max_stress", "stiffness", "viscosity", "bulk_modulus", "tau_act", "tau_deact",
+          "v_max", "gamma", "k_pe", "e0", "a_f", "f_len"});
+  const auto set = [&](const char* key, double& to, bool allow_zero) {
+    if (m.has(key)) to = allow_zero ? non_negative(m[key]) : positive(m[key]);
+  };
+  set("density", c.density, false);
+  set("max_stress", c.max_stress, true);
+  set("stiffness", c.stiffness, true);
+  set("viscosity", c.viscosity, true);
+  // Zero would drop the volume penalty, the one thing that keeps the volume (docs: "kept").
+  set("bulk_modulus", c.bulk_modulus, false);
+  set("tau_act", c.hill.tau_act, false);
+  set("tau_deact", c.hill.tau_deact, false);
+  set("v_max", c.hill.v_max, false);
+  set("gamma", c.hill.gamma, false);
+  set("k_pe", c.hill.k_pe, false);
+  set("e0", c.hill.e0, false);
+  set("a_f", c.hill.a_f, false);
+  set("f_len", c.hill.f_len, false);
+  if (c.hill.f_len <= 1) m["f_len"].fail("F_len must exceed 1");
+}
+
 }  // namespace
 
 SimulationInput read_simulation(const std::filesystem::path& path, const std::string& units) {
@@ -47,105 +150,21 @@ SimulationInput read_simulation(const std::filesystem::path& path, const std::st
   SimulationInput in;
   in.file = file;
   ContractionSetup& s = in.setup;
-  s.unit = units == "mm" ? 1e-3 : units == "cm" ? 1e-2 : units == "m" ? 1.0 : 0.0;
-  if (s.unit == 0)
-    throw DataError(file, "", "the solid's units \"" + units + "\" are not mm, cm or m");
-  if (root.has("duration")) in.duration = positive(root["duration"]);
-  if (root.has("dt")) in.dt = positive(root["dt"]);
-  if (in.dt > in.duration) root["dt"].fail("the time step is longer than the duration");
-  if (root.has("frame_every")) in.frame_every = positive(root["frame_every"]);
-  // Every step's sample and every frame's lattice are kept until the end (written all or none).
-  if (in.duration / in.dt > 1e6)
-    (root.has("dt") ? root["dt"] : root)
-        .fail("duration / dt is " + std::to_string(std::lround(in.duration / in.dt)) +
-              " steps, more than the 1000000 bssim runs (a larger dt)");
-  check_limit(kFrameLimit, in.frames(), file, root.has("frame_every") ? "/frame_every" : "");
-  if (root.has("mode")) {
-    const std::string m = root["mode"].string();
-    if (m == "isometric")
-      s.ends = EndCondition::Isometric;
-    else if (m == "free")
-      s.ends = EndCondition::Free;
-    else
-      root["mode"].fail("expected \"isometric\" or \"free\", got \"" + m + "\"");
-  }
-  if (root.has("excitation")) {
-    const Node e = root["excitation"];
-    if (e.value.is_number()) {
-      const double x = e.number();
-      if (x < 0 || x > 1) e.fail("an excitation is in [0, 1]");
-      in.schedule = {{0.0, x}};
-    } else {
-      e.array(1);
-      for (std::size_t i = 0; i < e.size(); ++i) {
-        const Node p = e[i];
-        if (!p.value.is_array() || p.size() != 2) p.fail("expected [time, excitation]");
-        const double t = p[0].number(), x = p[1].number();
-        if (x < 0 || x > 1) p[1].fail("an excitation is in [0, 1]");
-        if (!in.schedule.empty() && t <= in.schedule.back().first) p[0].fail("times must increase");
-        in.schedule.push_back({t, x});
-      }
-    }
-  } else {
-    in.schedule = {{0.0, 1.0}};
-  }
-  const auto sched = in.schedule;
-  s.excitation = [sched](double t) {
-    if (t <= sched.front().first) return sched.front().second;
-    for (std::size_t i = 1; i < sched.size(); ++i)
-      if (t <= sched[i].first) {
-        const auto [t0, e0] = sched[i - 1];
-        const auto [t1, e1] = sched[i];
-        return e0 + (e1 - e0) * (t - t0) / (t1 - t0);
-      }
-    return sched.back().second;
-  };
-  if (root.has("region") && !root["region"].value.is_null()) {
-    // A material box [lo, hi] per direction ("u", "v", "w"; a missing one is [0, 1]): the
-    // excitation's spatial pattern, box_field over the solid (set by the caller, which has it).
-    const Node r = root["region"];
-    if (!r.value.is_object()) r.fail("expected an object {\"u\": [lo, hi], ...}");
-    r.only({"u", "v", "w"}, "direction");
-    in.region = std::array<std::array<double, 2>, 3>{{{0, 1}, {0, 1}, {0, 1}}};
-    const char* names[3] = {"u", "v", "w"};
-    for (int d = 0; d < 3; ++d) {
-      if (!r.has(names[d])) continue;
-      const auto lohi = r[names[d]].fixed<2>([](Node n) { return n.number(); });
-      if (!(lohi[0] <= lohi[1])) r[names[d]].fail("expected [lo, hi] with lo <= hi");
-      (*in.region)[d] = lohi;
-    }
-  }
+  s.unit = unit_of(units, file);
+  read_timing(root, file, in);
+  if (root.has("mode")) s.ends = read_mode(root["mode"]);
+  in.schedule = root.has("excitation") ? read_schedule(root["excitation"])
+                                       : std::vector<std::pair<double, double>>{{0.0, 1.0}};
+  s.excitation = piecewise_linear(in.schedule);
+  if (root.has("region") && !root["region"].value.is_null())
+    in.region = read_region(root["region"]);
   if (root.has("load")) s.load = root["load"].number();
   if (root.has("insertion_velocity")) s.insertion_velocity = root["insertion_velocity"].number();
   if (root.has("optimal_fibre_length"))
     s.optimal_fibre_length = non_negative(root["optimal_fibre_length"]);
   if (root.has("max_isometric_force"))
     s.max_isometric_force = non_negative(root["max_isometric_force"]);
-  if (root.has("material")) {
-    const Node m = root["material"];
-    if (!m.value.is_object()) m.fail("expected an object");
-    m.only({"density", "max_stress", "stiffness", "viscosity", "bulk_modulus", "tau_act",
-            "tau_deact", "v_max", "gamma", "k_pe", "e0", "a_f", "f_len"});
-    ContractionMaterial& c = s.material;
-    const auto set = [&](const char* key, double& to, bool allow_zero) {
-      if (m.has(key)) to = allow_zero ? non_negative(m[key]) : positive(m[key]);
-    };
-    set("density", c.density, false);
-    set("max_stress", c.max_stress, true);
-    set("stiffness", c.stiffness, true);
-    set("viscosity", c.viscosity, true);
-    // Zero would drop the volume penalty, the one thing that keeps the volume (docs: "kept").
-    set("bulk_modulus", c.bulk_modulus, false);
-    set("tau_act", c.hill.tau_act, false);
-    set("tau_deact", c.hill.tau_deact, false);
-    set("v_max", c.hill.v_max, false);
-    set("gamma", c.hill.gamma, false);
-    set("k_pe", c.hill.k_pe, false);
-    set("e0", c.hill.e0, false);
-    set("a_f", c.hill.a_f, false);
-    set("f_len", c.hill.f_len, false);
-    if (c.hill.f_len <= 1) m["f_len"].fail("F_len must exceed 1");
-  }
+  if (root.has("material")) read_material(root["material"], s.material);
   return in;
 }
 
