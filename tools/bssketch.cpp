@@ -15,8 +15,125 @@
 #include <string>
 #include <vector>
 
+namespace {
+
+using namespace bsolid;
+
+// The command line, as parsed (add_options says what each means).
+struct Options {
+  std::vector<std::string> bones;
+  std::string profiles, save = "profiles.json", view_name, camera, size = "1000,800", play, record,
+                        shot, log, solid;
+  double scale = 1, lift = 10;
+  tools::OsimBonesOptions osim;
+  bool no_untangle = false;
+};
+
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("bones", o.bones, "bone meshes (.obj .off .ply .stl .vtp)")
+      ->check(CLI::ExistingPath);
+  app.add_option("--profiles", o.profiles, "start from this profiles file (and its bones)")
+      ->check(CLI::ExistingPath);
+  app.add_option("--save", o.save, "where s saves the profiles (default profiles.json)")
+      ->check(tools::check_path);
+  app.add_option(
+         "--bone-scale,--mesh-scale", o.scale,
+         "multiply the bones' coordinates (1000: metres to mm; --mesh-scale as in bsrender)")
+      ->check(tools::check_positive);
+  app.add_option("--lift", o.lift,
+                 "axial and middle points stand this far off the bone (model units, default 10)")
+      ->check(tools::check_non_negative);
+  o.osim.add(app,
+             "sketch on an OpenSim model's bones: --bodies A,B posed in ground at the default "
+             "coordinates or --coordinate, in mm");
+  o.osim.option->needs("--bodies");
+  app.add_option("--view", o.view_name,
+                 "initial view: anterior (default), posterior, lateral, ...");
+  app.add_option("--camera", o.camera, "initial camera px,py,pz,fx,fy,fz,ux,uy,uz")
+      ->excludes("--view");
+  app.add_option("--size", o.size, "window size W,H in pixels (default 1000,800)");
+  app.add_option("--play", o.play, "replay a vtkInteractorEventRecorder file, then stop")
+      ->check(CLI::ExistingPath);
+  app.add_option("--record", o.record, "record the session's events to this file")
+      ->check(tools::check_path);
+  app.add_option("--screenshot", o.shot, "PNG of the window at the end")->check(tools::check_path);
+  app.add_option("--log", o.log, "write the pick log (also on stderr) to this file")
+      ->check(tools::check_path);
+  app.add_flag("--no-untangle", o.no_untangle,
+               "show each fit as the picks make it, folds included (by default it is untangled as "
+               "bsfit untangles it)");
+  app.add_option(
+      "--solid", o.solid,
+      "write the last fitted solid at the end (" + tools::join(io::output_extensions(), " ") + ")");
+}
+
+// The session's options from the command line's, the OpenSim model's bones posed and read.
+view::SketchOptions sketch_options(const Options& o) {
+  view::SketchOptions so;
+  for (const auto& b : o.bones) so.bones.push_back(b);
+  so.bone_scale = o.scale;
+  if (!o.profiles.empty()) so.profiles = o.profiles;
+  so.save = o.save;
+  so.lift = o.lift;
+  if (!o.view_name.empty()) so.view = view::parse_view(o.view_name);
+  if (!o.camera.empty()) {
+    const auto c =
+        tools::parse_numbers(o.camera, 9, "--camera", "nine numbers px,py,pz,fx,fy,fz,ux,uy,uz");
+    so.camera = {Point(c[0], c[1], c[2]), Point(c[3], c[4], c[5]), Vector(c[6], c[7], c[8])};
+  }
+  so.size = tools::parse_size(o.size);
+  if (!o.play.empty()) so.play = o.play;
+  if (!o.record.empty()) so.record = o.record;
+  if (!o.shot.empty()) so.screenshot = o.shot;
+  if (!o.log.empty()) so.log = o.log;
+  if (!o.solid.empty()) so.solid = o.solid;
+  so.untangle = !o.no_untangle;
+  io::OsimCoordinates pose;
+  if (const auto model = o.osim.read(pose))
+    so.bone_meshes = io::posed_bone_meshes(*model, tools::split_names(o.osim.bodies), pose, 1000);
+  if (o.bones.empty() && o.profiles.empty() && o.osim.model.empty())
+    throw std::invalid_argument("give bone meshes, --osim MODEL --bodies A,B or --profiles FILE");
+  return so;
+}
+
+// The session's summary; the exit code says whether what was asked for was written.
+int report(const view::SketchSummary& s, const Options& o) {
+  std::printf("picks       %d on the bones, %d missed (background)\n", s.picks, s.misses);
+  std::printf("precision   depth buffer %d bits; depth picks within %.3g of the exact ray pick\n",
+              s.depth_bits, s.worst_error);
+  if (s.solid_fitted)
+    std::printf("solid       fitted; %s\n", s.certificate.c_str());
+  else
+    std::printf("solid       not fitted (too few points, or the picks make no solid)\n");
+  std::printf("saved       %d time(s) to %s\n", s.saves, o.save.c_str());
+  if (!o.osim.model.empty() && s.saves > 0)
+    std::printf(
+        "fit it      bsfit %s --osim %s --bodies %s%s -o SOLID.vtu (the model's bones are "
+        "not listed in the file)\n",
+        o.save.c_str(), o.osim.model.c_str(), o.osim.bodies.c_str(),
+        o.osim.coordinates.empty() ? "" : " --coordinate ...");
+  if (!o.shot.empty()) std::printf("screenshot  %s\n", o.shot.c_str());
+  if (s.solid_written) std::printf("wrote       %s\n", o.solid.c_str());
+  if (!o.solid.empty() && s.solid_fitted && !s.solid_written) {
+    std::fprintf(stderr,
+                 "bssketch: error: --solid %s not written: the last solid is not proven "
+                 "fold-free (%s)\n",
+                 o.solid.c_str(), s.certificate.c_str());
+    return tools::kExitData;
+  }
+  if (!s.save_error.empty()) {
+    // The session went on after the failed save (a later save may have succeeded), but when
+    // the last one failed a replay or a script must not read exit 0 as "saved".
+    std::fprintf(stderr, "bssketch: error: the last save failed (%d of %d failed): %s\n",
+                 s.failed_saves, s.failed_saves + s.saves, s.save_error.c_str());
+    return tools::kExitData;
+  }
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace bsolid;
   CLI::App app{
       "bssketch: sketch a muscle on bones (profile curves, Sect. 6.2 of the paper).\n"
       "Keys: o origin, i insertion, a axial, m middle (what a click adds to); a click picks the\n"
@@ -26,107 +143,14 @@ int main(int argc, char** argv) {
       "Views in OpenSim's frame: +x anterior, +y superior, +z lateral. Without an X display\n"
       "bssketch starts its own virtual one, Xvfb (for --play).\n"
       "Example: bssketch tibia.obj calcn.obj --save soleus.json; then bsfit soleus.json -o s.vtu"};
-  std::vector<std::string> bones;
-  std::string profiles, save = "profiles.json", view_name, camera, size = "1000,800", play, record,
-                        shot, log, solid;
-  double scale = 1, lift = 10;
-  tools::OsimBonesOptions osim;
-  app.add_option("bones", bones, "bone meshes (.obj .off .ply .stl .vtp)")
-      ->check(CLI::ExistingPath);
-  app.add_option("--profiles", profiles, "start from this profiles file (and its bones)")
-      ->check(CLI::ExistingPath);
-  app.add_option("--save", save, "where s saves the profiles (default profiles.json)")
-      ->check(bsolid::tools::check_path);
-  app.add_option(
-         "--bone-scale,--mesh-scale", scale,
-         "multiply the bones' coordinates (1000: metres to mm; --mesh-scale as in bsrender)")
-      ->check(bsolid::tools::check_positive);
-  app.add_option("--lift", lift,
-                 "axial and middle points stand this far off the bone (model units, default 10)")
-      ->check(bsolid::tools::check_non_negative);
-  osim.add(app,
-           "sketch on an OpenSim model's bones: --bodies A,B posed in ground at the default "
-           "coordinates or --coordinate, in mm");
-  osim.option->needs("--bodies");
-  app.add_option("--view", view_name, "initial view: anterior (default), posterior, lateral, ...");
-  app.add_option("--camera", camera, "initial camera px,py,pz,fx,fy,fz,ux,uy,uz")
-      ->excludes("--view");
-  app.add_option("--size", size, "window size W,H in pixels (default 1000,800)");
-  app.add_option("--play", play, "replay a vtkInteractorEventRecorder file, then stop")
-      ->check(CLI::ExistingPath);
-  app.add_option("--record", record, "record the session's events to this file")
-      ->check(bsolid::tools::check_path);
-  app.add_option("--screenshot", shot, "PNG of the window at the end")
-      ->check(bsolid::tools::check_path);
-  app.add_option("--log", log, "write the pick log (also on stderr) to this file")
-      ->check(bsolid::tools::check_path);
-  bool no_untangle = false;
-  app.add_flag("--no-untangle", no_untangle,
-               "show each fit as the picks make it, folds included (by default it is untangled as "
-               "bsfit untangles it)");
-  app.add_option(
-      "--solid", solid,
-      "write the last fitted solid at the end (" + tools::join(io::output_extensions(), " ") + ")");
+  Options o;
+  add_options(app, o);
   app.set_version_flag("--version", std::string("bssketch ") + BSOLID_VERSION);
   if (const auto code = tools::parse_command_line(app, argc, argv, "bssketch")) return *code;
 
   return tools::run_tool("bssketch", [&] {
-    view::SketchOptions o;
-    for (const auto& b : bones) o.bones.push_back(b);
-    o.bone_scale = scale;
-    if (!profiles.empty()) o.profiles = profiles;
-    o.save = save;
-    o.lift = lift;
-    if (!view_name.empty()) o.view = view::parse_view(view_name);
-    if (!camera.empty()) {
-      const auto c =
-          tools::parse_numbers(camera, 9, "--camera", "nine numbers px,py,pz,fx,fy,fz,ux,uy,uz");
-      o.camera = {Point(c[0], c[1], c[2]), Point(c[3], c[4], c[5]), Vector(c[6], c[7], c[8])};
-    }
-    o.size = tools::parse_size(size);
-    if (!play.empty()) o.play = play;
-    if (!record.empty()) o.record = record;
-    if (!shot.empty()) o.screenshot = shot;
-    if (!log.empty()) o.log = log;
-    if (!solid.empty()) o.solid = solid;
-    o.untangle = !no_untangle;
-    io::OsimCoordinates pose;
-    if (const auto model = osim.read(pose))
-      o.bone_meshes = io::posed_bone_meshes(*model, tools::split_names(osim.bodies), pose, 1000);
-    if (bones.empty() && profiles.empty() && osim.model.empty())
-      throw std::invalid_argument("give bone meshes, --osim MODEL --bodies A,B or --profiles FILE");
+    const view::SketchOptions so = sketch_options(o);
     view::ensure_display();  // starts Xvfb when there is no display
-    const view::SketchSummary s = view::run_sketch(o);
-    std::printf("picks       %d on the bones, %d missed (background)\n", s.picks, s.misses);
-    std::printf("precision   depth buffer %d bits; depth picks within %.3g of the exact ray pick\n",
-                s.depth_bits, s.worst_error);
-    if (s.solid_fitted)
-      std::printf("solid       fitted; %s\n", s.certificate.c_str());
-    else
-      std::printf("solid       not fitted (too few points, or the picks make no solid)\n");
-    std::printf("saved       %d time(s) to %s\n", s.saves, save.c_str());
-    if (!osim.model.empty() && s.saves > 0)
-      std::printf(
-          "fit it      bsfit %s --osim %s --bodies %s%s -o SOLID.vtu (the model's bones are "
-          "not listed in the file)\n",
-          save.c_str(), osim.model.c_str(), osim.bodies.c_str(),
-          osim.coordinates.empty() ? "" : " --coordinate ...");
-    if (!shot.empty()) std::printf("screenshot  %s\n", shot.c_str());
-    if (s.solid_written) std::printf("wrote       %s\n", solid.c_str());
-    if (!solid.empty() && s.solid_fitted && !s.solid_written) {
-      std::fprintf(stderr,
-                   "bssketch: error: --solid %s not written: the last solid is not proven "
-                   "fold-free (%s)\n",
-                   solid.c_str(), s.certificate.c_str());
-      return tools::kExitData;
-    }
-    if (!s.save_error.empty()) {
-      // The session went on after the failed save (a later save may have succeeded), but when
-      // the last one failed a replay or a script must not read exit 0 as "saved".
-      std::fprintf(stderr, "bssketch: error: the last save failed (%d of %d failed): %s\n",
-                   s.failed_saves, s.failed_saves + s.saves, s.save_error.c_str());
-      return tools::kExitData;
-    }
-    return 0;
+    return report(view::run_sketch(so), o);
   });
 }
