@@ -225,6 +225,9 @@ TEST(MeshInput, BadMeshes) {
   o.slices = 3;
   o.degree = std::array<int, 3>{1, 2, 3};
   expect_data_error(ok, "3 contours cannot carry degree 3", o);
+  o = {};
+  o.slices = io::kMinSlicingPlanes - 1;  // bsfit refuses it as a usage error; Python callers here
+  expect_data_error(ok, "slices must be at least 3", o);
   expect_data_error(tmp_dir() / "absent.stl", "no such file");
 }
 

@@ -164,7 +164,7 @@ void add_options(CLI::App& app, Arguments& a) {
   app.add_option("--axis", a.axis,
                  "surface meshes: long axis X,Y,Z to slice across (default: principal axis)");
   app.add_option("--slices", a.slices, "surface meshes: number of slicing planes (default 40)")
-      ->check(CLI::Range(3, 100000));
+      ->check(CLI::Range(io::kMinSlicingPlanes, 100000));
   app.add_option("--tolerance", a.tolerance,
                  "contours, label volumes, meshes: RMS distance (input units, e.g. mm) allowed "
                  "between the contour points and the solid's boundary; the fewest control points "

@@ -21,6 +21,10 @@
 
 namespace bsolid::io {
 
+/// The fewest slicing planes a surface mesh is cut by (FitOptions::slices): fewer make no stack
+/// of contours to fit. bsfit's --slices refuses fewer as a usage error, the mesh fit as bad data.
+inline constexpr int kMinSlicingPlanes = 3;
+
 /// What the command line may override; a plug-in falls back to the file's "fit" block, then to its
 /// own defaults.
 struct FitOptions {
@@ -51,7 +55,7 @@ struct FitOptions {
   /// only the largest piece of each slice, with a WARNING).
   bool branches = true;
   /// Surface meshes: the long axis to slice along (--axis; default the principal axis of the
-  /// enclosed volume) and the number of slicing planes (--slices).
+  /// enclosed volume) and the number of slicing planes (--slices, at least kMinSlicingPlanes).
   std::optional<Vector> axis;
   std::optional<int> slices;
   /// Contour stacks (contours, label volumes, meshes): the geometric tolerance the control counts

@@ -194,8 +194,10 @@ MeshSurvey survey_mesh(const std::filesystem::path& path, const FitOptions& opti
     s.t0 = std::min(s.t0, t), s.t1 = std::max(s.t1, t);
   }
   s.planes = options.slices.value_or(40);
-  if (s.planes < 3)
-    throw DataError(file, "", options.option_name("slices") + " must be at least 3");
+  if (s.planes < kMinSlicingPlanes)
+    throw DataError(
+        file, "",
+        options.option_name("slices") + " must be at least " + std::to_string(kMinSlicingPlanes));
   s.spacing = (s.t1 - s.t0) / s.planes;
   return s;
 }
