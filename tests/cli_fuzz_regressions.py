@@ -169,6 +169,16 @@ expect("unknown fit key", "bsfit", [typo, "-o", out_json], 1,
        ["/fit/smothing", "unknown key \"smothing\""])
 expect("--control 1000^3", "bsfit", [os.path.join(a.data, "soleus-contours.json"), "--control", "1000,1000,1000",
                                       "-o", out_json], 1, ["--control: 1000000000 control points"])
+# One contour point moved to z = 100,000 (contour 12, point 5): the section's mesh, in the contour's
+# best-fit plane, is a sliver 1e5 mm long, and the section map's lookup grid put each long triangle
+# in every cell its box covers: out of memory past 3.4 GB. The grid's cells now grow until it holds
+# at most 16 entries a triangle: the fit runs (0.2 GB) and is refused with its fold. Without
+# untangling, which would spend its whole budget on that fold.
+contours = json.load(open(os.path.join(a.data, "soleus-contours.json")))
+contours["contours"][12]["points"][5][2] = 1e5
+far = write_json(os.path.join(w, "far-point.json"), contours)
+expect("contour point at z = 1e5", "bsfit", [far, "--no-untangle", "-o", out_json], 1,
+       ["the solid folds (proven)", "untangling was off"])
 
 # bsinfo on a valid 100^3-control-point solid (degree 2) needed 11 GB: its quadrature grid (490^3
 # points with derivatives) was held at once. Now in slabs, within the 2 GB bound. Control points

@@ -417,20 +417,36 @@ class SectionMap {
       x1 = std::max(x1, p[0]), y1 = std::max(y1, p[1]);
     }
     const double side = std::max(x1 - x0, y1 - y0);
-    const int cells = std::max(1, static_cast<int>(std::sqrt(tris.size() / 2.0)));
-    g.h = side / cells;
+    std::vector<std::array<double, 4>> boxes(tris.size());  // each triangle's (x0, y0, x1, y1)
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      boxes[t] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+      for (int c : tris[t]) {
+        boxes[t][0] = std::min(boxes[t][0], x[c][0]), boxes[t][1] = std::min(boxes[t][1], x[c][1]);
+        boxes[t][2] = std::max(boxes[t][2], x[c][0]), boxes[t][3] = std::max(boxes[t][3], x[c][1]);
+      }
+    }
     g.x0 = x0, g.y0 = y0;
-    g.nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / g.h)));
-    g.ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / g.h)));
+    // About two triangles a cell, unless their boxes would then cover more than kCover cells each
+    // on average: long slivers (a section stretched by a contour point far off the others, 1e5 mm
+    // in the fuzzer) covered most of the grid each and ran out of memory. The cells then grow until
+    // the grid holds at most kCover entries a triangle.
+    constexpr double kCover = 16;
+    for (int cells = std::max(1, static_cast<int>(std::sqrt(tris.size() / 2.0)));; cells /= 2) {
+      g.h = side / cells;
+      g.nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / g.h)));
+      g.ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / g.h)));
+      double covered = 0;
+      for (const auto& b : boxes) {
+        const auto [i0, j0] = g_cell(g, b[0], b[1]);
+        const auto [i1, j1] = g_cell(g, b[2], b[3]);
+        covered += double(i1 - i0 + 1) * double(j1 - j0 + 1);
+      }
+      if (covered <= kCover * double(tris.size()) || cells == 1) break;
+    }
     g.cells.assign(static_cast<std::size_t>(g.nx) * g.ny, {});
     for (std::size_t t = 0; t < tris.size(); ++t) {
-      double a0 = INFINITY, b0 = INFINITY, a1 = -INFINITY, b1 = -INFINITY;
-      for (int c : tris[t]) {
-        a0 = std::min(a0, x[c][0]), b0 = std::min(b0, x[c][1]);
-        a1 = std::max(a1, x[c][0]), b1 = std::max(b1, x[c][1]);
-      }
-      const auto [i0, j0] = g_cell(g, a0, b0);
-      const auto [i1, j1] = g_cell(g, a1, b1);
+      const auto [i0, j0] = g_cell(g, boxes[t][0], boxes[t][1]);
+      const auto [i1, j1] = g_cell(g, boxes[t][2], boxes[t][3]);
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i)
           g.cells[static_cast<std::size_t>(j) * g.nx + i].push_back(static_cast<int>(t));
