@@ -323,120 +323,157 @@ struct CountChoice {
 
 using StackFit = std::function<BSplineSolid(const std::array<int, 3>&)>;
 
-CountChoice choose_counts(const ContourCvsf& cvsf, const std::array<int, 3>& degrees,
-                          double tolerance, const std::string& tolerance_what, const StackFit& fit,
-                          const BoundaryFidelity& fidelity, std::size_t point_count,
-                          const FitOptions& options, const std::string& units) {
-  const std::array<int, 3> base = cvsf.default_counts(degrees);
+// The w counts tried, fewest first: from the degree's least (at least 4) up by a factor of 1.4,
+// ending at the most the stack supports.
+std::vector<int> w_counts_to_try(const ContourCvsf& cvsf, const std::array<int, 3>& degrees) {
   const int limit = cvsf.count_limits()[2];
   const int lo = std::min(std::max(degrees[2] + 1, 4), limit);
   std::vector<int> tries;
   for (double w = lo; static_cast<int>(w) < limit; w = std::ceil(w * 1.4))
     tries.push_back(static_cast<int>(w));
   tries.push_back(limit);
-  // 1 in `stride` of the points is enough to compare counts (at most ~1500 projections a try).
-  const std::size_t stride = std::max<std::size_t>(1, point_count / 1500);
+  return tries;
+}
+
+// One w count tried: its solid, the RMS distance of the contour points, the volume against the
+// stack's (relative) and whether sampled det J finds no fold.
+struct CountTry {
+  int nw;
+  double rms, dv;
+  bool unfolded;
+  BSplineSolid solid;
   // A count whose solid differs from the stack's volume by more than 0.5% has lost shape along w
   // (smoothed away a taper) even where the RMS distance is within the tolerance.
-  const double stack = stack_volume(cvsf);
-  struct Try {
-    int nw;
-    double rms, dv;
-    bool unfolded;
-    BSplineSolid solid;
-    bool meets(double tol) const { return rms <= tol && std::abs(dv) <= 0.005; }
-  };
-  std::vector<Try> done;
+  bool meets(double tol) const { return rms <= tol && std::abs(dv) <= 0.005; }
+};
+
+CountTry try_count(const StackFit& fit, const std::array<int, 3>& counts,
+                   const BoundaryFidelity& fidelity, std::size_t stride, double stack) {
+  BSplineSolid sol = fit(counts);
+  const double rms = fidelity(sol, stride)[1];
+  // Counts are compared by sampled det J (8 points per span), cheap enough for every try; the
+  // chosen solid is certified (and untangled if it folds) afterwards.
+  const bool unfolded = jacobian_range(sol, 8).min > 0;
+  const double dv = std::abs(volume(sol)) / stack - 1;
+  return {counts[2], rms, dv, unfolded, std::move(sol)};
+}
+
+// The tries so far, the one picked once one is, and why (for the note) where a rule says.
+struct CountSearch {
+  std::vector<CountTry> done;
   std::optional<std::size_t> pick;
   std::string why;
   int meets_but_folds = 0;
-  for (int nw : tries) {
-    BSplineSolid sol = fit({base[0], base[1], nw});
-    const double rms = fidelity(sol, stride)[1];
-    // Counts are compared by sampled det J (8 points per span), cheap enough for every try; the
-    // chosen solid is certified (and untangled if it folds) afterwards.
-    const bool unfolded = jacobian_range(sol, 8).min > 0;
-    const double dv = std::abs(volume(sol)) / stack - 1;
-    done.push_back({nw, rms, dv, unfolded, std::move(sol)});
-    if (done.back().meets(tolerance) && unfolded) {
-      pick = done.size() - 1;
-      break;
-    }
-    // The RMS levels off above the tolerance (the outlines' own fit and the slices' spacing set
-    // its floor): more layers buy under 5%, so the previous count is kept. On the anconeus mesh
-    // 19 layers give RMS 0.150 mm and 40 give 0.143, both above a fifth of the mean edge.
-    if (done.size() >= 2) {
-      const Try &before = done[done.size() - 2], &now = done.back();
-      if (!now.meets(tolerance) && before.unfolded && std::abs(before.dv) <= 0.005 &&
-          now.rms > 0.95 * before.rms) {
-        pick = done.size() - 2;
-        why = std::string(options.tolerance ? "WARNING: " : "") + "the RMS levels off at " +
+};
+
+// Whether the search ends after its last try, picking it or the one before where a rule does.
+bool search_ends(CountSearch& s, double tolerance, const FitOptions& options,
+                 const std::string& units) {
+  const std::vector<CountTry>& done = s.done;
+  if (done.back().meets(tolerance) && done.back().unfolded) {
+    s.pick = done.size() - 1;
+    return true;
+  }
+  // The RMS levels off above the tolerance (the outlines' own fit and the slices' spacing set
+  // its floor): more layers buy under 5%, so the previous count is kept. On the anconeus mesh
+  // 19 layers give RMS 0.150 mm and 40 give 0.143, both above a fifth of the mean edge.
+  if (done.size() >= 2) {
+    const CountTry &before = done[done.size() - 2], &now = done.back();
+    if (!now.meets(tolerance) && before.unfolded && std::abs(before.dv) <= 0.005 &&
+        now.rms > 0.95 * before.rms) {
+      s.pick = done.size() - 2;
+      s.why = std::string(options.tolerance ? "WARNING: " : "") + "the RMS levels off at " +
               fixed(before.rms, 3) + " " + units + ", above the tolerance (" +
               std::to_string(now.nw) + " layers give " + fixed(now.rms, 3) + "): kept " +
               std::to_string(before.nw);
-        break;
-      }
-    }
-    // More layers follow the slices more closely and fold more readily: two folded tries that
-    // meet the tolerance end the search.
-    if (done.back().meets(tolerance) && ++meets_but_folds >= 2) break;
-    // Where every try so far folds and the RMS levels off above the tolerance, more layers only
-    // give untangling more to move (see the last fallback below).
-    if (done.size() >= 2 && !done.back().meets(tolerance) &&
-        std::none_of(done.begin(), done.end(), [](const Try& t) { return t.unfolded; }) &&
-        done.back().rms > 0.95 * done[done.size() - 2].rms)
-      break;
-  }
-  if (!pick) {
-    // The fewest that meet the tolerance, folded: the certificate and untangling follow, and
-    // moving a few control points costs less fidelity than a count too coarse for the shape
-    // (TotalSegmentator's label 87: 6 layers unfolded lost 1.7% of the volume, 9 met it folded).
-    for (std::size_t k = 0; k < done.size() && !pick; ++k)
-      if (done[k].meets(tolerance)) pick = k;
-    if (pick)
-      why =
-          "the fewest that meet the tolerance fold (sampled det J <= 0): kept, for the fold "
-          "certificate and untangling that follow";
-  }
-  if (!pick) {
-    // No try meets the tolerance: the closest unfolded one, else the one closest to the
-    // tolerance.
-    for (std::size_t k = 0; k < done.size(); ++k)
-      if (done[k].unfolded && (!pick || done[k].rms < done[*pick].rms)) pick = k;
-    if (pick) {
-      why =
-          "WARNING: no count meets the tolerance (RMS and the stack's volume); kept the "
-          "closest unfolded one";
-    } else {
-      // Every try folds and none meets the tolerance: the fewest layers within 5% of the best
-      // RMS tried (the level-off rule above). The closest alone took the most layers: a noisy
-      // 1,807-voxel blob got 22 where 6 are within 4% of them, and untangling its 3,520 control
-      // points took 28 s.
-      double best = INFINITY;
-      for (const Try& t : done) best = std::min(best, t.rms);
-      pick = 0;
-      while (0.95 * done[*pick].rms > best) ++*pick;
-      why =
-          "WARNING: every count tried folds (sampled det J <= 0); kept the fewest within 5% "
-          "of the best RMS (the fold certificate and untangling follow)";
+      return true;
     }
   }
+  // More layers follow the slices more closely and fold more readily: two folded tries that
+  // meet the tolerance end the search.
+  if (done.back().meets(tolerance) && ++s.meets_but_folds >= 2) return true;
+  // Where every try so far folds and the RMS levels off above the tolerance, more layers only
+  // give untangling more to move (see the last fallback in pick_fallback).
+  return done.size() >= 2 && !done.back().meets(tolerance) &&
+         std::none_of(done.begin(), done.end(), [](const CountTry& t) { return t.unfolded; }) &&
+         done.back().rms > 0.95 * done[done.size() - 2].rms;
+}
+
+// The pick where the search ended without one.
+void pick_fallback(CountSearch& s, double tolerance) {
+  const std::vector<CountTry>& done = s.done;
+  // The fewest that meet the tolerance, folded: the certificate and untangling follow, and
+  // moving a few control points costs less fidelity than a count too coarse for the shape
+  // (TotalSegmentator's label 87: 6 layers unfolded lost 1.7% of the volume, 9 met it folded).
+  for (std::size_t k = 0; k < done.size() && !s.pick; ++k)
+    if (done[k].meets(tolerance)) s.pick = k;
+  if (s.pick) {
+    s.why =
+        "the fewest that meet the tolerance fold (sampled det J <= 0): kept, for the fold "
+        "certificate and untangling that follow";
+    return;
+  }
+  // No try meets the tolerance: the closest unfolded one, else the one closest to the
+  // tolerance.
+  for (std::size_t k = 0; k < done.size(); ++k)
+    if (done[k].unfolded && (!s.pick || done[k].rms < done[*s.pick].rms)) s.pick = k;
+  if (s.pick) {
+    s.why =
+        "WARNING: no count meets the tolerance (RMS and the stack's volume); kept the "
+        "closest unfolded one";
+    return;
+  }
+  // Every try folds and none meets the tolerance: the fewest layers within 5% of the best
+  // RMS tried (the level-off rule in search_ends). The closest alone took the most layers: a
+  // noisy 1,807-voxel blob got 22 where 6 are within 4% of them, and untangling its 3,520
+  // control points took 28 s.
+  double best = INFINITY;
+  for (const CountTry& t : done) best = std::min(best, t.rms);
+  s.pick = 0;
+  while (0.95 * done[*s.pick].rms > best) ++*s.pick;
+  s.why =
+      "WARNING: every count tried folds (sampled det J <= 0); kept the fewest within 5% "
+      "of the best RMS (the fold certificate and untangling follow)";
+}
+
+// The note on the counts chosen: the rule, every count tried and why the pick where a
+// fallback made it.
+std::string count_note(const std::array<int, 3>& counts, double tolerance,
+                       const std::string& tolerance_what, const CountSearch& s,
+                       const FitOptions& options, const std::string& units) {
   std::string tried;
-  for (const Try& t : done)
+  for (const CountTry& t : s.done)
     tried += (tried.empty() ? "" : ", ") + std::to_string(t.nw) + " (RMS " + fixed(t.rms, 3) +
              ", volume " + (t.dv >= 0 ? "+" : "") + fixed(100 * t.dv, 2) + "%" +
              (t.unfolded ? "" : ", folds") + ")";
+  return "control points " + std::to_string(counts[0]) + " x " + std::to_string(counts[1]) + " x " +
+         std::to_string(counts[2]) + " chosen for a tolerance of " + fixed(tolerance, 3) + " " +
+         units + " RMS (" + tolerance_what + "; " + options.option_name("tolerance") +
+         "): v the fewest whose resampled contours keep it, w the fewest "
+         "whose solid keeps it, keeps the stack's trapezoid volume within 0.5% and has no "
+         "sampled fold (det J at 8 points per span), of " +
+         tried + (s.why.empty() ? "" : "; " + s.why) + "; override with " +
+         options.option_name("control") + " or fit.control_points";
+}
+
+CountChoice choose_counts(const ContourCvsf& cvsf, const std::array<int, 3>& degrees,
+                          double tolerance, const std::string& tolerance_what, const StackFit& fit,
+                          const BoundaryFidelity& fidelity, std::size_t point_count,
+                          const FitOptions& options, const std::string& units) {
+  const std::array<int, 3> base = cvsf.default_counts(degrees);
+  // 1 in `stride` of the points is enough to compare counts (at most ~1500 projections a try).
+  const std::size_t stride = std::max<std::size_t>(1, point_count / 1500);
+  const double stack = stack_volume(cvsf);
+  CountSearch s;
+  for (int nw : w_counts_to_try(cvsf, degrees)) {
+    s.done.push_back(try_count(fit, {base[0], base[1], nw}, fidelity, stride, stack));
+    if (search_ends(s, tolerance, options, units)) break;
+  }
+  if (!s.pick) pick_fallback(s, tolerance);
   CountChoice c;
-  c.counts = {base[0], base[1], done[*pick].nw};
-  c.solid = std::move(done[*pick].solid);
-  c.note = "control points " + std::to_string(base[0]) + " x " + std::to_string(base[1]) + " x " +
-           std::to_string(c.counts[2]) + " chosen for a tolerance of " + fixed(tolerance, 3) + " " +
-           units + " RMS (" + tolerance_what + "; " + options.option_name("tolerance") +
-           "): v the fewest whose resampled contours keep it, w the fewest "
-           "whose solid keeps it, keeps the stack's trapezoid volume within 0.5% and has no "
-           "sampled fold (det J at 8 points per span), of " +
-           tried + (why.empty() ? "" : "; " + why) + "; override with " +
-           options.option_name("control") + " or fit.control_points";
+  c.counts = {base[0], base[1], s.done[*s.pick].nw};
+  c.solid = std::move(s.done[*s.pick].solid);
+  c.note = count_note(c.counts, tolerance, tolerance_what, s, options, units);
   return c;
 }
 
