@@ -315,108 +315,137 @@ void check_ply_binary(std::istream& in, std::uint64_t rest, bool big_endian,
                         "than the data's)");
 }
 
-void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
-  const std::string file = path.string();
-  std::vector<PlyElement> declared;
-  bool big_endian = false;
-  std::ifstream in(path, std::ios::binary);
+// A PLY header as read so far: its format, its elements and the bytes their counts need.
+struct PlyHeader {
+  bool ascii = false, big_endian = false;
+  int formats = 0;
+  std::vector<PlyElement> elements;
+  // The fewest bytes the data can take: `need` for the elements closed so far, `element_bytes`
+  // for one of the last element's (still open).
+  std::uint64_t need = 0, element_bytes = 0;
+  std::string counts;       // "N name, ..." for a message
+  std::uint64_t lines = 1;  // header lines read
+};
+
+// The last element's bytes, added to what the header needs once its properties are all read.
+void close_ply_element(PlyHeader& h) {
+  if (!h.elements.empty()) h.need += h.elements.back().count * h.element_bytes;
+}
+
+void ply_format(std::istringstream& ls, PlyHeader& h, const std::string& file) {
+  // One format line, exactly one of PLY's three (a second one, or "format asciient", made
+  // OpenMesh's can_u_read read past its state: found by fuzz_mesh).
+  std::string f, version, extra;
+  ls >> f >> version >> extra;
+  if (h.formats++ > 0 || version != "1.0" || !extra.empty() ||
+      (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian"))
+    header_fail(file, "line " + std::to_string(h.lines) +
+                          " of the PLY header: expected one \"format ascii 1.0\" (or "
+                          "binary_little_endian, binary_big_endian) line");
+  h.ascii = f == "ascii";
+  h.big_endian = f == "binary_big_endian";
+}
+
+void ply_element(std::istringstream& ls, PlyHeader& h, const std::string& file) {
+  close_ply_element(h);
+  std::string name, n;
+  ls >> name >> n;
+  const std::uint64_t count = header_count(n, ("\"" + name + "\" element").c_str(), file);
+  h.counts += (h.counts.empty() ? "" : ", ") + n + " " + name;
+  h.element_bytes = 0;
+  h.elements.push_back({name, count, {}});
+}
+
+void ply_property(const std::string& line, std::istringstream& ls, PlyHeader& h,
+                  const std::string& file) {
+  // OpenMesh's can_u_read indexes the current element: a property before any crashed it.
+  if (h.elements.empty())
+    header_fail(file, "line " + std::to_string(h.lines) +
+                          " of the PLY header: a property before any element");
+  std::string type;
+  ls >> type;
+  std::string count_type_word, item_type;
+  if (type == "list") {
+    std::istringstream again(line);
+    std::string skip;
+    again >> skip >> skip >> count_type_word >> item_type;
+  }
+  if (type == "list" ? ply_type_size(count_type_word) == 0 || ply_type_size(item_type) == 0
+                     : ply_type_size(type) == 0)
+    header_fail(file,
+                "line " + std::to_string(h.lines) + " of the PLY header: unknown property type");
+  if (type == "list")
+    h.elements.back().properties.push_back(
+        {ply_type_size(item_type), ply_type_size(count_type_word), ply_integer_type(item_type),
+         count_type_word[0] != 'u'});
+  else
+    h.elements.back().properties.push_back({ply_type_size(type), 0, ply_integer_type(type)});
+  // ASCII: a number and a separator; binary: the type's size, or a list's count alone.
+  if (h.ascii)
+    h.element_bytes += 2;
+  else if (type == "list") {
+    std::string count_type;
+    ls >> count_type;
+    h.element_bytes += static_cast<std::uint64_t>(std::max(ply_type_size(count_type), 1));
+  } else {
+    h.element_bytes += static_cast<std::uint64_t>(std::max(ply_type_size(type), 1));
+  }
+}
+
+// The header's lines up to end_header, each checked as it is read; `in` is left at the data.
+PlyHeader read_ply_header(std::istream& in, const std::string& file) {
+  PlyHeader h;
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
     header_fail(file, "not a PLY file: its first line must be \"ply\"");
-  bool ascii = false, ended = false;
-  int formats = 0, elements = 0;
-  std::uint64_t need = 0, element_bytes = 0, count = 0, lines = 1;
-  std::string counts;
-  const auto close_element = [&] { need += count * element_bytes; };
+  bool ended = false;
   // A header is a few hundred bytes; 64 KiB without end_header is not a header.
   while (static_cast<std::uint64_t>(in.tellg()) < 65536 && std::getline(in, line)) {
-    ++lines;
+    ++h.lines;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     // OpenMesh's header parser crashes on a line it does not expect (found by fuzz_mesh: a
     // mangled "property" keyword): only the PLY header's own words and printable text pass.
     for (unsigned char c : line)
       if (c < 0x20 && c != '\t')
         header_fail(file,
-                    "line " + std::to_string(lines) + " of the PLY header holds a control byte");
+                    "line " + std::to_string(h.lines) + " of the PLY header holds a control byte");
     std::istringstream ls(line);
     std::string key;
     ls >> key;
     if (key != "format" && key != "comment" && key != "obj_info" && key != "element" &&
         key != "property" && key != "end_header")
-      header_fail(file, "line " + std::to_string(lines) + " of the PLY header starts with \"" +
+      header_fail(file, "line " + std::to_string(h.lines) + " of the PLY header starts with \"" +
                             key.substr(0, 40) +
                             "\" (expected format, comment, element, property or end_header)");
     if (key == "end_header") {
       ended = true;
       break;
     }
-    if (key == "format") {
-      // One format line, exactly one of PLY's three (a second one, or "format asciient", made
-      // OpenMesh's can_u_read read past its state: found by fuzz_mesh).
-      std::string f, version, extra;
-      ls >> f >> version >> extra;
-      if (formats++ > 0 || version != "1.0" || !extra.empty() ||
-          (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian"))
-        header_fail(file, "line " + std::to_string(lines) +
-                              " of the PLY header: expected one \"format ascii 1.0\" (or "
-                              "binary_little_endian, binary_big_endian) line");
-      ascii = f == "ascii";
-      big_endian = f == "binary_big_endian";
-    } else if (key == "element") {
-      ++elements;
-      close_element();
-      std::string name, n;
-      ls >> name >> n;
-      count = header_count(n, ("\"" + name + "\" element").c_str(), file);
-      counts += (counts.empty() ? "" : ", ") + n + " " + name;
-      element_bytes = 0;
-      declared.push_back({name, count, {}});
-    } else if (key == "property") {
-      // OpenMesh's can_u_read indexes the current element: a property before any crashed it.
-      if (elements == 0)
-        header_fail(file, "line " + std::to_string(lines) +
-                              " of the PLY header: a property before any element");
-      std::string type;
-      ls >> type;
-      std::string count_type_word, item_type;
-      if (type == "list") {
-        std::istringstream again(line);
-        std::string skip;
-        again >> skip >> skip >> count_type_word >> item_type;
-      }
-      if (type == "list" ? ply_type_size(count_type_word) == 0 || ply_type_size(item_type) == 0
-                         : ply_type_size(type) == 0)
-        header_fail(file,
-                    "line " + std::to_string(lines) + " of the PLY header: unknown property type");
-      if (type == "list")
-        declared.back().properties.push_back(
-            {ply_type_size(item_type), ply_type_size(count_type_word), ply_integer_type(item_type),
-             count_type_word[0] != 'u'});
-      else
-        declared.back().properties.push_back({ply_type_size(type), 0, ply_integer_type(type)});
-      // ASCII: a number and a separator; binary: the type's size, or a list's count alone.
-      if (ascii)
-        element_bytes += 2;
-      else if (type == "list") {
-        std::string count_type;
-        ls >> count_type;
-        element_bytes += static_cast<std::uint64_t>(std::max(ply_type_size(count_type), 1));
-      } else {
-        element_bytes += static_cast<std::uint64_t>(std::max(ply_type_size(type), 1));
-      }
-    }
+    if (key == "format")
+      ply_format(ls, h, file);
+    else if (key == "element")
+      ply_element(ls, h, file);
+    else if (key == "property")
+      ply_property(line, ls, h, file);
   }
   if (!ended)
     header_fail(file, "the PLY header has no end_header line (within its first " +
-                          std::to_string(lines) + " lines / 64 KiB)");
-  close_element();
+                          std::to_string(h.lines) + " lines / 64 KiB)");
+  close_ply_element(h);
+  return h;
+}
+
+void check_ply_header(const std::filesystem::path& path, std::uint64_t size) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  const PlyHeader h = read_ply_header(in, file);
   const auto at = in.tellg();
   const std::uint64_t rest = at < 0 ? 0 : size - static_cast<std::uint64_t>(at);
-  check_fits(need, rest, counts, file);
-  if (ascii)
-    check_ply_ascii(in, lines, declared, file);
+  check_fits(h.need, rest, h.counts, file);
+  if (h.ascii)
+    check_ply_ascii(in, h.lines, h.elements, file);
   else
-    check_ply_binary(in, rest, big_endian, declared, file);
+    check_ply_binary(in, rest, h.big_endian, h.elements, file);
 }
 
 bool finite_number(const std::string& t) {
