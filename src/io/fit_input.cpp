@@ -199,6 +199,16 @@ std::string not_fold_free(const std::string& what, const FoldCertificate& c, con
   return s;
 }
 
+// " (at best N folded knot-span boxes, worst det J X)": the least folded state a failed untangling
+// reached, which is not the fit kept (the fit as it was), when it is less folded than that fit.
+std::string nearest_untangled(const UntangleResult& u, const FoldCertificate& fitted) {
+  if (!u.after.folded() || !(u.after.folded_volume_fraction < fitted.folded_volume_fraction))
+    return "";
+  const std::size_t n = u.after.folds.size();
+  return " (at best " + std::to_string(n) + " folded knot-span box" + (n == 1 ? "" : "es") +
+         ", worst det J " + number(u.after.folds.front().det_j) + ")";
+}
+
 }  // namespace
 
 FitResult detail::finished(FitResult r, const FitOptions& options) {
@@ -212,6 +222,7 @@ FitResult detail::finished(FitResult r, const FitOptions& options) {
     auto cert = std::make_shared<const FoldCertificate>(certify_jacobian(region.solid));
     const std::string what =
         region.name.empty() ? std::string("the solid") : "region " + region.name;
+    std::string nearest;  // how near a failed untangling came
     if (!cert->fold_free()) {
       const std::string was = cert->folded()
                                   ? "folded (worst det J " + number(cert->folds.front().det_j) + ")"
@@ -239,13 +250,16 @@ FitResult detail::finished(FitResult r, const FitOptions& options) {
               " (fidelity figures are of the fit before untangling)");
         } else {
           did.status = Untangling::Status::Failed;
-          r.report.notes.push_back(what + " " + was + ": untangling failed after " +
-                                   std::to_string(u.rounds) + " rounds; kept the fit as it was");
+          nearest = nearest_untangled(u, *cert);
+          r.report.notes.push_back(
+              what + " " + was + ": untangling failed after " + std::to_string(u.rounds) +
+              (u.rounds == 1 ? " round" : " rounds") + nearest + "; kept the fit as it was");
         }
       }
     }
     if (!cert->fold_free() && !options.allow_folds)
-      refused.push_back(not_fold_free(what, *cert, did, policy.why_not, r.report.units, options));
+      refused.push_back(not_fold_free(what, *cert, did, policy.why_not, r.report.units, options) +
+                        nearest);
     region.certificate = std::move(cert);
   }
   // The one place a fit not proven fold-free is refused (issue 27): every solid a tool writes is
