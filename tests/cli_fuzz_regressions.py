@@ -110,6 +110,10 @@ expect("obj face corner /1", "bsfit", [input_file("obj-face-without-vertex.obj")
 # another line than the header check did and allocated past 7 GB.
 expect("off magic with junk", "bsfit", [input_file("off-magic-with-junk.off"), "-o", out_json], 1,
        ["not an OFF file", "OFFolys="])
+# "OFF 1" over "0 000505050500:0 0" (found by fuzz_mesh): the check took 1 as the vertex count,
+# OpenMesh the next line's 505 million faces, and allocated 3 GB.
+expect("off counts after the magic word", "bsfit", [input_file("off-counts-after-magic.off"), "-o", out_json],
+       1, ["first line holds more than its magic word", "the counts go on the next line"])
 
 # A replayed click at pixel (1e9, -1e9) read the depth buffer outside the window.
 bones = os.path.join(a.data, "profile-example")

@@ -146,6 +146,21 @@ void check_off_header(const std::filesystem::path& path, std::uint64_t size) {
       break;
     }
     tokens.push_back(word);
+    // OpenMesh takes the counts from the line after the magic word's, whatever follows it there:
+    // "OFF 1" over "0 000505050500:0 0" (fuzz_mesh) was checked as 1 vertex, and read as 505
+    // million faces, 3 GB.
+    if (tokens.size() == 1) {
+      std::string rest;
+      std::getline(in, rest);
+      std::istringstream words(rest);
+      if (std::string next; words >> next && next[0] != '#') {
+        if (next != "BINARY")
+          header_fail(file, "the OFF header's first line holds more than its magic word (\"" +
+                                next.substr(0, 40) + "\"): the counts go on the next line");
+        binary = true;
+        break;
+      }
+    }
   }
   // A binary OFF's counts are binary too; OpenMesh checks them against its own reads.
   if (binary || tokens.empty() || tokens[0].find('4') != std::string::npos ||
